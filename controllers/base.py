@@ -1,0 +1,57 @@
+"""The one interface every controller follows.
+
+A controller is constructed once from its parameters, then
+
+``reset()``
+    forgets its memory (integrators, extrapolation history);
+``command = controller(t, state, reference)``
+    maps the time ``t`` [s], the measured state and a reference trajectory to
+    actuator commands.
+
+States and commands may carry a leading batch dimension: ``state`` of shape
+``(6,)`` or ``(n, 6)`` gives a command of shape ``(2,)`` or ``(n, 2)``.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+
+@runtime_checkable
+class Trajectory(Protocol):
+    """A time-parameterised planar reference with analytic derivatives."""
+
+    def position(self, t: float) -> np.ndarray:
+        """Reference position ``[x_ref, y_ref]`` [m] at time ``t`` [s]."""
+
+    def velocity(self, t: float) -> np.ndarray:
+        """``d/dt [x_ref, y_ref]`` [m/s]."""
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """What the simulator needs of a controller."""
+
+    period: float  # control period Ts [s]
+
+    def reset(self) -> None:
+        """Clear all internal memory."""
+
+    def __call__(self, t: float, state: np.ndarray, reference) -> np.ndarray:
+        """Actuator commands for the measured ``state`` at time ``t``."""
+
+
+class ModelParams(Protocol):
+    """The nominal 3-DOF model a model-based controller inverts (paper B eq. 1).
+
+    Any object with these float attributes will do (e.g. ``mjship.params.PlanarShipParams``).
+    """
+
+    m11: float
+    m22: float
+    m33: float
+    d11: float
+    d22: float
+    d33: float

@@ -1,0 +1,208 @@
+"""Linear-algebra trajectory-tracking controller with p integral actions (paper B).
+
+C1 (p = 0) is Serrano et al.'s controller (paper B section 2, eqs. 3-10); C2 (p = 1)
+and C3 (p = 2) add integral actions (section 3, eqs. 14-25); any p works.
+
+For each tracked variable ``w`` the controller asks the Euler-discretised model
+to reach ``w_{n+1} = w_ref,{n+1} - k e_n + sum_j Kj Uj_{n+1}`` with
+``e_n = w_ref,n - w_n``.  Writing ``Dw`` for ``w_{n+1} - w_n``:
+
+    a = Dy/Ts - v cos psi,   b = Dx/Ts + v sin psi
+    psi_ez = atan(a / b)                                    (eq. 6)
+    u_ez   = a sin psi_ez + b cos psi_ez                    (eq. 7)
+    r_ez   = (psi_ez,{n+1} - k (psi_ez,n - psi_n) - psi_n) / Ts     (eq. 8)
+    Tu = m11 [ (u_ez,{n+1} - k (u_ez,n - u_n) - u_n)/Ts - (m22/m11) v r + (d11/m11) u ]
+    Tr = m33 [ (r_ez,{n+1} - k (r_ez,n - r_n) - r_n)/Ts - ((m11-m22)/m33) u v + (d33/m33) r ]
+
+``w_ez,{n+1}`` comes from a Taylor extrapolation of order 0, 1 or 2 (Remark 1).
+
+Choices the paper leaves open, all explicit options here:
+
+* ``heading="atan"`` is the paper's form (``u_ez`` may be negative: the ship backs
+  up); ``"atan2"`` keeps ``u_ez >= 0`` and turns the ship instead.  Either way
+  ``psi_ez`` is unwrapped to the branch nearest the measured heading.
+* ``integral_on="position"`` integrates the x and y errors only (the placement
+  that converges); ``"all"`` also integrates psi, u and r.
+* ``anti_windup=False`` reproduces the paper; ``True`` freezes the integrators
+  while the previous command was saturated (conditional integration).
+"""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+
+from controllers.gains import gains_from_roots
+
+_SCALAR_OPS = SimpleNamespace(sin=math.sin, cos=math.cos, atan2=math.atan2, floor=math.floor)
+_ARRAY_OPS = SimpleNamespace(sin=np.sin, cos=np.cos, atan2=np.arctan2, floor=np.floor)
+
+_CHANNELS = {"position": ("x", "y"), "all": ("x", "y", "psi", "u", "r")}
+_HEADING_PERIOD = {"atan": math.pi, "atan2": 2.0 * math.pi}
+
+# Taylor extrapolation w_{n+1} from [w_n, w_{n-1}, w_{n-2}] (Remark 1).
+_TAYLOR = ((1.0,), (2.0, -1.0), (3.0, -3.0, 1.0))
+
+
+class LinearAlgebraController:
+    """Paper B's controller C_{p+1}: C1 for ``p = 0``, C2 for 1, C3 for 2, and so on.
+
+    Parameters
+    ----------
+    params : nominal model (``m11, m22, m33`` [kg, kg, kg m^2], ``d11, d22, d33``).
+    period : control period Ts [s].
+    roots : (p+1,) desired error-polynomial roots inside the unit circle; or give
+        ``k`` and ``integral_gains`` directly.  A batch of controllers takes
+        roots of shape ``(p+1, n)``.
+    taylor_order : 0, 1 or 2, the extrapolation of the sacrificed variables.
+    heading : ``"atan"`` (paper) or ``"atan2"`` (forward only).
+    integral_on : ``"position"`` (x, y) or ``"all"`` (x, y, psi, u, r).
+    anti_windup : freeze the integrators while the command saturates.
+    limits : (2,) actuator limits ``(Tu_max [N], Tr_max [N m])``, for anti-windup
+        and for reporting saturation.
+    """
+
+    def __init__(self, *, params, period: float, roots=None, k=None, integral_gains=(),
+                 taylor_order: int = 1, heading: str = "atan", integral_on: str = "position",
+                 anti_windup: bool = False, limits=(np.inf, np.inf)):
+        if not (period > 0 and math.isfinite(period)):
+            raise ValueError(f"control period must be positive and finite, got {period!r}")
+        if taylor_order not in (0, 1, 2):
+            raise ValueError(f"taylor_order must be 0, 1 or 2, got {taylor_order!r}")
+        if heading not in _HEADING_PERIOD:
+            raise ValueError(f"heading must be one of {sorted(_HEADING_PERIOD)}, got {heading!r}")
+        if integral_on not in _CHANNELS:
+            raise ValueError(f"integral_on must be one of {sorted(_CHANNELS)}, got {integral_on!r}")
+        for name in ("m11", "m22", "m33", "d11", "d22", "d33"):
+            value = getattr(params, name)
+            if not math.isfinite(value) or value < 0 or (name[0] == "m" and value == 0):
+                raise ValueError(f"model parameter {name} must be positive and finite, got {value!r}")
+        self.period = float(period)
+        self.params = params
+        if roots is not None:
+            if k is not None or len(integral_gains):
+                raise ValueError("give either roots or (k, integral_gains), not both")
+            k, integral_gains = _gains_for(np.asarray(roots, float), self.period)
+        if k is None:
+            raise ValueError("need roots or a gain k")
+        self.k = np.asarray(k, float)
+        self.integral_gains = np.asarray(integral_gains, float).reshape((-1,) + self.k.shape)
+        if np.any((self.k <= 0) | (self.k >= 1)):
+            raise ValueError(f"gain k must lie in (0, 1), got {k}")
+        self.p = len(self.integral_gains)
+        self.taylor_order = taylor_order
+        self.heading = heading
+        self.integral_on = integral_on
+        self.channels = _CHANNELS[integral_on]
+        self.anti_windup = bool(anti_windup)
+        self.limits = np.asarray(limits, float)
+        if self.anti_windup and not np.all(np.isfinite(self.limits)):
+            raise ValueError("anti_windup needs finite actuator limits")
+        self._period_heading = _HEADING_PERIOD[heading]
+        self.reset()
+
+    @property
+    def name(self) -> str:
+        return f"C{self.p + 1}"
+
+    def reset(self) -> None:
+        """Zero the integrators and forget the extrapolation history."""
+        self._integrators = None  # {channel: [U1..Up]}
+        self._history = {"psi": [], "u": [], "r": []}
+        self._saturated = 0.0
+
+    # -- helpers -------------------------------------------------------------
+    def _extrapolate(self, name, value):
+        history = self._history[name]
+        history.insert(0, value)
+        del history[self.taylor_order + 1:]
+        coeffs = _TAYLOR[len(history) - 1]
+        return sum(c * w for c, w in zip(coeffs, history))
+
+    def _integral(self, channel, error, gate):
+        """Advance ``U1..Up`` of ``channel`` with ``error`` and return ``sum Kj Uj_{n+1}``.
+
+        ``gate`` is 1 to integrate and 0 to hold (anti-windup), per batch element.
+        """
+        if not self.p:
+            return 0.0
+        states = self._integrators[channel]
+        source = error
+        for j in range(self.p):
+            states[j] = states[j] + gate * self.period * source
+            source = states[j]
+        return sum(self._K[j] * states[j] for j in range(self.p))
+
+    def _unwrap(self, ops, angle, near):
+        period = self._period_heading
+        return angle + period * ops.floor((near - angle) / period + 0.5)
+
+    # -- the law -------------------------------------------------------------
+    def __call__(self, t: float, state, reference) -> np.ndarray:
+        """Commands ``[Tu, Tr]`` (shape ``(2,)`` or ``(n, 2)``) for ``state = [x, y, psi, u, v, r]``."""
+        state = np.asarray(state, float)
+        scalar = state.ndim == 1
+        ops = _SCALAR_OPS if scalar else _ARRAY_OPS
+        x, y, psi, u, v, r = state.tolist() if scalar else np.moveaxis(state, -1, 0)
+        ts, prm = self.period, self.params
+        ref_now = np.asarray(reference.position(t), float)
+        ref_next = np.asarray(reference.position(t + ts), float)
+        if scalar:
+            (xr, yr), (xr1, yr1) = ref_now.tolist(), ref_next.tolist()
+            k = float(self.k)
+            self._K = self.integral_gains.tolist()
+        else:
+            xr, yr, xr1, yr1 = ref_now[..., 0], ref_now[..., 1], ref_next[..., 0], ref_next[..., 1]
+            k = self.k
+            self._K = list(self.integral_gains)
+        if self._integrators is None:
+            zero = 0.0 if scalar else np.zeros(np.broadcast_shapes(x.shape, self.k.shape))
+            self._integrators = {c: [zero] * self.p for c in self.channels}
+        integrate = 1.0 - self._saturated if self.anti_windup else 1.0
+        ints = {c: 0.0 for c in _CHANNELS["all"]}
+
+        ex, ey = xr - x, yr - y
+        if "x" in self.channels:
+            ints["x"] = self._integral("x", ex, integrate)
+            ints["y"] = self._integral("y", ey, integrate)
+        dx = xr1 - k * ex + ints["x"] - x
+        dy = yr1 - k * ey + ints["y"] - y
+        sin_psi, cos_psi = ops.sin(psi), ops.cos(psi)
+        a = dy / ts - v * cos_psi
+        b = dx / ts + v * sin_psi
+        psi_ez = self._unwrap(ops, ops.atan2(a, b), psi)       # eq. 6, branch nearest psi
+        u_ez = a * ops.sin(psi_ez) + b * ops.cos(psi_ez)      # eq. 7
+
+        e_psi = psi_ez - psi
+        if "psi" in self.channels:
+            ints["psi"] = self._integral("psi", e_psi, integrate)
+        r_ez = (self._extrapolate("psi", psi_ez) - k * e_psi + ints["psi"] - psi) / ts  # eq. 8
+
+        e_u, e_r = u_ez - u, r_ez - r
+        if "u" in self.channels:
+            ints["u"] = self._integral("u", e_u, integrate)
+            ints["r"] = self._integral("r", e_r, integrate)
+        u_next = self._extrapolate("u", u_ez) - k * e_u + ints["u"]
+        r_next = self._extrapolate("r", r_ez) - k * e_r + ints["r"]
+        tu = prm.m11 * ((u_next - u) / ts - prm.m22 / prm.m11 * v * r + prm.d11 / prm.m11 * u)
+        tr = prm.m33 * ((r_next - r) / ts - (prm.m11 - prm.m22) / prm.m33 * u * v + prm.d33 / prm.m33 * r)
+
+        if scalar:
+            command = np.array([tu, tr])
+        else:
+            command = np.stack(np.broadcast_arrays(tu, tr), axis=-1)
+        saturated = np.any(np.abs(command) > self.limits, axis=-1)
+        self._saturated = float(saturated) if scalar else saturated.astype(float)
+        return command
+
+
+def _gains_for(roots: np.ndarray, ts: float):
+    """Gains for one root set ``(p+1,)`` or a batch ``(p+1, n)``."""
+    if roots.ndim == 1:
+        return gains_from_roots(roots, ts)
+    pairs = [gains_from_roots(roots[:, i], ts) for i in range(roots.shape[1])]
+    k = np.array([pk for pk, _ in pairs])
+    gains = np.stack([g for _, g in pairs], axis=1) if roots.shape[0] > 1 else np.zeros((0, len(k)))
+    return k, gains
