@@ -64,3 +64,11 @@ def gains_from_roots(roots, ts: float) -> tuple[float, np.ndarray]:
 def roots_from_gains(k: float, gains, ts: float) -> np.ndarray:
     """Roots of the error polynomial of ``(k, gains)``."""
     return np.roots(error_polynomial(k, gains, ts))
+
+
+#: Paper B Table 1: the Monte Carlo minimum-cost gains ``(k, [K1..Kp])`` per number
+#: of integrators p (C2: p = 1, C3: p = 2), read as printed.  Read literally they
+#: place the error-polynomial roots at (0.970, 0.911) for C2 and (0.995, 0.977,
+#: 0.908) for C3, all inside the unit circle.  C1 (p = 0) is not tuned by the
+#: paper; it uses C2's k.
+PAPER_B_TABLE1 = {0: (0.883, ()), 1: (0.883, (0.027,)), 2: (0.8827, (0.0269, 0.0011))}

@@ -90,3 +90,23 @@ class PaperBDisturbance(EnvironmentLoad):
     def __call__(self, t, q, nu):
         # The small offset keeps t = k * hold (up to round-off) in sample k.
         return self._rows[int(t / self.hold + 1e-9)]
+
+
+class SumOfLoads(EnvironmentLoad):
+    """Several load models acting together; their loads add."""
+
+    def __init__(self, loads):
+        self.loads = list(loads)
+        self.needs_state = any(getattr(load, "needs_state", True) for load in self.loads)
+
+    def reset(self, rng, duration):
+        for load in self.loads:
+            load.reset(rng, duration)
+
+    def __call__(self, t, q, nu):
+        total = None
+        for load in self.loads:
+            value = load(t, q, nu)
+            if value is not None:
+                total = np.asarray(value, float) if total is None else total + value
+        return total

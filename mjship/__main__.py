@@ -1,0 +1,5 @@
+import sys
+
+from mjship.cli import main
+
+sys.exit(main())

@@ -1,0 +1,20 @@
+"""The controllers package stays pure numpy: no mujoco, no mjship."""
+
+import ast
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_controllers_import_neither_mujoco_nor_mjship():
+    for path in (ROOT / "controllers").glob("*.py"):
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module:
+                names = [node.module]
+            for name in names:
+                top = name.split(".")[0]
+                assert top not in ("mujoco", "mjship", "dm_control"), f"{path.name} imports {name}"
