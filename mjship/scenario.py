@@ -398,3 +398,18 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
     if str(name_or_path) in shipped:
         return shipped[str(name_or_path)]
     raise ScenarioError(f"no scenario file {str(name_or_path)!r} (shipped: {', '.join(shipped)})")
+
+
+#: Modules that add vessel, controller, reference or disturbance types to the
+#: registries above when imported (one per line).
+PLUGIN_MODULES: list[str] = [
+]
+
+
+def _load_plugins() -> None:
+    import importlib
+    for module in PLUGIN_MODULES:
+        importlib.import_module(module)
+
+
+_load_plugins()
