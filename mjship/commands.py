@@ -67,9 +67,15 @@ def _controller_label(setup) -> str:
 
 def cmd_run(args) -> int:
     scenario = scenario_from_args(args)
+    if args.video:
+        from mjship.render import commands as render
+        render.check_gl()
     with atomic_directory(args.out) as tmp:
         log, setup = scenario.run(progress=_progress(scenario.name))
         summary = write_run(tmp, scenario, log, setup, label=_controller_label(setup))
+        if args.video:
+            render.film(setup.plant, log, tmp / "video.mp4", kind="video", options=render.default_options(),
+                        title=scenario.name)
     print(f"{scenario.name}: cost {summary['cost_eq29']:.6g} m^2, RMS error {summary['rms_position_error']:.4g} m, "
           f"final {summary['final_position_error']:.4g} m -> {args.out}/")
     return 0
@@ -146,6 +152,7 @@ def register(sub) -> None:
     p = sub.add_parser("run", help="run a scenario: log.csv, summary.json, figures")
     p.add_argument("scenario", help="scenario file or shipped scenario name (see 'mjship list')")
     p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--video", action="store_true", help="also film the run: video.mp4 (see 'mjship render')")
     add_overrides(p)
     p.set_defaults(handler=cmd_run)
 

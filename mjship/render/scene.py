@@ -1,0 +1,300 @@
+"""The offscreen renderer of a logged run: one MuJoCo renderer, two cameras, overlay geoms.
+
+One :class:`ShipRenderer` owns one ``mujoco.Renderer`` (one GL context, one
+``MjvScene``) for all its frames.  Each frame replays the log at time ``t``
+(:mod:`mjship.render.replay`), updates the scene for the chosen camera, adds
+the overlay geoms -- reference path, wake trail, line-of-sight point, spinning
+propeller blades -- straight into ``renderer.scene``, rotates rudder geoms to
+the logged rudder angle, and draws the caption strip.  The MJCF is not edited:
+the renderer works on its own copy of the plant's model.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+
+import mujoco
+import numpy as np
+
+from mjship.render import backend
+from mjship.render.caption import Caption
+from mjship.render.replay import Replay, signed_distance_to_path
+from mjship.render.water import paint_water
+
+CAMERAS = ("chase", "top")
+#: (shadows, reflections, multisamples) of each quality.  On a CPU (Mesa llvmpipe) the
+#: multisampled offscreen buffer and the reflection pass cost most: "fast" drops them to
+#: stay above 30 frames/s at 640x480; "high" is for stills and short gallery clips.
+QUALITY = {
+    "fast": (False, False, 0),
+    "high": (True, True, 4),
+}
+PATH_RGBA = (1.0, 0.85, 0.2, 0.9)     # reference path: amber
+WAKE_RGBA = (1.0, 1.0, 1.0, 0.95)     # wake trail: white, fading with age
+LOS_RGBA = (1.0, 0.2, 0.8, 1.0)       # line-of-sight point: magenta
+BLADE_RGBA = (0.75, 0.65, 0.25, 1.0)  # bronze propeller blades
+MAX_SEGMENTS = 300                    # per polyline: keeps the per-frame geom count and cost bounded
+
+
+def _rot_z(angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+class ShipRenderer:
+    """Render frames of a logged run of one hull.
+
+    Parameters
+    ----------
+    plant : the :class:`~mjship.simulate.Plant` that ran (its model is copied, not changed).
+    log : the run.
+    width, height : frame size [px].
+    quality : "fast" (no shadows or reflections) or "high".
+    speedup : playback speed-up; sets how fast the chase camera turns and the propellers spin.
+    los : optional (n, 2) line-of-sight points [m] at the log's times.
+    title : text at the left of the caption strip.
+    caption_fields : which caption figures to show (None: all there are).
+    """
+
+    def __init__(self, plant, log, *, width: int = 640, height: int = 480, quality: str = "fast",
+                 speedup: float = 1.0, los: np.ndarray | None = None, title: str = "",
+                 caption_fields: tuple[str, ...] | None = None):
+        if quality not in QUALITY:
+            raise ValueError(f"quality must be one of {', '.join(QUALITY)}, got {quality!r}")
+        if backend.PROBLEM is not None:
+            raise backend.gl_error()
+        self.width, self.height = int(width), int(height)
+        model = copy.deepcopy(plant.model)
+        model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
+        model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
+        shadow, reflection, model.vis.quality.offsamples = QUALITY[quality]
+        self.model, self.data = model, mujoco.MjData(model)
+        self.index = plant.vessel.index
+        self.replay = Replay(log, model, plant.dynamics, self.index)
+        self._hull_geometry()
+        paint_water(model, tile=3.0 * self.length)
+        try:
+            self.renderer = mujoco.Renderer(model, self.height, self.width)
+        except Exception as err:  # GL context or MjrContext creation: no usable OpenGL
+            raise backend.gl_error(err) from None
+        self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = shadow
+        self.renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = reflection
+        self.speedup = float(speedup)
+        self.los = None if los is None else np.asarray(los, float)
+        self.caption = Caption(self.width, self.height, title=title, fields=caption_fields)
+        self._prepare_overlays(log)
+        self.camera = mujoco.MjvCamera()
+        self.camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+
+    # ------------------------------------------------------------ set-up
+    def _hull_geometry(self) -> None:
+        """Vessel geoms, length [m], propeller and rudder geoms, from the model at rest."""
+        m, d = self.model, self.data
+        joint = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, self.replay.dynamics.joints[0])
+        root = m.body_rootid[m.jnt_bodyid[joint]]
+        self.hull_body = int(m.jnt_bodyid[joint])
+        self.vessel_geoms = np.flatnonzero(m.body_rootid[m.geom_bodyid] == root)
+        mujoco.mj_forward(m, d)
+        body_pos, body_rot = d.xpos[self.hull_body], d.xmat[self.hull_body].reshape(3, 3)
+        corners = []
+        for g in self.vessel_geoms:
+            centre, half = m.geom_aabb[g, :3], m.geom_aabb[g, 3:]
+            box = centre + half * np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+            world = d.geom_xpos[g] + box @ d.geom_xmat[g].reshape(3, 3).T
+            corners.append((world - body_pos) @ body_rot)
+        corners = np.concatenate(corners)
+        self.length = float(np.ptp(corners[:, 0]))  # hull length over all [m]
+        self.top = float(corners[:, 2].max())
+        names = {int(g): m.geom(g).name for g in self.vessel_geoms}
+        self.propellers = [g for g, n in names.items() if "propeller" in n]
+        self.rudders = [g for g, n in names.items() if "rudder" in n]
+
+    def _prepare_overlays(self, log) -> None:
+        r = self.replay
+        self.z_line = 0.01 * self.length  # just above the water: no z-fighting
+        self.path = None
+        if r.has_reference:
+            ref = log.reference[np.all(np.isfinite(log.reference), axis=1)]
+            step = max(1, len(ref) // MAX_SEGMENTS)
+            self.path = np.vstack([ref[::step], ref[-1:]])
+        self.line_px = max(1.5, self.height / 240 * 1.5)
+        # Propeller spin: thrust fraction integrated in time, 1.5 rev/s of video at full thrust.
+        signal = self._propeller_signal(log)
+        self._spin = None
+        if signal is not None and self.propellers:
+            rate = 1.5 * 2 * math.pi / self.speedup * signal  # [rad per simulated second]
+            self._spin = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(log.t))])
+        self._rudder_column = "delta" if "delta" in log.state_names else None
+        # Chase camera heading: the hull's heading smoothed over ~1 s of video.
+        psi = r.column("psi", log.t) if "psi" in log.state_names else np.zeros(len(log.t))
+        dt = float(np.median(np.diff(log.t))) if len(log.t) > 1 else 1.0
+        from scipy.ndimage import gaussian_filter1d
+        self._chase_psi = gaussian_filter1d(psi, sigma=max(1e-6, 0.5 * self.speedup / dt), mode="nearest")
+        pos = log.state[:, :2]
+        lo, hi = pos.min(axis=0), pos.max(axis=0)
+        if self.path is not None:
+            lo, hi = np.minimum(lo, self.path.min(axis=0)), np.maximum(hi, self.path.max(axis=0))
+        if self.los is not None:
+            finite = self.los[np.all(np.isfinite(self.los), axis=1)]
+            if len(finite):
+                lo, hi = np.minimum(lo, finite.min(axis=0)), np.maximum(hi, finite.max(axis=0))
+        self.bounds = (lo - 0.6 * self.length, hi + 0.6 * self.length)
+
+    @staticmethod
+    def _propeller_signal(log) -> np.ndarray | None:
+        """Shaft speed, or thrust, as a fraction of its largest magnitude in the run, (n,)."""
+        if "n" in log.state_names:
+            s = log.column("n")
+        elif "surge" in log.actuator_names:
+            s = log.applied[:, log.actuator_names.index("surge")]
+        else:
+            return None
+        peak = np.max(np.abs(s))
+        return s / peak if peak > 0 else s
+
+    # ------------------------------------------------------------ cameras
+    def _set_camera(self, kind: str, t: float, state: np.ndarray) -> None:
+        cam, L = self.camera, self.length
+        if kind == "chase":
+            psi = float(np.interp(t, self.replay.log.t, self._chase_psi))
+            cam.lookat[:] = (state[0], state[1], 0.15 * L)
+            cam.distance = 3.0 * L
+            cam.azimuth = math.degrees(psi) + 25.0  # from behind, a little to port
+            cam.elevation = -24.0
+        elif kind == "top":
+            (x0, y0), (x1, y1) = self.bounds
+            aspect = self.width / self.height
+            half = max((y1 - y0) / 2, (x1 - x0) / 2 / aspect) / 0.92  # room for the caption strip
+            fovy = math.radians(self.model.vis.global_.fovy)
+            cam.lookat[:] = ((x0 + x1) / 2, (y0 + y1) / 2 - 0.06 * half, 0.0)
+            cam.distance = half / math.tan(fovy / 2)
+            cam.azimuth, cam.elevation = 90.0, -90.0
+        else:
+            raise ValueError(f"camera must be one of {', '.join(CAMERAS)}, got {kind!r}")
+
+    # ------------------------------------------------------------ overlays
+    def _add(self, kind, size, pos, mat, rgba) -> mujoco.MjvGeom | None:
+        scn = self.renderer.scene
+        if scn.ngeom >= scn.maxgeom:
+            return None
+        g = scn.geoms[scn.ngeom]
+        mujoco.mjv_initGeom(g, kind, size, pos, mat, rgba)
+        g.category = mujoco.mjtCatBit.mjCAT_DECOR
+        scn.ngeom += 1
+        return g
+
+    def _polyline(self, points: np.ndarray, rgba, width: float, fade: bool = False) -> None:
+        z = self.z_line
+        a = np.column_stack([points[:-1], np.full(len(points) - 1, z)])
+        b = np.column_stack([points[1:], np.full(len(points) - 1, z)])
+        colour = np.array(rgba, float)
+        eye, zero = np.eye(3).ravel(), np.zeros(3)
+        n = len(a)
+        for i in range(n):
+            c = colour.copy()
+            if fade:
+                c[3] *= 0.15 + 0.85 * (i + 1) / n
+            g = self._add(mujoco.mjtGeom.mjGEOM_LINE, zero, zero, eye, c)
+            if g is None:
+                return
+            mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_LINE, width, a[i], b[i])
+
+    def _overlays(self, t: float, state: np.ndarray) -> None:
+        if self.path is not None:
+            self._polyline(self.path, PATH_RGBA, self.line_px)
+        log = self.replay.log
+        k = int(np.searchsorted(log.t, t, side="right"))
+        past = log.state[:k, :2]
+        if len(past):
+            step = max(1, len(past) // MAX_SEGMENTS)
+            trail = np.vstack([past[::step], state[None, :2]])
+            if len(trail) > 1:
+                self._polyline(trail, WAKE_RGBA, 1.5 * self.line_px, fade=True)
+        if self.los is not None:
+            p = np.array([np.interp(t, log.t, self.los[:, j]) for j in range(2)])
+            if np.all(np.isfinite(p)):
+                self._add(mujoco.mjtGeom.mjGEOM_SPHERE, np.full(3, 0.12 * self.length),
+                          np.array([p[0], p[1], self.z_line]), np.eye(3).ravel(), np.array(LOS_RGBA))
+                self._polyline(np.array([state[:2], p]), LOS_RGBA, self.line_px)
+        if self._spin is not None:
+            self._blades(float(np.interp(t, log.t, self._spin)))
+
+    def _blades(self, angle: float) -> None:
+        """Three blades per propeller, turned by ``angle`` about the shaft (the geom's z axis)."""
+        m, d = self.model, self.data
+        for g in self.propellers:
+            rot = d.geom_xmat[g].reshape(3, 3)
+            radius = float(m.geom_size[g, 0])
+            for j in range(3):
+                spin = rot @ _rot_z(angle + j * 2 * math.pi / 3)
+                centre = d.geom_xpos[g] + spin[:, 0] * 0.55 * radius
+                size = np.array([0.5 * radius, 0.16 * radius, 0.25 * float(m.geom_size[g, 1]) + 1e-4])
+                self._add(mujoco.mjtGeom.mjGEOM_BOX, size, centre, spin.ravel(), np.array(BLADE_RGBA))
+
+    def _turn_rudders(self, delta: float) -> None:
+        """Rotate the rudder geoms by ``delta`` [rad] about the hull's vertical axis through their stock."""
+        scn, d = self.renderer.scene, self.data
+        up = d.xmat[self.hull_body].reshape(3, 3)[:, 2]
+        c, s = math.cos(delta), math.sin(delta)
+        k = np.array([[0, -up[2], up[1]], [up[2], 0, -up[0]], [-up[1], up[0], 0]])
+        turn = np.eye(3) + s * k + (1 - c) * (k @ k)  # Rodrigues
+        for i in range(scn.ngeom):
+            g = scn.geoms[i]
+            if g.objtype == mujoco.mjtObj.mjOBJ_GEOM and g.objid in self.rudders:
+                rot = np.asarray(g.mat).reshape(3, 3)
+                forward = rot[:, 0] * float(g.size[0])  # stock at the leading edge
+                pivot = np.asarray(g.pos) + forward
+                g.pos[:] = pivot + turn @ (np.asarray(g.pos) - pivot)
+                g.mat[:] = turn @ rot
+
+    # ------------------------------------------------------------ frames
+    def render(self, t: float, *, camera: str = "chase", caption: bool = True) -> np.ndarray:
+        """The frame at simulation time ``t`` [s]: (height, width, 3) uint8."""
+        t = float(np.clip(t, self.replay.log.t[0], self.replay.t_end))
+        state = self.replay.set(self.data, self.model, t)
+        self._set_camera(camera, t, state)
+        self.renderer.update_scene(self.data, self.camera)
+        if self._rudder_column is not None and self.rudders:
+            self._turn_rudders(float(self.replay.column(self._rudder_column, t)))
+        self._overlays(t, state)
+        frame = self.renderer.render()
+        if caption:
+            frame = self.caption.draw(frame, self.caption_values(t, state))
+        return frame
+
+    def caption_values(self, t: float, state: np.ndarray) -> dict[str, float]:
+        """Time [s], speed [m/s], heading [rad], cross-track error [m] and rudder angle [rad] at ``t``."""
+        r = self.replay
+        values = {"t": t}
+        names = r.log.state_names
+        if "u" in names and "v" in names:
+            values["speed"] = math.hypot(state[names.index("u")], state[names.index("v")])
+        if "psi" in names:
+            values["heading"] = float(state[names.index("psi")])
+        if self.path is not None:
+            values["cross_track"] = float(signed_distance_to_path(state[None, :2], self.path)[0])
+        if self._rudder_column is not None:
+            values["rudder"] = float(state[names.index(self._rudder_column)])
+        return values
+
+    def segmentation(self, t: float, *, camera: str = "top") -> np.ndarray:
+        """Boolean mask (height, width) of the pixels showing the vessel at ``t`` (no overlays)."""
+        state = self.replay.set(self.data, self.model, float(t))
+        self._set_camera(camera, float(t), state)
+        self.renderer.update_scene(self.data, self.camera)
+        self.renderer.enable_segmentation_rendering()
+        try:
+            seg = self.renderer.render()
+        finally:
+            self.renderer.disable_segmentation_rendering()
+        return (seg[..., 1] == mujoco.mjtObj.mjOBJ_GEOM) & np.isin(seg[..., 0], self.vessel_geoms)
+
+    def close(self) -> None:
+        self.renderer.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
