@@ -106,10 +106,14 @@ def _renderer(plant, log, options: VideoOptions, *, title: str, los=None, width=
 
 def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptions,
                 progress: bool = True) -> VideoInfo:
-    """Render ``renderer``'s run at the video frame times and encode it to ``path`` (H.264 mp4)."""
+    """Render ``renderer``'s run at the video frame times and encode it to ``path`` (H.264 mp4).
+
+    The frame size is the renderer's; fps and speed-up are ``options``'.
+    """
     import imageio_ffmpeg
 
-    times = frame_times(renderer.replay.t_end, fps=options.fps, speedup=renderer.speedup)
+    speedup = options.speedup_for(renderer.replay.t_end)
+    times = frame_times(renderer.replay.t_end, fps=options.fps, speedup=speedup)
     path = Path(path)
     with atomic_file(path) as tmp:
         writer = imageio_ffmpeg.write_frames(
@@ -123,7 +127,7 @@ def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptio
                 writer.send(np.ascontiguousarray(renderer.render(float(t), camera=options.camera)))
         finally:
             writer.close()
-    return VideoInfo(path, len(times), options.fps, renderer.speedup)
+    return VideoInfo(path, len(times), options.fps, speedup)
 
 
 def render_log(plant, log, path: str | Path, *, options: VideoOptions = VideoOptions(), title: str = "",

@@ -10,6 +10,8 @@ the render model's ``tex_data``; the physics model is never touched.
 
 from __future__ import annotations
 
+import functools
+
 import mujoco
 import numpy as np
 
@@ -18,8 +20,9 @@ LIGHT = np.array([0.16, 0.42, 0.56])    # crest facing the sun
 GLINT = np.array([0.80, 0.90, 0.95])    # sun glint
 
 
+@functools.lru_cache(maxsize=4)
 def water_texture(size: int, *, seed: int = 7, waves: int = 48) -> np.ndarray:
-    """Shaded wave pattern, shape ``(size, size, 3)``, dtype uint8; tiles seamlessly."""
+    """Shaded wave pattern, shape ``(size, size, 3)``, dtype uint8 (read-only); tiles seamlessly."""
     rng = np.random.default_rng(seed)
     u = np.arange(size) / size
     x, y = np.meshgrid(u, u, indexing="xy")
@@ -47,7 +50,9 @@ def water_texture(size: int, *, seed: int = 7, waves: int = 48) -> np.ndarray:
     colour = DEEP + (LIGHT - DEEP) * lit[..., None] ** 1.5
     glint = np.clip((lit - 0.93) / 0.07, 0, 1)[..., None] ** 2
     colour = colour + (GLINT - colour) * 0.6 * glint
-    return np.round(255 * np.clip(colour, 0, 1)).astype(np.uint8)
+    pixels = np.round(255 * np.clip(colour, 0, 1)).astype(np.uint8)
+    pixels.flags.writeable = False  # cached: shared between renderers
+    return pixels
 
 
 def paint_water(model: mujoco.MjModel, *, tile: float) -> bool:
