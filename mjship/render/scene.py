@@ -17,8 +17,9 @@ import math
 import mujoco
 import numpy as np
 
-from mjship.render import backend
+from mjship.render import backend, geoms
 from mjship.render.caption import Caption
+from mjship.render.inset import SternView
 from mjship.render.replay import Replay, signed_distance_to_path
 from mjship.render.water import paint_water
 
@@ -31,15 +32,12 @@ QUALITY = {
     "high": (True, True, 4),
 }
 PATH_RGBA = (1.0, 0.85, 0.2, 0.9)     # reference path: amber
-WAKE_RGBA = (1.0, 1.0, 1.0, 0.95)     # wake trail: white, fading with age
+TRAIL_RGBA = (0.55, 0.9, 1.0, 0.9)    # the track sailed: pale cyan, fading with age
+WAKE_RGBA = (1.0, 1.0, 1.0, 0.7)      # Kelvin wake arms: white foam
 LOS_RGBA = (1.0, 0.2, 0.8, 1.0)       # line-of-sight point: magenta
 BLADE_RGBA = (0.75, 0.65, 0.25, 1.0)  # bronze propeller blades
 MAX_SEGMENTS = 300                    # per polyline: keeps the per-frame geom count and cost bounded
-
-
-def _rot_z(angle: float) -> np.ndarray:
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+WAKE_LENGTHS = 2.0                    # Kelvin wake drawn over the last 2 hull lengths sailed
 
 
 class ShipRenderer:
@@ -55,19 +53,20 @@ class ShipRenderer:
     los : optional (n, 2) line-of-sight points [m] at the log's times.
     title : text at the left of the caption strip.
     caption_fields : which caption figures to show (None: all there are).
+    stern_view : draw the stern inset (propellers, rudder); None: when the hull has either.
     """
 
     def __init__(self, plant, log, *, width: int = 640, height: int = 480, quality: str = "fast",
                  speedup: float = 1.0, los: np.ndarray | None = None, title: str = "",
-                 caption_fields: tuple[str, ...] | None = None):
+                 caption_fields: tuple[str, ...] | None = None, stern_view: bool | None = None):
         if quality not in QUALITY:
             raise ValueError(f"quality must be one of {', '.join(QUALITY)}, got {quality!r}")
         if backend.PROBLEM is not None:
             raise backend.gl_error()
         self.width, self.height = int(width), int(height)
         model = copy.deepcopy(plant.model)
-        model.vis.global_.offwidth = max(model.vis.global_.offwidth, self.width)
-        model.vis.global_.offheight = max(model.vis.global_.offheight, self.height)
+        # The offscreen buffer is exactly the frame: llvmpipe clears (and resolves) all of it per frame.
+        model.vis.global_.offwidth, model.vis.global_.offheight = self.width, self.height
         shadow, reflection, model.vis.quality.offsamples = QUALITY[quality]
         self.model, self.data = model, mujoco.MjData(model)
         self.index = plant.vessel.index
@@ -86,6 +85,11 @@ class ShipRenderer:
         self._prepare_overlays(log)
         self.camera = mujoco.MjvCamera()
         self.camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+        self.stern = None
+        if stern_view if stern_view is not None else bool(self.propellers or self.rudders):
+            w = max(16, round(self.width * 0.3) // 2 * 2)
+            self.stern = SternView(model, width=w, height=max(16, round(w * 0.75) // 2 * 2),
+                                   length=self.length, stern_x=self.stern_x)
 
     # ------------------------------------------------------------ set-up
     def _hull_geometry(self) -> None:
@@ -106,6 +110,7 @@ class ShipRenderer:
         corners = np.concatenate(corners)
         self.length = float(np.ptp(corners[:, 0]))  # hull length over all [m]
         self.top = float(corners[:, 2].max())
+        self.stern_x = float(corners[:, 0].min())  # aft end in the body frame [m]
         names = {int(g): m.geom(g).name for g in self.vessel_geoms}
         self.propellers = [g for g, n in names.items() if "propeller" in n]
         self.rudders = [g for g, n in names.items() if "rudder" in n]
@@ -132,6 +137,7 @@ class ShipRenderer:
         from scipy.ndimage import gaussian_filter1d
         self._chase_psi = gaussian_filter1d(psi, sigma=max(1e-6, 0.5 * self.speedup / dt), mode="nearest")
         pos = log.state[:, :2]
+        self._sailed = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pos, axis=0).T))])  # [m]
         lo, hi = pos.min(axis=0), pos.max(axis=0)
         if self.path is not None:
             lo, hi = np.minimum(lo, self.path.min(axis=0)), np.maximum(hi, self.path.max(axis=0))
@@ -174,79 +180,51 @@ class ShipRenderer:
             raise ValueError(f"camera must be one of {', '.join(CAMERAS)}, got {kind!r}")
 
     # ------------------------------------------------------------ overlays
-    def _add(self, kind, size, pos, mat, rgba) -> mujoco.MjvGeom | None:
-        scn = self.renderer.scene
-        if scn.ngeom >= scn.maxgeom:
-            return None
-        g = scn.geoms[scn.ngeom]
-        mujoco.mjv_initGeom(g, kind, size, pos, mat, rgba)
-        g.category = mujoco.mjtCatBit.mjCAT_DECOR
-        scn.ngeom += 1
-        return g
-
-    def _polyline(self, points: np.ndarray, rgba, width: float, fade: bool = False) -> None:
-        z = self.z_line
-        a = np.column_stack([points[:-1], np.full(len(points) - 1, z)])
-        b = np.column_stack([points[1:], np.full(len(points) - 1, z)])
-        colour = np.array(rgba, float)
-        eye, zero = np.eye(3).ravel(), np.zeros(3)
-        n = len(a)
-        for i in range(n):
-            c = colour.copy()
-            if fade:
-                c[3] *= 0.15 + 0.85 * (i + 1) / n
-            g = self._add(mujoco.mjtGeom.mjGEOM_LINE, zero, zero, eye, c)
-            if g is None:
-                return
-            mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_LINE, width, a[i], b[i])
-
-    def _overlays(self, t: float, state: np.ndarray) -> None:
+    def _overlays(self, scn: mujoco.MjvScene, t: float, state: np.ndarray) -> None:
+        z, px, log = self.z_line, self.line_px, self.replay.log
         if self.path is not None:
-            self._polyline(self.path, PATH_RGBA, self.line_px)
-        log = self.replay.log
+            geoms.polyline(scn, self.path, z=z, rgba=PATH_RGBA, width=px)
         k = int(np.searchsorted(log.t, t, side="right"))
         past = log.state[:k, :2]
         if len(past):
             step = max(1, len(past) // MAX_SEGMENTS)
             trail = np.vstack([past[::step], state[None, :2]])
-            if len(trail) > 1:
-                self._polyline(trail, WAKE_RGBA, 1.5 * self.line_px, fade=True)
+            fade = 0.15 + 0.85 * np.arange(1, len(trail)) / max(1, len(trail) - 1)
+            geoms.polyline(scn, trail, z=1.5 * z, rgba=TRAIL_RGBA, width=px, alpha=fade)  # above the path
+            self._kelvin_wake(scn, k, state)
         if self.los is not None:
             p = np.array([np.interp(t, log.t, self.los[:, j]) for j in range(2)])
             if np.all(np.isfinite(p)):
-                self._add(mujoco.mjtGeom.mjGEOM_SPHERE, np.full(3, 0.12 * self.length),
-                          np.array([p[0], p[1], self.z_line]), np.eye(3).ravel(), np.array(LOS_RGBA))
-                self._polyline(np.array([state[:2], p]), LOS_RGBA, self.line_px)
+                geoms.add_geom(scn, mujoco.mjtGeom.mjGEOM_SPHERE, np.full(3, 0.12 * self.length),
+                               np.array([p[0], p[1], z]), np.eye(3).ravel(), np.array(LOS_RGBA))
+                geoms.polyline(scn, np.array([state[:2], p]), z=z, rgba=LOS_RGBA, width=px)
+
+    def _kelvin_wake(self, scn: mujoco.MjvScene, k: int, state: np.ndarray) -> None:
+        """The two arms of the Kelvin wake over the last ``WAKE_LENGTHS`` hull lengths sailed."""
+        log, L = self.replay.log, self.length
+        psi_col = log.state_names.index("psi") if "psi" in log.state_names else None
+        if psi_col is None:
+            return
+        first = int(np.searchsorted(self._sailed, self._sailed[k - 1] - WAKE_LENGTHS * L)) if k else 0
+        rows = np.arange(first, k)[::-1]
+        if len(rows) < 2:
+            return
+        rows = rows[::max(1, len(rows) // 40)]
+        psi = log.state[rows, psi_col]
+        stern = log.state[rows, :2] - 0.5 * L * np.column_stack([np.cos(psi), np.sin(psi)])
+        travelled = self._sailed[k - 1] - self._sailed[rows]
+        fade = np.clip(1 - travelled / (WAKE_LENGTHS * L), 0, 1)[:-1]
+        for arm in geoms.kelvin_arms(stern, psi, travelled):
+            geoms.polyline(scn, arm, z=2 * self.z_line, rgba=WAKE_RGBA, width=self.line_px, alpha=fade)
+
+    def _moving_parts(self, scn: mujoco.MjvScene, t: float) -> None:
+        """Propeller blades at their spin angle, rudders at the logged rudder angle."""
         if self._spin is not None:
-            self._blades(float(np.interp(t, log.t, self._spin)))
-
-    def _blades(self, angle: float) -> None:
-        """Three blades per propeller, turned by ``angle`` about the shaft (the geom's z axis)."""
-        m, d = self.model, self.data
-        for g in self.propellers:
-            rot = d.geom_xmat[g].reshape(3, 3)
-            radius = float(m.geom_size[g, 0])
-            for j in range(3):
-                spin = rot @ _rot_z(angle + j * 2 * math.pi / 3)
-                centre = d.geom_xpos[g] + spin[:, 0] * 0.55 * radius
-                size = np.array([0.5 * radius, 0.16 * radius, 0.25 * float(m.geom_size[g, 1]) + 1e-4])
-                self._add(mujoco.mjtGeom.mjGEOM_BOX, size, centre, spin.ravel(), np.array(BLADE_RGBA))
-
-    def _turn_rudders(self, delta: float) -> None:
-        """Rotate the rudder geoms by ``delta`` [rad] about the hull's vertical axis through their stock."""
-        scn, d = self.renderer.scene, self.data
-        up = d.xmat[self.hull_body].reshape(3, 3)[:, 2]
-        c, s = math.cos(delta), math.sin(delta)
-        k = np.array([[0, -up[2], up[1]], [up[2], 0, -up[0]], [-up[1], up[0], 0]])
-        turn = np.eye(3) + s * k + (1 - c) * (k @ k)  # Rodrigues
-        for i in range(scn.ngeom):
-            g = scn.geoms[i]
-            if g.objtype == mujoco.mjtObj.mjOBJ_GEOM and g.objid in self.rudders:
-                rot = np.asarray(g.mat).reshape(3, 3)
-                forward = rot[:, 0] * float(g.size[0])  # stock at the leading edge
-                pivot = np.asarray(g.pos) + forward
-                g.pos[:] = pivot + turn @ (np.asarray(g.pos) - pivot)
-                g.mat[:] = turn @ rot
+            geoms.propeller_blades(scn, self.model, self.data, self.propellers,
+                                   float(np.interp(t, self.replay.log.t, self._spin)), BLADE_RGBA)
+        if self._rudder_column is not None and self.rudders:
+            up = self.data.xmat[self.hull_body].reshape(3, 3)[:, 2]
+            geoms.turn_rudders(scn, up, self.rudders, float(self.replay.column(self._rudder_column, t)))
 
     # ------------------------------------------------------------ frames
     def render(self, t: float, *, camera: str = "chase", caption: bool = True) -> np.ndarray:
@@ -255,10 +233,16 @@ class ShipRenderer:
         state = self.replay.set(self.data, self.model, t)
         self._set_camera(camera, t, state)
         self.renderer.update_scene(self.data, self.camera)
-        if self._rudder_column is not None and self.rudders:
-            self._turn_rudders(float(self.replay.column(self._rudder_column, t)))
-        self._overlays(t, state)
+        scn = self.renderer.scene
+        self._moving_parts(scn, t)
+        self._overlays(scn, t, state)
         frame = self.renderer.render()
+        if self.stern is not None:
+            self.stern.update(self.data, self.hull_body)
+            self._moving_parts(self.stern.scene, t)
+            inset = self.stern.render()
+            m = max(4, self.height // 80)
+            frame[m:m + inset.shape[0], -m - inset.shape[1]:-m] = inset
         if caption:
             frame = self.caption.draw(frame, self.caption_values(t, state))
         return frame
@@ -292,6 +276,8 @@ class ShipRenderer:
 
     def close(self) -> None:
         self.renderer.close()
+        if self.stern is not None:
+            self.stern.close()
 
     def __enter__(self):
         return self

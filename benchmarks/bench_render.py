@@ -1,0 +1,62 @@
+"""Frames per second of mjship's offscreen renderer at 640x480 (EGL; Mesa llvmpipe on a CPU).
+
+Measures, for each quality preset, the best of ``--repeats`` timed batches of
+``--frames`` frames of the figure-eight run (chase camera):
+
+* ``gl``      -- scene update, overlay geoms, MuJoCo render and pixel read-back;
+* ``frame``   -- the same plus the caption strip (what a video frame costs);
+* ``encode``  -- frames rendered and piped to ffmpeg (H.264), i.e. render + encode.
+
+Usage: ``python benchmarks/bench_render.py [--frames 90] [--repeats 3]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import tempfile
+import time
+
+import mjship  # noqa: F401  (chooses MUJOCO_GL before mujoco is imported)
+from mjship.render.scene import ShipRenderer
+from mjship.render.video import VideoOptions, write_video
+from mjship.scenario import load_scenario
+
+
+def best_rate(fn, frames: int, repeats: int) -> float:
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - start)
+    return frames / best
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--frames", type=int, default=90)
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    n = args.frames
+    log, setup = load_scenario("eight").run()
+    times = [100.0 + 2.0 * k for k in range(n)]
+    print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, MUJOCO_GL={os.environ.get('MUJOCO_GL')}")
+    print("| quality | gl frames/s | frame (+caption) frames/s | render + encode frames/s |")
+    print("|---|---|---|---|")
+    for quality in ("fast", "high"):
+        with ShipRenderer(setup.plant, log, width=640, height=480, quality=quality, speedup=20.0,
+                          title="eight") as r:
+            r.render(0.0)  # warm-up: texture upload, shaders
+            gl = best_rate(lambda: [r.render(t, caption=False) for t in times], n, args.repeats)
+            frame = best_rate(lambda: [r.render(t) for t in times], n, args.repeats)
+            # n frames: a run of n * speedup / fps seconds (the log is 400 s long)
+            opts = VideoOptions(fps=30.0, speedup=400.0 * 30.0 / (n - 1), quality=quality)
+            with tempfile.TemporaryDirectory() as tmp:
+                encode = best_rate(lambda: write_video(r, os.path.join(tmp, "b.mp4"), options=opts, progress=False),
+                                   n, args.repeats)
+        print(f"| {quality} | {gl:.1f} | {frame:.1f} | {encode:.1f} |")
+
+
+if __name__ == "__main__":
+    main()
