@@ -83,6 +83,25 @@ class RudderShip(VesselDynamics):
         rates = [0.0 if self.steering.ideal else self.steering.rate(float(machinery[0]), float(command[0]))]
         return rates
 
+    def step_qacc(self, q, qvel, machinery, tau_env, h: float) -> tuple:
+        """Joint accelerations for one MuJoCo step of size ``h`` [s] (the hot path, Python floats).
+
+        MuJoCo's semi-implicit Euler step then yields exactly the body-frame step
+        ``nu_{k+1} = nu_k + h nu_dot(q_k, nu_k)``, with the angles advanced by
+        their rates at ``nu_{k+1}`` and ``qvel_{k+1} = J(q_{k+1}) nu_{k+1}``: the
+        kinematics hold at every step, so e.g. the linear plant's constant
+        forward speed stays constant to round-off.
+        """
+        psi, phi = float(q[2]), float(q[3])
+        qv = [float(x) for x in qvel]
+        u, v, p, r = self._nu_floats(psi, phi, qv)
+        ud, vd, pd, rd = self._nu_dot_floats(phi, u, v, p, r, machinery, tau_env)
+        u1, v1, p1, r1 = u + h * ud, v + h * vd, p + h * pd, r + h * rd
+        phi1 = phi + h * p1
+        psi1 = psi + h * self._yaw_rate(phi1, r1)
+        q1 = self._qvel_floats(psi1, phi1, u1, v1, p1, r1)
+        return tuple((a - b) / h for a, b in zip(q1, qv))
+
     def rhs(self, t, z, force_of_t, env_of_t=None):
         """ODE right-hand side on ``z = [q, nu, machinery]`` (shape ``(8 + nm,)``) for ``solve_ivp``.
 
@@ -177,6 +196,24 @@ class ContainerShip(RudderShip):
         ud, vd, pd, rd = self._nu_dot(math, phi, u, v, p, r, float(force[0]), float(force[1]), *env)
         return _container_qacc(c, s, cphi, sphi, u, v, p, r, ud, vd, pd, rd)
 
+    @staticmethod
+    def _nu_floats(psi, phi, qv):
+        c, s, cphi = math.cos(psi), math.sin(psi), math.cos(phi)
+        return c * qv[0] + s * qv[1], (-s * qv[0] + c * qv[1]) / cphi, qv[3], qv[2] / cphi
+
+    @staticmethod
+    def _yaw_rate(phi, r):
+        return r * math.cos(phi)
+
+    @staticmethod
+    def _qvel_floats(psi, phi, u, v, p, r):
+        c, s, cphi = math.cos(psi), math.sin(psi), math.cos(phi)
+        return u * c - v * s * cphi, u * s + v * c * cphi, r * cphi, p
+
+    def _nu_dot_floats(self, phi, u, v, p, r, machinery, tau_env):
+        env = (0.0, 0.0, 0.0, 0.0) if tau_env is None else tau_env
+        return self._nu_dot(math, phi, u, v, p, r, float(machinery[0]), float(machinery[1]), *env)
+
     def _nu_dot(self, m, phi, u, v, p, r, delta, n_rpm, ex=0.0, ey=0.0, ek=0.0, en=0.0):
         """The spec's equations on components (floats with ``m = math``, arrays with numpy)."""
         U, X, Y, K, N = self._loads(m, phi, u, v, p, r, delta, n_rpm)
@@ -261,6 +298,16 @@ def _container_qacc(c, s, cphi, sphi, u, v, p, r, ud, vd, pd, rd):
     return xdd, ydd, rd * cphi - r * sphi * phid, pd
 
 
+def _planar_nu(psi, phi, qv):
+    c, s = math.cos(psi), math.sin(psi)
+    return c * qv[0] + s * qv[1], -s * qv[0] + c * qv[1], qv[3], qv[2]
+
+
+def _planar_qvel(psi, phi, u, v, p, r):
+    c, s = math.cos(psi), math.sin(psi)
+    return c * u - s * v, s * u + c * v, r, p
+
+
 def linear_model_in_mjship_frame(A: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Paper A's ``(A, b)`` on ``[v, r, p, phi, psi]`` expressed in mjship's frame.
 
@@ -336,6 +383,20 @@ class LinearShip(RudderShip):
         x = self.linear_state(q, nu)
         xd = x @ self.A[:3].T + np.asarray(tau, float)[..., :1] * self.b[:3]
         return np.stack([np.zeros_like(xd[..., 0]), xd[..., 0], xd[..., 2], xd[..., 1]], axis=-1)
+
+    _nu_floats = staticmethod(_planar_nu)
+    _qvel_floats = staticmethod(_planar_qvel)
+
+    @staticmethod
+    def _yaw_rate(phi, r):
+        return r
+
+    def _nu_dot_floats(self, phi, u, v, p, r, machinery, tau_env):
+        if tau_env is not None:
+            raise ValueError("the linear ship takes no environmental load")
+        x, delta = (v, r, p, phi), float(machinery[0])
+        vd, rd, pd = (sum(a * xi for a, xi in zip(row, x)) + bi * delta for row, bi in zip(self._rows, self._b))
+        return 0.0, vd, pd, rd
 
     def qacc_from_state(self, q, qvel, force, tau_env=None):
         if tau_env is not None:

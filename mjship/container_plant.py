@@ -1,6 +1,10 @@
 """The rudder ships in MuJoCo: hull, steering machine and shaft, all applied exactly.
 
-The hull joints follow the ship model exactly as in :mod:`mjship.vessel`; the
+The hull joints follow the ship model as in :mod:`mjship.vessel`, with one
+refinement: the joint accelerations are chosen so that MuJoCo's semi-implicit
+Euler step is exactly the body-frame step ``nu_{k+1} = nu_k + h nu_dot_k``
+(:meth:`~mjship.container.RudderShip.step_qacc`), so the kinematics
+``qvel = J(q) nu`` hold at every step instead of drifting at O(h).  The
 rudder and propeller are hinge joints on child bodies whose motion is the
 machinery model's:
 
@@ -123,7 +127,7 @@ class RudderVessel(Vessel):
         else:
             rudder_acc = (dyn.steering.rate(machinery[0], command[0]) - d.qvel[self.rudder_dof]) / h
         prop_acc = 0.0 if self._shaft is None else self._shaft.rate(machinery[1], command[1]) / _RPM
-        qacc = dyn.qacc_from_state(d.qpos[ix.qpos_slice], d.qvel[ix.dof_slice], machinery, tau_env)
+        qacc = dyn.step_qacc(d.qpos[ix.qpos_slice], d.qvel[ix.dof_slice], machinery, tau_env, h)
         if not math.isfinite(sum(qacc) + rudder_acc + prop_acc):
             raise SimulationError(f"non-finite model acceleration at t = {d.time:.6g} s")
         d.qacc[ix.dof_slice] = qacc

@@ -172,7 +172,7 @@
     <position name="rudder" joint="rudder" kp="3e5" dampratio="1" ctrlrange="-0.610865 0.610865"/>
     <!-- Shaft speed command n_c [rpm]: gear 60 / (2 pi) turns the hinge rate [rad/s] into rpm;
          +-160 rpm (spec "Actuators"; set by mjship from the shaft parameters). -->
-    <velocity name="shaft" joint="propeller" kv="1e6" gear="9.549297" ctrlrange="-160 160"/>
+    <velocity name="shaft" joint="propeller" kv="1e4" gear="9.549297" ctrlrange="-160 160"/>
   </actuator>
 
   <keyframe>
