@@ -30,8 +30,18 @@ class Caption:
     def __init__(self, width: int, height: int, *, title: str = "", fields: tuple[str, ...] | None = None):
         self.width, self.height, self.title, self.fields = width, height, title, fields
         self.strip = max(12, round(height * 0.065))
-        self.font = ImageFont.load_default(size=max(8, round(self.strip * 0.55)))
+        self.font = None  # sized on the first frame, so that its text fits the width
         self.top = height - self.strip
+
+    def _fit(self, text: str):
+        """The largest font up to 55 % of the strip whose rendering of ``text`` (and 3 spare digits) fits."""
+        room = self.width - 2 * max(4, self.strip // 3)
+        size = max(7, round(self.strip * 0.55))
+        font = ImageFont.load_default(size=size)
+        while size > 7 and font.getlength(text + "000") > room:
+            size -= 1
+            font = ImageFont.load_default(size=size)
+        return font
 
     def text(self, values: dict[str, float]) -> str:
         parts = [f"{label} {fmt(values[key])}" for key, label, fmt in FIELDS

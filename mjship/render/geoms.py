@@ -1,9 +1,8 @@
 """Decorative geoms added straight into an ``MjvScene`` after ``mjv_updateScene``.
 
 Nothing here touches the model: lines (reference path, wake), spheres (the
-line-of-sight point), propeller blades turned by a spin angle and rudder geoms
-turned by the rudder angle are written into the scene's geom buffer for one
-frame.  All functions take the scene first and return nothing; geoms beyond
+line-of-sight point) and propeller blades turned by a spin angle are written
+into the scene's geom buffer for one frame.  All functions take the scene first and return nothing; geoms beyond
 ``scene.maxgeom`` are dropped silently (the picture loses decoration, never a
 frame).
 """
@@ -83,22 +82,3 @@ def propeller_blades(scn: mujoco.MjvScene, model: mujoco.MjModel, data: mujoco.M
             # a little proud of the disc on both faces, so the blades show on it
             size = np.array([0.5 * radius, 0.18 * radius, 1.4 * half_thickness])
             add_geom(scn, box, size, centre, spin.ravel(), colour)
-
-
-def turn_rudders(scn: mujoco.MjvScene, up: np.ndarray, rudders, delta: float) -> None:
-    """Turn the scene geoms of the model geoms ``rudders`` by ``delta`` [rad] about ``up``.
-
-    Each rudder turns about its stock, taken at its leading edge (the geom's
-    +x face): a box rudder of half-chord ``size[0]`` along its x axis.
-    """
-    c, s = math.cos(delta), math.sin(delta)
-    k = np.array([[0, -up[2], up[1]], [up[2], 0, -up[0]], [-up[1], up[0], 0]])
-    turn = np.eye(3) + s * k + (1 - c) * (k @ k)  # Rodrigues' formula
-    for i in range(scn.ngeom):
-        g = scn.geoms[i]
-        if g.objtype == mujoco.mjtObj.mjOBJ_GEOM and g.objid in rudders:
-            rot = np.asarray(g.mat).reshape(3, 3)
-            pos = np.asarray(g.pos).copy()
-            pivot = pos + rot[:, 0] * float(g.size[0])
-            g.pos[:] = pivot + turn @ (pos - pivot)
-            g.mat[:] = turn @ rot

@@ -16,7 +16,7 @@ import numpy as np
 
 from mjship.render.geoms import add_geom
 
-WATER_RGBA = (0.05, 0.25, 0.40, 0.6)  # translucent sea in the inset
+WATER_RGBA = (0.10, 0.38, 0.55, 0.35)  # translucent sea in the inset
 BORDER = (235, 235, 235)
 
 

@@ -11,6 +11,7 @@ into the video are ever computed.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import mujoco
 import numpy as np
@@ -107,10 +108,17 @@ class Replay:
         t = np.asarray(t, float)
         return np.stack([np.interp(t, self.log.t, self.log.reference[:, j]) for j in range(2)], axis=-1)
 
-    def set(self, data: mujoco.MjData, model: mujoco.MjModel, t: float) -> np.ndarray:
-        """Write the hull's state at ``t`` into ``data`` and run ``mj_forward``; returns the state."""
+    def set(self, data: mujoco.MjData, model: mujoco.MjModel, t: float, *,
+            extra_qpos: Sequence[tuple[int, float]] = ()) -> np.ndarray:
+        """Write the hull's state at ``t`` into ``data`` and run ``mj_forward``; returns the state.
+
+        ``extra_qpos`` are ``(qpos address, value)`` pairs of other joints to set
+        (the rudder angle, a propeller's spin angle).
+        """
         z = self.state(t)
         q, nu = z[:self.nq], z[self.nq:self.nq + self.nv]
+        for adr, value in extra_qpos:
+            data.qpos[adr] = value
         data.qpos[self.index.qpos_slice] = q
         data.qvel[self.index.dof_slice] = self.dynamics.qvel_from_nu(q, nu)
         data.time = t

@@ -4,8 +4,10 @@ One :class:`ShipRenderer` owns one ``mujoco.Renderer`` (one GL context, one
 ``MjvScene``) for all its frames.  Each frame replays the log at time ``t``
 (:mod:`mjship.render.replay`), updates the scene for the chosen camera, adds
 the overlay geoms -- reference path, wake trail, line-of-sight point, spinning
-propeller blades -- straight into ``renderer.scene``, rotates rudder geoms to
-the logged rudder angle, and draws the caption strip.  The MJCF is not edited:
+propeller blades on hulls without a propeller joint -- straight into
+``renderer.scene``, sets the rudder and propeller joints (where the model has
+them) to the logged rudder angle and a spin angle, and draws the caption
+strip and the stern inset.  The MJCF is not edited:
 the renderer works on its own copy of the plant's model.
 """
 
@@ -73,6 +75,10 @@ class ShipRenderer:
         self.replay = Replay(log, model, plant.dynamics, self.index)
         self._hull_geometry()
         paint_water(model, tile=3.0 * self.length)
+        # Clip planes from the hull's size, not the scene's extent: the stern inset looks from
+        # a fraction of a hull length, the top camera from a few route lengths.
+        model.vis.map.znear = 0.02 * self.length / model.stat.extent
+        model.vis.map.zfar = 500.0 * self.length / model.stat.extent
         try:
             self.renderer = mujoco.Renderer(model, self.height, self.width)
         except Exception as err:  # GL context or MjrContext creation: no usable OpenGL
@@ -86,7 +92,7 @@ class ShipRenderer:
         self.camera = mujoco.MjvCamera()
         self.camera.type = mujoco.mjtCamera.mjCAMERA_FREE
         self.stern = None
-        if stern_view if stern_view is not None else bool(self.propellers or self.rudders):
+        if stern_view if stern_view is not None else bool(self.propellers or self._joints):
             w = max(16, round(self.width * 0.3) // 2 * 2)
             self.stern = SternView(model, width=w, height=max(16, round(w * 0.75) // 2 * 2),
                                    length=self.length, stern_x=self.stern_x)
@@ -111,9 +117,14 @@ class ShipRenderer:
         self.length = float(np.ptp(corners[:, 0]))  # hull length over all [m]
         self.top = float(corners[:, 2].max())
         self.stern_x = float(corners[:, 0].min())  # aft end in the body frame [m]
-        names = {int(g): m.geom(g).name for g in self.vessel_geoms}
-        self.propellers = [g for g, n in names.items() if "propeller" in n]
-        self.rudders = [g for g, n in names.items() if "rudder" in n]
+        self.joint_qpos = {}  # machinery joints: "rudder", "propeller" -> qpos address
+        for name in ("rudder", "propeller"):
+            jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
+            if jid >= 0 and m.body_rootid[m.jnt_bodyid[jid]] == root:
+                self.joint_qpos[name] = int(m.jnt_qposadr[jid])
+        # a propeller without a joint gets blades drawn on its disc geoms
+        self.propellers = [] if "propeller" in self.joint_qpos else \
+            [int(g) for g in self.vessel_geoms if "propeller" in m.geom(g).name]
 
     def _prepare_overlays(self, log) -> None:
         r = self.replay
@@ -126,10 +137,17 @@ class ShipRenderer:
         self.line_px = max(1.5, self.height / 240 * 1.5)
         # Propeller spin: thrust fraction integrated in time, 1.5 rev/s of video at full thrust.
         signal = self._propeller_signal(log)
-        self._spin = None
-        if signal is not None and self.propellers:
+        spin = None
+        if signal is not None:
             rate = 1.5 * 2 * math.pi / self.speedup * signal  # [rad per simulated second]
-            self._spin = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(log.t))])
+            spin = np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(log.t))])
+        self._spin = spin if self.propellers else None
+        # Machinery joints replayed from the log: (qpos address, value at each log time).
+        self._joints = []
+        if "rudder" in self.joint_qpos and "delta" in log.state_names:
+            self._joints.append((self.joint_qpos["rudder"], log.column("delta")))
+        if "propeller" in self.joint_qpos and spin is not None:
+            self._joints.append((self.joint_qpos["propeller"], spin))
         self._rudder_column = "delta" if "delta" in log.state_names else None
         # Chase camera heading: the hull's heading smoothed over ~1 s of video.
         psi = r.column("psi", log.t) if "psi" in log.state_names else np.zeros(len(log.t))
@@ -164,8 +182,8 @@ class ShipRenderer:
         cam, L = self.camera, self.length
         if kind == "chase":
             psi = float(np.interp(t, self.replay.log.t, self._chase_psi))
-            cam.lookat[:] = (state[0], state[1], 0.15 * L)
-            cam.distance = 3.0 * L
+            cam.lookat[:] = (state[0], state[1], 0.1 * L)
+            cam.distance = 2.2 * L
             cam.azimuth = math.degrees(psi) + 25.0  # from behind, a little to port
             cam.elevation = -24.0
         elif kind == "top":
@@ -218,19 +236,20 @@ class ShipRenderer:
             geoms.polyline(scn, arm, z=2 * self.z_line, rgba=WAKE_RGBA, width=self.line_px, alpha=fade)
 
     def _moving_parts(self, scn: mujoco.MjvScene, t: float) -> None:
-        """Propeller blades at their spin angle, rudders at the logged rudder angle."""
+        """Propeller blades at their spin angle (hulls without a propeller joint)."""
         if self._spin is not None:
             geoms.propeller_blades(scn, self.model, self.data, self.propellers,
                                    float(np.interp(t, self.replay.log.t, self._spin)), BLADE_RGBA)
-        if self._rudder_column is not None and self.rudders:
-            up = self.data.xmat[self.hull_body].reshape(3, 3)[:, 2]
-            geoms.turn_rudders(scn, up, self.rudders, float(self.replay.column(self._rudder_column, t)))
+
+    def _set_state(self, t: float) -> np.ndarray:
+        extra = [(adr, float(np.interp(t, self.replay.log.t, values))) for adr, values in self._joints]
+        return self.replay.set(self.data, self.model, t, extra_qpos=extra)
 
     # ------------------------------------------------------------ frames
     def render(self, t: float, *, camera: str = "chase", caption: bool = True) -> np.ndarray:
         """The frame at simulation time ``t`` [s]: (height, width, 3) uint8."""
         t = float(np.clip(t, self.replay.log.t[0], self.replay.t_end))
-        state = self.replay.set(self.data, self.model, t)
+        state = self._set_state(t)
         self._set_camera(camera, t, state)
         self.renderer.update_scene(self.data, self.camera)
         scn = self.renderer.scene
@@ -264,7 +283,7 @@ class ShipRenderer:
 
     def segmentation(self, t: float, *, camera: str = "top") -> np.ndarray:
         """Boolean mask (height, width) of the pixels showing the vessel at ``t`` (no overlays)."""
-        state = self.replay.set(self.data, self.model, float(t))
+        state = self._set_state(float(t))
         self._set_camera(camera, float(t), state)
         self.renderer.update_scene(self.data, self.camera)
         self.renderer.enable_segmentation_rendering()
