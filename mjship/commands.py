@@ -83,7 +83,7 @@ def cmd_run(args) -> int:
         log, setup = scenario.run(progress=_progress(scenario.name))
         summary = write_run(tmp, scenario, log, setup, label=_controller_label(setup))
         if args.video:
-            render.film(setup.plant, log, tmp / "video.mp4", kind="video", options=render.default_options(),
+            render.film(setup, log, tmp / "video.mp4", kind="video", options=render.default_options(),
                         title=scenario.name)
     print(f"{scenario.name}: cost {summary['cost_eq29']:.6g} m^2, RMS error {summary['rms_position_error']:.4g} m, "
           f"final {summary['final_position_error']:.4g} m -> {args.out}/")

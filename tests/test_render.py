@@ -176,17 +176,112 @@ def _mjship(*args, env_gl: str, cwd: Path):
 def test_missing_gl_gives_one_clear_line_and_no_output(gl, tmp_path):
     if gl == "osmesa" and backend._loadable("osmesa"):
         pytest.skip("libOSMesa is installed here")
-    out = _mjship("render", "open-loop-turn", "--out", "run.mp4", env_gl=gl, cwd=tmp_path)
+    out = _mjship("render", "open-loop-turn", "--out", "run.mp4", "--set", "scenario.duration=10.0",
+                  env_gl=gl, cwd=tmp_path)
     assert out.returncode == 2, out.stderr
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("mjship: error: no OpenGL for rendering"), out.stderr
     assert "MUJOCO_GL" in lines[0] and "Traceback" not in out.stderr
-    out = _mjship("run", "open-loop-turn", "--out", "r", "--video", env_gl=gl, cwd=tmp_path)
+    out = _mjship("run", "open-loop-turn", "--out", "r", "--video", "--set", "scenario.duration=10.0",
+                  env_gl=gl, cwd=tmp_path)
     assert out.returncode == 2 and "no OpenGL" in out.stderr
     assert list(tmp_path.iterdir()) == []  # nothing half-written
 
 
 def test_physics_still_runs_without_gl(tmp_path):
-    out = _mjship("run", "open-loop-turn", "--out", "r", env_gl="no-such-backend", cwd=tmp_path)
+    out = _mjship("run", "open-loop-turn", "--out", "r", "--set", "scenario.duration=10.0",
+                  env_gl="no-such-backend", cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     assert (tmp_path / "r" / "log.csv").exists()
+
+
+# ----------------------------------------------------------- moving parts, wake, guidance
+def test_propeller_spin_is_the_integrated_thrust(moving):
+    log, renderer = moving  # constant full thrust from t = 0: spin = 1.5 rev/s of video * t / speedup
+    t = log.t
+    np.testing.assert_allclose(renderer._spin, 1.5 * 2 * np.pi / renderer.speedup * t, rtol=1e-12, atol=1e-12)
+
+
+def test_still_run_propellers_do_not_turn(still):
+    log, renderer = still
+    np.testing.assert_array_equal(renderer._spin, 0.0)
+
+
+def test_kelvin_arms_open_at_19_47_degrees():
+    from mjship.render.geoms import kelvin_arms
+    s = np.linspace(0, 5, 11)
+    track = np.column_stack([-s, np.zeros_like(s)])  # sailed along +x, now at the origin
+    port, starboard = kelvin_arms(track, np.zeros_like(s), s)
+    np.testing.assert_allclose(port[:, 1], s / (2 * math.sqrt(2)), rtol=1e-12)  # tan(asin(1/3)) = 1/(2 sqrt 2)
+    np.testing.assert_allclose(starboard[:, 1], -s / (2 * math.sqrt(2)), rtol=1e-12)
+
+
+class _AheadOnTheXAxis:
+    """A lookahead LOS on the route y = 0: the target is ``lookahead`` ahead of the ship's projection."""
+
+    def __init__(self, lookahead):
+        self.lookahead, self.calls = lookahead, 0
+        self.route = type("R", (), {"waypoints": np.array([[0.0, 0.0], [100.0, 0.0]])})()
+
+    def reset(self):
+        self.calls = 0
+
+    def __call__(self, position, velocity):
+        self.calls += 1
+        return type("Out", (), {"target": (position[0] + self.lookahead, 0.0)})()
+
+
+def test_los_points_replay_the_guidance(moving):
+    from mjship.render.guidance import los_points, route_of
+    log, renderer = moving
+    controller = type("C", (), {"guidance": _AheadOnTheXAxis(2.0)})()
+    points = los_points(controller, log, renderer.replay.dynamics)
+    np.testing.assert_allclose(points, np.column_stack([log.column("x") + 2.0, np.zeros(len(log.t))]))
+    assert controller.guidance.calls == len(log.t)
+    np.testing.assert_array_equal(route_of(controller), [[0, 0], [100, 0]])
+    assert los_points(object(), log, renderer.replay.dynamics) is None
+
+
+def test_container_rudder_turns_by_the_logged_angle():
+    from mjship.render.scene import ShipRenderer
+    scenario = __import__("mjship.scenario", fromlist=["load_scenario"]).load_scenario(
+        "container-turning-circle").with_changes("scenario", duration=100.0)
+    log, setup = scenario.run()
+    with ShipRenderer(setup.plant, log, width=160, height=120) as r:
+        t = 80.0
+        frame = r.render(t)
+        assert frame.shape == (120, 160, 3) and r.stern is not None
+        delta = float(np.interp(t, log.t, log.column("delta")))
+        assert math.radians(30) < delta <= math.radians(35) + 1e-9  # hard over by then
+        m, d = r.model, r.data
+        blade = mujoco_id(m, "geom", "rudder_blade")
+        hull = r.hull_body
+        x_blade, x_hull = d.geom_xmat[blade].reshape(3, 3)[:, 0], d.xmat[hull].reshape(3, 3)
+        local = x_hull.T @ x_blade  # the blade's chord direction in the hull frame
+        assert math.isclose(math.atan2(local[1], local[0]), delta, abs_tol=1e-9)
+        assert math.isclose(r.caption_values(t, r.replay.state(t))["rudder"], delta, rel_tol=1e-12)
+
+
+def mujoco_id(model, kind, name):
+    import mujoco
+    return mujoco.mj_name2id(model, getattr(mujoco.mjtObj, f"mjOBJ_{kind.upper()}"), name)
+
+
+# ----------------------------------------------------------- CLI
+def test_cli_still_and_sheet_have_the_requested_size(tmp_path):
+    from PIL import Image
+    from mjship.cli import main
+    assert main(["render", "open-loop-turn", "--out", str(tmp_path / "s.png"), "--frame", "120",
+                 "--width", "320", "--height", "180", "--set", "scenario.duration=150.0"]) == 0
+    assert Image.open(tmp_path / "s.png").size == (320, 180)
+    assert main(["render", "open-loop-turn", "--out", str(tmp_path / "sheet.png"), "--sheet",
+                 "--width", "330", "--height", "240", "--set", "scenario.duration=150.0"]) == 0
+    assert Image.open(tmp_path / "sheet.png").size == (3 * 110, 3 * 80)
+
+
+def test_cli_refuses_a_wrong_suffix_and_leaves_nothing(tmp_path, capsys):
+    from mjship.cli import main
+    assert main(["render", "open-loop-turn", "--out", str(tmp_path / "x.gif")]) == 2
+    assert "a video is written as .mp4" in capsys.readouterr().err
+    assert main(["render", "open-loop-turn", "--out", str(tmp_path / "x.png"), "--frame", "999"]) == 2
+    assert list(tmp_path.iterdir()) == []

@@ -12,7 +12,7 @@ FIELDS = (
     ("t", "t", lambda v: f"{v:7.1f} s"),
     ("speed", "speed", lambda v: f"{v:.3f} m/s" if abs(v) < 10 else f"{v:.1f} m/s"),
     ("heading", "heading", lambda v: f"{math.degrees(v) % 360:5.1f}\u00b0"),
-    ("cross_track", "cross-track", lambda v: f"{v:+.3f} m" if abs(v) < 10 else f"{v:+.1f} m"),
+    ("cross_track", "cross-track", lambda v: f"{round(v, 3) + 0.0:+.3f} m" if abs(v) < 10 else f"{v:+.1f} m"),
     ("rudder", "rudder", lambda v: f"{math.degrees(v):+5.1f}\u00b0"),
 )
 

@@ -35,15 +35,15 @@ def check_gl() -> None:
         raise _usage(str(backend.gl_error()))
 
 
-def film(plant, log, path: Path, *, kind: str, options, title: str, t: float | None = None):
+def film(setup, log, path: Path, *, kind: str, options, title: str, t: float | None = None):
     """Write the video, still (at ``t``) or contact sheet of a logged run; GL problems -> UsageError."""
     from mjship.render import video
     try:
         if kind == "frame":
-            return video.render_still(plant, log, path, t, options=options, title=title)
+            return video.render_still(setup, log, path, t, options=options, title=title)
         if kind == "sheet":
-            return video.contact_sheet(plant, log, path, options=options, title=title)
-        return video.render_log(plant, log, path, options=options, title=title)
+            return video.contact_sheet(setup, log, path, options=options, title=title)
+        return video.render_log(setup, log, path, options=options, title=title)
     except backend.GLUnavailableError as err:
         raise _usage(str(err)) from None
     except ValueError as err:
@@ -65,7 +65,7 @@ def cmd_render(args) -> int:
         raise _usage(f"--frame {args.frame:g}: outside the run (0 to {duration:g} s)")
     check_gl()
     log, setup = scenario.run(progress=_progress(scenario.name))
-    info = film(setup.plant, log, out, kind=kind, options=options, title=scenario.name, t=args.frame)
+    info = film(setup, log, out, kind=kind, options=options, title=scenario.name, t=args.frame)
     if kind == "video":
         print(f"{scenario.name}: {info.frames} frames, {info.duration:.1f} s at {info.fps:g} frames/s "
               f"({info.speedup:g}x) -> {out}")

@@ -53,13 +53,16 @@ class ShipRenderer:
     quality : "fast" (no shadows or reflections) or "high".
     speedup : playback speed-up; sets how fast the chase camera turns and the propellers spin.
     los : optional (n, 2) line-of-sight points [m] at the log's times.
+    path : optional (m, 2) route [m] to draw (and measure cross-track error from) instead
+        of the logged reference.
     title : text at the left of the caption strip.
     caption_fields : which caption figures to show (None: all there are).
     stern_view : draw the stern inset (propellers, rudder); None: when the hull has either.
     """
 
     def __init__(self, plant, log, *, width: int = 640, height: int = 480, quality: str = "fast",
-                 speedup: float = 1.0, los: np.ndarray | None = None, title: str = "",
+                 speedup: float = 1.0, los: np.ndarray | None = None, path: np.ndarray | None = None,
+                 title: str = "",
                  caption_fields: tuple[str, ...] | None = None, stern_view: bool | None = None):
         if quality not in QUALITY:
             raise ValueError(f"quality must be one of {', '.join(QUALITY)}, got {quality!r}")
@@ -88,7 +91,7 @@ class ShipRenderer:
         self.speedup = float(speedup)
         self.los = None if los is None else np.asarray(los, float)
         self.caption = Caption(self.width, self.height, title=title, fields=caption_fields)
-        self._prepare_overlays(log)
+        self._prepare_overlays(log, path)
         self.camera = mujoco.MjvCamera()
         self.camera.type = mujoco.mjtCamera.mjCAMERA_FREE
         self.stern = None
@@ -126,11 +129,13 @@ class ShipRenderer:
         self.propellers = [] if "propeller" in self.joint_qpos else \
             [int(g) for g in self.vessel_geoms if "propeller" in m.geom(g).name]
 
-    def _prepare_overlays(self, log) -> None:
+    def _prepare_overlays(self, log, path) -> None:
         r = self.replay
         self.z_line = 0.01 * self.length  # just above the water: no z-fighting
         self.path = None
-        if r.has_reference:
+        if path is not None:
+            self.path = np.asarray(path, float)
+        elif r.has_reference:
             ref = log.reference[np.all(np.isfinite(log.reference), axis=1)]
             step = max(1, len(ref) // MAX_SEGMENTS)
             self.path = np.vstack([ref[::step], ref[-1:]])

@@ -97,11 +97,13 @@ def atomic_file(path: str | Path):
             os.remove(tmp)
 
 
-def _renderer(plant, log, options: VideoOptions, *, title: str, los=None, width=None, height=None,
-              caption_fields=None):
-    return ShipRenderer(plant, log, width=width or options.width, height=height or options.height,
-                        quality=options.quality, speedup=options.speedup_for(float(log.t[-1])),
-                        los=los, title=title, caption_fields=caption_fields)
+def _renderer(setup, log, options: VideoOptions, *, title: str, width=None, height=None, **kwargs):
+    """A :class:`ShipRenderer` of the run ``setup`` made, with its LOS points and route if it has any."""
+    from mjship.render.guidance import los_points, route_of
+    return ShipRenderer(setup.plant, log, width=width or options.width, height=height or options.height,
+                        quality=options.quality, speedup=options.speedup_for(float(log.t[-1])), title=title,
+                        los=los_points(setup.controller, log, setup.plant.dynamics),
+                        path=route_of(setup.controller), **kwargs)
 
 
 def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptions,
@@ -130,10 +132,10 @@ def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptio
     return VideoInfo(path, len(times), options.fps, speedup)
 
 
-def render_log(plant, log, path: str | Path, *, options: VideoOptions = VideoOptions(), title: str = "",
-               los=None, progress: bool = True) -> VideoInfo:
-    """Film a logged run of ``plant`` into an mp4 at ``path``."""
-    with _renderer(plant, log, options, title=title, los=los) as renderer:
+def render_log(setup, log, path: str | Path, *, options: VideoOptions = VideoOptions(), title: str = "",
+               progress: bool = True) -> VideoInfo:
+    """Film the logged run of ``setup`` (a :class:`~mjship.scenario.Setup`) into an mp4 at ``path``."""
+    with _renderer(setup, log, options, title=title) as renderer:
         return write_video(renderer, path, options=options, progress=progress)
 
 
@@ -141,7 +143,7 @@ def render_video(scenario, path: str | Path, *, options: VideoOptions = VideoOpt
                  progress: bool = True) -> VideoInfo:
     """Run ``scenario`` (a :class:`~mjship.scenario.Scenario`) and film it into ``path``."""
     log, setup = scenario.run()
-    return render_log(setup.plant, log, path, options=options, title=scenario.name, progress=progress)
+    return render_log(setup, log, path, options=options, title=scenario.name, progress=progress)
 
 
 def save_png(frame: np.ndarray, path: str | Path) -> None:
@@ -149,17 +151,17 @@ def save_png(frame: np.ndarray, path: str | Path) -> None:
         Image.fromarray(frame).save(tmp, format="PNG", optimize=True)
 
 
-def render_still(plant, log, path: str | Path, t: float, *, options: VideoOptions = VideoOptions(),
-                 title: str = "", los=None) -> None:
+def render_still(setup, log, path: str | Path, t: float, *, options: VideoOptions = VideoOptions(),
+                 title: str = "") -> None:
     """One frame at simulation time ``t`` [s] as a PNG."""
     if not (0 <= t <= float(log.t[-1])):
         raise ValueError(f"frame time {t:g} s lies outside the run (0 to {float(log.t[-1]):g} s)")
-    with _renderer(plant, log, options, title=title, los=los) as renderer:
+    with _renderer(setup, log, options, title=title) as renderer:
         save_png(renderer.render(t, camera=options.camera), path)
 
 
-def contact_sheet(plant, log, path: str | Path, *, options: VideoOptions = VideoOptions(), title: str = "",
-                  columns: int = 3, rows: int = 3, los=None) -> np.ndarray:
+def contact_sheet(setup, log, path: str | Path, *, options: VideoOptions = VideoOptions(), title: str = "",
+                  columns: int = 3, rows: int = 3) -> np.ndarray:
     """A grid of frames along the route as a PNG: the whole route from above, then chase views.
 
     The first tile is the top-down view at the end of the run (the whole wake);
@@ -173,8 +175,8 @@ def contact_sheet(plant, log, path: str | Path, *, options: VideoOptions = Video
     t_end = float(log.t[-1])
     times = np.linspace(0.0, t_end, columns * rows - 1)
     sheet = np.zeros((rows * tile_h, columns * tile_w, 3), np.uint8)
-    with _renderer(plant, log, options, title="", los=los, width=tile_w, height=tile_h,
-                   caption_fields=("t", "cross_track")) as renderer:
+    with _renderer(setup, log, options, title="", width=tile_w, height=tile_h,
+                   caption_fields=("t", "cross_track"), stern_view=False) as renderer:
         tiles = [renderer.render(t_end, camera="top")] + [renderer.render(float(t), camera="chase") for t in times]
     for k, tile in enumerate(tiles):
         r, c = divmod(k, columns)
