@@ -1,13 +1,15 @@
 """Frames per second of mjship's offscreen renderer at 640x480 (EGL; Mesa llvmpipe on a CPU).
 
-Measures, for each quality preset, the best of ``--repeats`` timed batches of
-``--frames`` frames of the figure-eight run (chase camera):
+Measures, for each quality preset with and without the stern inset, the best of
+``--repeats`` timed batches of ``--frames`` frames of the figure-eight run (chase
+camera; the best batch, because the machine is shared and the others' load only
+ever slows a batch down):
 
 * ``gl``      -- scene update, overlay geoms, MuJoCo render and pixel read-back;
 * ``frame``   -- the same plus the caption strip (what a video frame costs);
 * ``encode``  -- frames rendered and piped to ffmpeg (H.264), i.e. render + encode.
 
-Usage: ``python benchmarks/bench_render.py [--frames 90] [--repeats 3]``.
+Usage: ``python benchmarks/bench_render.py [--frames 30] [--repeats 8]``.
 """
 
 from __future__ import annotations
@@ -35,18 +37,18 @@ def best_rate(fn, frames: int, repeats: int) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--frames", type=int, default=90)
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--frames", type=int, default=30)
+    parser.add_argument("--repeats", type=int, default=8)
     args = parser.parse_args()
     n = args.frames
     log, setup = load_scenario("eight").run()
     times = [100.0 + 2.0 * k for k in range(n)]
     print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, MUJOCO_GL={os.environ.get('MUJOCO_GL')}")
-    print("| quality | gl frames/s | frame (+caption) frames/s | render + encode frames/s |")
-    print("|---|---|---|---|")
-    for quality in ("fast", "high"):
+    print("| quality | stern inset | gl frames/s | frame (+caption) frames/s | render + encode frames/s |")
+    print("|---|---|---|---|---|")
+    for quality, inset in (("fast", False), ("fast", True), ("high", False), ("high", True)):
         with ShipRenderer(setup.plant, log, width=640, height=480, quality=quality, speedup=20.0,
-                          title="eight") as r:
+                          title="eight", stern_view=inset) as r:
             r.render(0.0)  # warm-up: texture upload, shaders
             gl = best_rate(lambda: [r.render(t, caption=False) for t in times], n, args.repeats)
             frame = best_rate(lambda: [r.render(t) for t in times], n, args.repeats)
@@ -55,7 +57,7 @@ def main() -> None:
             with tempfile.TemporaryDirectory() as tmp:
                 encode = best_rate(lambda: write_video(r, os.path.join(tmp, "b.mp4"), options=opts, progress=False),
                                    n, args.repeats)
-        print(f"| {quality} | {gl:.1f} | {frame:.1f} | {encode:.1f} |")
+        print(f"| {quality} | {'yes' if inset else 'no'} | {gl:.1f} | {frame:.1f} | {encode:.1f} |")
 
 
 if __name__ == "__main__":

@@ -285,3 +285,14 @@ def test_cli_refuses_a_wrong_suffix_and_leaves_nothing(tmp_path, capsys):
     assert "a video is written as .mp4" in capsys.readouterr().err
     assert main(["render", "open-loop-turn", "--out", str(tmp_path / "x.png"), "--frame", "999"]) == 2
     assert list(tmp_path.iterdir()) == []
+
+
+def test_run_with_video_adds_a_decodable_video(tmp_path):
+    import imageio_ffmpeg
+    from mjship.cli import main
+    out = tmp_path / "r"
+    assert main(["run", "open-loop-turn", "--out", str(out), "--video", "--set", "scenario.duration=2.0"]) == 0
+    meta = next(imageio_ffmpeg.read_frames(str(out / "video.mp4")))
+    # 2 s at the automatic speed-up (1x) and 30 frames/s: floor(2 * 30) + 1 = 61 frames
+    assert tuple(meta["size"]) == (640, 480) and abs(meta["duration"] - 61 / 30) <= 1 / 30
+    assert (out / "log.csv").exists() and (out / "summary.json").exists()
