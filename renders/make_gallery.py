@@ -15,7 +15,7 @@ from PIL import Image
 
 import mjship  # noqa: F401  (chooses MUJOCO_GL=egl before mujoco is imported)
 from mjship.render.video import VideoOptions, _renderer, contact_sheet, save_png, write_video
-from mjship.scenario import load_scenario
+from mjship.scenario import load_scenario, shipped_scenarios
 
 HERE = Path(__file__).resolve().parent
 CLIP = dict(width=480, height=270, fps=15.0, longest=12.0, quality="high", crf=28)
@@ -27,6 +27,9 @@ ITEMS = [
     ("container-turning-circle-top", "container-turning-circle", "top", 1200.0),
     ("container-turning-circle-chase", "container-turning-circle", "chase", 150.0),
     ("container-zigzag-10-10-chase", "container-zigzag-10-10", "chase", 300.0),
+    # paper A's LOS route (enclosure LOS + Tytus chain) comes with the tytus branch; rendered once shipped
+    ("paper-a-los-route-top", "paper-a-los-route", "top", 900.0),
+    ("paper-a-los-route-chase", "paper-a-los-route", "chase", 900.0),
 ]
 
 
@@ -41,6 +44,9 @@ def gif(renderer, path: Path, *, camera: str, frames: int = 60, fps: float = 10.
 def main() -> int:
     runs = {}
     for stem, name, camera, still in ITEMS:
+        if name not in shipped_scenarios():
+            print(f"skipping {stem}: no shipped scenario {name!r} here", file=sys.stderr)
+            continue
         if name not in runs:
             print(f"simulating {name}", file=sys.stderr)
             runs[name] = load_scenario(name).run()

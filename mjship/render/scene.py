@@ -39,6 +39,8 @@ WAKE_RGBA = (1.0, 1.0, 1.0, 0.7)      # Kelvin wake arms: white foam
 LOS_RGBA = (1.0, 0.2, 0.8, 1.0)       # line-of-sight point: magenta
 BLADE_RGBA = (0.75, 0.65, 0.25, 1.0)  # bronze propeller blades
 MAX_SEGMENTS = 300                    # per polyline: keeps the per-frame geom count and cost bounded
+MARKER_PX = 24                        # from above, hulls shorter than this many pixels get a ring
+MARKER_RGBA = (1.0, 1.0, 1.0, 0.9)
 WAKE_LENGTHS = 2.0                    # Kelvin wake drawn over the last 2 hull lengths sailed
 
 
@@ -203,8 +205,17 @@ class ShipRenderer:
             raise ValueError(f"camera must be one of {', '.join(CAMERAS)}, got {kind!r}")
 
     # ------------------------------------------------------------ overlays
-    def _overlays(self, scn: mujoco.MjvScene, t: float, state: np.ndarray) -> None:
+    def _overlays(self, scn: mujoco.MjvScene, t: float, state: np.ndarray, camera: str) -> None:
         z, px, log = self.z_line, self.line_px, self.replay.log
+        # From above, a hull or LOS point smaller than a few pixels gets a marker of fixed pixel size.
+        metres_per_px = 0.0
+        if camera == "top":
+            fovy = math.radians(self.model.vis.global_.fovy)
+            metres_per_px = self.camera.distance * math.tan(fovy / 2) / (self.height / 2)
+            if self.length < MARKER_PX * metres_per_px:
+                ring = np.linspace(0, 2 * np.pi, 33)
+                circle = state[:2] + MARKER_PX / 2 * metres_per_px * np.column_stack([np.cos(ring), np.sin(ring)])
+                geoms.polyline(scn, circle, z=2 * z, rgba=MARKER_RGBA, width=px)
         if self.path is not None:
             geoms.polyline(scn, self.path, z=z, rgba=PATH_RGBA, width=px)
         k = int(np.searchsorted(log.t, t, side="right"))
@@ -218,7 +229,8 @@ class ShipRenderer:
         if self.los is not None:
             p = np.array([np.interp(t, log.t, self.los[:, j]) for j in range(2)])
             if np.all(np.isfinite(p)):
-                geoms.add_geom(scn, mujoco.mjtGeom.mjGEOM_SPHERE, np.full(3, 0.12 * self.length),
+                radius = max(0.12 * self.length, 4 * px * metres_per_px)
+                geoms.add_geom(scn, mujoco.mjtGeom.mjGEOM_SPHERE, np.full(3, radius),
                                np.array([p[0], p[1], z]), np.eye(3).ravel(), np.array(LOS_RGBA))
                 geoms.polyline(scn, np.array([state[:2], p]), z=z, rgba=LOS_RGBA, width=px)
 
@@ -259,7 +271,7 @@ class ShipRenderer:
         self.renderer.update_scene(self.data, self.camera)
         scn = self.renderer.scene
         self._moving_parts(scn, t)
-        self._overlays(scn, t, state)
+        self._overlays(scn, t, state, camera)
         frame = self.renderer.render()
         if self.stern is not None:
             self.stern.update(self.data, self.hull_body)
