@@ -43,7 +43,8 @@ def main() -> None:
     n = args.frames
     log, setup = load_scenario("eight").run()
     times = [100.0 + 2.0 * k for k in range(n)]
-    print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, MUJOCO_GL={os.environ.get('MUJOCO_GL')}")
+    machine = platform.processor() or platform.machine()
+    print(f"# {machine}, {os.cpu_count()} CPUs, MUJOCO_GL={os.environ.get('MUJOCO_GL')}")
     print("| quality | stern inset | gl frames/s | frame (+caption) frames/s | render + encode frames/s |")
     print("|---|---|---|---|---|")
     for quality, inset in (("fast", False), ("fast", True), ("high", False), ("high", True)):

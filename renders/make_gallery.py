@@ -14,7 +14,7 @@ import numpy as np
 from PIL import Image
 
 import mjship  # noqa: F401  (chooses MUJOCO_GL=egl before mujoco is imported)
-from mjship.render.video import VideoOptions, _renderer, contact_sheet, save_png, write_video
+from mjship.render.video import VideoOptions, contact_sheet, make_renderer, save_png, write_video
 from mjship.scenario import load_scenario, shipped_scenarios
 
 HERE = Path(__file__).resolve().parent
@@ -52,12 +52,12 @@ def main() -> int:
             runs[name] = load_scenario(name).run()
         log, setup = runs[name]
         options = VideoOptions(camera=camera, **CLIP)
-        with _renderer(setup, log, options, title=name) as renderer:
+        with make_renderer(setup, log, options, title=name) as renderer:
             write_video(renderer, HERE / f"{stem}.mp4", options=options)
             save_png(renderer.render(still, camera=camera), HERE / f"{stem}.png")
     log, setup = runs["eight"]
     small = VideoOptions(width=320, height=180, quality="high")
-    with _renderer(setup, log, small, title="eight") as renderer:
+    with make_renderer(setup, log, small, title="eight") as renderer:
         gif(renderer, HERE / "eight-top.gif", camera="top")
     contact_sheet(setup, log, HERE / "eight-sheet.png", options=VideoOptions(width=720, height=408, quality="high"),
                   title="eight")

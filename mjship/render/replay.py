@@ -103,11 +103,6 @@ class Replay:
         """One state column at time(s) ``t`` (hinge angles unwrapped)."""
         return np.interp(np.asarray(t, float), self.log.t, self._state[:, self.log.state_names.index(name)])
 
-    def reference(self, t) -> np.ndarray:
-        """Reference position at ``t`` [m], (2,) or (n, 2)."""
-        t = np.asarray(t, float)
-        return np.stack([np.interp(t, self.log.t, self.log.reference[:, j]) for j in range(2)], axis=-1)
-
     def set(self, data: mujoco.MjData, model: mujoco.MjModel, t: float, *,
             extra_qpos: Sequence[tuple[int, float]] = ()) -> np.ndarray:
         """Write the hull's state at ``t`` into ``data`` and run ``mj_forward``; returns the state.

@@ -18,6 +18,7 @@ import math
 
 import mujoco
 import numpy as np
+from scipy.ndimage import gaussian_filter1d
 
 from mjship.render import backend, geoms
 from mjship.render.caption import Caption
@@ -120,7 +121,6 @@ class ShipRenderer:
             corners.append((world - body_pos) @ body_rot)
         corners = np.concatenate(corners)
         self.length = float(np.ptp(corners[:, 0]))  # hull length over all [m]
-        self.top = float(corners[:, 2].max())
         self.stern_x = float(corners[:, 0].min())  # aft end in the body frame [m]
         self.joint_qpos = {}  # machinery joints: "rudder", "propeller" -> qpos address
         for name in ("rudder", "propeller"):
@@ -156,10 +156,9 @@ class ShipRenderer:
         if "propeller" in self.joint_qpos and spin is not None:
             self._joints.append((self.joint_qpos["propeller"], spin))
         self._rudder_column = "delta" if "delta" in log.state_names else None
-        # Chase camera heading: the hull's heading smoothed over ~1 s of video.
+        # Chase camera heading: the hull's heading smoothed (Gaussian, sigma = half a second of video).
         psi = r.column("psi", log.t) if "psi" in log.state_names else np.zeros(len(log.t))
         dt = float(np.median(np.diff(log.t))) if len(log.t) > 1 else 1.0
-        from scipy.ndimage import gaussian_filter1d
         self._chase_psi = gaussian_filter1d(psi, sigma=max(1e-6, 0.5 * self.speedup / dt), mode="nearest")
         pos = log.state[:, :2]
         self._sailed = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pos, axis=0).T))])  # [m]

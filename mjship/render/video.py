@@ -97,7 +97,7 @@ def atomic_file(path: str | Path):
             os.remove(tmp)
 
 
-def _renderer(setup, log, options: VideoOptions, *, title: str, width=None, height=None, **kwargs):
+def make_renderer(setup, log, options: VideoOptions, *, title: str, width=None, height=None, **kwargs):
     """A :class:`ShipRenderer` of the run ``setup`` made, with its LOS points and route if it has any."""
     from mjship.render.guidance import los_points, route_of
     return ShipRenderer(setup.plant, log, width=width or options.width, height=height or options.height,
@@ -135,7 +135,7 @@ def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptio
 def render_log(setup, log, path: str | Path, *, options: VideoOptions = VideoOptions(), title: str = "",
                progress: bool = True) -> VideoInfo:
     """Film the logged run of ``setup`` (a :class:`~mjship.scenario.Setup`) into an mp4 at ``path``."""
-    with _renderer(setup, log, options, title=title) as renderer:
+    with make_renderer(setup, log, options, title=title) as renderer:
         return write_video(renderer, path, options=options, progress=progress)
 
 
@@ -156,7 +156,7 @@ def render_still(setup, log, path: str | Path, t: float, *, options: VideoOption
     """One frame at simulation time ``t`` [s] as a PNG."""
     if not (0 <= t <= float(log.t[-1])):
         raise ValueError(f"frame time {t:g} s lies outside the run (0 to {float(log.t[-1]):g} s)")
-    with _renderer(setup, log, options, title=title) as renderer:
+    with make_renderer(setup, log, options, title=title) as renderer:
         save_png(renderer.render(t, camera=options.camera), path)
 
 
@@ -175,7 +175,7 @@ def contact_sheet(setup, log, path: str | Path, *, options: VideoOptions = Video
     t_end = float(log.t[-1])
     times = np.linspace(0.0, t_end, columns * rows - 1)
     sheet = np.zeros((rows * tile_h, columns * tile_w, 3), np.uint8)
-    with _renderer(setup, log, options, title="", width=tile_w, height=tile_h,
+    with make_renderer(setup, log, options, title="", width=tile_w, height=tile_h,
                    caption_fields=("t", "cross_track"), stern_view=False) as renderer:
         tiles = [renderer.render(t_end, camera="top")] + [renderer.render(float(t), camera="chase") for t in times]
     for k, tile in enumerate(tiles):
