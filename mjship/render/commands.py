@@ -46,8 +46,6 @@ def film(setup, log, path: Path, *, kind: str, options, title: str, t: float | N
         return video.render_log(setup, log, path, options=options, title=title)
     except backend.GLUnavailableError as err:
         raise _usage(str(err)) from None
-    except ValueError as err:
-        raise _usage(str(err)) from None
 
 
 def cmd_render(args) -> int:

@@ -176,7 +176,7 @@ def contact_sheet(setup, log, path: str | Path, *, options: VideoOptions = Video
     times = np.linspace(0.0, t_end, columns * rows - 1)
     sheet = np.zeros((rows * tile_h, columns * tile_w, 3), np.uint8)
     with make_renderer(setup, log, options, title="", width=tile_w, height=tile_h,
-                   caption_fields=("t", "cross_track"), stern_view=False) as renderer:
+                       caption_fields=("t", "cross_track"), stern_view=False) as renderer:
         tiles = [renderer.render(t_end, camera="top")] + [renderer.render(float(t), camera="chase") for t in times]
     for k, tile in enumerate(tiles):
         r, c = divmod(k, columns)
