@@ -1,0 +1,366 @@
+"""What every mjship suite domain shares: the Physics, the Task base and the scene additions.
+
+Physics
+    :class:`VesselPhysics` is a ``dm_control.mujoco.Physics`` with one mjship hull in it.
+    ``control.Environment`` steps the physics ``n_sub_steps`` times per action and has no
+    hook between the sub-steps, so :meth:`VesselPhysics.step` itself runs, before *every*
+    ``mj_step``, the exact coupling of :mod:`mjship.vessel` (model ``qacc`` ->
+    ``mj_inverse`` -> ``qfrc_applied``) with the environmental load evaluated at that
+    sub-step's time and state: nothing is frozen over a control step.
+
+Task
+    :class:`VesselTask` maps actions in ``[-1, 1]`` affinely onto each actuator's
+    ``ctrlrange`` (read from the MJCF), draws the environmental load's randomness from the
+    episode's random state, moves the ``target`` marker to the task's goal every step, and
+    builds its reward as a product of ``dm_control.utils.rewards.tolerance`` terms that
+    :meth:`VesselTask.reward_terms` hands to the user one by one.
+"""
+
+from __future__ import annotations
+
+import collections
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from dm_control import mujoco as dm_mujoco
+from dm_control.mujoco.wrapper import core as dm_core
+from dm_control.rl import control
+from dm_control.suite import base
+from dm_env import specs
+
+from mjship.disturbances import EnvironmentLoad
+from mjship.hydro import VesselDynamics
+from mjship.simulate import substeps
+from mjship.vessel import Vessel, check_warnings
+
+#: Name of the mocap body that shows the task's goal (reference point and heading).
+TARGET = "target"
+
+# Target-marker colours for ``visualize_reward``: reward 0 -> _FAR, reward 1 -> _NEAR (RGBA).
+_FAR = np.array([0.9, 0.55, 0.1, 0.6])
+_NEAR = np.array([0.1, 0.85, 0.3, 0.6])
+
+
+class VesselPhysics(dm_mujoco.Physics):
+    """A dm_control Physics whose hull obeys an mjship :class:`~mjship.hydro.VesselDynamics`.
+
+    Build it with :meth:`from_spec`; ``physics.vessel`` is the :class:`mjship.vessel.Vessel`
+    on the raw ``mujoco.MjModel`` / ``MjData`` (``physics.model.ptr``, ``physics.data.ptr``).
+    """
+
+    _dynamics: VesselDynamics | None = None
+    _load: EnvironmentLoad | None = None
+    _vessel: Vessel | None = None
+
+    @classmethod
+    def from_spec(cls, spec: mujoco.MjSpec, dynamics: VesselDynamics, *,
+                  timestep: float | None = None) -> "VesselPhysics":
+        """Compile ``spec`` and attach ``dynamics`` to the hull; ``timestep`` [s] overrides the scene's."""
+        model = spec.compile()
+        if timestep is not None:
+            if not (math.isfinite(timestep) and timestep > 0):
+                raise ValueError(f"physics timestep must be positive and finite, got {timestep!r}")
+            model.opt.timestep = timestep
+        physics = cls.from_model(dm_core.MjModel(model))
+        physics.attach(dynamics)
+        return physics
+
+    def attach(self, dynamics: VesselDynamics) -> None:
+        """Make the hull follow ``dynamics`` (its joints and actuators must be in the model)."""
+        self._dynamics = dynamics
+        self._vessel = Vessel(self.model.ptr, self.data.ptr, dynamics)
+        q_names = dynamics.q_names
+        self._ix_x, self._ix_y, self._ix_psi = (q_names.index(n) for n in ("x", "y", "psi"))
+        self._target_mocap = int(self.model.body_mocapid[self.model.name2id(TARGET, "body")]) \
+            if mujoco.mj_name2id(self.model.ptr, mujoco.mjtObj.mjOBJ_BODY, TARGET) >= 0 else -1
+
+    def _reload_from_data(self, data):
+        super()._reload_from_data(data)
+        if self._dynamics is not None:  # a copy or an unpickled physics: rebuild the hull on the new data
+            self.attach(self._dynamics)
+
+    def copy(self, share_model: bool = False) -> "VesselPhysics":
+        new = super().copy(share_model=share_model)
+        new.attach(self._dynamics)
+        new.set_load(self._load)
+        return new
+
+    # -- environment -----------------------------------------------------------
+    def set_load(self, load: EnvironmentLoad | None) -> None:
+        """Environmental load applied at every physics sub-step (``None``: calm water)."""
+        self._load = load
+
+    @property
+    def load(self) -> EnvironmentLoad | None:
+        return self._load
+
+    @property
+    def vessel(self) -> Vessel:
+        if self._vessel is None:
+            raise RuntimeError("no vessel attached: build the physics with VesselPhysics.from_spec")
+        return self._vessel
+
+    def step(self, nstep: int = 1) -> None:
+        """Advance ``nstep`` physics steps, recomputing every load before each ``mj_step``.
+
+        Raises :class:`mjship.vessel.SimulationError` on a non-finite model acceleration or a
+        MuJoCo instability warning (``mjWARN_BADQACC`` and the like).
+        """
+        m, d, vessel, load = self.model.ptr, self.data.ptr, self.vessel, self._load
+        needs_state = load is not None and getattr(load, "needs_state", True)
+        with self.check_invalid_state():
+            for _ in range(nstep):
+                tau_env = None
+                if load is not None:
+                    tau_env = load(d.time, vessel.q, vessel.nu) if needs_state else load(d.time, None, None)
+                vessel.apply_loads(tau_env)
+                mujoco.mj_step(m, d)
+            check_warnings(d, time=d.time)
+            if self.legacy_step:  # dm_control's convention: position/velocity fields up to date
+                mujoco.mj_step1(m, d)
+
+    # -- named queries -----------------------------------------------------------
+    def q(self) -> np.ndarray:
+        """Hull coordinates in :attr:`VesselDynamics.q_names` order, e.g. ``[x, y, psi]``."""
+        return self.vessel.q
+
+    def nu(self) -> np.ndarray:
+        """Body-frame velocities in :attr:`VesselDynamics.nu_names` order, e.g. ``[u, v, r]``."""
+        return np.asarray(self.vessel.nu, float)
+
+    def state_vector(self) -> np.ndarray:
+        """``[q, nu]``: the measured state handed to ``controllers/`` (``(6,)`` for the CyberShip)."""
+        return np.concatenate([self.q(), self.nu()])
+
+    def position(self) -> np.ndarray:
+        """World position of the hull ``[x, y]`` [m]."""
+        q = self.vessel.q
+        return np.array([q[self._ix_x], q[self._ix_y]])
+
+    def heading(self) -> float:
+        """Heading ``psi`` [rad] (not wrapped)."""
+        return float(self.vessel.q[self._ix_psi])
+
+    def actuator_force(self) -> np.ndarray:
+        """What the actuators apply: ``ctrl`` clamped to ``ctrlrange`` (physical units)."""
+        return np.array(self.vessel.actuator_force())
+
+    def target_position(self) -> np.ndarray:
+        """World position ``[x, y]`` [m] of the ``target`` marker (the task's goal)."""
+        return self.data.mocap_pos[self._target_mocap, :2].copy()
+
+    def target_heading(self) -> float:
+        """Heading [rad] of the ``target`` marker, in (-pi, pi]."""
+        w, _, _, z = self.data.mocap_quat[self._target_mocap]
+        return 2.0 * math.atan2(z, w) if w >= 0 else 2.0 * math.atan2(-z, -w)
+
+    def set_target(self, position, heading: float) -> None:
+        """Put the ``target`` marker at ``position`` ``[x, y]`` [m] facing ``heading`` [rad]."""
+        self.data.mocap_pos[self._target_mocap, :2] = position
+        self.data.mocap_quat[self._target_mocap] = (math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2))
+
+    def position_error(self) -> np.ndarray:
+        """Target minus hull position, in the hull's body frame ``[e_surge, e_sway]`` [m]."""
+        dx, dy = self.target_position() - self.position()
+        c, s = math.cos(self.heading()), math.sin(self.heading())
+        return np.array([c * dx + s * dy, -s * dx + c * dy])
+
+    def distance_to_target(self) -> float:
+        """``|target - position|`` [m]."""
+        return float(np.hypot(*(self.target_position() - self.position())))
+
+    def heading_error(self) -> float:
+        """Target minus hull heading, wrapped to [-pi, pi) [rad]."""
+        return wrap_angle(self.target_heading() - self.heading())
+
+
+def wrap_angle(angle: float) -> float:
+    """``angle`` [rad] wrapped to [-pi, pi)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def body_frame(vector, psi: float) -> np.ndarray:
+    """World-frame planar ``vector`` ``(2,)`` expressed in a body frame of heading ``psi``."""
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([c * vector[0] + s * vector[1], -s * vector[0] + c * vector[1]])
+
+
+# ------------------------------------------------------------------- the scene
+def hull_length(spec: mujoco.MjSpec, hull: str) -> float:
+    """Length over all [m] of the hull body's geoms, measured on the compiled model."""
+    model = spec.compile()
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, hull)
+    if body < 0:
+        raise ValueError(f"the scene has no body {hull!r}")
+    geoms = np.flatnonzero(model.geom_bodyid == body)
+    lo = model.geom_pos[geoms, 0] + model.geom_aabb[geoms, 0] - model.geom_aabb[geoms, 3]
+    hi = model.geom_pos[geoms, 0] + model.geom_aabb[geoms, 0] + model.geom_aabb[geoms, 3]
+    return float(hi.max() - lo.min())
+
+
+def scene_spec(scene: str | Path, *, hull: str) -> mujoco.MjSpec:
+    """The vessel's scene with what the suite needs added: a ``target`` marker and two cameras.
+
+    Parameters
+    ----------
+    scene : MJCF scene file (vessel, water, light).
+    hull : name of the hull body the cameras follow; its length scales the marker and cameras.
+    """
+    spec = mujoco.MjSpec.from_file(str(scene))
+    length = hull_length(spec, hull)
+    body = spec.body(hull)
+    spec.add_material(name="target", rgba=_FAR.tolist())
+    target = spec.worldbody.add_body(name=TARGET, mocap=True)
+    # Flat, translucent, visual only: a hull-sized footprint with a bow marker showing the heading.
+    visual = dict(material="target", contype=0, conaffinity=0, group=1, density=0)
+    target.add_geom(name="target_footprint", type=mujoco.mjtGeom.mjGEOM_BOX,
+                    size=[0.5 * length, 0.08 * length, 0.002 * length], **visual)
+    target.add_geom(name="target_bow", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.06 * length, 0, 0],
+                    pos=[0.5 * length, 0, 0], **visual)
+    # Top-down camera that follows the hull's position (world-fixed orientation).
+    body.add_camera(name="top", pos=[0, 0, 5.0 * length], mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM)
+    # Chase camera behind and above the hull, looking along its bow, pitched down 20 deg.
+    pitch = math.radians(20.0)
+    xaxis, yaxis = np.array([0.0, -1.0, 0.0]), np.array([math.sin(pitch), 0.0, math.cos(pitch)])
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, np.column_stack([xaxis, yaxis, np.cross(xaxis, yaxis)]).ravel())
+    body.add_camera(name="chase", pos=[-2.5 * length, 0, 1.0 * length], quat=quat.tolist())
+    return spec
+
+
+# ----------------------------------------------------------------- the task
+def actuator_limits(physics: dm_mujoco.Physics, actuators) -> tuple[np.ndarray, np.ndarray]:
+    """``(lo, hi)`` of the named actuators' ``ctrlrange`` (physical units); all must be limited."""
+    ids = [physics.model.name2id(a, "actuator") for a in actuators]
+    limited = physics.model.actuator_ctrllimited[ids].astype(bool)
+    if not limited.all():
+        free = [a for a, lim in zip(actuators, limited) if not lim]
+        raise ValueError(f"actuators {free} have no ctrlrange: normalised actions need limits")
+    lo, hi = physics.model.actuator_ctrlrange[ids].T
+    return lo.copy(), hi.copy()
+
+
+def action_to_ctrl(action, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Map ``action`` in ``[-1, 1]`` (clipped) affinely onto ``[lo, hi]``."""
+    a = np.clip(np.asarray(action, float), -1.0, 1.0)
+    return lo + 0.5 * (a + 1.0) * (hi - lo)
+
+
+def ctrl_to_action(ctrl, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Inverse of :func:`action_to_ctrl` (not clipped): physical command -> normalised action."""
+    return 2.0 * (np.asarray(ctrl, float) - lo) / (hi - lo) - 1.0
+
+
+class VesselTask(base.Task):
+    """Base of the suite's tasks on one mjship hull.
+
+    Subclasses implement ``_initialize(physics)`` (the episode's initial state and goal),
+    ``_update_target(physics)`` (the goal at the current time), ``_observe(physics)`` and
+    ``_reward_terms(physics)`` (an ordered mapping of named terms in [0, 1] whose
+    ``"reward"`` entry is the reward).
+
+    Parameters
+    ----------
+    actuators : names of the actuators the action drives, in action order.
+    time_limit : episode length [s]; the load's randomness is drawn for this long.
+    load : environmental load, applied at every physics sub-step (``None``: calm water).
+    observe_reward_terms : also put the reward terms into the observation (``reward_terms``).
+    random : seed or ``numpy.random.RandomState`` of the episodes.
+    """
+
+    def __init__(self, *, actuators, time_limit: float, load: EnvironmentLoad | None = None,
+                 observe_reward_terms: bool = False, random=None):
+        if load is not None and not isinstance(load, EnvironmentLoad):
+            raise TypeError(f"load must be an mjship.disturbances.EnvironmentLoad, got {type(load).__name__}")
+        if not (math.isfinite(time_limit) and time_limit > 0):
+            raise ValueError(f"time_limit must be positive and finite, got {time_limit!r}")
+        self.actuators = tuple(actuators)
+        self.time_limit = float(time_limit)
+        self.load = load
+        self.observe_reward_terms = bool(observe_reward_terms)
+        self._limits = None
+        super().__init__(random=random)
+
+    # -- actions -------------------------------------------------------------------
+    def _actuation(self, physics) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(ids, lo, hi)``: actuator ids in action order and their ``ctrlrange`` (physical units)."""
+        if self._limits is None:
+            ids = np.array([physics.model.name2id(a, "actuator") for a in self.actuators])
+            self._limits = (ids, *actuator_limits(physics, self.actuators))
+        return self._limits
+
+    def limits(self, physics) -> tuple[np.ndarray, np.ndarray]:
+        """Actuator limits ``(lo, hi)`` in physical units, from the MJCF ``ctrlrange``."""
+        return self._actuation(physics)[1:]
+
+    def action_spec(self, physics):
+        return specs.BoundedArray(shape=(len(self.actuators),), dtype=np.float64, minimum=-1.0,
+                                  maximum=1.0, name="\t".join(self.actuators))
+
+    def before_step(self, action, physics):
+        ids, lo, hi = self._actuation(physics)
+        physics.data.ctrl[ids] = action_to_ctrl(action, lo, hi)
+
+    def normalised_control(self, physics) -> np.ndarray:
+        """The actuators' current commands as normalised actions in [-1, 1]."""
+        ids, lo, hi = self._actuation(physics)
+        return np.clip(ctrl_to_action(physics.data.ctrl[ids], lo, hi), -1.0, 1.0)
+
+    # -- episodes ------------------------------------------------------------------
+    def initialize_episode(self, physics):
+        self._initialize(physics)
+        if self.load is not None:
+            # The load gets its own Generator, seeded from the episode's random state.
+            self.load.reset(np.random.default_rng(self.random.randint(0, 2 ** 31 - 1, size=4)),
+                            self.time_limit + 1.0)
+        physics.set_load(self.load)
+        super().initialize_episode(physics)  # -> after_step: target and colours
+
+    def after_step(self, physics):
+        self._update_target(physics)
+        if self.visualize_reward:
+            blend = float(np.clip(self.get_reward(physics), 0.0, 1.0)) ** 4
+            physics.named.model.mat_rgba["target"] = blend * _NEAR + (1.0 - blend) * _FAR
+
+    # -- observations and rewards -----------------------------------------------------
+    def get_observation(self, physics):
+        obs = self._observe(physics)
+        if self.observe_reward_terms:
+            obs["reward_terms"] = np.array(list(self.reward_terms(physics).values()))
+        return obs
+
+    def reward_terms(self, physics) -> collections.OrderedDict:
+        """Every reward term in [0, 1], by name; ``"reward"`` is the reward itself."""
+        return self._reward_terms(physics)
+
+    def get_reward(self, physics) -> float:
+        return float(self._reward_terms(physics)["reward"])
+
+
+# ------------------------------------------------------------ the environment
+def environment(physics: VesselPhysics, task: VesselTask, *, time_limit: float,
+                control_timestep: float, environment_kwargs: dict | None = None) -> control.Environment:
+    """A ``control.Environment`` whose control step is a checked whole number of physics steps.
+
+    ``environment_kwargs`` go to ``control.Environment``; ``control_timestep`` or
+    ``n_sub_steps`` there replace the task's control period.  Raises ``ValueError`` when the
+    physics timestep does not divide the control period, or the period the time limit.
+    """
+    kwargs = dict(environment_kwargs or {})
+    if "n_sub_steps" in kwargs and "control_timestep" in kwargs:
+        raise ValueError("environment_kwargs: give control_timestep or n_sub_steps, not both")
+    dt = physics.timestep()
+    if "n_sub_steps" in kwargs:
+        n = kwargs["n_sub_steps"]
+        if not (isinstance(n, (int, np.integer)) and n >= 1):
+            raise ValueError(f"n_sub_steps must be a positive integer, got {n!r}")
+        period = n * dt
+    else:
+        period = kwargs.setdefault("control_timestep", control_timestep)
+        substeps(dt, period)  # raises: "timestep ... does not divide the control period ..."
+    n_control = round(time_limit / period)
+    if n_control < 1 or abs(n_control * period - time_limit) > 1e-9 * time_limit:
+        raise ValueError(f"time_limit {time_limit:g} s is not a whole number of control periods {period:g} s")
+    return control.Environment(physics, task, time_limit=time_limit, **kwargs)

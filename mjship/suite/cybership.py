@@ -1,0 +1,295 @@
+"""CyberShip domain: paper B's 1.19 m model ship tracking trajectories and keeping station.
+
+Tasks
+    ``track_eight``, ``track_circle``, ``track_sine``: follow a time-parameterised reference
+    (the figure-eight, circle and sinusoid of :mod:`mjship.references`), starting at a random
+    point along it with a random position and heading offset.
+    ``station_keep``: hold a pose against a steady load.
+
+The plant is :class:`mjship.hydro.PlanarShip` with a parameter set of :mod:`mjship.params`
+(paper B's printed values by default), applied exactly at every physics step.  Actions are
+the surge thrust ``Tu`` and yaw moment ``Tr`` normalised to [-1, 1] over the MJCF's
+``ctrlrange`` (paper B: ``|Tu| <= 1 N``, ``|Tr| <= 1 N m``); the agent acts every
+``control_timestep`` (paper B's ``Ts`` = 0.1 s by default).
+
+Observations are what an onboard tracking controller has: the error to the reference in the
+body frame, the heading error (as sine and cosine), the body-frame velocities ``[u, v, r]``
+and the reference's velocity in the body frame.  Rewards are products of
+``rewards.tolerance`` terms, each in [0, 1]; ``env.task.reward_terms(env.physics)`` returns
+them by name (``observe_reward_terms=True`` also puts them in the observation).
+"""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+import functools
+import math
+
+import numpy as np
+from dm_control.utils import containers, rewards
+
+from mjship import references
+from mjship.disturbances import ConstantLoad, EnvironmentLoad
+from mjship.hydro import PlanarShip
+from mjship.params import PlanarShipParams, parameter_set
+from mjship.simulate import model_path
+from mjship.suite import base
+
+SUITE = containers.TaggedTasks()
+
+_DEFAULT_TIME_LIMIT = 100.0  # s: 1000 control steps of Ts, as dm_control's 1000-step episodes
+_CONTROL_TIMESTEP = 0.1      # s: paper B section 4, sampling time Ts
+
+# Reward shaping (task design, not physics).  Lengths [m] relative to the 1.19 m hull.
+_POSITION_BOUND, _POSITION_MARGIN = 0.1, 1.0    # full reward within 0.1 m, 0.1 at 1.1 m
+_HEADING_BOUND, _HEADING_MARGIN = 0.25, math.pi / 2  # [rad]
+_SPEED_MARGIN = 0.1                             # [m/s] station keeping: 0.1 reward at 0.1 m/s
+
+
+def make_physics(params: str | PlanarShipParams = "paper_b", *,
+                 physics_timestep: float | None = None) -> "Physics":
+    """The CyberShip scene with the suite's target marker and cameras, following ``params``."""
+    if isinstance(params, str):
+        params = parameter_set(params)
+    if not isinstance(params, PlanarShipParams):
+        raise TypeError(f"params must be a parameter-set name or PlanarShipParams, got {type(params).__name__}")
+    spec = base.scene_spec(model_path("cybership/scene.xml"), hull="cybership")
+    return Physics.from_spec(spec, PlanarShip(params), timestep=physics_timestep)
+
+
+class Physics(base.VesselPhysics):
+    """CyberShip physics: ``q = [x, y, psi]``, ``nu = [u, v, r]``, actuators ``(surge, yaw_moment)``."""
+
+    def body_velocity(self) -> np.ndarray:
+        """``[u, v, r]`` [m/s, m/s, rad/s]."""
+        return self.nu()
+
+    def speed(self) -> float:
+        """Speed over ground ``sqrt(u^2 + v^2)`` [m/s]."""
+        u, v, _ = self.nu()
+        return math.hypot(u, v)
+
+
+@dataclasses.dataclass(frozen=True)
+class Shifted(references.Reference):
+    """``base`` started ``t0`` seconds into itself: ``p(t) = base.p(t + t0)``."""
+
+    base: references.Reference
+    t0: float
+
+    def _derivatives(self, t, order):
+        return self.base._derivatives(t + self.t0, order)
+
+
+def _eight():
+    ref = references.EightShape()
+    return ref, ref.period
+
+
+def _circle():
+    ref = references.Circle()
+    return ref, 2.0 * math.pi * ref.radius / ref.speed
+
+
+def _sine():
+    ref = references.Sinusoid()
+    return ref, ref.wavelength / ref.speed
+
+
+#: Reference paths, each with the period over which its start is drawn [s].
+REFERENCES = {"eight": _eight, "circle": _circle, "sine": _sine}
+
+
+class Track(base.VesselTask):
+    """Follow a reference trajectory in position, pointing along it.
+
+    Each episode starts ``t0 ~ U(0, period)`` into the path; the ship starts at the
+    reference point displaced by up to ``position_noise`` [m] (uniform over the disc), its
+    heading off the path tangent by up to ``heading_noise`` [rad], moving forward at a
+    random fraction of the reference speed.
+
+    Reward ``position * (1 + heading) / 2 * (4 + small_control) / 5`` with
+    ``position = tolerance(distance, (0, 0.1 m), margin 1 m)``,
+    ``heading = tolerance(heading error, (0, 0.25 rad), margin pi/2)`` and
+    ``small_control = tolerance(action, margin 1, quadratic)`` (mean over the actuators).
+    """
+
+    def __init__(self, reference: str, *, position_noise: float = 0.3, heading_noise: float = 0.3, **kwargs):
+        if reference not in REFERENCES:
+            raise ValueError(f"unknown reference {reference!r} (known: {', '.join(REFERENCES)})")
+        for name, value in (("position_noise", position_noise), ("heading_noise", heading_noise)):
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"{name} must be non-negative and finite, got {value!r}")
+        self._base_reference, self.period = REFERENCES[reference]()
+        self.position_noise, self.heading_noise = float(position_noise), float(heading_noise)
+        self.reference: references.Reference = self._base_reference
+        super().__init__(actuators=PlanarShip.actuators, **kwargs)
+
+    def _initialize(self, physics):
+        self.reference = Shifted(self._base_reference, float(self.random.uniform(0.0, self.period)))
+        ref = self.reference
+        radius = self.position_noise * math.sqrt(self.random.uniform())
+        angle = self.random.uniform(-math.pi, math.pi)
+        x, y = ref.position(0.0) + radius * np.array([math.cos(angle), math.sin(angle)])
+        psi = float(ref.path_heading(0.0)) + self.random.uniform(-self.heading_noise, self.heading_noise)
+        u = float(ref.path_speed(0.0)) * self.random.uniform(0.5, 1.0)
+        physics.vessel.set_state([x, y, psi], [u, 0.0, 0.0])
+
+    def _update_target(self, physics):
+        t = physics.time()
+        physics.set_target(self.reference.position(t), float(self.reference.path_heading(t)))
+
+    def _observe(self, physics):
+        t, psi = physics.time(), physics.heading()
+        e_psi = physics.heading_error()
+        ref_velocity = base.body_frame(self.reference.velocity(t), psi)
+        obs = collections.OrderedDict()
+        obs["position_error"] = physics.position_error()
+        obs["heading_error"] = np.array([math.sin(e_psi), math.cos(e_psi)])
+        obs["velocity"] = physics.body_velocity()
+        obs["reference_velocity"] = np.append(ref_velocity, float(self.reference.path_heading_rate(t)))
+        return obs
+
+    def _reward_terms(self, physics):
+        terms = collections.OrderedDict()
+        terms["position"] = float(rewards.tolerance(physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND),
+                                                    margin=_POSITION_MARGIN))
+        terms["heading"] = float(rewards.tolerance(abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND),
+                                                   margin=_HEADING_MARGIN))
+        terms["small_control"] = float(np.mean(rewards.tolerance(
+            self.normalised_control(physics), margin=1.0, value_at_margin=0.0, sigmoid="quadratic")))
+        terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_control"]) / 5.0
+        return terms
+
+
+class StationKeep(base.VesselTask):
+    """Hold position and heading against a steady load.
+
+    The target pose is the origin with a heading drawn uniformly each episode (or
+    ``target_heading`` [rad]).  Unless a ``load`` is given, the hull is pushed by a constant
+    world-frame force of ``head_force`` [N] from dead ahead of the target pose, the load a
+    head current puts on a hull holding that pose (the CyberShip has no sway actuator, so a
+    pose can only be held with the load on the bow).  Any
+    :class:`~mjship.disturbances.EnvironmentLoad` (current, wind, waves) may replace it.
+    The ship starts at rest within ``position_noise`` [m] of the target, its heading within
+    ``heading_noise`` [rad].
+
+    Reward ``position * (1 + heading) / 2 * (1 + small_velocity) / 2 * (4 + small_control) / 5``.
+    """
+
+    def __init__(self, *, head_force: float = 0.2, target_heading: float | None = None,
+                 position_noise: float = 1.0, heading_noise: float = 0.5, load: EnvironmentLoad | None = None,
+                 **kwargs):
+        for name, value in (("head_force", head_force), ("position_noise", position_noise),
+                            ("heading_noise", heading_noise)):
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"{name} must be non-negative and finite, got {value!r}")
+        if target_heading is not None and not math.isfinite(target_heading):
+            raise ValueError(f"target_heading must be finite, got {target_heading!r}")
+        self.head_force, self.target_heading = float(head_force), target_heading
+        self.position_noise, self.heading_noise = float(position_noise), float(heading_noise)
+        self._user_load = load
+        self._psi_target = 0.0
+        super().__init__(actuators=PlanarShip.actuators, load=load, **kwargs)
+
+    def _initialize(self, physics):
+        psi_t = self.random.uniform(-math.pi, math.pi) if self.target_heading is None else self.target_heading
+        self._psi_target = float(psi_t)
+        if self._user_load is None:
+            self.load = ConstantLoad([-self.head_force * math.cos(psi_t), -self.head_force * math.sin(psi_t), 0.0],
+                                     frame="world")
+        radius = self.position_noise * math.sqrt(self.random.uniform())
+        angle = self.random.uniform(-math.pi, math.pi)
+        psi = psi_t + self.random.uniform(-self.heading_noise, self.heading_noise)
+        physics.vessel.set_state([radius * math.cos(angle), radius * math.sin(angle), psi], [0.0, 0.0, 0.0])
+
+    def _update_target(self, physics):
+        physics.set_target((0.0, 0.0), self._psi_target)
+
+    def _observe(self, physics):
+        e_psi = physics.heading_error()
+        obs = collections.OrderedDict()
+        obs["position_error"] = physics.position_error()
+        obs["heading_error"] = np.array([math.sin(e_psi), math.cos(e_psi)])
+        obs["velocity"] = physics.body_velocity()
+        return obs
+
+    def _reward_terms(self, physics):
+        terms = collections.OrderedDict()
+        terms["position"] = float(rewards.tolerance(physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND),
+                                                    margin=_POSITION_MARGIN))
+        terms["heading"] = float(rewards.tolerance(abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND),
+                                                   margin=_HEADING_MARGIN))
+        terms["small_velocity"] = float(rewards.tolerance(physics.speed(), margin=_SPEED_MARGIN))
+        terms["small_control"] = float(np.mean(rewards.tolerance(
+            self.normalised_control(physics), margin=1.0, value_at_margin=0.0, sigmoid="quadratic")))
+        terms["reward"] = (terms["position"] * (1.0 + terms["heading"]) / 2.0 * (1.0 + terms["small_velocity"]) / 2.0
+                           * (4.0 + terms["small_control"]) / 5.0)
+        return terms
+
+
+# ------------------------------------------------------------------ task factories
+def _environment(task_cls, task_args: dict, *, time_limit, random, params, physics_timestep,
+                 control_timestep, environment_kwargs):
+    physics = make_physics(params, physics_timestep=physics_timestep)
+    task = task_cls(time_limit=time_limit, random=random, **task_args)
+    return base.environment(physics, task, time_limit=time_limit, control_timestep=control_timestep,
+                            environment_kwargs=environment_kwargs)
+
+
+def track(reference: str, time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *,
+          params: str | PlanarShipParams = "paper_b", load: EnvironmentLoad | None = None,
+          position_noise: float = 0.3, heading_noise: float = 0.3, observe_reward_terms: bool = False,
+          control_timestep: float = _CONTROL_TIMESTEP, physics_timestep: float | None = None,
+          environment_kwargs=None):
+    """A CyberShip tracking task on ``reference`` (``"eight"``, ``"circle"`` or ``"sine"``).
+
+    Parameters
+    ----------
+    time_limit : episode length [s], a whole number of control periods.
+    random : seed or ``numpy.random.RandomState``.
+    params : parameter-set name of :mod:`mjship.params` or a ``PlanarShipParams``.
+    load : environmental load (any ``EnvironmentLoad``), applied every physics step.
+    position_noise, heading_noise : initial offset bounds [m], [rad].
+    observe_reward_terms : add the ``reward_terms`` vector to the observation.
+    control_timestep : agent period [s]; physics_timestep : MuJoCo step [s] (scene's if None).
+    environment_kwargs : passed to ``control.Environment``.
+    """
+    args = dict(reference=reference, load=load, position_noise=position_noise, heading_noise=heading_noise,
+                observe_reward_terms=observe_reward_terms)
+    return _environment(Track, args, time_limit=time_limit, random=random, params=params,
+                        physics_timestep=physics_timestep, control_timestep=control_timestep,
+                        environment_kwargs=environment_kwargs)
+
+
+def _variant(name: str, func, **fixed):
+    """Register ``func`` with ``fixed`` arguments under ``name`` (a partial, not a copied body)."""
+    variant = functools.partial(func, **fixed)
+    variant.__name__ = name
+    variant.__doc__ = f"CyberShip {name.replace('_', ' ')}: {func.__doc__.splitlines()[0]}"
+    return variant
+
+
+track_eight = SUITE.add("benchmarking", "tracking")(_variant("track_eight", track, reference="eight"))
+track_circle = SUITE.add("benchmarking", "tracking")(_variant("track_circle", track, reference="circle"))
+track_sine = SUITE.add("benchmarking", "tracking")(_variant("track_sine", track, reference="sine"))
+
+
+@SUITE.add("benchmarking")
+def station_keep(time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *,
+                 params: str | PlanarShipParams = "paper_b", load: EnvironmentLoad | None = None,
+                 head_force: float = 0.2, target_heading: float | None = None, position_noise: float = 1.0,
+                 heading_noise: float = 0.5, observe_reward_terms: bool = False,
+                 control_timestep: float = _CONTROL_TIMESTEP, physics_timestep: float | None = None,
+                 environment_kwargs=None):
+    """CyberShip station keeping: hold a pose against a head load (see :class:`StationKeep`).
+
+    ``head_force`` [N] is the default load's magnitude; ``load`` replaces it; the rest as in
+    :func:`track`.
+    """
+    args = dict(load=load, head_force=head_force, target_heading=target_heading, position_noise=position_noise,
+                heading_noise=heading_noise, observe_reward_terms=observe_reward_terms)
+    return _environment(StationKeep, args, time_limit=time_limit, random=random, params=params,
+                        physics_timestep=physics_timestep, control_timestep=control_timestep,
+                        environment_kwargs=environment_kwargs)

@@ -1,0 +1,222 @@
+"""The suite's physics against independent answers, its tasks solved by a controller, rendering."""
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede the first dm_control import
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from controllers import LinearAlgebraController
+from mjship import suite
+from mjship.disturbances import ConstantLoad, EnvironmentLoad, PaperBDisturbance
+from mjship.hydro import PlanarShip
+from mjship.params import PAPER_B
+from mjship.simulate import Plant, model_path
+from mjship.suite.base import ctrl_to_action
+from mjship.vessel import SimulationError
+
+
+def _actions(n, seed=0):
+    """A smooth, non-trivial action sequence ``(n, 2)`` in [-1, 1]."""
+    t = np.arange(n) * 0.1
+    return np.stack([0.6 + 0.3 * np.sin(0.4 * t), 0.5 * np.sin(0.25 * t + seed)], axis=1)
+
+
+class Recording(EnvironmentLoad):
+    """A world-frame constant force that records when and where it was evaluated."""
+
+    def __init__(self, force):
+        self.inner = ConstantLoad(force, frame="world")
+        self.calls = []
+
+    def __call__(self, t, q, nu):
+        self.calls.append((t, np.array(q), np.array(nu)))
+        return self.inner(t, q, nu)
+
+
+def _world_load_rhs(force):
+    load = ConstantLoad(force, frame="world")
+    return lambda t, q, nu: np.asarray(load(t, q, nu))
+
+
+def test_loads_are_recomputed_at_every_physics_substep():
+    load = Recording([0.1, -0.2, 0.0])
+    env = suite.load("cybership", "track_circle", task_kwargs={"time_limit": 1.0, "load": load, "random": 0})
+    env.reset()
+    for a in _actions(3):
+        env.step(a)
+    n_sub = round(env.control_timestep() / env.physics.timestep())
+    times = np.array([c[0] for c in load.calls])
+    np.testing.assert_allclose(times, np.arange(3 * n_sub) * env.physics.timestep(), atol=1e-12)
+    x = np.array([c[1][0] for c in load.calls])
+    assert np.all(np.diff(x) != 0)  # the state it sees moves at every sub-step
+
+
+def test_physics_matches_mjship_closed_loop_exactly():
+    """Same actions and load: the suite's Physics and mjship's Plant/Vessel loop agree to round-off."""
+    force = [0.15, 0.1, 0.02]
+    env = suite.load("cybership", "track_eight",
+                     task_kwargs={"time_limit": 5.0, "random": 3, "load": ConstantLoad(force, frame="world")})
+    env.reset()
+    q0, nu0 = env.physics.q(), env.physics.nu()
+    plant = Plant(model_path("cybership/scene.xml"), PlanarShip(PAPER_B), timestep=env.physics.timestep())
+    plant.reset(q0, nu0)
+    ref_load = ConstantLoad(force, frame="world")
+    n_sub = round(env.control_timestep() / env.physics.timestep())
+    for a in _actions(50):
+        env.step(a)
+        plant.data.ctrl[:] = a  # CyberShip ctrlrange is [-1, 1]: action = physical command
+        for _ in range(n_sub):
+            plant.vessel.apply_loads(ref_load(plant.data.time, plant.vessel.q, plant.vessel.nu))
+            mujoco.mj_step(plant.model, plant.data)
+        np.testing.assert_allclose(env.physics.state_vector(), plant.measured_state(), rtol=0, atol=1e-12)
+
+
+def _ivp_state(q0, nu0, actions, force, period, horizon_steps):
+    dyn = PlanarShip(PAPER_B)
+    env_of_t = _world_load_rhs(force)
+    z = np.concatenate([q0, nu0])
+    for i in range(horizon_steps):
+        a = actions[i]
+        sol = solve_ivp(dyn.rhs, (i * period, (i + 1) * period), z, args=(lambda t: a, env_of_t),
+                        rtol=1e-11, atol=1e-12, method="DOP853")
+        z = sol.y[:, -1]
+    return z
+
+
+def test_physics_converges_to_the_ode_solution_at_first_order():
+    """Against solve_ivp of paper B eq. 1 under a state-dependent (world-frame) load: the
+    state after 10 s is within O(dt) of the ODE solution and the error halves with the step."""
+    force = [0.1, -0.15, 0.03]
+    errs = []
+    for dt in (0.005, 0.0025):
+        env = suite.load("cybership", "track_eight", task_kwargs={
+            "time_limit": 10.0, "random": 5, "physics_timestep": dt, "load": ConstantLoad(force, frame="world")})
+        env.reset()
+        q0, nu0 = env.physics.q(), env.physics.nu()
+        actions = _actions(100)
+        for a in actions:
+            env.step(a)
+        z = _ivp_state(q0, nu0, actions, force, env.control_timestep(), 100)
+        errs.append(np.abs(env.physics.state_vector() - z))
+    print("position error vs solve_ivp [m]:", [e[:2].max() for e in errs])
+    assert errs[0][:2].max() < 1e-3  # m at a 5 ms step (measured 4.7e-4 m, 2.4e-4 m at 2.5 ms)
+    np.testing.assert_allclose(errs[0] / errs[1], 2.0, rtol=0.15)  # first order in the step
+
+
+def test_station_keep_drift_and_hold_match_closed_forms():
+    """Head force F on the bow: thrust F holds the pose; no thrust drifts it astern as
+    ``s(t) = -(F/d11) (t - tau (1 - exp(-t/tau)))``, ``tau = m11/d11`` (v = r = 0 stay zero)."""
+    F, psi_t = 0.2, 0.3
+    kwargs = {"time_limit": 20.0, "random": 0, "head_force": F, "target_heading": psi_t,
+              "position_noise": 0.0, "heading_noise": 0.0}
+    env = suite.load("cybership", "station_keep", task_kwargs=kwargs)
+    env.reset()
+    ts = None
+    while ts is None or not ts.last():
+        ts = env.step([F, 0.0])  # ctrlrange [-1, 1] N: the action is the thrust in N
+    assert env.physics.distance_to_target() < 1e-9 and np.abs(env.physics.nu()).max() < 1e-9
+    # pose held; only the effort costs: small_control = mean(1 - 0.2^2, 1 - 0^2)
+    assert ts.reward == pytest.approx((4 + (1 - F ** 2 / 2)) / 5, rel=1e-9)
+    env.reset()
+    ts = None
+    while ts is None or not ts.last():
+        ts = env.step([0.0, 0.0])
+    tau, t = PAPER_B.m11 / PAPER_B.d11, 20.0
+    s = -(F / PAPER_B.d11) * (t - tau * (1 - math.exp(-t / tau)))
+    np.testing.assert_allclose(env.physics.position(), s * np.array([math.cos(psi_t), math.sin(psi_t)]), rtol=2e-3)
+    assert abs(env.physics.heading() - psi_t) < 1e-12
+
+
+def test_disturbance_plugs_in_and_is_seeded_by_the_episode():
+    def run(seed):
+        load = PaperBDisturbance(PAPER_B, hold=0.1)
+        env = suite.load("cybership", "track_sine", task_kwargs={"time_limit": 2.0, "random": seed, "load": load,
+                                                                  "position_noise": 0.0, "heading_noise": 0.0})
+        env.reset()
+        for _ in range(20):
+            env.step([0.0, 0.0])
+        return env.physics.state_vector(), load._table[:20].copy()
+    (s0, t0), (s0b, t0b), (s1, t1) = run(0), run(0), run(1)
+    np.testing.assert_array_equal(s0, s0b)
+    np.testing.assert_array_equal(t0, t0b)
+    assert not np.array_equal(t0, t1)
+
+
+def test_blow_up_raises_simulation_error():
+    class Bad(EnvironmentLoad):
+        def __call__(self, t, q, nu):
+            return (float("nan"), 0.0, 0.0)
+    env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 1.0, "load": Bad()})
+    env.reset()
+    with pytest.raises(SimulationError, match="non-finite"):
+        env.step([0.0, 0.0])
+
+
+def test_physics_copy_keeps_the_vessel_and_the_load():
+    env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 1.0, "random": 2,
+                                                               "load": ConstantLoad([0.1, 0.1, 0.0])})
+    env.reset()
+    twin = env.physics.copy()
+    for p in (env.physics, twin):
+        p.set_control([0.5, 0.2])
+        p.step(20)
+    np.testing.assert_array_equal(env.physics.state_vector(), twin.state_vector())
+
+
+# ------------------------------------------------------------ solvability
+def _la_policy(env):
+    lo, hi = env.task.limits(env.physics)
+    ctl = LinearAlgebraController(params=PAPER_B, period=env.control_timestep(), roots=[0.98], heading="atan2")
+    return lambda ts: np.clip(ctrl_to_action(ctl(env.physics.time(), env.physics.state_vector(),
+                                                      env.task.reference), lo, hi), -1.0, 1.0)
+
+
+@pytest.mark.parametrize("task", ["track_eight", "track_circle", "track_sine"])
+def test_linear_algebra_controller_solves_tracking(task):
+    """Paper B's C1 (roots 0.98, nominal model) through the normalised actions: mean reward >= 0.9
+    over a 30 s episode from the task's random start (measured 0.92-0.99); doing nothing <= 0.7
+    (measured 0.24-0.63)."""
+    for seed in (0, 1):
+        env = suite.load("cybership", task, task_kwargs={"time_limit": 30.0, "random": seed})
+        policy = _la_policy(env)
+        ts, rewards = env.reset(), []
+        while not ts.last():
+            ts = env.step(policy(ts))
+            rewards.append(ts.reward)
+        assert np.mean(rewards) >= 0.9, (task, seed, np.mean(rewards))
+        assert env.physics.distance_to_target() < 0.05
+        ts, idle = env.reset(), []
+        while not ts.last():
+            ts = env.step(np.zeros(2))
+            idle.append(ts.reward)
+        assert np.mean(idle) <= 0.7, (task, seed, np.mean(idle))
+
+
+# ------------------------------------------------------------ rendering
+def _gl_available() -> bool:
+    try:
+        env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 1.0})
+        env.physics.render(8, 8, camera_id="top")
+        return True
+    except Exception:  # no GL backend: the rendering test is skipped, not failed
+        return False
+
+
+@pytest.mark.skipif(not _gl_available(), reason="no OpenGL backend (set MUJOCO_GL=egl or osmesa)")
+@pytest.mark.parametrize("camera", ["top", "chase"])
+def test_render_headless(camera):
+    env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 2.0, "random": 0})
+    env.reset()
+    first = env.physics.render(48, 64, camera_id=camera)
+    assert first.shape == (48, 64, 3) and first.dtype == np.uint8
+    assert first.std() > 5  # water, hull and target, not a blank frame
+    for _ in range(20):
+        env.step([1.0, 1.0])
+    if camera == "top":  # the top camera follows the ship; the target marker moves relative to it
+        assert np.abs(env.physics.render(48, 64, camera_id=camera).astype(int) - first).sum() > 0
