@@ -28,6 +28,19 @@ TASKS = [pytest.param(d, t, id=f"{d}-{t}") for d, t in suite.ALL_TASKS]
 SHORT = 3.0  # s: episode length of the invariant tests (30 control steps)
 
 
+_track = lambda t: t["position"] * (1 + t["heading"]) / 2 * (4 + t["small_control"]) / 5  # noqa: E731
+_course = lambda t: t["heading"] * (1 + t["small_roll"]) / 2 * (4 + t["small_control"]) / 5  # noqa: E731
+#: Each task's reward from its terms, as its docstring states it.
+REWARD = {
+    ("cybership", "track_eight"): _track, ("cybership", "track_circle"): _track,
+    ("cybership", "track_sine"): _track,
+    ("cybership", "station_keep"): lambda t: _track(t) * (1 + t["small_velocity"]) / 2,
+    ("container", "course_keep"): _course, ("container", "turn"): _course,
+    ("container", "track_route"): lambda t: (t["track"] * (1 + t["heading"]) / 2 * (1 + t["small_roll"]) / 2
+                                             * (4 + t["small_control"]) / 5),
+}
+
+
 def _load(domain, task, **task_kwargs):
     return suite.load(domain, task, task_kwargs={"time_limit": SHORT, **task_kwargs})
 
@@ -52,6 +65,8 @@ def test_constants_follow_dm_control():
     assert set(suite.BENCHMARKING) <= set(suite.ALL_TASKS)
     assert set(suite.EXTRA) == set(suite.ALL_TASKS) - set(suite.BENCHMARKING)
     assert set(suite.TASKS_BY_DOMAIN["cybership"]) == {"track_eight", "track_circle", "track_sine", "station_keep"}
+    assert set(suite.TASKS_BY_DOMAIN["container"]) == {"course_keep", "turn", "track_route"}
+    assert set(REWARD) == set(suite.ALL_TASKS)
 
 
 def test_unknown_domain_and_task_are_clear_errors():
@@ -155,10 +170,7 @@ def test_reward_terms_are_exposed_and_make_the_reward(domain, task):
     assert all(0.0 <= v <= 1.0 for v in terms.values())
     np.testing.assert_array_equal(steps[-1].observation["reward_terms"], list(terms.values()))
     assert steps[-1].reward == terms["reward"]
-    expected = terms["position"] * (1 + terms["heading"]) / 2 * (4 + terms["small_control"]) / 5
-    if "small_velocity" in terms:
-        expected *= (1 + terms["small_velocity"]) / 2
-    assert terms["reward"] == pytest.approx(expected, rel=1e-12)
+    assert terms["reward"] == pytest.approx(REWARD[(domain, task)](terms), rel=1e-12)
 
 
 @pytest.mark.parametrize("domain,task", TASKS)

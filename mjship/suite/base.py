@@ -53,37 +53,44 @@ class VesselPhysics(dm_mujoco.Physics):
     _dynamics: VesselDynamics | None = None
     _load: EnvironmentLoad | None = None
     _vessel: Vessel | None = None
+    _vessel_type: type[Vessel] = Vessel
 
     @classmethod
-    def from_spec(cls, spec: mujoco.MjSpec, dynamics: VesselDynamics, *,
-                  timestep: float | None = None) -> "VesselPhysics":
-        """Compile ``spec`` and attach ``dynamics`` to the hull; ``timestep`` [s] overrides the scene's."""
+    def from_spec(cls, spec: mujoco.MjSpec, dynamics: VesselDynamics, *, timestep: float | None = None,
+                  vessel_type: type[Vessel] = Vessel) -> "VesselPhysics":
+        """Compile ``spec`` and attach ``dynamics`` to the hull; ``timestep`` [s] overrides the scene's.
+
+        ``vessel_type`` is the coupling class (:class:`mjship.vessel.Vessel`, or a subclass
+        such as the rudder ships' ``RudderVessel`` that also drives machinery joints).
+        """
         model = spec.compile()
         if timestep is not None:
             if not (math.isfinite(timestep) and timestep > 0):
                 raise ValueError(f"physics timestep must be positive and finite, got {timestep!r}")
             model.opt.timestep = timestep
         physics = cls.from_model(dm_core.MjModel(model))
-        physics.attach(dynamics)
+        physics.attach(dynamics, vessel_type=vessel_type)
         return physics
 
-    def attach(self, dynamics: VesselDynamics) -> None:
+    def attach(self, dynamics: VesselDynamics, *, vessel_type: type[Vessel] = Vessel) -> None:
         """Make the hull follow ``dynamics`` (its joints and actuators must be in the model)."""
-        self._dynamics = dynamics
-        self._vessel = Vessel(self.model.ptr, self.data.ptr, dynamics)
+        self._dynamics, self._vessel_type = dynamics, vessel_type
+        self._vessel = vessel_type(self.model.ptr, self.data.ptr, dynamics)
         q_names = dynamics.q_names
         self._ix_x, self._ix_y, self._ix_psi = (q_names.index(n) for n in ("x", "y", "psi"))
+        hull_body = int(self.model.jnt_bodyid[self.model.name2id(dynamics.joints[0], "joint")])
+        self.length = hull_length(self.model.ptr, hull_body)  # [m], scales the tasks' distances
         self._target_mocap = int(self.model.body_mocapid[self.model.name2id(TARGET, "body")]) \
             if mujoco.mj_name2id(self.model.ptr, mujoco.mjtObj.mjOBJ_BODY, TARGET) >= 0 else -1
 
     def _reload_from_data(self, data):
         super()._reload_from_data(data)
         if self._dynamics is not None:  # a copy or an unpickled physics: rebuild the hull on the new data
-            self.attach(self._dynamics)
+            self.attach(self._dynamics, vessel_type=self._vessel_type)
 
     def copy(self, share_model: bool = False) -> "VesselPhysics":
         new = super().copy(share_model=share_model)
-        new.attach(self._dynamics)
+        new.attach(self._dynamics, vessel_type=self._vessel_type)
         new.set_load(self._load)
         return new
 
@@ -131,8 +138,9 @@ class VesselPhysics(dm_mujoco.Physics):
         return np.asarray(self.vessel.nu, float)
 
     def state_vector(self) -> np.ndarray:
-        """``[q, nu]``: the measured state handed to ``controllers/`` (``(6,)`` for the CyberShip)."""
-        return np.concatenate([self.q(), self.nu()])
+        """``[q, nu(, machinery)]``: the measured state handed to ``controllers/``, in
+        ``dynamics.state_names`` order (``(6,)`` for the CyberShip, ``(10,)`` for the container ship)."""
+        return np.concatenate([self.q(), self.nu(), getattr(self.vessel, "machinery", [])])
 
     def position(self) -> np.ndarray:
         """World position of the hull ``[x, y]`` [m]."""
@@ -188,16 +196,14 @@ def body_frame(vector, psi: float) -> np.ndarray:
 
 
 # ------------------------------------------------------------------- the scene
-def hull_length(spec: mujoco.MjSpec, hull: str) -> float:
-    """Length over all [m] of the hull body's geoms, measured on the compiled model."""
-    model = spec.compile()
-    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, hull)
-    if body < 0:
-        raise ValueError(f"the scene has no body {hull!r}")
+def hull_length(model: mujoco.MjModel, body: int) -> float:
+    """Length over all [m] of the geoms of ``body`` (the hull, not its child bodies)."""
     geoms = np.flatnonzero(model.geom_bodyid == body)
-    lo = model.geom_pos[geoms, 0] + model.geom_aabb[geoms, 0] - model.geom_aabb[geoms, 3]
-    hi = model.geom_pos[geoms, 0] + model.geom_aabb[geoms, 0] + model.geom_aabb[geoms, 3]
-    return float(hi.max() - lo.min())
+    if not len(geoms):
+        raise ValueError(f"body {body} has no geoms to measure")
+    centre = model.geom_pos[geoms, 0] + model.geom_aabb[geoms, 0]
+    half = model.geom_aabb[geoms, 3]
+    return float((centre + half).max() - (centre - half).min())
 
 
 def scene_spec(scene: str | Path, *, hull: str) -> mujoco.MjSpec:
@@ -209,7 +215,11 @@ def scene_spec(scene: str | Path, *, hull: str) -> mujoco.MjSpec:
     hull : name of the hull body the cameras follow; its length scales the marker and cameras.
     """
     spec = mujoco.MjSpec.from_file(str(scene))
-    length = hull_length(spec, hull)
+    model = spec.compile()
+    body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, hull)
+    if body_id < 0:
+        raise ValueError(f"scene {scene} has no body {hull!r}")
+    length = hull_length(model, body_id)
     body = spec.body(hull)
     spec.add_material(name="target", rgba=_FAR.tolist())
     target = spec.worldbody.add_body(name=TARGET, mocap=True)
@@ -219,14 +229,15 @@ def scene_spec(scene: str | Path, *, hull: str) -> mujoco.MjSpec:
                     size=[0.5 * length, 0.08 * length, 0.002 * length], **visual)
     target.add_geom(name="target_bow", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.06 * length, 0, 0],
                     pos=[0.5 * length, 0, 0], **visual)
-    # Top-down camera that follows the hull's position (world-fixed orientation).
-    body.add_camera(name="top", pos=[0, 0, 5.0 * length], mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM)
-    # Chase camera behind and above the hull, looking along its bow, pitched down 20 deg.
-    pitch = math.radians(20.0)
-    xaxis, yaxis = np.array([0.0, -1.0, 0.0]), np.array([math.sin(pitch), 0.0, math.cos(pitch)])
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, np.column_stack([xaxis, yaxis, np.cross(xaxis, yaxis)]).ravel())
-    body.add_camera(name="chase", pos=[-2.5 * length, 0, 1.0 * length], quat=quat.tolist())
+    cameras = {c.name for c in spec.cameras}
+    if "top" not in cameras:  # top-down, following the hull's position (world-fixed orientation)
+        body.add_camera(name="top", pos=[0, 0, 5.0 * length], mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM)
+    if "chase" not in cameras:  # behind and above the hull, looking along its bow, pitched down 20 deg
+        pitch = math.radians(20.0)
+        xaxis, yaxis = np.array([0.0, -1.0, 0.0]), np.array([math.sin(pitch), 0.0, math.cos(pitch)])
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, np.column_stack([xaxis, yaxis, np.cross(xaxis, yaxis)]).ravel())
+        body.add_camera(name="chase", pos=[-2.5 * length, 0, 1.0 * length], quat=quat.tolist())
     return spec
 
 
