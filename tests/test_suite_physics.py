@@ -220,3 +220,33 @@ def test_render_headless(camera):
         env.step([1.0, 1.0])
     if camera == "top":  # the top camera follows the ship; the target marker moves relative to it
         assert np.abs(env.physics.render(48, 64, camera_id=camera).astype(int) - first).sum() > 0
+
+
+# ------------------------------------------------------------ recording
+def test_rollout_logs_the_episode_as_an_mjship_log():
+    from mjship.suite.record import rollout
+    env = suite.load("cybership", "track_circle", task_kwargs={"time_limit": 5.0, "random": 0})
+    plant, log = rollout(env, lambda ts: np.array([0.5, -0.25]))
+    assert log.state.shape == (51, 6) and log.state_names == ("x", "y", "psi", "u", "v", "r")
+    np.testing.assert_allclose(np.diff(log.t), 0.1, atol=1e-9)
+    np.testing.assert_array_equal(log.state[-1], env.physics.state_vector())
+    assert log.position_error[-1] == pytest.approx(env.physics.distance_to_target(), rel=1e-12)
+    np.testing.assert_allclose(log.command, np.tile([0.5, -0.25], (51, 1)))
+    assert plant.model is env.physics.model.ptr and plant.vessel is env.physics.vessel
+    _, log = rollout(suite.load("container", "turn", task_kwargs={"time_limit": 5.0}), lambda ts: [0.0])
+    assert log.state_names[-2:] == ("delta", "n") and np.isnan(log.reference).all()  # a course, no point
+
+
+def test_rollout_renders_with_mjship_render():
+    video = pytest.importorskip("mjship.render.video", reason="mjship.render (the rendering issue) not present")
+    if not _gl_available():
+        pytest.skip("no OpenGL backend")
+    from mjship.suite.record import rollout
+    import tempfile
+    from pathlib import Path
+    env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 4.0, "random": 0})
+    plant, log = rollout(env, lambda ts: np.array([0.8, 0.3]))
+    with tempfile.TemporaryDirectory() as tmp:
+        info = video.render_log(plant, log, Path(tmp) / "episode.mp4", progress=False,
+                                options=video.VideoOptions(width=160, height=120, fps=10.0, speedup=1.0))
+        assert info.frames == 41 and (Path(tmp) / "episode.mp4").stat().st_size > 0

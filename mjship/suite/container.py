@@ -122,6 +122,8 @@ class Course(_Steering):
     ``heading * (1 + small_roll) / 2 * (4 + small_control) / 5``.
     """
 
+    position_goal = False  # the goal is a course; the marker only rides under the ship
+
     def __init__(self, *, change_min: float, change_max: float, yaw_rate_noise: float = 0.0, **kwargs):
         if not 0 <= change_min <= change_max <= math.pi:
             raise ValueError(f"need 0 <= change_min <= change_max <= pi, got {change_min!r}, {change_max!r}")
