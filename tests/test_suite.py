@@ -114,6 +114,12 @@ def test_full_episode_ends_with_last_step_at_the_time_limit(domain, task):
     assert steps[-1].discount == 1.0  # time-out, not termination
 
 
+def test_episode_length_is_exact_where_float_division_rounds_up():
+    env = suite.load("cybership", "track_sine", task_kwargs={"time_limit": 1.1})  # 1.1 / 0.1 = 11.000000000000002
+    assert len(_episode(env, lambda ts: np.zeros(2))) == 12
+    assert env.physics.time() == pytest.approx(1.1, abs=1e-9)
+
+
 @pytest.mark.parametrize("domain,task", TASKS)
 def test_same_seed_gives_identical_episodes(domain, task):
     runs = []

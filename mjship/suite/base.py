@@ -80,8 +80,10 @@ class VesselPhysics(dm_mujoco.Physics):
         self._ix_x, self._ix_y, self._ix_psi = (q_names.index(n) for n in ("x", "y", "psi"))
         hull_body = int(self.model.jnt_bodyid[self.model.name2id(dynamics.joints[0], "joint")])
         self.length = hull_length(self.model.ptr, hull_body)  # [m], scales the tasks' distances
-        self._target_mocap = int(self.model.body_mocapid[self.model.name2id(TARGET, "body")]) \
-            if mujoco.mj_name2id(self.model.ptr, mujoco.mjtObj.mjOBJ_BODY, TARGET) >= 0 else -1
+        target = mujoco.mj_name2id(self.model.ptr, mujoco.mjtObj.mjOBJ_BODY, TARGET)
+        if target < 0 or self.model.body_mocapid[target] < 0:
+            raise ValueError(f"the scene needs a mocap body {TARGET!r} (scene_spec adds it)")
+        self._target_mocap = int(self.model.body_mocapid[target])
 
     def _reload_from_data(self, data):
         super()._reload_from_data(data)
@@ -171,9 +173,7 @@ class VesselPhysics(dm_mujoco.Physics):
 
     def position_error(self) -> np.ndarray:
         """Target minus hull position, in the hull's body frame ``[e_surge, e_sway]`` [m]."""
-        dx, dy = self.target_position() - self.position()
-        c, s = math.cos(self.heading()), math.sin(self.heading())
-        return np.array([c * dx + s * dy, -s * dx + c * dy])
+        return body_frame(self.target_position() - self.position(), self.heading())
 
     def distance_to_target(self) -> float:
         """``|target - position|`` [m]."""
@@ -374,4 +374,8 @@ def environment(physics: VesselPhysics, task: VesselTask, *, time_limit: float,
     n_control = round(time_limit / period)
     if n_control < 1 or abs(n_control * period - time_limit) > 1e-9 * time_limit:
         raise ValueError(f"time_limit {time_limit:g} s is not a whole number of control periods {period:g} s")
-    return control.Environment(physics, task, time_limit=time_limit, **kwargs)
+    env = control.Environment(physics, task, time_limit=time_limit, **kwargs)
+    # control.Environment counts steps against time_limit / period in floating point, which
+    # gives one step too many when the quotient rounds up (1.1 / 0.1 = 11.000000000000002).
+    env._step_limit = n_control
+    return env
