@@ -76,6 +76,14 @@ def test_unknown_domain_and_task_are_clear_errors():
         suite.load("cybership", "nope")
 
 
+def test_factories_take_time_limit_and_random_positionally_as_in_dm_control():
+    from mjship.suite import container, cybership
+    for factory in (cybership.track_eight, cybership.station_keep, container.turn, container.track_route):
+        env = factory(10.0, 3)
+        assert env.task.random.get_state()[1][0] == np.random.RandomState(3).get_state()[1][0]
+        assert env._step_limit == round(10.0 / env.control_timestep())
+
+
 def test_environment_is_a_dm_control_environment():
     env = suite.load("cybership", "track_eight")
     assert isinstance(env, control.Environment)
@@ -166,6 +174,15 @@ def test_environment_kwargs_and_fresh_observation_arrays(domain, task):
     second = env.step(np.zeros(env.action_spec().shape)).observation
     for name in first:
         assert not np.may_share_memory(first[name], second[name]), name
+
+
+@pytest.mark.parametrize("domain,task", TASKS)
+def test_observations_dont_contain_constant_elements(domain, task):
+    env = suite.load(domain, task, task_kwargs={"time_limit": 40.0, "random": 0})
+    steps = _episode(env, _random_policy(env.action_spec(), 0), max_steps=20)
+    for name in env.observation_spec():
+        stacked = np.array([s.observation[name] for s in steps])
+        assert not np.any(np.all(stacked == stacked[0], axis=0)), name
 
 
 @pytest.mark.parametrize("domain,task", TASKS)

@@ -158,6 +158,14 @@ def test_blow_up_raises_simulation_error():
         env.step([0.0, 0.0])
 
 
+def test_mujoco_instability_warning_raises_simulation_error():
+    """A load so large that qacc exceeds mjMAXVAL: MuJoCo warns (BADQACC) and resets; we raise."""
+    env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 1.0, "load": ConstantLoad([1e13, 0, 0])})
+    env.reset()
+    with pytest.raises(SimulationError, match="mjWARN_BADQACC"):
+        env.step([0.0, 0.0])
+
+
 def test_physics_copy_keeps_the_vessel_and_the_load():
     env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 1.0, "random": 2,
                                                                "load": ConstantLoad([0.1, 0.1, 0.0])})

@@ -238,7 +238,7 @@ def _environment(task_cls, task_args: dict, *, time_limit, random, params, physi
                             environment_kwargs=environment_kwargs)
 
 
-def track(reference: str, time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *,
+def track(time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *, reference: str,
           params: str | PlanarShipParams = "paper_b", load: EnvironmentLoad | None = None,
           position_noise: float = 0.3, heading_noise: float = 0.3, observe_reward_terms: bool = False,
           control_timestep: float = _CONTROL_TIMESTEP, physics_timestep: float | None = None,
@@ -249,6 +249,7 @@ def track(reference: str, time_limit: float = _DEFAULT_TIME_LIMIT, random=None, 
     ----------
     time_limit : episode length [s], a whole number of control periods.
     random : seed or ``numpy.random.RandomState``.
+    reference : ``"eight"``, ``"circle"`` or ``"sine"`` (fixed by each registered task).
     params : parameter-set name of :mod:`mjship.params` or a ``PlanarShipParams``.
     load : environmental load (any ``EnvironmentLoad``), applied every physics step.
     position_noise, heading_noise : initial offset bounds [m], [rad].
