@@ -2,7 +2,8 @@
 
 Each task runs ``--steps`` control steps of uniform random actions (episodes restart at their
 time limit), best of ``--repeats``; physics steps/s is that times the sub-steps per control
-step.  For reference it also times mjship's bare closed loop (Plant + Vessel, no dm_control)
+step.  Rates are given per second of wall time and per second of this process's CPU time
+(``time.process_time``): on a shared, loaded machine the second is what one idle core gives.  For reference it also times mjship's bare closed loop (Plant + Vessel, no dm_control)
 on the same CyberShip sub-steps.  Prints a markdown table for benchmarks/README.md.
 """
 
@@ -27,39 +28,46 @@ from mjship.params import PAPER_B  # noqa: E402
 from mjship.simulate import Plant, model_path  # noqa: E402
 
 
-def time_task(domain: str, task: str, steps: int, repeats: int) -> tuple[float, int]:
+def _best(run, repeats: int) -> tuple[float, float]:
+    """Fastest ``(wall, cpu)`` seconds of ``repeats`` calls of ``run``."""
+    wall = cpu = np.inf
+    for _ in range(repeats):
+        w0, c0 = time.perf_counter(), time.process_time()
+        run()
+        wall, cpu = min(wall, time.perf_counter() - w0), min(cpu, time.process_time() - c0)
+    return wall, cpu
+
+
+def time_task(domain: str, task: str, steps: int, repeats: int) -> tuple[float, float, int]:
     env = suite.load(domain, task, task_kwargs={"random": 0})
     spec = env.action_spec()
     rng = np.random.RandomState(0)
     actions = rng.uniform(spec.minimum, spec.maximum, size=(steps,) + spec.shape)
     n_sub = round(env.control_timestep() / env.physics.timestep())
-    best = np.inf
-    for _ in range(repeats):
+
+    def run():
         ts = env.reset()
-        start = time.perf_counter()
         for a in actions:
             if ts.last():
                 ts = env.reset()
             ts = env.step(a)
-        best = min(best, time.perf_counter() - start)
-    return steps / best, n_sub
+    wall, cpu = _best(run, repeats)
+    return steps / wall, steps / cpu, n_sub
 
 
-def time_bare_loop(steps: int, repeats: int, n_sub: int) -> float:
+def time_bare_loop(steps: int, repeats: int, n_sub: int) -> tuple[float, float]:
     plant = Plant(model_path("cybership/scene.xml"), PlanarShip(PAPER_B), timestep=0.005)
     rng = np.random.RandomState(0)
     actions = rng.uniform(-1, 1, size=(steps, 2))
-    best = np.inf
-    for _ in range(repeats):
+    def run():
         plant.reset([0.0, 0.0, 0.0], [0.1, 0.0, 0.0])
-        start = time.perf_counter()
         for a in actions:
             plant.data.ctrl[:] = a
             for _ in range(n_sub):
                 plant.vessel.apply_loads(None)
                 mujoco.mj_step(plant.model, plant.data)
-        best = min(best, time.perf_counter() - start)
-    return steps / best
+    wall, cpu = _best(run, repeats)
+    return steps / wall, steps / cpu
 
 
 def main() -> None:
@@ -69,14 +77,15 @@ def main() -> None:
     args = parser.parse_args()
     print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"python {platform.python_version()}, mujoco {mujoco.__version__}\n")
-    print("| domain | task | control step [s] | physics steps per control step | control steps/s | physics steps/s |")
-    print("|---|---|---|---|---|---|")
+    print("| domain | task | control step [s] | physics steps / control step | control steps/s (wall) "
+          "| control steps/s (CPU) | physics steps/s (CPU) |")
+    print("|---|---|---|---|---|---|---|")
     for domain, task in suite.ALL_TASKS:
-        rate, n_sub = time_task(domain, task, args.steps, args.repeats)
+        wall, cpu, n_sub = time_task(domain, task, args.steps, args.repeats)
         dt = suite.load(domain, task).control_timestep()
-        print(f"| {domain} | {task} | {dt:g} | {n_sub} | {rate:,.0f} | {rate * n_sub:,.0f} |", flush=True)
-    bare = time_bare_loop(args.steps, args.repeats, 20)
-    print(f"| (bare mjship loop, no dm_control) | CyberShip | 0.1 | 20 | {bare:,.0f} | {bare * 20:,.0f} |")
+        print(f"| {domain} | {task} | {dt:g} | {n_sub} | {wall:,.0f} | {cpu:,.0f} | {cpu * n_sub:,.0f} |", flush=True)
+    wall, cpu = time_bare_loop(args.steps, args.repeats, 20)
+    print(f"| (bare mjship loop, no dm_control) | CyberShip | 0.1 | 20 | {wall:,.0f} | {cpu:,.0f} | {cpu * 20:,.0f} |")
 
 
 if __name__ == "__main__":

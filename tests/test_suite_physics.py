@@ -148,6 +148,23 @@ def test_disturbance_plugs_in_and_is_seeded_by_the_episode():
     assert not np.array_equal(t0, t1)
 
 
+def test_tracking_observations_are_body_frame_errors_to_the_reference():
+    env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 5.0, "random": 9})
+    env.reset()
+    for a in _actions(7):
+        ts = env.step(a)
+    ref, t = env.task.reference, env.physics.time()
+    x, y, psi, u, v, r = env.physics.state_vector()
+    rot = np.array([[math.cos(psi), math.sin(psi)], [-math.sin(psi), math.cos(psi)]])  # world -> body
+    obs = ts.observation
+    np.testing.assert_allclose(obs["position_error"], rot @ (ref.position(t) - [x, y]), rtol=1e-12)
+    e = ref.path_heading(t) - psi
+    np.testing.assert_allclose(obs["heading_error"], [math.sin(e), math.cos(e)], atol=1e-12)
+    np.testing.assert_allclose(obs["velocity"], [u, v, r])
+    np.testing.assert_allclose(obs["reference_velocity"], [*(rot @ ref.velocity(t)), ref.path_heading_rate(t)],
+                               rtol=1e-12)
+
+
 def test_blow_up_raises_simulation_error():
     class Bad(EnvironmentLoad):
         def __call__(self, t, q, nu):

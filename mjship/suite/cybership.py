@@ -124,6 +124,8 @@ class Track(base.VesselTask):
         self._base_reference, self.period = REFERENCES[reference]()
         self.position_noise, self.heading_noise = float(position_noise), float(heading_noise)
         self.reference: references.Reference = self._base_reference
+        self._ref_velocity = np.zeros(2)  # reference velocity [m/s] and path turn rate [rad/s] at
+        self._ref_turn_rate = 0.0         # the last target update (one evaluation per step)
         super().__init__(actuators=PlanarShip.actuators, **kwargs)
 
     def _initialize(self, physics):
@@ -138,17 +140,19 @@ class Track(base.VesselTask):
 
     def _update_target(self, physics):
         t = physics.time()
-        physics.set_target(self.reference.position(t), float(self.reference.path_heading(t)))
+        (vx, vy), (ax, ay) = self.reference.velocity(t), self.reference.acceleration(t)
+        self._ref_velocity = np.array([vx, vy])
+        self._ref_turn_rate = (vx * ay - vy * ax) / (vx * vx + vy * vy)  # d/dt atan2(vy, vx)
+        physics.set_target(self.reference.position(t), math.atan2(vy, vx))
 
     def _observe(self, physics):
-        t, psi = physics.time(), physics.heading()
         e_psi = physics.heading_error()
-        ref_velocity = base.body_frame(self.reference.velocity(t), psi)
         obs = collections.OrderedDict()
         obs["position_error"] = physics.position_error()
         obs["heading_error"] = np.array([math.sin(e_psi), math.cos(e_psi)])
         obs["velocity"] = physics.body_velocity()
-        obs["reference_velocity"] = np.append(ref_velocity, float(self.reference.path_heading_rate(t)))
+        obs["reference_velocity"] = np.append(base.body_frame(self._ref_velocity, physics.heading()),
+                                              self._ref_turn_rate)
         return obs
 
     def _reward_terms(self, physics):
