@@ -38,6 +38,10 @@ from mjship.suite import base
 
 SUITE = containers.TaggedTasks()
 
+#: Bump when the dynamics, observations or rewards of the domain's tasks change.
+#: Changelog: 1 (2026-12) first release.
+VERSION = 1
+
 _CONTROL_TIMESTEP = 1.0      # s: autopilot period, 20 steps of the scene's 0.05 s
 _DEG = math.pi / 180.0
 # Reward shaping (task design, not physics).

@@ -38,6 +38,10 @@ from mjship.suite import base
 
 SUITE = containers.TaggedTasks()
 
+#: Bump when the dynamics, observations or rewards of the domain's tasks change.
+#: Changelog: 1 (2026-12) first release.
+VERSION = 1
+
 _DEFAULT_TIME_LIMIT = 100.0  # s: 1000 control steps of Ts, as dm_control's 1000-step episodes
 _CONTROL_TIMESTEP = 0.1      # s: paper B section 4, sampling time Ts
 
