@@ -179,10 +179,11 @@ class ContainerShip(RudderShip):
         """``[u, v, p, r]_dot`` [m/s^2, m/s^2, rad/s^2, rad/s^2], shape ``(..., 4)``.
 
         ``tau = [delta, n]`` [rad, rpm], shape ``(..., 2)``; ``tau_env`` the
-        body-frame load ``[X, Y, K, N]`` [N, N, N m, N m] in mjship's frame.
+        body-frame load ``[X, Y, K, N]`` [N, N, N m, N m] in mjship's frame (a
+        planar ``[X, Y, N]`` load, as :mod:`mjship.disturbances` gives, has no roll moment).
         """
         q, nu, tau = np.asarray(q, float), np.asarray(nu, float), np.asarray(tau, float)
-        env = (0.0, 0.0, 0.0, 0.0) if tau_env is None else np.moveaxis(np.asarray(tau_env, float), -1, 0)
+        env = _env4(None if tau_env is None else np.moveaxis(np.asarray(tau_env, float), -1, 0))
         out = self._nu_dot(_NP, q[..., 3], *(nu[..., i] for i in range(4)), tau[..., 0], tau[..., 1], *env)
         return np.stack(np.broadcast_arrays(*out), axis=-1)
 
@@ -192,7 +193,7 @@ class ContainerShip(RudderShip):
         c, s, cphi, sphi = math.cos(psi), math.sin(psi), math.cos(phi), math.sin(phi)
         xd, yd, psid, phid = (float(x) for x in qvel)
         u, v, p, r = c * xd + s * yd, (-s * xd + c * yd) / cphi, phid, psid / cphi
-        env = (0.0, 0.0, 0.0, 0.0) if tau_env is None else tau_env
+        env = _env4(tau_env)
         ud, vd, pd, rd = self._nu_dot(math, phi, u, v, p, r, float(force[0]), float(force[1]), *env)
         return _container_qacc(c, s, cphi, sphi, u, v, p, r, ud, vd, pd, rd)
 
@@ -211,7 +212,7 @@ class ContainerShip(RudderShip):
         return u * c - v * s * cphi, u * s + v * c * cphi, r * cphi, p
 
     def _nu_dot_floats(self, phi, u, v, p, r, machinery, tau_env):
-        env = (0.0, 0.0, 0.0, 0.0) if tau_env is None else tau_env
+        env = _env4(tau_env)
         return self._nu_dot(math, phi, u, v, p, r, float(machinery[0]), float(machinery[1]), *env)
 
     def _nu_dot(self, m, phi, u, v, p, r, delta, n_rpm, ex=0.0, ey=0.0, ek=0.0, en=0.0):
@@ -288,6 +289,17 @@ class ContainerShip(RudderShip):
     def machinery_rates(self, machinery, command):
         rates = super().machinery_rates(machinery, command)
         return rates + [self.shaft.rate(float(machinery[1]), float(command[1]))]
+
+
+def _env4(tau_env):
+    """``[X, Y, K, N]`` from a 4-DOF load, a planar ``[X, Y, N]`` one (no roll moment) or ``None``."""
+    if tau_env is None:
+        return 0.0, 0.0, 0.0, 0.0
+    if len(tau_env) == 3:
+        return tau_env[0], tau_env[1], 0.0, tau_env[2]
+    if len(tau_env) == 4:
+        return tuple(tau_env)
+    raise ValueError(f"environmental load must be [X, Y, N] or [X, Y, K, N], got {len(tau_env)} components")
 
 
 def _container_qacc(c, s, cphi, sphi, u, v, p, r, ud, vd, pd, rd):

@@ -84,8 +84,10 @@ class RudderVessel(Vessel):
             raise ValueError(f"timestep {model.opt.timestep:g} s exceeds the steering machine's time "
                              f"constant {steering.time_constant:g} s (forward Euler would be inaccurate)")
         self._shaft = shaft
-        dofs = list(range(self.index.dof_slice.start, self.index.dof_slice.stop))
-        self._dofs = np.array(dofs + [self.rudder_dof, self.propeller_dof])
+        dofs = list(range(self.index.dof_slice.start, self.index.dof_slice.stop)) + [self.rudder_dof, self.propeller_dof]
+        # The shipped model's six dofs are contiguous: a slice is cheaper than fancy indexing.
+        contiguous = dofs == list(range(dofs[0], dofs[0] + len(dofs)))
+        self._dofs = slice(dofs[0], dofs[0] + len(dofs)) if contiguous else np.array(dofs)
 
     # -- state ---------------------------------------------------------------
     @property

@@ -226,3 +226,23 @@ def test_bad_parameters_raise_clear_errors():
     from mjship.vessel import SimulationError
     with pytest.raises(SimulationError, match="turning propeller"):
         dyn.qacc_from_state([0, 0, 0, 0], [7, 0, 0, 0], [0.0, 0.0])
+
+
+def test_environmental_load_enters_as_a_prime_force():
+    """A body-frame sway force F: the sway-roll-yaw response is M^-1 [-F/q, 0, 0] (NED signs)."""
+    dyn = ContainerShip(steering=steering_machine("mss"))
+    q, nu, mach = np.zeros(4), np.array([7.0, 0.0, 0.0, 0.0]), [0.0, N_RPM]
+    F = 1e5  # N, to port (mjship's +y)
+    base = dyn.nu_dot(q, nu, mach)
+    planar = dyn.nu_dot(q, nu, mach, [0.0, F, 0.0]) - base
+    full = dyn.nu_dot(q, nu, mach, [0.0, F, 0.0, 0.0]) - base
+    np.testing.assert_allclose(planar, full, rtol=1e-12)
+    P = dyn.params
+    m11, m22, m32, m42, m33, m44 = P.mass_matrix
+    M = np.array([[m22, m32, m42], [m32, m33, 0], [m42, 0, m44]])
+    qf = P.rho * P.L ** 2 * 7.0 ** 2 / 2
+    vpr = np.linalg.solve(M, [-F / qf, 0, 0]) * 7.0 ** 2 / P.L  # prime -> SI, NED
+    np.testing.assert_allclose(full[1:], [-vpr[0], vpr[1] / P.L, -vpr[2] / P.L], rtol=1e-9)
+    assert full[1] > 0  # a force to port accelerates the hull to port
+    with pytest.raises(ValueError, match="components"):
+        dyn.nu_dot(q, nu, mach, [1.0, 2.0])
