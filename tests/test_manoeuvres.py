@@ -125,3 +125,10 @@ def test_zigzag_on_a_ship_without_a_rudder_is_a_clear_error(tmp_path):
     out = tmp_path / "bad"
     assert main(["manoeuvre", "eight", "--out", str(out)]) == 2
     assert not out.exists()
+
+
+def test_same_scenario_same_log_bit_for_bit():
+    sc = load_scenario("linear-a1-zigzag-10-10").with_changes("scenario", duration=120.0)
+    a, _ = sc.run()
+    b, _ = sc.run()
+    assert np.array_equal(a.state, b.state) and np.array_equal(a.command, b.command)
