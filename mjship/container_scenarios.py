@@ -168,10 +168,15 @@ def manoeuvre_metrics(setup, log) -> dict | None:
     """The manoeuvre metrics of a run whose controller is a :class:`RudderStep` or :class:`ZigZag`."""
     controller = setup.controller
     length = getattr(getattr(setup.plant.dynamics, "params", None), "L", None)
+    steering = getattr(setup.plant.dynamics, "steering", None)
+    if steering is None:
+        return None
+    # The rudder the ship got: the command after the steering machine's angle limit.
+    rudder = lambda c: math.degrees(steering.saturate(c.rudder))  # noqa: E731
     if isinstance(controller, RudderStep):
-        return {"type": "turning_circle", "rudder_deg": math.degrees(controller.rudder),
+        return {"type": "turning_circle", "rudder_deg": rudder(controller),
                 **manoeuvres.from_log(log, kind="turning_circle", execute=controller.at, length=length)}
     if isinstance(controller, ZigZag):
-        return {"type": "zigzag", "rudder_deg": math.degrees(controller.rudder),
+        return {"type": "zigzag", "rudder_deg": rudder(controller),
                 **manoeuvres.from_log(log, kind="zigzag", execute=controller.at, heading=controller.heading)}
     return None

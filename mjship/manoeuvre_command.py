@@ -65,7 +65,10 @@ def cmd_manoeuvre(args) -> int:
     scenario = commands.scenario_from_args(args)
     with atomic_directory(args.out) as tmp:
         log, setup = scenario.run(progress=commands._progress(scenario.name))
-        metrics = manoeuvre_metrics(setup, log)
+        try:
+            metrics = manoeuvre_metrics(setup, log)
+        except ValueError as err:
+            raise ScenarioError(f"[scenario].duration: {err}") from None
         if metrics is None:
             raise ScenarioError("[controller].type: mjship manoeuvre needs a manoeuvre controller "
                                 "(rudder_step or zigzag)")

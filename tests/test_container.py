@@ -246,3 +246,19 @@ def test_environmental_load_enters_as_a_prime_force():
     assert full[1] > 0  # a force to port accelerates the hull to port
     with pytest.raises(ValueError, match="components"):
         dyn.nu_dot(q, nu, mach, [1.0, 2.0])
+
+
+def test_accelerations_solve_the_spec_mass_matrix_and_mirror_port_to_starboard():
+    """nu_dot against numpy.linalg.solve of the spec's 3x3 system; a mirrored state mirrors the response."""
+    dyn = ContainerShip(steering=steering_machine("mss"))
+    P = dyn.params
+    nu, phi, delta, n = np.array([6.5, 0.4, 0.003, -0.012]), 0.04, 0.2, 75.0
+    X, Y, K, N = dyn.prime_loads(nu, phi, delta, n)
+    m11, m22, m32, m42, m33, m44 = P.mass_matrix
+    vd, pd, rd = np.linalg.solve([[m22, m32, m42], [m32, m33, 0.0], [m42, 0.0, m44]], [Y, K, N])
+    U2 = nu[0] ** 2 + nu[1] ** 2
+    want = [X / m11 * U2 / P.L, -vd * U2 / P.L, pd * U2 / P.L ** 2, -rd * U2 / P.L ** 2]  # NED -> mjship
+    got = dyn.nu_dot([0, 0, 0.3, phi], nu, [delta, n])
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+    mirrored = dyn.nu_dot([0, 0, -0.3, -phi], nu * [1, -1, -1, -1], [-delta, n])
+    np.testing.assert_allclose(mirrored, got * [1, -1, -1, -1], rtol=1e-12)
