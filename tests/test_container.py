@@ -127,7 +127,7 @@ def test_shaft_spin_up_matches_the_logistic_closed_form():
     """n_dot = (n_c - n) n / (60 * 5.65) above 0.3 rev/s: the logistic curve."""
     dyn = ContainerShip(steering=steering_machine("mss"))
     plant = RudderPlant(dyn, timestep=0.01)
-    ctl = RudderStep(rudder=0.0 + 1e-12, at=0.0, hold=[100.0], period=0.5)
+    ctl = RudderStep(rudder=0.0, at=0.0, hold=[100.0], period=0.5)
     log = simulate(plant, ctl, None, duration=60.0, control_period=0.5, q0=np.zeros(4),
                    nu0=[7.0, 0, 0, 0, 0, 70.0])
     c = 60 * Shaft().tm_high
@@ -262,3 +262,33 @@ def test_accelerations_solve_the_spec_mass_matrix_and_mirror_port_to_starboard()
     np.testing.assert_allclose(got, want, rtol=1e-12)
     mirrored = dyn.nu_dot([0, 0, -0.3, -phi], nu * [1, -1, -1, -1], [-delta, n])
     np.testing.assert_allclose(mirrored, got * [1, -1, -1, -1], rtol=1e-12)
+
+
+def test_roll_decay_period_is_the_linearised_roll_mode():
+    """Free roll decay from 5 deg on a straight run: period and damping of the linearised model's roll mode."""
+    dyn = ContainerShip(steering=steering_machine("mss"))
+    plant = RudderPlant(dyn, timestep=0.05, shaft_rpm=N_RPM)
+    log = simulate(plant, RudderStep(rudder=0.0, at=0.0, hold=[N_RPM], period=0.5), None, duration=300.0,
+                   control_period=0.5, q0=[0, 0, 0, math.radians(5.0)], nu0=[math.nan, 0, 0, 0, 0, N_RPM])
+    phi, t = log.column("phi"), log.t
+    up = np.nonzero((phi[:-1] < 0) & (phi[1:] >= 0))[0]
+    crossings = t[up] - phi[up] * (t[up + 1] - t[up]) / (phi[up + 1] - phi[up])
+    period = np.mean(np.diff(crossings))
+    # Jacobian of [v, p, r, phi] by central differences of the model at the straight run.
+    u0 = dyn.steady_speed(N_RPM)
+
+    def f(x):
+        v, p, r, ph = x
+        nd = dyn.nu_dot([0, 0, 0, ph], [u0, v, p, r], [0.0, N_RPM])
+        return np.array([nd[1], nd[2], nd[3], p])
+
+    eps = 1e-7
+    Jac = np.column_stack([(f(eps * e) - f(-eps * e)) / (2 * eps) for e in np.eye(4)])
+    roll = max(np.linalg.eigvals(Jac), key=lambda z: abs(z.imag))
+    print(f"roll period {period:.2f} s, linearised {2 * math.pi / abs(roll.imag):.2f} s")
+    assert period == pytest.approx(2 * math.pi / abs(roll.imag), rel=0.01)
+    # The uncoupled estimate 2 pi sqrt(m33 / (W' GM')) L / U is close: restoring is W' GM' phi.
+    P = dyn.params
+    W = 2 * P.g * P.nabla / (P.L ** 2 * u0 ** 2)
+    uncoupled = 2 * math.pi * math.sqrt(P.mass_matrix[4] / (W * P.GM / P.L)) * P.L / u0
+    assert period == pytest.approx(uncoupled, rel=0.15)
