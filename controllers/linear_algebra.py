@@ -112,6 +112,7 @@ class LinearAlgebraController:
         self._integrators = None  # {channel: [U1..Up]}
         self._history = {"psi": [], "u": [], "r": []}
         self._saturated = 0.0
+        self.sacrificed = None  # (psi_ez, u_ez, r_ez) of the last call, for diagnosis
 
     # -- helpers -------------------------------------------------------------
     def _extrapolate(self, name, value):
@@ -189,6 +190,7 @@ class LinearAlgebraController:
         tu = prm.m11 * ((u_next - u) / ts - prm.m22 / prm.m11 * v * r + prm.d11 / prm.m11 * u)
         tr = prm.m33 * ((r_next - r) / ts - (prm.m11 - prm.m22) / prm.m33 * u * v + prm.d33 / prm.m33 * r)
 
+        self.sacrificed = (psi_ez, u_ez, r_ez)
         if scalar:
             command = np.array([tu, tr])
         else:

@@ -32,16 +32,27 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _quiet_mujoco_warnings() -> list[str]:
+    """Collect MuJoCo's printed warnings; the CLI reports them in its own one-line error."""
+    import mujoco
+
+    seen: list[str] = []
+    mujoco.set_mju_user_warning(lambda message: seen.append(str(message).strip()))
+    return seen
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    mujoco_warnings = _quiet_mujoco_warnings()
     try:
         return int(args.handler(args) or 0)
     except (ScenarioError, UsageError) as err:
         print(f"mjship: error: {err}", file=sys.stderr)
         return 2
     except SimulationError as err:
-        print(f"mjship: simulation failed: {err}", file=sys.stderr)
+        detail = f" ({mujoco_warnings[0]})" if mujoco_warnings else ""
+        print(f"mjship: simulation failed: {err}{detail}", file=sys.stderr)
         return 3
     except KeyboardInterrupt:
         print("mjship: interrupted", file=sys.stderr)

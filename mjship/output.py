@@ -32,7 +32,7 @@ def log_columns(log: Log) -> tuple[list[str], np.ndarray]:
 
 def write_log_csv(log: Log, path: Path) -> None:
     names, rows = log_columns(log)
-    np.savetxt(path, rows, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
+    np.savetxt(path, rows, delimiter=",", header=",".join(names), comments="", fmt="%.17g")
 
 
 def read_log_csv(path: Path) -> dict[str, np.ndarray]:

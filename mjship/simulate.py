@@ -157,7 +157,7 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
                 tau_env = load(data.time, vessel.q, vessel.nu) if needs_state else load(data.time, None, None)
             vessel.apply_loads(tau_env)
             mujoco.mj_step(model, data)
-        check_warnings(data, time=data.time)
+        check_warnings(data, time=t_log[i + 1])
         if progress is not None:
             progress(i + 1, n_control)
         data.time = t_log[i + 1]  # no drift of the clock from summing dt

@@ -54,7 +54,7 @@ def check_warnings(data: mujoco.MjData, *, time: float | None = None) -> None:
     counts = data.warning.number
     if counts[_FATAL_WARNINGS].any():
         names = [mujoco.mjtWarning(w).name for w in _FATAL_WARNINGS if counts[w]]
-        when = f" at t = {time:.6g} s" if time is not None else ""
+        when = f" by t = {time:.6g} s" if time is not None else ""
         raise SimulationError(f"MuJoCo warning {', '.join(names)}{when}: the simulation diverged")
 
 
