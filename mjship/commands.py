@@ -89,7 +89,7 @@ def compare_variants(scenario: Scenario, roots: float | None = None) -> dict[str
             gains = {"roots": [roots] * (p + 1), "k": None, "gains": None}
         else:
             k, ks = PAPER_B_TABLE1[p]
-            gains = {"roots": None, "k": k, "gains": list(ks)}
+            gains = {"roots": None, "k": k, "gains": list(ks) or None}
         variants[f"C{p + 1}"] = scenario.with_changes("controller", integrators=p, **gains)
     return variants
 
