@@ -292,3 +292,38 @@ def test_roll_decay_period_is_the_linearised_roll_mode():
     W = 2 * P.g * P.nabla / (P.L ** 2 * u0 ** 2)
     uncoupled = 2 * math.pi * math.sqrt(P.mass_matrix[4] / (W * P.GM / P.L)) * P.L / u0
     assert period == pytest.approx(uncoupled, rel=0.15)
+
+
+def test_linearisation_agrees_with_mss_lcontainer():
+    """Our nonlinear ship linearised at U0 = 7 m/s vs the spec's MSS "Lcontainer" model (an independent source).
+
+    Measured: mass matrix and roll restoring agree to their printed digits; the damping matrix to
+    1-5 % (of the entry, or of its row's largest entry for the small ones); the sway/yaw
+    heel derivatives to 3 and 11 %; the rudder column is 15-16 % larger here (Lcontainer's rudder
+    and heel derivatives were not derived from this propeller-loading model, so for them only
+    sign and size are compared).
+    """
+    dyn = ContainerShip(steering=steering_machine("mss"))
+    P, U = dyn.params, 7.0
+    n = brentq(lambda n: dyn.steady_speed(n) - U, 30.0, 100.0)
+
+    def loads(x):  # x = [v', r', p', phi, delta], prime NED -> [Y, N, K] (Lcontainer's row order)
+        v, r, p, phi, delta = x
+        X, Y, K, N = dyn.prime_loads([U, -v * U, p * U / P.L, -r * U / P.L], phi, delta, n)
+        return np.array([Y, N, K])
+
+    eps = 1e-6
+    J = np.column_stack([(loads(eps * e) - loads(-eps * e)) / (2 * eps) for e in np.eye(5)])
+    # The spec's Lcontainer (rows sway, yaw, roll; columns v, r, p).
+    M = np.array([[0.01497, 0.0003525, -0.0002205], [0.0003525, 0.000875, 0], [-0.0002205, 0, 0.0000210]])
+    N = np.array([[0.012035, 0.00522, 0], [0.0038436, 0.00243, -0.000213], [-0.000314, 0.0000692, 0.0000075]])
+    G_phi = np.array([0.0000704, 0.0001468, 0.0004966])
+    b = np.array([-0.002578, 0.00126, 0.0000855])
+    m11, m22, m32, m42, m33, m44 = P.mass_matrix
+    ours_M = np.array([[m22, m42, m32], [m42, m44, 0], [m32, 0, m33]])
+    np.testing.assert_allclose(ours_M, M, rtol=1e-4, atol=1.5e-7)  # within one unit of the last printed digit
+    np.testing.assert_allclose(-J[2, 3], G_phi[2], rtol=1e-3)  # W' GM' - K_phi: the roll restoring
+    row_scale = np.abs(N).max(axis=1, keepdims=True)
+    assert np.all(np.abs(-J[:, :3] - N) <= 0.05 * np.abs(N) + 0.05 * row_scale), -J[:, :3]
+    np.testing.assert_allclose(-J[:2, 3], G_phi[:2], rtol=0.12)
+    np.testing.assert_allclose(J[:, 4], b, rtol=0.2)
