@@ -7,22 +7,12 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede the first dm_control import
 
-import math
-
-import mujoco
 import numpy as np
 import pytest
 from dm_control.rl import control
-from scipy.integrate import solve_ivp
 
-from controllers import LinearAlgebraController
 from mjship import suite
-from mjship.disturbances import ConstantLoad, EnvironmentLoad, PaperBDisturbance
-from mjship.hydro import PlanarShip
-from mjship.params import PAPER_B
-from mjship.simulate import Plant, model_path
 from mjship.suite.base import action_to_ctrl, ctrl_to_action
-from mjship.vessel import SimulationError
 
 TASKS = [pytest.param(d, t, id=f"{d}-{t}") for d, t in suite.ALL_TASKS]
 SHORT = 3.0  # s: episode length of the invariant tests (30 control steps)

@@ -262,16 +262,13 @@ def test_rollout_logs_the_episode_as_an_mjship_log():
     assert log.state_names[-2:] == ("delta", "n") and np.isnan(log.reference).all()  # a course, no point
 
 
-def test_rollout_renders_with_mjship_render():
+def test_rollout_renders_with_mjship_render(tmp_path):
     video = pytest.importorskip("mjship.render.video", reason="mjship.render (the rendering issue) not present")
     if not _gl_available():
         pytest.skip("no OpenGL backend")
     from mjship.suite.record import rollout
-    import tempfile
-    from pathlib import Path
     env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 4.0, "random": 0})
     plant, log = rollout(env, lambda ts: np.array([0.8, 0.3]))
-    with tempfile.TemporaryDirectory() as tmp:
-        info = video.render_log(plant, log, Path(tmp) / "episode.mp4", progress=False,
-                                options=video.VideoOptions(width=160, height=120, fps=10.0, speedup=1.0))
-        assert info.frames == 41 and (Path(tmp) / "episode.mp4").stat().st_size > 0
+    info = video.render_log(plant, log, tmp_path / "episode.mp4", progress=False,
+                            options=video.VideoOptions(width=160, height=120, fps=10.0, speedup=1.0))
+    assert info.frames == 41 and (tmp_path / "episode.mp4").stat().st_size > 0

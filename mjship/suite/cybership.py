@@ -45,7 +45,7 @@ VERSION = 1
 _DEFAULT_TIME_LIMIT = 100.0  # s: 1000 control steps of Ts, as dm_control's 1000-step episodes
 _CONTROL_TIMESTEP = 0.1      # s: paper B section 4, sampling time Ts
 
-# Reward shaping (task design, not physics).  Lengths [m] relative to the 1.19 m hull.
+# Reward shaping (task design, not physics), in metres against the hull length (models_xml/cybership).
 _POSITION_BOUND, _POSITION_MARGIN = 0.1, 1.0    # full reward within 0.1 m, 0.1 at 1.1 m
 _HEADING_BOUND, _HEADING_MARGIN = 0.25, math.pi / 2  # [rad]
 _SPEED_MARGIN = 0.1                             # [m/s] station keeping: 0.1 reward at 0.1 m/s
