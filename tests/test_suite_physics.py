@@ -262,13 +262,14 @@ def test_rollout_logs_the_episode_as_an_mjship_log():
     assert log.state_names[-2:] == ("delta", "n") and np.isnan(log.reference).all()  # a course, no point
 
 
-def test_rollout_renders_with_mjship_render(tmp_path):
-    video = pytest.importorskip("mjship.render.video", reason="mjship.render (the rendering issue) not present")
+def test_rollout_renders_with_mjship_render():
+    scene = pytest.importorskip("mjship.render.scene", reason="mjship.render (the rendering issue) not present")
     if not _gl_available():
         pytest.skip("no OpenGL backend")
     from mjship.suite.record import rollout
     env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 4.0, "random": 0})
     plant, log = rollout(env, lambda ts: np.array([0.8, 0.3]))
-    info = video.render_log(plant, log, tmp_path / "episode.mp4", progress=False,
-                            options=video.VideoOptions(width=160, height=120, fps=10.0, speedup=1.0))
-    assert info.frames == 41 and (tmp_path / "episode.mp4").stat().st_size > 0
+    with scene.ShipRenderer(plant, log, width=160, height=120) as renderer:
+        first, last = renderer.render(0.0, camera="top"), renderer.render(4.0, camera="top")
+    assert first.shape == (120, 160, 3) and first.dtype == np.uint8
+    assert np.abs(first.astype(int) - last).sum() > 0

@@ -2,9 +2,9 @@
 
 ``plant, log = rollout(env, policy)`` runs one episode and returns an
 :class:`mjship.simulate.Log` sampled at the control period (state, goal position, commands)
-with a plant-like view of the environment's physics, the pair that mjship's plotting and
-rendering take (``mjship.render.render_log(plant, log, "episode.mp4")`` where the renderer is
-installed).
+with a plant-like view of the environment's physics: the pair that mjship's plots and the
+renderer of ``mjship.render`` take (``ShipRenderer(plant, log).render(t)`` gives the frame at
+time ``t``; for ``track_route``, pass the route's waypoints as its ``path``).
 """
 
 from __future__ import annotations
