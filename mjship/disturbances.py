@@ -4,6 +4,11 @@ A load model is built once, ``reset(rng, duration)`` at the start of a run (it
 draws all its randomness there, from the run's seeded generator, so a run is
 reproducible bit for bit), and called as ``load(t, q, nu) -> tau_env`` with the
 body-frame load ``[X, Y, N]`` [N, N, N m] every physics step.
+
+A load with ``has_current = True`` also describes an ocean current:
+``load.current(t, q) -> [Vx, Vy]`` [m/s] in the world frame, which the vessel
+model uses through the relative velocity ``nu - nu_c`` (not as a force).  The
+wind, wave and current models of :mod:`mjship.environment` follow this interface.
 """
 
 from __future__ import annotations
@@ -24,9 +29,14 @@ class EnvironmentLoad(abc.ABC):
     """
 
     needs_state = True
+    has_current = False
 
     def reset(self, rng: np.random.Generator, duration: float) -> None:
         """Draw what the run needs from ``rng``; default: nothing."""
+
+    def current(self, t: float, q):
+        """World-frame current velocity ``[Vx, Vy]`` [m/s], or ``None`` (no current)."""
+        return None
 
     @abc.abstractmethod
     def __call__(self, t: float, q, nu):
@@ -98,10 +108,20 @@ class SumOfLoads(EnvironmentLoad):
     def __init__(self, loads):
         self.loads = list(loads)
         self.needs_state = any(getattr(load, "needs_state", True) for load in self.loads)
+        self._currents = [load for load in self.loads if getattr(load, "has_current", False)]
+        self.has_current = bool(self._currents)
 
     def reset(self, rng, duration):
         for load in self.loads:
             load.reset(rng, duration)
+
+    def current(self, t, q):
+        total = None
+        for load in self._currents:
+            value = load.current(t, q)
+            if value is not None:
+                total = np.asarray(value, float) if total is None else total + value
+        return total
 
     def __call__(self, t, q, nu):
         total = None

@@ -120,7 +120,9 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
              q0, nu0, load: EnvironmentLoad | None = None, seed: int = 0, progress=None) -> Log:
     """Run the closed loop for ``duration`` seconds and log it at the control period.
 
-    ``load`` draws its randomness from ``numpy.random.default_rng(seed)``.
+    ``load`` draws its randomness from ``numpy.random.default_rng(seed)``; a load
+    with ``has_current`` also gives the world-frame current, which acts through
+    the relative velocity (:mod:`mjship.hydro`).
     Raises :class:`~mjship.vessel.SimulationError` when the physics blows up.
     """
     model, data, vessel = plant.model, plant.data, plant.vessel
@@ -133,6 +135,7 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
     if load is not None:
         load.reset(np.random.default_rng(seed), duration)
     needs_state = load is not None and getattr(load, "needs_state", True)
+    has_current = load is not None and getattr(load, "has_current", False)
     ns, nu_act = len(plant.dynamics.state_names), len(plant.dynamics.actuators)
     t_log = np.arange(n_control + 1) * control_period
     states = np.empty((n_control + 1, ns))
@@ -152,10 +155,12 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
         ctrl[:] = command
         applied[i] = vessel.actuator_force()
         for j in range(n_sub):
-            tau_env = None
+            tau_env = current = None
             if load is not None:
                 tau_env = load(data.time, vessel.q, vessel.nu) if needs_state else load(data.time, None, None)
-            vessel.apply_loads(tau_env)
+                if has_current:
+                    current = load.current(data.time, vessel.q)
+            vessel.apply_loads(tau_env, current)
             mujoco.mj_step(model, data)
         check_warnings(data, time=data.time)
         if progress is not None:

@@ -153,16 +153,23 @@ class Vessel:
         return [min(max(c, lo), hi) for c, lo, hi in zip(self.data.ctrl[ix.ctrl_slice].tolist(), ix.lo, ix.hi)]
 
     # -- loads ---------------------------------------------------------------
-    def model_qacc(self, tau_env: np.ndarray | None = None) -> tuple:
-        """Joint accelerations the model demands in the current state."""
-        ix = self.index
-        return self.dynamics.qacc_from_state(self.data.qpos[ix.qpos_slice], self.data.qvel[ix.dof_slice],
-                                             self.actuator_force(), tau_env)
+    def model_qacc(self, tau_env: np.ndarray | None = None, current=None) -> tuple:
+        """Joint accelerations the model demands in the current state.
 
-    def apply_loads(self, tau_env: np.ndarray | None = None) -> None:
+        ``current`` is the world-frame current ``[Vx, Vy]`` [m/s] (or ``None``);
+        it acts through the relative velocity, see :mod:`mjship.hydro`.
+        """
+        ix = self.index
+        if current is None:  # keep the calm-water call as it was for models without current support
+            return self.dynamics.qacc_from_state(self.data.qpos[ix.qpos_slice], self.data.qvel[ix.dof_slice],
+                                                 self.actuator_force(), tau_env)
+        return self.dynamics.qacc_from_state(self.data.qpos[ix.qpos_slice], self.data.qvel[ix.dof_slice],
+                                             self.actuator_force(), tau_env, current)
+
+    def apply_loads(self, tau_env: np.ndarray | None = None, current=None) -> None:
         """Write ``qfrc_applied`` so that the next ``mj_step`` produces the model's acceleration."""
         m, d, dof = self.model, self.data, self.index.dof_slice
-        qacc = self.model_qacc(tau_env)
+        qacc = self.model_qacc(tau_env, current)
         if not math.isfinite(sum(qacc)):
             raise SimulationError(f"non-finite model acceleration at t = {d.time:.6g} s")
         d.qacc[dof] = qacc
@@ -170,8 +177,19 @@ class Vessel:
         mujoco.mj_fwdActuation(m, d)
         d.qfrc_applied[dof] = d.qfrc_inverse[dof] - d.qfrc_actuator[dof]
 
-    def step(self, tau_env: np.ndarray | None = None) -> None:
+    def apply_environment(self, load) -> None:
+        """:meth:`apply_loads` with the load and current of an
+        :class:`~mjship.disturbances.EnvironmentLoad` (or ``None``) at ``data.time``."""
+        if load is None:
+            self.apply_loads()
+            return
+        t = self.data.time
+        q, nu = (self.q, self.nu) if getattr(load, "needs_state", True) else (None, None)
+        current = load.current(t, self.q) if getattr(load, "has_current", False) else None
+        self.apply_loads(load(t, q, nu), current)
+
+    def step(self, tau_env: np.ndarray | None = None, current=None) -> None:
         """Apply the model's loads and advance one physics step; raise on blow-up."""
-        self.apply_loads(tau_env)
+        self.apply_loads(tau_env, current)
         mujoco.mj_step(self.model, self.data)
         check_warnings(self.data, time=self.data.time)

@@ -1,0 +1,33 @@
+"""Environmental loads: ocean current, wind and waves (and paper B's disturbance).
+
+Every model is an :class:`~mjship.disturbances.EnvironmentLoad`: built once,
+``reset(rng, duration)`` at the start of a run (all randomness drawn there, from
+the run's seeded generator), evaluated every physics step as
+``load(t, q, nu) -> tau_env`` in the hull's ``nu`` order.  They are plain
+Python objects: pass one (or a :class:`~mjship.disturbances.SumOfLoads`) to
+:func:`mjship.simulate.simulate` or to a dm-control task; scenario files build
+them from ``[[disturbance]]`` tables (:mod:`mjship.environment.plugin`).
+
+Conventions: SI units, radians; every direction is the direction the water or
+air moves *towards*, in the world frame, from the x axis towards y.
+
+* :class:`Current` — constant or Gauss-Markov current, acting through the
+  relative velocity ``nu - nu_c`` (``current(t, q)``), not as a force.
+* :class:`Wind` — mean wind plus Harris/NORSOK gusts; Blendermann or
+  projected-area coefficients in surge, sway, roll and yaw.
+* :class:`Waves` — JONSWAP/Pierson-Moskowitz sea, Froude-Krylov first-order
+  loads at the encounter frequency, roll moment, optional mean drift;
+  ``elevation(x, y, t)`` for renderers.
+* :class:`~mjship.disturbances.PaperBDisturbance` — paper B's eq. 32 loads.
+"""
+
+from mjship.disturbances import ConstantLoad, PaperBDisturbance, SumOfLoads
+from mjship.environment.current import Current
+from mjship.environment.hull import CONTAINER, CYBERSHIP, HULLS, PLANAR, HullGeometry, VesselFrame
+from mjship.environment.waves import Waves
+from mjship.environment.wind import BlendermannCoefficients, ProjectedAreaCoefficients, Wind
+
+__all__ = [
+    "BlendermannCoefficients", "CONTAINER", "CYBERSHIP", "ConstantLoad", "Current", "HULLS", "HullGeometry",
+    "PLANAR", "PaperBDisturbance", "ProjectedAreaCoefficients", "SumOfLoads", "VesselFrame", "Waves", "Wind",
+]
