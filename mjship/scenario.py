@@ -335,7 +335,7 @@ class Scenario:
             raise ScenarioError(f"[vessel]: {err}") from None
         limits = np.maximum(np.abs(plant.vessel.index.ctrl_lo), np.abs(plant.vessel.index.ctrl_hi))
         ctx = {"period": s["control_period"], "limits": limits, "plant_params": plant_params,
-               "plant": plant, "nominal": None}
+               "plant": plant, "nominal": None, "vessel_model": vessel["model"]}
         reference = None
         if "reference" in self.data:
             rtype, rvalues = _typed(self.data["reference"], REFERENCES, "reference")
@@ -403,6 +403,7 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
 #: Modules that add vessel, controller, reference or disturbance types to the
 #: registries above when imported (one per line).
 PLUGIN_MODULES: list[str] = [
+    "mjship.environment.plugin",
 ]
 
 

@@ -163,6 +163,9 @@ class Vessel:
         if current is None:  # keep the calm-water call as it was for models without current support
             return self.dynamics.qacc_from_state(self.data.qpos[ix.qpos_slice], self.data.qvel[ix.dof_slice],
                                                  self.actuator_force(), tau_env)
+        if not self.dynamics.supports_current:
+            raise ValueError(f"{type(self.dynamics).__name__} does not model ocean currents "
+                             "(supports_current is False)")
         return self.dynamics.qacc_from_state(self.data.qpos[ix.qpos_slice], self.data.qvel[ix.dof_slice],
                                              self.actuator_force(), tau_env, current)
 

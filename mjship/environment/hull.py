@@ -85,6 +85,8 @@ class HullGeometry:
     wind_centroid_x : s_L, longitudinal position of the lateral area's centroid, + forward of midship [m].
     wind_centroid_height : s_H, height of the lateral area's centroid above the waterline [m].
     metacentric_height : transverse GM [m], for wave roll moments (0: no roll).
+    scale : geometric scale ratio lambda to the full-size ship (1:70 model: 70); named
+        sea states are Froude-scaled by it (lengths / lambda, times and speeds / sqrt(lambda)).
     source : where the numbers come from.
     """
 
@@ -97,10 +99,11 @@ class HullGeometry:
     wind_centroid_x: float = 0.0
     wind_centroid_height: float = 0.0
     metacentric_height: float = 0.0
+    scale: float = 1.0
     source: str = ""
 
     def __post_init__(self):
-        for field in ("length", "beam", "volume", "frontal_area", "lateral_area"):
+        for field in ("length", "beam", "volume", "frontal_area", "lateral_area", "scale"):
             value = getattr(self, field)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"{self.name}: {field} must be a positive finite number, got {value!r}")
@@ -114,13 +117,13 @@ class HullGeometry:
         return self.volume / (self.length * self.beam)
 
 
-#: CyberShip-type 1:70 supply-ship model.  L = 1.19 m and 17.6 kg (paper B sec. 4) give
+#: CyberShip-type 1:70 supply-ship model (scale 1:70: models_xml/cybership/cybership.xml).  L = 1.19 m and 17.6 kg (paper B sec. 4) give
 #: nabla = 17.6 / 1025 m^3; B = 0.28 m is the MJCF hull mesh's; the wind areas are the
 #: MJCF geometry's above the waterline (hull side 1.19 m x ~0.07 m, deckhouse, bridge):
 #: estimates, not measurements.
 CYBERSHIP = HullGeometry(
     name="cybership", length=1.19, beam=0.28, volume=17.6 / RHO_WATER,
-    frontal_area=0.045, lateral_area=0.10, wind_centroid_x=0.05, wind_centroid_height=0.05,
+    frontal_area=0.045, lateral_area=0.10, wind_centroid_x=0.05, wind_centroid_height=0.05, scale=70.0,
     source="paper B sec. 4 (L, mass); models_xml/cybership (beam, wind areas: estimates)")
 
 #: Son & Nomoto (1982) container ship: L = 175 m, B = 25.4 m, nabla = 21222 m^3, GM = 0.3 m
