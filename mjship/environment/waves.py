@@ -30,7 +30,7 @@ summed over the harmonics, with ``theta`` taken at the hull's instantaneous
 position: evaluating the phase there is what makes each harmonic act at its
 encounter frequency ``w - k U cos chi``.  Diffraction and radiation are left
 out (the hull's added mass and damping are in its manoeuvring model).  In
-long waves ``Y -> rho nabla g k a sin chi sin(theta)``: the displaced mass
+long waves ``Y -> -rho nabla g k a sin chi sin(theta)``: the displaced mass
 times the fluid acceleration.  The roll moment is Froude's effective-slope
 moment ``K = heel_sign GM Y`` — the restoring moment ``rho g nabla GM`` times
 the effective wave slope ``Y / (rho g nabla)``.
@@ -87,7 +87,7 @@ class Waves(EnvironmentLoad):
     spectrum : ``"jonswap"`` or ``"pierson_moskowitz"``.
     gamma : JONSWAP peak enhancement (ignored for Pierson-Moskowitz).
     n_components : number of harmonics.
-    band : frequency band [rad/s]; default: the band holding 99.9 % of m0.
+    band : frequency band [rad/s]; default: the band holding 99.8 % of m0.
     drift_coefficient : C_d of the mean drift force (0: off).
     frame : the hull's frame (default: the planar vessel).
     water_density : [kg/m^3].
@@ -113,7 +113,7 @@ class Waves(EnvironmentLoad):
         self.spectrum_name, self.gamma, self.n_components = spectrum, float(gamma), int(n_components)
         self.drift_coefficient, self.frame, self.rho = float(drift_coefficient), frame, float(water_density)
         self.band = band if band is not None else spectra.spectrum_band(self.spectrum, peak=2 * math.pi / tp,
-                                                                        fraction=0.99)
+                                                                        fraction=0.998)
         self._cb, self._sb = math.cos(self.direction), math.sin(self.direction)
         self._components = None
 
