@@ -404,6 +404,7 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
 #: registries above when imported (one per line).
 PLUGIN_MODULES: list[str] = [
     "mjship.environment.plugin",
+    "mjship.container_scenarios",
 ]
 
 
