@@ -83,39 +83,53 @@ class RudderShip(VesselDynamics):
         rates = [0.0 if self.steering.ideal else self.steering.rate(float(machinery[0]), float(command[0]))]
         return rates
 
-    def step_qacc(self, q, qvel, machinery, tau_env, h: float) -> tuple:
+    def step_qacc(self, q, qvel, machinery, tau_env, h: float, current=None) -> tuple:
         """Joint accelerations for one MuJoCo step of size ``h`` [s] (the hot path, Python floats).
 
         MuJoCo's semi-implicit Euler step then yields exactly the body-frame step
         ``nu_{k+1} = nu_k + h nu_dot(q_k, nu_k)``, with the angles advanced by
         their rates at ``nu_{k+1}`` and ``qvel_{k+1} = J(q_{k+1}) nu_{k+1}``: the
         kinematics hold at every step, so e.g. the linear plant's constant
-        forward speed stays constant to round-off.
+        forward speed stays constant to round-off.  ``current`` is the
+        world-frame current ``[Vx, Vy]`` [m/s] (models with ``supports_current``).
         """
         psi, phi = float(q[2]), float(q[3])
         qv = [float(x) for x in qvel]
         u, v, p, r = self._nu_floats(psi, phi, qv)
-        ud, vd, pd, rd = self._nu_dot_floats(phi, u, v, p, r, machinery, tau_env)
+        if current is None:
+            ud, vd, pd, rd = self._nu_dot_floats(phi, u, v, p, r, machinery, tau_env)
+        else:
+            self._check_current(current)
+            uc, vc = self._current_floats(psi, phi, current)
+            ud, vd, pd, rd = self._nu_dot_floats(phi, u - uc, v - vc, p, r, machinery, tau_env)
+            uc_dot, vc_dot = self._current_rate(phi, p, r, uc, vc)
+            ud, vd = ud + uc_dot, vd + vc_dot
         u1, v1, p1, r1 = u + h * ud, v + h * vd, p + h * pd, r + h * rd
         phi1 = phi + h * p1
         psi1 = psi + h * self._yaw_rate(phi1, r1)
         q1 = self._qvel_floats(psi1, phi1, u1, v1, p1, r1)
         return tuple((a - b) / h for a, b in zip(q1, qv))
 
-    def rhs(self, t, z, force_of_t, env_of_t=None):
+    def rhs(self, t, z, force_of_t, env_of_t=None, current_of_t=None):
         """ODE right-hand side on ``z = [q, nu, machinery]`` (shape ``(8 + nm,)``) for ``solve_ivp``.
 
         ``force_of_t(t)`` gives the actuator *commands* (``[delta_c(, n_c)]``
         [rad, rpm]); ``env_of_t(t, q, nu)`` the body-frame load ``[X, Y, K, N]``
-        [N, N, N m, N m] or ``None``.  With an ideal servo ``z``'s rudder entry
-        is unused (the rudder is at the command).
+        [N, N, N m, N m] or ``None``; ``current_of_t(t, q)`` the world-frame
+        current ``[Vx, Vy]`` [m/s] or ``None``.  With an ideal servo ``z``'s
+        rudder entry is unused (the rudder is at the command).
         """
         q, nu, mach = z[:4], z[4:8], z[8:]
         command = np.asarray(force_of_t(t), float)
         applied = self.applied_machinery(mach, command)
         tau_env = None if env_of_t is None else env_of_t(t, q, nu)
-        return np.concatenate([self.qvel_from_nu(q, nu), self.nu_dot(q, nu, applied, tau_env),
-                               self.machinery_rates(mach, command)])
+        current = None if current_of_t is None else current_of_t(t, q)
+        if current is None:
+            nu_dot = self.nu_dot(q, nu, applied, tau_env)
+        else:
+            self._check_current(current)
+            nu_dot = self.nu_dot(q, nu, applied, tau_env, nu_c=self.current_in_body(q, np.asarray(current, float)))
+        return np.concatenate([self.qvel_from_nu(q, nu), nu_dot, self.machinery_rates(mach, command)])
 
 
 class ContainerShip(RudderShip):
@@ -139,10 +153,22 @@ class ContainerShip(RudderShip):
     -----
     The model needs ahead speed and a turning propeller: ``u > 0`` and
     ``n > 0`` (the advance ratio divides by ``n``).
+
+    **Current** (added on branch envloads).  The hull, rudder and propeller
+    loads act on the velocity relative to the water, ``nu_r = nu - nu_c``:
+    ``nu_dot = f(nu_r) + nu_c_dot``, ``f`` the equations above.  ``nu_c`` is
+    the body velocity that the kinematics map onto the (uniform, constant)
+    current, ``u_c = Vx cos psi + Vy sin psi``,
+    ``v_c = (-Vx sin psi + Vy cos psi) / cos phi``, and its rate along the
+    motion (``psi_dot = r cos phi``, ``phi_dot = p``) is
+    ``nu_c_dot = [r cos^2 phi v_c, -r u_c + p tan phi v_c, 0, 0]``.  Then the
+    ground track is the calm-water track carried along by the current
+    (``x(t) = x_calm(t) + V_c t``), Fossen's irrotational-current property.
     """
 
     actuators = ("rudder", "shaft")
     machinery_names = ("delta", "n")
+    supports_current = True
 
     def __init__(self, params: ContainerParams | None = None, *, steering: SteeringMachine,
                  shaft: Shaft | None = None):
@@ -174,26 +200,62 @@ class ContainerShip(RudderShip):
                                         np.sin(q[..., 3]), *(nu[..., i] for i in range(4)),
                                         *(nu_dot[..., i] for i in range(4))), axis=-1)
 
+    # -- current (branch envloads) ---------------------------------------------
+    def current_in_body(self, q, current):
+        """``nu_c = [u_c, v_c, 0, 0]`` with ``J(q) nu_c = [Vx, Vy, 0, 0]``, shape ``(..., 4)``."""
+        q, current = np.asarray(q, float), np.asarray(current, float)
+        c, s, cphi = np.cos(q[..., 2]), np.sin(q[..., 2]), np.cos(q[..., 3])
+        vx, vy = current[..., 0], current[..., 1]
+        zero = 0.0 * (vx + c)
+        return np.stack(np.broadcast_arrays(c * vx + s * vy, (-s * vx + c * vy) / cphi, zero, zero), axis=-1)
+
+    @staticmethod
+    def _current_floats(psi, phi, current):
+        c, s = math.cos(psi), math.sin(psi)
+        vx, vy = float(current[0]), float(current[1])
+        return c * vx + s * vy, (-s * vx + c * vy) / math.cos(phi)
+
+    @staticmethod
+    def _current_rate(phi, p, r, uc, vc):
+        """``(u_c_dot, v_c_dot)`` of a constant current along the motion (class doc)."""
+        cphi = np.cos(phi)
+        return r * cphi * cphi * vc, -r * uc + p * np.tan(phi) * vc
+
     # -- kinetics --------------------------------------------------------------
-    def nu_dot(self, q, nu, tau, tau_env=None):
+    def nu_dot(self, q, nu, tau, tau_env=None, nu_c=None):
         """``[u, v, p, r]_dot`` [m/s^2, m/s^2, rad/s^2, rad/s^2], shape ``(..., 4)``.
 
         ``tau = [delta, n]`` [rad, rpm], shape ``(..., 2)``; ``tau_env`` the
-        body-frame load ``[X, Y, K, N]`` [N, N, N m, N m] in mjship's frame.
+        body-frame load ``[X, Y, K, N]`` [N, N, N m, N m] in mjship's frame;
+        ``nu_c`` the body-frame current (:meth:`current_in_body`) or ``None``.
         """
         q, nu, tau = np.asarray(q, float), np.asarray(nu, float), np.asarray(tau, float)
         env = (0.0, 0.0, 0.0, 0.0) if tau_env is None else np.moveaxis(np.asarray(tau_env, float), -1, 0)
-        out = self._nu_dot(_NP, q[..., 3], *(nu[..., i] for i in range(4)), tau[..., 0], tau[..., 1], *env)
+        u, v, p, r = (nu[..., i] for i in range(4))
+        if nu_c is None:
+            out = self._nu_dot(_NP, q[..., 3], u, v, p, r, tau[..., 0], tau[..., 1], *env)
+        else:
+            nu_c = np.asarray(nu_c, float)
+            uc, vc = nu_c[..., 0], nu_c[..., 1]
+            ud, vd, pd, rd = self._nu_dot(_NP, q[..., 3], u - uc, v - vc, p, r, tau[..., 0], tau[..., 1], *env)
+            uc_dot, vc_dot = self._current_rate(q[..., 3], p, r, uc, vc)
+            out = (ud + uc_dot, vd + vc_dot, pd, rd)
         return np.stack(np.broadcast_arrays(*out), axis=-1)
 
-    def qacc_from_state(self, q, qvel, force, tau_env=None):
+    def qacc_from_state(self, q, qvel, force, tau_env=None, current=None):
         """Fused ``qacc`` for one hull on Python floats (the per-step hot path)."""
         psi, phi = float(q[2]), float(q[3])
         c, s, cphi, sphi = math.cos(psi), math.sin(psi), math.cos(phi), math.sin(phi)
         xd, yd, psid, phid = (float(x) for x in qvel)
         u, v, p, r = c * xd + s * yd, (-s * xd + c * yd) / cphi, phid, psid / cphi
         env = (0.0, 0.0, 0.0, 0.0) if tau_env is None else tau_env
-        ud, vd, pd, rd = self._nu_dot(math, phi, u, v, p, r, float(force[0]), float(force[1]), *env)
+        if current is None:
+            ud, vd, pd, rd = self._nu_dot(math, phi, u, v, p, r, float(force[0]), float(force[1]), *env)
+        else:
+            uc, vc = self._current_floats(psi, phi, current)
+            ud, vd, pd, rd = self._nu_dot(math, phi, u - uc, v - vc, p, r, float(force[0]), float(force[1]), *env)
+            uc_dot, vc_dot = self._current_rate(phi, p, r, uc, vc)
+            ud, vd = ud + uc_dot, vd + vc_dot
         return _container_qacc(c, s, cphi, sphi, u, v, p, r, ud, vd, pd, rd)
 
     @staticmethod

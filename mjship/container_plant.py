@@ -115,9 +115,11 @@ class RudderVessel(Vessel):
         super().set_state(q, nu[:4])
 
     # -- loads ---------------------------------------------------------------
-    def apply_loads(self, tau_env=None) -> None:
+    def apply_loads(self, tau_env=None, current=None) -> None:
         m, d, ix = self.model, self.data, self.index
         dyn: RudderShip = self.dynamics
+        if current is not None and not dyn.supports_current:
+            raise ValueError(f"{type(dyn).__name__} does not model ocean currents (supports_current is False)")
         h = m.opt.timestep
         command = self.actuator_force()
         machinery = self.machinery
@@ -127,7 +129,7 @@ class RudderVessel(Vessel):
         else:
             rudder_acc = (dyn.steering.rate(machinery[0], command[0]) - d.qvel[self.rudder_dof]) / h
         prop_acc = 0.0 if self._shaft is None else self._shaft.rate(machinery[1], command[1]) / _RPM
-        qacc = dyn.step_qacc(d.qpos[ix.qpos_slice], d.qvel[ix.dof_slice], machinery, tau_env, h)
+        qacc = dyn.step_qacc(d.qpos[ix.qpos_slice], d.qvel[ix.dof_slice], machinery, tau_env, h, current)
         if not math.isfinite(sum(qacc) + rudder_acc + prop_acc):
             raise SimulationError(f"non-finite model acceleration at t = {d.time:.6g} s")
         d.qacc[ix.dof_slice] = qacc
