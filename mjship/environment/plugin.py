@@ -31,13 +31,14 @@ from __future__ import annotations
 
 import math
 
+from controllers.heading_hold import HeadingHold
 from mjship.environment.current import Current
 from mjship.environment.hull import HULLS, VesselFrame
 from mjship.environment.seastate import WMO_SEA_STATES, sea_state
 from mjship.environment.waves import WAVE_SPECTRA, Waves
 from mjship.environment.wind import BlendermannCoefficients, ProjectedAreaCoefficients, Wind
 from mjship.schema import Field, ScenarioError
-from mjship.scenario import DISTURBANCES, Registered
+from mjship.scenario import CONTROLLERS, DISTURBANCES, Registered
 
 #: Vessel model (``[vessel].model``) -> hull geometry name and wind coefficient set.
 VESSEL_HULLS: dict[str, tuple[str, str]] = {
@@ -173,3 +174,29 @@ DISTURBANCES["waves"] = Registered({
                                doc="mean drift force coefficient C_d (0: off)"),
     "hull": _HULL,
 }, _build_waves, "irregular long-crested waves: first-order Froude-Krylov loads, optional drift")
+
+
+# ------------------------------------------------------------- course keeping
+def _build_heading_hold(c: dict, ctx: dict):
+    dyn = ctx["plant"].dynamics
+    names = dyn.state_names
+    if "psi" not in names or "r" not in names or not hasattr(dyn, "yaw_sign"):
+        raise ScenarioError("[controller] heading_hold: needs a rudder ship ([vessel].model container or linear)")
+    hold = []
+    if "shaft" in dyn.actuators:
+        hold = [c["n_rpm"] if c["n_rpm"] is not None else ctx["plant"].shaft_rpm]
+    try:
+        return HeadingHold(heading=math.radians(c["heading_deg"]), kp=c["kp"], kd=c["kd"],
+                           heading_index=names.index("psi"), yaw_rate_index=names.index("r"),
+                           yaw_sign=dyn.yaw_sign, hold=hold, period=ctx["period"])
+    except ValueError as err:
+        raise ScenarioError(f"[controller]: {err}") from None
+
+
+CONTROLLERS["heading_hold"] = Registered({
+    "type": Field("str"),
+    "heading_deg": Field("float", 0.0, doc="set heading [deg]"),
+    "kp": _positive("rudder per heading error [rad/rad]", 3.0),
+    "kd": _nonnegative("rudder per yaw rate [s]", 60.0),
+    "n_rpm": Field("float", None, lambda v: v > 0, "must be positive", doc="shaft command [rpm] (default: [vessel].n_rpm)"),
+}, _build_heading_hold, "PD heading autopilot of a rudder ship (course keeping)")
