@@ -37,6 +37,7 @@ def _solve(dyn, z0, pieces, t_eval, current=None):
     return np.vstack(out)
 
 
+@pytest.mark.slow
 def test_turn_in_a_current_is_the_calm_turn_carried_by_the_current():
     """Uniform current: the ODE's track is the calm-water track plus V_c t, heading and roll unchanged
     (the relative-velocity form, in continuous time: two DOP853 solutions), and MuJoCo follows it."""
@@ -72,6 +73,7 @@ def test_linear_plant_refuses_a_current():
                  q0=np.zeros(4), nu0=[12.5, 0, 0, 0, 0], load=Current(speed=0.5))
 
 
+@pytest.mark.slow
 def test_steady_beam_wind_heels_the_ship_to_the_roll_moment_balance():
     """Course kept in a 20 m/s wind from port: the logged heel is the root of
     K_model(phi) + K_wind = 0 at the logged u, v, delta, n (scipy brentq), and leeward."""
@@ -124,6 +126,7 @@ def test_wave_roll_moment_is_the_restoring_moment_about_the_wave_normal():
         assert np.sign(K) == np.sign(slope)
 
 
+@pytest.mark.slow
 def test_container_in_waves_is_deterministic_and_rolls():
     dyn = _ship()
     names = dyn.state_names

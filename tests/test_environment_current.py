@@ -83,6 +83,7 @@ def _independent_drift_rhs(params, current):
     return rhs
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("params", [PAPER_B, LEFEBER], ids=["paper_b", "lefeber"])
 def test_oblique_current_drift_matches_solve_ivp(params):
     """An oblique current also turns the hull (Munk moment); the ship ends up moving with the water."""

@@ -72,6 +72,15 @@ def test_same_seed_same_run_different_seed_different_sea():
     assert not np.array_equal(a.state, c.state)
 
 
+def test_a_calm_sea_state_is_bit_identical_to_calm_water():
+    """Hs = 0, no wind, no current: exactly the calm-water run."""
+    calm, _ = Scenario({**BASE}).run()
+    still, setup = _scenario({"type": "current", "speed": 0.0}, {"type": "wind", "speed": 0.0, "gusts": "harris"},
+                             {"type": "waves", "hs": 0.0, "tp": 1.0, "drift_coefficient": 1.0}).run()
+    assert len(setup.load.loads) == 3
+    assert np.array_equal(calm.state, still.state)
+
+
 def test_shipped_sea_scenarios_build_and_step():
     for name in ("cybership-eight-moderate-sea", "container-course-rough-sea"):
         scenario = load_scenario(name)
@@ -85,6 +94,7 @@ def test_heading_hold_needs_a_rudder_ship():
         Scenario({**BASE, "controller": {"type": "heading_hold"}}).build()
 
 
+@pytest.mark.slow
 def test_sea_compare_cli(tmp_path, capsys):
     out = tmp_path / "cmp"
     code = main(["sea-compare", "container-course-rough-sea", "--out", str(out), "--set", "scenario.duration=5.0"])

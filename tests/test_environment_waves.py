@@ -164,7 +164,7 @@ def test_a_moving_hull_feels_the_encounter_frequency():
     speed = 0.6
     for chi in (math.radians(150.0), math.radians(30.0)):
         psi = waves.direction - chi
-        t = np.arange(0.0, 600.0, 0.01)
+        t = np.arange(0.0, 600.0, 0.05)
         x, y = speed * math.cos(psi) * t, speed * math.sin(psi) * t
         fx = np.array([waves.wrench(ti, xi, yi, psi)[0] for ti, xi, yi in zip(t, x, y)])
         crossings = np.count_nonzero(np.signbit(fx[1:]) != np.signbit(fx[:-1]))

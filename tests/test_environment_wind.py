@@ -121,6 +121,7 @@ def test_blendermann_coefficients_published_values_and_symmetry():
     assert c.heel_lever == pytest.approx(1.4 * CONTAINER.wind_centroid_height)
 
 
+@pytest.mark.slow
 def test_unpowered_hull_drifts_downwind_at_the_speed_where_damping_balances_the_wind():
     """Beam wind on the CyberShip at rest: steady sway v solves d22 v = Y(v) (brentq), with
     Y(v) = -rho/2 A_L c_y [(V + v)^2 + v^2] (relative wind minus still air)."""
