@@ -162,7 +162,7 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
                     current = load.current(data.time, vessel.q)
             vessel.apply_loads(tau_env, current)
             mujoco.mj_step(model, data)
-        check_warnings(data, time=data.time)
+        check_warnings(data, time=t_log[i + 1])
         if progress is not None:
             progress(i + 1, n_control)
         data.time = t_log[i + 1]  # no drift of the clock from summing dt
