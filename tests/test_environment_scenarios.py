@@ -108,3 +108,21 @@ def test_sea_compare_cli(tmp_path, capsys):
     assert "duraton" in capsys.readouterr().err
     calm = tmp_path / "calm"
     assert main(["sea-compare", "eight", "--out", str(calm)]) == 2 and not calm.exists()
+
+
+def test_sea_surface_is_the_sea_the_hull_felt_and_apply_environment_matches_simulate():
+    from mjship.environment import sea_surface
+    scenario = load_scenario("cybership-eight-moderate-sea")
+    scenario.data["scenario"]["duration"] = 1.0
+    log, setup = scenario.run()
+    waves = setup.load.loads[2]
+    zeta = sea_surface(setup.load)
+    x, y = np.meshgrid(np.linspace(-5, 5, 6), np.linspace(-3, 3, 4))
+    np.testing.assert_array_equal(zeta(x, y, 0.7), waves.elevation(x, y, 0.7))
+    assert sea_surface(None) is None and sea_surface(setup.load.loads[0]) is None
+    # Vessel.apply_environment(load) = apply_loads(load(t, q, nu), load.current(t, q)), for task code.
+    vessel, data = setup.plant.vessel, setup.plant.data
+    vessel.apply_environment(setup.load)
+    first = data.qfrc_applied.copy()
+    vessel.apply_loads(setup.load(data.time, vessel.q, vessel.nu), setup.load.current(data.time, vessel.q))
+    np.testing.assert_array_equal(first, data.qfrc_applied)

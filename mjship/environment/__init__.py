@@ -27,7 +27,23 @@ from mjship.environment.hull import CONTAINER, CYBERSHIP, HULLS, PLANAR, HullGeo
 from mjship.environment.waves import Waves
 from mjship.environment.wind import BlendermannCoefficients, ProjectedAreaCoefficients, Wind
 
+
+
+def sea_surface(load):
+    """The ``elevation(x, y, t)`` [m] of the first :class:`Waves` in ``load`` (a load or a
+    :class:`~mjship.disturbances.SumOfLoads`), or ``None`` in calm water.
+
+    For renderers: after the run's ``reset`` (done by :func:`mjship.simulate.simulate`) it
+    is the very sea the hull felt, e.g. ``sea_surface(setup.load)(X, Y, t)`` on a grid.
+    """
+    members = load.loads if isinstance(load, SumOfLoads) else [load]
+    for member in members:
+        if isinstance(member, Waves):
+            return member.elevation
+    return None
+
+
 __all__ = [
     "BlendermannCoefficients", "CONTAINER", "CYBERSHIP", "ConstantLoad", "Current", "HULLS", "HullGeometry",
-    "PLANAR", "PaperBDisturbance", "ProjectedAreaCoefficients", "SumOfLoads", "VesselFrame", "Waves", "Wind",
+    "PLANAR", "PaperBDisturbance", "ProjectedAreaCoefficients", "SumOfLoads", "VesselFrame", "Waves", "Wind", "sea_surface",
 ]
