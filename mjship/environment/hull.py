@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-#: Density of sea water [kg/m^3] (ITTC 7.5-02-01-03, 15 deg C, 35 g/kg salinity: 1026; 1025 is the usual round value).
+#: Density of sea water [kg/m^3] (the usual round value; Son & Nomoto's data and Fossen use it too).
 RHO_WATER = 1025.0
 #: Density of air [kg/m^3] (ISO 2533 standard atmosphere at sea level, 15 deg C).
 RHO_AIR = 1.225
