@@ -273,3 +273,53 @@ def test_rollout_renders_with_mjship_render():
         first, last = renderer.render(0.0, camera="top"), renderer.render(4.0, camera="top")
     assert first.shape == (120, 160, 3) and first.dtype == np.uint8
     assert np.abs(first.astype(int) - last).sum() > 0
+
+
+# ------------------------------------------------------------ environment loads (mjship.environment)
+class _Replay:
+    """A 'controller' that replays actions ``(n, nu)``, one per control period."""
+
+    def __init__(self, actions, period):
+        self.actions, self.period = np.asarray(actions, float), period
+
+    def reset(self):
+        pass
+
+    def __call__(self, t, state, reference):
+        return self.actions[int(round(t / self.period))]
+
+
+def test_suite_matches_mjship_simulate_under_current_and_load():
+    """Same plant, actions, current and load: suite episode == mjship.simulate.simulate()."""
+    from mjship.disturbances import SumOfLoads
+    from mjship.environment import Current
+    from mjship.simulate import simulate
+    def load():
+        return SumOfLoads([Current(speed=0.05, direction=1.0), ConstantLoad([0.05, 0.0, 0.01])])
+    env = suite.load("cybership", "track_circle", task_kwargs={"time_limit": 10.0, "random": 2, "load": load()})
+    env.reset()
+    q0, nu0 = env.physics.q(), env.physics.nu()
+    actions = _actions(100)
+    states = [env.physics.state_vector()]
+    for a in actions:
+        env.step(a)
+        states.append(env.physics.state_vector())
+    plant = Plant(model_path("cybership/scene.xml"), PlanarShip(PAPER_B), timestep=env.physics.timestep())
+    log = simulate(plant, _Replay(actions, 0.1), None, duration=10.0, control_period=0.1, q0=q0, nu0=nu0,
+                   load=load())
+    np.testing.assert_allclose(np.array(states), log.state, rtol=0, atol=1e-9)
+
+
+def test_unpowered_cybership_drifts_with_the_current():
+    """No thrust in a current: the hull's velocity over ground tends to the current's (Fossen ch. 10)."""
+    from mjship.environment import Current
+    speed, direction = 0.05, 2.0
+    env = suite.load("cybership", "station_keep", task_kwargs={
+        "time_limit": 400.0, "random": 0, "load": Current(speed=speed, direction=direction)})
+    ts = env.reset()
+    while not ts.last():
+        ts = env.step([0.0, 0.0])
+    q, nu = env.physics.q(), env.physics.nu()
+    ground = PlanarShip(PAPER_B).qvel_from_nu(q, nu)[:2]
+    # slowest mode m22 / d22 = 35 s (paper B): after 400 s the transient is e^-11
+    np.testing.assert_allclose(ground, speed * np.array([math.cos(direction), math.sin(direction)]), atol=1e-5)

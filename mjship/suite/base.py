@@ -118,21 +118,11 @@ class VesselPhysics(dm_mujoco.Physics):
         MuJoCo instability warning (``mjWARN_BADQACC`` and the like).
         """
         m, d, vessel, load = self.model.ptr, self.data.ptr, self.vessel, self._load
-        needs_state = load is not None and getattr(load, "needs_state", True)
-        # A load that also describes an ocean current (``has_current``, ``load.current(t, q)``
-        # [m/s], world frame) hands it to the vessel, which applies it through the relative
-        # velocity, as mjship.simulate does.
-        has_current = load is not None and getattr(load, "has_current", False)
         with self.check_invalid_state():
             for _ in range(nstep):
-                if load is None:
-                    vessel.apply_loads(None)
-                else:
-                    tau_env = load(d.time, vessel.q, vessel.nu) if needs_state else load(d.time, None, None)
-                    if has_current:
-                        vessel.apply_loads(tau_env, load.current(d.time, vessel.q))
-                    else:
-                        vessel.apply_loads(tau_env)
+                # The load (and an ocean current, ``load.has_current``, which the hull model
+                # applies through the relative velocity) at this sub-step's time and state.
+                vessel.apply_environment(load)
                 mujoco.mj_step(m, d)
             check_warnings(d, time=d.time)
             if self.legacy_step:  # dm_control's convention: position/velocity fields up to date
