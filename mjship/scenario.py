@@ -403,6 +403,7 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
 #: Modules that add vessel, controller, reference or disturbance types to the
 #: registries above when imported (one per line).
 PLUGIN_MODULES: list[str] = [
+    "mjship.paper_a",
 ]
 
 
