@@ -190,18 +190,21 @@ def design_check(A, b, controller, *, state_names=SHIP_STATES, warn: bool = True
 
 # ------------------------------------------------------------ simulation
 def simulate_linear(A, b, controller, reference, *, duration: float, period: float, x0=None,
-                    state_names=SHIP_STATES, rudder=None):
+                    state_names=SHIP_STATES, rudder=None, substeps: int = 1):
     """Exact zero-order-hold simulation of ``controller`` on ``x_dot = A x + b delta``.
 
-    The command is held over each ``period`` and the plant advanced by
-    ``x+ = Phi x + Gamma delta`` (``Phi = e^{A Ts}``).  ``rudder(demand, delta) ->
-    delta`` optionally models a steering machine per period.  Returns ``t (n+1,)``,
-    ``x (n+1, 5)``, the demand ``(n+1,)`` and the applied rudder ``(n+1,)``.
+    The controller is called every ``period``; the plant advances exactly,
+    ``x+ = Phi x + Gamma delta`` (``Phi = e^{A h}``), over ``substeps`` steps of
+    ``h = period / substeps`` with the rudder held over each.  Without ``rudder`` the
+    rudder is at the demand; otherwise ``rudder(demand, delta, h) -> delta`` steps a
+    steering machine after each substep (the hull sees the rudder at the step's start).
+    Returns ``t (n+1,)``, ``x (n+1, 5)``, the demand and the rudder at the samples ``(n+1,)``.
     """
     A, b = np.asarray(A, float), np.asarray(b, float)
     n = int(round(duration / period))
     ns = len(b)
-    M = scipy.linalg.expm(np.block([[A, b[:, None]], [np.zeros((1, ns + 1))]]) * period)
+    h = period / substeps
+    M = scipy.linalg.expm(np.block([[A, b[:, None]], [np.zeros((1, ns + 1))]]) * h)
     Phi, Gamma = M[:ns, :ns], M[:ns, ns]
     idx = [state_names.index(s) for s in SHIP_STATES]
     t = np.arange(n + 1) * period
@@ -209,16 +212,37 @@ def simulate_linear(A, b, controller, reference, *, duration: float, period: flo
     x[0] = 0.0 if x0 is None else x0
     demand, applied = np.zeros(n + 1), np.zeros(n + 1)
     controller.reset()
-    delta = 0.0
+    delta, xi = 0.0, x[0].copy()
+    state = np.zeros(len(state_names))
     for i in range(n):
-        state = np.zeros(len(state_names))
-        state[idx] = x[i]
+        state[idx] = xi
         demand[i] = float(controller(t[i], state, reference)[0])
-        delta = demand[i] if rudder is None else rudder(demand[i], delta)
+        if rudder is None:
+            delta = demand[i]
         applied[i] = delta
-        x[i + 1] = Phi @ x[i] + Gamma * delta
+        for _ in range(substeps):
+            xi = Phi @ xi + Gamma * delta
+            if rudder is not None:
+                delta = rudder(demand[i], delta, h)
+        x[i + 1] = xi
     demand[-1], applied[-1] = demand[-2], applied[-2]
     return t, x, demand, applied
+
+
+def ideal_state(A, b, reference, t: float = 0.0, *, output: int = 4) -> np.ndarray:
+    """The forced open-loop state whose ``output`` follows the harmonic ``reference`` exactly.
+
+    Each phasor ``c`` at ``omega`` needs the rudder phasor ``c / G(j omega)``,
+    ``G = e_out (j omega I - A)^-1 b``; the state is ``(j omega I - A)^-1 b`` times it.
+    A constant offset is carried by the heading (a free integrator), shape ``(n,)``.
+    """
+    A, b = np.asarray(A, float), np.asarray(b, float)
+    x = np.zeros(len(b))
+    x[output] = reference.offset
+    for c, w in zip(reference.phasors, reference.omegas):
+        g = np.linalg.solve(1j * w * np.eye(len(b)) - A, b)
+        x += np.real(g * (c / g[output]) * np.exp(1j * w * t))
+    return x
 
 
 def fit_poles(x: np.ndarray, h: float) -> np.ndarray:

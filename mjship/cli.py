@@ -17,7 +17,7 @@ from mjship.schema import ScenarioError
 from mjship.vessel import SimulationError
 
 #: Modules that add sub-commands (each has ``register(subparsers)``).
-COMMAND_MODULES = ["mjship.commands", "mjship.manoeuvre_command"]
+COMMAND_MODULES = ["mjship.commands", "mjship.manoeuvre_command", "mjship.report_paper_a"]
 
 
 class UsageError(ValueError):

@@ -56,25 +56,30 @@ class HeadingRun:
         return float(np.max(np.abs(self.demand[self.late(fraction)])))
 
 
-def zoh_servo(name: str, dt: float):
-    """The steering machine stepped once per control period (explicit Euler), or None."""
+def zoh_servo(name: str):
+    """The steering machine as an explicit-Euler step ``(demand, delta, h) -> delta``, or None."""
     spec = SERVOS[name]
     if spec is None:
         return None
     dmax, rmax, tc = math.radians(spec[0]), math.radians(spec[1]), spec[2]
 
-    def step(demand, delta):
+    def step(demand, delta, h):
         c = min(max(demand, -dmax), dmax)
-        return delta + dt * min(max((c - delta) / tc, -rmax), rmax)
+        return delta + h * min(max((c - delta) / tc, -rmax), rmax)
     return step
 
 
 def linear_zoh(model: str, controller, reference: HarmonicSignal, *, servo: str, duration: float,
-               period: float, label: str) -> HeadingRun:
-    """Exact ZOH run on paper A's model (paper frame, state ``[v, r, p, phi, psi]``)."""
+               period: float, label: str, servo_step: float = 0.005, x0=None) -> HeadingRun:
+    """Exact ZOH run on paper A's model (paper frame, state ``[v, r, p, phi, psi]``).
+
+    The steering machine is stepped every ``servo_step`` [s] (at most) within a period.
+    """
     A, b = MODELS[model]
+    servo_fn = zoh_servo(servo)
+    sub = 1 if servo_fn is None else max(1, int(round(period / servo_step)))
     t, x, demand, rudder = simulate_linear(A, b, controller, reference, duration=duration, period=period,
-                                           rudder=zoh_servo(servo, period))
+                                           rudder=servo_fn, substeps=sub, x0=x0)
     return HeadingRun(label, "exact ZOH (scipy)", t, x[:, 4], reference(t), x[:, 2], x[:, 3], demand, rudder)
 
 

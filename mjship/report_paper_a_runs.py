@@ -10,10 +10,13 @@ import numpy as np
 
 from controllers.tytus import cosine_heading
 from mjship import paper_a_runs as runs
+from mjship.analysis import ideal_state
 from mjship.linear_models import MODELS
 
 FIG7 = cosine_heading()
 SCALED = cosine_heading(omega=0.05)
+#: A heading error below this [rad] (5 % of the references' 0.2 rad swing) counts as tracked.
+TRACKED = 0.01
 ROUTE = [[0.0, 0.0], [3000.0, 0.0], [5000.0, 2000.0], [5000.0, 5000.0], [2500.0, 7000.0]]
 
 
@@ -67,26 +70,45 @@ def closed_loop_sections(out: Path, lines: list, summary: dict, design: dict, *,
               "![limits](fig7_limits.png)", ""]
     summary["fig7_limited"] = {r.label: r.max_error() for r in limited}
 
-    lines += ["## 5. Time-scaled reference psi_o = -0.1 cos(0.05 t) + 0.1", ""]
+    lines += ["## 5. Time-scaled reference psi_o = -0.1 cos(0.05 t) + 0.1", "",
+              "Rudder servo `delta_dot = clamp((sat(delta_c) - delta) / 1 s, +-rate)`, 35 deg. Control period 0.05 s.", ""]
     ts = 300.0 if quick else 600.0
     scaled = [_linear("A1", runs.chain(k=k, period=0.05), SCALED, s, ts, 0.05, f"A1 k={k:g} {s}", mujoco_runs,
                       summary)
-              for k, s in ((1000.0, "paper_a_4.6"), (1000.0, "paper_a_2.3"), (100.0, "paper_a_2.3"))]
-    heading_figure(out / "scaled.png", scaled, "Time-scaled reference (0.05 rad/s) with steering limits")
+              for k, s in ((1000.0, "paper_a_4.6"), (1000.0, "paper_a_2.3"), (100.0, "paper_a_2.3"),
+                           (100.0, "paper_a_4.6"))]
+    heading_figure(out / "scaled.png", scaled[:3], "Time-scaled reference (0.05 rad/s) with steering limits")
     for r in scaled:
-        lines.append(f"- {r.label}: late max |error| {r.max_error():.3g} rad, max rudder "
+        lines.append(f"- {r.label} ({r.engine}): late max |error| {r.max_error():.3g} rad, max rudder "
                      f"{math.degrees(np.max(np.abs(r.rudder[r.late()]))):.3g} deg")
-    lines += ["", "![scaled](scaled.png)", ""]
+    scan = {}
+    for servo in ("paper_a_2.3", "paper_a_4.6"):
+        for k in (30.0, 100.0, 300.0, 1000.0):
+            scan[servo, k] = runs.linear_zoh("A1", runs.chain(k=k, period=0.05), SCALED, servo=servo,
+                                             duration=ts, period=0.05, label="scan").max_error()
+    lines += ["", "Gain scan (exact ZOH, A1), late max |error| [rad]:", "",
+              "| k | 2.3 deg/s | 4.6 deg/s |", "|---|---|---|"]
+    lines += [f"| {k:g} | {scan['paper_a_2.3', k]:.3g} | {scan['paper_a_4.6', k]:.3g} |" for k in (30.0, 100.0, 300.0, 1000.0)]
+    ok_k = [k for k in (30.0, 100.0, 300.0, 1000.0) if scan["paper_a_2.3", k] < TRACKED and scan["paper_a_4.6", k] < TRACKED]
+    lines += ["", f"Tracked (< {TRACKED} rad) with both machines for k in {ok_k}: the rate limit bounds the gain "
+              "from above (Definition 1's k2): a high gain saturates the servo rate at the smallest error and the "
+              "loop falls into a rate-limited oscillation. ![scaled](scaled.png)", ""]
     summary["scaled"] = {r.label: r.max_error() for r in scaled}
+    summary["scaled_gain_scan"] = {f"{s} k={k:g}": v for (s, k), v in scan.items()}
 
-    lines += ["## 6. epsilon-accuracy: error against k (A1, Fig. 7 reference, no limits, exact ZOH 0.005 s)", ""]
+    lines += ["## 6. epsilon-accuracy: error against k (A1, Fig. 7 reference, no limits, exact ZOH 0.005 s)", "",
+              "Started on the ideal trajectory (the forced open-loop state that follows psi_o), so that the error "
+              "is the loop's own, not a start-up transient of the slow roll mode.", ""]
     sweep = {}
-    for k in (10.0, 100.0, 1000.0, 10000.0):
+    x_ideal = ideal_state(*MODELS["A1"], FIG7)
+    for k in (30.0, 100.0, 1000.0, 10000.0):
         r = runs.linear_zoh("A1", runs.chain(k=k, period=0.005), FIG7, servo="ideal", duration=t7, period=0.005,
-                            label=f"k={k:g}")
+                            label=f"k={k:g}", x0=x_ideal)
         sweep[k] = r.max_error()
         lines.append(f"- k = {k:g}: late max |error| {sweep[k]:.4g} rad, k x error {k * sweep[k]:.4g}")
     summary["k_sweep"] = {f"{k:g}": v for k, v in sweep.items()}
+    products = np.array([k * v for k, v in sweep.items() if k >= 100.0])
+    ratio_ok = bool(products.max() / products.min() < 1.5)
     lines.append("")
 
     lines += ["## 7. The paper's literal five-state, equal-weight loop (A1, k = 1000, no limits)", ""]
@@ -95,25 +117,30 @@ def closed_loop_sections(out: Path, lines: list, summary: dict, design: dict, *,
     phys = runs.linear_zoh("A1", runs.five_state("A1", physical=True, period=0.005), FIG7, servo="ideal",
                            duration=300.0 if quick else 1500.0, period=0.005, label="physical")
     tc, tp = runs.divergence_time(canon), runs.divergence_time(phys)
-    lines += [f"- canonical states: |error| > 1 rad at t = {tc} s (poles 0.309 +- 0.951j)",
-              f"- physical states: |error| > 1 rad at t = {tp} s (pole +0.0047 1/s); max |error| over the run "
-              f"{float(np.max(np.abs(phys.error))):.3g} rad", ""]
+
+    def when(t, run):
+        return f"t = {t:.3g} s" if t is not None else f"not within the {run.t[-1]:.0f} s run"
+    phys_err = np.abs(phys.psi_o - phys.psi)
+    lines += [f"- canonical states: |error| > 1 rad at {when(tc, canon)} (poles 0.309 +- 0.951j)",
+              f"- physical states: |error| > 1 rad at {when(tp, phys)} (pole +0.0047 1/s); max |error| "
+              f"{float(phys_err[: len(phys_err) // 3].max()):.3g} rad in the first third, "
+              f"{float(phys_err[-len(phys_err) // 3:].max()):.3g} rad in the last", ""]
     summary["five_state"] = {"canonical_divergence_s": tc, "physical_divergence_s": tp}
 
     lines += ["## 8. Robustness: the A1-designed chain on A2", ""]
     on_a2 = _linear("A2", runs.chain(), FIG7, "ideal", t7, 0.01, "A2 chain (designed on A1)", mujoco_runs, summary)
-    on_a2_scaled = _linear("A2", runs.chain(period=0.05), SCALED, "paper_a_4.6", ts, 0.05, "A2 scaled 4.6",
-                           mujoco_runs, summary)
+    on_a2_scaled = _linear("A2", runs.chain(k=100.0, period=0.05), SCALED, "paper_a_2.3", ts, 0.05,
+                           "A2 k=100 scaled 2.3", mujoco_runs, summary)
     heading_figure(out / "a2.png", [fig7, on_a2], "A1-designed chain on A1 and A2 (Fig. 7 reference, no limits)")
     den1, den2 = np.poly(MODELS["A1"][0]), np.poly(MODELS["A2"][0])
     change = float(np.max(np.abs(den2[1:5] - den1[1:5]) / np.abs(den1[1:5])))
     lines += [f"Denominator coefficients of (20) change by up to {100 * change:.0f} % from A1 to A2. Late max "
-              f"|error|: A1 {e7:.4g}, A2 {on_a2.max_error():.4g} rad (no limits); time-scaled with 4.6 deg/s: "
-              f"A1 {scaled[0].max_error():.3g}, A2 {on_a2_scaled.max_error():.3g} rad. ![a2](a2.png)", ""]
+              f"|error|: A1 {e7:.4g}, A2 {on_a2.max_error():.4g} rad (no limits); time-scaled, k = 100, 2.3 deg/s: "
+              f"A1 {scaled[2].max_error():.3g}, A2 {on_a2_scaled.max_error():.3g} rad. ![a2](a2.png)", ""]
     summary["a2"] = {"fig7": on_a2.max_error(), "scaled": on_a2_scaled.max_error(), "den_change": change}
 
     nonlinear = mjr.nonlinear_sections(out, lines, summary, quick=quick, heading_figure=heading_figure,
-                                       route=ROUTE)
+                                       route=ROUTE, tracked_below=TRACKED)
 
     # ------------------------------------------------------------ claims
     ev1 = np.linalg.eigvals(MODELS["A1"][0])
@@ -130,20 +157,23 @@ def closed_loop_sections(out: Path, lines: list, summary: dict, design: dict, *,
     chain_chk = design["A1", "chain delta->r->psi, lambda=1"]
     _claim(summary, claims, "Theorems 2-3: the Fig. 2/6 system (all states, equal weights) controls (1) or (2) with "
            "epsilon-accuracy", "does not hold", f"closed loop unstable: max Re pole {canon_chk.max_real_pole:+.4f} "
-           f"(canonical), {phys_chk.max_real_pole:+.4f} (physical); divergence at t = {tc} s / {tp} s")
+           f"(canonical), {phys_chk.max_real_pole:+.4f} (physical); |error| > 1 rad at {when(tc, canon)} / "
+           f"{when(tp, phys)}")
     _claim(summary, claims, "Tytus feedback tracks with high precision for high gain (chain form)",
-           "holds (stable chain)", f"poles max Re {chain_chk.max_real_pole:+.4f}; error x k = "
-           + ", ".join(f"{k * v:.3g}" for k, v in sweep.items()) + " for k = 10..1e4 (error ~ 1/k)")
+           "holds (stable chain)" if ratio_ok else "holds only for some k",
+           f"poles max Re {chain_chk.max_real_pole:+.4f}; k x error = "
+           + ", ".join(f"{k * v:.3g}" for k, v in sweep.items()) + " for k = " + ", ".join(f"{k:g}" for k in sweep))
     _claim(summary, claims, "Fig. 7: psi_o = -0.1 cos t + 0.1 tracked at k = 1000 (linear model)",
            "holds only without steering-machine limits", f"late max error {e7:.3g} rad with a rudder demand of "
            f"{d7:.3g} rad ({math.degrees(d7):.0f} deg)")
     _claim(summary, claims, "Eq. (3) limits define the admissible references", "holds: Fig. 7's reference is not "
            "admissible", f"with 35 deg, 2.3/4.6 deg/s the error is {limited[0].max_error():.3g}/"
            f"{limited[1].max_error():.3g} rad (the swing is 0.2 rad)")
-    _claim(summary, claims, "A time-scaled reference is trackable within the limits", "holds only when the "
-           "rate limit (4.6 deg/s) or a lower k (100) leaves the high-gain loop stable",
-           f"k=1000, 4.6 deg/s: {scaled[0].max_error():.3g} rad; k=1000, 2.3 deg/s: {scaled[1].max_error():.3g} "
-           f"rad (rate-limit oscillation); k=100, 2.3 deg/s: {scaled[2].max_error():.3g} rad")
+    _claim(summary, claims, "A time-scaled reference is trackable within the limits",
+           "holds only when k is low enough for the rate limit" if ok_k else "does not hold",
+           f"0.05 rad/s: k=100 {scan['paper_a_2.3', 100.0]:.3g} / {scan['paper_a_4.6', 100.0]:.3g} rad "
+           f"(2.3 / 4.6 deg/s), k=1000 {scan['paper_a_2.3', 1000.0]:.3g} / {scan['paper_a_4.6', 1000.0]:.3g} rad; "
+           f"k tracked with both: {ok_k}")
     _claim(summary, claims, "Not sensitive to large changes of the denominator of (20) (A1 design on A2)",
            "holds for the chain", f"A2 error {on_a2.max_error():.3g} rad vs A1 {e7:.3g} rad; denominator "
            f"coefficients change up to {100 * change:.0f} %")

@@ -1,0 +1,136 @@
+"""Paper A's runs on the MuJoCo rudder plants (the container helper's ``linear`` and ``container``).
+
+The linear plant is paper A's model in mjship's frame (z up, ``psi``
+counter-clockwise): ``psi`` obeys the same loop as in the paper's frame, while
+``p`` and ``delta`` change sign (:mod:`mjship.container`).  Positive rudder turns
+both plants clockwise, so the chain's rudder sign is -1 on each.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from controllers.los import Route
+from mjship import paper_a_runs as runs
+from mjship.scenario import VESSELS
+
+#: Physics timesteps of the report's MuJoCo runs [s]; they divide every control period used.
+TIMESTEP = 0.005
+SHIP_TIMESTEP = 0.01
+
+
+def linear_available() -> bool:
+    return "linear" in VESSELS
+
+
+def container_available() -> bool:
+    return "container" in VESSELS
+
+
+def _steering(servo: str) -> dict:
+    return {"steering": servo}
+
+
+def linear_run(model, ctrl, ref, servo, duration, period, label):
+    """The chain ``ctrl`` (its ``k`` and ``lambda``) on the MuJoCo linear plant ``model``."""
+    if not ctrl.name.startswith("tytus-chain"):
+        return None
+    lam = float(ctrl.loops[1].weight)
+    log, _ = runs.scenario_run({"model": "linear", "system": model, **_steering(servo)},
+                               {"type": "tytus", "k": ctrl.k, "lam": lam},
+                               _heading_ref(ref), duration=duration, period=period,
+                               timestep=min(TIMESTEP, period), label=label)
+    return runs.heading_from_log(log, ref, label=label)
+
+
+def _heading_ref(ref) -> dict:
+    # psi_o = offset - a cos(w t): the HarmonicSignal made by cosine_heading()
+    return {"type": "heading_cosine", "amplitude_deg": math.degrees(-float(ref.phasors[0].real)),
+            "offset_deg": math.degrees(ref.offset), "omega": float(ref.omegas[0])}
+
+
+def nonlinear_sections(out, lines, summary, *, quick, heading_figure, route, tracked_below):
+    """Sections 9-10 (nonlinear ship); returns the claims ``(claim, verdict, number)``."""
+    if not container_available():
+        lines += ["## 9-10. Nonlinear ship", "", "**Pending**: the container ship plant is not registered.", ""]
+        return [("Nonlinear ship controlled with high precision", "pending", "container plant not available")]
+    claims = []
+    lines += ["## 9. The A1-designed chain on the nonlinear container ship (Son & Nomoto, 70 rpm)", "",
+              "Paper A's nonlinear Blanke & Jensen model is not public; this is the Son & Nomoto container ship "
+              "at ~7.3 m/s (paper A's A1 is at 12.5 m/s). The chain as designed on A1 (lambda = 1, rudder sign -1), "
+              "k = 1000 and 100, the time-scaled reference, three steering machines.", ""]
+    ts = 300.0 if quick else 600.0
+    results = {}
+    for servo in ("paper_a_4.6", "paper_a_2.3", "mss"):
+        for k in (1000.0, 100.0):
+            label = f"k={k:g} {servo}"
+            log, _ = runs.scenario_run({"model": "container", "steering": servo},
+                                       {"type": "tytus", "k": k}, _heading_ref(runs_scaled()),
+                                       duration=ts, period=0.05, timestep=SHIP_TIMESTEP, label=label)
+            results[label] = runs.heading_from_log(log, runs_scaled(), label=label)
+    chosen = [results["k=1000 paper_a_2.3"], results["k=100 paper_a_2.3"], results["k=100 mss"]]
+    heading_figure(out / "nonlinear.png", chosen, "Container ship, time-scaled reference (0.05 rad/s)")
+    for label, r in results.items():
+        heel = math.degrees(float(np.max(np.abs(r.phi[r.late()]))))
+        lines.append(f"- {label}: late max |error| {r.max_error():.3g} rad, max rudder "
+                     f"{math.degrees(float(np.max(np.abs(r.rudder[r.late()])))):.3g} deg, max heel {heel:.2g} deg")
+    lines += ["", "![nonlinear](nonlinear.png)", ""]
+    summary["nonlinear"] = {label: r.max_error() for label, r in results.items()}
+    tracked = [label for label, r in results.items() if r.max_error() < tracked_below]
+    failed = [label for label in results if label not in tracked]
+    verdict = ("holds" if not failed else f"holds only for {', '.join(tracked)}" if tracked else "does not hold")
+    claims.append(("Conclusions: the (A1-designed) system controls the nonlinear ship with high precision",
+                   verdict, ", ".join(f"{label}: {r.max_error():.3g} rad" for label, r in results.items())))
+
+    lines += ["## 10. Enclosure LOS track-keeping of the nonlinear ship", ""]
+    d = 800.0
+    tl = 900.0 if quick else 1800.0
+    waypoints = route
+    log, setup = runs.scenario_run({"model": "container", "steering": "paper_a_2.3"},
+                                   {"type": "los_tytus", "k": 100.0, "guidance": "enclosure", "distance": d,
+                                    "outside": "perpendicular"},
+                                   {"type": "route", "waypoints": waypoints}, duration=tl, period=0.1,
+                                   timestep=SHIP_TIMESTEP, initial={"y": -300.0, "psi_deg": 20.0},
+                                   label="los")
+    hist = np.array([(h[0], h[1], h[2], h[3]) for h in setup.controller.history])
+    xy = np.column_stack([log.column("x"), log.column("y")])
+    dist = Route(waypoints).distance(xy)
+    settled = log.t >= 300.0
+    lines += [f"Route {waypoints} [m], d = {d:g} m, start 300 m off the first leg heading 20 deg, 35 deg / 2.3 "
+              f"deg/s machine, k = 100. After 300 s: max distance to the route {dist[settled].max():.3g} m "
+              f"(RMS {np.sqrt(np.mean(dist[settled] ** 2)):.3g} m), legs reached {int(hist[:, 2].max()) + 1} of "
+              f"{len(waypoints) - 1}, fallback steps {int(hist[:, 3].sum())}. ![los](los.png)", ""]
+    _route_figure(out / "los.png", waypoints, xy, log.t, hist, dist)
+    summary["los"] = {"max_distance_after_300s": float(dist[settled].max()),
+                      "rms_distance_after_300s": float(np.sqrt(np.mean(dist[settled] ** 2))),
+                      "legs_reached": int(hist[:, 2].max()) + 1}
+    claims.append(("Section 5: enclosure LOS (constant d) gives psi_o for track-keeping",
+                   "holds (while the cross-track error < d)",
+                   f"max distance to route after 300 s {dist[settled].max():.3g} m with d = {d:g} m; "
+                   f"corners are cut by up to ~d"))
+    return claims
+
+
+def runs_scaled():
+    from mjship.report_paper_a_runs import SCALED
+    return SCALED
+
+
+def _route_figure(path, waypoints, xy, t, hist, dist):
+    import matplotlib.pyplot as plt
+    w = np.asarray(waypoints)
+    fig, ax = plt.subplots(1, 2, figsize=(11, 5), constrained_layout=True)
+    ax[0].plot(w[:, 0], w[:, 1], "k--o", label="route")
+    ax[0].plot(xy[:, 0], xy[:, 1], lw=1.4, label="ship")
+    ax[0].set(xlabel="x [m]", ylabel="y [m]", title="track")
+    ax[0].axis("equal")
+    ax[0].legend()
+    ax[1].plot(hist[:, 0], hist[:, 1], lw=1, label="cross-track error (current leg)")
+    ax[1].plot(t, dist, lw=1, label="distance to route")
+    ax[1].set(xlabel="t [s]", ylabel="[m]", title="errors")
+    ax[1].grid(alpha=0.3)
+    ax[1].legend()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
