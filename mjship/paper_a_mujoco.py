@@ -132,5 +132,5 @@ def _route_figure(path, waypoints, xy, t, hist, dist):
     ax[1].set(xlabel="t [s]", ylabel="[m]", title="errors")
     ax[1].grid(alpha=0.3)
     ax[1].legend()
-    fig.savefig(path, dpi=90)
+    fig.savefig(path, dpi=75)
     plt.close(fig)

@@ -17,7 +17,7 @@ import numpy as np
 from controllers.tytus import HarmonicSignal, paper_five_state, ship_chain
 from mjship.analysis import simulate_linear
 from mjship.linear_models import MODELS
-from mjship.scenario import VESSELS, Scenario
+from mjship.scenario import Scenario
 
 #: Paper A eq. (3): |delta| <= 35 deg, |delta_dot| <= 2.3 or 4.6 deg/s.  The servo's
 #: 1 s time constant is the spec's (../shared/spec/container_ship.md, "Actuators").
@@ -81,12 +81,6 @@ def linear_zoh(model: str, controller, reference: HarmonicSignal, *, servo: str,
     t, x, demand, rudder = simulate_linear(A, b, controller, reference, duration=duration, period=period,
                                            rudder=servo_fn, substeps=sub, x0=x0)
     return HeadingRun(label, "exact ZOH (scipy)", t, x[:, 4], reference(t), x[:, 2], x[:, 3], demand, rudder)
-
-
-def mujoco_available(kind: str) -> str | None:
-    """The registered vessel type for ``"linear"`` or ``"container"`` plants, if any."""
-    names = {"linear": ("linear_ship", "linear", "paper_a_linear"), "container": ("container", "container_ship")}
-    return next((n for n in names[kind] if n in VESSELS), None)
 
 
 def scenario_run(vessel: dict, controller: dict, reference: dict, *, duration: float, period: float,

@@ -18,17 +18,11 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from controllers.los import Route  # noqa: E402
-from controllers.tytus import cosine_heading  # noqa: E402
 from mjship import paper_a_runs as runs  # noqa: E402
 from mjship.analysis import (UnstableLoopWarning, controllability, design_check, eigenvalues,  # noqa: E402
                              eq20_check, transfer_functions, zpk)
 from mjship.linear_models import MODELS  # noqa: E402
 from mjship.output import atomic_directory, write_json  # noqa: E402
-
-FIG7 = cosine_heading()                # paper A Fig. 7: -0.1 cos t + 0.1 [rad]
-SCALED = cosine_heading(omega=0.05)    # the same, 20 times slower
-
 
 def heading_summary(setup, log):
     """``summary.json`` section of a heading or route run (paper A's metrics)."""
@@ -103,7 +97,7 @@ def _heading_figure(path: Path, runs_: list, title: str, *, rudder_deg: bool = T
         a.grid(alpha=0.3)
         a.legend(fontsize=7, loc="upper right")
     fig.suptitle(title)
-    fig.savefig(path, dpi=90)
+    fig.savefig(path, dpi=75)
     plt.close(fig)
 
 

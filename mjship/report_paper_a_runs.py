@@ -5,16 +5,15 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 from controllers.tytus import cosine_heading
 from mjship import paper_a_runs as runs
-from mjship.analysis import ideal_state
+from mjship.analysis import ideal_state, transfer_functions
 from mjship.linear_models import MODELS
 
-FIG7 = cosine_heading()
-SCALED = cosine_heading(omega=0.05)
+FIG7 = cosine_heading()                # paper A Fig. 7: -0.1 cos t + 0.1 [rad]
+SCALED = cosine_heading(omega=0.05)    # the same, 20 times slower
 #: A heading error below this [rad] (5 % of the references' 0.2 rad swing) counts as tracked.
 TRACKED = 0.01
 ROUTE = [[0.0, 0.0], [3000.0, 0.0], [5000.0, 2000.0], [5000.0, 5000.0], [2500.0, 7000.0]]
@@ -107,8 +106,12 @@ def closed_loop_sections(out: Path, lines: list, summary: dict, design: dict, *,
         sweep[k] = r.max_error()
         lines.append(f"- k = {k:g}: late max |error| {sweep[k]:.4g} rad, k x error {k * sweep[k]:.4g}")
     summary["k_sweep"] = {f"{k:g}": v for k, v in sweep.items()}
-    products = np.array([k * v for k, v in sweep.items() if k >= 100.0])
+    # the 1/k regime needs the fast closed-loop poles beyond the reference's 1 rad/s: k >= ~1000
+    products = np.array([k * v for k, v in sweep.items() if k >= 1000.0])
     ratio_ok = bool(products.max() / products.min() < 1.5)
+    lines += [f"k x error is constant ({products.min():.3g}..{products.max():.3g}) from k = 1000 on; below, the "
+              "fast closed-loop poles are slower than the 1 rad/s reference and the error is of the order of the "
+              "reference itself.", ""]
     lines.append("")
 
     lines += ["## 7. The paper's literal five-state, equal-weight loop (A1, k = 1000, no limits)", ""]
@@ -152,6 +155,11 @@ def closed_loop_sections(out: Path, lines: list, summary: dict, design: dict, *,
     _claim(summary, claims, "Eq. (20)/(21) are A1's transfer functions", "does not hold (rounding)",
            f"printed unstable pole {summary['eq20']['printed_unstable_pole']:.4f} vs "
            f"{summary['eq20']['full_unstable_pole']:.6f}; the heading integrator cancels")
+    num = np.asarray(transfer_functions(*MODELS["A1"], ("psi",))["psi"].num)
+    gen = num[1:] / num[0]
+    _claim(summary, claims, "Eq. (24): generator u''' = -0.06 u' - 0.02 u - 200 psi", "does not hold (rounded, "
+           "terms shifted)", f"from (A, b): u''' = -{gen[0]:.4f} u'' - {gen[1]:.4f} u' - {gen[2]:.5f} u "
+           f"{1 / num[0]:+.0f} psi")
     canon_chk = design["A1", "paper five-state, canonical u..u''''"]
     phys_chk = design["A1", "paper five-state, physical [v r p phi psi]"]
     chain_chk = design["A1", "chain delta->r->psi, lambda=1"]
@@ -159,8 +167,8 @@ def closed_loop_sections(out: Path, lines: list, summary: dict, design: dict, *,
            "epsilon-accuracy", "does not hold", f"closed loop unstable: max Re pole {canon_chk.max_real_pole:+.4f} "
            f"(canonical), {phys_chk.max_real_pole:+.4f} (physical); |error| > 1 rad at {when(tc, canon)} / "
            f"{when(tp, phys)}")
-    _claim(summary, claims, "Tytus feedback tracks with high precision for high gain (chain form)",
-           "holds (stable chain)" if ratio_ok else "holds only for some k",
+    _claim(summary, claims, "Definition 1 / Theorem 2: the error falls as 1/k for high gain (chain form)",
+           "holds for k >= 1000 (1 rad/s reference)" if ratio_ok else "does not hold",
            f"poles max Re {chain_chk.max_real_pole:+.4f}; k x error = "
            + ", ".join(f"{k * v:.3g}" for k, v in sweep.items()) + " for k = " + ", ".join(f"{k:g}" for k in sweep))
     _claim(summary, claims, "Fig. 7: psi_o = -0.1 cos t + 0.1 tracked at k = 1000 (linear model)",
