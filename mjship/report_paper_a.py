@@ -87,6 +87,11 @@ def _heading_figure(path: Path, runs_: list, title: str, *, rudder_deg: bool = T
         ax[2].plot(run.t, run.error, lw=1, label=run.label)
         line, = ax[3].plot(run.t, np.degrees(run.demand), lw=0.8, label=f"demand {run.label}")
         ax[3].plot(run.t, np.degrees(run.rudder), lw=1.2, ls="--", color=line.get_color(), label=f"rudder {run.label}")
+    rudder = max(float(np.max(np.abs(run.rudder))) for run in runs_)
+    demand = max(float(np.max(np.abs(run.demand))) for run in runs_)
+    if demand > 3 * rudder:  # show the rudder; the demand runs off the axis
+        ax[3].set_ylim(-2 * np.degrees(rudder), 2 * np.degrees(rudder))
+        ax[3].set_title(f"rudder demand clipped (it reaches {np.degrees(demand):.3g} deg)", fontsize=9)
     ax[0].plot(runs_[0].t, runs_[0].psi_o, "k:", lw=1.5, label="psi_o")
     ax[0].set_ylabel("heading [rad]")
     ax[1].set_ylabel("p [rad/s]")

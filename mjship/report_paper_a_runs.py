@@ -109,7 +109,7 @@ def closed_loop_sections(out: Path, lines: list, summary: dict, design: dict, *,
     # the 1/k regime needs the fast closed-loop poles beyond the reference's 1 rad/s: k >= ~1000
     products = np.array([k * v for k, v in sweep.items() if k >= 1000.0])
     ratio_ok = bool(products.max() / products.min() < 1.5)
-    lines += [f"k x error is constant ({products.min():.3g}..{products.max():.3g}) from k = 1000 on; below, the "
+    lines += ["", f"k x error is constant ({products.min():.3g}..{products.max():.3g}) from k = 1000 on; below, the "
               "fast closed-loop poles are slower than the 1 rad/s reference and the error is of the order of the "
               "reference itself.", ""]
     lines.append("")

@@ -56,3 +56,19 @@ def test_paper_a_scenario_errors_name_the_problem():
         load_scenario("eight").with_changes("controller", type="tytus", roots=None, integrators=None).build()
     with pytest.raises(ScenarioError, match="rudder_sign"):
         load_scenario("paper-a-fig7").with_changes("controller", rudder_sign=2.0)
+
+
+def test_cli_run_reports_the_heading_error_of_the_logged_states(tmp_path):
+    import json
+
+    from mjship.cli import main
+    from mjship.output import read_log_csv
+    out = tmp_path / "f7"
+    assert main(["run", "paper-a-fig7", "--out", str(out), "--set", "scenario.duration=6.0"]) == 0
+    heading = json.loads((out / "summary.json").read_text())["heading"]
+    cols = read_log_csv(out / "log.csv")
+    err = (0.1 - 0.1 * np.cos(cols["t"])) - cols["psi"]
+    assert heading["max_heading_error"] == pytest.approx(np.max(np.abs(err)), rel=1e-6)
+    assert heading["max_rudder_demand"] == pytest.approx(np.max(np.abs(cols["rudder_cmd"])), rel=1e-6)
+    assert main(["run", "paper-a-fig7", "--out", str(tmp_path / "bad"), "--set", "controller.k=-1.0"]) == 2
+    assert not (tmp_path / "bad").exists()

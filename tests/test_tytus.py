@@ -142,3 +142,29 @@ def test_tracking_error_falls_as_one_over_k():
         peaks.append(np.max(np.abs(ref(sol.t) - sol.y[PSI])))
     ratios = np.array(peaks[:-1]) / np.array(peaks[1:])
     assert np.all((ratios > 7) & (ratios < 13)), (peaks, ratios)
+
+
+@pytest.mark.parametrize("num, den, k, sign", [
+    ((1.0,), (1.0, 0.0), 50.0, 1.0),              # integrator: inf = 1/k at s -> infinity
+    ((1.0, 2.0), (1.0, 0.5, 4.0), 3.0, 1.0),      # lightly damped stable stage
+    ((-0.005, -3.18e-4), (1.0, 0.25, 0.03), 1000.0, -1.0),
+])
+def test_theorem2_infimum_against_a_brute_force_search(num, den, k, sign):
+    from controllers.tytus import Rational
+    from mjship.analysis import theorem2_infimum
+    P = Rational(num, den)
+    re = np.concatenate([[0.0], np.geomspace(1e-4, 1e3, 120)])
+    im = np.concatenate([-np.geomspace(1e3, 1e-4, 150), [0.0], np.geomspace(1e-4, 1e3, 150)])
+    s = re[:, None] + 1j * im[None, :]
+    s = s[s != 0]  # the integrator's pole
+    brute = np.min(np.abs(1.0 / k + sign * P(s)))
+    value = theorem2_infimum(P, k, sign)
+    assert value <= brute * (1 + 1e-9)
+    assert value == pytest.approx(brute, rel=0.02)
+
+
+def test_theorem2_infimum_is_zero_when_the_stage_loop_has_a_right_half_plane_root():
+    from controllers.tytus import Rational
+    from mjship.analysis import theorem2_infimum
+    # 1/2 - 1/(s + 1) vanishes at s = 1
+    assert theorem2_infimum(Rational((1.0,), (1.0, 1.0)), 2.0, -1.0) == 0.0
