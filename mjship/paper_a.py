@@ -31,8 +31,8 @@ from mjship import linear_models
 from mjship.scenario import CONTROLLERS, REFERENCES, Registered
 from mjship.schema import Field, ScenarioError, positive
 
-#: The container helper's rudder convention on every mjship rudder ship: positive
-#: delta turns clockwise (r < 0), like paper A's b_r < 0.
+#: Rudder sign when a vessel declares no ``yaw_sign``: paper A's b_r < 0 (positive
+#: delta turns clockwise, r < 0), as on mjship's rudder ships.
 DEFAULT_RUDDER_SIGN = -1.0
 #: Son & Nomoto's operating point shaft speed [rpm] (spec "Actuators": u = 7 m/s, n = 70 rpm).
 DEFAULT_SHAFT_RPM = 70.0
@@ -109,7 +109,8 @@ def _tytus(c: dict, ctx: dict):
     common = {"k": c["k"], "period": ctx["period"], "state_names": dyn.state_names}
     try:
         if c["form"] == "chain":
-            return ship_chain(lam=c["lam"], rudder_sign=c["rudder_sign"], roll_weight=c["roll_weight"],
+            sign = c["rudder_sign"] if c["rudder_sign"] is not None else getattr(dyn, "yaw_sign", DEFAULT_RUDDER_SIGN)
+            return ship_chain(lam=c["lam"], rudder_sign=sign, roll_weight=c["roll_weight"],
                               extra_command=_extra_command(c, dyn), **common)
         A, b = _plant_frame_model(c["design"], plant)
         if len(dyn.actuators) > 1:
@@ -124,8 +125,8 @@ TYTUS_FIELDS = {
     "form": Field("str", "chain", choices=("chain", "paper_canonical", "paper_physical")),
     "k": positive("high gain k (paper A: 1000)", 1000.0),
     "lam": positive("weight of the heading error in the chain", 1.0),
-    "rudder_sign": Field("float", DEFAULT_RUDDER_SIGN, lambda v: v in (-1.0, 1.0), "must be +1 or -1",
-                         doc="sign of the rudder's high-frequency yaw-rate gain"),
+    "rudder_sign": Field("float", None, lambda v: v in (-1.0, 1.0), "must be +1 or -1",
+                         doc="sign of the rudder's high-frequency yaw-rate gain (default: the vessel's yaw_sign)"),
     "roll_weight": Field("float", 0.0, doc="weight of the p_o = 0 roll-rate term (0: none)"),
     "design": Field("str", "A1", choices=tuple(linear_models.MODELS), doc="model of the five-state forms"),
     "shaft_rpm": positive("constant shaft-speed command [rpm] for ships with a propeller", DEFAULT_SHAFT_RPM),
