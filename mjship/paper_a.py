@@ -25,11 +25,12 @@ import math
 
 import numpy as np
 
-from controllers.los import EnclosureLOS, GuidedAutopilot, LookaheadLOS, Route
+from controllers.los import EnclosureLOS, GuidanceError, GuidedAutopilot, LookaheadLOS, Route
 from controllers.tytus import HarmonicSignal, paper_five_state, ship_chain
 from mjship import linear_models
 from mjship.scenario import CONTROLLERS, REFERENCES, Registered
 from mjship.schema import Field, ScenarioError, positive
+from mjship.vessel import SimulationError
 
 #: Rudder sign when a vessel declares no ``yaw_sign``: paper A's b_r < 0 (positive
 #: delta turns clockwise, r < 0), as on mjship's rudder ships.
@@ -133,6 +134,16 @@ TYTUS_FIELDS = {
 }
 
 
+class ScenarioGuidedAutopilot(GuidedAutopilot):
+    """:class:`GuidedAutopilot` whose guidance failure ends a run as a :class:`SimulationError`."""
+
+    def __call__(self, t, state, reference=None):
+        try:
+            return super().__call__(t, state, reference)
+        except GuidanceError as err:
+            raise SimulationError(f"guidance failed at t = {t:.6g} s: {err}") from None
+
+
 def _los_tytus(c: dict, ctx: dict):
     route = ctx["reference"]
     if not isinstance(route, Route):
@@ -145,8 +156,8 @@ def _los_tytus(c: dict, ctx: dict):
                                     switch_distance=c["switch_distance"])
         else:
             guidance = LookaheadLOS(route, lookahead=c["distance"], switch_distance=c["switch_distance"])
-        return GuidedAutopilot(guidance, autopilot, state_names=ctx["plant"].dynamics.state_names,
-                               name=f"{c['guidance']}-LOS + tytus")
+        return ScenarioGuidedAutopilot(guidance, autopilot, state_names=ctx["plant"].dynamics.state_names,
+                                       name=f"{c['guidance']}-LOS + tytus")
     except ValueError as err:
         raise ScenarioError(f"[controller]: {err}") from None
 

@@ -72,3 +72,12 @@ def test_cli_run_reports_the_heading_error_of_the_logged_states(tmp_path):
     assert heading["max_rudder_demand"] == pytest.approx(np.max(np.abs(cols["rudder_cmd"])), rel=1e-6)
     assert main(["run", "paper-a-fig7", "--out", str(tmp_path / "bad"), "--set", "controller.k=-1.0"]) == 2
     assert not (tmp_path / "bad").exists()
+
+
+def test_enclosure_guidance_without_a_solution_ends_the_run_cleanly(tmp_path, capsys):
+    from mjship.cli import main
+    out = tmp_path / "los"
+    code = main(["run", "paper-a-los-route", "--out", str(out), "--set", "scenario.duration=10.0",
+                 "--set", "controller.distance=100.0", "--set", 'controller.outside="error"'])
+    assert code == 3 and not out.exists()
+    assert "farther than the enclosure radius d = 100 m" in capsys.readouterr().err
