@@ -84,32 +84,43 @@ def nonlinear_sections(out, lines, summary, *, quick, heading_figure, route, tra
     claims.append(("Conclusions: the (A1-designed) system controls the nonlinear ship with high precision",
                    verdict, ", ".join(f"{label}: {r.max_error():.3g} rad" for label, r in results.items())))
 
-    lines += ["## 10. Enclosure LOS track-keeping of the nonlinear ship", ""]
+    lines += ["## 10. LOS track-keeping of the nonlinear ship", ""]
     d = 800.0
     tl = 900.0 if quick else 1800.0
-    waypoints = route
-    log, setup = runs.scenario_run({"model": "container", "steering": "paper_a_2.3"},
-                                   {"type": "los_tytus", "k": 100.0, "guidance": "enclosure", "distance": d,
-                                    "outside": "perpendicular"},
-                                   {"type": "route", "waypoints": waypoints}, duration=tl, period=0.1,
-                                   timestep=SHIP_TIMESTEP, initial={"y": -300.0, "psi_deg": 20.0},
-                                   label="los")
-    hist = np.array([(h[0], h[1], h[2], h[3]) for h in setup.controller.history])
-    xy = np.column_stack([log.column("x"), log.column("y")])
-    dist = Route(waypoints).distance(xy)
-    settled = log.t >= 300.0
-    lines += [f"Route {waypoints} [m], d = {d:g} m, start 300 m off the first leg heading 20 deg, 35 deg / 2.3 "
-              f"deg/s machine, k = 100. After 300 s: max distance to the route {dist[settled].max():.3g} m "
-              f"(RMS {np.sqrt(np.mean(dist[settled] ** 2)):.3g} m), legs reached {int(hist[:, 2].max()) + 1} of "
-              f"{len(waypoints) - 1}, fallback steps {int(hist[:, 3].sum())}. ![los](los.png)", ""]
-    _route_figure(out / "los.png", waypoints, xy, log.t, hist, dist)
-    summary["los"] = {"max_distance_after_300s": float(dist[settled].max()),
-                      "rms_distance_after_300s": float(np.sqrt(np.mean(dist[settled] ** 2))),
-                      "legs_reached": int(hist[:, 2].max()) + 1}
+    guided = {}
+    for law, start in (("enclosure", -300.0), ("lookahead", -300.0), ("enclosure", -1500.0)):
+        log, setup = runs.scenario_run({"model": "container", "steering": "paper_a_2.3"},
+                                       {"type": "los_tytus", "k": 100.0, "guidance": law, "distance": d,
+                                        "outside": "perpendicular"},
+                                       {"type": "route", "waypoints": route}, duration=tl, period=0.1,
+                                       timestep=SHIP_TIMESTEP, initial={"y": start, "psi_deg": 20.0},
+                                       label=f"los {law}")
+        hist = np.array([h[:4] for h in setup.controller.history], float)
+        xy = np.column_stack([log.column("x"), log.column("y")])
+        guided[law, start] = (log.t, xy, hist, Route(route).distance(xy))
+    lines += [f"Route {route} [m], d = Delta = {d:g} m, 35 deg / 2.3 deg/s machine, Tytus chain k = 100, "
+              "start heading 20 deg. Distances to the route after 300 s:", ""]
+    stats = {}
+    for (law, start), (t, xy, hist, dist) in guided.items():
+        settled = t >= 300.0
+        fallback = hist[:, 3] > 0
+        inside = float(hist[np.argmax(~fallback), 0]) if fallback.any() and (~fallback).any() else None
+        stats[law, start] = {"max": float(dist[settled].max()), "rms": float(np.sqrt(np.mean(dist[settled] ** 2))),
+                             "legs": int(hist[:, 2].max()) + 1, "fallback_steps": int(fallback.sum()),
+                             "inside_d_at": inside}
+        st = stats[law, start]
+        lines.append(f"- {law}, start {-start:g} m off: max {st['max']:.3g} m, RMS {st['rms']:.3g} m, legs "
+                     f"reached {st['legs']} of {len(route) - 1}, fallback steps {st['fallback_steps']}"
+                     + (f" (within d from t = {inside:.0f} s)" if inside is not None else ""))
+    lines += ["", "![los](los.png)", ""]
+    _route_figure(out / "los.png", route, guided)
+    summary["los"] = {f"{law} start {-start:g} m": st for (law, start), st in stats.items()}
+    enc, far = stats["enclosure", -300.0], stats["enclosure", -1500.0]
     claims.append(("Section 5: enclosure LOS (constant d) gives psi_o for track-keeping",
-                   "holds (while the cross-track error < d)",
-                   f"max distance to route after 300 s {dist[settled].max():.3g} m with d = {d:g} m; "
-                   f"corners are cut by up to ~d"))
+                   "holds; beyond d it needs a fallback" if far["fallback_steps"] else "holds",
+                   f"max / RMS distance after 300 s {enc['max']:.3g} / {enc['rms']:.3g} m (d = {d:g} m; corners cut); "
+                   f"lookahead {stats['lookahead', -300.0]['max']:.3g} / {stats['lookahead', -300.0]['rms']:.3g} m; "
+                   f"from 1500 m off no intersection for {far['fallback_steps']} steps (perpendicular fallback)"))
     return claims
 
 
@@ -118,19 +129,20 @@ def runs_scaled():
     return SCALED
 
 
-def _route_figure(path, waypoints, xy, t, hist, dist):
+def _route_figure(path, waypoints, guided):
     import matplotlib.pyplot as plt
     w = np.asarray(waypoints)
     fig, ax = plt.subplots(1, 2, figsize=(11, 5), constrained_layout=True)
     ax[0].plot(w[:, 0], w[:, 1], "k--o", label="route")
-    ax[0].plot(xy[:, 0], xy[:, 1], lw=1.4, label="ship")
+    for (law, start), (t, xy, hist, dist) in guided.items():
+        label = f"{law}, {-start:g} m off"
+        ax[0].plot(xy[:, 0], xy[:, 1], lw=1.2, label=label)
+        ax[1].plot(t, dist, lw=1, label=label)
     ax[0].set(xlabel="x [m]", ylabel="y [m]", title="track")
     ax[0].axis("equal")
-    ax[0].legend()
-    ax[1].plot(hist[:, 0], hist[:, 1], lw=1, label="cross-track error (current leg)")
-    ax[1].plot(t, dist, lw=1, label="distance to route")
-    ax[1].set(xlabel="t [s]", ylabel="[m]", title="errors")
+    ax[0].legend(fontsize=8)
+    ax[1].set(xlabel="t [s]", ylabel="distance to route [m]", title="track error")
     ax[1].grid(alpha=0.3)
-    ax[1].legend()
+    ax[1].legend(fontsize=8)
     fig.savefig(path, dpi=75)
     plt.close(fig)
