@@ -21,7 +21,8 @@ ROUTE = [[0.0, 0.0], [3000.0, 0.0], [5000.0, 2000.0], [5000.0, 5000.0], [2500.0,
 
 def _claim(summary, lines_claims, claim, verdict, number):
     summary["claims"].append({"claim": claim, "verdict": verdict, "number": number})
-    lines_claims.append(f"| {claim} | **{verdict}** | {number} |")
+    cells = [str(c).replace("|", "\\|") for c in (claim, verdict, number)]  # pipes would split the cell
+    lines_claims.append(f"| {cells[0]} | **{cells[1]}** | {cells[2]} |")
 
 
 def _linear(model, ctrl, ref, servo, duration, period, label, mujoco_runs, summary):
