@@ -405,6 +405,7 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
 PLUGIN_MODULES: list[str] = [
     "mjship.environment.plugin",
     "mjship.container_scenarios",
+    "mjship.paper_a",
 ]
 
 
