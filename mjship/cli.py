@@ -17,7 +17,7 @@ from mjship.schema import ScenarioError
 from mjship.vessel import SimulationError
 
 #: Modules that add sub-commands (each has ``register(subparsers)``).
-COMMAND_MODULES = ["mjship.commands"]
+COMMAND_MODULES = ["mjship.commands", "mjship.mc_command"]
 
 
 class UsageError(ValueError):

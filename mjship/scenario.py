@@ -245,6 +245,8 @@ SCENARIO_FIELDS = {
     "seed": Field("int", 0, lambda v: v >= 0, "must be non-negative"),
 }
 SECTIONS = ("scenario", "vessel", "controller", "reference", "initial", "disturbance")
+#: Top-level sections that plugin modules add: name -> validator(table), raising ScenarioError.
+EXTRA_SECTIONS: dict[str, Callable[[Any], None]] = {}
 
 
 def _typed(section: dict, registry: dict, where: str):
@@ -278,7 +280,7 @@ class Scenario:
 
     def validate(self) -> None:
         """Check everything that can be checked without building MuJoCo models."""
-        unknown = sorted(set(self.data) - set(SECTIONS))
+        unknown = sorted(set(self.data) - set(SECTIONS) - set(EXTRA_SECTIONS))
         if unknown:
             raise ScenarioError(f"unknown section [{unknown[0]}] (known: {', '.join(SECTIONS)})")
         for required in ("scenario", "vessel", "controller"):
@@ -300,6 +302,9 @@ class Scenario:
         for table in self._disturbance_tables():
             _typed(table, DISTURBANCES, "disturbance")
         take(self.data.get("initial", {}), self._vessel_type()[0].initial_fields, "[initial]")
+        for name, check in EXTRA_SECTIONS.items():
+            if name in self.data:
+                check(self.data[name])
 
     def _vessel_type(self):
         vessel = self.data["vessel"]
@@ -403,6 +408,7 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
 #: Modules that add vessel, controller, reference or disturbance types to the
 #: registries above when imported (one per line).
 PLUGIN_MODULES: list[str] = [
+    "mjship.montecarlo",
 ]
 
 

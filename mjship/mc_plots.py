@@ -1,0 +1,57 @@
+"""Paper B Fig. 3: every trial's trajectory overlaid, and the cost of each trial."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+
+
+def figure3(path: Path, results: list[dict], *, title: str = "") -> None:
+    """One column per controller: trajectories of all trials (top), cost per trial (bottom)."""
+    labels = list(dict.fromkeys(r["label"] for r in results))
+    fig, axes = plt.subplots(2, len(labels), figsize=(4.2 * len(labels), 7.5), squeeze=False,
+                             constrained_layout=True)
+    for col, label in enumerate(labels):
+        rs = [r for r in results if r["label"] == label]
+        traj = np.concatenate([r["trajectory"] for r in rs])
+        cost = np.concatenate([r["cost"] for r in rs])
+        sample = np.concatenate([r["sample"] for r in rs])
+        diverged = np.concatenate([r["diverged"] for r in rs])
+        ax = axes[0, col]
+        ax.add_collection(LineCollection(list(traj), colors="tab:blue", linewidths=0.4, alpha=0.15,
+                                         rasterized=True))
+        ref = rs[0]["reference"]
+        ax.plot(ref[:, 0], ref[:, 1], "k--", lw=1.2, label="reference")
+        finite = traj[np.isfinite(traj).all(axis=-1)]
+        if len(finite):
+            lo, hi = finite.min(axis=0), finite.max(axis=0)
+            pad = 0.05 * (hi - lo).max()
+            ax.set_xlim(lo[0] - pad, hi[0] + pad)
+            ax.set_ylim(lo[1] - pad, hi[1] + pad)
+        ax.set(title=f"({'abcdefgh'[2 * col % 8]}) trajectories of {label}, {len(cost)} trials",
+               xlabel="x [m]", ylabel="y [m]")
+        ax.set_aspect("equal", adjustable="box")
+        ax.legend(loc="upper right", fontsize=8)
+        ax = axes[1, col]
+        ok = ~diverged
+        ax.plot(sample[ok], cost[ok], ".", ms=2.5, color="tab:blue", label="cost")
+        if ok.any():
+            best = np.flatnonzero(ok)[np.argmin(cost[ok])]
+            ax.plot(sample[best], cost[best], "r*", ms=10, label=f"min {cost[best]:.4g}")
+        if diverged.any():
+            ax.plot(sample[diverged], np.full(diverged.sum(), np.nanmax(cost) if ok.any() else 1.0), "x",
+                    color="tab:red", ms=4, label=f"diverged ({diverged.sum()})")
+        ax.set(title=f"({'abcdefgh'[(2 * col + 1) % 8]}) trajectory cost of {label}", xlabel="trial",
+               ylabel="cost eq. 29 [m^2]", yscale="log")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    if title:
+        fig.suptitle(f"{title}: Monte Carlo experiment (paper B Fig. 3)")
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
