@@ -158,6 +158,9 @@ class BatchPlant:
         self.qpos = self.data.qpos.reshape(self.n, 3)
         self.qvel = self.data.qvel.reshape(self.n, 3)
         self.qfrc = self.data.qfrc_applied.reshape(self.n, 3)
+        self._qacc = np.empty((self.n, 3))
+        self._linear = not any(np.any(getattr(params, f)) for f in ("d11q", "d22q", "d33q"))
+        self._minus_m11, self._m11_minus_m22 = -params.m11, params.m11 - params.m22
 
     def reset(self, q0, nu0) -> None:
         """Every hull at ``q0`` with body velocity ``nu0`` (each ``(3,)`` or ``(n, 3)``)."""
@@ -176,15 +179,27 @@ class BatchPlant:
         """``qacc*`` of every hull, ``(n, 3)``, for actuator forces ``force`` ``(n, 2)``.
 
         The same operations, in the same order, as
-        :meth:`mjship.hydro.PlanarShip.qacc_from_state` on one hull.
+        :meth:`mjship.hydro.PlanarShip.qacc_from_state` on one hull, so each
+        row equals the single-hull answer bit for bit.
         """
         q, qvel = self.qpos, self.qvel
         c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
         xd, yd, r = qvel[:, 0], qvel[:, 1], qvel[:, 2]
         u, v = c * xd + s * yd, -s * xd + c * yd
         env = (0.0, 0.0, 0.0) if tau_env is None else (tau_env[:, 0], tau_env[:, 1], tau_env[:, 2])
-        ud, vd, rd = self.dynamics._nu_dot(u, v, r, force[:, 0], force[:, 1], *env)
-        return np.stack(_planar_qacc(c, s, xd, yd, r, ud, vd, rd), axis=1)
+        nu_dot = self._linear_nu_dot if self._linear else self.dynamics._nu_dot
+        ud, vd, rd = nu_dot(u, v, r, force[:, 0], force[:, 1], *env)
+        out = self._qacc
+        out[:, 0], out[:, 1], out[:, 2] = _planar_qacc(c, s, xd, yd, r, ud, vd, rd)
+        return out
+
+    def _linear_nu_dot(self, u, v, r, tu, tr, fu, fv, fr):
+        """:meth:`PlanarShip._nu_dot` without quadratic damping: ``dii + 0 |w| == dii`` exactly."""
+        p = self.params
+        u_dot = (p.m22 * v * r - p.d11 * u + tu + fu) / p.m11
+        v_dot = (self._minus_m11 * u * r - p.d22 * v + fv) / p.m22
+        r_dot = (self._m11_minus_m22 * u * v - p.d33 * r + tr + fr) / p.m33
+        return u_dot, v_dot, r_dot
 
     def actuator_force(self, command: np.ndarray) -> np.ndarray:
         """Commands ``(n, 2)`` clamped to the actuators' ``ctrlrange``, as MuJoCo applies them."""

@@ -223,6 +223,8 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
             state = observe(i, t)
             if i % trajectory_every == 0:
                 trajectory[i // trajectory_every] = np.where(active[:, None], state[:, :2], np.nan)
+            if not active.any():
+                break  # every sample is flagged: nothing left to simulate (the rest stays NaN)
             command = np.array(controller(t, state, reference), float)
             flag(~np.all(np.isfinite(command), axis=1), 1, t)
             command[~active] = 0.0
@@ -234,15 +236,18 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
                 if load is not None:
                     tau_env = load(data.time, plant.qpos, None) if load.needs_state else load(data.time, None, None)
                 qacc = plant.model_qacc(force, tau_env)
-                flag(~np.all(np.abs(qacc) <= MAX_QACC, axis=1), 1, t)
-                qacc[~active] = 0.0
+                if not np.abs(qacc).max() <= MAX_QACC:  # rare: find the culprits (NaN fails <=)
+                    flag(~np.all(np.abs(qacc) <= MAX_QACC, axis=1), 1, t)
+                if not active.all():
+                    qacc[~active] = 0.0
                 plant.step(qacc)
             check_warnings(data, time=data.time)  # cannot fire unless the guards above are wrong
             if progress is not None:
                 progress(i + 1, n_control)
             data.time = t_log[i + 1]
-        final = observe(n_control, t_log[-1])
-    if n_control % trajectory_every == 0:
+        else:  # no break
+            final = observe(n_control, t_log[-1])
+    if active.any() and n_control % trajectory_every == 0:
         trajectory[-1] = np.where(active[:, None], final[:, :2], np.nan)
     if full:
         commands[-1], applied[-1] = commands[-2], applied[-2]

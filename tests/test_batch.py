@@ -54,10 +54,13 @@ def test_numpy_generalised_force_equals_mj_inverse_on_the_whole_fleet():
     np.testing.assert_allclose(plant.data.qacc.reshape(n, 3), qacc, rtol=4 * np.finfo(float).eps, atol=1e-15)
 
 
-def test_batch_acceleration_equals_the_single_hull_model_element_by_element():
+@pytest.mark.parametrize("quadratic", [0.0, 0.7])
+def test_batch_acceleration_equals_the_single_hull_model_element_by_element(quadratic):
+    import dataclasses
     n = 20
     rng = np.random.default_rng(2)
-    params = [PAPER_B.scaled(s) for s in rng.uniform(0.8, 1.2, n)]
+    params = [dataclasses.replace(PAPER_B.scaled(s), d11q=quadratic, d33q=quadratic / 2)
+              for s in rng.uniform(0.8, 1.2, n)]
     plant = BatchPlant(params, timestep=0.01)
     plant.qpos[:] = rng.uniform(-5, 5, (n, 3))
     plant.qvel[:] = rng.uniform(-0.3, 0.3, (n, 3))
