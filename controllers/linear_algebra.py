@@ -29,6 +29,7 @@ Choices the paper leaves open, all explicit options here:
 
 from __future__ import annotations
 
+import copy
 import math
 from types import SimpleNamespace
 
@@ -112,6 +113,25 @@ class LinearAlgebraController:
         self._integrators = None  # {channel: [U1..Up]}
         self._history = {"psi": [], "u": [], "r": []}
         self._saturated = 0.0
+
+    def take(self, indices) -> "LinearAlgebraController":
+        """The controllers of batch elements ``indices`` (shape ``(m,)``), with their memory.
+
+        For a batch built from roots ``(p+1, n)``: the result behaves exactly as
+        those ``m`` columns of this one would, integrators and extrapolation
+        history included (used to drop diverged samples from a batch).
+        """
+        indices = np.asarray(indices)
+        if self.k.ndim != 1:
+            raise ValueError("take() needs a batch of controllers (gains of shape (n,))")
+        pick = lambda value: value[..., indices] if isinstance(value, np.ndarray) and value.ndim else value
+        out = copy.copy(self)
+        out.k, out.integral_gains = self.k[indices], self.integral_gains[:, indices]
+        if self._integrators is not None:
+            out._integrators = {c: [pick(u) for u in states] for c, states in self._integrators.items()}
+        out._history = {name: [pick(w) for w in values] for name, values in self._history.items()}
+        out._saturated = pick(self._saturated)
+        return out
 
     # -- helpers -------------------------------------------------------------
     def _extrapolate(self, name, value):

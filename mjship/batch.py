@@ -123,6 +123,9 @@ class BatchParams:
     d22q: np.ndarray
     d33q: np.ndarray
 
+    def take(self, indices) -> "BatchParams":
+        return BatchParams(**{f: getattr(self, f)[indices] for f in _PARAM_FIELDS})
+
     @classmethod
     def stack(cls, params: list[PlanarShipParams]) -> "BatchParams":
         return cls(**{f: np.array([getattr(p, f) for p in params], float) for f in _PARAM_FIELDS})
@@ -161,6 +164,22 @@ class BatchPlant:
         self._qacc = np.empty((self.n, 3))
         self._linear = not any(np.any(getattr(params, f)) for f in ("d11q", "d22q", "d33q"))
         self._minus_m11, self._m11_minus_m22 = -params.m11, params.m11 - params.m22
+
+    def take(self, indices) -> "BatchPlant":
+        """A smaller fleet of hulls ``indices``, in their current state (used to drop diverged samples).
+
+        The state of a hull here is ``qpos``, ``qvel`` and the time (no
+        actuators, contacts or warm-starts), so the copy continues exactly as
+        the hulls would have in this fleet.
+        """
+        plant = BatchPlant(self.params.take(indices), timestep=self.model.opt.timestep,
+                           limits=None)
+        plant.ctrl_lo, plant.ctrl_hi, plant.limits = self.ctrl_lo, self.ctrl_hi, self.limits
+        plant.qpos[:] = self.qpos[indices]
+        plant.qvel[:] = self.qvel[indices]
+        plant.data.time = self.data.time
+        mujoco.mj_forward(plant.model, plant.data)
+        return plant
 
     def reset(self, q0, nu0) -> None:
         """Every hull at ``q0`` with body velocity ``nu0`` (each ``(3,)`` or ``(n, 3)``)."""

@@ -44,6 +44,10 @@ class BatchLoad:
     def __call__(self, t, q, nu):
         return None
 
+    def take(self, indices) -> "BatchLoad":
+        """The load of samples ``indices`` only, with what it has drawn."""
+        return self
+
 
 class BatchPaperB(BatchLoad):
     """:class:`mjship.disturbances.PaperBDisturbance` for N hulls, sample ``i`` seeded by ``seeds[i]``.
@@ -76,6 +80,11 @@ class BatchPaperB(BatchLoad):
     def __call__(self, t, q, nu):
         return self._table[int(t / self.hold + 1e-9)]
 
+    def take(self, indices):
+        out = BatchPaperB(self.amplitude[indices], hold=self.hold, seeds=np.asarray(self.seeds)[indices])
+        out._table = None if self._table is None else self._table[:, indices]
+        return out
+
 
 class BatchConstant(BatchLoad):
     """:class:`mjship.disturbances.ConstantLoad` on every hull (body or world frame)."""
@@ -92,6 +101,9 @@ class BatchConstant(BatchLoad):
         fx, fy, n = self.force.T
         return np.stack([c * fx + s * fy, -s * fx + c * fy, n], axis=1)
 
+    def take(self, indices):
+        return BatchConstant(self.force[indices], n=len(self.force[indices]), frame=self.frame)
+
 
 class BatchSum(BatchLoad):
     """Several batched loads acting together, added in order."""
@@ -103,6 +115,9 @@ class BatchSum(BatchLoad):
     def reset(self, duration):
         for load in self.loads:
             load.reset(duration)
+
+    def take(self, indices):
+        return BatchSum([load.take(indices) for load in self.loads])
 
     def __call__(self, t, q, nu):
         total = None
@@ -159,13 +174,14 @@ class BatchResult:
 def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float, control_period: float,
                    q0, nu0, load: BatchLoad | None = None, divergence_error: float = math.inf,
                    max_speed: float = math.inf, trajectory_every: int = 10, full: bool = False,
-                   progress=None) -> BatchResult:
+                   compact_below: float = 0.5, progress=None) -> BatchResult:
     """Run ``n`` closed loops together for ``duration`` seconds.
 
     Parameters
     ----------
     plant : the fleet.
-    controller : a controller that accepts states ``(n, 6)`` and returns ``(n, 2)``.
+    controller : a controller that accepts states ``(n, 6)`` and returns ``(n, 2)``; with
+        ``take(indices)`` (as :class:`controllers.LinearAlgebraController`) diverged samples can be dropped.
     reference : the (shared) reference trajectory.
     q0, nu0 : (3,) or (n, 3) initial state.
     load : batched environmental load, or ``None`` for calm water.
@@ -173,10 +189,12 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
     max_speed : speed ``hypot(u, v)`` [m/s] beyond which a sample is flagged.
     trajectory_every : keep the position every this many control periods.
     full : also return every state, command and applied force (memory ``~ 80 n T`` bytes).
+    compact_below : when the samples still running fall to this fraction of the fleet, carry on
+        with a fleet of those only (the flagged ones are frozen anyway); 0 never compacts.
     progress : optional ``progress(done, total)`` called every control period.
     """
-    model, data, n = plant.model, plant.data, plant.n
-    n_sub = substeps(model.opt.timestep, control_period)
+    n = plant.n
+    n_sub = substeps(plant.model.opt.timestep, control_period)
     n_control = int(round(duration / control_period))
     if n_control < 1 or abs(n_control * control_period - duration) > 1e-9 * duration:
         raise ValueError(f"duration {duration:g} s is not a whole number of control periods {control_period:g} s")
@@ -192,16 +210,18 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
     states = np.full((n_control + 1, n, 6), np.nan) if full else None
     commands = np.zeros((n_control + 1, n, 2)) if full else None
     applied = np.zeros((n_control + 1, n, 2)) if full else None
-    active = np.ones(n, bool)
-    reason = np.zeros(n, np.int8)
+    frozen = np.full((n, 6), np.nan)  # last state of samples dropped from the fleet
+    rows = np.arange(n)  # original sample of each hull of the current fleet
+    active = np.ones(n, bool)  # per hull of the current fleet
+    reason = np.zeros(n, np.int8)  # per original sample
     diverged_at = np.full(n, np.nan)
 
     def flag(bad: np.ndarray, why: int, t: float) -> None:
         bad = bad & active
         if bad.any():
             active[bad] = False
-            reason[bad] = why
-            diverged_at[bad] = t
+            reason[rows[bad]] = why
+            diverged_at[rows[bad]] = t
             plant.qpos[bad] = np.where(np.isfinite(plant.qpos[bad]), plant.qpos[bad], 0.0)
             plant.qvel[bad] = 0.0
 
@@ -212,9 +232,10 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
             flag(~np.all(np.isfinite(state), axis=1), 1, t)
             flag(err > divergence_error, 2, t)
             flag(np.hypot(state[:, 3], state[:, 4]) > max_speed, 3, t)
-        error[i] = np.where(active, err, np.nan)
+        error[i, rows] = np.where(active, err, np.nan)
         if full:
-            states[i] = state
+            states[i] = frozen
+            states[i, rows] = state
         return state
 
     with np.errstate(invalid="ignore", over="ignore"):
@@ -222,15 +243,22 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
             t = t_log[i]
             state = observe(i, t)
             if i % trajectory_every == 0:
-                trajectory[i // trajectory_every] = np.where(active[:, None], state[:, :2], np.nan)
+                trajectory[i // trajectory_every, rows] = np.where(active[:, None], state[:, :2], np.nan)
             if not active.any():
                 break  # every sample is flagged: nothing left to simulate (the rest stays NaN)
+            if active.sum() <= compact_below * len(rows) and hasattr(controller, "take"):
+                kept = np.flatnonzero(active)
+                frozen[rows[~active]] = plant.measured_state()[~active]  # as frozen by flag()
+                plant, controller = plant.take(kept), controller.take(kept)
+                load = None if load is None else load.take(kept)
+                rows, active, state = rows[kept], active[kept], state[kept]
+            data = plant.data
             command = np.array(controller(t, state, reference), float)
             flag(~np.all(np.isfinite(command), axis=1), 1, t)
             command[~active] = 0.0
             force = plant.actuator_force(command)
             if full:
-                commands[i], applied[i] = command, force
+                commands[i, rows], applied[i, rows] = command, force
             for _ in range(n_sub):
                 tau_env = None
                 if load is not None:
@@ -247,11 +275,12 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
             data.time = t_log[i + 1]
         else:  # no break
             final = observe(n_control, t_log[-1])
-    if active.any() and n_control % trajectory_every == 0:
-        trajectory[-1] = np.where(active[:, None], final[:, :2], np.nan)
+            if n_control % trajectory_every == 0:
+                trajectory[-1, rows] = np.where(active[:, None], final[:, :2], np.nan)
     if full:
         commands[-1], applied[-1] = commands[-2], applied[-2]
-    return BatchResult(t_log, ref, np.ascontiguousarray(error.T), ~active | (reason > 0),
+    diverged = reason > 0
+    return BatchResult(t_log, ref, np.ascontiguousarray(error.T), diverged,
                        np.array(REASONS, dtype=object)[reason], diverged_at, trajectory.transpose(1, 0, 2),
                        states, commands, applied)
 

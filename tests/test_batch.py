@@ -171,3 +171,20 @@ def test_diverging_samples_are_flagged_and_frozen_while_the_rest_carry_on():
     np.testing.assert_array_equal(result.states[:, 2], alone.states[:, 0])
     frozen = result.states[int(result.diverged_at[3] / 0.1) + 1:, 3]
     assert np.all(frozen == frozen[0])
+
+
+def test_dropping_diverged_samples_from_the_fleet_changes_nothing():
+    roots = np.array([[0.9, 0.6, 0.95, 0.7, 0.8], [0.85, 0.99, 0.6, 0.9, 0.75]])
+    load = BatchConstant(np.array([[0, 0, 0], [-3.0, 0, 0], [0, 0, 0], [0, 3.0, 0], [-3.0, 0, 0]]), n=5)
+    runs = []
+    for compact_below in (0.0, 0.5, 0.9):
+        reference, controller = _eight_setup(5, roots)
+        runs.append(simulate_batch(BatchPlant([PAPER_B] * 5, timestep=0.02), controller, reference, load=load,
+                                   duration=40.0, control_period=0.1, q0=np.array([0.0, 0.0, math.pi / 4]),
+                                   nu0=np.array([0.089, 0, 0]), divergence_error=3.0, full=True,
+                                   compact_below=compact_below))
+    assert runs[0].diverged.tolist() == [False, True, False, True, True]
+    for run in runs[1:]:
+        np.testing.assert_array_equal(run.error, runs[0].error)
+        np.testing.assert_array_equal(run.states, runs[0].states)
+        np.testing.assert_array_equal(run.diverged_at, runs[0].diverged_at)
