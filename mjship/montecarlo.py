@@ -133,6 +133,8 @@ class Experiment:
     def from_scenario(cls, scenario: scn.Scenario, *, samples: int | None = None,
                       seed: int | None = None) -> "Experiment":
         options = take(scenario.data.get("montecarlo", {}), MC_FIELDS, "[montecarlo]")
+        if scenario.data["vessel"].get("model") != "cybership":
+            raise ScenarioError(f"[vessel].model: the batch supports 'cybership', not {scenario.data['vessel'].get('model')!r}")
         controller = scenario.data["controller"]
         if controller.get("type") != "linear_algebra":
             raise ScenarioError("[controller].type: the Monte Carlo experiment needs 'linear_algebra'")
@@ -193,8 +195,6 @@ class Experiment:
         scenario, variant = self.scenario, chunk.variant
         s = scenario.settings
         vessel_type, vessel = scenario._vessel_type()
-        if vessel["model"] != "cybership":
-            raise ScenarioError(f"[vessel].model: the batch supports 'cybership', not {vessel['model']!r}")
         draws = [self.draws(variant, i) for i in range(chunk.start, chunk.stop)]
         params = [parameter_set(vessel["params"], scale=d["scale"]) for d in draws]
         plant = BatchPlant(params, timestep=s["timestep"])
