@@ -22,7 +22,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from mjship.mc_run import run_experiment  # noqa: E402
-from mjship.montecarlo import Chunk, Experiment, run_chunk  # noqa: E402
+from mjship.batch_sim import simulate_batch  # noqa: E402
+from mjship.montecarlo import Chunk, Experiment  # noqa: E402
 from mjship.scenario import load_scenario  # noqa: E402
 from mjship.simulate import simulate  # noqa: E402
 
@@ -35,13 +36,21 @@ def _timed(fn):
 
 
 def batch_throughput(n: int, duration: float) -> tuple[float, float]:
-    """Vessel-steps per wall second and per CPU second of one batch of ``n`` samples (one process)."""
+    """Vessel-steps per wall second and per CPU second of :func:`simulate_batch` on ``n`` samples.
+
+    The batch (fleet model, gains, loads) is built beforehand, as the loop's plants are.
+    """
     scenario = load_scenario("paper-b-mc-eight").with_changes("scenario", duration=duration)
     experiment = Experiment.from_scenario(scenario, samples=n)
-    chunk = Chunk(scenario.data, experiment.variants[1], 0, n, experiment.seed)
-    run_chunk(Chunk(scenario.data, experiment.variants[1], 0, 2, experiment.seed))  # warm caches
-    wall, cpu = _timed(lambda: run_chunk(chunk))
-    steps = n * round(duration / scenario.settings["timestep"])
+    setup = experiment.chunk_setup(Chunk(scenario.data, experiment.variants[1], 0, n, experiment.seed))
+    s = scenario.settings
+
+    def run():
+        simulate_batch(setup["plant"], setup["controller"], setup["reference"], duration=duration,
+                       control_period=s["control_period"], q0=setup["q0"], nu0=setup["nu0"], load=setup["load"],
+                       divergence_error=experiment.options["divergence_error"])
+    wall, cpu = _timed(run)
+    steps = n * round(duration / s["timestep"])
     return steps / wall, steps / cpu
 
 
@@ -78,12 +87,12 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="skip the full experiment")
     args = parser.parse_args()
     print(f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f} at start")
-    loop_wall, loop_cpu = loop_throughput(4, 20.0)
-    print(f"per-vessel Python loop (mjship.simulate, 4 vessels x 20 s): {loop_wall / 1e3:.1f} k vessel-steps/s "
+    loop_wall, loop_cpu = loop_throughput(4, 40.0)
+    print(f"per-vessel Python loop (mjship.simulate, 4 vessels x 40 s): {loop_wall / 1e3:.1f} k vessel-steps/s "
           f"wall, {loop_cpu / 1e3:.1f} k per CPU-s")
     for n in (100, 1000):
-        wall, cpu = batch_throughput(n, 20.0)
-        print(f"batch of {n:4d} (one process, 20 s): {wall / 1e6:.2f} M vessel-steps/s wall "
+        wall, cpu = batch_throughput(n, 40.0)
+        print(f"batch of {n:4d} (one process, 40 s): {wall / 1e6:.2f} M vessel-steps/s wall "
               f"({wall / loop_wall:.0f}x the loop), {cpu / 1e6:.2f} M per CPU-s ({cpu / loop_cpu:.0f}x)")
     if not args.quick:
         wall, cpu, summary = full_experiment()

@@ -29,7 +29,6 @@ from pathlib import Path
 import numpy as np
 
 from controllers import LinearAlgebraController
-from controllers.gains import gains_from_roots
 from mjship import scenario as scn
 from mjship.batch import BatchPlant
 from mjship.batch_sim import BatchConstant, BatchPaperB, BatchSum, simulate_batch
@@ -249,9 +248,9 @@ def run_chunk(chunk: Chunk) -> dict:
                             control_period=s["control_period"], q0=setup["q0"], nu0=setup["nu0"],
                             load=setup["load"], divergence_error=o["divergence_error"],
                             max_speed=o["max_speed"], trajectory_every=o["trajectory_every"])
-    p, ts = chunk.variant.p, s["control_period"]
+    p, controller = chunk.variant.p, setup["controller"]
     roots = np.stack([d["roots"] for d in setup["draws"]])
-    gains = np.array([np.concatenate([[k], ks]) for k, ks in (gains_from_roots(r, ts) for r in roots)])
+    gains = np.concatenate([controller.k[None, :], controller.integral_gains]).T  # (n, p+1), eq. 30-31
     return {"name": chunk.name, "label": chunk.variant.label, "p": p, "anti_windup": chunk.variant.anti_windup,
             "sample": np.arange(chunk.start, chunk.stop), "roots": roots, "gains": gains,
             "scale": np.array([d["scale"] for d in setup["draws"]]),
