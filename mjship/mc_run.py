@@ -28,7 +28,8 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from mjship.montecarlo import Experiment, achieved_eps, default_executor, load_chunk, run_chunk, save_chunk
+from mjship.montecarlo import (Experiment, achieved_eps, default_executor, load_chunk, run_chunk, save_chunk,
+                               stop_workers)
 from mjship.output import write_json
 from mjship.schema import ScenarioError
 
@@ -89,7 +90,7 @@ def run_experiment(experiment: Experiment, out: str | Path, *, executor: Executo
         for future in futures:
             future.cancel()
         if own:
-            executor.shutdown(wait=False, cancel_futures=True)
+            stop_workers(executor)
         bar.close()
         done = len(list(folder.glob("*.npz"))) if folder.exists() else 0
         write_samples(out, [load_chunk(p) for p in sorted(folder.glob("*.npz"))] if done else [])

@@ -23,6 +23,7 @@ import dataclasses
 import json
 import math
 import os
+import signal
 from concurrent.futures import Executor, ProcessPoolExecutor
 from pathlib import Path
 
@@ -261,8 +262,21 @@ def run_chunk(chunk: Chunk) -> dict:
 
 
 def default_executor(n_chunks: int) -> Executor:
-    """Local processes, one per CPU (at most one per chunk)."""
-    return ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, n_chunks)))
+    """Local processes, one per CPU (at most one per chunk); Ctrl-C goes to the parent only."""
+    return ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, n_chunks)),
+                               initializer=_ignore_sigint)
+
+
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def stop_workers(executor: Executor) -> None:
+    """Cancel what is queued and end a local process pool's workers now (their chunks are lost)."""
+    processes = list((getattr(executor, "_processes", None) or {}).values())  # gone after shutdown
+    executor.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.terminate()
 
 
 # -------------------------------------------------------------- chunk files
