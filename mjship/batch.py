@@ -21,9 +21,12 @@ them.  For these joints, with the centre of mass on the yaw axis, the hull's
 MuJoCo mass matrix is constant and diagonal, ``diag(m, m, Izz)``, and the bias
 force vanishes, so ``qfrc_applied = diag(M) qacc*`` is what ``mj_inverse``
 returns; :func:`check_mass_matrix` verifies it at construction and the tests
-compare it with ``mj_inverse`` on the whole fleet.  Each hull's trajectory then
+compare it with ``mj_inverse`` on the whole fleet.  Each hull's step then
 matches :func:`mjship.simulate.simulate` on the single-hull plant to the last
-ulps of a step (the two paths round ``M qacc*`` and its solve differently).
+ulps (the two paths round ``M qacc*`` and its solve differently, and the
+batched controller uses numpy's ``arctan2``); a closed loop that saturates can
+amplify that rounding over a long run (400 s: up to 4e-4 m measured).  Within
+the fleet a hull's trajectory does not depend on the others, bit for bit.
 """
 
 from __future__ import annotations
