@@ -12,9 +12,10 @@ Output folder::
     table1.md       paper B Table 1 with the paper's figures beside ours
 
 Using a cluster: pass any :class:`concurrent.futures.Executor`, e.g. with Dask
-``distributed.Client(...).get_executor()``, or Ray's
-``ray.util.multiprocessing.Pool`` wrapped in an executor; the workers only
-need mjship installed.  Nothing else changes.
+``distributed.Client(...).get_executor()``; for Ray, a small Executor subclass
+whose ``submit(fn, *args)`` returns ``ray.remote(fn).remote(*args).future()``.
+The workers only need mjship installed; chunks are plain picklable dataclasses.
+(Neither Dask nor Ray is a dependency; the tests use local thread and process pools.)
 """
 
 from __future__ import annotations
