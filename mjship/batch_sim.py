@@ -246,12 +246,17 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
                 trajectory[i // trajectory_every, rows] = np.where(active[:, None], state[:, :2], np.nan)
             if not active.any():
                 break  # every sample is flagged: nothing left to simulate (the rest stays NaN)
-            if active.sum() <= compact_below * len(rows) and hasattr(controller, "take"):
+            if active.sum() <= compact_below * len(rows):
                 kept = np.flatnonzero(active)
-                frozen[rows[~active]] = plant.measured_state()[~active]  # as frozen by flag()
-                plant, controller = plant.take(kept), controller.take(kept)
-                load = None if load is None else load.take(kept)
-                rows, active, state = rows[kept], active[kept], state[kept]
+                try:
+                    smaller = controller.take(kept)
+                except (AttributeError, ValueError):  # a controller that cannot be split: keep the fleet
+                    compact_below = 0.0
+                else:
+                    frozen[rows[~active]] = plant.measured_state()[~active]  # as frozen by flag()
+                    plant, controller = plant.take(kept), smaller
+                    load = None if load is None else load.take(kept)
+                    rows, active, state = rows[kept], active[kept], state[kept]
             data = plant.data
             command = np.array(controller(t, state, reference), float)
             flag(~np.all(np.isfinite(command), axis=1), 1, t)

@@ -188,3 +188,17 @@ def test_dropping_diverged_samples_from_the_fleet_changes_nothing():
         np.testing.assert_array_equal(run.error, runs[0].error)
         np.testing.assert_array_equal(run.states, runs[0].states)
         np.testing.assert_array_equal(run.diverged_at, runs[0].diverged_at)
+
+
+def test_a_shared_gain_controller_runs_a_batch_and_is_never_split():
+    # one k for all samples: the controller cannot be split, so flagged samples stay frozen in the fleet
+    load = BatchConstant(np.array([[0, 0, 0], [-3.0, 0, 0], [-3.0, 0, 0]]), n=3)
+    controller = LinearAlgebraController(params=PAPER_B, period=0.1, roots=[0.9, 0.9], limits=(1.0, 1.0))
+    kw = dict(duration=30.0, control_period=0.1, q0=np.array([0.0, 0.0, math.pi / 4]),
+              nu0=np.array([0.089, 0, 0]), divergence_error=3.0)
+    shared = simulate_batch(BatchPlant([PAPER_B] * 3, timestep=0.02), controller, EightShape(period=400.0),
+                            load=load, **kw)
+    reference, per_sample = _eight_setup(3, np.full((2, 3), 0.9))
+    split = simulate_batch(BatchPlant([PAPER_B] * 3, timestep=0.02), per_sample, reference, load=load, **kw)
+    assert shared.diverged.tolist() == [False, True, True]
+    np.testing.assert_array_equal(shared.error, split.error)
