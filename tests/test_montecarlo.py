@@ -74,6 +74,12 @@ def test_a_sample_of_the_experiment_equals_its_scenario_run_alone(tmp_path):
         assert math.isclose(float(row["cost"]), log.summary(setup.limits)["cost_eq29"], rel_tol=1e-11)
         assert math.isclose(float(row["max_error"]), log.position_error.max(), rel_tol=1e-11)
     assert set(summary["controllers"]) == {"C1", "C3"}
+    # summary: the best sample is the least cost in samples.csv, the empirical maximum the largest
+    costs = {label: [float(r.split(",")[header.index("cost")]) for r in rows[1:] if r.startswith(label + ",")]
+             for label in ("C1", "C3")}
+    for label, c in summary["controllers"].items():
+        assert c["best"]["cost"] == min(costs[label]) and c["empirical_max_cost"] == max(costs[label])
+        assert c["guarantee"]["eps"] == pytest.approx(1 - 0.01 ** (1 / 7)) and c["guarantee"]["delta"] == 0.01
 
 
 def test_fixed_seed_reproduces_samples_csv_exactly_across_executors_and_chunking(tmp_path):
