@@ -17,7 +17,8 @@ from mjship.schema import ScenarioError
 from mjship.vessel import SimulationError
 
 #: Modules that add sub-commands (each has ``register(subparsers)``).
-COMMAND_MODULES = ["mjship.commands", "mjship.manoeuvre_command", "mjship.mc_command"]
+COMMAND_MODULES = ["mjship.commands", "mjship.manoeuvre_command", "mjship.environment.commands",
+                   "mjship.mc_command"]
 
 
 class UsageError(ValueError):

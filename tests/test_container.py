@@ -127,7 +127,7 @@ def test_shaft_spin_up_matches_the_logistic_closed_form():
     """n_dot = (n_c - n) n / (60 * 5.65) above 0.3 rev/s: the logistic curve."""
     dyn = ContainerShip(steering=steering_machine("mss"))
     plant = RudderPlant(dyn, timestep=0.01)
-    ctl = RudderStep(rudder=0.0 + 1e-12, at=0.0, hold=[100.0], period=0.5)
+    ctl = RudderStep(rudder=0.0, at=0.0, hold=[100.0], period=0.5)
     log = simulate(plant, ctl, None, duration=60.0, control_period=0.5, q0=np.zeros(4),
                    nu0=[7.0, 0, 0, 0, 0, 70.0])
     c = 60 * Shaft().tm_high
@@ -246,3 +246,84 @@ def test_environmental_load_enters_as_a_prime_force():
     assert full[1] > 0  # a force to port accelerates the hull to port
     with pytest.raises(ValueError, match="components"):
         dyn.nu_dot(q, nu, mach, [1.0, 2.0])
+
+
+def test_accelerations_solve_the_spec_mass_matrix_and_mirror_port_to_starboard():
+    """nu_dot against numpy.linalg.solve of the spec's 3x3 system; a mirrored state mirrors the response."""
+    dyn = ContainerShip(steering=steering_machine("mss"))
+    P = dyn.params
+    nu, phi, delta, n = np.array([6.5, 0.4, 0.003, -0.012]), 0.04, 0.2, 75.0
+    X, Y, K, N = dyn.prime_loads(nu, phi, delta, n)
+    m11, m22, m32, m42, m33, m44 = P.mass_matrix
+    vd, pd, rd = np.linalg.solve([[m22, m32, m42], [m32, m33, 0.0], [m42, 0.0, m44]], [Y, K, N])
+    U2 = nu[0] ** 2 + nu[1] ** 2
+    want = [X / m11 * U2 / P.L, -vd * U2 / P.L, pd * U2 / P.L ** 2, -rd * U2 / P.L ** 2]  # NED -> mjship
+    got = dyn.nu_dot([0, 0, 0.3, phi], nu, [delta, n])
+    np.testing.assert_allclose(got, want, rtol=1e-12)
+    mirrored = dyn.nu_dot([0, 0, -0.3, -phi], nu * [1, -1, -1, -1], [-delta, n])
+    np.testing.assert_allclose(mirrored, got * [1, -1, -1, -1], rtol=1e-12)
+
+
+def test_roll_decay_period_is_the_linearised_roll_mode():
+    """Free roll decay from 5 deg on a straight run: period and damping of the linearised model's roll mode."""
+    dyn = ContainerShip(steering=steering_machine("mss"))
+    plant = RudderPlant(dyn, timestep=0.05, shaft_rpm=N_RPM)
+    log = simulate(plant, RudderStep(rudder=0.0, at=0.0, hold=[N_RPM], period=0.5), None, duration=300.0,
+                   control_period=0.5, q0=[0, 0, 0, math.radians(5.0)], nu0=[math.nan, 0, 0, 0, 0, N_RPM])
+    phi, t = log.column("phi"), log.t
+    up = np.nonzero((phi[:-1] < 0) & (phi[1:] >= 0))[0]
+    crossings = t[up] - phi[up] * (t[up + 1] - t[up]) / (phi[up + 1] - phi[up])
+    period = np.mean(np.diff(crossings))
+    # Jacobian of [v, p, r, phi] by central differences of the model at the straight run.
+    u0 = dyn.steady_speed(N_RPM)
+
+    def f(x):
+        v, p, r, ph = x
+        nd = dyn.nu_dot([0, 0, 0, ph], [u0, v, p, r], [0.0, N_RPM])
+        return np.array([nd[1], nd[2], nd[3], p])
+
+    eps = 1e-7
+    Jac = np.column_stack([(f(eps * e) - f(-eps * e)) / (2 * eps) for e in np.eye(4)])
+    roll = max(np.linalg.eigvals(Jac), key=lambda z: abs(z.imag))
+    print(f"roll period {period:.2f} s, linearised {2 * math.pi / abs(roll.imag):.2f} s")
+    assert period == pytest.approx(2 * math.pi / abs(roll.imag), rel=0.01)
+    # The uncoupled estimate 2 pi sqrt(m33 / (W' GM')) L / U is close: restoring is W' GM' phi.
+    P = dyn.params
+    W = 2 * P.g * P.nabla / (P.L ** 2 * u0 ** 2)
+    uncoupled = 2 * math.pi * math.sqrt(P.mass_matrix[4] / (W * P.GM / P.L)) * P.L / u0
+    assert period == pytest.approx(uncoupled, rel=0.15)
+
+
+def test_linearisation_agrees_with_mss_lcontainer():
+    """Our nonlinear ship linearised at U0 = 7 m/s vs the spec's MSS "Lcontainer" model (an independent source).
+
+    Measured: mass matrix and roll restoring agree to their printed digits; the damping matrix to
+    1-5 % (of the entry, or of its row's largest entry for the small ones); the sway/yaw
+    heel derivatives to 3 and 11 %; the rudder column is 15-16 % larger here (Lcontainer's rudder
+    and heel derivatives were not derived from this propeller-loading model, so for them only
+    sign and size are compared).
+    """
+    dyn = ContainerShip(steering=steering_machine("mss"))
+    P, U = dyn.params, 7.0
+    n = brentq(lambda n: dyn.steady_speed(n) - U, 30.0, 100.0)
+
+    def loads(x):  # x = [v', r', p', phi, delta], prime NED -> [Y, N, K] (Lcontainer's row order)
+        v, r, p, phi, delta = x
+        X, Y, K, N = dyn.prime_loads([U, -v * U, p * U / P.L, -r * U / P.L], phi, delta, n)
+        return np.array([Y, N, K])
+
+    eps = 1e-6
+    J = np.column_stack([(loads(eps * e) - loads(-eps * e)) / (2 * eps) for e in np.eye(5)])
+    # The spec's Lcontainer (rows sway, yaw, roll; columns v, r, p).
+    M = np.array([[0.01497, 0.0003525, -0.0002205], [0.0003525, 0.000875, 0], [-0.0002205, 0, 0.0000210]])
+    N = np.array([[0.012035, 0.00522, 0], [0.0038436, 0.00243, -0.000213], [-0.000314, 0.0000692, 0.0000075]])
+    G_phi = np.array([0.0000704, 0.0001468, 0.0004966])
+    b = np.array([-0.002578, 0.00126, 0.0000855])
+    m11, m22, m32, m42, m33, m44 = P.mass_matrix
+    ours_M = np.array([[m22, m42, m32], [m42, m44, 0], [m32, 0, m33]])
+    np.testing.assert_allclose(ours_M, M, rtol=1e-4, atol=1.5e-7)  # within one unit of the last printed digit
+    np.testing.assert_allclose(-J[2, 3], G_phi[2], rtol=1e-3)  # W' GM' - K_phi: the roll restoring
+    row_scale = np.abs(N).max(axis=1, keepdims=True)
+    assert np.all(np.abs(-J[:, :3] - N) <= 0.05 * np.abs(N) + 0.05 * row_scale), -J[:, :3]
+    np.testing.assert_allclose(-J[:2, 3], G_phi[:2], rtol=0.12)
+    np.testing.assert_allclose(J[:, 4], b, rtol=0.2)
