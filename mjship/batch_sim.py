@@ -20,7 +20,8 @@ import math
 import numpy as np
 
 from mjship.batch import BatchPlant
-from mjship.simulate import substeps
+from mjship.disturbances import add_up
+from mjship.simulate import control_steps, substeps
 from mjship.vessel import SimulationError, check_warnings
 
 #: Largest joint acceleration [m/s^2 or rad/s^2] passed to MuJoCo.  MuJoCo
@@ -120,12 +121,7 @@ class BatchSum(BatchLoad):
         return BatchSum([load.take(indices) for load in self.loads])
 
     def __call__(self, t, q, nu):
-        total = None
-        for load in self.loads:
-            value = load(t, q, nu)
-            if value is not None:
-                total = np.asarray(value, float) if total is None else total + value
-        return total
+        return add_up(load(t, q, nu) for load in self.loads)
 
 
 # ---------------------------------------------------------------- results
@@ -195,9 +191,7 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
     """
     n = plant.n
     n_sub = substeps(plant.model.opt.timestep, control_period)
-    n_control = int(round(duration / control_period))
-    if n_control < 1 or abs(n_control * control_period - duration) > 1e-9 * duration:
-        raise ValueError(f"duration {duration:g} s is not a whole number of control periods {control_period:g} s")
+    n_control = control_steps(duration, control_period)
     plant.reset(q0, nu0)
     controller.reset()
     if load is not None:

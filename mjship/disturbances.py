@@ -102,6 +102,15 @@ class PaperBDisturbance(EnvironmentLoad):
         return self._rows[int(t / self.hold + 1e-9)]
 
 
+def add_up(values):
+    """Sum of the loads that are not ``None`` (``None`` when all are)."""
+    total = None
+    for value in values:
+        if value is not None:
+            total = np.asarray(value, float) if total is None else total + value
+    return total
+
+
 class SumOfLoads(EnvironmentLoad):
     """Several load models acting together; their loads add."""
 
@@ -116,17 +125,7 @@ class SumOfLoads(EnvironmentLoad):
             load.reset(rng, duration)
 
     def current(self, t, q):
-        total = None
-        for load in self._currents:
-            value = load.current(t, q)
-            if value is not None:
-                total = np.asarray(value, float) if total is None else total + value
-        return total
+        return add_up(load.current(t, q) for load in self._currents)
 
     def __call__(self, t, q, nu):
-        total = None
-        for load in self.loads:
-            value = load(t, q, nu)
-            if value is not None:
-                total = np.asarray(value, float) if total is None else total + value
-        return total
+        return add_up(load(t, q, nu) for load in self.loads)

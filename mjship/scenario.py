@@ -34,7 +34,7 @@ from mjship import references as refs
 from mjship.hydro import PlanarShip
 from mjship.params import PARAMETER_SETS, parameter_set
 from mjship.schema import REQUIRED, Field, ScenarioError, positive, take
-from mjship.simulate import Log, Plant, model_path, simulate, substeps
+from mjship.simulate import Log, Plant, control_steps, model_path, simulate, substeps
 
 SCENARIO_PACKAGE = "mjship.scenarios"
 
@@ -291,10 +291,10 @@ class Scenario:
             substeps(s["timestep"], s["control_period"])
         except ValueError as err:
             raise ScenarioError(f"[scenario]: {err}") from None
-        n = round(s["duration"] / s["control_period"])
-        if n < 1 or abs(n * s["control_period"] - s["duration"]) > 1e-9 * s["duration"]:
-            raise ScenarioError(f"[scenario].duration: {s['duration']} s is not a whole number of "
-                                f"control periods ({s['control_period']} s)")
+        try:
+            control_steps(s["duration"], s["control_period"])
+        except ValueError as err:
+            raise ScenarioError(f"[scenario].{err}") from None
         self._vessel_type()
         _typed(self.data["controller"], CONTROLLERS, "controller")
         if "reference" in self.data:

@@ -45,6 +45,14 @@ def substeps(timestep: float, period: float) -> int:
     return n
 
 
+def control_steps(duration: float, period: float, *, name: str = "duration") -> int:
+    """Number of control periods in ``duration``; it must be a whole number of them."""
+    n = round(duration / period)
+    if n < 1 or abs(n * period - duration) > 1e-9 * duration:
+        raise ValueError(f"{name} {duration:g} s is not a whole number of control periods {period:g} s")
+    return n
+
+
 class Plant:
     """A MuJoCo scene with one hull following ``dynamics``.
 
@@ -127,9 +135,7 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
     """
     model, data, vessel = plant.model, plant.data, plant.vessel
     n_sub = substeps(model.opt.timestep, control_period)
-    n_control = int(round(duration / control_period))
-    if n_control < 1 or abs(n_control * control_period - duration) > 1e-9 * duration:
-        raise ValueError(f"duration {duration:g} s is not a whole number of control periods {control_period:g} s")
+    n_control = control_steps(duration, control_period)
     plant.reset(q0, nu0)
     controller.reset()
     if load is not None:

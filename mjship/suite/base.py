@@ -32,7 +32,7 @@ from dm_env import specs
 
 from mjship.disturbances import EnvironmentLoad
 from mjship.hydro import VesselDynamics
-from mjship.simulate import substeps
+from mjship.simulate import control_steps, substeps
 from mjship.vessel import Vessel, check_warnings
 
 #: Name of the mocap body that shows the task's goal (reference point and heading).
@@ -369,9 +369,7 @@ def environment(physics: VesselPhysics, task: VesselTask, *, time_limit: float,
     else:
         period = kwargs.setdefault("control_timestep", control_timestep)
         substeps(dt, period)  # raises: "timestep ... does not divide the control period ..."
-    n_control = round(time_limit / period)
-    if n_control < 1 or abs(n_control * period - time_limit) > 1e-9 * time_limit:
-        raise ValueError(f"time_limit {time_limit:g} s is not a whole number of control periods {period:g} s")
+    n_control = control_steps(time_limit, period, name="time_limit")
     env = control.Environment(physics, task, time_limit=time_limit, **kwargs)
     # control.Environment counts steps against time_limit / period in floating point, which
     # gives one step too many when the quotient rounds up (1.1 / 0.1 = 11.000000000000002).
