@@ -34,7 +34,7 @@ from mjship import references as refs
 from mjship.hydro import PlanarShip
 from mjship.params import PARAMETER_SETS, parameter_set
 from mjship.schema import REQUIRED, Field, ScenarioError, positive, take
-from mjship.simulate import Log, Plant, model_path, simulate, substeps
+from mjship.simulate import Log, Plant, control_steps, model_path, simulate, substeps
 
 SCENARIO_PACKAGE = "mjship.scenarios"
 
@@ -245,6 +245,8 @@ SCENARIO_FIELDS = {
     "seed": Field("int", 0, lambda v: v >= 0, "must be non-negative"),
 }
 SECTIONS = ("scenario", "vessel", "controller", "reference", "initial", "disturbance")
+#: Top-level sections that plugin modules add: name -> validator(table), raising ScenarioError.
+EXTRA_SECTIONS: dict[str, Callable[[Any], None]] = {}
 
 
 def _typed(section: dict, registry: dict, where: str):
@@ -278,7 +280,7 @@ class Scenario:
 
     def validate(self) -> None:
         """Check everything that can be checked without building MuJoCo models."""
-        unknown = sorted(set(self.data) - set(SECTIONS))
+        unknown = sorted(set(self.data) - set(SECTIONS) - set(EXTRA_SECTIONS))
         if unknown:
             raise ScenarioError(f"unknown section [{unknown[0]}] (known: {', '.join(SECTIONS)})")
         for required in ("scenario", "vessel", "controller"):
@@ -289,10 +291,10 @@ class Scenario:
             substeps(s["timestep"], s["control_period"])
         except ValueError as err:
             raise ScenarioError(f"[scenario]: {err}") from None
-        n = round(s["duration"] / s["control_period"])
-        if n < 1 or abs(n * s["control_period"] - s["duration"]) > 1e-9 * s["duration"]:
-            raise ScenarioError(f"[scenario].duration: {s['duration']} s is not a whole number of "
-                                f"control periods ({s['control_period']} s)")
+        try:
+            control_steps(s["duration"], s["control_period"])
+        except ValueError as err:
+            raise ScenarioError(f"[scenario].{err}") from None
         self._vessel_type()
         _typed(self.data["controller"], CONTROLLERS, "controller")
         if "reference" in self.data:
@@ -300,6 +302,9 @@ class Scenario:
         for table in self._disturbance_tables():
             _typed(table, DISTURBANCES, "disturbance")
         take(self.data.get("initial", {}), self._vessel_type()[0].initial_fields, "[initial]")
+        for name, check in EXTRA_SECTIONS.items():
+            if name in self.data:
+                check(self.data[name])
 
     def _vessel_type(self):
         vessel = self.data["vessel"]
@@ -335,7 +340,7 @@ class Scenario:
             raise ScenarioError(f"[vessel]: {err}") from None
         limits = np.maximum(np.abs(plant.vessel.index.ctrl_lo), np.abs(plant.vessel.index.ctrl_hi))
         ctx = {"period": s["control_period"], "limits": limits, "plant_params": plant_params,
-               "plant": plant, "nominal": None}
+               "plant": plant, "nominal": None, "vessel_model": vessel["model"]}
         reference = None
         if "reference" in self.data:
             rtype, rvalues = _typed(self.data["reference"], REFERENCES, "reference")
@@ -403,7 +408,10 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
 #: Modules that add vessel, controller, reference or disturbance types to the
 #: registries above when imported (one per line).
 PLUGIN_MODULES: list[str] = [
+    "mjship.environment.plugin",
     "mjship.container_scenarios",
+    "mjship.paper_a",
+    "mjship.montecarlo",
 ]
 
 

@@ -45,6 +45,14 @@ def substeps(timestep: float, period: float) -> int:
     return n
 
 
+def control_steps(duration: float, period: float, *, name: str = "duration") -> int:
+    """Number of control periods in ``duration``; it must be a whole number of them."""
+    n = round(duration / period)
+    if n < 1 or abs(n * period - duration) > 1e-9 * duration:
+        raise ValueError(f"{name} {duration:g} s is not a whole number of control periods {period:g} s")
+    return n
+
+
 class Plant:
     """A MuJoCo scene with one hull following ``dynamics``.
 
@@ -120,19 +128,20 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
              q0, nu0, load: EnvironmentLoad | None = None, seed: int = 0, progress=None) -> Log:
     """Run the closed loop for ``duration`` seconds and log it at the control period.
 
-    ``load`` draws its randomness from ``numpy.random.default_rng(seed)``.
+    ``load`` draws its randomness from ``numpy.random.default_rng(seed)``; a load
+    with ``has_current`` also gives the world-frame current, which acts through
+    the relative velocity (:mod:`mjship.hydro`).
     Raises :class:`~mjship.vessel.SimulationError` when the physics blows up.
     """
     model, data, vessel = plant.model, plant.data, plant.vessel
     n_sub = substeps(model.opt.timestep, control_period)
-    n_control = int(round(duration / control_period))
-    if n_control < 1 or abs(n_control * control_period - duration) > 1e-9 * duration:
-        raise ValueError(f"duration {duration:g} s is not a whole number of control periods {control_period:g} s")
+    n_control = control_steps(duration, control_period)
     plant.reset(q0, nu0)
     controller.reset()
     if load is not None:
         load.reset(np.random.default_rng(seed), duration)
     needs_state = load is not None and getattr(load, "needs_state", True)
+    has_current = load is not None and getattr(load, "has_current", False)
     ns, nu_act = len(plant.dynamics.state_names), len(plant.dynamics.actuators)
     t_log = np.arange(n_control + 1) * control_period
     states = np.empty((n_control + 1, ns))
@@ -152,12 +161,14 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
         ctrl[:] = command
         applied[i] = vessel.actuator_force()
         for j in range(n_sub):
-            tau_env = None
+            tau_env = current = None
             if load is not None:
                 tau_env = load(data.time, vessel.q, vessel.nu) if needs_state else load(data.time, None, None)
-            vessel.apply_loads(tau_env)
+                if has_current:
+                    current = load.current(data.time, vessel.q)
+            vessel.apply_loads(tau_env, current)
             mujoco.mj_step(model, data)
-        check_warnings(data, time=data.time)
+        check_warnings(data, time=t_log[i + 1])
         if progress is not None:
             progress(i + 1, n_control)
         data.time = t_log[i + 1]  # no drift of the clock from summing dt

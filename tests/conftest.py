@@ -1,3 +1,8 @@
-# Importing mjship first chooses MuJoCo's OpenGL backend (MUJOCO_GL=egl unless set)
-# before any test module imports mujoco itself, which would fix it for the session.
-import mjship  # noqa: F401
+import os
+
+# Offscreen rendering anywhere in the suite goes through EGL unless the user chose.
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+# Importing mjship before any test module imports mujoco lets mjship check the backend
+# (mjship.render.backend) while MuJoCo has not yet fixed it for the session.
+import mjship  # noqa: E402,F401
