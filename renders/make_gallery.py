@@ -1,7 +1,8 @@
 """Regenerate the gallery in renders/: short, small clips and stills of shipped scenarios.
 
 Run from the repository root: ``python renders/make_gallery.py`` (a few minutes
-on two CPU cores).  Every file is rendered from a fresh simulation of a shipped
+on two CPU cores); ``python renders/make_gallery.py STEM ...`` remakes only those
+clips (and the GIF and contact sheet only with ``eight-top``).  Every file is rendered from a fresh simulation of a shipped
 scenario; sizes are kept small (each file < 2 MB) so that they can live in git.
 """
 
@@ -41,9 +42,11 @@ def gif(renderer, path: Path, *, camera: str, frames: int = 60, fps: float = 10.
                    optimize=True)
 
 
-def main() -> int:
+def main(only: list[str]) -> int:
     runs = {}
     for stem, name, camera, still in ITEMS:
+        if only and stem not in only:
+            continue
         if name not in shipped_scenarios():
             print(f"skipping {stem}: no shipped scenario {name!r} here", file=sys.stderr)
             continue
@@ -55,12 +58,13 @@ def main() -> int:
         with make_renderer(setup, log, options, title=name) as renderer:
             write_video(renderer, HERE / f"{stem}.mp4", options=options)
             save_png(renderer.render(still, camera=camera), HERE / f"{stem}.png")
-    log, setup = runs["eight"]
-    small = VideoOptions(width=320, height=180, quality="high")
-    with make_renderer(setup, log, small, title="eight") as renderer:
-        gif(renderer, HERE / "eight-top.gif", camera="top")
-    contact_sheet(setup, log, HERE / "eight-sheet.png", options=VideoOptions(width=720, height=408, quality="high"),
-                  title="eight")
+    if "eight" in runs:
+        log, setup = runs["eight"]
+        small = VideoOptions(width=320, height=180, quality="high")
+        with make_renderer(setup, log, small, title="eight") as renderer:
+            gif(renderer, HERE / "eight-top.gif", camera="top")
+        contact_sheet(setup, log, HERE / "eight-sheet.png",
+                      options=VideoOptions(width=720, height=408, quality="high"), title="eight")
     for path in sorted(HERE.iterdir()):
         if path.suffix in (".mp4", ".png", ".gif"):
             size = path.stat().st_size
@@ -72,4 +76,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))
