@@ -18,3 +18,13 @@ def test_controllers_import_neither_mujoco_nor_mjship():
             for name in names:
                 top = name.split(".")[0]
                 assert top not in ("mujoco", "mjship", "dm_control"), f"{path.name} imports {name}"
+
+
+def test_every_python_package_is_installed_by_pyproject():
+    """A package missing from pyproject's list works from the checkout but not once installed."""
+    import tomllib
+
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {".".join(p.parent.relative_to(ROOT).parts) for top in ("mjship", "controllers")
+             for p in (ROOT / top).rglob("__init__.py")}
+    assert found <= listed, f"not installed: {sorted(found - listed)}"
