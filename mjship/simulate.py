@@ -140,8 +140,6 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
     controller.reset()
     if load is not None:
         load.reset(np.random.default_rng(seed), duration)
-    needs_state = load is not None and getattr(load, "needs_state", True)
-    has_current = load is not None and getattr(load, "has_current", False)
     ns, nu_act = len(plant.dynamics.state_names), len(plant.dynamics.actuators)
     t_log = np.arange(n_control + 1) * control_period
     states = np.empty((n_control + 1, ns))
@@ -161,12 +159,7 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
         ctrl[:] = command
         applied[i] = vessel.actuator_force()
         for j in range(n_sub):
-            tau_env = current = None
-            if load is not None:
-                tau_env = load(data.time, vessel.q, vessel.nu) if needs_state else load(data.time, None, None)
-                if has_current:
-                    current = load.current(data.time, vessel.q)
-            vessel.apply_loads(tau_env, current)
+            vessel.apply_environment(load)
             mujoco.mj_step(model, data)
         check_warnings(data, time=t_log[i + 1])
         if progress is not None:
