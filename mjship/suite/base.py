@@ -147,6 +147,11 @@ class VesselPhysics(dm_mujoco.Physics):
         q = self.vessel.q
         return np.array([q[self._ix_x], q[self._ix_y]])
 
+    def ground_velocity(self) -> np.ndarray:
+        """World velocity of the hull ``[x_dot, y_dot]`` [m/s] (the rates of its slide joints)."""
+        qvel = self.data.qvel[self.vessel.index.dof_slice]
+        return np.array([qvel[self._ix_x], qvel[self._ix_y]])
+
     def heading(self) -> float:
         """Heading ``psi`` [rad] (not wrapped)."""
         return float(self.vessel.q[self._ix_psi])

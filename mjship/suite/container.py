@@ -4,7 +4,8 @@ Tasks
     ``course_keep``: hold a course a few degrees from the initial heading.
     ``turn``: change course by 30 to 90 degrees to either side, without heeling much.
     ``track_route``: follow a random multi-leg waypoint route; the goal shown and observed is
-    the lookahead line-of-sight (LOS) point, ``psi_LOS = gamma - atan(e / Delta)``.
+    the line-of-sight (LOS) point of :mod:`controllers.los` (lookahead by default,
+    ``psi_LOS = gamma - atan(e / Delta)``; paper A's enclosure LOS with ``guidance="enclosure"``).
 
 The plant is :class:`mjship.container.ContainerShip` in :class:`mjship.container_plant.RudderVessel`
 (hull, steering machine and shaft applied exactly every physics step).  The action is the
@@ -27,6 +28,8 @@ import math
 
 import numpy as np
 from dm_control.utils import containers, rewards
+
+from controllers.los import EnclosureLOS, LookaheadLOS, Route
 
 from mjship.container import ContainerShip
 from mjship.container_params import ContainerParams, SteeringMachine, steering_machine
@@ -156,43 +159,36 @@ class Course(_Steering):
         return terms
 
 
-class Route:
-    """Waypoints ``(n, 2)`` [m] joined by straight legs; the last leg continues as a ray.
+def _lookahead(route: Route, length: float) -> LookaheadLOS:
+    return LookaheadLOS(route, lookahead=_LOOKAHEAD * length, switch_distance=_SWITCH * length)
 
-    Conventions as paper A's guidance: leg angle ``gamma`` from the x axis, cross-track error
-    ``e`` positive to the left of the leg.
-    """
 
-    def __init__(self, waypoints):
-        w = np.asarray(waypoints, float)
-        if w.ndim != 2 or w.shape[1] != 2 or len(w) < 2 or not np.all(np.isfinite(w)):
-            raise ValueError(f"a route needs at least two finite [x, y] waypoints, got {w!r}")
-        seg = np.diff(w, axis=0)
-        self.waypoints, self.length = w, np.hypot(seg[:, 0], seg[:, 1])
-        if np.any(self.length <= 0):
-            raise ValueError("a route cannot have zero-length legs")
-        self.gamma = np.arctan2(seg[:, 1], seg[:, 0])
+def _enclosure(route: Route, length: float) -> EnclosureLOS:
+    # Farther than d from the path it heads straight for it (the law's limit, continuous).
+    return EnclosureLOS(route, radius=_LOOKAHEAD * length, outside="perpendicular", switch_distance=_SWITCH * length)
 
-    def leg_frame(self, leg: int, position) -> tuple[float, float]:
-        """Along-track ``s`` [m] from the start of ``leg`` and cross-track ``e`` [m] (left positive)."""
-        dx, dy = np.asarray(position, float) - self.waypoints[leg]
-        c, s = math.cos(self.gamma[leg]), math.sin(self.gamma[leg])
-        return c * dx + s * dy, -s * dx + c * dy
+
+#: The route task's line-of-sight laws (:mod:`controllers.los`), by name: ``(route, L [m]) -> guidance``.
+GUIDANCE = {"lookahead": _lookahead, "enclosure": _enclosure}
 
 
 class TrackRoute(_Steering):
     """Follow a random route of ``legs`` legs of ``leg_length`` [m], turning ``turn_min..turn_max`` [rad].
 
-    Legs switch when the along-track position comes within ``2 L`` of the leg's end.  The goal
-    is the LOS heading ``gamma - atan(e / Delta)``, ``Delta = 3 L``; the target marker sits at
-    the LOS point.  The ship starts at the first waypoint displaced sideways by up to
-    ``offset`` [m], its heading within ``heading_noise`` of the first leg.  Reward
+    Guidance is :mod:`controllers.los` on the route (leg angle ``gamma``, cross-track error
+    ``e`` positive left of the leg), chosen by ``guidance``: ``"lookahead"``, the heading
+    ``gamma - atan(e / Delta)`` with ``Delta = 3 L``, or ``"enclosure"`` (paper A section 5),
+    the bearing to the path point ``d = 3 L`` from the ship.  Legs switch when the
+    along-track position comes within ``2 L`` of the leg's end; the goal heading is the LOS
+    heading and the target marker sits at the LOS point.  The ship starts at the first
+    waypoint displaced sideways by up to ``offset`` [m], its heading within ``heading_noise``
+    of the first leg.  Reward
     ``track * (1 + heading) / 2 * (1 + small_roll) / 2 * (4 + small_control) / 5``, ``track`` on
     the cross-track error (full within 0.1 L, 0.1 at 1.1 L) and ``heading`` on the LOS heading.
     """
 
     def __init__(self, *, legs: int = 3, leg_length: float = 1500.0, turn_min: float = 30 * _DEG,
-                 turn_max: float = 60 * _DEG, offset: float = 50.0, **kwargs):
+                 turn_max: float = 60 * _DEG, offset: float = 50.0, guidance: str = "lookahead", **kwargs):
         if not (isinstance(legs, int) and legs >= 1):
             raise ValueError(f"legs must be a positive integer, got {legs!r}")
         if not (math.isfinite(leg_length) and leg_length > 0):
@@ -201,10 +197,14 @@ class TrackRoute(_Steering):
             raise ValueError(f"need 0 <= turn_min <= turn_max < pi, got {turn_min!r}, {turn_max!r}")
         if not (math.isfinite(offset) and offset >= 0):
             raise ValueError(f"offset must be non-negative and finite, got {offset!r}")
+        if guidance not in GUIDANCE:
+            raise ValueError(f"unknown guidance {guidance!r} (known: {', '.join(GUIDANCE)})")
         self.legs, self.leg_length = legs, float(leg_length)
         self.turn_min, self.turn_max, self.offset = float(turn_min), float(turn_max), float(offset)
+        self._make_guidance = GUIDANCE[guidance]
         # Until the first episode draws one (observation_spec may be asked before): turns of turn_min.
-        self.route, self.leg = self._make_route(0.0, [turn_min] * (legs - 1)), 0
+        self.route = self._make_route(0.0, [turn_min] * (legs - 1))
+        self.guidance: LookaheadLOS | EnclosureLOS | None = None  # the episode's, built at reset
         super().__init__(**kwargs)
 
     def _make_route(self, gamma: float, turns) -> Route:
@@ -214,11 +214,17 @@ class TrackRoute(_Steering):
             points.append(points[-1] + self.leg_length * np.array([math.cos(gamma), math.sin(gamma)]))
         return Route(points)
 
+    @property
+    def leg(self) -> int:
+        """Index of the leg being followed."""
+        return 0 if self.guidance is None else self.guidance.leg
+
     def _initialize(self, physics):
         gamma = self.random.uniform(-math.pi, math.pi)
         turns = [self.random.uniform(self.turn_min, self.turn_max) * self.random.choice([-1.0, 1.0])
                  for _ in range(self.legs - 1)]
-        self.route, self.leg = self._make_route(gamma, turns), 0
+        self.route = self._make_route(gamma, turns)
+        self.guidance = self._make_guidance(self.route, physics.length)
         g0 = self.route.gamma[0]
         side = self.random.uniform(-self.offset, self.offset)
         start = side * np.array([-math.sin(g0), math.cos(g0)])
@@ -229,14 +235,8 @@ class TrackRoute(_Steering):
         return self.route.leg_frame(self.leg, physics.position())[1]
 
     def _update_target(self, physics):
-        route, length = self.route, physics.length
-        s, e = route.leg_frame(self.leg, physics.position())
-        while self.leg < len(route.length) - 1 and s > route.length[self.leg] - _SWITCH * length:
-            self.leg += 1
-            s, e = route.leg_frame(self.leg, physics.position())
-        gamma, delta = route.gamma[self.leg], _LOOKAHEAD * length
-        foot = route.waypoints[self.leg] + (s + delta) * np.array([math.cos(gamma), math.sin(gamma)])
-        physics.set_target(foot, gamma - math.atan(e / delta))
+        los = self.guidance(physics.position(), physics.ground_velocity())
+        physics.set_target(los.target, los.psi_o)
 
     def _observe(self, physics):
         obs = self._common_observation(physics, physics.heading_error())
@@ -306,16 +306,19 @@ turn = SUITE.add("benchmarking")(_variant("turn", course, change_min=30 * _DEG, 
 @SUITE.add("benchmarking", "tracking")
 def track_route(time_limit: float = 600.0, random=None, *, legs: int = 3, leg_length: float = 1500.0,
                 turn_min: float = 30 * _DEG, turn_max: float = 60 * _DEG, offset: float = 50.0,
-                params: ContainerParams | None = None, steering: str | SteeringMachine = "paper_a_4.6",
+                guidance: str = "lookahead", params: ContainerParams | None = None,
+                steering: str | SteeringMachine = "paper_a_4.6",
                 shaft_rpm: float = APPROACH_RPM, heading_noise: float = 10 * _DEG,
                 load: EnvironmentLoad | None = None, observe_reward_terms: bool = False,
                 control_timestep: float = _CONTROL_TIMESTEP, physics_timestep: float | None = None,
                 environment_kwargs=None):
     """Container ship along a random waypoint route with LOS guidance (see :class:`TrackRoute`).
 
-    ``offset`` [m] bounds the initial cross-track error; the rest as in :func:`course`.
+    ``offset`` [m] bounds the initial cross-track error; ``guidance`` is ``"lookahead"`` or
+    ``"enclosure"`` (:data:`GUIDANCE`); the rest as in :func:`course`.
     """
-    args = dict(legs=legs, leg_length=leg_length, turn_min=turn_min, turn_max=turn_max, offset=offset)
+    args = dict(legs=legs, leg_length=leg_length, turn_min=turn_min, turn_max=turn_max, offset=offset,
+                guidance=guidance)
     return _environment(TrackRoute, args, time_limit=time_limit, random=random, params=params, steering=steering,
                         shaft_rpm=shaft_rpm, heading_noise=heading_noise, load=load,
                         observe_reward_terms=observe_reward_terms, control_timestep=control_timestep,
