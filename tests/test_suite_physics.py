@@ -16,6 +16,7 @@ from mjship import suite
 from mjship.disturbances import ConstantLoad, EnvironmentLoad, PaperBDisturbance
 from mjship.hydro import PlanarShip
 from mjship.params import PAPER_B
+from mjship.references import StraightLine
 from mjship.simulate import Plant, model_path
 from mjship.suite.base import ctrl_to_action
 from mjship.vessel import SimulationError
@@ -221,6 +222,36 @@ def test_linear_algebra_controller_solves_tracking(task):
             ts = env.step(np.zeros(2))
             idle.append(ts.reward)
         assert np.mean(idle) <= 0.7, (task, seed, np.mean(idle))
+
+
+@pytest.mark.parametrize("astern", [0.0, 2.0])
+def test_linear_algebra_controller_keeps_station_weathervaning(astern):
+    """Paper B's C1 (roots 0.98, nominal model, ``atan`` heading) with a stationary reference
+    (``StraightLine`` of speed 0: C1 reads only reference positions, so the line's undefined
+    heading never enters) from a start ``astern`` [m] down the load line, at rest on the target
+    heading.  The head force ``F`` is unmodelled and C1 has no integral action, so the ship settles
+    bow into the load where its surge law returns ``Tu = F``: at ``e = F Ts^2 / (m11 (1 - k)^2)``
+    = 0.263 m short of the target, heading error 0.  Reward there, from its terms:
+    ``0.1^((e - 0.1)^2) * (4 + 1 - F^2 / 2) / 5`` = 0.937.  (From the task's random starts it
+    holds only about half the time: see :class:`mjship.suite.cybership.StationKeep`.)"""
+    F, psi_t, ts_ = 0.2, -2.0, 0.1
+    env = suite.load("cybership", "station_keep", task_kwargs={
+        "time_limit": 100.0, "random": 0, "head_force": F, "target_heading": psi_t, "position_noise": 0.0,
+        "heading_noise": 0.0})
+    ts = env.reset()
+    env.physics.vessel.set_state([-astern * math.cos(psi_t), -astern * math.sin(psi_t), psi_t], [0.0, 0.0, 0.0])
+    lo, hi = env.task.limits(env.physics)
+    ctl = LinearAlgebraController(params=PAPER_B, period=ts_, roots=[0.98], heading="atan")
+    hold = StraightLine(start=(0.0, 0.0), heading=0.0, speed=0.0)
+    while not ts.last():
+        ts = env.step(np.clip(ctrl_to_action(ctl(env.physics.time(), env.physics.state_vector(), hold), lo, hi),
+                              -1.0, 1.0))
+    e = F * ts_ ** 2 / (PAPER_B.m11 * (1 - float(ctl.k)) ** 2)
+    # the pose is ahead; starting on the target (psi_ez = atan2(0, 0) at first) leaves 2e-6 m of sway at 100 s
+    np.testing.assert_allclose(env.physics.position_error(), [e, 0.0], atol=1e-5)
+    assert abs(env.physics.heading_error()) < 1e-4 and env.physics.speed() < 1e-6
+    assert ts.reward == pytest.approx(0.1 ** ((e - 0.1) ** 2) * (5 - F ** 2 / 2) / 5, rel=1e-5)
+    assert ts.reward > 0.93
 
 
 # ------------------------------------------------------------ rendering

@@ -184,6 +184,16 @@ class StationKeep(base.VesselTask):
     ``heading_noise`` [rad].
 
     Reward ``position * (1 + heading) / 2 * (1 + small_velocity) / 2 * (4 + small_control) / 5``.
+
+    What ``controllers/`` achieves here: paper B's C1 (roots 0.98, ``heading="atan"``) with a
+    stationary reference (``StraightLine`` of speed 0) holds station bow into the load,
+    ``F Ts^2 / (m11 (1 - k)^2)`` = 0.263 m short of the target (it has no integral action),
+    reward 0.937, from starts on the load line (tests/test_suite_physics.py).  From this task's
+    random starts it does so in 10 of 20 seeds (0-19): the rest start with the target astern or
+    abeam, back down or turn across the load and drift off (mean reward 0.05-0.21).  C2 (integral
+    action; five root sets, with and without anti-windup) holds in at most 2 of 6.  No controller in
+    ``controllers/`` solves the task from every start: the hull is underactuated and a pose can
+    only be held weathervaning.
     """
 
     def __init__(self, *, head_force: float = 0.2, target_heading: float | None = None,
