@@ -18,7 +18,7 @@ from mjship.container import ContainerShip
 from mjship.container_params import steering_machine
 from mjship.container_plant import RudderPlant
 from mjship.disturbances import EnvironmentLoad
-from mjship.suite.base import ctrl_to_action
+from mjship.suite.base import controller_policy
 
 DEG = math.pi / 180
 
@@ -58,6 +58,21 @@ def test_rudder_action_maps_onto_the_steering_limit_and_turns_clockwise():
     assert env.physics.rudder_angle() == pytest.approx(10 * DEG)  # reached through 5 deg/s
     assert env.physics.nu()[3] < 0 and env.physics.heading() < psi0  # positive rudder: clockwise
     assert env.physics.shaft_speed() == pytest.approx(70.0)
+
+
+def test_controller_policy_maps_physical_commands_onto_actions():
+    """A rudder command [rad] becomes ``delta / 35 deg``, clipped; the controller sees the time and state."""
+    env = suite.load("container", "turn", task_kwargs={"time_limit": 10.0, "random": 0})
+    ts = env.reset()
+    seen = []
+
+    def rudder(t, state, reference):
+        seen.append((t, state, reference))
+        return np.array([reference])
+    for command, action in ((17.5 * DEG, 0.5), (-7 * DEG, -0.2), (50 * DEG, 1.0)):
+        assert controller_policy(env, rudder, command)(ts) == pytest.approx([action], rel=1e-12)
+    t, state, _ = seen[-1]
+    assert t == env.physics.time() and np.array_equal(state, env.physics.state_vector())
 
 
 def test_ideal_steering_and_unknown_guidance_are_refused():
@@ -126,16 +141,13 @@ def _tytus(env):
     at the 1 s control step (0.51-0.67).
     """
     dynamics, physics = env.physics.vessel.dynamics, env.physics
-    lo, hi = env.task.limits(physics)
     chain = ship_chain(k=100.0, lam=0.1, rudder_sign=dynamics.yaw_sign, period=env.control_timestep(),
                        state_names=dynamics.state_names)
     if getattr(env.task, "guidance", None) is None:  # a course task: the goal course, held
-        command = lambda: chain(physics.time(), physics.state_vector(), HeadingJet((physics.target_heading(), 0.0)))
-    else:
-        guided = GuidedAutopilot(copy.copy(env.task.guidance), chain, state_names=dynamics.state_names)
-        guided.reset()
-        command = lambda: guided(physics.time(), physics.state_vector())
-    return lambda ts: np.clip(ctrl_to_action(command(), lo, hi), -1.0, 1.0)
+        return controller_policy(env, chain, HeadingJet((physics.target_heading(), 0.0)))
+    guided = GuidedAutopilot(copy.copy(env.task.guidance), chain, state_names=dynamics.state_names)
+    guided.reset()
+    return controller_policy(env, guided)
 
 
 def _rewards(env, make_policy):

@@ -18,7 +18,7 @@ from mjship.hydro import PlanarShip
 from mjship.params import PAPER_B
 from mjship.references import StraightLine
 from mjship.simulate import Plant, model_path
-from mjship.suite.base import ctrl_to_action
+from mjship.suite.base import controller_policy
 from mjship.vessel import SimulationError
 
 
@@ -197,10 +197,8 @@ def test_physics_copy_keeps_the_vessel_and_the_load():
 
 # ------------------------------------------------------------ solvability
 def _la_policy(env):
-    lo, hi = env.task.limits(env.physics)
     ctl = LinearAlgebraController(params=PAPER_B, period=env.control_timestep(), roots=[0.98], heading="atan2")
-    return lambda ts: np.clip(ctrl_to_action(ctl(env.physics.time(), env.physics.state_vector(),
-                                                      env.task.reference), lo, hi), -1.0, 1.0)
+    return controller_policy(env, ctl, env.task.reference)
 
 
 @pytest.mark.parametrize("task", ["track_eight", "track_circle", "track_sine"])
@@ -210,8 +208,8 @@ def test_linear_algebra_controller_solves_tracking(task):
     (measured 0.24-0.63)."""
     for seed in (0, 1):
         env = suite.load("cybership", task, task_kwargs={"time_limit": 30.0, "random": seed})
-        policy = _la_policy(env)
         ts, rewards = env.reset(), []
+        policy = _la_policy(env)  # after the reset: it draws the episode's reference
         while not ts.last():
             ts = env.step(policy(ts))
             rewards.append(ts.reward)
@@ -240,12 +238,10 @@ def test_linear_algebra_controller_keeps_station_weathervaning(astern):
         "heading_noise": 0.0})
     ts = env.reset()
     env.physics.vessel.set_state([-astern * math.cos(psi_t), -astern * math.sin(psi_t), psi_t], [0.0, 0.0, 0.0])
-    lo, hi = env.task.limits(env.physics)
     ctl = LinearAlgebraController(params=PAPER_B, period=ts_, roots=[0.98], heading="atan")
-    hold = StraightLine(start=(0.0, 0.0), heading=0.0, speed=0.0)
+    policy = controller_policy(env, ctl, StraightLine(start=(0.0, 0.0), heading=0.0, speed=0.0))
     while not ts.last():
-        ts = env.step(np.clip(ctrl_to_action(ctl(env.physics.time(), env.physics.state_vector(), hold), lo, hi),
-                              -1.0, 1.0))
+        ts = env.step(policy(ts))
     e = F * ts_ ** 2 / (PAPER_B.m11 * (1 - float(ctl.k)) ** 2)
     # the pose is ahead; starting on the target (psi_ez = atan2(0, 0) at first) leaves 2e-6 m of sway at 100 s
     np.testing.assert_allclose(env.physics.position_error(), [e, 0.0], atol=1e-5)

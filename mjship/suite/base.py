@@ -267,6 +267,20 @@ def ctrl_to_action(ctrl, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return 2.0 * (np.asarray(ctrl, float) - lo) / (hi - lo) - 1.0
 
 
+def controller_policy(env: control.Environment, controller, reference=None):
+    """A policy ``timestep -> action`` that drives ``env`` with a controller of ``controllers/``.
+
+    Each step ``controller(t, physics.state_vector(), reference)`` gets the physics time [s] and
+    the measured state (``dynamics.state_names`` order); its physical command ``(nu_act,)``
+    becomes the normalised action over the task's actuator limits, clipped to [-1, 1].
+    Build it after ``env.reset()`` when the reference is drawn there.
+    """
+    physics = env.physics
+    lo, hi = env.task.limits(physics)
+    return lambda timestep: np.clip(ctrl_to_action(controller(physics.time(), physics.state_vector(), reference),
+                                                   lo, hi), -1.0, 1.0)
+
+
 class VesselTask(base.Task):
     """Base of the suite's tasks on one mjship hull.
 
