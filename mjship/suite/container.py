@@ -30,7 +30,6 @@ import numpy as np
 from dm_control.utils import containers, rewards
 
 from controllers.los import EnclosureLOS, LookaheadLOS, Route
-
 from mjship.container import ContainerShip
 from mjship.container_params import ContainerParams, SteeringMachine, steering_machine
 from mjship.container_plant import RudderVessel
