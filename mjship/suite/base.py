@@ -147,6 +147,11 @@ class VesselPhysics(dm_mujoco.Physics):
         q = self.vessel.q
         return np.array([q[self._ix_x], q[self._ix_y]])
 
+    def ground_velocity(self) -> np.ndarray:
+        """World velocity of the hull ``[x_dot, y_dot]`` [m/s] (the rates of its slide joints)."""
+        qvel = self.data.qvel[self.vessel.index.dof_slice]
+        return np.array([qvel[self._ix_x], qvel[self._ix_y]])
+
     def heading(self) -> float:
         """Heading ``psi`` [rad] (not wrapped)."""
         return float(self.vessel.q[self._ix_psi])
@@ -260,6 +265,20 @@ def action_to_ctrl(action, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
 def ctrl_to_action(ctrl, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     """Inverse of :func:`action_to_ctrl` (not clipped): physical command -> normalised action."""
     return 2.0 * (np.asarray(ctrl, float) - lo) / (hi - lo) - 1.0
+
+
+def controller_policy(env: control.Environment, controller, reference=None):
+    """A policy ``timestep -> action`` that drives ``env`` with a controller of ``controllers/``.
+
+    Each step ``controller(t, physics.state_vector(), reference)`` gets the physics time [s] and
+    the measured state (``dynamics.state_names`` order); its physical command ``(nu_act,)``
+    becomes the normalised action over the task's actuator limits, clipped to [-1, 1].
+    Build it after ``env.reset()`` when the reference is drawn there.
+    """
+    physics = env.physics
+    lo, hi = env.task.limits(physics)
+    return lambda timestep: np.clip(ctrl_to_action(controller(physics.time(), physics.state_vector(), reference),
+                                                   lo, hi), -1.0, 1.0)
 
 
 class VesselTask(base.Task):
