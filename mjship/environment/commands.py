@@ -7,7 +7,8 @@ and the outputs are::
 
     OUT/sea-vs-calm.png      paths and position errors (or heading and roll), sea vs calm
     OUT/loads.png            the environment along the first sea run: loads, wave elevation, wind
-    OUT/summary.json         every run's summary
+    OUT/summary.json         every run's summary, each with its ``track`` metrics
+                             (:mod:`mjship.environment.track_metrics`, after ``--settle`` s)
     OUT/<variant>/{sea,calm}/log.csv, summary.json, tracking.png, states.png
 """
 
@@ -25,6 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from mjship import commands  # noqa: E402
 from mjship.disturbances import SumOfLoads  # noqa: E402
+from mjship.environment.track_metrics import track_metrics, track_summary  # noqa: E402
 from mjship.output import atomic_directory, write_json  # noqa: E402
 from mjship.scenario import Scenario, ScenarioError  # noqa: E402
 
@@ -132,6 +134,32 @@ def loads_figure(history: dict, path: Path, *, title: str) -> None:
     plt.close(fig)
 
 
+#: (key, heading, scale to the printed unit, format) of the printed comparison.
+TABLE_ROWS = (
+    ("rms_cross_track", "cross-track RMS [m]", 1.0, ".4g"), ("max_cross_track", "cross-track max [m]", 1.0, ".4g"),
+    ("rms_heading_error", "heading error RMS [deg]", math.degrees(1.0), ".3g"),
+    ("max_heading_error", "heading error max [deg]", math.degrees(1.0), ".3g"),
+    ("rms_rate_rudder", "rudder rate RMS [deg/s]", math.degrees(1.0), ".3g"),
+    ("rate_limited_rudder", "rudder at rate limit [%]", 100.0, ".3g"),
+    ("saturated_rudder", "rudder at angle limit [%]", 100.0, ".3g"),
+    ("rms_rate_Tu", "Tu rate RMS [N/s]", 1.0, ".3g"), ("saturated_Tu", "Tu saturated [%]", 100.0, ".3g"),
+    ("rms_rate_Tr", "Tr rate RMS [N m/s]", 1.0, ".3g"), ("saturated_Tr", "Tr saturated [%]", 100.0, ".3g"),
+    ("mean_heel", "heel mean [deg]", math.degrees(1.0), ".3g"), ("rms_heel", "heel RMS [deg]", math.degrees(1.0), ".3g"),
+    ("max_heel", "heel max [deg]", math.degrees(1.0), ".3g"),
+)
+
+
+def track_table(label: str, sea: dict | None, calm: dict | None) -> str:
+    """The sea-vs-calm track metrics of one controller as a plain-text table."""
+    if not sea or not calm:
+        return f"{label}: no path reference, no track metrics"
+    lines = [f"{label} (after t = {sea['settle']:g} s)   sea        calm"]
+    for key, heading, scale, fmt in TABLE_ROWS:
+        if key in sea and key in calm:
+            lines.append(f"  {heading:28s} {format(scale * sea[key], fmt):>9s}  {format(scale * calm[key], fmt):>9s}")
+    return "\n".join(lines)
+
+
 def cmd_sea_compare(args) -> int:
     scenario = commands.scenario_from_args(args)
     if not scenario.data.get("disturbance"):
@@ -145,7 +173,12 @@ def cmd_sea_compare(args) -> int:
                 log, setup = sc.run(progress=commands._progress(f"{scenario.name} {label} {kind}"))
                 folder = tmp / label / kind
                 folder.mkdir(parents=True)
-                summaries[label][kind] = commands.write_run(folder, sc, log, setup, label=f"{label} {kind}")
+                summary = commands.write_run(folder, sc, log, setup, label=f"{label} {kind}")
+                track = track_metrics(setup, log, settle=args.settle)
+                if track is not None:
+                    summary["track"] = track
+                    write_json(summary, folder / "summary.json")
+                summaries[label][kind] = summary
                 runs[label][kind] = log
                 if kind == "sea" and history is None:
                     history = environment_history(setup, log)
@@ -153,10 +186,7 @@ def cmd_sea_compare(args) -> int:
         loads_figure(history, tmp / "loads.png", title=f"{scenario.name}: environment along the first run")
         write_json({"scenario": scenario.name, "runs": summaries}, tmp / "summary.json")
     for label, pair in summaries.items():
-        sea, calm = pair["sea"], pair["calm"]
-        print(f"{label}: RMS error sea {sea['rms_position_error']:.4g} m vs calm {calm['rms_position_error']:.4g} m, "
-              f"saturated {100 * sea['saturated_fraction']:.0f} % vs {100 * calm['saturated_fraction']:.0f} %"
-              if not math.isnan(sea["rms_position_error"]) else f"{label}: done")
+        print(track_table(label, pair["sea"].get("track"), pair["calm"].get("track")))
     print(f"-> {args.out}/sea-vs-calm.png, {args.out}/loads.png")
     return 0
 
@@ -165,5 +195,9 @@ def register(sub) -> None:
     p = sub.add_parser("sea-compare", help="run a scenario in its sea state and in calm water; plot both")
     p.add_argument("scenario", help="scenario file or shipped scenario name with [[disturbance]] tables")
     p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--settle", type=float, default=0.0,
+                   help="track metrics from this time on [s] (default 0: the whole run)")
     commands.add_overrides(p)
     p.set_defaults(handler=cmd_sea_compare)
+    if track_summary not in commands.SUMMARY_HOOKS:
+        commands.SUMMARY_HOOKS.append(track_summary)
