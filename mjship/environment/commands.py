@@ -142,8 +142,9 @@ TABLE_ROWS = (
     ("rms_rate_rudder", "rudder rate RMS [deg/s]", math.degrees(1.0), ".3g"),
     ("rate_limited_rudder", "rudder at rate limit [%]", 100.0, ".3g"),
     ("saturated_rudder", "rudder at angle limit [%]", 100.0, ".3g"),
-    ("rms_rate_Tu", "Tu rate RMS [N/s]", 1.0, ".3g"), ("saturated_Tu", "Tu saturated [%]", 100.0, ".3g"),
-    ("rms_rate_Tr", "Tr rate RMS [N m/s]", 1.0, ".3g"), ("saturated_Tr", "Tr saturated [%]", 100.0, ".3g"),
+    ("rms_rate_surge", "Tu rate RMS [N/s]", 1.0, ".3g"), ("saturated_surge", "Tu saturated [%]", 100.0, ".3g"),
+    ("rms_rate_yaw_moment", "Tr rate RMS [N m/s]", 1.0, ".3g"),
+    ("saturated_yaw_moment", "Tr saturated [%]", 100.0, ".3g"),
     ("mean_heel", "heel mean [deg]", math.degrees(1.0), ".3g"), ("rms_heel", "heel RMS [deg]", math.degrees(1.0), ".3g"),
     ("max_heel", "heel max [deg]", math.degrees(1.0), ".3g"),
 )
