@@ -119,4 +119,9 @@ def test_cybership_metrics_are_the_distance_to_the_eight_and_its_tangent():
     err = np.remainder(ref.path_heading(log.t) - log.column("psi") + math.pi, 2 * math.pi) - math.pi
     assert track["max_heading_error"] == pytest.approx(np.max(np.abs(err)), rel=1e-12)
     assert {"rms_rate_surge", "rms_rate_yaw_moment", "saturated_surge", "saturated_yaw_moment"} <= set(track)
+    for j, name in enumerate(setup.plant.dynamics.actuators):   # rates of what the actuators delivered
+        applied = log.applied[:-1, j]
+        assert np.all(np.abs(applied) <= setup.limits[j] * (1 + 1e-12))
+        rate = np.diff(applied) / np.diff(log.t[:-1])
+        assert track[f"rms_rate_{name}"] == pytest.approx(math.sqrt(np.mean(rate ** 2)), rel=1e-12)
     assert "mean_heel" not in track       # the planar CyberShip does not roll

@@ -9,10 +9,11 @@
   guidance gave (replayed on the logged states) or the reference's path heading.
 * per actuator ``a``: ``rms_rate_<a>`` — RMS rate of the actuator's *actual*
   output over each control period (the rudder angle ``delta`` [rad/s] where
-  it is a state, else the command [unit/s]); ``rate_limited_<a>`` — the
+  it is a state, else the actuator's output after its limits, ``Log.applied``
+  [unit/s]); ``rate_limited_<a>`` — the
   fraction of control periods in which the rudder moved at (>= 99 % of) the
-  steering machine's rate limit; ``saturated_<a>`` — fraction of commands at
-  or beyond the actuator's magnitude limit.
+  steering machine's rate limit; ``saturated_<a>`` — fraction of control
+  periods whose command is at or beyond the actuator's magnitude limit.
 * ``mean_heel``, ``rms_heel``, ``max_heel`` [rad] — roll angle ``phi`` (rolling hulls).
 
 Statistics run over the samples with ``t >= settle`` (default 0: the whole run).
@@ -91,8 +92,10 @@ def track_metrics(setup, log, *, settle: float = 0.0) -> dict | None:
     steps = keep[1:] & keep[:-1]
     dt = np.diff(log.t)
     for j, name in enumerate(dyn.actuators):
-        actual = log.column("delta") if name == "rudder" and "delta" in names else log.command[:, j]
-        rate = (np.diff(actual) / dt)[steps]
+        if name == "rudder" and "delta" in names:
+            rate = (np.diff(log.column("delta")) / dt)[steps]
+        else:  # the last sample has no command: rates between the commanded periods only
+            rate = (np.diff(log.applied[:-1, j]) / dt[:-1])[steps[:-1]]
         out[f"rms_rate_{name}"] = float(np.sqrt(np.mean(rate ** 2))) if len(rate) else 0.0
         steering = getattr(dyn, "steering", None)
         if name == "rudder" and steering is not None and math.isfinite(steering.rate_max) and len(rate):
