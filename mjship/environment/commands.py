@@ -75,17 +75,33 @@ def environment_history(setup, log) -> dict[str, np.ndarray]:
     return out
 
 
-def comparison_figure(runs: dict, path: Path, *, title: str) -> None:
-    """Paths (x, y) and position error (or heading/roll without a reference), sea (solid) vs calm (dashed)."""
+def comparison_figure(runs: dict, path: Path, *, title: str, route=None) -> None:
+    """Paths (x, y) and position error (or heading/roll without a reference), sea (solid) vs calm (dashed).
+
+    With ``route`` (a :class:`controllers.los.Route`) the waypoints are drawn and the error panel
+    shows the distance to the route.
+    """
     fig, (ax_path, ax_err) = plt.subplots(1, 2, figsize=(12, 5), constrained_layout=True)
     first = next(iter(runs.values()))["sea"]
     has_ref = not np.isnan(first.reference).all()
+    if route is not None:
+        ax_path.plot(route.waypoints[:, 0], route.waypoints[:, 1], "k:o", lw=1, ms=3, label="route")
+        for label, pair in runs.items():
+            color = None
+            for kind, style in (("sea", "-"), ("calm", "--")):
+                log = pair[kind]
+                line, = ax_err.plot(log.t, route.distance(np.column_stack([log.column("x"), log.column("y")])),
+                                    style, color=color, lw=1, label=f"{label} {kind}")
+                color = line.get_color()
+        ax_err.set(xlabel="time [s]", ylabel="distance to the route [m]", title="cross-track error")
     if has_ref:
         ax_path.plot(first.reference[:, 0], first.reference[:, 1], "k:", lw=1, label="reference")
     for label, pair in runs.items():
         sea, calm = pair["sea"], pair["calm"]
         line, = ax_path.plot(sea.column("x"), sea.column("y"), lw=1.3, label=f"{label} sea")
         ax_path.plot(calm.column("x"), calm.column("y"), "--", color=line.get_color(), lw=1, label=f"{label} calm")
+        if route is not None:
+            continue
         if has_ref:
             ax_err.plot(sea.t, sea.position_error, color=line.get_color(), lw=1, label=f"{label} sea")
             ax_err.plot(calm.t, calm.position_error, "--", color=line.get_color(), lw=1, label=f"{label} calm")
@@ -97,7 +113,9 @@ def comparison_figure(runs: dict, path: Path, *, title: str) -> None:
     ax_path.set(xlabel="x [m]", ylabel="y [m]", title="path")
     ax_path.axis("equal")
     ax_path.legend(fontsize=7)
-    if has_ref:
+    if route is not None:
+        pass
+    elif has_ref:
         ax_err.set(xlabel="time [s]", ylabel="position error [m]", title="distance to the reference")
     else:
         ax_err.set(xlabel="time [s]", ylabel="angle [deg]", title="roll (or heading)")
@@ -167,7 +185,7 @@ def cmd_sea_compare(args) -> int:
         raise ScenarioError("sea-compare needs a scenario with [[disturbance]] tables (its sea state)")
     runs, summaries = {}, {}
     with atomic_directory(args.out) as tmp:
-        history = None
+        history, route = None, None
         for label, variant in variants(scenario).items():
             runs[label], summaries[label] = {}, {}
             for kind, sc in (("sea", variant), ("calm", calm_variant(variant))):
@@ -183,7 +201,9 @@ def cmd_sea_compare(args) -> int:
                 runs[label][kind] = log
                 if kind == "sea" and history is None:
                     history = environment_history(setup, log)
-        comparison_figure(runs, tmp / "sea-vs-calm.png", title=f"{scenario.name}: in its sea state vs calm water")
+                    route = setup.reference if hasattr(setup.reference, "waypoints") else None
+        comparison_figure(runs, tmp / "sea-vs-calm.png", title=f"{scenario.name}: in its sea state vs calm water",
+                          route=route)
         loads_figure(history, tmp / "loads.png", title=f"{scenario.name}: environment along the first run")
         write_json({"scenario": scenario.name, "runs": summaries}, tmp / "summary.json")
     for label, pair in summaries.items():
