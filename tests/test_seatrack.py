@@ -74,8 +74,9 @@ def test_los_heading_is_the_enclosure_bearing_on_a_straight_leg():
     assert track["rms_heading_error"] == pytest.approx(math.sqrt(np.mean(err ** 2)), rel=1e-12)
 
 
-def _beam_wind_heel(direction_deg: float) -> float:
-    """Mean heel [rad] of the container ship on the first leg (along x) in a steady wind, minus calm."""
+def _beam_wind_heel(direction_deg: float) -> tuple[float, float]:
+    """Mean heel [rad] of the container ship on the first leg (along x) in a steady wind, minus calm,
+    and the hydrostatic estimate ``K_wind / (rho g nabla GM)`` [rad] of the wind's mean heeling moment."""
     data = copy.deepcopy(load_scenario("paper-a-los-route").data)
     data["scenario"]["duration"] = 150.0
     data["controller"]["k"] = 3.0          # a loop that settles (k = 100 rate-limits, see README)
@@ -86,15 +87,24 @@ def _beam_wind_heel(direction_deg: float) -> float:
     for scenario in (Scenario(data), calm):
         log, setup = scenario.run()
         heel.append(track_metrics(setup, log, settle=60.0)["mean_heel"])
-    return heel[0] - heel[1]
+        if setup.load is not None:
+            late = log.t >= 60.0
+            k_wind = [setup.load.wrench(t, psi, u, v)[2] for t, psi, u, v in
+                      zip(log.t[late], log.column("psi")[late], log.column("u")[late], log.column("v")[late])]
+            P = setup.plant.dynamics.params
+            hydrostatic = float(np.mean(k_wind)) / (P.rho * P.g * P.nabla * P.GM)
+    return heel[0] - heel[1], hydrostatic
 
 
 def test_steady_beam_wind_heels_the_ship_to_leeward():
     """Wind blowing towards starboard (heading 0, towards -90 deg) pushes the topsides to starboard:
-    starboard side down, phi > 0 (mjship's convention); from the other side the heel reverses."""
-    to_starboard, to_port = _beam_wind_heel(-90.0), _beam_wind_heel(90.0)
-    assert to_starboard > math.radians(0.1) and to_port < -math.radians(0.1)
-    assert to_starboard == pytest.approx(-to_port, rel=0.3)
+    starboard side down, phi > 0 (mjship's convention), by about the hydrostatic heel of the wind's
+    moment; from the other side the run is the mirror image (the hull is port-starboard symmetric and
+    the calm run on the leg is straight), so the heel reverses exactly."""
+    (to_starboard, estimate), (to_port, _) = _beam_wind_heel(-90.0), _beam_wind_heel(90.0)
+    assert to_starboard > math.radians(0.1) and estimate > 0
+    assert 0.5 < to_starboard / estimate < 2.0
+    assert to_port == pytest.approx(-to_starboard, rel=1e-9)
 
 
 def test_cybership_metrics_are_the_distance_to_the_eight_and_its_tangent():
