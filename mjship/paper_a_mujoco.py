@@ -87,14 +87,21 @@ def nonlinear_sections(out, lines, summary, *, quick, heading_figure, route, tra
     lines += ["## 10. LOS track-keeping of the nonlinear ship", ""]
     d = 800.0
     tl = 900.0 if quick else 1800.0
-    guided = {}
-    for law, start in (("enclosure", -300.0), ("lookahead", -300.0), ("enclosure", -1500.0)):
+    guided, rate_limited = {}, {}
+    for law, start, k in (("enclosure", -300.0, 100.0), ("lookahead", -300.0, 100.0),
+                          ("enclosure", -1500.0, 100.0), ("enclosure", -300.0, 3.0)):
         log, setup = runs.scenario_run({"model": "container", "steering": "paper_a_2.3"},
-                                       {"type": "los_tytus", "k": 100.0, "guidance": law, "distance": d,
+                                       {"type": "los_tytus", "k": k, "guidance": law, "distance": d,
                                         "outside": "perpendicular"},
                                        {"type": "route", "waypoints": route}, duration=tl, period=0.1,
                                        timestep=SHIP_TIMESTEP, initial={"y": start, "psi_deg": 20.0},
                                        label=f"los {law}")
+        # fraction of the settled run the rudder moves at the machine's 2.3 deg/s limit
+        settled = log.t[1:] >= 300.0
+        rate = np.abs(np.diff(log.column("delta"))) / np.diff(log.t)
+        rate_limited[law, start, k] = float(np.mean(rate[settled] > 0.95 * math.radians(2.3)))
+        if k != 100.0:
+            continue
         hist = np.array([h[:4] for h in setup.controller.history], float)
         xy = np.column_stack([log.column("x"), log.column("y")])
         guided[law, start] = (log.t, xy, hist, Route(route).distance(xy))
@@ -112,13 +119,21 @@ def nonlinear_sections(out, lines, summary, *, quick, heading_figure, route, tra
         lines.append(f"- {law}, start {-start:g} m off: max {st['max']:.3g} m, RMS {st['rms']:.3g} m, legs "
                      f"reached {st['legs']} of {len(route) - 1}, fallback steps {st['fallback_steps']}"
                      + (f" (within d from t = {inside:.0f} s)" if inside is not None else ""))
-    lines += ["", "![los](los.png)", ""]
+    lines += ["", f"Rudder at the 2.3 deg/s rate limit after 300 s (enclosure, 300 m off): k = 100 "
+              f"{100 * rate_limited['enclosure', -300.0, 100.0]:.0f} % of the time (a rate-limited bang-bang "
+              f"heading oscillation), k = 3 {100 * rate_limited['enclosure', -300.0, 3.0]:.0f} %.",
+              "", "![los](los.png)", ""]
     _route_figure(out / "los.png", route, guided)
     summary["los"] = {f"{law} start {-start:g} m": st for (law, start), st in stats.items()}
     enc, far = stats["enclosure", -300.0], stats["enclosure", -1500.0]
-    claims.append(("Section 5: enclosure LOS (constant d) gives psi_o for track-keeping",
-                   "holds; beyond d it needs a fallback" if far["fallback_steps"] else "holds",
+    saturated = rate_limited["enclosure", -300.0, 100.0]
+    verdict = "holds; beyond d it needs a fallback" if far["fallback_steps"] else "holds"
+    if saturated > 0.1:
+        verdict += f"; only loosely at k = 100: the rudder is at its rate limit {100 * saturated:.0f} % of the time"
+    claims.append(("Section 5: enclosure LOS (constant d) gives psi_o for track-keeping", verdict,
                    f"max / RMS distance after 300 s {enc['max']:.3g} / {enc['rms']:.3g} m (d = {d:g} m; corners cut); "
+                   f"rate-limited {100 * saturated:.0f} % (k = 100) vs "
+                   f"{100 * rate_limited['enclosure', -300.0, 3.0]:.0f} % (k = 3); "
                    f"lookahead {stats['lookahead', -300.0]['max']:.3g} / {stats['lookahead', -300.0]['rms']:.3g} m; "
                    f"from 1500 m off no intersection for {far['fallback_steps']} steps (perpendicular fallback)"))
     return claims
