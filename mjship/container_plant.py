@@ -156,7 +156,8 @@ class RudderPlant(Plant):
 
     def __init__(self, dynamics: RudderShip, *, timestep: float, scene: str | Path | None = None,
                  shaft_rpm: float | None = None):
-        self.model = mujoco.MjModel.from_xml_path(str(scene or model_path("container/scene.xml")))
+        self.scene = Path(scene or model_path("container/scene.xml"))  # the MJCF, for renderers
+        self.model = mujoco.MjModel.from_xml_path(str(self.scene))
         self.model.opt.timestep = timestep
         self.data = mujoco.MjData(self.model)
         self.dynamics = dynamics

@@ -64,6 +64,7 @@ class Plant:
     """
 
     def __init__(self, scene: str | Path, dynamics: VesselDynamics, *, timestep: float):
+        self.scene = Path(scene)  # the MJCF, for renderers that add to the scene
         self.model = mujoco.MjModel.from_xml_path(str(scene))
         self.model.opt.timestep = timestep
         self.data = mujoco.MjData(self.model)

@@ -20,7 +20,7 @@ import mujoco
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
-from mjship.render import backend, geoms
+from mjship.render import backend, geoms, sea
 from mjship.render.caption import Caption
 from mjship.render.inset import SternView
 from mjship.render.replay import Replay, signed_distance_to_path
@@ -61,18 +61,22 @@ class ShipRenderer:
     title : text at the left of the caption strip.
     caption_fields : which caption figures to show (None: all there are).
     stern_view : draw the stern inset (propellers, rudder); None: when the hull has either.
+    waves : the run's :class:`~mjship.environment.Waves` (e.g. ``sea.waves_of(setup.load)``);
+        the water then follows its elevation (:mod:`mjship.render.sea`).  None: a flat sea.
+    wave_scale : vertical exaggeration of the drawn waves (1: true scale).
     """
 
     def __init__(self, plant, log, *, width: int = 640, height: int = 480, quality: str = "fast",
                  speedup: float = 1.0, los: np.ndarray | None = None, path: np.ndarray | None = None,
                  title: str = "",
-                 caption_fields: tuple[str, ...] | None = None, stern_view: bool | None = None):
+                 caption_fields: tuple[str, ...] | None = None, stern_view: bool | None = None,
+                 waves=None, wave_scale: float = 1.0):
         if quality not in QUALITY:
             raise ValueError(f"quality must be one of {', '.join(QUALITY)}, got {quality!r}")
         if backend.PROBLEM is not None:
             raise backend.gl_error()
         self.width, self.height = int(width), int(height)
-        model = copy.deepcopy(plant.model)
+        model = self._render_model(plant, waves, wave_scale)
         # The offscreen buffer is exactly the frame: llvmpipe clears (and resolves) all of it per frame.
         model.vis.global_.offwidth, model.vis.global_.offheight = self.width, self.height
         shadow, reflection, model.vis.quality.offsamples = QUALITY[quality]
@@ -81,6 +85,9 @@ class ShipRenderer:
         self.replay = Replay(log, model, plant.dynamics, self.index)
         self._hull_geometry()
         paint_water(model, tile=3.0 * self.length)
+        self.sea = None
+        if model is not plant.model and waves is not None:
+            self.sea = sea.SeaPatch(model, waves, length=self.length, scale=wave_scale)
         # Clip planes from the hull's size, not the scene's extent: the stern inset looks from
         # a fraction of a hull length, the top camera from a few route lengths.
         model.vis.map.znear = 0.02 * self.length / model.stat.extent
@@ -104,6 +111,21 @@ class ShipRenderer:
                                    length=self.length, stern_x=self.stern_x)
 
     # ------------------------------------------------------------ set-up
+    @staticmethod
+    def _render_model(plant, waves, scale: float) -> mujoco.MjModel:
+        """The renderer's own model: a copy of the plant's, or (with waves) its scene compiled again
+        with the sea's height field added."""
+        scene = getattr(plant, "scene", None)
+        if waves is None or scene is None:
+            return copy.deepcopy(plant.model)
+        spec = mujoco.MjSpec.from_file(str(scene))
+        sea.add_to_spec(spec, depth=sea.depth(waves, scale))
+        model = spec.compile()
+        model.opt.timestep = plant.model.opt.timestep
+        if (model.nq, model.nv, model.nbody - 1) != (plant.model.nq, plant.model.nv, plant.model.nbody):
+            raise ValueError(f"the scene {scene} no longer compiles to the plant's model")
+        return model
+
     def _hull_geometry(self) -> None:
         """Vessel geoms, length [m], propeller and rudder geoms, from the model at rest."""
         m, d = self.model, self.data
@@ -267,6 +289,8 @@ class ShipRenderer:
         t = float(np.clip(t, self.replay.log.t[0], self.replay.t_end))
         state = self._set_state(t)
         self._set_camera(camera, t, state)
+        if self.sea is not None:
+            self._update_sea(t, camera)
         self.renderer.update_scene(self.data, self.camera)
         scn = self.renderer.scene
         self._moving_parts(scn, t)
@@ -281,6 +305,20 @@ class ShipRenderer:
         if caption:
             frame = self.caption.draw(frame, self.caption_values(t, state))
         return frame
+
+    def _update_sea(self, t: float, camera: str) -> None:
+        """Move the sea patch under ``camera``'s view, fill it at ``t`` and upload it to the GL context."""
+        if camera == "top":
+            fovy = math.radians(self.model.vis.global_.fovy)
+            view = self.camera.distance * math.tan(fovy / 2)  # half height of the view [m]
+            half = math.hypot(view, view * self.width / self.height) / (1.0 - sea.TAPER)
+        else:
+            half = self.sea.chase_half
+        self.sea.place(np.asarray(self.camera.lookat[:2]), half)
+        self.sea.fill(t)
+        mujoco.mj_kinematics(self.model, self.data)  # the patch's body moved
+        self.renderer._gl_context.make_current()  # the stern inset has a context of its own
+        self.sea.upload(self.renderer._mjr_context)
 
     def caption_values(self, t: float, state: np.ndarray) -> dict[str, float]:
         """Time [s], speed [m/s], heading [rad], cross-track error [m] and rudder angle [rad] at ``t``."""

@@ -98,8 +98,10 @@ def atomic_file(path: str | Path):
 
 
 def make_renderer(setup, log, options: VideoOptions, *, title: str, width=None, height=None, **kwargs):
-    """A :class:`ShipRenderer` of the run ``setup`` made, with its LOS points and route if it has any."""
+    """A :class:`ShipRenderer` of the run ``setup`` made, with its LOS points, route and waves if it has any."""
     from mjship.render.guidance import los_points, route_of
+    from mjship.render.sea import waves_of
+    kwargs.setdefault("waves", waves_of(setup.load))  # the sea the hull felt (None: calm water)
     return ShipRenderer(setup.plant, log, width=width or options.width, height=height or options.height,
                         quality=options.quality, speedup=options.speedup_for(float(log.t[-1])), title=title,
                         los=los_points(setup.controller, log, setup.plant.dynamics),

@@ -1,0 +1,170 @@
+"""The visual sea surface: a MuJoCo height field that follows the run's wave elevation.
+
+In a scenario with waves the renderer adds, to its own copy of the scene
+(compiled again from the scene's MJCF through ``mujoco.MjSpec``; the physics
+model is never touched), one height field ``sea_surface`` in a body of its own
+and fills it every frame with ``zeta(x, y, t)`` of the very
+:class:`~mjship.environment.Waves` the hull felt, then re-uploads it to the
+GL context (``mujoco.mjr_uploadHField``).
+
+The sea is long-crested (``zeta`` depends on ``x cos beta + y sin beta`` only),
+so the field is laid with its columns along the wave direction ``beta`` and
+each frame evaluates the surface once per column (``ncol`` points, not
+``nrow * ncol``).  The patch is a square of half-side ``half`` around the
+camera's point of interest, its centre snapped to whole grid steps (the
+vertices stay put in the world while the camera moves, so the mesh does not
+swim).  Over the outer ``TAPER`` of each side the surface blends smoothly
+(``w = smoothstep``) down to the flat sea plane, which is lowered to
+``-bound`` (``bound = sum_i a_i``, the largest trough the harmonics can
+make), so the patch meets the far sea without a seam and no trough dips
+below the plane::
+
+    z(x, y) = -bound + w(x, y) (scale zeta(x, y, t) + bound)
+
+``scale`` is a vertical exaggeration for pictures (default 1: true scale).
+The hull stays at z = 0, as in the physics.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from mjship.environment import sea_surface
+from mjship.environment.spectra import GRAVITY
+
+NAME = "sea_surface"
+NCOL = 320           # vertices along the wave direction
+NROW = 8             # vertices across the crests (constant there: only the edge rows taper)
+TAPER = 0.15         # fraction of each half-side blended down to the sea plane
+CHASE_HALF = 6.0     # half-side of the chase camera's patch [hull lengths]
+
+
+def waves_of(load):
+    """The :class:`~mjship.environment.Waves` of ``load`` (after the run's reset), or None in calm water."""
+    if load is None:
+        return None
+    elevation = sea_surface(load)
+    if elevation is None or getattr(elevation.__self__, "hs", 0.0) == 0.0:
+        return None
+    return elevation.__self__
+
+
+def smoothstep(u: np.ndarray) -> np.ndarray:
+    """``3u^2 - 2u^3`` on [0, 1], 0 below and 1 above."""
+    u = np.clip(u, 0.0, 1.0)
+    return u * u * (3.0 - 2.0 * u)
+
+
+def edge_weight(n: int) -> np.ndarray:
+    """Taper weights of ``n`` evenly spaced vertices across [-1, 1]: 1 inside, 0 at both ends. (n,)"""
+    s = np.linspace(-1.0, 1.0, n)
+    return smoothstep((1.0 - np.abs(s)) / TAPER)
+
+
+def depth(waves, scale: float = 1.0) -> float:
+    """``bound = scale sum_i a_i`` [m]: no trough of the (scaled) sea can reach deeper."""
+    return float(scale) * float(np.sum(waves.components.amplitude))
+
+
+def add_to_spec(spec: mujoco.MjSpec, *, depth: float) -> None:
+    """Lower the sea plane of ``spec`` to ``-depth`` [m] and add the height field and a body holding its geom.
+
+    The body is appended last to the world body, so every existing body and
+    geom keeps its id.  The geom has the plane's material, is in group 0
+    (hidden with the sea plane by the stern inset) and collides with nothing.
+    """
+    planes = [g for g in spec.worldbody.geoms if g.type == mujoco.mjtGeom.mjGEOM_PLANE]
+    material = None
+    if planes:
+        water = next((g for g in planes if g.name == "water"), planes[0])
+        water.pos = [water.pos[0], water.pos[1], -depth]
+        material = water.material or None
+    hfield = spec.add_hfield()
+    hfield.name = NAME
+    hfield.nrow, hfield.ncol = NROW, NCOL
+    hfield.size = [1.0, 1.0, 1.0, 0.01]
+    hfield.userdata = [0.0] * (NROW * NCOL)
+    body = spec.worldbody.add_body()
+    body.name = NAME
+    geom = body.add_geom()
+    geom.name = NAME
+    geom.type = mujoco.mjtGeom.mjGEOM_HFIELD
+    geom.hfieldname = NAME
+    geom.contype = geom.conaffinity = 0
+    geom.group = 0
+    if material:
+        geom.material = material
+
+
+class SeaPatch:
+    """The height field of one render model, refilled per frame.
+
+    Parameters
+    ----------
+    model : render model holding the field (:func:`add_to_spec`).
+    waves : the run's :class:`~mjship.environment.Waves` (reset).
+    length : hull length [m] (sets the chase patch's size).
+    scale : vertical exaggeration (1: true scale).
+    """
+
+    def __init__(self, model: mujoco.MjModel, waves, *, length: float, scale: float = 1.0):
+        if not (math.isfinite(scale) and scale > 0):
+            raise ValueError(f"wave scale must be a positive number, got {scale!r}")
+        self.model, self.waves, self.scale = model, waves, float(scale)
+        self.hfield = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_HFIELD, NAME)
+        self.body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, NAME)
+        self.geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, NAME)
+        adr = model.hfield_adr[self.hfield]
+        self.values = model.hfield_data[adr:adr + NROW * NCOL].reshape(NROW, NCOL)  # a view [row, col]
+        beta = waves.direction
+        self.axis = np.array([math.cos(beta), math.sin(beta)])     # the field's x: along the waves
+        self.across = np.array([-math.sin(beta), math.cos(beta)])  # its y
+        model.body_quat[self.body] = (math.cos(beta / 2), 0.0, 0.0, math.sin(beta / 2))
+        self.bound = depth(waves, self.scale)  # deepest possible trough [m]
+        model.hfield_size[self.hfield, 2] = 2.0 * self.bound
+        model.hfield_size[self.hfield, 3] = 0.05 * self.bound
+        wavelength = 2 * math.pi * GRAVITY / float(np.max(waves.components.omega)) ** 2  # shortest [m]
+        self.wavelength = wavelength
+        self.chase_half = CHASE_HALF * length  # the chase view's sea [m]; steps of 2 half / (NCOL - 1)
+        self.weight = np.outer(edge_weight(NROW), edge_weight(NCOL))  # (NROW, NCOL)
+        self.centre = np.zeros(2)
+        self.half = 0.0
+
+    def place(self, lookat: np.ndarray, half: float) -> None:
+        """Centre the patch near ``lookat`` (x, y) [m], half-side ``half`` [m], snapped to grid steps."""
+        step = 2.0 * half / (NCOL - 1)
+        s, c = float(lookat @ self.axis), float(lookat @ self.across)
+        s, c = step * round(s / step), step * round(c / step)
+        self.half, self.centre = half, s * self.axis + c * self.across
+        size = self.model.hfield_size[self.hfield]
+        size[0] = size[1] = half
+        top, base = size[2], size[3]  # keep the geom's bounds (used by ray casts) in step with its size
+        self.model.geom_aabb[self.geom] = (0.0, 0.0, (top - base) / 2, half, half, (top + base) / 2)
+        self.model.geom_rbound[self.geom] = math.sqrt(2 * half * half + max(top, base) ** 2)
+        self.model.body_pos[self.body] = (self.centre[0], self.centre[1], -self.bound)
+
+    def grid(self) -> tuple[np.ndarray, np.ndarray]:
+        """World x and y [m] of the vertices, each (NROW, NCOL)."""
+        u = np.linspace(-self.half, self.half, NCOL)
+        v = np.linspace(-self.half, self.half, NROW)
+        x = self.centre[0] + u[None, :] * self.axis[0] + v[:, None] * self.across[0]
+        y = self.centre[1] + u[None, :] * self.axis[1] + v[:, None] * self.across[1]
+        return x, y
+
+    def fill(self, t: float) -> None:
+        """Write the surface at time ``t`` [s] into the model's height field (normalised to [0, 1])."""
+        u = np.linspace(-self.half, self.half, NCOL)
+        points = self.centre[:, None] + self.axis[:, None] * u          # the centre line, (2, NCOL)
+        zeta = self.scale * self.waves.elevation(points[0], points[1], t)  # (NCOL,): constant across crests
+        bound = self.bound
+        self.values[:] = self.weight * ((zeta + bound) / (2.0 * bound))
+
+    def heights(self) -> np.ndarray:
+        """World z [m] of the vertices as the model holds them, (NROW, NCOL)."""
+        return self.values * self.model.hfield_size[self.hfield, 2] + self.model.body_pos[self.body, 2]
+
+    def upload(self, context: mujoco.MjrContext) -> None:
+        mujoco.mjr_uploadHField(self.model, context, self.hfield)
