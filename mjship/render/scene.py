@@ -84,10 +84,11 @@ class ShipRenderer:
         self.index = plant.vessel.index
         self.replay = Replay(log, model, plant.dynamics, self.index)
         self._hull_geometry()
-        paint_water(model, tile=3.0 * self.length)
+        tile = 3.0 * self.length  # [m] per repeat of the water texture
+        paint_water(model, tile=tile)
         self.sea = None
-        if model is not plant.model and waves is not None:
-            self.sea = sea.SeaPatch(model, waves, length=self.length, scale=wave_scale)
+        if model.nbody > plant.model.nbody:  # compiled with the sea's height field
+            self.sea = sea.SeaPatch(model, waves, length=self.length, tile=tile, scale=wave_scale)
         # Clip planes from the hull's size, not the scene's extent: the stern inset looks from
         # a fraction of a hull length, the top camera from a few route lengths.
         model.vis.map.znear = 0.02 * self.length / model.stat.extent

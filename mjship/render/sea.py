@@ -11,9 +11,9 @@ The sea is long-crested (``zeta`` depends on ``x cos beta + y sin beta`` only),
 so the field is laid with its columns along the wave direction ``beta`` and
 each frame evaluates the surface once per column (``ncol`` points, not
 ``nrow * ncol``).  The patch is a square of half-side ``half`` around the
-camera's point of interest, its centre snapped to whole grid steps (the
-vertices stay put in the world while the camera moves, so the mesh does not
-swim).  Over the outer ``TAPER`` of each side the surface blends smoothly
+camera's point of interest, its centre snapped to whole tiles of the water
+texture (the texture, and in the chase view the vertices, stay put in the
+world while the camera moves: neither swims).  Over the outer ``TAPER`` of each side the surface blends smoothly
 (``w = smoothstep``) down to the flat sea plane, which is lowered to
 ``-bound`` (``bound = sum_i a_i``, the largest trough the harmonics can
 make), so the patch meets the far sea without a seam and no trough dips
@@ -73,15 +73,19 @@ def add_to_spec(spec: mujoco.MjSpec, *, depth: float) -> None:
     """Lower the sea plane of ``spec`` to ``-depth`` [m] and add the height field and a body holding its geom.
 
     The body is appended last to the world body, so every existing body and
-    geom keeps its id.  The geom has the plane's material, is in group 0
+    geom keeps its id.  The geom has a copy of the plane's material, is in group 0
     (hidden with the sea plane by the stern inset) and collides with nothing.
     """
     planes = [g for g in spec.worldbody.geoms if g.type == mujoco.mjtGeom.mjGEOM_PLANE]
-    material = None
     if planes:
         water = next((g for g in planes if g.name == "water"), planes[0])
         water.pos = [water.pos[0], water.pos[1], -depth]
-        material = water.material or None
+        if water.material:  # the sea's own copy: its texture repeat follows the patch's size
+            source, material = spec.material(water.material), spec.add_material()
+            material.name = NAME
+            material.textures = list(source.textures)
+            material.rgba, material.reflectance = source.rgba, source.reflectance
+            material.specular, material.shininess = source.specular, source.shininess
     hfield = spec.add_hfield()
     hfield.name = NAME
     hfield.nrow, hfield.ncol = NROW, NCOL
@@ -95,8 +99,8 @@ def add_to_spec(spec: mujoco.MjSpec, *, depth: float) -> None:
     geom.hfieldname = NAME
     geom.contype = geom.conaffinity = 0
     geom.group = 0
-    if material:
-        geom.material = material
+    if planes and water.material:
+        geom.material = NAME
 
 
 class SeaPatch:
@@ -107,10 +111,11 @@ class SeaPatch:
     model : render model holding the field (:func:`add_to_spec`).
     waves : the run's :class:`~mjship.environment.Waves` (reset).
     length : hull length [m] (sets the chase patch's size).
+    tile : the water texture's repeat [m] (:func:`mjship.render.water.paint_water`).
     scale : vertical exaggeration (1: true scale).
     """
 
-    def __init__(self, model: mujoco.MjModel, waves, *, length: float, scale: float = 1.0):
+    def __init__(self, model: mujoco.MjModel, waves, *, length: float, tile: float, scale: float = 1.0):
         if not (math.isfinite(scale) and scale > 0):
             raise ValueError(f"wave scale must be a positive number, got {scale!r}")
         self.model, self.waves, self.scale = model, waves, float(scale)
@@ -128,14 +133,23 @@ class SeaPatch:
         model.hfield_size[self.hfield, 3] = 0.05 * self.bound
         wavelength = 2 * math.pi * GRAVITY / float(np.max(waves.components.omega)) ** 2  # shortest [m]
         self.wavelength = wavelength
-        self.chase_half = CHASE_HALF * length  # the chase view's sea [m]; steps of 2 half / (NCOL - 1)
+        self.tile = float(tile)
+        # the chase view's sea [m], about CHASE_HALF hull lengths, with a whole number of grid steps per tile
+        per_tile = max(1, round(self.tile * (NCOL - 1) / (2 * CHASE_HALF * length)))
+        self.chase_half = self.tile * (NCOL - 1) / (2 * per_tile)
+        material = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_MATERIAL, NAME)
+        if material >= 0:  # world-uniform texture on a height field: one repeat per 2 / texrepeat metres
+            model.mat_texuniform[material] = True
+            model.mat_texrepeat[material] = 2.0 / self.tile
         self.weight = np.outer(edge_weight(NROW), edge_weight(NCOL))  # (NROW, NCOL)
         self.centre = np.zeros(2)
         self.half = 0.0
 
     def place(self, lookat: np.ndarray, half: float) -> None:
-        """Centre the patch near ``lookat`` (x, y) [m], half-side ``half`` [m], snapped to grid steps."""
-        step = 2.0 * half / (NCOL - 1)
+        """Centre the patch near ``lookat`` (x, y) [m], half-side ``half`` [m], snapped to texture tiles."""
+        # Snapped to whole texture tiles: the texture (mapped from the patch's centre) stays put in the world,
+        # and so do the vertices where a tile is a whole number of grid steps (the chase patch).
+        step = self.tile
         s, c = float(lookat @ self.axis), float(lookat @ self.across)
         s, c = step * round(s / step), step * round(c / step)
         self.half, self.centre = half, s * self.axis + c * self.across
