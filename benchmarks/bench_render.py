@@ -1,7 +1,9 @@
 """Frames per second of mjship's offscreen renderer at 640x480 (EGL; Mesa llvmpipe on a CPU).
 
 Measures, for each quality preset with and without the stern inset, the best of
-``--repeats`` timed batches of ``--frames`` frames of the figure-eight run (chase
+``--repeats`` timed batches of ``--frames`` frames of the figure-eight run in calm
+water (``eight``) and in a WMO moderate sea (``cybership-eight-moderate-sea``: the
+height-field sea surface refilled and re-uploaded every frame) (chase
 camera; the best batch, because the machine is shared and the others' load only
 ever slows a batch down):
 
@@ -9,7 +11,7 @@ ever slows a batch down):
 * ``frame``   -- the same plus the caption strip (what a video frame costs);
 * ``encode``  -- frames rendered and piped to ffmpeg (H.264), i.e. render + encode.
 
-Usage: ``python benchmarks/bench_render.py [--frames 30] [--repeats 8]``.
+Usage: ``python benchmarks/bench_render.py [--frames 30] [--repeats 8] [--scenarios NAME ...]``.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import time
 
 import mjship  # noqa: F401  (chooses MUJOCO_GL before mujoco is imported)
 from mjship.render.scene import ShipRenderer
+from mjship.render.sea import waves_of
 from mjship.render.video import VideoOptions, write_video
 from mjship.scenario import load_scenario
 
@@ -39,26 +42,31 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=30)
     parser.add_argument("--repeats", type=int, default=8)
+    parser.add_argument("--scenarios", nargs="+", default=["eight", "cybership-eight-moderate-sea"])
     args = parser.parse_args()
     n = args.frames
-    log, setup = load_scenario("eight").run()
     times = [100.0 + 2.0 * k for k in range(n)]
     machine = platform.processor() or platform.machine()
     print(f"# {machine}, {os.cpu_count()} CPUs, MUJOCO_GL={os.environ.get('MUJOCO_GL')}")
-    print("| quality | stern inset | gl frames/s | frame (+caption) frames/s | render + encode frames/s |")
-    print("|---|---|---|---|---|")
+    print("| sea | quality | stern inset | gl frames/s | frame (+caption) frames/s | render + encode frames/s |")
+    print("|---|---|---|---|---|---|")
+    runs = {name: load_scenario(name).run() for name in args.scenarios}
     for quality, inset in (("fast", False), ("fast", True), ("high", False), ("high", True)):
-        with ShipRenderer(setup.plant, log, width=640, height=480, quality=quality, speedup=20.0,
-                          title="eight", stern_view=inset) as r:
-            r.render(0.0)  # warm-up: texture upload, shaders
-            gl = best_rate(lambda: [r.render(t, caption=False) for t in times], n, args.repeats)
-            frame = best_rate(lambda: [r.render(t) for t in times], n, args.repeats)
-            # n frames: a run of n * speedup / fps seconds (the log is 400 s long)
-            opts = VideoOptions(fps=30.0, speedup=400.0 * 30.0 / (n - 1), quality=quality)
-            with tempfile.TemporaryDirectory() as tmp:
-                encode = best_rate(lambda: write_video(r, os.path.join(tmp, "b.mp4"), options=opts, progress=False),
-                                   n, args.repeats)
-        print(f"| {quality} | {'yes' if inset else 'no'} | {gl:.1f} | {frame:.1f} | {encode:.1f} |")
+        for name, (log, setup) in runs.items():  # calm and wavy side by side: same load on the machine
+            waves = waves_of(setup.load)
+            with ShipRenderer(setup.plant, log, width=640, height=480, quality=quality, speedup=20.0,
+                              title=name, stern_view=inset, waves=waves) as r:
+                r.render(0.0)  # warm-up: texture upload, shaders
+                gl = best_rate(lambda: [r.render(t, caption=False) for t in times], n, args.repeats)
+                frame = best_rate(lambda: [r.render(t) for t in times], n, args.repeats)
+                # n frames: a run of n * speedup / fps seconds (the log is 400 s long)
+                opts = VideoOptions(fps=30.0, speedup=400.0 * 30.0 / (n - 1), quality=quality)
+                with tempfile.TemporaryDirectory() as tmp:
+                    encode = best_rate(lambda: write_video(r, os.path.join(tmp, "b.mp4"), options=opts,
+                                                           progress=False), n, args.repeats)
+            sea = "waves" if waves is not None else "calm"
+            print(f"| {sea} | {quality} | {'yes' if inset else 'no'} | {gl:.1f} | {frame:.1f} | {encode:.1f} |",
+                  flush=True)
 
 
 if __name__ == "__main__":

@@ -31,6 +31,8 @@ ITEMS = [
     # paper A's LOS route (enclosure LOS + Tytus chain) comes with the tytus branch; rendered once shipped
     ("paper-a-los-route-top", "paper-a-los-route", "top", 900.0),
     ("paper-a-los-route-chase", "paper-a-los-route", "chase", 900.0),
+    # the sea surface follows the waves the hull felt (WMO rough, Hs 3.25 m, from the starboard bow)
+    ("container-course-rough-sea-chase", "container-course-rough-sea", "chase", 300.0),
 ]
 
 

@@ -123,7 +123,7 @@ class ShipRenderer:
         sea.add_to_spec(spec, depth=sea.depth(waves, scale))
         model = spec.compile()
         model.opt.timestep = plant.model.opt.timestep
-        if (model.nq, model.nv, model.nbody - 1) != (plant.model.nq, plant.model.nv, plant.model.nbody):
+        if (model.nq, model.nv) != (plant.model.nq, plant.model.nv):
             raise ValueError(f"the scene {scene} no longer compiles to the plant's model")
         return model
 

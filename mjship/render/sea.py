@@ -36,7 +36,7 @@ from mjship.environment import sea_surface
 from mjship.environment.spectra import GRAVITY
 
 NAME = "sea_surface"
-NCOL = 320           # vertices along the wave direction
+NCOL = 256           # vertices along the wave direction
 NROW = 8             # vertices across the crests (constant there: only the edge rows taper)
 TAPER = 0.15         # fraction of each half-side blended down to the sea plane
 CHASE_HALF = 6.0     # half-side of the chase camera's patch [hull lengths]
@@ -70,22 +70,24 @@ def depth(waves, scale: float = 1.0) -> float:
 
 
 def add_to_spec(spec: mujoco.MjSpec, *, depth: float) -> None:
-    """Lower the sea plane of ``spec`` to ``-depth`` [m] and add the height field and a body holding its geom.
+    """Add the height field to ``spec`` and move the sea plane below it, to ``-depth`` [m].
 
-    The body is appended last to the world body, so every existing body and
-    geom keeps its id.  The geom has a copy of the plane's material, is in group 0
-    (hidden with the sea plane by the stern inset) and collides with nothing.
+    Two bodies are appended to the world body: first the one holding the
+    field's geom, then one holding the sea plane (taken out of the world body),
+    so the field is drawn before the plane and hides it cheaply (the depth test
+    rejects the plane's pixels under the field).  Every body keeps its id;
+    geoms after the plane shift down by one.  The field's geom has a copy of
+    the plane's material, is in group 0 (hidden with the sea plane by the stern
+    inset) and collides with nothing.
     """
     planes = [g for g in spec.worldbody.geoms if g.type == mujoco.mjtGeom.mjGEOM_PLANE]
-    if planes:
-        water = next((g for g in planes if g.name == "water"), planes[0])
-        water.pos = [water.pos[0], water.pos[1], -depth]
-        if water.material:  # the sea's own copy: its texture repeat follows the patch's size
-            source, material = spec.material(water.material), spec.add_material()
-            material.name = NAME
-            material.textures = list(source.textures)
-            material.rgba, material.reflectance = source.rgba, source.reflectance
-            material.specular, material.shininess = source.specular, source.shininess
+    water = next((g for g in planes if g.name == "water"), planes[0]) if planes else None
+    if water is not None and water.material:  # the sea's own copy of the water material
+        source, material = spec.material(water.material), spec.add_material()
+        material.name = NAME
+        material.textures = list(source.textures)
+        material.rgba, material.reflectance = source.rgba, source.reflectance
+        material.specular, material.shininess = source.specular, source.shininess
     hfield = spec.add_hfield()
     hfield.name = NAME
     hfield.nrow, hfield.ncol = NROW, NCOL
@@ -99,8 +101,19 @@ def add_to_spec(spec: mujoco.MjSpec, *, depth: float) -> None:
     geom.hfieldname = NAME
     geom.contype = geom.conaffinity = 0
     geom.group = 0
-    if planes and water.material:
+    if water is not None and water.material:
         geom.material = NAME
+    if water is not None:
+        holder = spec.worldbody.add_body()
+        holder.name = NAME + "_plane"
+        holder.pos = [water.pos[0], water.pos[1], water.pos[2] - depth]
+        holder.quat = water.quat
+        plane = holder.add_geom()
+        for field in ("type", "size", "material", "rgba", "contype", "conaffinity", "group"):
+            setattr(plane, field, getattr(water, field))
+        name = water.name
+        spec.delete(water)
+        plane.name = name
 
 
 class SeaPatch:
