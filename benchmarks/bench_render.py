@@ -3,7 +3,8 @@
 Measures, for each quality preset with and without the stern inset, the best of
 ``--repeats`` timed batches of ``--frames`` frames of the figure-eight run in calm
 water (``eight``) and in a WMO moderate sea (``cybership-eight-moderate-sea``: the
-height-field sea surface refilled and re-uploaded every frame) (chase
+height-field sea surface refilled and re-uploaded every frame; also drawn on the flat
+sea, to isolate the surface's cost) (chase
 camera; the best batch, because the machine is shared and the others' load only
 ever slows a batch down):
 
@@ -11,7 +12,7 @@ ever slows a batch down):
 * ``frame``   -- the same plus the caption strip (what a video frame costs);
 * ``encode``  -- frames rendered and piped to ffmpeg (H.264), i.e. render + encode.
 
-Usage: ``python benchmarks/bench_render.py [--frames 30] [--repeats 8] [--scenarios NAME ...]``.
+Usage: ``python benchmarks/bench_render.py [--frames 30] [--repeats 8] [--scenarios NAME ...] [--qualities fast high]``.
 """
 
 from __future__ import annotations
@@ -43,6 +44,7 @@ def main() -> None:
     parser.add_argument("--frames", type=int, default=30)
     parser.add_argument("--repeats", type=int, default=8)
     parser.add_argument("--scenarios", nargs="+", default=["eight", "cybership-eight-moderate-sea"])
+    parser.add_argument("--qualities", nargs="+", default=["fast", "high"])
     args = parser.parse_args()
     n = args.frames
     times = [100.0 + 2.0 * k for k in range(n)]
@@ -51,9 +53,13 @@ def main() -> None:
     print("| sea | quality | stern inset | gl frames/s | frame (+caption) frames/s | render + encode frames/s |")
     print("|---|---|---|---|---|---|")
     runs = {name: load_scenario(name).run() for name in args.scenarios}
+    cases = [(name, False) for name in runs] + [(name, True) for name in runs if waves_of(runs[name][1].load)]
     for quality, inset in (("fast", False), ("fast", True), ("high", False), ("high", True)):
-        for name, (log, setup) in runs.items():  # calm and wavy side by side: same load on the machine
-            waves = waves_of(setup.load)
+        if quality not in args.qualities:
+            continue
+        for name, draw in cases:  # side by side: the same load on the machine
+            log, setup = runs[name]
+            waves = waves_of(setup.load) if draw else None  # a wavy run drawn on a flat sea, then its own sea
             with ShipRenderer(setup.plant, log, width=640, height=480, quality=quality, speedup=20.0,
                               title=name, stern_view=inset, waves=waves) as r:
                 r.render(0.0)  # warm-up: texture upload, shaders
@@ -64,7 +70,7 @@ def main() -> None:
                 with tempfile.TemporaryDirectory() as tmp:
                     encode = best_rate(lambda: write_video(r, os.path.join(tmp, "b.mp4"), options=opts,
                                                            progress=False), n, args.repeats)
-            sea = "waves" if waves is not None else "calm"
+            sea = f"{name}: " + ("sea surface" if waves is not None else "flat sea")
             print(f"| {sea} | {quality} | {'yes' if inset else 'no'} | {gl:.1f} | {frame:.1f} | {encode:.1f} |",
                   flush=True)
 

@@ -13,8 +13,9 @@ each frame evaluates the surface once per column (``ncol`` points, not
 ``nrow * ncol``).  The patch is a square of half-side ``half`` around the
 camera's point of interest, its centre snapped to whole tiles of the water
 texture (the texture, and in the chase view the vertices, stay put in the
-world while the camera moves: neither swims).  Over the outer ``TAPER`` of each side the surface blends smoothly
-(``w = smoothstep``) down to the flat sea plane, which is lowered to
+world while the camera moves: neither swims).  Over the outer ``TAPER`` of
+each side the surface blends smoothly (``w = smoothstep``) down to the flat
+sea plane, which is drawn after the field and lowered to
 ``-bound`` (``bound = sum_i a_i``, the largest trough the harmonics can
 make), so the patch meets the far sea without a seam and no trough dips
 below the plane::
@@ -33,7 +34,6 @@ import mujoco
 import numpy as np
 
 from mjship.environment import sea_surface
-from mjship.environment.spectra import GRAVITY
 
 NAME = "sea_surface"
 NCOL = 256           # vertices along the wave direction
@@ -144,8 +144,6 @@ class SeaPatch:
         self.bound = depth(waves, self.scale)  # deepest possible trough [m]
         model.hfield_size[self.hfield, 2] = 2.0 * self.bound
         model.hfield_size[self.hfield, 3] = 0.05 * self.bound
-        wavelength = 2 * math.pi * GRAVITY / float(np.max(waves.components.omega)) ** 2  # shortest [m]
-        self.wavelength = wavelength
         self.tile = float(tile)
         # the chase view's sea [m], about CHASE_HALF hull lengths, with a whole number of grid steps per tile
         per_tile = max(1, round(self.tile * (NCOL - 1) / (2 * CHASE_HALF * length)))
