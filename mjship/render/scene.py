@@ -8,7 +8,9 @@ propeller blades on hulls without a propeller joint -- straight into
 ``renderer.scene``, sets the rudder and propeller joints (where the model has
 them) to the logged rudder angle and a spin angle, and draws the caption
 strip and the stern inset.  The MJCF is not edited:
-the renderer works on its own copy of the plant's model.
+the renderer works on its own copy of the plant's model (in a sea with waves,
+the scene compiled again with the sea surface's height field,
+:mod:`mjship.render.sea`).
 """
 
 from __future__ import annotations
@@ -62,7 +64,8 @@ class ShipRenderer:
     caption_fields : which caption figures to show (None: all there are).
     stern_view : draw the stern inset (propellers, rudder); None: when the hull has either.
     waves : the run's :class:`~mjship.environment.Waves` (e.g. ``sea.waves_of(setup.load)``);
-        the water then follows its elevation (:mod:`mjship.render.sea`).  None: a flat sea.
+        the water then follows its elevation (:mod:`mjship.render.sea`).  None, or a plant
+        without a ``scene`` MJCF path to compile again: a flat sea.
     wave_scale : vertical exaggeration of the drawn waves (1: true scale).
     """
 
