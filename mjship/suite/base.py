@@ -19,6 +19,7 @@ Task
 from __future__ import annotations
 
 import collections
+import functools
 import math
 from pathlib import Path
 
@@ -394,3 +395,11 @@ def environment(physics: VesselPhysics, task: VesselTask, *, time_limit: float,
     # gives one step too many when the quotient rounds up (1.1 / 0.1 = 11.000000000000002).
     env._step_limit = n_control
     return env
+
+
+def task_variant(vessel: str, name: str, func, **fixed):
+    """Register ``func`` with ``fixed`` arguments as task ``name`` (a partial, not a copied body)."""
+    variant = functools.partial(func, **fixed)
+    variant.__name__ = name
+    variant.__doc__ = f"{vessel} {name.replace('_', ' ')}: {func.__doc__.splitlines()[0]}"
+    return variant

@@ -290,11 +290,7 @@ def course(time_limit: float = 300.0, random=None, *, change_min: float = 0.0, c
                         environment_kwargs=environment_kwargs)
 
 
-def _variant(name: str, func, **fixed):
-    variant = functools.partial(func, **fixed)
-    variant.__name__ = name
-    variant.__doc__ = f"Container ship {name.replace('_', ' ')}: {func.__doc__.splitlines()[0]}"
-    return variant
+_variant = functools.partial(base.task_variant, "Container ship")
 
 
 course_keep = SUITE.add("benchmarking")(_variant("course_keep", course, change_min=0.0, change_max=10 * _DEG,

@@ -282,12 +282,7 @@ def track(time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *, reference: st
                         environment_kwargs=environment_kwargs)
 
 
-def _variant(name: str, func, **fixed):
-    """Register ``func`` with ``fixed`` arguments under ``name`` (a partial, not a copied body)."""
-    variant = functools.partial(func, **fixed)
-    variant.__name__ = name
-    variant.__doc__ = f"CyberShip {name.replace('_', ' ')}: {func.__doc__.splitlines()[0]}"
-    return variant
+_variant = functools.partial(base.task_variant, "CyberShip")
 
 
 track_eight = SUITE.add("benchmarking", "tracking")(_variant("track_eight", track, reference="eight"))
