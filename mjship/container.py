@@ -122,13 +122,7 @@ class RudderShip(VesselDynamics):
         q, nu, mach = z[:4], z[4:8], z[8:]
         command = np.asarray(force_of_t(t), float)
         applied = self.applied_machinery(mach, command)
-        tau_env = None if env_of_t is None else env_of_t(t, q, nu)
-        current = None if current_of_t is None else current_of_t(t, q)
-        if current is None:
-            nu_dot = self.nu_dot(q, nu, applied, tau_env)
-        else:
-            self._check_current(current)
-            nu_dot = self.nu_dot(q, nu, applied, tau_env, nu_c=self.current_in_body(q, np.asarray(current, float)))
+        nu_dot = self._ode_nu_dot(t, q, nu, applied, env_of_t, current_of_t)
         return np.concatenate([self.qvel_from_nu(q, nu), nu_dot, self.machinery_rates(mach, command)])
 
 

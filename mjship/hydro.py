@@ -116,14 +116,17 @@ class VesselDynamics(abc.ABC):
         n = len(self.joints)
         q, nu = z[:n], z[n:]
         tau = self.tau_from_actuators(np.asarray(force_of_t(t), float), q, nu)
+        nu_dot = self._ode_nu_dot(t, q, nu, tau, env_of_t, current_of_t)
+        return np.concatenate([self.qvel_from_nu(q, nu), nu_dot])
+
+    def _ode_nu_dot(self, t, q, nu, tau, env_of_t, current_of_t) -> np.ndarray:
+        """``nu_dot`` with the environment of :meth:`rhs` (load and current as functions of time)."""
         tau_env = None if env_of_t is None else env_of_t(t, q, nu)
         current = None if current_of_t is None else current_of_t(t, q)
         if current is None:
-            nu_dot = self.nu_dot(q, nu, tau, tau_env)
-        else:
-            self._check_current(current)
-            nu_dot = self.nu_dot(q, nu, tau, tau_env, nu_c=self.current_in_body(q, np.asarray(current, float)))
-        return np.concatenate([self.qvel_from_nu(q, nu), nu_dot])
+            return self.nu_dot(q, nu, tau, tau_env)
+        self._check_current(current)
+        return self.nu_dot(q, nu, tau, tau_env, nu_c=self.current_in_body(q, np.asarray(current, float)))
 
 
 class PlanarShip(VesselDynamics):
