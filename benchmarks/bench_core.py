@@ -51,7 +51,7 @@ def main():
 
     def hydro_checked_per_control(n):  # the simulator's loop: warnings checked once per Ts
         for i in range(n):
-            vessel.apply_loads()
+            vessel.apply_environment(None)
             mujoco.mj_step(m, d)
             if i % 20 == 19:
                 check_warnings(d)
