@@ -105,6 +105,31 @@ def _sine():
 REFERENCES = {"eight": _eight, "circle": _circle, "sine": _sine}
 
 
+def _pose_observation(physics) -> collections.OrderedDict:
+    """Body-frame position error, heading error as (sin, cos), body velocities."""
+    e_psi = physics.heading_error()
+    obs = collections.OrderedDict()
+    obs["position_error"] = physics.position_error()
+    obs["heading_error"] = np.array([math.sin(e_psi), math.cos(e_psi)])
+    obs["velocity"] = physics.body_velocity()
+    return obs
+
+
+def _pose_terms(physics) -> collections.OrderedDict:
+    """The ``position`` and ``heading`` reward terms every CyberShip task shares."""
+    terms = collections.OrderedDict()
+    terms["position"] = float(rewards.tolerance(physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND),
+                                                margin=_POSITION_MARGIN))
+    terms["heading"] = float(rewards.tolerance(abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND),
+                                               margin=_HEADING_MARGIN))
+    return terms
+
+
+def _small_control(action: np.ndarray) -> float:
+    """1 for no thrust, falling quadratically to 0 at full normalised thrust."""
+    return float(np.mean(rewards.tolerance(action, margin=1.0, value_at_margin=0.0, sigmoid="quadratic")))
+
+
 class Track(base.VesselTask):
     """Follow a reference trajectory in position, pointing along it.
 
@@ -150,23 +175,14 @@ class Track(base.VesselTask):
         physics.set_target(self.reference.position(t), math.atan2(vy, vx))
 
     def _observe(self, physics):
-        e_psi = physics.heading_error()
-        obs = collections.OrderedDict()
-        obs["position_error"] = physics.position_error()
-        obs["heading_error"] = np.array([math.sin(e_psi), math.cos(e_psi)])
-        obs["velocity"] = physics.body_velocity()
+        obs = _pose_observation(physics)
         obs["reference_velocity"] = np.append(base.body_frame(self._ref_velocity, physics.heading()),
                                               self._ref_turn_rate)
         return obs
 
     def _reward_terms(self, physics):
-        terms = collections.OrderedDict()
-        terms["position"] = float(rewards.tolerance(physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND),
-                                                    margin=_POSITION_MARGIN))
-        terms["heading"] = float(rewards.tolerance(abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND),
-                                                   margin=_HEADING_MARGIN))
-        terms["small_control"] = float(np.mean(rewards.tolerance(
-            self.normalised_control(physics), margin=1.0, value_at_margin=0.0, sigmoid="quadratic")))
+        terms = _pose_terms(physics)
+        terms["small_control"] = _small_control(self.normalised_control(physics))
         terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_control"]) / 5.0
         return terms
 
@@ -226,22 +242,13 @@ class StationKeep(base.VesselTask):
         physics.set_target((0.0, 0.0), self._psi_target)
 
     def _observe(self, physics):
-        e_psi = physics.heading_error()
-        obs = collections.OrderedDict()
-        obs["position_error"] = physics.position_error()
-        obs["heading_error"] = np.array([math.sin(e_psi), math.cos(e_psi)])
-        obs["velocity"] = physics.body_velocity()
+        obs = _pose_observation(physics)
         return obs
 
     def _reward_terms(self, physics):
-        terms = collections.OrderedDict()
-        terms["position"] = float(rewards.tolerance(physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND),
-                                                    margin=_POSITION_MARGIN))
-        terms["heading"] = float(rewards.tolerance(abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND),
-                                                   margin=_HEADING_MARGIN))
+        terms = _pose_terms(physics)
         terms["small_velocity"] = float(rewards.tolerance(physics.speed(), margin=_SPEED_MARGIN))
-        terms["small_control"] = float(np.mean(rewards.tolerance(
-            self.normalised_control(physics), margin=1.0, value_at_margin=0.0, sigmoid="quadratic")))
+        terms["small_control"] = _small_control(self.normalised_control(physics))
         terms["reward"] = (terms["position"] * (1.0 + terms["heading"]) / 2.0 * (1.0 + terms["small_velocity"]) / 2.0
                            * (4.0 + terms["small_control"]) / 5.0)
         return terms
