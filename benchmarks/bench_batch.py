@@ -21,11 +21,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from mjship.mc_run import run_experiment  # noqa: E402
-from mjship.batch_sim import simulate_batch  # noqa: E402
-from mjship.montecarlo import Chunk, Experiment  # noqa: E402
-from mjship.scenario import load_scenario  # noqa: E402
-from mjship.simulate import simulate  # noqa: E402
+from mjship.experiments.paper_b.mc_run import run_experiment  # noqa: E402
+from mjship.core.batch_sim import simulate_batch  # noqa: E402
+from mjship.experiments.paper_b.montecarlo import Chunk, Experiment  # noqa: E402
+from mjship.scenario.scenario import load_scenario  # noqa: E402
+from mjship.core.simulate import simulate  # noqa: E402
 
 
 def _timed(fn):
@@ -55,7 +55,7 @@ def batch_throughput(n: int, duration: float) -> tuple[float, float]:
 
 
 def loop_throughput(n: int, duration: float) -> tuple[float, float]:
-    """The same samples run one after another with :func:`mjship.simulate.simulate` (built beforehand)."""
+    """The same samples run one after another with :func:`mjship.core.simulate.simulate` (built beforehand)."""
     scenario = load_scenario("paper-b-mc-eight").with_changes("scenario", duration=duration)
     experiment = Experiment.from_scenario(scenario, samples=n)
     setups = [experiment.single_scenario(experiment.variants[1], i).build() for i in range(n)]
@@ -88,7 +88,7 @@ def main() -> None:
     args = parser.parse_args()
     print(f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f} at start")
     loop_wall, loop_cpu = loop_throughput(4, 40.0)
-    print(f"per-vessel Python loop (mjship.simulate, 4 vessels x 40 s): {loop_wall / 1e3:.1f} k vessel-steps/s "
+    print(f"per-vessel Python loop (mjship.core.simulate, 4 vessels x 40 s): {loop_wall / 1e3:.1f} k vessel-steps/s "
           f"wall, {loop_cpu / 1e3:.1f} k per CPU-s")
     for n in (100, 1000):
         wall, cpu = batch_throughput(n, 40.0)

@@ -15,11 +15,11 @@ import mujoco
 import numpy as np
 
 from controllers import LinearAlgebraController
-from mjship.hydro import PlanarShip
-from mjship.params import PAPER_B
-from mjship.references import EightShape
-from mjship.simulate import Plant, model_path
-from mjship.vessel import check_warnings
+from mjship.core.dynamics import PlanarShip
+from mjship.vessels.cybership.params import PAPER_B
+from mjship.core.references import EightShape
+from mjship.core.simulate import Plant, model_path
+from mjship.core.vessel import check_warnings
 
 
 def best_of(fn, n, repeats=5):

@@ -27,7 +27,7 @@ import mjship  # noqa: F401  (chooses MUJOCO_GL before mujoco is imported)
 from mjship.render.scene import ShipRenderer
 from mjship.render.sea import waves_of
 from mjship.render.video import VideoOptions, write_video
-from mjship.scenario import load_scenario
+from mjship.scenario.scenario import load_scenario
 
 
 def best_rate(fn, frames: int, repeats: int) -> float:

@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from mjship.environment import CYBERSHIP, Current, ProjectedAreaCoefficients, Waves, Wind
-from mjship.scenario import load_scenario
+from mjship.scenario.scenario import load_scenario
 
 
 def per_call(load, n=20_000):

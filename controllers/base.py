@@ -46,7 +46,7 @@ class Controller(Protocol):
 class ModelParams(Protocol):
     """The nominal 3-DOF model a model-based controller inverts (paper B eq. 1).
 
-    Any object with these float attributes will do (e.g. ``mjship.params.PlanarShipParams``).
+    Any object with these float attributes will do (e.g. ``mjship.vessels.cybership.params.PlanarShipParams``).
     """
 
     m11: float

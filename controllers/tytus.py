@@ -26,7 +26,7 @@ of paper A's models turns the ship to negative yaw rate (``b_r < 0``), with an
 optional roll-rate term ``p_o = 0``.  :func:`linear_loops` builds the loops of
 any set of measured outputs of a linear plant ``(A, b)``, such as the paper's
 literal equal-weight five-state version (:func:`canonical_states`), which is
-unstable (see :mod:`mjship.analysis`, ``design_check``).
+unstable (see :mod:`mjship.experiments.paper_a.analysis`, ``design_check``).
 
 Pure numpy: nothing here imports mujoco or mjship.
 """
@@ -420,7 +420,7 @@ def paper_five_state(A, b, *, k: float = 1000.0, period: float, state_names: Seq
     ``physical=False`` uses the canonical states ``u, u', ..., u''''`` of eqs. (22)-(23)
     (the paper's Figs. 4-6); ``True`` the physical ``[v, r, p, phi, psi]``.  The
     paper's sum has no sign: every ``s_i`` is +1 here, as printed.  Both loops are
-    unstable at high gain (``mjship.analysis.design_check``).
+    unstable at high gain (``mjship.experiments.paper_a.analysis.design_check``).
     """
     model_names = SHIP_STATES
     if physical:

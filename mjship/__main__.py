@@ -1,5 +1,5 @@
 import sys
 
-from mjship.cli import main
+from mjship.cli.main import main
 
 sys.exit(main())

@@ -16,7 +16,7 @@ from PIL import Image
 
 import mjship  # noqa: F401  (chooses MUJOCO_GL=egl before mujoco is imported)
 from mjship.render.video import VideoOptions, contact_sheet, make_renderer, save_png, write_video
-from mjship.scenario import load_scenario, shipped_scenarios
+from mjship.scenario.scenario import load_scenario, shipped_scenarios
 
 HERE = Path(__file__).resolve().parent
 CLIP = dict(width=480, height=270, fps=15.0, longest=12.0, quality="high", crf=28)

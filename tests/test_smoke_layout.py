@@ -24,7 +24,10 @@ def test_every_python_package_is_installed_by_pyproject():
     """A package missing from pyproject's list works from the checkout but not once installed."""
     import tomllib
 
-    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    import runpy
+
+    setuptools_config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
+    listed = set(setuptools_config.get("packages") or runpy.run_path(str(ROOT / "setup.py"), run_name="setup")["packages"]())
     found = {".".join(p.parent.relative_to(ROOT).parts) for top in ("mjship", "controllers")
              for p in (ROOT / top).rglob("__init__.py")}
     assert found <= listed, f"not installed: {sorted(found - listed)}"

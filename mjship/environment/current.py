@@ -1,7 +1,7 @@
 """Ocean current: constant, or slowly varying speed and direction (first-order Gauss-Markov).
 
 The current is uniform in space (irrotational) and acts on the hull through
-the relative velocity ``nu_r = nu - nu_c`` (see :mod:`mjship.hydro`), not as a
+the relative velocity ``nu_r = nu - nu_c`` (see :mod:`mjship.core.dynamics`), not as a
 force: :class:`Current` returns no load and offers ``current(t, q)``, the
 water's velocity over ground ``[Vx, Vy]`` [m/s] in the world frame.
 
@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from mjship.disturbances import EnvironmentLoad
+from mjship.environment.loads import EnvironmentLoad
 
 
 def gauss_markov(rng: np.random.Generator, *, n: int, step: float, std: float,

@@ -39,7 +39,7 @@ class VesselFrame:
 
     @classmethod
     def of(cls, dynamics) -> "VesselFrame":
-        """The frame of a :class:`~mjship.hydro.VesselDynamics` (from its ``q_names``/``nu_names``)."""
+        """The frame of a :class:`~mjship.core.dynamics.VesselDynamics` (from its ``q_names``/``nu_names``)."""
         q_names = tuple(dynamics.q_names)
         try:
             position = tuple(q_names.index(n) for n in ("x", "y", "psi"))
@@ -66,7 +66,7 @@ class VesselFrame:
         return tuple(wrench[i] if i >= 0 else 0.0 for i in self.components)
 
 
-#: The planar surface vessel of :class:`mjship.hydro.PlanarShip` (q = x, y, psi; nu = u, v, r).
+#: The planar surface vessel of :class:`mjship.core.dynamics.PlanarShip` (q = x, y, psi; nu = u, v, r).
 PLANAR = VesselFrame()
 
 

@@ -47,7 +47,7 @@ import math
 
 import numpy as np
 
-from mjship.disturbances import EnvironmentLoad
+from mjship.environment.loads import EnvironmentLoad
 from mjship.environment import spectra
 from mjship.environment.hull import PLANAR, RHO_WATER, HullGeometry, VesselFrame
 

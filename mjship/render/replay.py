@@ -1,6 +1,6 @@
 """A logged run played back at any time: the hull's state, heading, cross-track error.
 
-Rendering replays the :class:`~mjship.simulate.Log` instead of hooking into the
+Rendering replays the :class:`~mjship.core.simulate.Log` instead of hooking into the
 physics loop: the run is simulated once at its own control period, and each
 video frame sets ``qpos``/``qvel`` from the log, linearly interpolated at the
 frame's time (hinge angles unwrapped first), then calls ``mj_forward``.  The
@@ -16,7 +16,7 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
-from mjship.simulate import Log
+from mjship.core.simulate import Log
 
 
 def frame_times(duration: float, *, fps: float, speedup: float) -> np.ndarray:
@@ -74,8 +74,8 @@ class Replay:
     ----------
     log : the run; its state columns are ``[q, nu]`` of ``dynamics``.
     model : the MjModel to write into (holding the hull).
-    dynamics : the hull's :class:`~mjship.hydro.VesselDynamics` (for ``qvel`` from ``nu``).
-    index : the hull's :class:`~mjship.vessel.HullIndex`.
+    dynamics : the hull's :class:`~mjship.core.dynamics.VesselDynamics` (for ``qvel`` from ``nu``).
+    index : the hull's :class:`~mjship.core.vessel.HullIndex`.
     """
 
     def __init__(self, log: Log, model: mujoco.MjModel, dynamics, index):

@@ -52,7 +52,7 @@ class ShipRenderer:
 
     Parameters
     ----------
-    plant : the :class:`~mjship.simulate.Plant` that ran (its model is copied, not changed).
+    plant : the :class:`~mjship.core.simulate.Plant` that ran (its model is copied, not changed).
     log : the run.
     width, height : frame size [px].
     quality : "fast" (no shadows or reflections) or "high".

@@ -1,6 +1,6 @@
 """Videos, stills and contact sheets of runs: H.264 mp4 through imageio-ffmpeg, PNG through Pillow.
 
-A run is simulated once (:meth:`mjship.scenario.Scenario.run`), then replayed
+A run is simulated once (:meth:`mjship.scenario.scenario.Scenario.run`), then replayed
 at the video's frame times only: ``n = floor(duration fps / speedup) + 1``
 frames, so a 600 s manoeuvre at the automatic speed-up (a 1-2-5 step that keeps
 the video within 20 s) is a 20 s clip.  Rendering and encoding overlap: ffmpeg
@@ -136,14 +136,14 @@ def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptio
 
 def render_log(setup, log, path: str | Path, *, options: VideoOptions = VideoOptions(), title: str = "",
                progress: bool = True) -> VideoInfo:
-    """Film the logged run of ``setup`` (a :class:`~mjship.scenario.Setup`) into an mp4 at ``path``."""
+    """Film the logged run of ``setup`` (a :class:`~mjship.scenario.scenario.Setup`) into an mp4 at ``path``."""
     with make_renderer(setup, log, options, title=title) as renderer:
         return write_video(renderer, path, options=options, progress=progress)
 
 
 def render_video(scenario, path: str | Path, *, options: VideoOptions = VideoOptions(),
                  progress: bool = True) -> VideoInfo:
-    """Run ``scenario`` (a :class:`~mjship.scenario.Scenario`) and film it into ``path``."""
+    """Run ``scenario`` (a :class:`~mjship.scenario.scenario.Scenario`) and film it into ``path``."""
     log, setup = scenario.run()
     return render_log(setup, log, path, options=options, title=scenario.name, progress=progress)
 

@@ -4,7 +4,7 @@ Physics
     :class:`VesselPhysics` is a ``dm_control.mujoco.Physics`` with one mjship hull in it.
     ``control.Environment`` steps the physics ``n_sub_steps`` times per action and has no
     hook between the sub-steps, so :meth:`VesselPhysics.step` itself runs, before *every*
-    ``mj_step``, the exact coupling of :mod:`mjship.vessel` (model ``qacc`` ->
+    ``mj_step``, the exact coupling of :mod:`mjship.core.vessel` (model ``qacc`` ->
     ``mj_inverse`` -> ``qfrc_applied``) with the environmental load evaluated at that
     sub-step's time and state: nothing is frozen over a control step.
 
@@ -31,10 +31,10 @@ from dm_control.rl import control
 from dm_control.suite import base
 from dm_env import specs
 
-from mjship.disturbances import EnvironmentLoad
-from mjship.hydro import VesselDynamics
-from mjship.simulate import control_steps, substeps
-from mjship.vessel import Vessel, check_warnings
+from mjship.environment.loads import EnvironmentLoad
+from mjship.core.dynamics import VesselDynamics
+from mjship.core.simulate import control_steps, substeps
+from mjship.core.vessel import Vessel, check_warnings
 
 #: Name of the mocap body that shows the task's goal (reference point and heading).
 TARGET = "target"
@@ -45,9 +45,9 @@ _NEAR = np.array([0.1, 0.85, 0.3, 0.6])
 
 
 class VesselPhysics(dm_mujoco.Physics):
-    """A dm_control Physics whose hull obeys an mjship :class:`~mjship.hydro.VesselDynamics`.
+    """A dm_control Physics whose hull obeys an mjship :class:`~mjship.core.dynamics.VesselDynamics`.
 
-    Build it with :meth:`from_spec`; ``physics.vessel`` is the :class:`mjship.vessel.Vessel`
+    Build it with :meth:`from_spec`; ``physics.vessel`` is the :class:`mjship.core.vessel.Vessel`
     on the raw ``mujoco.MjModel`` / ``MjData`` (``physics.model.ptr``, ``physics.data.ptr``).
     """
 
@@ -61,7 +61,7 @@ class VesselPhysics(dm_mujoco.Physics):
                   vessel_type: type[Vessel] = Vessel) -> "VesselPhysics":
         """Compile ``spec`` and attach ``dynamics`` to the hull; ``timestep`` [s] overrides the scene's.
 
-        ``vessel_type`` is the coupling class (:class:`mjship.vessel.Vessel`, or a subclass
+        ``vessel_type`` is the coupling class (:class:`mjship.core.vessel.Vessel`, or a subclass
         such as the rudder ships' ``RudderVessel`` that also drives machinery joints).
         """
         model = spec.compile()
@@ -115,7 +115,7 @@ class VesselPhysics(dm_mujoco.Physics):
     def step(self, nstep: int = 1) -> None:
         """Advance ``nstep`` physics steps, recomputing every load before each ``mj_step``.
 
-        Raises :class:`mjship.vessel.SimulationError` on a non-finite model acceleration or a
+        Raises :class:`mjship.core.vessel.SimulationError` on a non-finite model acceleration or a
         MuJoCo instability warning (``mjWARN_BADQACC`` and the like).
         """
         m, d, vessel, load = self.model.ptr, self.data.ptr, self.vessel, self._load
@@ -302,7 +302,7 @@ class VesselTask(base.Task):
     def __init__(self, *, actuators, time_limit: float, load: EnvironmentLoad | None = None,
                  observe_reward_terms: bool = False, random=None):
         if load is not None and not isinstance(load, EnvironmentLoad):
-            raise TypeError(f"load must be an mjship.disturbances.EnvironmentLoad, got {type(load).__name__}")
+            raise TypeError(f"load must be an mjship.environment.loads.EnvironmentLoad, got {type(load).__name__}")
         if not (math.isfinite(time_limit) and time_limit > 0):
             raise ValueError(f"time_limit must be positive and finite, got {time_limit!r}")
         self.actuators = tuple(actuators)

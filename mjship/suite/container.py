@@ -7,12 +7,12 @@ Tasks
     the line-of-sight (LOS) point of :mod:`controllers.los` (lookahead by default,
     ``psi_LOS = gamma - atan(e / Delta)``; paper A's enclosure LOS with ``guidance="enclosure"``).
 
-The plant is :class:`mjship.container.ContainerShip` in :class:`mjship.container_plant.RudderVessel`
+The plant is :class:`mjship.vessels.container.dynamics.ContainerShip` in :class:`mjship.vessels.container.plant.RudderVessel`
 (hull, steering machine and shaft applied exactly every physics step).  The action is the
 rudder command, normalised to [-1, 1] over the steering machine's angle limit (the rudder's
 ``ctrlrange``); the rudder follows it through the servo's rate limit.  The shaft turns at
 ``shaft_rpm`` throughout.  Positive rudder turns the ship clockwise (``r < 0``), see
-:mod:`mjship.container`.
+:mod:`mjship.vessels.container.dynamics`.
 
 Observations: heading error to the goal (sine, cosine), body velocities ``[u, v, p, r]``
 [m/s, m/s, rad/s, rad/s], roll ``phi`` [rad] and the rudder angle ``delta`` [rad]; the route
@@ -30,12 +30,12 @@ import numpy as np
 from dm_control.utils import containers, rewards
 
 from controllers.los import EnclosureLOS, LookaheadLOS, Route
-from mjship.container import ContainerShip
-from mjship.container_params import ContainerParams, SteeringMachine, steering_machine
-from mjship.container_plant import RudderVessel
-from mjship.container_scenarios import APPROACH_RPM
-from mjship.disturbances import EnvironmentLoad
-from mjship.simulate import model_path
+from mjship.vessels.container.dynamics import ContainerShip
+from mjship.vessels.container.params import ContainerParams, SteeringMachine, steering_machine
+from mjship.vessels.container.plant import RudderVessel
+from mjship.scenario.container import APPROACH_RPM
+from mjship.environment.loads import EnvironmentLoad
+from mjship.core.simulate import model_path
 from mjship.suite import base
 
 SUITE = containers.TaggedTasks()

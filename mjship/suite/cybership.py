@@ -2,11 +2,11 @@
 
 Tasks
     ``track_eight``, ``track_circle``, ``track_sine``: follow a time-parameterised reference
-    (the figure-eight, circle and sinusoid of :mod:`mjship.references`), starting at a random
+    (the figure-eight, circle and sinusoid of :mod:`mjship.core.references`), starting at a random
     point along it with a random position and heading offset.
     ``station_keep``: hold a pose against a steady load.
 
-The plant is :class:`mjship.hydro.PlanarShip` with a parameter set of :mod:`mjship.params`
+The plant is :class:`mjship.core.dynamics.PlanarShip` with a parameter set of :mod:`mjship.vessels.cybership.params`
 (paper B's printed values by default), applied exactly at every physics step.  Actions are
 the surge thrust ``Tu`` and yaw moment ``Tr`` normalised to [-1, 1] over the MJCF's
 ``ctrlrange`` (paper B: ``|Tu| <= 1 N``, ``|Tr| <= 1 N m``); the agent acts every
@@ -29,11 +29,11 @@ import math
 import numpy as np
 from dm_control.utils import containers, rewards
 
-from mjship import references
-from mjship.disturbances import ConstantLoad, EnvironmentLoad
-from mjship.hydro import PlanarShip
-from mjship.params import PlanarShipParams, parameter_set
-from mjship.simulate import model_path
+from mjship.core import references
+from mjship.environment.loads import ConstantLoad, EnvironmentLoad
+from mjship.core.dynamics import PlanarShip
+from mjship.vessels.cybership.params import PlanarShipParams, parameter_set
+from mjship.core.simulate import model_path
 from mjship.suite import base
 
 SUITE = containers.TaggedTasks()
@@ -195,7 +195,7 @@ class StationKeep(base.VesselTask):
     world-frame force of ``head_force`` [N] from dead ahead of the target pose, the load a
     head current puts on a hull holding that pose (the CyberShip has no sway actuator, so a
     pose can only be held with the load on the bow).  Any
-    :class:`~mjship.disturbances.EnvironmentLoad` (current, wind, waves) may replace it.
+    :class:`~mjship.environment.loads.EnvironmentLoad` (current, wind, waves) may replace it.
     The ship starts at rest within ``position_noise`` [m] of the target, its heading within
     ``heading_noise`` [rad].
 
@@ -275,7 +275,7 @@ def track(time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *, reference: st
     time_limit : episode length [s], a whole number of control periods.
     random : seed or ``numpy.random.RandomState``.
     reference : ``"eight"``, ``"circle"`` or ``"sine"`` (fixed by each registered task).
-    params : parameter-set name of :mod:`mjship.params` or a ``PlanarShipParams``.
+    params : parameter-set name of :mod:`mjship.vessels.cybership.params` or a ``PlanarShipParams``.
     load : environmental load (any ``EnvironmentLoad``), applied every physics step.
     position_noise, heading_noise : initial offset bounds [m], [rad].
     observe_reward_terms : add the ``reward_terms`` vector to the observation.

@@ -1,7 +1,7 @@
 """Suite episodes as mjship logs: plots, summaries and videos of what an agent did.
 
 ``plant, log = rollout(env, policy)`` runs one episode and returns an
-:class:`mjship.simulate.Log` sampled at the control period (state, goal position, commands)
+:class:`mjship.core.simulate.Log` sampled at the control period (state, goal position, commands)
 with a plant-like view of the environment's physics: the pair that mjship's plots and the
 renderer of ``mjship.render`` take (``ShipRenderer(plant, log).render(t)`` gives the frame at
 time ``t``; for ``track_route``, pass the route's waypoints as its ``path``).
@@ -17,13 +17,13 @@ import mujoco
 import numpy as np
 from dm_control.rl import control
 
-from mjship.simulate import Log
-from mjship.vessel import Vessel
+from mjship.core.simulate import Log
+from mjship.core.vessel import Vessel
 
 
 @dataclasses.dataclass(frozen=True)
 class EpisodePlant:
-    """What a :class:`mjship.simulate.Plant` offers, for a suite environment's physics.
+    """What a :class:`mjship.core.simulate.Plant` offers, for a suite environment's physics.
 
     Attributes
     ----------

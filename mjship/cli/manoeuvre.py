@@ -1,0 +1,88 @@
+"""``mjship manoeuvre``: run a manoeuvre scenario and report its metrics.
+
+It also adds a ``manoeuvre`` section to ``summary.json`` of ``mjship run`` and
+``mjship compare`` for scenarios whose controller is a manoeuvre
+(:func:`mjship.scenario.container.manoeuvre_metrics`).
+"""
+
+from __future__ import annotations
+
+import math
+
+from mjship.cli import run as commands
+from mjship.scenario.container import manoeuvre_metrics
+from mjship.core.output import atomic_directory, write_json, write_log_csv
+from mjship.scenario.schema import ScenarioError
+
+
+def _summary_section(setup, log):
+    try:
+        metrics = manoeuvre_metrics(setup, log)
+    except ValueError as err:  # e.g. a turning circle too short for a steady turn
+        return "manoeuvre", {"error": str(err)}
+    return None if metrics is None else ("manoeuvre", metrics)
+
+
+if _summary_section not in commands.SUMMARY_HOOKS:
+    commands.SUMMARY_HOOKS.append(_summary_section)
+
+
+def manoeuvre_figure(log, metrics: dict, path, *, title: str = "") -> None:
+    """Track, heading, rudder and roll of a manoeuvre."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), constrained_layout=True)
+    ax = axes[0, 0]
+    ax.plot(log.column("x"), log.column("y"), lw=1.3)
+    ax.set(xlabel="x [m]", ylabel="y [m]", title="track")
+    ax.axis("equal")
+    axes[0, 1].plot(log.t, [math.degrees(p) for p in log.column("psi")], lw=1.1, label="psi")
+    axes[0, 1].set(xlabel="time [s]", ylabel="heading [deg]", title="heading")
+    axes[1, 0].plot(log.t, [math.degrees(d) for d in log.column("delta")], lw=1.1, label="delta")
+    axes[1, 0].plot(log.t, [math.degrees(d) for d in log.command[:, 0]], lw=0.8, ls=":", label="command")
+    axes[1, 0].set(xlabel="time [s]", ylabel="rudder [deg]", title="rudder")
+    axes[1, 0].legend(fontsize=8)
+    axes[1, 1].plot(log.t, [math.degrees(p) for p in log.column("phi")], lw=1.1)
+    axes[1, 1].set(xlabel="time [s]", ylabel="roll phi [deg] (> 0 starboard down)", title="roll")
+    for a in axes.flat:
+        a.grid(alpha=0.3)
+    fig.suptitle(title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _headline(m: dict) -> str:
+    if m["type"] == "turning_circle":
+        return (f"advance {m['advance_m']:.0f} m, transfer {m['transfer_m']:.0f} m, tactical diameter "
+                f"{m['tactical_diameter_m']:.0f} m, steady diameter {m['steady_turning_diameter_m']:.0f} m, "
+                f"steady heel {m['steady_heel_outward_deg']:.2f} deg outward")
+    shots = ", ".join(f"{o:.2f}" for o in m["overshoot_deg"][:2])
+    return f"overshoot angles {shots} deg, initial turning time {m['initial_turning_time_s']:.1f} s"
+
+
+def cmd_manoeuvre(args) -> int:
+    scenario = commands.scenario_from_args(args)
+    with atomic_directory(args.out) as tmp:
+        log, setup = scenario.run(progress=commands._progress(scenario.name))
+        try:
+            metrics = manoeuvre_metrics(setup, log)
+        except ValueError as err:
+            raise ScenarioError(f"[scenario].duration: {err}") from None
+        if metrics is None:
+            raise ScenarioError("[controller].type: mjship manoeuvre needs a manoeuvre controller "
+                                "(rudder_step or zigzag)")
+        write_log_csv(log, tmp / "log.csv")
+        write_json({"scenario": scenario.name, "manoeuvre": metrics, "settings": scenario.settings,
+                    "wall_time_s": log.wall_time}, tmp / "summary.json")
+        manoeuvre_figure(log, metrics, tmp / "manoeuvre.png", title=scenario.name)
+    print(f"{scenario.name}: {_headline(metrics)} -> {args.out}/")
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("manoeuvre", help="run a manoeuvre scenario (turning circle, zig-zag) and report its metrics")
+    p.add_argument("scenario", help="scenario file or shipped scenario name")
+    p.add_argument("--out", required=True, help="output folder")
+    commands.add_overrides(p)
+    p.set_defaults(handler=cmd_manoeuvre)

@@ -1,0 +1,58 @@
+"""``mjship mc SCENARIO --samples N --out DIR``: paper B's Monte Carlo tuning experiment."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from mjship.cli.run import add_overrides, scenario_from_args
+
+
+def cmd_mc(args) -> int:
+    from mjship.cli.main import UsageError
+    from mjship.experiments.paper_b.mc_run import Interrupted, run_experiment
+    from mjship.experiments.paper_b.montecarlo import Experiment
+
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers must be at least 1, got {args.workers}")
+    scenario = scenario_from_args(args)
+    if args.chunk is not None:
+        scenario = scenario.with_changes("montecarlo", chunk=args.chunk)
+    experiment = Experiment.from_scenario(scenario, samples=args.samples, seed=args.seed)
+    executor = None
+    if args.workers is not None:
+        from concurrent.futures import ProcessPoolExecutor
+        executor = ProcessPoolExecutor(max_workers=args.workers)
+    try:
+        summary = run_experiment(experiment, Path(args.out), executor=executor, resume=args.resume,
+                                 progress=not args.quiet)
+    except Interrupted as stop:
+        print(f"mjship: interrupted: {stop.done} of {stop.total} chunks saved in {args.out}/ "
+              f"(samples.csv has them); continue with --resume", file=sys.stderr)
+        return 130
+    finally:
+        if executor is not None:
+            executor.shutdown(cancel_futures=True)
+    for label, c in summary["controllers"].items():
+        best = c.get("best")
+        gains = "" if best is None else ", ".join(
+            [f"k = {best['k']:.4f}"] + [f"K{j + 1} = {g:.4g}" for j, g in enumerate(best["integral_gains"])])
+        cost = "all diverged" if best is None else f"min cost {best['cost']:.4g} m^2 ({gains})"
+        print(f"{label}: {cost}; {c['diverged']} of {c['samples']} diverged")
+    print(f"-> {args.out}/ (samples.csv, summary.json, table1.md, fig3.png)")
+    return 0
+
+
+def register(sub) -> None:
+    p = sub.add_parser("mc", help="Monte Carlo tuning of C1/C2/C3 (paper B section 4.2)")
+    p.add_argument("scenario", help="scenario with a [montecarlo] table (e.g. paper-b-mc-eight)")
+    p.add_argument("--out", required=True, help="output folder (new, or an interrupted run with --resume)")
+    p.add_argument("--samples", type=int, default=None,
+                   help="samples per controller (default: [montecarlo].samples, else Tempo & Ishii from eps, delta)")
+    p.add_argument("--seed", type=int, default=None, help="master seed (default: [scenario].seed)")
+    p.add_argument("--resume", action="store_true", help="continue an interrupted run in --out")
+    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per CPU)")
+    p.add_argument("--chunk", type=int, default=None, help="samples per batch (default: [montecarlo].chunk)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_overrides(p)
+    p.set_defaults(handler=cmd_mc)

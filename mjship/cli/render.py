@@ -1,0 +1,96 @@
+"""``mjship render``: a video, a still or a contact sheet of a scenario; ``mjship run --video``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from mjship.render import backend
+
+SUFFIX = {"video": ".mp4", "frame": ".png", "sheet": ".png"}
+
+
+def _usage(message: str):
+    from mjship.cli.main import UsageError
+    return UsageError(message)
+
+
+def options_from_args(args):
+    """:class:`~mjship.render.video.VideoOptions` from the command line (UsageError when wrong)."""
+    from mjship.render.video import VideoOptions
+    try:
+        return VideoOptions(width=args.width, height=args.height, fps=args.fps, speedup=args.speedup,
+                            camera=args.camera, quality=args.quality)
+    except ValueError as err:
+        raise _usage(str(err)) from None
+
+
+def default_options():
+    from mjship.render.video import VideoOptions
+    return VideoOptions()
+
+
+def check_gl() -> None:
+    """Fail early, before any simulation, when rendering cannot work in this process."""
+    if backend.PROBLEM is not None:
+        raise _usage(str(backend.gl_error()))
+
+
+def film(setup, log, path: Path, *, kind: str, options, title: str, t: float | None = None):
+    """Write the video, still (at ``t``) or contact sheet of a logged run; GL problems -> UsageError."""
+    from mjship.render import video
+    try:
+        if kind == "frame":
+            return video.render_still(setup, log, path, t, options=options, title=title)
+        if kind == "sheet":
+            return video.contact_sheet(setup, log, path, options=options, title=title)
+        return video.render_log(setup, log, path, options=options, title=title)
+    except backend.GLUnavailableError as err:
+        raise _usage(str(err)) from None
+
+
+def cmd_render(args) -> int:
+    from mjship.cli.run import _progress, scenario_from_args
+    kind = "frame" if args.frame is not None else ("sheet" if args.sheet else "video")
+    if args.frame is not None and args.sheet:
+        raise _usage("give --frame T or --sheet, not both")
+    out = Path(args.out)
+    if out.suffix.lower() != SUFFIX[kind]:
+        raise _usage(f"--out {args.out!r}: a {kind} is written as {SUFFIX[kind]}")
+    options = options_from_args(args)
+    scenario = scenario_from_args(args)
+    duration = scenario.settings["duration"]
+    if args.frame is not None and not 0 <= args.frame <= duration:
+        raise _usage(f"--frame {args.frame:g}: outside the run (0 to {duration:g} s)")
+    check_gl()
+    log, setup = scenario.run(progress=_progress(scenario.name))
+    info = film(setup, log, out, kind=kind, options=options, title=scenario.name, t=args.frame)
+    if kind == "video":
+        print(f"{scenario.name}: {info.frames} frames, {info.duration:.1f} s at {info.fps:g} frames/s "
+              f"({info.speedup:g}x) -> {out}")
+    else:
+        print(f"{scenario.name}: {kind} -> {out}")
+    return 0
+
+
+def add_video_options(p) -> None:
+    p.add_argument("--width", type=int, default=640, help="frame width [px] (even; default 640)")
+    p.add_argument("--height", type=int, default=480, help="frame height [px] (even; default 480)")
+    p.add_argument("--fps", type=float, default=30.0, help="video frames per second (default 30)")
+    p.add_argument("--speedup", type=float, default=None,
+                   help="simulated seconds per video second (default: fit the run into 20 s)")
+    p.add_argument("--camera", choices=("chase", "top"), default="chase",
+                   help="chase: follow the vessel; top: the whole route from above")
+    p.add_argument("--quality", choices=("fast", "high"), default="fast",
+                   help="high: shadows, reflections, anti-aliasing (slower)")
+
+
+def register(sub) -> None:
+    from mjship.cli.run import add_overrides
+    p = sub.add_parser("render", help="film a scenario: H.264 mp4, a still (--frame T) or a contact sheet")
+    p.add_argument("scenario", help="scenario file or shipped scenario name (see 'mjship list')")
+    p.add_argument("--out", required=True, help="output file: .mp4 (video) or .png (--frame, --sheet)")
+    p.add_argument("--frame", type=float, default=None, metavar="T", help="write the frame at T seconds as PNG")
+    p.add_argument("--sheet", action="store_true", help="write a contact sheet of the route as PNG")
+    add_video_options(p)
+    add_overrides(p)
+    p.set_defaults(handler=cmd_render)

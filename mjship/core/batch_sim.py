@@ -1,0 +1,288 @@
+"""The closed loop for a batch of hulls: :func:`simulate_batch`, and batched loads.
+
+:func:`simulate_batch` is :func:`mjship.core.simulate.simulate` over a
+:class:`~mjship.vessels.cybership.fleet.BatchPlant`: the same control period, zero-order hold,
+per-physics-step loads and logging times, with the controller called once per
+period on the ``(n, 6)`` batch of states.
+
+A sample that diverges -- a non-finite state, command or acceleration, a
+position error beyond ``divergence_error``, or a speed beyond ``max_speed`` --
+is flagged with the reason and the time, then frozen (zero velocity, zero
+load, zero command) so that it can neither stop the batch nor make MuJoCo
+reset the whole fleet (``mjWARN_BADQACC``); the others carry on unchanged.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from mjship.vessels.cybership.fleet import BatchPlant
+from mjship.environment.loads import add_up
+from mjship.core.simulate import control_steps, substeps
+from mjship.core.vessel import SimulationError, check_warnings
+
+#: Largest joint acceleration [m/s^2 or rad/s^2] passed to MuJoCo.  MuJoCo
+#: resets *all* hulls when one qacc exceeds mjMAXVAL = 1e10; anything near that
+#: is a blow-up of this model (|Tu| <= 1 N on 17.6 kg gives < 0.1 m/s^2).
+MAX_QACC = 1e6
+
+#: Reasons a sample is flagged as diverged (``BatchResult.reason``).
+REASONS = ("", "non-finite", "error", "speed")
+
+
+# ----------------------------------------------------------------- loads
+class BatchLoad:
+    """Environmental load on every hull: ``load(t, q (n,3), nu (n,3)) -> (n, 3)`` or ``None``."""
+
+    needs_state = False
+
+    def reset(self, duration: float) -> None:
+        """Draw what the run needs (each sample from its own seed)."""
+
+    def __call__(self, t, q, nu):
+        return None
+
+    def take(self, indices) -> "BatchLoad":
+        """The load of samples ``indices`` only, with what it has drawn."""
+        return self
+
+
+class BatchPaperB(BatchLoad):
+    """:class:`mjship.environment.loads.PaperBDisturbance` for N hulls, sample ``i`` seeded by ``seeds[i]``.
+
+    Sample ``i`` draws its table from ``numpy.random.default_rng(seeds[i])``
+    exactly as the single-hull load does from the run's generator, so it sees
+    the same loads bit for bit.
+
+    Parameters
+    ----------
+    amplitude : (n, 3) ``scale * [m11, m22, m33]`` of each hull [N, N, N m].
+    hold : hold time of each draw [s].
+    seeds : (n,) one seed per sample.
+    """
+
+    def __init__(self, amplitude, *, hold: float, seeds):
+        self.amplitude = np.asarray(amplitude, float)
+        self.hold = float(hold)
+        self.seeds = [int(s) for s in seeds]
+        if self.amplitude.shape != (len(self.seeds), 3):
+            raise ValueError(f"amplitude must be ({len(self.seeds)}, 3), got {self.amplitude.shape}")
+        self._table = None
+
+    def reset(self, duration):
+        rows = int(math.ceil(duration / self.hold)) + 2
+        per_sample = [np.random.default_rng(seed).uniform(0.0, 1.0, size=(rows, 3)) * amp
+                      for seed, amp in zip(self.seeds, self.amplitude)]
+        self._table = np.stack(per_sample, axis=1)  # (rows, n, 3)
+
+    def __call__(self, t, q, nu):
+        return self._table[int(t / self.hold + 1e-9)]
+
+    def take(self, indices):
+        out = BatchPaperB(self.amplitude[indices], hold=self.hold, seeds=np.asarray(self.seeds)[indices])
+        out._table = None if self._table is None else self._table[:, indices]
+        return out
+
+
+class BatchConstant(BatchLoad):
+    """:class:`mjship.environment.loads.ConstantLoad` on every hull (body or world frame)."""
+
+    def __init__(self, force, *, n: int, frame: str = "body"):
+        self.force = np.broadcast_to(np.asarray(force, float), (n, 3)).copy()
+        self.frame = frame
+        self.needs_state = frame == "world"
+
+    def __call__(self, t, q, nu):
+        if self.frame == "body":
+            return self.force
+        c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
+        fx, fy, n = self.force.T
+        return np.stack([c * fx + s * fy, -s * fx + c * fy, n], axis=1)
+
+    def take(self, indices):
+        return BatchConstant(self.force[indices], n=len(self.force[indices]), frame=self.frame)
+
+
+class BatchSum(BatchLoad):
+    """Several batched loads acting together, added in order."""
+
+    def __init__(self, loads):
+        self.loads = list(loads)
+        self.needs_state = any(load.needs_state for load in self.loads)
+
+    def reset(self, duration):
+        for load in self.loads:
+            load.reset(duration)
+
+    def take(self, indices):
+        return BatchSum([load.take(indices) for load in self.loads])
+
+    def __call__(self, t, q, nu):
+        return add_up(load(t, q, nu) for load in self.loads)
+
+
+# ---------------------------------------------------------------- results
+@dataclasses.dataclass
+class BatchResult:
+    """A batch run, sampled at the control period (``T`` instants, ``n`` samples).
+
+    Attributes
+    ----------
+    t : (T,) time [s].
+    reference : (T, 2) reference position [m].
+    error : (n, T) distance to the reference [m]; NaN after a sample diverged.
+    diverged : (n,) whether the sample was flagged.
+    reason : (n,) why (one of :data:`REASONS`; ``""`` if it did not diverge).
+    diverged_at : (n,) time of the flag [s] (NaN if none).
+    trajectory : (n, T', 2) positions every ``trajectory_every`` periods [m].
+    states, commands, applied : (T, n, 6), (T, n, 2), (T, n, 2), only with ``full=True``.
+    """
+
+    t: np.ndarray
+    reference: np.ndarray
+    error: np.ndarray
+    diverged: np.ndarray
+    reason: np.ndarray
+    diverged_at: np.ndarray
+    trajectory: np.ndarray
+    states: np.ndarray | None = None
+    commands: np.ndarray | None = None
+    applied: np.ndarray | None = None
+
+    @property
+    def cost(self) -> np.ndarray:
+        """(n,) paper B eq. 29, ``mean_i |p_i - p_ref,i|^2`` [m^2]; NaN for diverged samples."""
+        return np.mean(self.error ** 2, axis=1)
+
+    @property
+    def max_error(self) -> np.ndarray:
+        """(n,) largest position error [m] (NaN for diverged samples)."""
+        return np.max(self.error, axis=1)
+
+    @property
+    def final_error(self) -> np.ndarray:
+        return self.error[:, -1]
+
+
+def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float, control_period: float,
+                   q0, nu0, load: BatchLoad | None = None, divergence_error: float = math.inf,
+                   max_speed: float = math.inf, trajectory_every: int = 10, full: bool = False,
+                   compact_below: float = 0.5, progress=None) -> BatchResult:
+    """Run ``n`` closed loops together for ``duration`` seconds.
+
+    Parameters
+    ----------
+    plant : the fleet.
+    controller : a controller that accepts states ``(n, 6)`` and returns ``(n, 2)``; with
+        ``take(indices)`` (as :class:`controllers.LinearAlgebraController`) diverged samples can be dropped.
+    reference : the (shared) reference trajectory.
+    q0, nu0 : (3,) or (n, 3) initial state.
+    load : batched environmental load, or ``None`` for calm water.
+    divergence_error : position error [m] beyond which a sample is flagged.
+    max_speed : speed ``hypot(u, v)`` [m/s] beyond which a sample is flagged.
+    trajectory_every : keep the position every this many control periods.
+    full : also return every state, command and applied force (memory ``~ 80 n T`` bytes).
+    compact_below : when the samples still running fall to this fraction of the fleet, carry on
+        with a fleet of those only (the flagged ones are frozen anyway); 0 never compacts.
+    progress : optional ``progress(done, total)`` called every control period.
+    """
+    n = plant.n
+    n_sub = substeps(plant.model.opt.timestep, control_period)
+    n_control = control_steps(duration, control_period)
+    plant.reset(q0, nu0)
+    controller.reset()
+    if load is not None:
+        load.reset(duration)
+    t_log = np.arange(n_control + 1) * control_period
+    ref = np.asarray(reference.position(t_log), float)
+    error = np.full((n_control + 1, n), np.nan)
+    keep = np.arange(0, n_control + 1, trajectory_every)
+    trajectory = np.full((len(keep), n, 2), np.nan)
+    states = np.full((n_control + 1, n, 6), np.nan) if full else None
+    commands = np.zeros((n_control + 1, n, 2)) if full else None
+    applied = np.zeros((n_control + 1, n, 2)) if full else None
+    frozen = np.full((n, 6), np.nan)  # last state of samples dropped from the fleet
+    rows = np.arange(n)  # original sample of each hull of the current fleet
+    active = np.ones(n, bool)  # per hull of the current fleet
+    reason = np.zeros(n, np.int8)  # per original sample
+    diverged_at = np.full(n, np.nan)
+
+    def flag(bad: np.ndarray, why: int, t: float) -> None:
+        bad = bad & active
+        if bad.any():
+            active[bad] = False
+            reason[rows[bad]] = why
+            diverged_at[rows[bad]] = t
+            plant.qpos[bad] = np.where(np.isfinite(plant.qpos[bad]), plant.qpos[bad], 0.0)
+            plant.qvel[bad] = 0.0
+
+    def observe(i: int, t: float) -> np.ndarray:
+        state = plant.measured_state()
+        with np.errstate(invalid="ignore", over="ignore"):
+            err = np.hypot(state[:, 0] - ref[i, 0], state[:, 1] - ref[i, 1])
+            flag(~np.all(np.isfinite(state), axis=1), 1, t)
+            flag(err > divergence_error, 2, t)
+            flag(np.hypot(state[:, 3], state[:, 4]) > max_speed, 3, t)
+        error[i, rows] = np.where(active, err, np.nan)
+        if full:
+            states[i] = frozen
+            states[i, rows] = state
+        return state
+
+    with np.errstate(invalid="ignore", over="ignore"):
+        for i in range(n_control):
+            t = t_log[i]
+            state = observe(i, t)
+            if i % trajectory_every == 0:
+                trajectory[i // trajectory_every, rows] = np.where(active[:, None], state[:, :2], np.nan)
+            if not active.any():
+                break  # every sample is flagged: nothing left to simulate (the rest stays NaN)
+            if active.sum() <= compact_below * len(rows):
+                kept = np.flatnonzero(active)
+                try:
+                    smaller = controller.take(kept)
+                except (AttributeError, ValueError):  # a controller that cannot be split: keep the fleet
+                    compact_below = 0.0
+                else:
+                    frozen[rows[~active]] = plant.measured_state()[~active]  # as frozen by flag()
+                    plant, controller = plant.take(kept), smaller
+                    load = None if load is None else load.take(kept)
+                    rows, active, state = rows[kept], active[kept], state[kept]
+            data = plant.data
+            command = np.array(controller(t, state, reference), float)
+            flag(~np.all(np.isfinite(command), axis=1), 1, t)
+            command[~active] = 0.0
+            force = plant.actuator_force(command)
+            if full:
+                commands[i, rows], applied[i, rows] = command, force
+            for _ in range(n_sub):
+                tau_env = None
+                if load is not None:
+                    tau_env = load(data.time, plant.qpos, None) if load.needs_state else load(data.time, None, None)
+                qacc = plant.model_qacc(force, tau_env)
+                if not np.abs(qacc).max() <= MAX_QACC:  # rare: find the culprits (NaN fails <=)
+                    flag(~np.all(np.abs(qacc) <= MAX_QACC, axis=1), 1, t)
+                if not active.all():
+                    qacc[~active] = 0.0
+                plant.step(qacc)
+            check_warnings(data, time=data.time)  # cannot fire unless the guards above are wrong
+            if progress is not None:
+                progress(i + 1, n_control)
+            data.time = t_log[i + 1]
+        else:  # no break
+            final = observe(n_control, t_log[-1])
+            if n_control % trajectory_every == 0:
+                trajectory[-1, rows] = np.where(active[:, None], final[:, :2], np.nan)
+    if full:
+        commands[-1], applied[-1] = commands[-2], applied[-2]
+    diverged = reason > 0
+    return BatchResult(t_log, ref, np.ascontiguousarray(error.T), diverged,
+                       np.array(REASONS, dtype=object)[reason], diverged_at, trajectory.transpose(1, 0, 2),
+                       states, commands, applied)
+
+
+__all__ = ["BatchLoad", "BatchPaperB", "BatchConstant", "BatchSum", "BatchResult", "simulate_batch",
+           "SimulationError", "MAX_QACC"]

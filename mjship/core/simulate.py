@@ -1,0 +1,174 @@
+"""The closed loop: plant (MuJoCo hull + environment) <-> controller, sampled at Ts.
+
+The controller is called every control period ``Ts`` with the measured state;
+its command is held (zero-order hold) over the ``Ts / dt`` physics steps in
+between, during which the hydrodynamic and environmental loads are recomputed
+at every step.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from mjship.environment.loads import EnvironmentLoad
+from mjship.core.dynamics import VesselDynamics
+from mjship.core.vessel import SimulationError, Vessel, check_warnings
+
+MODELS_DIR = Path(__file__).resolve().parents[2] / "models_xml"
+
+
+def model_path(relative: str) -> Path:
+    """Path of a shipped MJCF file, e.g. ``"cybership/scene.xml"``."""
+    path = MODELS_DIR / relative
+    if not path.exists():  # installed as a package: models_xml is mjship.models_xml
+        from importlib import resources
+        path = Path(str(resources.files("mjship.models_xml").joinpath(relative)))
+    if not path.exists():
+        raise FileNotFoundError(f"no shipped model {relative!r}")
+    return path
+
+
+def substeps(timestep: float, period: float) -> int:
+    """Physics steps per control period; the timestep must divide the period."""
+    for name, value in (("timestep", timestep), ("control_period", period)):
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+    n = round(period / timestep)
+    if n < 1 or abs(n * timestep - period) > 1e-9 * period:
+        raise ValueError(f"timestep {timestep:g} s does not divide the control period {period:g} s")
+    return n
+
+
+def control_steps(duration: float, period: float, *, name: str = "duration") -> int:
+    """Number of control periods in ``duration``; it must be a whole number of them."""
+    n = round(duration / period)
+    if n < 1 or abs(n * period - duration) > 1e-9 * duration:
+        raise ValueError(f"{name} {duration:g} s is not a whole number of control periods {period:g} s")
+    return n
+
+
+class Plant:
+    """A MuJoCo scene with one hull following ``dynamics``.
+
+    Parameters
+    ----------
+    scene : MJCF file of the scene.
+    dynamics : the hull's equations of motion.
+    timestep : physics timestep [s] (overrides the scene's).
+    """
+
+    def __init__(self, scene: str | Path, dynamics: VesselDynamics, *, timestep: float):
+        self.scene = Path(scene)  # the MJCF, for renderers that add to the scene
+        self.model = mujoco.MjModel.from_xml_path(str(scene))
+        self.model.opt.timestep = timestep
+        self.data = mujoco.MjData(self.model)
+        self.dynamics = dynamics
+        self.vessel = Vessel(self.model, self.data, dynamics)
+
+    def reset(self, q, nu) -> None:
+        mujoco.mj_resetData(self.model, self.data)
+        self.vessel.set_state(q, nu)
+
+    def measured_state(self) -> np.ndarray:
+        """``[q, nu]`` in :attr:`VesselDynamics.state_names` order."""
+        return np.concatenate([self.vessel.q, self.vessel.nu])
+
+
+@dataclasses.dataclass
+class Log:
+    """A run, sampled at the control period; ``n`` rows.
+
+    Attributes
+    ----------
+    t : (n,) time [s].
+    state : (n, ns) measured state, columns ``state_names``.
+    reference : (n, 2) reference position [m].
+    command : (n, nu) controller command (before actuator limits).
+    applied : (n, nu) actuator force after the actuator limits.
+    """
+
+    t: np.ndarray
+    state: np.ndarray
+    reference: np.ndarray
+    command: np.ndarray
+    applied: np.ndarray
+    state_names: tuple[str, ...]
+    actuator_names: tuple[str, ...]
+    wall_time: float = 0.0
+
+    def column(self, name: str) -> np.ndarray:
+        return self.state[:, self.state_names.index(name)]
+
+    @property
+    def position_error(self) -> np.ndarray:
+        """(n,) distance to the reference position [m]."""
+        return np.hypot(self.column("x") - self.reference[:, 0], self.column("y") - self.reference[:, 1])
+
+    def summary(self, limits) -> dict:
+        """Cost of paper B eq. 29, RMS/max/final position error and saturation."""
+        err = self.position_error
+        saturated = np.any(np.abs(self.command[:-1]) > np.asarray(limits), axis=1)
+        return {
+            "cost_eq29": float(np.mean(err ** 2)),
+            "rms_position_error": float(np.sqrt(np.mean(err ** 2))),
+            "max_position_error": float(err.max()),
+            "final_position_error": float(err[-1]),
+            "saturated_fraction": float(saturated.mean()) if len(saturated) else 0.0,
+            "samples": int(len(err)),
+            "wall_time_s": float(self.wall_time),
+        }
+
+
+def simulate(plant: Plant, controller, reference, *, duration: float, control_period: float,
+             q0, nu0, load: EnvironmentLoad | None = None, seed: int = 0, progress=None) -> Log:
+    """Run the closed loop for ``duration`` seconds and log it at the control period.
+
+    ``load`` draws its randomness from ``numpy.random.default_rng(seed)``; a load
+    with ``has_current`` also gives the world-frame current, which acts through
+    the relative velocity (:mod:`mjship.core.dynamics`).
+    Raises :class:`~mjship.core.vessel.SimulationError` when the physics blows up.
+    """
+    model, data, vessel = plant.model, plant.data, plant.vessel
+    n_sub = substeps(model.opt.timestep, control_period)
+    n_control = control_steps(duration, control_period)
+    plant.reset(q0, nu0)
+    controller.reset()
+    if load is not None:
+        load.reset(np.random.default_rng(seed), duration)
+    ns, nu_act = len(plant.dynamics.state_names), len(plant.dynamics.actuators)
+    t_log = np.arange(n_control + 1) * control_period
+    states = np.empty((n_control + 1, ns))
+    commands = np.zeros((n_control + 1, nu_act))
+    applied = np.zeros((n_control + 1, nu_act))
+    ref = np.asarray(reference.position(t_log), float) if reference is not None else np.full((n_control + 1, 2), np.nan)
+    ctrl = data.ctrl[vessel.index.ctrl_slice]
+    started = time.perf_counter()
+    for i in range(n_control):
+        t = t_log[i]
+        state = plant.measured_state()
+        states[i] = state
+        command = np.asarray(controller(t, state, reference), float)
+        if not np.all(np.isfinite(command)):
+            raise SimulationError(f"controller returned a non-finite command {command} at t = {t:.6g} s")
+        commands[i] = command
+        ctrl[:] = command
+        applied[i] = vessel.actuator_force()
+        for j in range(n_sub):
+            vessel.apply_environment(load)
+            mujoco.mj_step(model, data)
+        check_warnings(data, time=t_log[i + 1])
+        if progress is not None:
+            progress(i + 1, n_control)
+        data.time = t_log[i + 1]  # no drift of the clock from summing dt
+    states[-1] = plant.measured_state()
+    if not np.all(np.isfinite(states)):
+        raise SimulationError("the state became non-finite")
+    commands[-1], applied[-1] = commands[-2], applied[-2]
+    return Log(t_log, states, ref, commands, applied, plant.dynamics.state_names,
+               plant.dynamics.actuators, wall_time=time.perf_counter() - started)

@@ -1,0 +1,1 @@
+"""Paper reproductions: reports, comparisons and Monte Carlo studies."""

@@ -1,0 +1,1 @@
+"""Paper B (linear-algebra trajectory tracking): the Monte Carlo tuning of C1/C2/C3."""

@@ -1,0 +1,297 @@
+"""Paper B's Monte Carlo tuning (section 4.1-4.2) on the batched simulator.
+
+Every sample ``i`` of controller ``C_{p+1}`` draws its ``p + 1`` error-polynomial
+roots uniformly from ``(a, b)`` (paper: 0.5, 0.99), optionally a plant scale and
+a disturbance seed, all from its own generator
+``numpy.random.default_rng([seed, p, i])``: a sample is the same whatever the
+batch size, the chunking, the executor or an interruption.  It then runs the
+scenario with the gains of those roots and is scored by the cost of eq. 29.
+
+The experiment is a ``[montecarlo]`` table in a scenario file (see
+:data:`MC_FIELDS`); the rest of the file is an ordinary scenario with a
+``linear_algebra`` controller whose options (Taylor order, heading form, ...)
+every sample shares.  Samples run in chunks on any
+:class:`concurrent.futures.Executor`; each finished chunk is saved at once
+under ``OUT/chunks/``, so Ctrl-C keeps what is done and ``resume=True`` runs
+only what is missing.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import json
+import math
+import os
+import signal
+from concurrent.futures import Executor, ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from controllers import LinearAlgebraController
+from mjship.scenario import scenario as scn
+from mjship.vessels.cybership.fleet import BatchPlant
+from mjship.core.batch_sim import BatchConstant, BatchPaperB, BatchSum, simulate_batch
+from mjship.vessels.cybership.params import parameter_set
+from mjship.scenario.schema import Field, ScenarioError, positive, take
+
+
+def sample_size(eps: float, delta: float) -> int:
+    """Tempo & Ishii: the least ``N >= ln(1/delta) / ln(1/(1 - eps))`` (paper B eq. 26).
+
+    With ``N`` samples the empirical maximum ``J_max`` satisfies
+    ``Prob{J <= J_max} >= 1 - eps`` with confidence ``1 - delta``.
+    """
+    if not (0 < eps < 1 and 0 < delta < 1):
+        raise ValueError(f"eps and delta must lie in (0, 1), got eps={eps!r}, delta={delta!r}")
+    return math.ceil(math.log(1.0 / delta) / math.log(1.0 / (1.0 - eps)) - 1e-12)
+
+
+def achieved_eps(n: int, delta: float) -> float:
+    """The accuracy ``eps = 1 - delta^(1/n)`` that ``n`` samples guarantee at confidence ``1 - delta``."""
+    return 1.0 - delta ** (1.0 / n)
+
+
+def _integrators(value) -> bool:
+    return isinstance(value, list) and value and all(isinstance(p, int) and 0 <= p <= 6 for p in value)
+
+
+def _bools(value) -> bool:
+    return isinstance(value, list) and value and all(isinstance(b, bool) for b in value)
+
+
+def _range(value) -> bool:
+    return value is None or (len(value) == 2 and 0 < value[0] < value[1])
+
+
+#: The ``[montecarlo]`` table.
+MC_FIELDS = {
+    "integrators": Field("any", [0, 1, 2], _integrators, "must be a list of p in 0..6", doc="C1: 0, C2: 1, C3: 2"),
+    "anti_windup": Field("any", [False], _bools, "must be a list of true/false",
+                         doc="run every controller with each setting"),
+    "samples": Field("int", None, lambda v: v >= 1, "must be at least 1", doc="default: from eps, delta"),
+    "eps": Field("float", 0.007, lambda v: 0 < v < 1, "must lie in (0, 1)", doc="accuracy (Tempo & Ishii)"),
+    "delta": Field("float", 0.01, lambda v: 0 < v < 1, "must lie in (0, 1)", doc="1 - confidence"),
+    "roots_range": Field("floats", [0.5, 0.99], lambda v: len(v) == 2 and 0 < v[0] < v[1] < 1,
+                         "must be [a, b] with 0 < a < b < 1", doc="roots ~ U(a, b) (paper: 0.5, 0.99)"),
+    "plant_scale_range": Field("floats", None, _range, "must be [lo, hi] with 0 < lo < hi",
+                               doc="sample the plant scale ~ U(lo, hi) instead of [vessel].scale"),
+    "sample_disturbance_seeds": Field("bool", False, doc="each sample its own disturbance seed"),
+    "divergence_error": positive("position error [m] that flags a sample as diverged", 20.0),
+    "max_speed": positive("speed [m/s] that flags a sample as diverged", 2.0),
+    "chunk": Field("int", 500, lambda v: v >= 1, "must be at least 1", doc="samples per batch"),
+    "trajectory_every": Field("int", 10, lambda v: v >= 1, "must be at least 1", doc="control periods"),
+}
+
+
+def check_montecarlo(table) -> None:
+    take(table, MC_FIELDS, "[montecarlo]")
+
+
+scn.EXTRA_SECTIONS["montecarlo"] = check_montecarlo
+
+
+# ----------------------------------------------------------------- config
+@dataclasses.dataclass(frozen=True)
+class Variant:
+    """One controller of the experiment: ``p`` integrators, with or without anti-windup."""
+
+    p: int
+    anti_windup: bool
+
+    @property
+    def label(self) -> str:
+        return f"C{self.p + 1}" + ("-aw" if self.anti_windup else "")
+
+
+@dataclasses.dataclass(frozen=True)
+class Chunk:
+    """A picklable unit of work: samples ``start .. stop-1`` of one variant."""
+
+    data: dict
+    variant: Variant
+    start: int
+    stop: int
+    seed: int
+
+    @property
+    def name(self) -> str:
+        return f"{self.variant.label}-{self.start:06d}"
+
+
+@dataclasses.dataclass
+class Experiment:
+    """A validated Monte Carlo experiment built from a scenario."""
+
+    scenario: scn.Scenario
+    options: dict
+    samples: int
+    seed: int
+
+    @classmethod
+    def from_scenario(cls, scenario: scn.Scenario, *, samples: int | None = None,
+                      seed: int | None = None) -> "Experiment":
+        options = take(scenario.data.get("montecarlo", {}), MC_FIELDS, "[montecarlo]")
+        if scenario.data["vessel"].get("model") != "cybership":
+            raise ScenarioError(f"[vessel].model: the batch supports 'cybership', not {scenario.data['vessel'].get('model')!r}")
+        controller = scenario.data["controller"]
+        if controller.get("type") != "linear_algebra":
+            raise ScenarioError("[controller].type: the Monte Carlo experiment needs 'linear_algebra'")
+        n = samples if samples is not None else options["samples"]
+        if n is None:
+            n = sample_size(options["eps"], options["delta"])
+        if not isinstance(n, int) or n < 1:
+            raise ScenarioError(f"samples: must be a positive integer, got {n!r}")
+        seed = scenario.settings["seed"] if seed is None else seed
+        if not isinstance(seed, int) or seed < 0:
+            raise ScenarioError(f"seed: must be a non-negative integer, got {seed!r}")
+        experiment = cls(scenario, options, n, seed)
+        experiment.chunk_setup(Chunk(scenario.data, experiment.variants[0], 0, 1, seed))  # fail early
+        return experiment
+
+    @property
+    def variants(self) -> list[Variant]:
+        return [Variant(p, aw) for aw in self.options["anti_windup"] for p in self.options["integrators"]]
+
+    def chunks(self) -> list[Chunk]:
+        size = self.options["chunk"]
+        return [Chunk(self.scenario.data, v, start, min(start + size, self.samples), self.seed)
+                for v in self.variants for start in range(0, self.samples, size)]
+
+    def config(self) -> dict:
+        """What a resumed run must share with the original (``run.json``)."""
+        return {"scenario": self.scenario.data, "source": self.scenario.source, "samples": self.samples,
+                "seed": self.seed, "variants": [v.label for v in self.variants]}
+
+    # --- one sample's draws, and the batch they make --------------------
+    def draws(self, variant: Variant, index: int) -> dict:
+        """Roots, plant scale and disturbance seed of sample ``index`` of ``variant``."""
+        o = self.options
+        rng = np.random.default_rng([self.seed, variant.p, index])
+        roots = rng.uniform(o["roots_range"][0], o["roots_range"][1], variant.p + 1)
+        vessel = take(self.scenario.data["vessel"], scn.VESSELS["cybership"].fields, "[vessel]")
+        scale = vessel["scale"]
+        if o["plant_scale_range"] is not None:
+            scale = float(rng.uniform(*o["plant_scale_range"]))
+        dseed = int(rng.integers(2 ** 63)) if o["sample_disturbance_seeds"] else self.scenario.settings["seed"]
+        return {"roots": roots, "scale": scale, "disturbance_seed": dseed}
+
+    def single_scenario(self, variant: Variant, index: int) -> scn.Scenario:
+        """Sample ``index`` as an ordinary scenario, to run alone with :func:`mjship.core.simulate.simulate`."""
+        d = self.draws(variant, index)
+        data = copy.deepcopy(self.scenario.data)
+        data.pop("montecarlo", None)
+        data["controller"].update(integrators=variant.p, anti_windup=variant.anti_windup,
+                                  roots=[float(r) for r in d["roots"]])
+        data["controller"].pop("k", None)
+        data["controller"].pop("gains", None)
+        data["vessel"]["scale"] = d["scale"]
+        data["scenario"]["seed"] = d["disturbance_seed"]
+        return scn.Scenario(data, self.scenario.source)
+
+    def chunk_setup(self, chunk: Chunk) -> dict:
+        """Plant, controller, reference, load and initial state of a chunk's batch."""
+        scenario, variant = self.scenario, chunk.variant
+        s = scenario.settings
+        vessel_type, vessel = scenario._vessel_type()
+        draws = [self.draws(variant, i) for i in range(chunk.start, chunk.stop)]
+        params = [parameter_set(vessel["params"], scale=d["scale"]) for d in draws]
+        plant = BatchPlant(params, timestep=s["timestep"])
+        _, cvalues = scn._typed(scenario.data["controller"], scn.CONTROLLERS, "controller")
+        roots = np.stack([d["roots"] for d in draws], axis=1)  # (p+1, n)
+        nominal = parameter_set(cvalues["nominal"], scale=cvalues["nominal_scale"])
+        controller = LinearAlgebraController(
+            params=nominal, period=s["control_period"], roots=roots, taylor_order=cvalues["taylor_order"],
+            heading=cvalues["heading"], integral_on=cvalues["integral_on"], anti_windup=variant.anti_windup,
+            limits=plant.limits)
+        reference = None
+        if "reference" in scenario.data:
+            rtype, rvalues = scn._typed(scenario.data["reference"], scn.REFERENCES, "reference")
+            reference = rtype.build(rvalues)
+        if reference is None:
+            raise ScenarioError("[reference]: the Monte Carlo experiment needs a reference to score")
+        initial = take(scenario.data.get("initial", {}), vessel_type.initial_fields, "[initial]")
+        q0, nu0 = vessel_type.initial(dict(initial), reference)
+        load = batch_load(scenario, params, [d["disturbance_seed"] for d in draws], s["control_period"])
+        return {"plant": plant, "controller": controller, "reference": reference, "q0": q0, "nu0": nu0,
+                "load": load, "draws": draws}
+
+
+def batch_load(scenario: scn.Scenario, params, seeds, period: float):
+    """The scenario's ``[disturbance]`` tables as one batched load (or ``None``)."""
+    loads, random_loads = [], 0
+    for table in scenario._disturbance_tables():
+        _, values = scn._typed(table, scn.DISTURBANCES, "disturbance")
+        kind = table["type"]
+        if kind == "none":
+            continue
+        if kind == "paper_b":
+            random_loads += 1
+            amplitude = np.stack([np.array(values["scale"], float) * [p.m11, p.m22, p.m33] for p in params])
+            loads.append(BatchPaperB(amplitude, hold=period, seeds=seeds))
+        elif kind == "constant":
+            loads.append(BatchConstant(values["force"], n=len(params), frame=values["frame"]))
+        else:
+            raise ScenarioError(f"[disturbance].type: {kind!r} has no batched version (batched: none, paper_b, constant)")
+    if random_loads > 1:
+        raise ScenarioError("[disturbance]: the batch supports at most one random (paper_b) load")
+    return None if not loads else loads[0] if len(loads) == 1 else BatchSum(loads)
+
+
+def run_chunk(chunk: Chunk) -> dict:
+    """Simulate one chunk; returns its columns (and decimated trajectories). Runs in a worker."""
+    experiment = Experiment(scn.Scenario(chunk.data), take(chunk.data.get("montecarlo", {}), MC_FIELDS,
+                                                           "[montecarlo]"), chunk.stop, chunk.seed)
+    setup = experiment.chunk_setup(chunk)
+    s, o = experiment.scenario.settings, experiment.options
+    result = simulate_batch(setup["plant"], setup["controller"], setup["reference"], duration=s["duration"],
+                            control_period=s["control_period"], q0=setup["q0"], nu0=setup["nu0"],
+                            load=setup["load"], divergence_error=o["divergence_error"],
+                            max_speed=o["max_speed"], trajectory_every=o["trajectory_every"])
+    p, controller = chunk.variant.p, setup["controller"]
+    roots = np.stack([d["roots"] for d in setup["draws"]])
+    gains = np.concatenate([controller.k[None, :], controller.integral_gains]).T  # (n, p+1), eq. 30-31
+    return {"name": chunk.name, "label": chunk.variant.label, "p": p, "anti_windup": chunk.variant.anti_windup,
+            "sample": np.arange(chunk.start, chunk.stop), "roots": roots, "gains": gains,
+            "scale": np.array([d["scale"] for d in setup["draws"]]),
+            "disturbance_seed": np.array([d["disturbance_seed"] for d in setup["draws"]], np.uint64),
+            "cost": result.cost, "max_error": result.max_error, "final_error": result.final_error,
+            "diverged": result.diverged, "reason": result.reason.astype(str), "diverged_at": result.diverged_at,
+            "trajectory": result.trajectory.astype(np.float32), "reference": result.reference[::o["trajectory_every"]]}
+
+
+def default_executor(n_chunks: int) -> Executor:
+    """Local processes, one per CPU (at most one per chunk); Ctrl-C goes to the parent only."""
+    return ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, n_chunks)),
+                               initializer=_ignore_sigint)
+
+
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def stop_workers(executor: Executor) -> None:
+    """Cancel what is queued and end a local process pool's workers now (their chunks are lost)."""
+    processes = list((getattr(executor, "_processes", None) or {}).values())  # gone after shutdown
+    executor.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        process.terminate()
+
+
+# -------------------------------------------------------------- chunk files
+def save_chunk(folder: Path, result: dict) -> None:
+    """Write a finished chunk atomically (a half-written file never counts as done)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    tmp = folder / f".{result['name']}.tmp.npz"
+    meta = {k: result[k] for k in ("name", "label", "p", "anti_windup")}
+    arrays = {k: v for k, v in result.items() if k not in meta}
+    np.savez(tmp, meta=json.dumps(meta), **arrays)
+    os.replace(tmp, folder / f"{result['name']}.npz")
+
+
+def load_chunk(path: Path) -> dict:
+    with np.load(path, allow_pickle=False) as f:
+        out = {k: f[k] for k in f.files if k != "meta"}
+        out.update(json.loads(str(f["meta"])))
+    return out

@@ -1,0 +1,1 @@
+"""Metrics of logged runs: track keeping, manoeuvres (turning circle, zig-zag)."""

@@ -1,0 +1,174 @@
+"""Scenario types for paper A: heading references, routes, the Tytus controller and LOS guidance.
+
+Registered when :mod:`mjship.scenario.scenario` loads its plugins:
+
+``[reference] type = "heading_cosine"``
+    ``psi_o(t) = offset - amplitude cos(omega t)`` (paper A Fig. 7: 0.1 rad, 1 rad/s;
+    degrees in the file).
+``[reference] type = "route"``
+    ``waypoints = [[x, y], ...]`` [m] for the guidance laws.
+``[controller] type = "tytus"``
+    ``form = "chain"`` (the ship default ``delta -> r -> psi``), ``"paper_canonical"``
+    or ``"paper_physical"`` (the paper's equal-weight five-state loops, designed on
+    the linear model ``design``).
+``[controller] type = "los_tytus"``
+    enclosure (paper A section 5) or lookahead LOS feeding the Tytus chain.
+
+Neither reference has a planar position: ``position(t)`` is NaN, so a run's
+position-error summary is NaN; paper A's metrics are heading errors and
+cross-track errors (:mod:`mjship.experiments.paper_a.report`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from controllers.los import EnclosureLOS, GuidanceError, GuidedAutopilot, LookaheadLOS, Route
+from controllers.tytus import HarmonicSignal, paper_five_state, ship_chain
+from mjship.vessels.linear import models as linear_models
+from mjship.scenario.scenario import CONTROLLERS, REFERENCES, Registered
+from mjship.scenario.schema import Field, ScenarioError, positive
+from mjship.core.vessel import SimulationError
+
+#: Rudder sign when a vessel declares no ``yaw_sign``: paper A's b_r < 0 (positive
+#: delta turns clockwise, r < 0), as on mjship's rudder ships.
+DEFAULT_RUDDER_SIGN = -1.0
+#: Son & Nomoto's operating point shaft speed [rpm] (spec "Actuators": u = 7 m/s, n = 70 rpm).
+DEFAULT_SHAFT_RPM = 70.0
+
+
+class HeadingReference(HarmonicSignal):
+    """A heading-only reference (a :class:`HarmonicSignal`): no planar position."""
+
+    def position(self, t):
+        return np.full(np.shape(t) + (2,), np.nan)
+
+
+class RouteReference(Route):
+    """A waypoint route used as a scenario reference: no time parameterisation."""
+
+    def position(self, t):
+        return np.full(np.shape(t) + (2,), np.nan)
+
+
+def _build_heading_cosine(v: dict):
+    return HeadingReference(offset=math.radians(v["offset_deg"]), amplitudes=[-math.radians(v["amplitude_deg"])],
+                            omegas=[v["omega"]])
+
+
+def _build_route(v: dict):
+    w = v["waypoints"]
+    if not isinstance(w, list) or any(not isinstance(p, list) or len(p) != 2 for p in w):
+        raise ScenarioError("[reference].waypoints: expected a list of [x, y] pairs [m]")
+    try:
+        return RouteReference(w)
+    except ValueError as err:
+        raise ScenarioError(f"[reference].waypoints: {err}") from None
+
+
+REFERENCES["heading_cosine"] = Registered({
+    "type": Field("str"),
+    "amplitude_deg": Field("float", math.degrees(0.1), doc="[deg] (paper A Fig. 7: 0.1 rad)"),
+    "offset_deg": Field("float", math.degrees(0.1), doc="[deg]"),
+    "omega": positive("[rad/s] (paper A Fig. 7: 1; time-scaled: e.g. 0.05)", 1.0),
+}, _build_heading_cosine, "paper A Fig. 7 heading psi_o = offset - amplitude cos(omega t)")
+REFERENCES["route"] = Registered({
+    "type": Field("str"),
+    "waypoints": Field("any", doc="[[x, y], ...] [m]"),
+}, _build_route, "waypoint route for LOS guidance")
+
+
+def _plant_frame_model(design: str, plant):
+    """``(A, b)`` of the design model in the plant's frame (the plant's own if it is linear)."""
+    A, b = linear_models.MODELS[design]
+    dyn = plant.dynamics
+    if getattr(dyn, "A", None) is not None and getattr(dyn, "model", None) == design:
+        return dyn.A, dyn.b
+    try:
+        from mjship.vessels.container.dynamics import linear_model_in_mjship_frame
+    except ImportError:  # pragma: no cover - no rudder ships installed
+        return A, b
+    return linear_model_in_mjship_frame(A, b)
+
+
+def _extra_command(c: dict, dyn) -> list[float]:
+    extra = []
+    for name in dyn.actuators[1:]:
+        if name != "shaft":
+            raise ScenarioError(f"[controller]: the Tytus autopilot commands the rudder; cannot drive {name!r}")
+        extra.append(c["shaft_rpm"])
+    return extra
+
+
+def _tytus(c: dict, ctx: dict):
+    plant = ctx["plant"]
+    dyn = plant.dynamics
+    if not dyn.actuators or dyn.actuators[0] != "rudder":
+        raise ScenarioError(f"[controller].type: tytus steers a rudder; this vessel's actuators are {dyn.actuators}")
+    common = {"k": c["k"], "period": ctx["period"], "state_names": dyn.state_names}
+    try:
+        if c["form"] == "chain":
+            sign = c["rudder_sign"] if c["rudder_sign"] is not None else getattr(dyn, "yaw_sign", DEFAULT_RUDDER_SIGN)
+            return ship_chain(lam=c["lam"], rudder_sign=sign, roll_weight=c["roll_weight"],
+                              extra_command=_extra_command(c, dyn), **common)
+        A, b = _plant_frame_model(c["design"], plant)
+        if len(dyn.actuators) > 1:
+            raise ScenarioError("[controller].form: the five-state forms are for the linear plants")
+        return paper_five_state(A, b, physical=c["form"] == "paper_physical", **common)
+    except ValueError as err:
+        raise ScenarioError(f"[controller]: {err}") from None
+
+
+TYTUS_FIELDS = {
+    "type": Field("str"),
+    "form": Field("str", "chain", choices=("chain", "paper_canonical", "paper_physical")),
+    "k": positive("high gain k (paper A: 1000)", 1000.0),
+    "lam": positive("weight of the heading error in the chain", 1.0),
+    "rudder_sign": Field("float", None, lambda v: v in (-1.0, 1.0), "must be +1 or -1",
+                         doc="sign of the rudder's high-frequency yaw-rate gain (default: the vessel's yaw_sign)"),
+    "roll_weight": Field("float", 0.0, doc="weight of the p_o = 0 roll-rate term (0: none)"),
+    "design": Field("str", "A1", choices=tuple(linear_models.MODELS), doc="model of the five-state forms"),
+    "shaft_rpm": positive("constant shaft-speed command [rpm] for ships with a propeller", DEFAULT_SHAFT_RPM),
+}
+
+
+class ScenarioGuidedAutopilot(GuidedAutopilot):
+    """:class:`GuidedAutopilot` whose guidance failure ends a run as a :class:`SimulationError`."""
+
+    def __call__(self, t, state, reference=None):
+        try:
+            return super().__call__(t, state, reference)
+        except GuidanceError as err:
+            raise SimulationError(f"guidance failed at t = {t:.6g} s: {err}") from None
+
+
+def _los_tytus(c: dict, ctx: dict):
+    route = ctx["reference"]
+    if not isinstance(route, Route):
+        raise ScenarioError("[reference].type: los_tytus needs a [reference] of type \"route\"")
+    values = {**{key: c[key] for key in TYTUS_FIELDS if key in c}, "form": "chain"}
+    autopilot = _tytus(values, ctx)
+    try:
+        if c["guidance"] == "enclosure":
+            guidance = EnclosureLOS(route, radius=c["distance"], outside=c["outside"],
+                                    switch_distance=c["switch_distance"])
+        else:
+            guidance = LookaheadLOS(route, lookahead=c["distance"], switch_distance=c["switch_distance"])
+        return ScenarioGuidedAutopilot(guidance, autopilot, state_names=ctx["plant"].dynamics.state_names,
+                                       name=f"{c['guidance']}-LOS + tytus")
+    except ValueError as err:
+        raise ScenarioError(f"[controller]: {err}") from None
+
+
+CONTROLLERS["tytus"] = Registered(TYTUS_FIELDS, _tytus, "paper A's Tytus high-gain heading autopilot")
+CONTROLLERS["los_tytus"] = Registered({
+    **{key: f for key, f in TYTUS_FIELDS.items() if key not in ("form", "design")},
+    "guidance": Field("str", "enclosure", choices=("enclosure", "lookahead")),
+    "distance": positive("enclosure radius d or lookahead Delta [m]", 1000.0),
+    "outside": Field("str", "perpendicular", choices=("error", "perpendicular"),
+                     doc="farther than d from the path: raise, or head straight for it"),
+    "switch_distance": Field("float", 0.0, lambda v: v >= 0, "must be non-negative",
+                             doc="switch legs this far before the waypoint [m]"),
+}, _los_tytus, "LOS guidance -> psi_o -> Tytus chain")

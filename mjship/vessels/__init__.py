@@ -1,0 +1,1 @@
+"""Vessels: one subpackage per vessel."""

@@ -1,0 +1,1 @@
+"""The S175 container ship (Son & Nomoto; paper A): parameters, dynamics, machinery, plant."""

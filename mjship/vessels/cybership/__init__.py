@@ -1,0 +1,1 @@
+"""The CyberShip II model ship (paper B): parameters, dynamics, the batched fleet."""
