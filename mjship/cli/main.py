@@ -20,8 +20,8 @@ from mjship.core.vessel import SimulationError
 from mjship.scenario.schema import ScenarioError
 
 #: Modules that add sub-commands (each has ``register(subparsers)``).
-COMMAND_MODULES = ["mjship.cli.run", "mjship.cli.manoeuvre", "mjship.cli.sea_compare",
-                   "mjship.experiments.paper_a.report", "mjship.cli.mc",
+COMMAND_MODULES = ["mjship.cli.run", "mjship.cli.compare", "mjship.cli.list", "mjship.cli.demo",
+                   "mjship.cli.manoeuvre", "mjship.cli.sea_compare", "mjship.cli.report", "mjship.cli.mc",
                    "mjship.cli.render"]
 
 

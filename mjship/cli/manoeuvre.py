@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 
+from mjship.cli import common
 from mjship.cli import run as commands
 from mjship.scenario.container import manoeuvre_metrics
 from mjship.core.output import atomic_directory, write_json, write_log_csv
@@ -62,9 +63,9 @@ def _headline(m: dict) -> str:
 
 
 def cmd_manoeuvre(args) -> int:
-    scenario = commands.scenario_from_args(args)
+    scenario = common.scenario_from_args(args)
     with atomic_directory(args.out) as tmp:
-        log, setup = scenario.run(progress=commands._progress(scenario.name))
+        log, setup = scenario.run(progress=common._progress(scenario.name))
         try:
             metrics = manoeuvre_metrics(setup, log)
         except ValueError as err:
@@ -84,5 +85,5 @@ def register(sub) -> None:
     p = sub.add_parser("manoeuvre", help="run a manoeuvre scenario (turning circle, zig-zag) and report its metrics")
     p.add_argument("scenario", help="scenario file or shipped scenario name")
     p.add_argument("--out", required=True, help="output folder")
-    commands.add_overrides(p)
+    common.add_overrides(p)
     p.set_defaults(handler=cmd_manoeuvre)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from mjship.cli.run import add_overrides, scenario_from_args
+from mjship.cli.common import add_overrides, scenario_from_args
 
 
 def cmd_mc(args) -> int:

@@ -49,7 +49,7 @@ def film(setup, log, path: Path, *, kind: str, options, title: str, t: float | N
 
 
 def cmd_render(args) -> int:
-    from mjship.cli.run import _progress, scenario_from_args
+    from mjship.cli.common import _progress, scenario_from_args
     kind = "frame" if args.frame is not None else ("sheet" if args.sheet else "video")
     if args.frame is not None and args.sheet:
         raise _usage("give --frame T or --sheet, not both")
@@ -85,7 +85,7 @@ def add_video_options(p) -> None:
 
 
 def register(sub) -> None:
-    from mjship.cli.run import add_overrides
+    from mjship.cli.common import add_overrides
     p = sub.add_parser("render", help="film a scenario: H.264 mp4, a still (--frame T) or a contact sheet")
     p.add_argument("scenario", help="scenario file or shipped scenario name (see 'mjship list')")
     p.add_argument("--out", required=True, help="output file: .mp4 (video) or .png (--frame, --sheet)")

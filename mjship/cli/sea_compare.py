@@ -24,6 +24,7 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from mjship.cli import common, compare  # noqa: E402
 from mjship.cli import run as commands  # noqa: E402
 from mjship.environment.loads import SumOfLoads  # noqa: E402
 from mjship.metrics.track import track_metrics, track_summary  # noqa: E402
@@ -42,7 +43,7 @@ def calm_variant(scenario: Scenario) -> Scenario:
 def variants(scenario: Scenario) -> dict[str, Scenario]:
     """Controller variants to compare: C1/C2/C3 for paper B's controller, else the scenario's own."""
     if scenario.data["controller"].get("type") == "linear_algebra":
-        return commands.compare_variants(scenario)
+        return compare.compare_variants(scenario)
     return {scenario.data["controller"]["type"]: scenario}
 
 
@@ -180,7 +181,7 @@ def track_table(label: str, sea: dict | None, calm: dict | None) -> str:
 
 
 def cmd_sea_compare(args) -> int:
-    scenario = commands.scenario_from_args(args)
+    scenario = common.scenario_from_args(args)
     if not scenario.data.get("disturbance"):
         raise ScenarioError("sea-compare needs a scenario with [[disturbance]] tables (its sea state)")
     runs, summaries = {}, {}
@@ -189,7 +190,7 @@ def cmd_sea_compare(args) -> int:
         for label, variant in variants(scenario).items():
             runs[label], summaries[label] = {}, {}
             for kind, sc in (("sea", variant), ("calm", calm_variant(variant))):
-                log, setup = sc.run(progress=commands._progress(f"{scenario.name} {label} {kind}"))
+                log, setup = sc.run(progress=common._progress(f"{scenario.name} {label} {kind}"))
                 folder = tmp / label / kind
                 folder.mkdir(parents=True)
                 summary = commands.write_run(folder, sc, log, setup, label=f"{label} {kind}")
@@ -218,7 +219,7 @@ def register(sub) -> None:
     p.add_argument("--out", required=True, help="output folder")
     p.add_argument("--settle", type=float, default=0.0,
                    help="track metrics from this time on [s] (default 0: the whole run)")
-    commands.add_overrides(p)
+    common.add_overrides(p)
     p.set_defaults(handler=cmd_sea_compare)
     if track_summary not in commands.SUMMARY_HOOKS:
         commands.SUMMARY_HOOKS.append(track_summary)

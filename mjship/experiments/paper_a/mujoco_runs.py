@@ -140,8 +140,7 @@ def nonlinear_sections(out, lines, summary, *, quick, heading_figure, route, tra
 
 
 def runs_scaled():
-    from mjship.experiments.paper_a.report_runs import SCALED
-    return SCALED
+    return runs.SCALED
 
 
 def _route_figure(path, waypoints, guided):

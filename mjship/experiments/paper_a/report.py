@@ -22,7 +22,7 @@ from mjship.experiments.paper_a import runs  # noqa: E402
 from mjship.experiments.paper_a.analysis import (UnstableLoopWarning, controllability, design_check, eigenvalues,  # noqa: E402
                              eq20_check, transfer_functions, zpk)
 from mjship.vessels.linear.models import MODELS  # noqa: E402
-from mjship.core.output import atomic_directory, write_json  # noqa: E402
+from mjship.core.output import write_json  # noqa: E402
 
 def heading_summary(setup, log):
     """``summary.json`` section of a heading or route run (paper A's metrics)."""
@@ -49,23 +49,6 @@ def _register_summary_hook() -> None:
     from mjship.cli import run as commands
     if heading_summary not in commands.SUMMARY_HOOKS:
         commands.SUMMARY_HOOKS.append(heading_summary)
-
-
-def register(sub) -> None:
-    _register_summary_hook()
-    parser = sub.add_parser("report", help="generate a reproduction report")
-    reports = parser.add_subparsers(dest="report", required=True, metavar="REPORT")
-    a = reports.add_parser("paper-a", help="paper A (Tytus high-gain control, LOS) reproduced claim by claim")
-    a.add_argument("--out", required=True, help="output folder (replaced atomically)")
-    a.add_argument("--quick", action="store_true", help="shorter runs (for tests); the verdicts need the full runs")
-    a.set_defaults(handler=cmd_report_paper_a)
-
-
-def cmd_report_paper_a(args) -> int:
-    with atomic_directory(args.out) as tmp:
-        summary = build_report(tmp, quick=args.quick)
-    print(f"paper A report: {len(summary['claims'])} claims -> {args.out}/report.md")
-    return 0
 
 
 def _c(z) -> str:

@@ -7,13 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
-from controllers.tytus import cosine_heading
 from mjship.experiments.paper_a import runs
+from mjship.experiments.paper_a.runs import FIG7, SCALED
 from mjship.experiments.paper_a.analysis import ideal_state, transfer_functions
 from mjship.vessels.linear.models import MODELS
 
-FIG7 = cosine_heading()                # paper A Fig. 7: -0.1 cos t + 0.1 [rad]
-SCALED = cosine_heading(omega=0.05)    # the same, 20 times slower
 #: A heading error below this [rad] (5 % of the references' 0.2 rad swing) counts as tracked.
 TRACKED = 0.01
 ROUTE = [[0.0, 0.0], [3000.0, 0.0], [5000.0, 2000.0], [5000.0, 5000.0], [2500.0, 7000.0]]

@@ -14,10 +14,13 @@ import math
 
 import numpy as np
 
-from controllers.tytus import HarmonicSignal, paper_five_state, ship_chain
+from controllers.tytus import HarmonicSignal, cosine_heading, paper_five_state, ship_chain
 from mjship.experiments.paper_a.analysis import simulate_linear
 from mjship.vessels.linear.models import MODELS
 from mjship.scenario.scenario import Scenario
+
+FIG7 = cosine_heading()                # paper A Fig. 7: -0.1 cos t + 0.1 [rad]
+SCALED = cosine_heading(omega=0.05)    # the same, 20 times slower
 
 #: Paper A eq. (3): |delta| <= 35 deg, |delta_dot| <= 2.3 or 4.6 deg/s.  The servo's
 #: 1 s time constant is the spec's (../shared/spec/container_ship.md, "Actuators").

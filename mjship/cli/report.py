@@ -1,0 +1,23 @@
+"""``mjship report paper-a --out DIR``: paper A reproduced, claim by claim (:mod:`mjship.experiments.paper_a.report`)."""
+
+from __future__ import annotations
+
+from mjship.core.output import atomic_directory
+from mjship.experiments.paper_a import report as paper_a_report
+
+
+def register(sub) -> None:
+    paper_a_report._register_summary_hook()
+    parser = sub.add_parser("report", help="generate a reproduction report")
+    reports = parser.add_subparsers(dest="report", required=True, metavar="REPORT")
+    a = reports.add_parser("paper-a", help="paper A (Tytus high-gain control, LOS) reproduced claim by claim")
+    a.add_argument("--out", required=True, help="output folder (replaced atomically)")
+    a.add_argument("--quick", action="store_true", help="shorter runs (for tests); the verdicts need the full runs")
+    a.set_defaults(handler=cmd_report_paper_a)
+
+
+def cmd_report_paper_a(args) -> int:
+    with atomic_directory(args.out) as tmp:
+        summary = paper_a_report.build_report(tmp, quick=args.quick)
+    print(f"paper A report: {len(summary['claims'])} claims -> {args.out}/report.md")
+    return 0
