@@ -37,11 +37,11 @@ import numpy as np
 
 from controllers.manoeuvre import RudderStep, ZigZag
 from mjship.metrics import manoeuvres
-from mjship.scenario import scenario
 from mjship.vessels.container.dynamics import ContainerShip, LinearShip
 from mjship.vessels.container.params import STEERING_MACHINES, ContainerParams, steering_machine
 from mjship.vessels.container.plant import RudderPlant
 from mjship.scenario.schema import Field, ScenarioError, positive
+from mjship.scenario.types import Registered, VesselType
 
 #: Spec "Actuators": a typical operating point is u = 7 m/s at n = 70 rpm.
 APPROACH_RPM = 70.0
@@ -100,20 +100,21 @@ _COMMON_INITIAL = {
     "delta_deg": Field("float", 0.0, doc="rudder angle [deg]"),
 }
 
-scenario.VESSELS["container"] = scenario.VesselType(
+VESSELS = {"container": VesselType(
     fields={"model": Field("str"), **_STEERING_FIELDS,
             "n_rpm": Field("float", APPROACH_RPM, lambda v: v > 0, "must be positive", doc="approach shaft speed [rpm]"),
             "scale": positive("multiply every hull derivative (model mismatch)", 1.0)},
     initial_fields={**_COMMON_INITIAL,
                     "u": Field("float", None, lambda v: v > 0, "must be positive", doc="surge [m/s]; default steady"),
                     "n_rpm": Field("float", None, lambda v: v > 0, "must be positive", doc="shaft speed [rpm]")},
-    build=_build_container, initial=_initial)
+    build=_build_container, initial=_initial),
 
-scenario.VESSELS["linear"] = scenario.VesselType(
+"linear": VesselType(
     fields={"model": Field("str"), **_STEERING_FIELDS,
             "system": Field("str", "A1", choices=("A1", "A2"), doc="paper A eq. (1) or (2)"),
             "speed": positive("forward speed [m/s] (paper A: 12.5)", LinearShip.PAPER_A_SPEED)},
-    initial_fields=dict(_COMMON_INITIAL), build=_build_linear, initial=_initial)
+    initial_fields=dict(_COMMON_INITIAL), build=_build_linear, initial=_initial),
+}
 
 
 # ------------------------------------------------------------- controllers
@@ -148,20 +149,21 @@ def _build_zigzag(c: dict, ctx: dict):
 _N_FIELD = Field("float", None, lambda v: v > 0, "must be positive", doc="shaft command [rpm] (default: [vessel].n_rpm)")
 _AT_FIELD = Field("float", 0.0, lambda v: v >= 0, "must be >= 0", doc="execute time [s]")
 
-scenario.CONTROLLERS["rudder_step"] = scenario.Registered({
+CONTROLLERS = {"rudder_step": Registered({
     "type": Field("str"),
     "rudder_deg": Field("float", 35.0, lambda v: 0 < abs(v) <= 90, "must be non-zero, at most 90 deg in size",
                         doc="rudder after the execute [deg]; > 0 turns to starboard"),
     "at": _AT_FIELD, "n_rpm": _N_FIELD,
-}, _build_rudder_step, "rudder step (turning circle)")
+}, _build_rudder_step, "rudder step (turning circle)"),
 
-scenario.CONTROLLERS["zigzag"] = scenario.Registered({
+"zigzag": Registered({
     "type": Field("str"),
     "rudder_deg": Field("float", 10.0, lambda v: 0 < v <= 90, "must lie in (0, 90]", doc="rudder angle [deg]"),
     "heading_deg": Field("float", 10.0, lambda v: 0 < v < 180, "must lie in (0, 180)", doc="reversal heading change [deg]"),
     "first": Field("str", "positive", choices=("positive", "negative"), doc="sign of the first rudder"),
     "at": _AT_FIELD, "n_rpm": _N_FIELD,
-}, _build_zigzag, "zig-zag manoeuvre (10/10, 20/20, ...)")
+}, _build_zigzag, "zig-zag manoeuvre (10/10, 20/20, ...)"),
+}
 
 
 # ------------------------------------------------------------------ metrics

@@ -38,7 +38,7 @@ from mjship.environment.seastate import WMO_SEA_STATES, sea_state
 from mjship.environment.waves import WAVE_SPECTRA, Waves
 from mjship.environment.wind import BlendermannCoefficients, ProjectedAreaCoefficients, Wind
 from mjship.scenario.schema import Field, ScenarioError
-from mjship.scenario.scenario import CONTROLLERS, DISTURBANCES, Registered
+from mjship.scenario.types import Registered
 
 #: Vessel model (``[vessel].model``) -> hull geometry name and wind coefficient set.
 VESSEL_HULLS: dict[str, tuple[str, str]] = {
@@ -134,7 +134,7 @@ def _build_waves(values: dict, ctx: dict):
 _HULL = Field("str", None, choices=tuple(HULLS), doc="hull geometry (default: the vessel's)")
 _SEA_STATE = Field("str", None, choices=tuple(WMO_SEA_STATES), doc="WMO sea state, Froude-scaled to the hull")
 
-DISTURBANCES["current"] = Registered({
+DISTURBANCES = {"current": Registered({
     "type": Field("str"),
     "speed": _nonnegative("mean speed [m/s]"),
     "direction_deg": Field("float", 0.0, doc="direction the water moves towards [deg]"),
@@ -142,9 +142,9 @@ DISTURBANCES["current"] = Registered({
     "direction_std_deg": _nonnegative("Gauss-Markov standard deviation of the direction [deg]"),
     "time_constant": _positive("Gauss-Markov time constant [s]", 300.0),
     "sample_period": _positive("grid step of the sampled process [s]", 1.0),
-}, _build_current, "ocean current (relative velocity), constant or Gauss-Markov")
+}, _build_current, "ocean current (relative velocity), constant or Gauss-Markov"),
 
-DISTURBANCES["wind"] = Registered({
+"wind": Registered({
     "type": Field("str"),
     "speed": Field("float", None, lambda v: v >= 0, "must be non-negative", doc="mean wind speed [m/s]"),
     "sea_state": _SEA_STATE,
@@ -159,9 +159,9 @@ DISTURBANCES["wind"] = Registered({
     "cn": Field("float", 0.10, doc="projected-area c_n"),
     "hull": _HULL,
     "subtract_still_air": Field("bool", True, doc="no wind, no load (still-air drag is in the hull model)"),
-}, _build_wind, "mean wind plus gusts, loads from the relative wind")
+}, _build_wind, "mean wind plus gusts, loads from the relative wind"),
 
-DISTURBANCES["waves"] = Registered({
+"waves": Registered({
     "type": Field("str"),
     "hs": Field("float", None, lambda v: v >= 0, "must be non-negative", doc="significant wave height [m]"),
     "tp": Field("float", None, lambda v: v > 0, "must be positive", doc="peak period [s]"),
@@ -173,7 +173,8 @@ DISTURBANCES["waves"] = Registered({
     "drift_coefficient": Field("float", 0.0, lambda v: 0 <= v <= 1, "must lie in [0, 1]",
                                doc="mean drift force coefficient C_d (0: off)"),
     "hull": _HULL,
-}, _build_waves, "irregular long-crested waves: first-order Froude-Krylov loads, optional drift")
+}, _build_waves, "irregular long-crested waves: first-order Froude-Krylov loads, optional drift"),
+}
 
 
 # ------------------------------------------------------------- course keeping
@@ -193,10 +194,11 @@ def _build_heading_hold(c: dict, ctx: dict):
         raise ScenarioError(f"[controller]: {err}") from None
 
 
-CONTROLLERS["heading_hold"] = Registered({
+CONTROLLERS = {"heading_hold": Registered({
     "type": Field("str"),
     "heading_deg": Field("float", 0.0, doc="set heading [deg]"),
     "kp": _positive("rudder per heading error [rad/rad]", 3.0),
     "kd": _nonnegative("rudder per yaw rate [s]", 60.0),
     "n_rpm": Field("float", None, lambda v: v > 0, "must be positive", doc="shaft command [rpm] (default: [vessel].n_rpm)"),
-}, _build_heading_hold, "PD heading autopilot of a rudder ship (course keeping)")
+}, _build_heading_hold, "PD heading autopilot of a rudder ship (course keeping)"),
+}

@@ -28,7 +28,7 @@ import numpy as np
 from controllers.los import EnclosureLOS, GuidanceError, GuidedAutopilot, LookaheadLOS, Route
 from controllers.tytus import HarmonicSignal, paper_five_state, ship_chain
 from mjship.vessels.linear import models as linear_models
-from mjship.scenario.scenario import CONTROLLERS, REFERENCES, Registered
+from mjship.scenario.types import Registered
 from mjship.scenario.schema import Field, ScenarioError, positive
 from mjship.core.vessel import SimulationError
 
@@ -68,16 +68,17 @@ def _build_route(v: dict):
         raise ScenarioError(f"[reference].waypoints: {err}") from None
 
 
-REFERENCES["heading_cosine"] = Registered({
+REFERENCES = {"heading_cosine": Registered({
     "type": Field("str"),
     "amplitude_deg": Field("float", math.degrees(0.1), doc="[deg] (paper A Fig. 7: 0.1 rad)"),
     "offset_deg": Field("float", math.degrees(0.1), doc="[deg]"),
     "omega": positive("[rad/s] (paper A Fig. 7: 1; time-scaled: e.g. 0.05)", 1.0),
-}, _build_heading_cosine, "paper A Fig. 7 heading psi_o = offset - amplitude cos(omega t)")
-REFERENCES["route"] = Registered({
+}, _build_heading_cosine, "paper A Fig. 7 heading psi_o = offset - amplitude cos(omega t)"),
+"route": Registered({
     "type": Field("str"),
     "waypoints": Field("any", doc="[[x, y], ...] [m]"),
-}, _build_route, "waypoint route for LOS guidance")
+}, _build_route, "waypoint route for LOS guidance"),
+}
 
 
 def _plant_frame_model(design: str, plant):
@@ -162,8 +163,8 @@ def _los_tytus(c: dict, ctx: dict):
         raise ScenarioError(f"[controller]: {err}") from None
 
 
-CONTROLLERS["tytus"] = Registered(TYTUS_FIELDS, _tytus, "paper A's Tytus high-gain heading autopilot")
-CONTROLLERS["los_tytus"] = Registered({
+CONTROLLERS = {"tytus": Registered(TYTUS_FIELDS, _tytus, "paper A's Tytus high-gain heading autopilot"),
+"los_tytus": Registered({
     **{key: f for key, f in TYTUS_FIELDS.items() if key not in ("form", "design")},
     "guidance": Field("str", "enclosure", choices=("enclosure", "lookahead")),
     "distance": positive("enclosure radius d or lookahead Delta [m]", 1000.0),
@@ -171,4 +172,5 @@ CONTROLLERS["los_tytus"] = Registered({
                      doc="farther than d from the path: raise, or head straight for it"),
     "switch_distance": Field("float", 0.0, lambda v: v >= 0, "must be non-negative",
                              doc="switch legs this far before the waypoint [m]"),
-}, _los_tytus, "LOS guidance -> psi_o -> Tytus chain")
+}, _los_tytus, "LOS guidance -> psi_o -> Tytus chain"),
+}

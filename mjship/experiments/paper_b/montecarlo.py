@@ -34,7 +34,8 @@ from mjship.scenario import scenario as scn
 from mjship.vessels.cybership.fleet import BatchPlant
 from mjship.core.batch_sim import BatchConstant, BatchPaperB, BatchSum, simulate_batch
 from mjship.vessels.cybership.params import parameter_set
-from mjship.scenario.schema import Field, ScenarioError, positive, take
+from mjship.experiments.paper_b.mc_fields import MC_FIELDS, check_montecarlo  # noqa: F401  (re-exported)
+from mjship.scenario.schema import ScenarioError, take
 
 
 def sample_size(eps: float, delta: float) -> int:
@@ -51,45 +52,6 @@ def sample_size(eps: float, delta: float) -> int:
 def achieved_eps(n: int, delta: float) -> float:
     """The accuracy ``eps = 1 - delta^(1/n)`` that ``n`` samples guarantee at confidence ``1 - delta``."""
     return 1.0 - delta ** (1.0 / n)
-
-
-def _integrators(value) -> bool:
-    return isinstance(value, list) and value and all(isinstance(p, int) and 0 <= p <= 6 for p in value)
-
-
-def _bools(value) -> bool:
-    return isinstance(value, list) and value and all(isinstance(b, bool) for b in value)
-
-
-def _range(value) -> bool:
-    return value is None or (len(value) == 2 and 0 < value[0] < value[1])
-
-
-#: The ``[montecarlo]`` table.
-MC_FIELDS = {
-    "integrators": Field("any", [0, 1, 2], _integrators, "must be a list of p in 0..6", doc="C1: 0, C2: 1, C3: 2"),
-    "anti_windup": Field("any", [False], _bools, "must be a list of true/false",
-                         doc="run every controller with each setting"),
-    "samples": Field("int", None, lambda v: v >= 1, "must be at least 1", doc="default: from eps, delta"),
-    "eps": Field("float", 0.007, lambda v: 0 < v < 1, "must lie in (0, 1)", doc="accuracy (Tempo & Ishii)"),
-    "delta": Field("float", 0.01, lambda v: 0 < v < 1, "must lie in (0, 1)", doc="1 - confidence"),
-    "roots_range": Field("floats", [0.5, 0.99], lambda v: len(v) == 2 and 0 < v[0] < v[1] < 1,
-                         "must be [a, b] with 0 < a < b < 1", doc="roots ~ U(a, b) (paper: 0.5, 0.99)"),
-    "plant_scale_range": Field("floats", None, _range, "must be [lo, hi] with 0 < lo < hi",
-                               doc="sample the plant scale ~ U(lo, hi) instead of [vessel].scale"),
-    "sample_disturbance_seeds": Field("bool", False, doc="each sample its own disturbance seed"),
-    "divergence_error": positive("position error [m] that flags a sample as diverged", 20.0),
-    "max_speed": positive("speed [m/s] that flags a sample as diverged", 2.0),
-    "chunk": Field("int", 500, lambda v: v >= 1, "must be at least 1", doc="samples per batch"),
-    "trajectory_every": Field("int", 10, lambda v: v >= 1, "must be at least 1", doc="control periods"),
-}
-
-
-def check_montecarlo(table) -> None:
-    take(table, MC_FIELDS, "[montecarlo]")
-
-
-scn.EXTRA_SECTIONS["montecarlo"] = check_montecarlo
 
 
 # ----------------------------------------------------------------- config

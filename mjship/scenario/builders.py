@@ -1,0 +1,176 @@
+"""The built-in section types: the CyberShip vessel, paper B's controller and the open-loop schedule,
+the planar references, and the calm, paper B and constant disturbances."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from controllers import CommandSchedule, LinearAlgebraController
+from mjship.core import references as refs
+from mjship.core.dynamics import PlanarShip
+from mjship.core.simulate import Plant, model_path
+from mjship.environment import loads as dist
+from mjship.scenario.schema import Field, ScenarioError, positive
+from mjship.scenario.types import Registered, VesselType
+from mjship.vessels.cybership.params import PARAMETER_SETS, parameter_set
+
+
+def _planar_initial(values: dict, reference) -> tuple[np.ndarray, np.ndarray]:
+    if values.pop("on_reference"):
+        if reference is None:
+            raise ScenarioError("[initial].on_reference needs a [reference]")
+        q0, nu0 = on_reference_state(reference)
+        return q0, nu0
+    q0 = np.array([values["x"], values["y"], math.radians(values["psi_deg"])])
+    return q0, np.array([values["u"], values["v"], values["r"]])
+
+
+def on_reference_state(reference, t: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Planar state exactly on the reference: its position, tangent heading, speed, turn rate."""
+    pos = reference.position(t)
+    return (np.array([pos[0], pos[1], float(reference.path_heading(t))]),
+            np.array([float(reference.path_speed(t)), 0.0, float(reference.path_heading_rate(t))]))
+
+
+def _build_cybership(section: dict, timestep: float):
+    params = parameter_set(section["params"], scale=section["scale"])
+    return Plant(model_path("cybership/scene.xml"), PlanarShip(params), timestep=timestep), params
+
+
+PLANAR_INITIAL = {
+    "on_reference": Field("bool", False, doc="start exactly on the reference"),
+    "x": Field("float", 0.0, doc="[m]"), "y": Field("float", 0.0, doc="[m]"),
+    "psi_deg": Field("float", 0.0, doc="heading [deg]"),
+    "u": Field("float", 0.0, doc="surge [m/s]"), "v": Field("float", 0.0, doc="sway [m/s]"),
+    "r": Field("float", 0.0, doc="yaw rate [rad/s]"),
+}
+
+VESSELS: dict[str, VesselType] = {
+    "cybership": VesselType(
+        fields={"model": Field("str"),
+                "params": Field("str", "paper_b", choices=tuple(PARAMETER_SETS)),
+                "scale": positive("multiply every hydrodynamic coefficient (paper B 4.3: 1.15)", 1.0)},
+        initial_fields=PLANAR_INITIAL, build=_build_cybership, initial=_planar_initial),
+}
+
+
+# ------------------------------------------------------------- controllers
+def _build_linear_algebra(c: dict, ctx: dict):
+    p = c["integrators"]
+    if c["roots"] is not None and c["k"] is not None:
+        raise ScenarioError("[controller]: give roots or k (with gains), not both")
+    gains_kw: dict
+    if c["k"] is not None:
+        if len(c["gains"]) != p:
+            raise ScenarioError(f"[controller].gains: {p} integrators need {p} gains, got {len(c['gains'])}")
+        gains_kw = {"k": c["k"], "integral_gains": c["gains"]}
+    else:
+        roots = c["roots"] if c["roots"] is not None else [0.9]
+        if len(roots) == 1:
+            roots = roots * (p + 1)
+        if len(roots) != p + 1:
+            raise ScenarioError(f"[controller].roots: {p} integrators need {p + 1} roots (or one), got {len(roots)}")
+        if any(not 0 < r < 1 for r in roots):
+            raise ScenarioError(f"[controller].roots: each root must lie in (0, 1), got {roots}")
+        gains_kw = {"roots": roots}
+    nominal = parameter_set(c["nominal"], scale=c["nominal_scale"])
+    ctx["nominal"] = nominal
+    try:
+        return LinearAlgebraController(
+            params=nominal, period=ctx["period"], taylor_order=c["taylor_order"], heading=c["heading"],
+            integral_on=c["integral_on"], anti_windup=c["anti_windup"], limits=ctx["limits"], **gains_kw)
+    except ValueError as err:
+        raise ScenarioError(f"[controller]: {err}") from None
+
+
+def _build_schedule(c: dict, ctx: dict):
+    commands = c["commands"]
+    if not isinstance(commands, list) or any(not isinstance(row, list) for row in commands):
+        raise ScenarioError("[controller].commands: expected a list of [Tu, Tr] rows")
+    try:
+        return CommandSchedule(c["times"], commands, period=ctx["period"])
+    except ValueError as err:
+        raise ScenarioError(f"[controller]: {err}") from None
+
+
+CONTROLLERS: dict[str, Registered] = {
+    "linear_algebra": Registered({
+        "type": Field("str"),
+        "integrators": Field("int", 0, lambda v: 0 <= v <= 6, "must be 0..6", doc="p (C1: 0, C2: 1, C3: 2)"),
+        "roots": Field("floats", None, doc="error-polynomial roots in (0, 1), one or p+1"),
+        "k": Field("float", None, doc="gain k in (0, 1), instead of roots"),
+        "gains": Field("floats", [], doc="K1..Kp with k"),
+        "nominal": Field("str", "paper_b", choices=tuple(PARAMETER_SETS), doc="model the controller inverts"),
+        "nominal_scale": positive("scale of the controller's model", 1.0),
+        "taylor_order": Field("int", 1, choices=(0, 1, 2)),
+        "heading": Field("str", "atan", choices=("atan", "atan2")),
+        "integral_on": Field("str", "position", choices=("position", "all")),
+        "anti_windup": Field("bool", False),
+    }, _build_linear_algebra, "paper B's C1/C2/C3"),
+    "schedule": Registered({
+        "type": Field("str"),
+        "times": Field("floats", doc="switch times [s], from 0"),
+        "commands": Field("any", doc="[[Tu, Tr], ...] held from each switch time"),
+    }, _build_schedule, "open-loop command schedule"),
+}
+
+
+# -------------------------------------------------------------- references
+_ANGLE_FIELDS = {"heading", "start_heading"}  # radians inside, degrees in the file
+
+
+def _reference_fields(cls) -> dict[str, Field]:
+    out = {"type": Field("str")}
+    for f in dataclasses.fields(cls):
+        kind = {"float": "float", "int": "int"}.get(type(f.default).__name__, "floats")
+        name = f.name + "_deg" if f.name in _ANGLE_FIELDS else f.name
+        default = math.degrees(f.default) if f.name in _ANGLE_FIELDS else f.default
+        out[name] = Field(kind, list(default) if kind == "floats" else default)
+    return out
+
+
+def _build_reference(cls):
+    def build(values: dict):
+        kwargs = {}
+        for f in dataclasses.fields(cls):
+            if f.name in _ANGLE_FIELDS:
+                kwargs[f.name] = math.radians(values[f.name + "_deg"])
+            elif isinstance(f.default, tuple):
+                if len(values[f.name]) != len(f.default):
+                    raise ScenarioError(f"[reference].{f.name}: expected {len(f.default)} numbers")
+                kwargs[f.name] = tuple(values[f.name])
+            else:
+                kwargs[f.name] = values[f.name]
+        return cls(**kwargs)
+    return build
+
+
+REFERENCES: dict[str, Registered] = {
+    name: Registered(_reference_fields(cls), _build_reference(cls), cls.__doc__.splitlines()[0])
+    for name, cls in refs.REFERENCES.items()
+}
+
+
+# ------------------------------------------------------------ disturbances
+def _build_paper_b(values: dict, ctx: dict):
+    return dist.PaperBDisturbance(ctx["plant_params"], hold=ctx["period"], scale=values["scale"])
+
+
+def _build_constant(values: dict, ctx: dict):
+    if len(values["force"]) != 3:
+        raise ScenarioError("[disturbance].force: expected [X, Y, N]")
+    return dist.ConstantLoad(values["force"], frame=values["frame"])
+
+
+DISTURBANCES: dict[str, Registered] = {
+    "none": Registered({"type": Field("str")}, lambda values, ctx: None, "calm water"),
+    "paper_b": Registered({"type": Field("str"),
+                           "scale": Field("floats", [0.005, 0.0025, 0.02], doc="x m11, m22, m33 rand")},
+                          _build_paper_b, "paper B 4.4 non-zero-mean random loads"),
+    "constant": Registered({"type": Field("str"), "force": Field("floats", doc="[X N, Y N, N N m]"),
+                            "frame": Field("str", "body", choices=("body", "world"))},
+                           _build_constant, "a steady load"),
+}
