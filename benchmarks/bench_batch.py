@@ -21,11 +21,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from mjship.experiments.paper_b.mc_run import run_experiment  # noqa: E402
 from mjship.core.batch_sim import simulate_batch  # noqa: E402
+from mjship.core.simulate import simulate  # noqa: E402
+from mjship.experiments.paper_b.mc_run import run_experiment  # noqa: E402
 from mjship.experiments.paper_b.montecarlo import Chunk, Experiment  # noqa: E402
 from mjship.scenario.scenario import load_scenario  # noqa: E402
-from mjship.core.simulate import simulate  # noqa: E402
 
 
 def _timed(fn):

@@ -24,8 +24,8 @@ import numpy as np  # noqa: E402
 
 from mjship import suite  # noqa: E402
 from mjship.core.dynamics import PlanarShip  # noqa: E402
-from mjship.vessels.cybership.params import PAPER_B  # noqa: E402
 from mjship.core.simulate import Plant, model_path  # noqa: E402
+from mjship.vessels.cybership.params import PAPER_B  # noqa: E402
 
 
 def _best(run, repeats: int) -> tuple[float, float]:

@@ -9,10 +9,10 @@ import time
 import numpy as np
 
 from controllers.manoeuvre import RudderStep
+from mjship.core.simulate import simulate
 from mjship.vessels.container.dynamics import ContainerShip, LinearShip
 from mjship.vessels.container.params import steering_machine
 from mjship.vessels.container.plant import RudderPlant
-from mjship.core.simulate import simulate
 
 
 def rate(dyn, hold, duration=600.0, h=0.05):

@@ -22,9 +22,8 @@ def test_controllers_import_neither_mujoco_nor_mjship():
 
 def test_every_python_package_is_installed_by_pyproject():
     """A package missing from pyproject's list works from the checkout but not once installed."""
-    import tomllib
-
     import runpy
+    import tomllib
 
     setuptools_config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
     listed = set(setuptools_config.get("packages") or runpy.run_path(str(ROOT / "setup.py"), run_name="setup")["packages"]())

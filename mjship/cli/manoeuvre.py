@@ -11,8 +11,8 @@ import math
 
 from mjship.cli import common
 from mjship.cli import run as commands
-from mjship.scenario.container import manoeuvre_metrics
 from mjship.core.output import atomic_directory, write_json, write_log_csv
+from mjship.scenario.container import manoeuvre_metrics
 from mjship.scenario.schema import ScenarioError
 
 

@@ -9,7 +9,6 @@ from mjship.core.output import atomic_directory, write_json, write_log_csv
 from mjship.render import plots
 from mjship.scenario.scenario import Scenario
 
-
 #: Functions ``hook(setup, log) -> (key, dict) or None`` whose sections are added to every
 #: run's summary.json (plugins append to it).
 SUMMARY_HOOKS: list = []

@@ -26,9 +26,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from mjship.cli import common, compare  # noqa: E402
 from mjship.cli import run as commands  # noqa: E402
+from mjship.core.output import atomic_directory, write_json  # noqa: E402
 from mjship.environment.loads import SumOfLoads  # noqa: E402
 from mjship.metrics.track import track_metrics, track_summary  # noqa: E402
-from mjship.core.output import atomic_directory, write_json  # noqa: E402
 from mjship.scenario.scenario import Scenario, ScenarioError  # noqa: E402
 
 

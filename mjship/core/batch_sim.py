@@ -19,10 +19,10 @@ import math
 
 import numpy as np
 
-from mjship.vessels.cybership.fleet import BatchPlant
-from mjship.environment.loads import add_up
 from mjship.core.simulate import control_steps, substeps
 from mjship.core.vessel import SimulationError, check_warnings
+from mjship.environment.loads import add_up
+from mjship.vessels.cybership.fleet import BatchPlant
 
 #: Largest joint acceleration [m/s^2 or rad/s^2] passed to MuJoCo.  MuJoCo
 #: resets *all* hulls when one qacc exceeds mjMAXVAL = 1e10; anything near that

@@ -16,9 +16,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from mjship.environment.loads import EnvironmentLoad
 from mjship.core.dynamics import VesselDynamics
 from mjship.core.vessel import SimulationError, Vessel, check_warnings
+from mjship.environment.loads import EnvironmentLoad
 
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models_xml"
 

@@ -21,12 +21,11 @@ air moves *towards*, in the world frame, from the x axis towards y.
 * :class:`~mjship.environment.loads.PaperBDisturbance` — paper B's eq. 32 loads.
 """
 
-from mjship.environment.loads import ConstantLoad, PaperBDisturbance, SumOfLoads
 from mjship.environment.current import Current
 from mjship.environment.hull import CONTAINER, CYBERSHIP, HULLS, PLANAR, HullGeometry, VesselFrame
+from mjship.environment.loads import ConstantLoad, PaperBDisturbance, SumOfLoads
 from mjship.environment.waves import Waves
 from mjship.environment.wind import BlendermannCoefficients, ProjectedAreaCoefficients, Wind
-
 
 
 def sea_surface(load):

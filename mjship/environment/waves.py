@@ -47,9 +47,9 @@ import math
 
 import numpy as np
 
-from mjship.environment.loads import EnvironmentLoad
 from mjship.environment import spectra
 from mjship.environment.hull import PLANAR, RHO_WATER, HullGeometry, VesselFrame
+from mjship.environment.loads import EnvironmentLoad
 
 WAVE_SPECTRA = ("jonswap", "pierson_moskowitz")
 

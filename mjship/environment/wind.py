@@ -29,9 +29,9 @@ import math
 
 import numpy as np
 
-from mjship.environment.loads import EnvironmentLoad
 from mjship.environment import spectra
 from mjship.environment.hull import PLANAR, RHO_AIR, HullGeometry, VesselFrame
+from mjship.environment.loads import EnvironmentLoad
 
 
 @dataclasses.dataclass(frozen=True)

@@ -37,11 +37,11 @@ import numpy as np
 
 from controllers.manoeuvre import RudderStep, ZigZag
 from mjship.metrics import manoeuvres
+from mjship.scenario.schema import Field, ScenarioError, positive
+from mjship.scenario.types import Registered, VesselType
 from mjship.vessels.container.dynamics import ContainerShip, LinearShip
 from mjship.vessels.container.params import STEERING_MACHINES, ContainerParams, steering_machine
 from mjship.vessels.container.plant import RudderPlant
-from mjship.scenario.schema import Field, ScenarioError, positive
-from mjship.scenario.types import Registered, VesselType
 
 #: Spec "Actuators": a typical operating point is u = 7 m/s at n = 70 rpm.
 APPROACH_RPM = 70.0

@@ -27,10 +27,10 @@ import numpy as np
 
 from controllers.los import EnclosureLOS, GuidanceError, GuidedAutopilot, LookaheadLOS, Route
 from controllers.tytus import HarmonicSignal, paper_five_state, ship_chain
-from mjship.vessels.linear import models as linear_models
-from mjship.scenario.types import Registered
-from mjship.scenario.schema import Field, ScenarioError, positive
 from mjship.core.vessel import SimulationError
+from mjship.scenario.schema import Field, ScenarioError, positive
+from mjship.scenario.types import Registered
+from mjship.vessels.linear import models as linear_models
 
 #: Rudder sign when a vessel declares no ``yaw_sign``: paper A's b_r < 0 (positive
 #: delta turns clockwise, r < 0), as on mjship's rudder ships.

@@ -20,11 +20,10 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-import math
 import tomllib
 from importlib import resources
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 

@@ -18,7 +18,7 @@ factory (``time_limit``, ``random``, ``load``, ...).
 import collections
 import inspect
 
-from mjship.suite import container, cybership
+from mjship.suite import container, cybership  # noqa: F401  (the domains, found below)
 
 # Every imported module with a SUITE is a domain.
 _DOMAINS = {name: module for name, module in dict(locals()).items()

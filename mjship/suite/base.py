@@ -31,10 +31,10 @@ from dm_control.rl import control
 from dm_control.suite import base
 from dm_env import specs
 
-from mjship.environment.loads import EnvironmentLoad
 from mjship.core.dynamics import VesselDynamics
 from mjship.core.simulate import control_steps, substeps
 from mjship.core.vessel import Vessel, check_warnings
+from mjship.environment.loads import EnvironmentLoad
 
 #: Name of the mocap body that shows the task's goal (reference point and heading).
 TARGET = "target"

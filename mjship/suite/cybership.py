@@ -30,11 +30,11 @@ import numpy as np
 from dm_control.utils import containers, rewards
 
 from mjship.core import references
-from mjship.environment.loads import ConstantLoad, EnvironmentLoad
 from mjship.core.dynamics import PlanarShip
-from mjship.vessels.cybership.params import PlanarShipParams, parameter_set
 from mjship.core.simulate import model_path
+from mjship.environment.loads import ConstantLoad, EnvironmentLoad
 from mjship.suite import base
+from mjship.vessels.cybership.params import PlanarShipParams, parameter_set
 
 SUITE = containers.TaggedTasks()
 

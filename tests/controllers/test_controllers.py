@@ -5,9 +5,9 @@ import pytest
 
 from controllers import LinearAlgebraController, gains_from_roots, roots_from_gains
 from controllers.gains import error_polynomial
-from mjship.vessels.cybership.params import PAPER_B
 from mjship.core.references import Sinusoid, StraightLine
 from mjship.scenario.scenario import Scenario, load_scenario
+from mjship.vessels.cybership.params import PAPER_B
 
 TS = 0.1
 

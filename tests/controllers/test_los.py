@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-from numpy.testing import assert_allclose
 
 from controllers.los import EnclosureLOS, GuidanceError, GuidedAutopilot, LookaheadLOS, Route
 from controllers.tytus import ship_chain

@@ -1,15 +1,21 @@
 """Paper A's linear models, the Tytus controller and its design check (physics facts)."""
 
-import warnings
 
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
-from controllers.tytus import (HarmonicSignal, cosine_heading, paper_five_state, ship_chain)
-from mjship.experiments.paper_a.analysis import (UnstableLoopWarning, controllability, design_check, eigenvalues, eq20_check,
-                             fit_poles, transfer_functions)
+from controllers.tytus import HarmonicSignal, cosine_heading, paper_five_state, ship_chain
+from mjship.experiments.paper_a.analysis import (
+    UnstableLoopWarning,
+    controllability,
+    design_check,
+    eigenvalues,
+    eq20_check,
+    fit_poles,
+    transfer_functions,
+)
 from mjship.vessels.linear.models import A1, A2, B1, B2
 
 R, PSI = 1, 4  # state indices in [v, r, p, phi, psi]

@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 
 from controllers import LinearAlgebraController
-from mjship.vessels.cybership.fleet import BatchPlant, fleet_model, single_hull_ctrlrange
 from mjship.core.batch_sim import BatchConstant, BatchPaperB, simulate_batch
-from mjship.environment.loads import PaperBDisturbance
 from mjship.core.dynamics import PlanarShip
-from mjship.vessels.cybership.params import PAPER_B, LEFEBER
 from mjship.core.references import EightShape
 from mjship.core.simulate import Plant, model_path, simulate
+from mjship.environment.loads import PaperBDisturbance
+from mjship.vessels.cybership.fleet import BatchPlant, fleet_model, single_hull_ctrlrange
+from mjship.vessels.cybership.params import LEFEBER, PAPER_B
 
 HULL = model_path("cybership/cybership.xml")
 

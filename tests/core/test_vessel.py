@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from mjship.core.dynamics import PlanarShip
-from mjship.vessels.cybership.params import PAPER_B, LEFEBER, PlanarShipParams
 from mjship.core.simulate import Plant, model_path
 from mjship.core.vessel import SimulationError, check_warnings
+from mjship.vessels.cybership.params import LEFEBER, PAPER_B, PlanarShipParams
 
 SCENE = model_path("cybership/scene.xml")
 

@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 from scipy import integrate, optimize, signal
 
-from mjship.environment import CYBERSHIP, HullGeometry, Waves
-from mjship.environment import spectra
+from mjship.environment import CYBERSHIP, HullGeometry, Waves, spectra
 from mjship.environment.hull import RHO_WATER
 
 G = spectra.GRAVITY

@@ -9,12 +9,11 @@ from scipy.optimize import brentq
 from scipy.special import gamma as G
 
 from controllers import CommandSchedule
-from mjship.environment import CONTAINER, CYBERSHIP, BlendermannCoefficients, ProjectedAreaCoefficients, Wind
-from mjship.environment import spectra
-from mjship.environment.hull import RHO_AIR
 from mjship.core.dynamics import PlanarShip
-from mjship.vessels.cybership.params import PAPER_B
 from mjship.core.simulate import Plant, model_path, simulate
+from mjship.environment import CONTAINER, CYBERSHIP, BlendermannCoefficients, ProjectedAreaCoefficients, Wind, spectra
+from mjship.environment.hull import RHO_AIR
+from mjship.vessels.cybership.params import PAPER_B
 
 
 def test_harris_spectrum_total_variance_closed_form():

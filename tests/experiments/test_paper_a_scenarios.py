@@ -1,6 +1,5 @@
 """Paper A scenario types on the MuJoCo rudder plants, against the exact linear simulation."""
 
-import math
 
 import numpy as np
 import pytest
@@ -8,9 +7,9 @@ from numpy.testing import assert_allclose
 
 from controllers.tytus import cosine_heading, ship_chain
 from mjship.experiments.paper_a.analysis import design_check, fit_poles, simulate_linear
+from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario
 from mjship.vessels.container.dynamics import linear_model_in_mjship_frame
 from mjship.vessels.linear.models import A1, B1
-from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario
 
 LINEAR_ORDER = ("v", "r", "p", "phi", "psi")
 

@@ -10,11 +10,11 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from controllers.manoeuvre import ZigZag
-from mjship.metrics import manoeuvres
 from mjship.cli.main import main
+from mjship.metrics import manoeuvres
+from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario
 from mjship.vessels.container.dynamics import ContainerShip
 from mjship.vessels.container.params import steering_machine
-from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario
 
 N_RPM = 70.0
 PSI_Z = math.radians(10.0)

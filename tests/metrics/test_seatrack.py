@@ -9,8 +9,8 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from mjship.cli.main import main
-from mjship.metrics.track import _los_heading, _path_distance, track_metrics
 from mjship.core.output import read_log_csv
+from mjship.metrics.track import _los_heading, _path_distance, track_metrics
 from mjship.scenario.scenario import Scenario, load_scenario
 
 SEA = "container-los-route-rough-sea"

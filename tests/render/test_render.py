@@ -141,6 +141,7 @@ def test_vessel_pixels_stay_put_in_a_still_run(still):
 # ----------------------------------------------------------- video
 def test_video_decodes_with_the_promised_frames_and_duration(moving, tmp_path):
     import imageio_ffmpeg
+
     from mjship.render.video import VideoOptions, write_video
     log, renderer = moving
     options = VideoOptions(width=320, height=240, fps=10.0, speedup=4.0)
@@ -270,6 +271,7 @@ def mujoco_id(model, kind, name):
 # ----------------------------------------------------------- CLI
 def test_cli_still_and_sheet_have_the_requested_size(tmp_path):
     from PIL import Image
+
     from mjship.cli.main import main
     assert main(["render", "open-loop-turn", "--out", str(tmp_path / "s.png"), "--frame", "120",
                  "--width", "320", "--height", "180", "--set", "scenario.duration=150.0"]) == 0
@@ -289,6 +291,7 @@ def test_cli_refuses_a_wrong_suffix_and_leaves_nothing(tmp_path, capsys):
 
 def test_run_with_video_adds_a_decodable_video(tmp_path):
     import imageio_ffmpeg
+
     from mjship.cli.main import main
     out = tmp_path / "r"
     assert main(["run", "open-loop-turn", "--out", str(out), "--video", "--set", "scenario.duration=2.0"]) == 0

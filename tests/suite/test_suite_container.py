@@ -14,11 +14,11 @@ import pytest
 from controllers.los import GuidedAutopilot
 from controllers.tytus import HeadingJet, ship_chain
 from mjship import suite
+from mjship.environment.loads import EnvironmentLoad
+from mjship.suite.base import controller_policy
 from mjship.vessels.container.dynamics import ContainerShip
 from mjship.vessels.container.params import steering_machine
 from mjship.vessels.container.plant import RudderPlant
-from mjship.environment.loads import EnvironmentLoad
-from mjship.suite.base import controller_policy
 
 DEG = math.pi / 180
 

@@ -13,13 +13,13 @@ from scipy.integrate import solve_ivp
 
 from controllers import LinearAlgebraController
 from mjship import suite
-from mjship.environment.loads import ConstantLoad, EnvironmentLoad, PaperBDisturbance
 from mjship.core.dynamics import PlanarShip
-from mjship.vessels.cybership.params import PAPER_B
 from mjship.core.references import StraightLine
 from mjship.core.simulate import Plant, model_path
-from mjship.suite.base import controller_policy
 from mjship.core.vessel import SimulationError
+from mjship.environment.loads import ConstantLoad, EnvironmentLoad, PaperBDisturbance
+from mjship.suite.base import controller_policy
+from mjship.vessels.cybership.params import PAPER_B
 
 
 def _actions(n, seed=0):
@@ -143,7 +143,7 @@ def test_disturbance_plugs_in_and_is_seeded_by_the_episode():
         for _ in range(20):
             env.step([0.0, 0.0])
         return env.physics.state_vector(), load._table[:20].copy()
-    (s0, t0), (s0b, t0b), (s1, t1) = run(0), run(0), run(1)
+    (s0, t0), (s0b, t0b), (_s1, t1) = run(0), run(0), run(1)
     np.testing.assert_array_equal(s0, s0b)
     np.testing.assert_array_equal(t0, t0b)
     assert not np.array_equal(t0, t1)
@@ -318,9 +318,9 @@ class _Replay:
 
 def test_suite_matches_mjship_simulate_under_current_and_load():
     """Same plant, actions, current and load: suite episode == mjship.core.simulate.simulate()."""
-    from mjship.environment.loads import SumOfLoads
-    from mjship.environment import Current
     from mjship.core.simulate import simulate
+    from mjship.environment import Current
+    from mjship.environment.loads import SumOfLoads
     def load():
         return SumOfLoads([Current(speed=0.05, direction=1.0), ConstantLoad([0.05, 0.0, 0.01])])
     env = suite.load("cybership", "track_circle", task_kwargs={"time_limit": 10.0, "random": 2, "load": load()})

@@ -13,11 +13,11 @@ from scipy.optimize import brentq
 from scipy.signal import ss2tf
 
 from controllers.manoeuvre import RudderStep
-from mjship.vessels.linear import models as linear_models
+from mjship.core.simulate import model_path, simulate
 from mjship.vessels.container.dynamics import ContainerShip, LinearShip, linear_model_in_mjship_frame
 from mjship.vessels.container.params import ContainerParams, Shaft, SteeringMachine, steering_machine
 from mjship.vessels.container.plant import RudderPlant
-from mjship.core.simulate import model_path, simulate
+from mjship.vessels.linear import models as linear_models
 
 RUDDER = math.radians(35.0)
 EXECUTE = 50.0

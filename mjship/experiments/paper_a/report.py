@@ -18,11 +18,19 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from mjship.experiments.paper_a import runs  # noqa: E402
-from mjship.experiments.paper_a.analysis import (UnstableLoopWarning, controllability, design_check, eigenvalues,  # noqa: E402
-                             eq20_check, transfer_functions, zpk)
-from mjship.vessels.linear.models import MODELS  # noqa: E402
 from mjship.core.output import write_json  # noqa: E402
+from mjship.experiments.paper_a import runs  # noqa: E402
+from mjship.experiments.paper_a.analysis import (  # noqa: E402
+    UnstableLoopWarning,
+    controllability,
+    design_check,
+    eigenvalues,
+    eq20_check,
+    transfer_functions,
+    zpk,
+)
+from mjship.vessels.linear.models import MODELS  # noqa: E402
+
 
 def heading_summary(setup, log):
     """``summary.json`` section of a heading or route run (paper A's metrics)."""
@@ -106,7 +114,7 @@ def _linear_section(out: Path, lines: list, summary: dict) -> None:
     chk = eq20_check(*MODELS["A1"])
     summary["eq20"] = {"full_unstable_pole": chk["full_unstable_pole"],
                        "printed_unstable_pole": chk["printed_unstable_pole"], "integrator_lost": chk["integrator_lost"]}
-    lines += [f"Eq. (20) as printed cancels its numerator's `s` against the denominator's: poles "
+    lines += ["Eq. (20) as printed cancels its numerator's `s` against the denominator's: poles "
               + ", ".join(_c(z) for z in chk["printed_poles"]) + f" (no integrator; unstable pole "
               f"{chk['printed_unstable_pole']:.4f}) against the full-precision "
               + ", ".join(_c(z) for z in chk["full_poles"]) + f" (unstable pole {chk['full_unstable_pole']:.6f}).", ""]

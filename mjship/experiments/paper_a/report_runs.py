@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from mjship.experiments.paper_a import runs
-from mjship.experiments.paper_a.runs import FIG7, SCALED
 from mjship.experiments.paper_a.analysis import ideal_state, transfer_functions
+from mjship.experiments.paper_a.runs import FIG7, SCALED
 from mjship.vessels.linear.models import MODELS
 
 #: A heading error below this [rad] (5 % of the references' 0.2 rad swing) counts as tracked.

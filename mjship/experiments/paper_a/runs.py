@@ -16,8 +16,8 @@ import numpy as np
 
 from controllers.tytus import HarmonicSignal, cosine_heading, paper_five_state, ship_chain
 from mjship.experiments.paper_a.analysis import simulate_linear
-from mjship.vessels.linear.models import MODELS
 from mjship.scenario.scenario import Scenario
+from mjship.vessels.linear.models import MODELS
 
 FIG7 = cosine_heading()                # paper A Fig. 7: -0.1 cos t + 0.1 [rad]
 SCALED = cosine_heading(omega=0.05)    # the same, 20 times slower

@@ -29,9 +29,16 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from mjship.experiments.paper_b.montecarlo import (Experiment, achieved_eps, default_executor, load_chunk, run_chunk, save_chunk,
-                               stop_workers)
 from mjship.core.output import write_json
+from mjship.experiments.paper_b.montecarlo import (
+    Experiment,
+    achieved_eps,
+    default_executor,
+    load_chunk,
+    run_chunk,
+    save_chunk,
+    stop_workers,
+)
 from mjship.scenario.schema import ScenarioError
 
 #: Paper B Table 1 (minimum cost [m^2] and gains of the 1000-sample experiment).

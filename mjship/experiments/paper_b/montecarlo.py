@@ -30,12 +30,12 @@ from pathlib import Path
 import numpy as np
 
 from controllers import LinearAlgebraController
-from mjship.scenario import scenario as scn
-from mjship.vessels.cybership.fleet import BatchPlant
 from mjship.core.batch_sim import BatchConstant, BatchPaperB, BatchSum, simulate_batch
-from mjship.vessels.cybership.params import parameter_set
 from mjship.experiments.paper_b.mc_fields import MC_FIELDS, check_montecarlo  # noqa: F401  (re-exported)
+from mjship.scenario import scenario as scn
 from mjship.scenario.schema import ScenarioError, take
+from mjship.vessels.cybership.fleet import BatchPlant
+from mjship.vessels.cybership.params import parameter_set
 
 
 def sample_size(eps: float, delta: float) -> int:

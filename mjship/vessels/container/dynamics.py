@@ -36,9 +36,9 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from mjship.vessels.linear import models as linear_models
-from mjship.vessels.container.params import ContainerParams, Shaft, SteeringMachine
 from mjship.core.dynamics import VesselDynamics
+from mjship.vessels.container.params import ContainerParams, Shaft, SteeringMachine
+from mjship.vessels.linear import models as linear_models
 
 _NP = SimpleNamespace(sin=np.sin, cos=np.cos, sqrt=np.sqrt, atan=np.arctan)
 

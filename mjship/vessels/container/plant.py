@@ -34,9 +34,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from mjship.vessels.container.dynamics import RudderShip
 from mjship.core.simulate import Plant, model_path
 from mjship.core.vessel import SimulationError, Vessel
+from mjship.vessels.container.dynamics import RudderShip
 
 _RPM = 60.0 / (2.0 * math.pi)  # rpm per rad/s
 #: Propeller speed of the linear plant's MuJoCo hull [rpm], for show only (no shaft model).

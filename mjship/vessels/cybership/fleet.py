@@ -40,8 +40,8 @@ import mujoco
 import numpy as np
 
 from mjship.core.dynamics import PlanarShip, _planar_qacc
-from mjship.vessels.cybership.params import PlanarShipParams
 from mjship.core.simulate import model_path
+from mjship.vessels.cybership.params import PlanarShipParams
 
 HULL_FILE = "cybership/cybership.xml"
 _PARAM_FIELDS = ("m11", "m22", "m33", "d11", "d22", "d33", "d11q", "d22q", "d33q")
