@@ -8,8 +8,9 @@ import time
 
 import numpy as np
 
-from mjship.environment import CYBERSHIP, Current, ProjectedAreaCoefficients, Waves, Wind
+from mjship.environment import Current, ProjectedAreaCoefficients, Waves, Wind
 from mjship.scenario.scenario import load_scenario
+from mjship.vessels.cybership.hull import CYBERSHIP
 
 
 def per_call(load, n=20_000):

@@ -1,1 +1,58 @@
-"""mjship: marine-vessel simulation on MuJoCo and ship trajectory-tracking control."""
+"""mjship: marine-vessel simulation on MuJoCo and ship trajectory-tracking control.
+
+The public API (loaded on first use, so ``import mjship`` imports neither MuJoCo's
+renderer nor matplotlib)::
+
+    import mjship
+    scenario = mjship.load_scenario("eight")        # a shipped name or a TOML path
+    log, setup = scenario.run()                     # the logged run and what it ran
+    summary = scenario.summary(log, setup)          # summary.json, as `mjship run` writes it
+    mjship.vessels.names(), mjship.vessels.get("container")
+    log = mjship.simulate(plant, controller, reference, duration=..., control_period=..., q0=..., nu0=...)
+    env = mjship.suite.load("cybership", "track_eight")   # dm_control environment (needs dm_control)
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from mjship import suite, vessels
+    from mjship.core.schema import ScenarioError
+    from mjship.core.simulate import Log, Plant, simulate
+    from mjship.core.vessel import SimulationError
+    from mjship.scenario.scenario import Scenario, Setup, load_scenario, shipped_scenarios
+
+#: public name -> (module, attribute or None for the module itself)
+_LAZY: dict[str, tuple[str, str | None]] = {
+    "load_scenario": ("mjship.scenario.scenario", "load_scenario"),
+    "shipped_scenarios": ("mjship.scenario.scenario", "shipped_scenarios"),
+    "Scenario": ("mjship.scenario.scenario", "Scenario"),
+    "Setup": ("mjship.scenario.scenario", "Setup"),
+    "ScenarioError": ("mjship.core.schema", "ScenarioError"),
+    "SimulationError": ("mjship.core.vessel", "SimulationError"),
+    "simulate": ("mjship.core.simulate", "simulate"),
+    "Plant": ("mjship.core.simulate", "Plant"),
+    "Log": ("mjship.core.simulate", "Log"),
+    "vessels": ("mjship.vessels", None),
+    "suite": ("mjship.suite", None),
+}
+
+__all__ = ["Log", "Plant", "Scenario", "ScenarioError", "Setup", "SimulationError", "load_scenario",
+           "shipped_scenarios", "simulate", "suite", "vessels"]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _LAZY:
+        raise AttributeError(f"module 'mjship' has no attribute {name!r}")
+    module, attribute = _LAZY[name]
+    value = importlib.import_module(module)
+    return value if attribute is None else getattr(value, attribute)
+
+
+assert sorted(__all__) == sorted(_LAZY)
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))

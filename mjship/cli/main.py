@@ -16,8 +16,8 @@ import sys
 # MuJoCo picks its OpenGL backend when it is first imported; the command line
 # chooses it (EGL for headless rendering) before any mjship module imports mujoco.
 import mjship.render  # noqa: F401  (before mujoco)
+from mjship.core.schema import ScenarioError
 from mjship.core.vessel import SimulationError
-from mjship.scenario.schema import ScenarioError
 
 #: Modules that add sub-commands (each has ``register(subparsers)``).
 COMMAND_MODULES = ["mjship.cli.run", "mjship.cli.compare", "mjship.cli.list", "mjship.cli.demo",

@@ -10,22 +10,9 @@ from __future__ import annotations
 import math
 
 from mjship.cli import common
-from mjship.cli import run as commands
 from mjship.core.output import atomic_directory, write_json, write_log_csv
+from mjship.core.schema import ScenarioError
 from mjship.scenario.container import manoeuvre_metrics
-from mjship.scenario.schema import ScenarioError
-
-
-def _summary_section(setup, log):
-    try:
-        metrics = manoeuvre_metrics(setup, log)
-    except ValueError as err:  # e.g. a turning circle too short for a steady turn
-        return "manoeuvre", {"error": str(err)}
-    return None if metrics is None else ("manoeuvre", metrics)
-
-
-if _summary_section not in commands.SUMMARY_HOOKS:
-    commands.SUMMARY_HOOKS.append(_summary_section)
 
 
 def manoeuvre_figure(log, metrics: dict, path, *, title: str = "") -> None:

@@ -7,7 +7,6 @@ from mjship.experiments.paper_a import report as paper_a_report
 
 
 def register(sub) -> None:
-    paper_a_report._register_summary_hook()
     parser = sub.add_parser("report", help="generate a reproduction report")
     reports = parser.add_subparsers(dest="report", required=True, metavar="REPORT")
     a = reports.add_parser("paper-a", help="paper A (Tytus high-gain control, LOS) reproduced claim by claim")

@@ -9,19 +9,10 @@ from mjship.core.output import atomic_directory, write_json, write_log_csv
 from mjship.render import plots
 from mjship.scenario.scenario import Scenario
 
-#: Functions ``hook(setup, log) -> (key, dict) or None`` whose sections are added to every
-#: run's summary.json (plugins append to it).
-SUMMARY_HOOKS: list = []
-
 
 def write_run(folder: Path, scenario: Scenario, log, setup, *, label: str) -> dict:
     """log.csv, summary.json and figures of one run into ``folder``."""
-    summary = {"scenario": scenario.name, "controller": label, **log.summary(setup.limits),
-               "settings": scenario.settings}
-    for hook in SUMMARY_HOOKS:
-        section = hook(setup, log)
-        if section is not None:
-            summary[section[0]] = section[1]
+    summary = scenario.summary(log, setup, label=label)
     write_log_csv(log, folder / "log.csv")
     write_json(summary, folder / "summary.json")
     plots.tracking_figure({label: log}, folder / "tracking.png", title=f"{scenario.name}: {label}")

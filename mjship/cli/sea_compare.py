@@ -28,7 +28,7 @@ from mjship.cli import common, compare  # noqa: E402
 from mjship.cli import run as commands  # noqa: E402
 from mjship.core.output import atomic_directory, write_json  # noqa: E402
 from mjship.environment.loads import SumOfLoads  # noqa: E402
-from mjship.metrics.track import track_metrics, track_summary  # noqa: E402
+from mjship.metrics.track import track_metrics  # noqa: E402
 from mjship.scenario.scenario import Scenario, ScenarioError  # noqa: E402
 
 
@@ -221,5 +221,3 @@ def register(sub) -> None:
                    help="track metrics from this time on [s] (default 0: the whole run)")
     common.add_overrides(p)
     p.set_defaults(handler=cmd_sea_compare)
-    if track_summary not in commands.SUMMARY_HOOKS:
-        commands.SUMMARY_HOOKS.append(track_summary)

@@ -227,7 +227,7 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
             flag(err > divergence_error, 2, t)
             flag(np.hypot(state[:, 3], state[:, 4]) > max_speed, 3, t)
         error[i, rows] = np.where(active, err, np.nan)
-        if full:
+        if states is not None:  # full=True
             states[i] = frozen
             states[i, rows] = state
         return state
@@ -256,7 +256,7 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
             flag(~np.all(np.isfinite(command), axis=1), 1, t)
             command[~active] = 0.0
             force = plant.actuator_force(command)
-            if full:
+            if commands is not None and applied is not None:  # full=True
                 commands[i, rows], applied[i, rows] = command, force
             for _ in range(n_sub):
                 tau_env = None
@@ -276,7 +276,7 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
             final = observe(n_control, t_log[-1])
             if n_control % trajectory_every == 0:
                 trajectory[-1, rows] = np.where(active[:, None], final[:, :2], np.nan)
-    if full:
+    if commands is not None and applied is not None:  # full=True
         commands[-1], applied[-1] = commands[-2], applied[-2]
     diverged = reason > 0
     return BatchResult(t_log, ref, np.ascontiguousarray(error.T), diverged,

@@ -38,7 +38,7 @@ def write_log_csv(log: Log, path: Path) -> None:
 def read_log_csv(path: Path) -> dict[str, np.ndarray]:
     """Columns of a ``log.csv`` by name."""
     data = np.genfromtxt(path, delimiter=",", names=True)
-    return {name: data[name] for name in data.dtype.names}
+    return {name: data[name] for name in data.dtype.names or ()}
 
 
 @contextlib.contextmanager

@@ -72,6 +72,9 @@ class HullIndex:
     ctrl_slice: slice
     ctrl_lo: np.ndarray  # (nu_hull,) lower actuator limits (-inf if unlimited)
     ctrl_hi: np.ndarray  # (nu_hull,) upper actuator limits (+inf if unlimited)
+    # the limits as Python floats, for the per-step clamp (set from ctrl_lo/ctrl_hi)
+    lo: list[float] = dataclasses.field(init=False, repr=False, compare=False)
+    hi: list[float] = dataclasses.field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
         object.__setattr__(self, "lo", self.ctrl_lo.tolist())

@@ -19,10 +19,12 @@ air moves *towards*, in the world frame, from the x axis towards y.
   loads at the encounter frequency, roll moment, optional mean drift;
   ``elevation(x, y, t)`` for renderers.
 * :class:`~mjship.environment.loads.PaperBDisturbance` — paper B's eq. 32 loads.
+
+A vessel's hull geometry lives with the vessel (``mjship.vessels.get(name).hull``).
 """
 
 from mjship.environment.current import Current
-from mjship.environment.hull import CONTAINER, CYBERSHIP, HULLS, PLANAR, HullGeometry, VesselFrame
+from mjship.environment.hull import PLANAR, HullGeometry, VesselFrame
 from mjship.environment.loads import ConstantLoad, PaperBDisturbance, SumOfLoads
 from mjship.environment.waves import Waves
 from mjship.environment.wind import BlendermannCoefficients, ProjectedAreaCoefficients, Wind
@@ -43,6 +45,6 @@ def sea_surface(load):
 
 
 __all__ = [
-    "BlendermannCoefficients", "CONTAINER", "CYBERSHIP", "ConstantLoad", "Current", "HULLS", "HullGeometry",
+    "BlendermannCoefficients", "ConstantLoad", "Current", "HullGeometry",
     "PLANAR", "PaperBDisturbance", "ProjectedAreaCoefficients", "SumOfLoads", "VesselFrame", "Waves", "Wind", "sea_surface",
 ]

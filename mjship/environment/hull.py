@@ -115,25 +115,3 @@ class HullGeometry:
     def box_draft(self) -> float:
         """Draft of the box with the hull's L, B and volume [m] (the wave-load hull)."""
         return self.volume / (self.length * self.beam)
-
-
-#: CyberShip-type 1:70 supply-ship model (scale 1:70: models_xml/cybership/cybership.xml).  L = 1.19 m and 17.6 kg (paper B sec. 4) give
-#: nabla = 17.6 / 1025 m^3; B = 0.28 m is the MJCF hull mesh's; the wind areas are the
-#: MJCF geometry's above the waterline (hull side 1.19 m x ~0.07 m, deckhouse, bridge):
-#: estimates, not measurements.
-CYBERSHIP = HullGeometry(
-    name="cybership", length=1.19, beam=0.28, volume=17.6 / RHO_WATER,
-    frontal_area=0.045, lateral_area=0.10, wind_centroid_x=0.05, wind_centroid_height=0.05, scale=70.0,
-    source="paper B sec. 4 (L, mass); models_xml/cybership (beam, wind areas: estimates)")
-
-#: Son & Nomoto (1982) container ship: L = 175 m, B = 25.4 m, nabla = 21222 m^3, GM = 0.3 m
-#: (shared/spec/container_ship.md).  Its wind areas are not published: A_FW = 580 m^2 and
-#: A_LW = 2600 m^2 (freeboard ~7 m plus three tiers of containers over ~150 m and the
-#: deckhouse), centroid 8 m above the waterline, 5 m aft of midship, are estimates.
-CONTAINER = HullGeometry(
-    name="container", length=175.0, beam=25.4, volume=21222.0,
-    frontal_area=580.0, lateral_area=2600.0, wind_centroid_x=-5.0, wind_centroid_height=8.0,
-    metacentric_height=0.3,
-    source="Son & Nomoto 1982 (L, B, nabla, GM); wind areas and centroid: estimates")
-
-HULLS: dict[str, HullGeometry] = {h.name: h for h in (CYBERSHIP, CONTAINER)}

@@ -26,15 +26,16 @@ import math
 
 import numpy as np
 
+from mjship.core.frames import wrap_angle_upper
+
 #: Fraction of the rate limit counted as "at the limit" (the servo's Euler steps make it exact).
 RATE_LIMIT_FRACTION = 0.99
 #: Samples per reference period (or per reference duration) used for the path polyline.
 PATH_SAMPLES = 4000
 
 
-def wrap(angle):
-    """Angles wrapped to ``(-pi, pi]`` [rad]."""
-    return np.pi - np.remainder(np.pi - np.asarray(angle, float), 2 * np.pi)
+#: Angles wrapped to ``(-pi, pi]`` [rad].
+wrap = wrap_angle_upper
 
 
 def _los_heading(controller, log) -> np.ndarray:
@@ -110,6 +111,6 @@ def track_metrics(setup, log, *, settle: float = 0.0) -> dict | None:
 
 
 def track_summary(setup, log):
-    """:data:`mjship.cli.run.SUMMARY_HOOKS` entry: ``("track", metrics)`` or ``None``."""
+    """A :data:`mjship.scenario.summary.SECTIONS` entry: ``("track", metrics)`` or ``None``."""
     metrics = track_metrics(setup, log)
     return None if metrics is None else ("track", metrics)

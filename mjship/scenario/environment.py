@@ -32,19 +32,18 @@ from __future__ import annotations
 import math
 
 from controllers.heading_hold import HeadingHold
+from mjship import vessels
+from mjship.core.schema import Field, ScenarioError
 from mjship.environment.current import Current
-from mjship.environment.hull import HULLS, VesselFrame
+from mjship.environment.hull import HullGeometry, VesselFrame
 from mjship.environment.seastate import WMO_SEA_STATES, sea_state
 from mjship.environment.waves import WAVE_SPECTRA, Waves
 from mjship.environment.wind import BlendermannCoefficients, ProjectedAreaCoefficients, Wind
-from mjship.scenario.schema import Field, ScenarioError
 from mjship.scenario.types import Registered
 
-#: Vessel model (``[vessel].model``) -> hull geometry name and wind coefficient set.
-VESSEL_HULLS: dict[str, tuple[str, str]] = {
-    "cybership": ("cybership", "projected_area"),
-    "container": ("container", "blendermann"),
-}
+#: The hull geometries a ``[disturbance].hull`` may name: those of the registered vessels.
+HULLS: dict[str, HullGeometry] = {hull.name: hull for hull in (vessels.get(name).hull for name in vessels.names())
+                                  if hull is not None}
 
 COEFFICIENT_SETS = ("projected_area", "blendermann")
 
@@ -60,11 +59,12 @@ def _positive(doc: str, default) -> Field:
 def _hull(values: dict, ctx: dict):
     name = values["hull"]
     if name is None:
-        model = ctx.get("vessel_model")
-        if model not in VESSEL_HULLS:
-            raise ScenarioError(f"[disturbance].hull: no default hull for vessel {model!r}; "
+        vessel = ctx.get("vessel_type")
+        hull = None if vessel is None else vessel.hull
+        if hull is None:
+            raise ScenarioError(f"[disturbance].hull: no default hull for vessel {ctx.get('vessel_model')!r}; "
                                 f"name one of {', '.join(HULLS)}")
-        name = VESSEL_HULLS[model][0]
+        return hull
     return HULLS[name]
 
 
@@ -100,7 +100,8 @@ def _build_wind(values: dict, ctx: dict):
     speed = values["speed"] if values["speed"] is not None else (sea.wind_speed if sea else None)
     if speed is None:
         raise ScenarioError("[disturbance].speed: missing (give speed or sea_state)")
-    kind = values["coefficients"] or VESSEL_HULLS.get(ctx.get("vessel_model"), (None, "projected_area"))[1]
+    vessel = ctx.get("vessel_type")
+    kind = values["coefficients"] or ("projected_area" if vessel is None else vessel.wind_coefficients)
     if kind == "blendermann":
         coefficients = BlendermannCoefficients(hull)
     else:

@@ -27,16 +27,17 @@ import numpy as np
 
 from controllers.los import EnclosureLOS, GuidanceError, GuidedAutopilot, LookaheadLOS, Route
 from controllers.tytus import HarmonicSignal, paper_five_state, ship_chain
+from mjship.core.schema import Field, ScenarioError, positive
 from mjship.core.vessel import SimulationError
-from mjship.scenario.schema import Field, ScenarioError, positive
 from mjship.scenario.types import Registered
+from mjship.vessels.container.params import APPROACH_RPM
 from mjship.vessels.linear import models as linear_models
 
 #: Rudder sign when a vessel declares no ``yaw_sign``: paper A's b_r < 0 (positive
 #: delta turns clockwise, r < 0), as on mjship's rudder ships.
 DEFAULT_RUDDER_SIGN = -1.0
 #: Son & Nomoto's operating point shaft speed [rpm] (spec "Actuators": u = 7 m/s, n = 70 rpm).
-DEFAULT_SHAFT_RPM = 70.0
+DEFAULT_SHAFT_RPM = APPROACH_RPM
 
 
 class HeadingReference(HarmonicSignal):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Any, Callable
 
+from mjship import vessels
 from mjship.experiments.paper_b import mc_fields
 from mjship.scenario import builders, container, environment, paper_a
 from mjship.scenario.types import Registered, VesselType
@@ -25,8 +26,8 @@ def _merged(*tables: dict) -> dict:
     return out
 
 
-#: ``[vessel] model = ...``
-VESSELS: dict[str, VesselType] = _merged(builders.VESSELS, container.VESSELS)
+#: ``[vessel] model = ...``: every vessel of the registry :mod:`mjship.vessels`
+VESSELS: dict[str, VesselType] = {name: vessels.get(name) for name in vessels.names()}
 #: ``[controller] type = ...``
 CONTROLLERS: dict[str, Registered] = _merged(builders.CONTROLLERS, environment.CONTROLLERS, container.CONTROLLERS,
                                              paper_a.CONTROLLERS)

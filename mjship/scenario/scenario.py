@@ -27,10 +27,10 @@ from typing import Any
 
 import numpy as np
 
+from mjship.core.schema import REQUIRED, Field, ScenarioError, positive, take  # noqa: F401  (re-exported)
 from mjship.core.simulate import Log, Plant, control_steps, simulate, substeps
 from mjship.environment import loads as dist
 from mjship.scenario.registry import CONTROLLERS, DISTURBANCES, EXTRA_SECTIONS, REFERENCES, VESSELS
-from mjship.scenario.schema import REQUIRED, Field, ScenarioError, positive, take  # noqa: F401  (re-exported)
 from mjship.scenario.types import Registered, VesselType  # noqa: F401  (re-exported)
 
 SCENARIO_PACKAGE = "mjship.scenario.files"
@@ -154,7 +154,8 @@ class Scenario:
             raise ScenarioError(f"[vessel]: {err}") from None
         limits = np.maximum(np.abs(plant.vessel.index.ctrl_lo), np.abs(plant.vessel.index.ctrl_hi))
         ctx = {"period": s["control_period"], "limits": limits, "plant_params": plant_params,
-               "plant": plant, "nominal": None, "vessel_model": vessel["model"]}
+               "plant": plant, "nominal": None, "vessel_model": vessel["model"],
+               "vessel_type": vtype}
         reference = None
         if "reference" in self.data:
             rtype, rvalues = _typed(self.data["reference"], REFERENCES, "reference")
@@ -175,6 +176,14 @@ class Scenario:
         initial = take(self.data.get("initial", {}), vtype.initial_fields, "[initial]")
         q0, nu0 = vtype.initial(dict(initial), reference)
         return Setup(plant, controller, reference, load, q0, nu0, limits, ctx["nominal"])
+
+    def summary(self, log: Log, setup: Setup, *, label: str | None = None) -> dict:
+        """``summary.json`` of a run of this scenario, as ``mjship run`` writes it (``label``: the
+        controller's name by default)."""
+        from mjship.scenario.summary import run_summary
+        if label is None:
+            label = getattr(setup.controller, "name", type(setup.controller).__name__)
+        return run_summary(self, log, setup, label=label)
 
     def run(self, *, progress=None) -> tuple[Log, Setup]:
         """Build and simulate; returns the log and the setup it ran."""

@@ -5,7 +5,8 @@ from __future__ import annotations
 import dataclasses
 from typing import Callable
 
-from mjship.scenario.schema import Field
+from mjship.core.schema import Field
+from mjship.vessels.base import VesselType  # noqa: F401  (re-exported: a vessel type is a scenario type too)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -15,17 +16,3 @@ class Registered:
     fields: dict[str, Field]
     build: Callable
     doc: str = ""
-
-
-@dataclasses.dataclass(frozen=True)
-class VesselType:
-    """How to build a plant and read its initial state from a scenario.
-
-    ``build(section, timestep) -> (plant, nominal_params)``;
-    ``initial(section, reference) -> (q0, nu0)`` reads the ``[initial]`` table.
-    """
-
-    fields: dict[str, Field]
-    initial_fields: dict[str, Field]
-    build: Callable
-    initial: Callable

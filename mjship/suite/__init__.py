@@ -16,20 +16,23 @@ factory (``time_limit``, ``random``, ``load``, ...).
 """
 
 import collections
-import inspect
+import functools
 
-from mjship.suite import container, cybership  # noqa: F401  (the domains, found below)
+from mjship import vessels
 
-# Every imported module with a SUITE is a domain.
-_DOMAINS = {name: module for name, module in dict(locals()).items()
-            if inspect.ismodule(module) and hasattr(module, "SUITE")}
+
+@functools.cache
+def _domains() -> dict:
+    """Every registered vessel with a suite module is a domain of that name (imported on first use,
+    so that a domain module may import :mod:`mjship.suite.base`)."""
+    return {name: vessels.get(name).suite_module() for name in vessels.names() if vessels.get(name).suite}
 
 
 def _get_tasks(tag):
     """``(domain, task)`` pairs, all of them (``tag=None``) or those tagged ``tag``."""
     result = []
-    for domain_name in sorted(_DOMAINS):
-        domain = _DOMAINS[domain_name]
+    for domain_name in sorted(_domains()):
+        domain = _domains()[domain_name]
         tasks = domain.SUITE if tag is None else domain.SUITE.tagged(tag)
         result.extend((domain_name, task_name) for task_name in tasks.keys())
     return tuple(result)
@@ -42,15 +45,23 @@ def _get_tasks_by_domain(tasks):
     return {k: tuple(v) for k, v in result.items()}
 
 
-#: Every ``(domain name, task name)`` pair.
-ALL_TASKS = _get_tasks(tag=None)
-#: Tasks with actions in [-1, 1] and rewards in [0, 1], for benchmarking agents.
-BENCHMARKING = _get_tasks("benchmarking")
-#: Trajectory-tracking tasks.
-TRACKING = _get_tasks("tracking")
-EXTRA = tuple(sorted(set(ALL_TASKS) - set(BENCHMARKING)))
-#: ``{domain name: (task names)}``.
-TASKS_BY_DOMAIN = _get_tasks_by_domain(ALL_TASKS)
+#: The task lists, computed on first access: ``ALL_TASKS`` (every ``(domain name, task name)``
+#: pair), ``BENCHMARKING`` (actions in [-1, 1], rewards in [0, 1]), ``TRACKING``
+#: (trajectory tracking), ``EXTRA`` (the others) and ``TASKS_BY_DOMAIN`` (``{domain: (tasks)}``).
+_TASK_LISTS = {
+    "ALL_TASKS": lambda: _get_tasks(tag=None),
+    "BENCHMARKING": lambda: _get_tasks("benchmarking"),
+    "TRACKING": lambda: _get_tasks("tracking"),
+    "EXTRA": lambda: tuple(sorted(set(_get_tasks(None)) - set(_get_tasks("benchmarking")))),
+    "TASKS_BY_DOMAIN": lambda: _get_tasks_by_domain(_get_tasks(None)),
+}
+
+
+def __getattr__(name):
+    if name in _TASK_LISTS:
+        value = globals()[name] = _TASK_LISTS[name]()
+        return value
+    raise AttributeError(f"module 'mjship.suite' has no attribute {name!r}")
 
 
 def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None, visualize_reward=False):
@@ -74,9 +85,10 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None, visu
 def build_environment(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
                       visualize_reward=False):
     """Same as :func:`load`."""
-    if domain_name not in _DOMAINS:
-        raise ValueError(f"Domain {domain_name!r} does not exist (known: {', '.join(sorted(_DOMAINS))}).")
-    domain = _DOMAINS[domain_name]
+    domains = _domains()
+    if domain_name not in domains:
+        raise ValueError(f"Domain {domain_name!r} does not exist (known: {', '.join(sorted(domains))}).")
+    domain = domains[domain_name]
     if task_name not in domain.SUITE:
         raise ValueError(f"Level {task_name!r} does not exist in domain {domain_name!r} "
                          f"(known: {', '.join(domain.SUITE)}).")

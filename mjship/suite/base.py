@@ -32,6 +32,7 @@ from dm_control.suite import base
 from dm_env import specs
 
 from mjship.core.dynamics import VesselDynamics
+from mjship.core.frames import world_to_body, wrap_angle  # noqa: F401  (wrap_angle: used by the domains)
 from mjship.core.simulate import control_steps, substeps
 from mjship.core.vessel import Vessel, check_warnings
 from mjship.environment.loads import EnvironmentLoad
@@ -188,15 +189,9 @@ class VesselPhysics(dm_mujoco.Physics):
         return wrap_angle(self.target_heading() - self.heading())
 
 
-def wrap_angle(angle: float) -> float:
-    """``angle`` [rad] wrapped to [-pi, pi)."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
-
-
 def body_frame(vector, psi: float) -> np.ndarray:
     """World-frame planar ``vector`` ``(2,)`` expressed in a body frame of heading ``psi``."""
-    c, s = math.cos(psi), math.sin(psi)
-    return np.array([c * vector[0] + s * vector[1], -s * vector[0] + c * vector[1]])
+    return np.array(world_to_body(vector[0], vector[1], math.cos(psi), math.sin(psi)))
 
 
 # ------------------------------------------------------------------- the scene

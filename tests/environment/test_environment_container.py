@@ -12,9 +12,10 @@ from scipy.optimize import brentq
 from controllers.heading_hold import HeadingHold
 from controllers.manoeuvre import RudderStep
 from mjship.core.simulate import simulate
-from mjship.environment import CONTAINER, BlendermannCoefficients, Current, VesselFrame, Waves, Wind
+from mjship.environment import BlendermannCoefficients, Current, VesselFrame, Waves, Wind
 from mjship.environment.spectra import GRAVITY
 from mjship.vessels.container.dynamics import ContainerShip, LinearShip
+from mjship.vessels.container.hull import CONTAINER
 from mjship.vessels.container.params import steering_machine
 from mjship.vessels.container.plant import RudderPlant
 

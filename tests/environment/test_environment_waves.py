@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from scipy import integrate, optimize, signal
 
-from mjship.environment import CYBERSHIP, HullGeometry, Waves, spectra
+from mjship.environment import HullGeometry, Waves, spectra
 from mjship.environment.hull import RHO_WATER
+from mjship.vessels.cybership.hull import CYBERSHIP
 
 G = spectra.GRAVITY
 

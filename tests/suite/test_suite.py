@@ -67,7 +67,8 @@ def test_unknown_domain_and_task_are_clear_errors():
 
 
 def test_factories_take_time_limit_and_random_positionally_as_in_dm_control():
-    from mjship.suite import container, cybership
+    from mjship.vessels.container import suite as container
+    from mjship.vessels.cybership import suite as cybership
     for factory in (cybership.track_eight, cybership.station_keep, container.turn, container.track_route):
         env = factory(10.0, 3)
         assert env.task.random.get_state()[1][0] == np.random.RandomState(3).get_state()[1][0]

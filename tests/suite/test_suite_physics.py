@@ -231,7 +231,7 @@ def test_linear_algebra_controller_keeps_station_weathervaning(astern):
     bow into the load where its surge law returns ``Tu = F``: at ``e = F Ts^2 / (m11 (1 - k)^2)``
     = 0.263 m short of the target, heading error 0.  Reward there, from its terms:
     ``0.1^((e - 0.1)^2) * (4 + 1 - F^2 / 2) / 5`` = 0.937.  (From the task's random starts it
-    holds only about half the time: see :class:`mjship.suite.cybership.StationKeep`.)"""
+    holds only about half the time: see :class:`mjship.vessels.cybership.suite.StationKeep`.)"""
     F, psi_t, ts_ = 0.2, -2.0, 0.1
     env = suite.load("cybership", "station_keep", task_kwargs={
         "time_limit": 100.0, "random": 0, "head_force": F, "target_heading": psi_t, "position_noise": 0.0,

@@ -13,20 +13,24 @@ import math
 import numpy as np
 
 from controllers.los import Route
+from mjship import vessels
 from mjship.experiments.paper_a import runs
-from mjship.scenario.scenario import VESSELS
 
 #: Physics timesteps of the report's MuJoCo runs [s]; they divide every control period used.
 TIMESTEP = 0.005
 SHIP_TIMESTEP = 0.01
+#: The plants paper A's report studies (registry names, :mod:`mjship.vessels`): its linear
+#: models A1/A2 and the nonlinear container ship.  Data of the experiment, like a scenario file's model.
+LINEAR_PLANT = "linear"
+SHIP = "container"
 
 
 def linear_available() -> bool:
-    return "linear" in VESSELS
+    return LINEAR_PLANT in vessels.names()
 
 
 def container_available() -> bool:
-    return "container" in VESSELS
+    return SHIP in vessels.names()
 
 
 def _steering(servo: str) -> dict:
@@ -38,7 +42,7 @@ def linear_run(model, ctrl, ref, servo, duration, period, label):
     if not ctrl.name.startswith("tytus-chain"):
         return None
     lam = float(ctrl.loops[1].weight)
-    log, _ = runs.scenario_run({"model": "linear", "system": model, **_steering(servo)},
+    log, _ = runs.scenario_run({"model": LINEAR_PLANT, "system": model, **_steering(servo)},
                                {"type": "tytus", "k": ctrl.k, "lam": lam},
                                _heading_ref(ref), duration=duration, period=period,
                                timestep=min(TIMESTEP, period), label=label)
@@ -66,7 +70,7 @@ def nonlinear_sections(out, lines, summary, *, quick, heading_figure, route, tra
     for servo in ("paper_a_4.6", "paper_a_2.3", "mss"):
         for k in (1000.0, 100.0):
             label = f"k={k:g} {servo}"
-            log, _ = runs.scenario_run({"model": "container", "steering": servo},
+            log, _ = runs.scenario_run({"model": SHIP, "steering": servo},
                                        {"type": "tytus", "k": k}, _heading_ref(runs_scaled()),
                                        duration=ts, period=0.05, timestep=SHIP_TIMESTEP, label=label)
             results[label] = runs.heading_from_log(log, runs_scaled(), label=label)
@@ -90,7 +94,7 @@ def nonlinear_sections(out, lines, summary, *, quick, heading_figure, route, tra
     guided, rate_limited = {}, {}
     for law, start, k in (("enclosure", -300.0, 100.0), ("lookahead", -300.0, 100.0),
                           ("enclosure", -1500.0, 100.0), ("enclosure", -300.0, 3.0)):
-        log, setup = runs.scenario_run({"model": "container", "steering": "paper_a_2.3"},
+        log, setup = runs.scenario_run({"model": SHIP, "steering": "paper_a_2.3"},
                                        {"type": "los_tytus", "k": k, "guidance": law, "distance": d,
                                         "outside": "perpendicular"},
                                        {"type": "route", "waypoints": route}, duration=tl, period=0.1,

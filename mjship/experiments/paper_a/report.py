@@ -8,7 +8,6 @@ are registered, cross-checked by the exact zero-order-hold simulation.
 
 from __future__ import annotations
 
-import math
 import warnings
 from pathlib import Path
 
@@ -30,33 +29,6 @@ from mjship.experiments.paper_a.analysis import (  # noqa: E402
     zpk,
 )
 from mjship.vessels.linear.models import MODELS  # noqa: E402
-
-
-def heading_summary(setup, log):
-    """``summary.json`` section of a heading or route run (paper A's metrics)."""
-    from mjship.scenario.paper_a import HeadingReference, RouteReference
-    ref = setup.reference
-    names = log.state_names
-    if isinstance(ref, HeadingReference) and "psi" in names:
-        err = np.remainder(ref(log.t) - log.column("psi") + math.pi, 2 * math.pi) - math.pi
-        late = log.t >= log.t[-1] / 2
-        out = {"max_heading_error": float(np.max(np.abs(err))), "late_max_heading_error": float(np.max(np.abs(err[late]))),
-               "rms_heading_error": float(np.sqrt(np.mean(err ** 2))),
-               "max_rudder_demand": float(np.max(np.abs(log.command[:, 0])))}
-        if "delta" in names:
-            out["max_rudder"] = float(np.max(np.abs(log.column("delta"))))
-        return "heading", out
-    if isinstance(ref, RouteReference):
-        dist = ref.distance(np.column_stack([log.column("x"), log.column("y")]))
-        return "route", {"max_distance": float(dist.max()), "rms_distance": float(np.sqrt(np.mean(dist ** 2))),
-                         "final_distance": float(dist[-1])}
-    return None
-
-
-def _register_summary_hook() -> None:
-    from mjship.cli import run as commands
-    if heading_summary not in commands.SUMMARY_HOOKS:
-        commands.SUMMARY_HOOKS.append(heading_summary)
 
 
 def _c(z) -> str:

@@ -10,22 +10,23 @@ every linear run is also done by the exact zero-order-hold simulation of
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 
 from controllers.tytus import HarmonicSignal, cosine_heading, paper_five_state, ship_chain
+from mjship.core.frames import wrap_angle
 from mjship.experiments.paper_a.analysis import simulate_linear
 from mjship.scenario.scenario import Scenario
+from mjship.vessels.container.params import STEERING_MACHINES
 from mjship.vessels.linear.models import MODELS
 
 FIG7 = cosine_heading()                # paper A Fig. 7: -0.1 cos t + 0.1 [rad]
 SCALED = cosine_heading(omega=0.05)    # the same, 20 times slower
 
-#: Paper A eq. (3): |delta| <= 35 deg, |delta_dot| <= 2.3 or 4.6 deg/s.  The servo's
-#: 1 s time constant is the spec's (../shared/spec/container_ship.md, "Actuators").
-SERVOS = {"ideal": None, "paper_a_2.3": (35.0, 2.3, 1.0), "paper_a_4.6": (35.0, 4.6, 1.0),
-          "mss": (10.0, 5.0, 1.0)}
+#: The steering machines of the report's linear runs (paper A eq. (3): |delta| <= 35 deg,
+#: |delta_dot| <= 2.3 or 4.6 deg/s; MSS: 10 deg, 5 deg/s; 1 s time constant, the spec's),
+#: read from the container ship's presets; ``None``: an ideal servo.
+SERVOS = {"ideal": None, **{name: STEERING_MACHINES[name] for name in ("paper_a_2.3", "paper_a_4.6", "mss")}}
 
 
 @dataclasses.dataclass
@@ -47,7 +48,7 @@ class HeadingRun:
 
     @property
     def error(self) -> np.ndarray:
-        return np.remainder(self.psi_o - self.psi + math.pi, 2 * math.pi) - math.pi
+        return wrap_angle(self.psi_o - self.psi)
 
     def late(self, fraction: float = 0.5) -> np.ndarray:
         return self.t >= self.t[-1] * (1 - fraction)
@@ -64,7 +65,7 @@ def zoh_servo(name: str):
     spec = SERVOS[name]
     if spec is None:
         return None
-    dmax, rmax, tc = math.radians(spec[0]), math.radians(spec[1]), spec[2]
+    dmax, rmax, tc = spec.delta_max, spec.rate_max, spec.time_constant
 
     def step(demand, delta, h):
         c = min(max(demand, -dmax), dmax)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from mjship.scenario.schema import Field, positive, take
+from mjship.core.schema import Field, positive, take
 
 
 def _integrators(value) -> bool:

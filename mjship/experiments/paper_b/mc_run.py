@@ -30,6 +30,7 @@ import numpy as np
 from tqdm import tqdm
 
 from mjship.core.output import write_json
+from mjship.core.schema import ScenarioError
 from mjship.experiments.paper_b.montecarlo import (
     Experiment,
     achieved_eps,
@@ -39,7 +40,6 @@ from mjship.experiments.paper_b.montecarlo import (
     save_chunk,
     stop_workers,
 )
-from mjship.scenario.schema import ScenarioError
 
 #: Paper B Table 1 (minimum cost [m^2] and gains of the 1000-sample experiment).
 PAPER_TABLE1 = {"C2": (9.419, (0.883, 0.027)), "C3": (8.161, (0.8827, 0.0269, 0.0011))}

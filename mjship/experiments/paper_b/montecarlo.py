@@ -30,11 +30,11 @@ from pathlib import Path
 import numpy as np
 
 from controllers import LinearAlgebraController
+from mjship import vessels
 from mjship.core.batch_sim import BatchConstant, BatchPaperB, BatchSum, simulate_batch
+from mjship.core.schema import ScenarioError, take
 from mjship.experiments.paper_b.mc_fields import MC_FIELDS, check_montecarlo  # noqa: F401  (re-exported)
 from mjship.scenario import scenario as scn
-from mjship.scenario.schema import ScenarioError, take
-from mjship.vessels.cybership.fleet import BatchPlant
 from mjship.vessels.cybership.params import parameter_set
 
 
@@ -95,8 +95,11 @@ class Experiment:
     def from_scenario(cls, scenario: scn.Scenario, *, samples: int | None = None,
                       seed: int | None = None) -> "Experiment":
         options = take(scenario.data.get("montecarlo", {}), MC_FIELDS, "[montecarlo]")
-        if scenario.data["vessel"].get("model") != "cybership":
-            raise ScenarioError(f"[vessel].model: the batch supports 'cybership', not {scenario.data['vessel'].get('model')!r}")
+        vessel_type, _ = scenario._vessel_type()
+        if not vessel_type.batchable:
+            batchable = [name for name in vessels.names() if vessels.get(name).batchable]
+            raise ScenarioError(f"[vessel].model: {vessel_type.name!r} has no batched plant "
+                                f"(batched: {', '.join(batchable)})")
         controller = scenario.data["controller"]
         if controller.get("type") != "linear_algebra":
             raise ScenarioError("[controller].type: the Monte Carlo experiment needs 'linear_algebra'")
@@ -132,7 +135,7 @@ class Experiment:
         o = self.options
         rng = np.random.default_rng([self.seed, variant.p, index])
         roots = rng.uniform(o["roots_range"][0], o["roots_range"][1], variant.p + 1)
-        vessel = take(self.scenario.data["vessel"], scn.VESSELS["cybership"].fields, "[vessel]")
+        _, vessel = self.scenario._vessel_type()
         scale = vessel["scale"]
         if o["plant_scale_range"] is not None:
             scale = float(rng.uniform(*o["plant_scale_range"]))
@@ -158,8 +161,7 @@ class Experiment:
         s = scenario.settings
         vessel_type, vessel = scenario._vessel_type()
         draws = [self.draws(variant, i) for i in range(chunk.start, chunk.stop)]
-        params = [parameter_set(vessel["params"], scale=d["scale"]) for d in draws]
-        plant = BatchPlant(params, timestep=s["timestep"])
+        plant, params = vessel_type.fleet(vessel, [d["scale"] for d in draws], s["timestep"])
         _, cvalues = scn._typed(scenario.data["controller"], scn.CONTROLLERS, "controller")
         roots = np.stack([d["roots"] for d in draws], axis=1)  # (p+1, n)
         nominal = parameter_set(cvalues["nominal"], scale=cvalues["nominal_scale"])

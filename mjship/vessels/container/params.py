@@ -27,6 +27,10 @@ def _check_finite(owner: str, obj, names) -> None:
             raise ValueError(f"{owner}: parameter {name} must be a finite number, got {value!r}")
 
 
+#: Spec "Actuators": a typical operating point is u = 7 m/s at n = 70 rpm (the approach shaft speed).
+APPROACH_RPM = 70.0
+
+
 @dataclass(frozen=True)
 class ContainerParams:
     """Son & Nomoto (1982) high-speed container ship, prime (non-dimensional) data.

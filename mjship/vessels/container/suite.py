@@ -32,10 +32,9 @@ from dm_control.utils import containers, rewards
 from controllers.los import EnclosureLOS, LookaheadLOS, Route
 from mjship.core.simulate import model_path
 from mjship.environment.loads import EnvironmentLoad
-from mjship.scenario.container import APPROACH_RPM
 from mjship.suite import base
 from mjship.vessels.container.dynamics import ContainerShip
-from mjship.vessels.container.params import ContainerParams, SteeringMachine, steering_machine
+from mjship.vessels.container.params import APPROACH_RPM, ContainerParams, SteeringMachine, steering_machine
 from mjship.vessels.container.plant import RudderVessel
 
 SUITE = containers.TaggedTasks()

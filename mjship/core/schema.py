@@ -76,7 +76,7 @@ def _convert(kind: str, value, where: str):
     return value
 
 
-def take(table: dict, fields: dict[str, Field], where: str) -> dict:
+def take(table: Any, fields: dict[str, Field], where: str) -> dict:
     """Validate ``table`` against ``fields``; return the values with defaults."""
     if not isinstance(table, dict):
         raise ScenarioError(f"{where}: expected a table, got {table!r}")

@@ -1,0 +1,54 @@
+"""What a vessel is to the rest of mjship: one :class:`VesselType` per vessel subpackage.
+
+The scenario layer, the environment loads, the Monte Carlo batch and the suite
+look a vessel up in :mod:`mjship.vessels` and ask it; none of them names a vessel.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from types import ModuleType
+from typing import Any, Callable
+
+from mjship.core.schema import Field
+from mjship.environment.hull import HullGeometry
+
+
+@dataclasses.dataclass(frozen=True)
+class VesselType:
+    """How to build a vessel's plant and read its initial state from a scenario, and what else it offers.
+
+    Parameters
+    ----------
+    fields : the keys of the scenario's ``[vessel]`` table.
+    initial_fields : the keys of its ``[initial]`` table.
+    build : ``build(section, timestep) -> (plant, nominal_params)``.
+    initial : ``initial(section, reference) -> (q0, nu0)`` from the ``[initial]`` table.
+    name, description : the registry name and one line about the vessel.
+    hull : its geometry for the environment loads (wind, waves); ``None``: a load must name one.
+    wind_coefficients : the wind coefficient set that fits its hull (``"projected_area"``, ``"blendermann"``).
+    suite : module of its dm_control suite domain (``SUITE``), or ``None``.
+    fleet : ``fleet(section, scales, timestep) -> (batched plant, per-sample params)``, the batched
+        plant of the Monte Carlo experiment, or ``None`` where the vessel has none.
+    """
+
+    fields: dict[str, Field]
+    initial_fields: dict[str, Field]
+    build: Callable
+    initial: Callable
+    name: str = ""
+    description: str = ""
+    hull: HullGeometry | None = None
+    wind_coefficients: str = "projected_area"
+    suite: str | None = None
+    fleet: Callable[..., Any] | None = None
+
+    @property
+    def batchable(self) -> bool:
+        """Whether the Monte Carlo experiment can run this vessel as a batch."""
+        return self.fleet is not None
+
+    def suite_module(self) -> ModuleType | None:
+        """The suite domain module (imported on first use; it needs dm_control)."""
+        return None if self.suite is None else importlib.import_module(self.suite)
