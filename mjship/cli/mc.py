@@ -1,4 +1,5 @@
-"""``mjship mc SCENARIO --samples N --out DIR``: paper B's Monte Carlo tuning experiment."""
+"""``mjship mc SCENARIO --samples N --out DIR``: paper B's Monte Carlo tuning ([montecarlo]) or a
+Monte Carlo over any scenario parameters ([sweep], any vessel)."""
 
 from __future__ import annotations
 
@@ -16,6 +17,8 @@ def cmd_mc(args) -> int:
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers must be at least 1, got {args.workers}")
     scenario = scenario_from_args(args)
+    if "sweep" in scenario.data:
+        return _cmd_sweep(args, scenario)
     if args.chunk is not None:
         scenario = scenario.with_changes("montecarlo", chunk=args.chunk)
     experiment = Experiment.from_scenario(scenario, samples=args.samples, seed=args.seed)
@@ -43,9 +46,49 @@ def cmd_mc(args) -> int:
     return 0
 
 
+def _cmd_sweep(args, scenario) -> int:
+    """The scenario's ``[sweep]``: any vessel, any controller, samples through the scenario API."""
+    import csv
+
+    from mjship.cli.main import UsageError
+    from mjship.core.output import atomic_directory, write_json
+    from mjship.experiments.sweep import Sweep
+
+    if args.resume:
+        raise UsageError("--resume: a [sweep] runs in one go (no chunk files to resume from)")
+    if args.chunk is not None:
+        scenario = scenario.with_changes("sweep", chunk=args.chunk)
+    sweep = Sweep.from_scenario(scenario, samples=args.samples, seed=args.seed)
+    executor = None
+    if args.workers is not None and args.workers > 1:
+        from concurrent.futures import ProcessPoolExecutor
+        executor = ProcessPoolExecutor(max_workers=args.workers)
+    try:
+        with atomic_directory(args.out) as tmp:
+            rows = sweep.run(executor)
+            columns = ["sample", *sorted(sweep.options["ranges"]), "score", "diverged", "reason"]
+            with open(tmp / "samples.csv", "w", newline="") as fh:
+                writer = csv.DictWriter(fh, fieldnames=columns)
+                writer.writeheader()
+                writer.writerows(rows)
+            summary = sweep.summary(rows)
+            write_json(summary, tmp / "summary.json")
+    finally:
+        if executor is not None:
+            executor.shutdown(cancel_futures=True)
+    best = summary["best"]
+    found = "all diverged" if best is None else (
+        f"best {summary['score']} = {best['score']:.4g} at "
+        + ", ".join(f"{k} = {best[k]:.4g}" for k in sorted(sweep.options["ranges"])))
+    print(f"{scenario.name}: {found}; {summary['diverged']} of {sweep.samples} diverged -> {args.out}/ "
+          "(samples.csv, summary.json)")
+    return 0
+
+
 def register(sub) -> None:
-    p = sub.add_parser("mc", help="Monte Carlo tuning of C1/C2/C3 (paper B section 4.2)")
-    p.add_argument("scenario", help="scenario with a [montecarlo] table (e.g. paper-b-mc-eight)")
+    p = sub.add_parser("mc", help="Monte Carlo: paper B's C1/C2/C3 tuning ([montecarlo]) or a [sweep] of any scenario")
+    p.add_argument("scenario", help="scenario with a [montecarlo] table (e.g. paper-b-mc-eight) or a [sweep] table "
+                                   "(e.g. container-mc-tytus-heading)")
     p.add_argument("--out", required=True, help="output folder (new, or an interrupted run with --resume)")
     p.add_argument("--samples", type=int, default=None,
                    help="samples per controller (default: [montecarlo].samples, else Tempo & Ishii from eps, delta)")

@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from mjship.core.simulate import control_steps, substeps
+from mjship.core.loop import Clock, run_periods
 from mjship.core.vessel import SimulationError, check_warnings
 from mjship.environment.loads import add_up
 from mjship.vessels.cybership.fleet import BatchPlant
@@ -190,13 +190,13 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
     progress : optional ``progress(done, total)`` called every control period.
     """
     n = plant.n
-    n_sub = substeps(plant.model.opt.timestep, control_period)
-    n_control = control_steps(duration, control_period)
+    clock = Clock.of(plant.model.opt.timestep, control_period, duration)
+    n_control = clock.periods
     plant.reset(q0, nu0)
     controller.reset()
     if load is not None:
         load.reset(duration)
-    t_log = np.arange(n_control + 1) * control_period
+    t_log = clock.times
     ref = np.asarray(reference.position(t_log), float)
     error = np.full((n_control + 1, n), np.nan)
     keep = np.arange(0, n_control + 1, trajectory_every)
@@ -232,47 +232,56 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
             states[i, rows] = state
         return state
 
+    force = np.zeros((n, 2))  # the held actuator forces of the current period
+    period_start = 0.0
+
+    def sample(i: int, t: float) -> bool | None:
+        nonlocal plant, controller, load, rows, active, compact_below, force, period_start
+        state = observe(i, t)
+        if i % trajectory_every == 0:
+            trajectory[i // trajectory_every, rows] = np.where(active[:, None], state[:, :2], np.nan)
+        if not active.any():
+            return False  # every sample is flagged: nothing left to simulate (the rest stays NaN)
+        if active.sum() <= compact_below * len(rows):
+            kept = np.flatnonzero(active)
+            try:
+                smaller = controller.take(kept)
+            except (AttributeError, ValueError):  # a controller that cannot be split: keep the fleet
+                compact_below = 0.0
+            else:
+                frozen[rows[~active]] = plant.measured_state()[~active]  # as frozen by flag()
+                plant, controller = plant.take(kept), smaller
+                load = None if load is None else load.take(kept)
+                rows, active, state = rows[kept], active[kept], state[kept]
+        command = np.array(controller(t, state, reference), float)
+        flag(~np.all(np.isfinite(command), axis=1), 1, t)
+        command[~active] = 0.0
+        force = plant.actuator_force(command)
+        if commands is not None and applied is not None:  # full=True
+            commands[i, rows], applied[i, rows] = command, force
+        period_start = t
+        return None
+
+    def substep() -> None:
+        data = plant.data
+        tau_env = None
+        if load is not None:
+            tau_env = load(data.time, plant.qpos, None) if load.needs_state else load(data.time, None, None)
+        qacc = plant.model_qacc(force, tau_env)
+        if not np.abs(qacc).max() <= MAX_QACC:  # rare: find the culprits (NaN fails <=)
+            flag(~np.all(np.abs(qacc) <= MAX_QACC, axis=1), 1, period_start)
+        if not active.all():
+            qacc[~active] = 0.0
+        plant.step(qacc)
+
+    def end_period(i: int, t_next: float) -> None:
+        data = plant.data
+        check_warnings(data, time=data.time)  # cannot fire unless the guards above are wrong
+        data.time = t_next
+
     with np.errstate(invalid="ignore", over="ignore"):
-        for i in range(n_control):
-            t = t_log[i]
-            state = observe(i, t)
-            if i % trajectory_every == 0:
-                trajectory[i // trajectory_every, rows] = np.where(active[:, None], state[:, :2], np.nan)
-            if not active.any():
-                break  # every sample is flagged: nothing left to simulate (the rest stays NaN)
-            if active.sum() <= compact_below * len(rows):
-                kept = np.flatnonzero(active)
-                try:
-                    smaller = controller.take(kept)
-                except (AttributeError, ValueError):  # a controller that cannot be split: keep the fleet
-                    compact_below = 0.0
-                else:
-                    frozen[rows[~active]] = plant.measured_state()[~active]  # as frozen by flag()
-                    plant, controller = plant.take(kept), smaller
-                    load = None if load is None else load.take(kept)
-                    rows, active, state = rows[kept], active[kept], state[kept]
-            data = plant.data
-            command = np.array(controller(t, state, reference), float)
-            flag(~np.all(np.isfinite(command), axis=1), 1, t)
-            command[~active] = 0.0
-            force = plant.actuator_force(command)
-            if commands is not None and applied is not None:  # full=True
-                commands[i, rows], applied[i, rows] = command, force
-            for _ in range(n_sub):
-                tau_env = None
-                if load is not None:
-                    tau_env = load(data.time, plant.qpos, None) if load.needs_state else load(data.time, None, None)
-                qacc = plant.model_qacc(force, tau_env)
-                if not np.abs(qacc).max() <= MAX_QACC:  # rare: find the culprits (NaN fails <=)
-                    flag(~np.all(np.abs(qacc) <= MAX_QACC, axis=1), 1, t)
-                if not active.all():
-                    qacc[~active] = 0.0
-                plant.step(qacc)
-            check_warnings(data, time=data.time)  # cannot fire unless the guards above are wrong
-            if progress is not None:
-                progress(i + 1, n_control)
-            data.time = t_log[i + 1]
-        else:  # no break
+        done = run_periods(clock, sample=sample, substep=substep, end_period=end_period, progress=progress)
+        if done == n_control:
             final = observe(n_control, t_log[-1])
             if n_control % trajectory_every == 0:
                 trajectory[-1, rows] = np.where(active[:, None], final[:, :2], np.nan)

@@ -3,13 +3,12 @@
 The controller is called every control period ``Ts`` with the measured state;
 its command is held (zero-order hold) over the ``Ts / dt`` physics steps in
 between, during which the hydrodynamic and environmental loads are recomputed
-at every step.
+at every step (the kernel and its timing: :mod:`mjship.core.loop`).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from pathlib import Path
 
@@ -17,6 +16,7 @@ import mujoco
 import numpy as np
 
 from mjship.core.dynamics import VesselDynamics
+from mjship.core.loop import Clock, control_steps, run_periods, substeps, vessel_substep  # noqa: F401  (timing re-exported)
 from mjship.core.vessel import SimulationError, Vessel, check_warnings
 from mjship.environment.loads import EnvironmentLoad
 
@@ -32,25 +32,6 @@ def model_path(relative: str) -> Path:
     if not path.exists():
         raise FileNotFoundError(f"no shipped model {relative!r}")
     return path
-
-
-def substeps(timestep: float, period: float) -> int:
-    """Physics steps per control period; the timestep must divide the period."""
-    for name, value in (("timestep", timestep), ("control_period", period)):
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-    n = round(period / timestep)
-    if n < 1 or abs(n * timestep - period) > 1e-9 * period:
-        raise ValueError(f"timestep {timestep:g} s does not divide the control period {period:g} s")
-    return n
-
-
-def control_steps(duration: float, period: float, *, name: str = "duration") -> int:
-    """Number of control periods in ``duration``; it must be a whole number of them."""
-    n = round(duration / period)
-    if n < 1 or abs(n * period - duration) > 1e-9 * duration:
-        raise ValueError(f"{name} {duration:g} s is not a whole number of control periods {period:g} s")
-    return n
 
 
 class Plant:
@@ -135,22 +116,21 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
     Raises :class:`~mjship.core.vessel.SimulationError` when the physics blows up.
     """
     model, data, vessel = plant.model, plant.data, plant.vessel
-    n_sub = substeps(model.opt.timestep, control_period)
-    n_control = control_steps(duration, control_period)
+    clock = Clock.of(model.opt.timestep, control_period, duration)
+    n_control = clock.periods
     plant.reset(q0, nu0)
     controller.reset()
     if load is not None:
         load.reset(np.random.default_rng(seed), duration)
     ns, nu_act = len(plant.dynamics.state_names), len(plant.dynamics.actuators)
-    t_log = np.arange(n_control + 1) * control_period
+    t_log = clock.times
     states = np.empty((n_control + 1, ns))
     commands = np.zeros((n_control + 1, nu_act))
     applied = np.zeros((n_control + 1, nu_act))
     ref = np.asarray(reference.position(t_log), float) if reference is not None else np.full((n_control + 1, 2), np.nan)
     ctrl = data.ctrl[vessel.index.ctrl_slice]
-    started = time.perf_counter()
-    for i in range(n_control):
-        t = t_log[i]
+
+    def sample(i: int, t: float) -> None:
         state = plant.measured_state()
         states[i] = state
         command = np.asarray(controller(t, state, reference), float)
@@ -159,13 +139,14 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
         commands[i] = command
         ctrl[:] = command
         applied[i] = vessel.actuator_force()
-        for j in range(n_sub):
-            vessel.apply_environment(load)
-            mujoco.mj_step(model, data)
-        check_warnings(data, time=t_log[i + 1])
-        if progress is not None:
-            progress(i + 1, n_control)
-        data.time = t_log[i + 1]  # no drift of the clock from summing dt
+
+    def end_period(i: int, t_next: float) -> None:
+        check_warnings(data, time=t_next)
+        data.time = t_next  # no drift of the clock from summing dt
+
+    started = time.perf_counter()
+    run_periods(clock, sample=sample, substep=vessel_substep(vessel, load, model, data), end_period=end_period,
+                progress=progress)
     states[-1] = plant.measured_state()
     if not np.all(np.isfinite(states)):
         raise SimulationError("the state became non-finite")

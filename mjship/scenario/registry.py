@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from mjship import vessels
+from mjship.experiments import sweep_fields
 from mjship.experiments.paper_b import mc_fields
 from mjship.scenario import builders, container, environment, paper_a
 from mjship.scenario.types import Registered, VesselType
@@ -36,4 +37,5 @@ REFERENCES: dict[str, Registered] = _merged(builders.REFERENCES, paper_a.REFEREN
 #: ``[disturbance] type = ...`` (or ``[[disturbance]]`` tables)
 DISTURBANCES: dict[str, Registered] = _merged(builders.DISTURBANCES, environment.DISTURBANCES)
 #: Further top-level sections: name -> validator(table), raising ScenarioError.
-EXTRA_SECTIONS: dict[str, Callable[[Any], None]] = {"montecarlo": mc_fields.check_montecarlo}
+EXTRA_SECTIONS: dict[str, Callable[[Any], None]] = {"montecarlo": mc_fields.check_montecarlo,
+                                                     "sweep": sweep_fields.check_sweep}

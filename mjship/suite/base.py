@@ -33,7 +33,7 @@ from dm_env import specs
 
 from mjship.core.dynamics import VesselDynamics
 from mjship.core.frames import world_to_body, wrap_angle  # noqa: F401  (wrap_angle: used by the domains)
-from mjship.core.simulate import control_steps, substeps
+from mjship.core.loop import control_steps, hold, substeps, vessel_substep
 from mjship.core.vessel import Vessel, check_warnings
 from mjship.environment.loads import EnvironmentLoad
 
@@ -121,11 +121,10 @@ class VesselPhysics(dm_mujoco.Physics):
         """
         m, d, vessel, load = self.model.ptr, self.data.ptr, self.vessel, self._load
         with self.check_invalid_state():
-            for _ in range(nstep):
-                # The load (and an ocean current, ``load.has_current``, which the hull model
-                # applies through the relative velocity) at this sub-step's time and state.
-                vessel.apply_environment(load)
-                mujoco.mj_step(m, d)
+            # The load (and an ocean current, ``load.has_current``, which the hull model
+            # applies through the relative velocity) at each sub-step's time and state:
+            # the sub-step of every mjship loop (mjship.core.loop).
+            hold(nstep, vessel_substep(vessel, load, m, d))
             check_warnings(d, time=d.time)
             if self.legacy_step:  # dm_control's convention: position/velocity fields up to date
                 mujoco.mj_step1(m, d)

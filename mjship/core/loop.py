@@ -1,0 +1,96 @@
+"""The closed-loop kernel: the zero-order-hold timing of every loop in mjship, written once.
+
+The controller is called every control period ``Ts``; its command is held over the
+``Ts / dt`` physics steps in between, the loads recomputed before every step; the
+state is logged at every period, the clock set to ``i Ts`` after period ``i`` (no
+drift from summing ``dt``).  :func:`run_periods` is that loop; :class:`Clock` its
+timing.  :func:`mjship.core.simulate.simulate` (one hull),
+:func:`mjship.core.batch_sim.simulate_batch` (a fleet) and the suite's
+``Physics.step`` (dm_control drives the periods, :func:`hold` the sub-steps) use them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Callable
+
+import mujoco
+import numpy as np
+
+
+def substeps(timestep: float, period: float) -> int:
+    """Physics steps per control period; the timestep must divide the period."""
+    for name, value in (("timestep", timestep), ("control_period", period)):
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+    n = round(period / timestep)
+    if n < 1 or abs(n * timestep - period) > 1e-9 * period:
+        raise ValueError(f"timestep {timestep:g} s does not divide the control period {period:g} s")
+    return n
+
+
+def control_steps(duration: float, period: float, *, name: str = "duration") -> int:
+    """Number of control periods in ``duration``; it must be a whole number of them."""
+    n = round(duration / period)
+    if n < 1 or abs(n * period - duration) > 1e-9 * duration:
+        raise ValueError(f"{name} {duration:g} s is not a whole number of control periods {period:g} s")
+    return n
+
+
+@dataclasses.dataclass(frozen=True)
+class Clock:
+    """The timing of a sampled run: ``periods`` control periods of ``period`` [s], each
+    ``substeps`` physics steps of ``timestep`` [s]."""
+
+    timestep: float
+    period: float
+    periods: int
+    substeps: int
+
+    @classmethod
+    def of(cls, timestep: float, period: float, duration: float, *, name: str = "duration") -> Clock:
+        """The clock of a run; ``ValueError`` unless the timestep divides the period and the period the duration."""
+        n_sub = substeps(timestep, period)
+        return cls(timestep, period, control_steps(duration, period, name=name), n_sub)
+
+    @property
+    def times(self) -> np.ndarray:
+        """``(periods + 1,)`` logging times ``i Ts`` [s]."""
+        return np.arange(self.periods + 1) * self.period
+
+
+def hold(n: int, substep: Callable[[], None]) -> None:
+    """``n`` physics steps with the command held: ``substep()`` recomputes the loads and steps once."""
+    for _ in range(n):
+        substep()
+
+
+def run_periods(clock: Clock, *, sample: Callable[[int, float], bool | None], substep: Callable[[], None],
+                end_period: Callable[[int, float], None], progress=None) -> int:
+    """The zero-order-hold loop; returns how many periods ran.
+
+    For each period ``i``: ``sample(i, t_i)`` measures, calls the controller and sets the held
+    command (returning ``False`` ends the run there); :func:`hold` runs ``clock.substeps``
+    sub-steps; ``end_period(i, t_{i+1})`` checks the physics and sets the clock;
+    ``progress(i + 1, periods)`` if given.
+    """
+    times = clock.times
+    for i in range(clock.periods):
+        if sample(i, times[i]) is False:
+            return i
+        hold(clock.substeps, substep)
+        end_period(i, times[i + 1])
+        if progress is not None:
+            progress(i + 1, clock.periods)
+    return clock.periods
+
+
+def vessel_substep(vessel, load, model, data) -> Callable[[], None]:
+    """One physics sub-step of a MuJoCo hull: the load (and current) at this time and state, then ``mj_step``."""
+    apply_environment = vessel.apply_environment
+
+    def substep() -> None:
+        apply_environment(load)
+        mujoco.mj_step(model, data)
+    return substep
