@@ -21,7 +21,7 @@ import numpy as np
 
 from mjship.core.loop import Clock, run_periods
 from mjship.core.vessel import SimulationError, check_warnings
-from mjship.environment.loads import add_up
+from mjship.environment.loads import EnvironmentLoad
 from mjship.vessels.cybership.fleet import BatchPlant
 
 #: Largest joint acceleration [m/s^2 or rad/s^2] passed to MuJoCo.  MuJoCo
@@ -31,97 +31,6 @@ MAX_QACC = 1e6
 
 #: Reasons a sample is flagged as diverged (``BatchResult.reason``).
 REASONS = ("", "non-finite", "error", "speed")
-
-
-# ----------------------------------------------------------------- loads
-class BatchLoad:
-    """Environmental load on every hull: ``load(t, q (n,3), nu (n,3)) -> (n, 3)`` or ``None``."""
-
-    needs_state = False
-
-    def reset(self, duration: float) -> None:
-        """Draw what the run needs (each sample from its own seed)."""
-
-    def __call__(self, t, q, nu):
-        return None
-
-    def take(self, indices) -> "BatchLoad":
-        """The load of samples ``indices`` only, with what it has drawn."""
-        return self
-
-
-class BatchPaperB(BatchLoad):
-    """:class:`mjship.environment.loads.PaperBDisturbance` for N hulls, sample ``i`` seeded by ``seeds[i]``.
-
-    Sample ``i`` draws its table from ``numpy.random.default_rng(seeds[i])``
-    exactly as the single-hull load does from the run's generator, so it sees
-    the same loads bit for bit.
-
-    Parameters
-    ----------
-    amplitude : (n, 3) ``scale * [m11, m22, m33]`` of each hull [N, N, N m].
-    hold : hold time of each draw [s].
-    seeds : (n,) one seed per sample.
-    """
-
-    def __init__(self, amplitude, *, hold: float, seeds):
-        self.amplitude = np.asarray(amplitude, float)
-        self.hold = float(hold)
-        self.seeds = [int(s) for s in seeds]
-        if self.amplitude.shape != (len(self.seeds), 3):
-            raise ValueError(f"amplitude must be ({len(self.seeds)}, 3), got {self.amplitude.shape}")
-        self._table = None
-
-    def reset(self, duration):
-        rows = int(math.ceil(duration / self.hold)) + 2
-        per_sample = [np.random.default_rng(seed).uniform(0.0, 1.0, size=(rows, 3)) * amp
-                      for seed, amp in zip(self.seeds, self.amplitude)]
-        self._table = np.stack(per_sample, axis=1)  # (rows, n, 3)
-
-    def __call__(self, t, q, nu):
-        return self._table[int(t / self.hold + 1e-9)]
-
-    def take(self, indices):
-        out = BatchPaperB(self.amplitude[indices], hold=self.hold, seeds=np.asarray(self.seeds)[indices])
-        out._table = None if self._table is None else self._table[:, indices]
-        return out
-
-
-class BatchConstant(BatchLoad):
-    """:class:`mjship.environment.loads.ConstantLoad` on every hull (body or world frame)."""
-
-    def __init__(self, force, *, n: int, frame: str = "body"):
-        self.force = np.broadcast_to(np.asarray(force, float), (n, 3)).copy()
-        self.frame = frame
-        self.needs_state = frame == "world"
-
-    def __call__(self, t, q, nu):
-        if self.frame == "body":
-            return self.force
-        c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
-        fx, fy, n = self.force.T
-        return np.stack([c * fx + s * fy, -s * fx + c * fy, n], axis=1)
-
-    def take(self, indices):
-        return BatchConstant(self.force[indices], n=len(self.force[indices]), frame=self.frame)
-
-
-class BatchSum(BatchLoad):
-    """Several batched loads acting together, added in order."""
-
-    def __init__(self, loads):
-        self.loads = list(loads)
-        self.needs_state = any(load.needs_state for load in self.loads)
-
-    def reset(self, duration):
-        for load in self.loads:
-            load.reset(duration)
-
-    def take(self, indices):
-        return BatchSum([load.take(indices) for load in self.loads])
-
-    def __call__(self, t, q, nu):
-        return add_up(load(t, q, nu) for load in self.loads)
 
 
 # ---------------------------------------------------------------- results
@@ -168,7 +77,7 @@ class BatchResult:
 
 
 def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float, control_period: float,
-                   q0, nu0, load: BatchLoad | None = None, divergence_error: float = math.inf,
+                   q0, nu0, load: EnvironmentLoad | None = None, divergence_error: float = math.inf,
                    max_speed: float = math.inf, trajectory_every: int = 10, full: bool = False,
                    compact_below: float = 0.5, progress=None) -> BatchResult:
     """Run ``n`` closed loops together for ``duration`` seconds.
@@ -180,7 +89,9 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
         ``take(indices)`` (as :class:`controllers.LinearAlgebraController`) diverged samples can be dropped.
     reference : the (shared) reference trajectory.
     q0, nu0 : (3,) or (n, 3) initial state.
-    load : batched environmental load, or ``None`` for calm water.
+    load : a batched environmental load (``(n, 3)`` rows: :class:`~mjship.environment.loads.ConstantLoad`
+        with ``(n, 3)`` forces, :meth:`~mjship.environment.loads.PaperBDisturbance.batched`, their
+        :class:`~mjship.environment.loads.SumOfLoads`), or ``None`` for calm water.
     divergence_error : position error [m] beyond which a sample is flagged.
     max_speed : speed ``hypot(u, v)`` [m/s] beyond which a sample is flagged.
     trajectory_every : keep the position every this many control periods.
@@ -195,7 +106,7 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
     plant.reset(q0, nu0)
     controller.reset()
     if load is not None:
-        load.reset(duration)
+        load.reset(None, duration)  # a batched load draws from its own per-hull seeds
     t_log = clock.times
     ref = np.asarray(reference.position(t_log), float)
     error = np.full((n_control + 1, n), np.nan)
@@ -293,5 +204,4 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
                        states, commands, applied)
 
 
-__all__ = ["BatchLoad", "BatchPaperB", "BatchConstant", "BatchSum", "BatchResult", "simulate_batch",
-           "SimulationError", "MAX_QACC"]
+__all__ = ["BatchResult", "simulate_batch", "SimulationError", "MAX_QACC"]

@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from mjship.core.frames import world_to_body
 from mjship.vessels.cybership.params import PlanarShipParams
 
 
@@ -31,8 +32,13 @@ class EnvironmentLoad(abc.ABC):
     needs_state = True
     has_current = False
 
-    def reset(self, rng: np.random.Generator, duration: float) -> None:
-        """Draw what the run needs from ``rng``; default: nothing."""
+    def reset(self, rng: np.random.Generator | None, duration: float) -> None:
+        """Draw what the run needs from ``rng``; default: nothing.  (``None`` for a batched load,
+        which draws from its own per-hull seeds.)"""
+
+    def take(self, indices) -> EnvironmentLoad:
+        """A batched load's load of hulls ``indices`` only (a fleet dropping diverged hulls)."""
+        raise NotImplementedError(f"{type(self).__name__} is not a batched load")
 
     def current(self, t: float, q):
         """World-frame current velocity ``[Vx, Vy]`` [m/s], or ``None`` (no current)."""
@@ -57,22 +63,41 @@ class ConstantLoad(EnvironmentLoad):
 
     In the world frame ``(X, Y)`` are North/East-type axes ``(x, y)``: the hull
     feels them rotated by ``-psi``; ``N`` is a moment about the vertical.
+
+    ``force`` of shape ``(n, 3)`` makes the load batched: one row per hull of a
+    fleet, evaluated on ``(n, 3)`` states (:func:`mjship.core.batch_sim.simulate_batch`).
     """
 
     def __init__(self, force, *, frame: str = "body"):
         force = np.asarray(force, float)
-        if force.shape != (3,) or not np.all(np.isfinite(force)):
+        if force.shape[-1:] != (3,) or force.ndim > 2 or not np.all(np.isfinite(force)):
             raise ValueError(f"constant load needs three finite components [X, Y, N], got {force!r}")
         if frame not in ("body", "world"):
             raise ValueError(f"frame must be 'body' or 'world', got {frame!r}")
-        self.force, self.frame = tuple(force.tolist()), frame
+        self.frame = frame
+        self.batched = force.ndim == 2
+        if self.batched:
+            self.force = force.copy()
+            self.needs_state = frame == "world"
+        else:
+            self.force = tuple(force.tolist())
 
     def __call__(self, t, q, nu):
+        if self.batched:
+            if self.frame == "body":
+                return self.force
+            fx, fy, n = self.force.T
+            x, y = world_to_body(fx, fy, np.cos(q[:, 2]), np.sin(q[:, 2]))
+            return np.stack([x, y, n], axis=1)
         fx, fy, n = self.force
         if self.frame == "body":
             return self.force
         c, s = math.cos(q[2]), math.sin(q[2])
         return (c * fx + s * fy, -s * fx + c * fy, n)
+
+    def take(self, indices) -> ConstantLoad:
+        """The batched load of hulls ``indices`` only."""
+        return ConstantLoad(self.force[indices], frame=self.frame)
 
 
 class PaperBDisturbance(EnvironmentLoad):
@@ -81,6 +106,10 @@ class PaperBDisturbance(EnvironmentLoad):
     ``rand`` is uniform on [0, 1] (non-zero mean), drawn anew every ``hold``
     seconds (the control period, as in the paper's sampled simulation) and held
     in between.  ``m11, m22, m33`` are the plant's.
+
+    :meth:`batched` makes the load of a fleet: hull ``i`` with its own amplitudes and
+    its own generator ``default_rng(seeds[i])``, drawn exactly as the single-hull load
+    draws from the run's generator, so each hull sees the same loads bit for bit.
     """
 
     needs_state = False
@@ -90,16 +119,47 @@ class PaperBDisturbance(EnvironmentLoad):
             raise ValueError(f"disturbance hold time must be positive, got {hold!r}")
         self.amplitude = np.array(scale, float) * [params.m11, params.m22, params.m33]
         self.hold = float(hold)
+        self.seeds: list[int] | None = None
         self._table = None
 
+    @classmethod
+    def batched(cls, amplitude, *, hold: float, seeds) -> PaperBDisturbance:
+        """The load of ``n`` hulls: ``amplitude`` ``(n, 3)`` = ``scale * [m11, m22, m33]`` of each
+        hull [N, N, N m], hull ``i`` seeded by ``seeds[i]``."""
+        if not hold > 0:
+            raise ValueError(f"disturbance hold time must be positive, got {hold!r}")
+        load = cls.__new__(cls)
+        load.amplitude = np.asarray(amplitude, float)
+        load.hold = float(hold)
+        load.seeds = [int(s) for s in seeds]
+        if load.amplitude.shape != (len(load.seeds), 3):
+            raise ValueError(f"amplitude must be ({len(load.seeds)}, 3), got {load.amplitude.shape}")
+        load._table = None
+        return load
+
     def reset(self, rng, duration):
+        """Draw the run's table from ``rng`` (a batched load draws from its seeds and ignores ``rng``)."""
         n = int(math.ceil(duration / self.hold)) + 2
+        if self.seeds is not None:
+            per_sample = [np.random.default_rng(seed).uniform(0.0, 1.0, size=(n, 3)) * amp
+                          for seed, amp in zip(self.seeds, self.amplitude)]
+            self._table = np.stack(per_sample, axis=1)  # (rows, n, 3)
+            return
         self._table = rng.uniform(0.0, 1.0, size=(n, 3)) * self.amplitude
         self._rows = self._table.tolist()
 
     def __call__(self, t, q, nu):
         # The small offset keeps t = k * hold (up to round-off) in sample k.
+        if self.seeds is not None:
+            return self._table[int(t / self.hold + 1e-9)]
         return self._rows[int(t / self.hold + 1e-9)]
+
+    def take(self, indices) -> PaperBDisturbance:
+        """The batched load of hulls ``indices`` only, with what it has drawn."""
+        out = PaperBDisturbance.batched(self.amplitude[indices], hold=self.hold,
+                                        seeds=np.asarray(self.seeds)[indices])
+        out._table = None if self._table is None else self._table[:, indices]
+        return out
 
 
 def add_up(values):
@@ -129,3 +189,7 @@ class SumOfLoads(EnvironmentLoad):
 
     def __call__(self, t, q, nu):
         return add_up(load(t, q, nu) for load in self.loads)
+
+    def take(self, indices) -> SumOfLoads:
+        """The batched loads of hulls ``indices`` only."""
+        return SumOfLoads([load.take(indices) for load in self.loads])

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 from controllers import LinearAlgebraController
-from mjship.core.batch_sim import BatchConstant, BatchPaperB, simulate_batch
+from mjship.core.batch_sim import simulate_batch
 from mjship.core.dynamics import PlanarShip
 from mjship.core.references import EightShape
 from mjship.core.simulate import Plant, model_path, simulate
-from mjship.environment.loads import PaperBDisturbance
+from mjship.environment.loads import ConstantLoad, PaperBDisturbance
 from mjship.vessels.cybership.fleet import BatchPlant, fleet_model, single_hull_ctrlrange
 from mjship.vessels.cybership.params import LEFEBER, PAPER_B
 
@@ -76,8 +76,8 @@ def test_batched_paper_b_disturbance_draws_each_samples_table_as_alone():
     params = [PAPER_B, PAPER_B.scaled(1.15), LEFEBER]
     seeds = [3, 99, 3]
     amp = np.stack([np.array((0.005, 0.0025, 0.02)) * [p.m11, p.m22, p.m33] for p in params])
-    batch = BatchPaperB(amp, hold=0.1, seeds=seeds)
-    batch.reset(20.0)
+    batch = PaperBDisturbance.batched(amp, hold=0.1, seeds=seeds)
+    batch.reset(None, 20.0)
     for i, (p, seed) in enumerate(zip(params, seeds)):
         alone = PaperBDisturbance(p, hold=0.1)
         alone.reset(np.random.default_rng(seed), 20.0)
@@ -120,7 +120,7 @@ def test_batch_equals_single_vessel_simulate_to_rounding():
     seeds = [5, 6, 7]
     ctrl = LinearAlgebraController(params=PAPER_B, period=0.1, roots=roots, limits=(1.0, 1.0), anti_windup=True)
     batch = simulate_batch(BatchPlant(params, timestep=0.02), ctrl, reference, duration=30.0, control_period=0.1,
-                           q0=q0, nu0=nu0, load=BatchPaperB(amp, hold=0.1, seeds=seeds), full=True)
+                           q0=q0, nu0=nu0, load=PaperBDisturbance.batched(amp, hold=0.1, seeds=seeds), full=True)
     for i in range(3):
         plant = Plant(model_path("cybership/scene.xml"), PlanarShip(params[i]), timestep=0.02)
         single_ctrl = LinearAlgebraController(params=PAPER_B, period=0.1, roots=roots[:, i], limits=(1.0, 1.0),
@@ -154,7 +154,7 @@ def test_diverging_samples_are_flagged_and_frozen_while_the_rest_carry_on():
     roots = np.full((2, 4), 0.9)
     params = [PAPER_B, PAPER_B.scaled(1e-300), PAPER_B, PAPER_B]  # sample 1: 1e-300 kg -> overflow
     # sample 3: a 3 N head-on load beats the 1 N thruster: the ship is pushed off and lost
-    load = BatchConstant(np.array([[0, 0, 0], [0, 0, 0], [0, 0, 0], [-3.0, 0, 0]]), n=4)
+    load = ConstantLoad(np.array([[0, 0, 0], [0, 0, 0], [0, 0, 0], [-3.0, 0, 0]]))
     reference, controller = _eight_setup(4, roots)
     kw = dict(duration=60.0, control_period=0.1, q0=np.array([0.0, 0.0, 0.4636]), nu0=np.zeros(3),
               divergence_error=5.0, full=True)
@@ -175,7 +175,7 @@ def test_diverging_samples_are_flagged_and_frozen_while_the_rest_carry_on():
 
 def test_dropping_diverged_samples_from_the_fleet_changes_nothing():
     roots = np.array([[0.9, 0.6, 0.95, 0.7, 0.8], [0.85, 0.99, 0.6, 0.9, 0.75]])
-    load = BatchConstant(np.array([[0, 0, 0], [-3.0, 0, 0], [0, 0, 0], [0, 3.0, 0], [-3.0, 0, 0]]), n=5)
+    load = ConstantLoad(np.array([[0, 0, 0], [-3.0, 0, 0], [0, 0, 0], [0, 3.0, 0], [-3.0, 0, 0]]))
     runs = []
     for compact_below in (0.0, 0.5, 0.9):
         reference, controller = _eight_setup(5, roots)
@@ -192,7 +192,7 @@ def test_dropping_diverged_samples_from_the_fleet_changes_nothing():
 
 def test_a_shared_gain_controller_runs_a_batch_and_is_never_split():
     # one k for all samples: the controller cannot be split, so flagged samples stay frozen in the fleet
-    load = BatchConstant(np.array([[0, 0, 0], [-3.0, 0, 0], [-3.0, 0, 0]]), n=3)
+    load = ConstantLoad(np.array([[0, 0, 0], [-3.0, 0, 0], [-3.0, 0, 0]]))
     controller = LinearAlgebraController(params=PAPER_B, period=0.1, roots=[0.9, 0.9], limits=(1.0, 1.0))
     kw = dict(duration=30.0, control_period=0.1, q0=np.array([0.0, 0.0, math.pi / 4]),
               nu0=np.array([0.089, 0, 0]), divergence_error=3.0)

@@ -31,8 +31,9 @@ import numpy as np
 
 from controllers import LinearAlgebraController
 from mjship import vessels
-from mjship.core.batch_sim import BatchConstant, BatchPaperB, BatchSum, simulate_batch
+from mjship.core.batch_sim import simulate_batch
 from mjship.core.schema import ScenarioError, take
+from mjship.environment.loads import ConstantLoad, PaperBDisturbance, SumOfLoads
 from mjship.experiments.paper_b.mc_fields import MC_FIELDS, check_montecarlo  # noqa: F401  (re-exported)
 from mjship.scenario import scenario as scn
 from mjship.vessels.cybership.params import parameter_set
@@ -193,14 +194,15 @@ def batch_load(scenario: scn.Scenario, params, seeds, period: float):
         if kind == "paper_b":
             random_loads += 1
             amplitude = np.stack([np.array(values["scale"], float) * [p.m11, p.m22, p.m33] for p in params])
-            loads.append(BatchPaperB(amplitude, hold=period, seeds=seeds))
+            loads.append(PaperBDisturbance.batched(amplitude, hold=period, seeds=seeds))
         elif kind == "constant":
-            loads.append(BatchConstant(values["force"], n=len(params), frame=values["frame"]))
+            loads.append(ConstantLoad(np.broadcast_to(np.asarray(values["force"], float), (len(params), 3)),
+                                      frame=values["frame"]))
         else:
             raise ScenarioError(f"[disturbance].type: {kind!r} has no batched version (batched: none, paper_b, constant)")
     if random_loads > 1:
         raise ScenarioError("[disturbance]: the batch supports at most one random (paper_b) load")
-    return None if not loads else loads[0] if len(loads) == 1 else BatchSum(loads)
+    return None if not loads else loads[0] if len(loads) == 1 else SumOfLoads(loads)
 
 
 def run_chunk(chunk: Chunk) -> dict:
