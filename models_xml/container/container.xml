@@ -2,7 +2,7 @@
   Son & Nomoto (1982) high-speed container ship, 175 m between perpendiculars.
   The vessel alone; scene.xml adds water, sky and light.  Source of the ship data:
   K. Son and K. Nomoto, Naval Architect of Ocean Engineering 20:73-83 (1982); numbers
-  used by the dynamics live in mjship/container_params.py (ContainerParams).
+  used by the dynamics live in mjship/vessels/container/params.py (ContainerParams).
 
   Frame: x forward, y to port, z up (MuJoCo's); the body origin is the centre of
   gravity, KG = KM - GM = 10.39 - 0.3 = 10.09 m above the keel, i.e. 1.59 m above the
@@ -13,7 +13,7 @@
   roll inertia Ix rho L^5 / 2 = 1.48e9 kg m^2, yaw inertia Iz rho L^5 / 2 = 3.83e10 kg m^2
   (Son & Nomoto prime Ix = 0.0000176, Iz = 0.000456); pitch inertia 3.7e10 kg m^2 is an
   estimate (pitch is not a degree of freedom).  Added mass, damping, rudder and
-  propeller loads are not here: mjship.container holds them and mjship.container_plant
+  propeller loads are not here: mjship.vessels.container.dynamics holds them and mjship.vessels.container.plant
   applies them exactly every physics step.
 
   Joints (in this order): slide x, slide y (world), hinge yaw (z), hinge roll (x) of the

@@ -5,8 +5,8 @@
   Rigid body: length over all 1.19 m, mass 17.6 kg (paper B section 4).  The yaw
   inertia 2.2 kg m^2 is an estimate m (L^2 + B^2) / 12 with beam B = 0.30 m (the
   paper gives only the total m33 = 4.2 kg m^2); roll/pitch inertias likewise.
-  Hydrodynamic totals (added mass, damping) are not here: mjship.params holds
-  them and mjship.vessel applies them exactly every physics step.
+  Hydrodynamic totals (added mass, damping) are not here: mjship.vessels.cybership.params holds
+  them and mjship.core.vessel applies them exactly every physics step.
 
   Joints (planar motion, in this order): slide x, slide y (world), hinge yaw (z).
   Actuators: surge thrust Tu [N] and yaw moment Tr [N m], both at the
