@@ -120,6 +120,38 @@ class Scenario:
             if name in self.data:
                 check(self.data[name])
 
+    # -- the validated sections (public: the Monte Carlo and other builders use these) --------
+    def vessel(self) -> tuple[VesselType, dict]:
+        """The vessel's :class:`~mjship.vessels.base.VesselType` and the ``[vessel]`` values (defaults filled in)."""
+        return self._vessel_type()
+
+    def section(self, name: str) -> dict:
+        """The values of the ``[controller]`` or ``[reference]`` table, defaults filled in (``{}`` if absent)."""
+        registry = {"controller": CONTROLLERS, "reference": REFERENCES}[name]
+        if name not in self.data:
+            return {}
+        return _typed(self.data[name], registry, name)[1]
+
+    def disturbances(self) -> list[dict]:
+        """The values of every ``[disturbance]`` table, in order, defaults filled in (each with its ``type``)."""
+        return [_typed(table, DISTURBANCES, "disturbance")[1] for table in self._disturbance_tables()]
+
+    def build_reference(self):
+        """A fresh reference of the ``[reference]`` table, or ``None``."""
+        if "reference" not in self.data:
+            return None
+        rtype, rvalues = _typed(self.data["reference"], REFERENCES, "reference")
+        try:
+            return rtype.build(rvalues)
+        except (TypeError, ValueError) as err:
+            raise ScenarioError(f"[reference]: {err}") from None
+
+    def initial_state(self, reference) -> tuple[np.ndarray, np.ndarray]:
+        """``(q0, nu0)`` of the ``[initial]`` table (``on_reference`` uses ``reference``)."""
+        vtype, _ = self._vessel_type()
+        initial = take(self.data.get("initial", {}), vtype.initial_fields, "[initial]")
+        return vtype.initial(dict(initial), reference)
+
     def _vessel_type(self):
         vessel = self.data["vessel"]
         if not isinstance(vessel, dict) or "model" not in vessel:
@@ -156,13 +188,7 @@ class Scenario:
         ctx = {"period": s["control_period"], "limits": limits, "plant_params": plant_params,
                "plant": plant, "nominal": None, "vessel_model": vessel["model"],
                "vessel_type": vtype}
-        reference = None
-        if "reference" in self.data:
-            rtype, rvalues = _typed(self.data["reference"], REFERENCES, "reference")
-            try:
-                reference = rtype.build(rvalues)
-            except (TypeError, ValueError) as err:
-                raise ScenarioError(f"[reference]: {err}") from None
+        reference = self.build_reference()
         ctx["reference"] = reference
         ctype, cvalues = _typed(self.data["controller"], CONTROLLERS, "controller")
         controller = ctype.build(cvalues, ctx)
@@ -173,8 +199,7 @@ class Scenario:
             if load is not None:
                 loads.append(load)
         load = loads[0] if len(loads) == 1 else (dist.SumOfLoads(loads) if loads else None)
-        initial = take(self.data.get("initial", {}), vtype.initial_fields, "[initial]")
-        q0, nu0 = vtype.initial(dict(initial), reference)
+        q0, nu0 = self.initial_state(reference)
         return Setup(plant, controller, reference, load, q0, nu0, limits, ctx["nominal"])
 
     def summary(self, log: Log, setup: Setup, *, label: str | None = None) -> dict:

@@ -96,7 +96,7 @@ class Experiment:
     def from_scenario(cls, scenario: scn.Scenario, *, samples: int | None = None,
                       seed: int | None = None) -> "Experiment":
         options = take(scenario.data.get("montecarlo", {}), MC_FIELDS, "[montecarlo]")
-        vessel_type, _ = scenario._vessel_type()
+        vessel_type, _ = scenario.vessel()
         if not vessel_type.batchable:
             batchable = [name for name in vessels.names() if vessels.get(name).batchable]
             raise ScenarioError(f"[vessel].model: {vessel_type.name!r} has no batched plant "
@@ -136,7 +136,7 @@ class Experiment:
         o = self.options
         rng = np.random.default_rng([self.seed, variant.p, index])
         roots = rng.uniform(o["roots_range"][0], o["roots_range"][1], variant.p + 1)
-        _, vessel = self.scenario._vessel_type()
+        _, vessel = self.scenario.vessel()
         scale = vessel["scale"]
         if o["plant_scale_range"] is not None:
             scale = float(rng.uniform(*o["plant_scale_range"]))
@@ -160,24 +160,20 @@ class Experiment:
         """Plant, controller, reference, load and initial state of a chunk's batch."""
         scenario, variant = self.scenario, chunk.variant
         s = scenario.settings
-        vessel_type, vessel = scenario._vessel_type()
+        vessel_type, vessel = scenario.vessel()
         draws = [self.draws(variant, i) for i in range(chunk.start, chunk.stop)]
         plant, params = vessel_type.fleet(vessel, [d["scale"] for d in draws], s["timestep"])
-        _, cvalues = scn._typed(scenario.data["controller"], scn.CONTROLLERS, "controller")
+        cvalues = scenario.section("controller")
         roots = np.stack([d["roots"] for d in draws], axis=1)  # (p+1, n)
         nominal = parameter_set(cvalues["nominal"], scale=cvalues["nominal_scale"])
         controller = LinearAlgebraController(
             params=nominal, period=s["control_period"], roots=roots, taylor_order=cvalues["taylor_order"],
             heading=cvalues["heading"], integral_on=cvalues["integral_on"], anti_windup=variant.anti_windup,
             limits=plant.limits)
-        reference = None
-        if "reference" in scenario.data:
-            rtype, rvalues = scn._typed(scenario.data["reference"], scn.REFERENCES, "reference")
-            reference = rtype.build(rvalues)
+        reference = scenario.build_reference()
         if reference is None:
             raise ScenarioError("[reference]: the Monte Carlo experiment needs a reference to score")
-        initial = take(scenario.data.get("initial", {}), vessel_type.initial_fields, "[initial]")
-        q0, nu0 = vessel_type.initial(dict(initial), reference)
+        q0, nu0 = scenario.initial_state(reference)
         load = batch_load(scenario, params, [d["disturbance_seed"] for d in draws], s["control_period"])
         return {"plant": plant, "controller": controller, "reference": reference, "q0": q0, "nu0": nu0,
                 "load": load, "draws": draws}
@@ -186,9 +182,8 @@ class Experiment:
 def batch_load(scenario: scn.Scenario, params, seeds, period: float):
     """The scenario's ``[disturbance]`` tables as one batched load (or ``None``)."""
     loads, random_loads = [], 0
-    for table in scenario._disturbance_tables():
-        _, values = scn._typed(table, scn.DISTURBANCES, "disturbance")
-        kind = table["type"]
+    for values in scenario.disturbances():
+        kind = values["type"]
         if kind == "none":
             continue
         if kind == "paper_b":
