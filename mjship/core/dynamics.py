@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import abc
 import math
+from typing import Any
 
 import numpy as np
 
@@ -49,6 +50,14 @@ class VesselDynamics(abc.ABC):
     actuators: tuple[str, ...]
     #: True when :meth:`nu_dot` takes a current ``nu_c``.
     supports_current: bool = False
+    #: What a vessel offers beyond the equations, declared (not probed): the rudder servo of
+    #: a rudder ship (a ``SteeringMachine``) or ``None``; the sign of the yaw-rate response to
+    #: a positive rudder (rudder ships) or ``None``; the length [m] that normalises manoeuvre
+    #: metrics, or ``None``; whether the body z axis points up (the MJCF convention).
+    steering: Any = None
+    yaw_sign: float | None = None
+    length: float | None = None
+    body_z_up: bool = True
 
     @property
     def state_names(self) -> tuple[str, ...]:

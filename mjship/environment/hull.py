@@ -46,7 +46,7 @@ class VesselFrame:
         except ValueError:
             raise ValueError(f"{type(dynamics).__name__}: q_names {q_names} lack one of x, y, psi") from None
         components = tuple(_COMPONENT_OF.get(n, -1) for n in dynamics.nu_names)
-        return cls(position, components, bool(getattr(dynamics, "body_z_up", True)))
+        return cls(position, components, bool(dynamics.body_z_up))
 
     @property
     def has_roll(self) -> bool:

@@ -98,7 +98,7 @@ def track_metrics(setup, log, *, settle: float = 0.0) -> dict | None:
         else:  # the last sample has no command: rates between the commanded periods only
             rate = (np.diff(log.applied[:-1, j]) / dt[:-1])[steps[:-1]]
         out[f"rms_rate_{name}"] = float(np.sqrt(np.mean(rate ** 2))) if len(rate) else 0.0
-        steering = getattr(dyn, "steering", None)
+        steering = dyn.steering
         if name == "rudder" and steering is not None and math.isfinite(steering.rate_max) and len(rate):
             out[f"rate_limited_{name}"] = float(np.mean(np.abs(rate) >= RATE_LIMIT_FRACTION * steering.rate_max))
         command = log.command[:-1, j][keep[:-1]]

@@ -73,8 +73,8 @@ CONTROLLERS = {"rudder_step": Registered({
 def manoeuvre_metrics(setup, log) -> dict | None:
     """The manoeuvre metrics of a run whose controller is a :class:`RudderStep` or :class:`ZigZag`."""
     controller = setup.controller
-    length = getattr(getattr(setup.plant.dynamics, "params", None), "L", None)
-    steering = getattr(setup.plant.dynamics, "steering", None)
+    length = setup.plant.dynamics.length
+    steering = setup.plant.dynamics.steering
     if steering is None:
         return None
     # The rudder the ship got: the command after the steering machine's angle limit.

@@ -182,8 +182,8 @@ DISTURBANCES = {"current": Registered({
 def _build_heading_hold(c: dict, ctx: dict):
     dyn = ctx["plant"].dynamics
     names = dyn.state_names
-    if "psi" not in names or "r" not in names or not hasattr(dyn, "yaw_sign"):
-        raise ScenarioError("[controller] heading_hold: needs a rudder ship ([vessel].model container or linear)")
+    if "psi" not in names or "r" not in names or dyn.yaw_sign is None:
+        raise ScenarioError("[controller] heading_hold: needs a rudder ship (a vessel with a rudder and a yaw_sign)")
     hold = []
     if "shaft" in dyn.actuators:
         hold = [c["n_rpm"] if c["n_rpm"] is not None else ctx["plant"].shaft_rpm]

@@ -112,7 +112,7 @@ def _tytus(c: dict, ctx: dict):
     common = {"k": c["k"], "period": ctx["period"], "state_names": dyn.state_names}
     try:
         if c["form"] == "chain":
-            sign = c["rudder_sign"] if c["rudder_sign"] is not None else getattr(dyn, "yaw_sign", DEFAULT_RUDDER_SIGN)
+            sign = c["rudder_sign"] if c["rudder_sign"] is not None else (DEFAULT_RUDDER_SIGN if dyn.yaw_sign is None else dyn.yaw_sign)
             return ship_chain(lam=c["lam"], rudder_sign=sign, roll_weight=c["roll_weight"],
                               extra_command=_extra_command(c, dyn), **common)
         A, b = _plant_frame_model(c["design"], plant)

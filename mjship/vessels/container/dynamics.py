@@ -164,6 +164,11 @@ class ContainerShip(RudderShip):
     machinery_names = ("delta", "n")
     supports_current = True
 
+    @property
+    def length(self) -> float:
+        """Length between perpendiculars [m] (normalises the manoeuvre metrics)."""
+        return self.params.L
+
     def __init__(self, params: ContainerParams | None = None, *, steering: SteeringMachine,
                  shaft: Shaft | None = None):
         self.params = params if params is not None else ContainerParams()
