@@ -15,10 +15,10 @@ import mujoco
 import numpy as np
 
 from controllers import LinearAlgebraController
-from mjship.core.dynamics import PlanarShip
 from mjship.core.references import EightShape
 from mjship.core.simulate import Plant, model_path
 from mjship.core.vessel import check_warnings
+from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import PAPER_B
 
 

@@ -23,8 +23,8 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from mjship import suite  # noqa: E402
-from mjship.core.dynamics import PlanarShip  # noqa: E402
 from mjship.core.simulate import Plant, model_path  # noqa: E402
+from mjship.vessels.cybership.dynamics import PlanarShip  # noqa: E402
 from mjship.vessels.cybership.params import PAPER_B  # noqa: E402
 
 

@@ -7,6 +7,7 @@ these accelerations; :func:`VesselDynamics.rhs` is the same model as a plain
 ODE for ``scipy.integrate.solve_ivp``, the independent reference.
 
 All functions accept a leading batch dimension: arrays of shape ``(..., n)``.
+The vessels' models live with them (``mjship/vessels/<name>/dynamics.py``).
 
 Ocean current
 -------------
@@ -21,12 +22,9 @@ a model that supports currents (``supports_current = True``) accepts it in
 from __future__ import annotations
 
 import abc
-import math
 from typing import Any
 
 import numpy as np
-
-from mjship.vessels.cybership.params import PlanarShipParams
 
 
 class VesselDynamics(abc.ABC):
@@ -136,115 +134,3 @@ class VesselDynamics(abc.ABC):
             return self.nu_dot(q, nu, tau, tau_env)
         self._check_current(current)
         return self.nu_dot(q, nu, tau, tau_env, nu_c=self.current_in_body(q, np.asarray(current, float)))
-
-
-class PlanarShip(VesselDynamics):
-    """Paper B eq. 1: ``q = [x, y, psi]``, ``nu = [u, v, r]``, inputs ``(Tu, Tr)``.
-
-    ``x_dot = u cos psi - v sin psi``, ``y_dot = u sin psi + v cos psi``,
-    ``psi_dot = r`` and
-
-    ``m11 u_dot = m22 v r - d11 u + Tu``,
-    ``m22 v_dot = -m11 u r - d22 v``,
-    ``m33 r_dot = (m11 - m22) u v - d33 r + Tr``,
-
-    with optional quadratic damping ``dii_q |w| w`` added to ``dii w``.
-
-    **Current.**  With a body-frame current ``nu_c = [u_c, v_c, 0]`` Fossen's
-    form (2021, eq. 10.138) is
-    ``M_RB nu_dot + C_RB(nu) nu + M_A nu_r_dot + C_A(nu_r) nu_r + D(nu_r) nu_r = tau``,
-    ``nu_r = nu - nu_c``.  For a current that is constant and irrotational in
-    the world frame, ``nu_c_dot = [r v_c, -r u_c, 0]`` and the rigid-body terms
-    satisfy ``M_RB nu_dot + C_RB(nu) nu = M_RB nu_r_dot + C_RB(nu_r) nu_r``
-    (the property Fossen states for such currents; verified term by term
-    in the test below), so the rigid/added split cancels and the model is
-    paper B's eq. 1 on ``nu_r`` plus ``nu_c_dot``::
-
-        u_dot = (m22 v_r r - d11 u_r + Tu + X) / m11 + r v_c
-        v_dot = (-m11 u_r r - d22 v_r + Y) / m22 - r u_c
-        r_dot = ((m11 - m22) u_r v_r - d33 r + Tr + N) / m33
-
-    (``tests/test_environment_current.py`` checks this against the explicit
-    Fossen form with ``M_RB`` from the MJCF body.)  A slowly varying current's
-    world-frame acceleration is neglected, as in Fossen's treatment.
-    """
-
-    joints = ("x", "y", "yaw")
-    q_names = ("x", "y", "psi")
-    nu_names = ("u", "v", "r")
-    actuators = ("surge", "yaw_moment")
-    supports_current = True
-
-    def __init__(self, params: PlanarShipParams):
-        self.params = params
-
-    def nu_from_qvel(self, q, qvel):
-        q, qvel = np.asarray(q), np.asarray(qvel)
-        c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-        xd, yd = qvel[..., 0], qvel[..., 1]
-        return np.stack([c * xd + s * yd, -s * xd + c * yd, qvel[..., 2]], axis=-1)
-
-    def qvel_from_nu(self, q, nu):
-        q, nu = np.asarray(q), np.asarray(nu)
-        c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-        u, v = nu[..., 0], nu[..., 1]
-        return np.stack([c * u - s * v, s * u + c * v, nu[..., 2]], axis=-1)
-
-    def qacc_from_nu_dot(self, q, nu, nu_dot):
-        q, nu, nu_dot = np.asarray(q), np.asarray(nu), np.asarray(nu_dot)
-        c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-        u, v, r = nu[..., 0], nu[..., 1], nu[..., 2]
-        xd, yd = c * u - s * v, s * u + c * v
-        return np.stack(_planar_qacc(c, s, xd, yd, r, nu_dot[..., 0], nu_dot[..., 1], nu_dot[..., 2]), axis=-1)
-
-    def tau_from_actuators(self, force, q, nu):
-        force = np.asarray(force, float)
-        zero = np.zeros_like(force[..., 0])
-        return np.stack([force[..., 0], zero, force[..., 1]], axis=-1)
-
-    def current_in_body(self, q, current):
-        q, current = np.asarray(q, float), np.asarray(current, float)
-        c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-        vx, vy = current[..., 0], current[..., 1]
-        return np.stack(np.broadcast_arrays(c * vx + s * vy, -s * vx + c * vy, 0.0 * vx), axis=-1)
-
-    def nu_dot(self, q, nu, tau, tau_env=None, nu_c=None):
-        nu, tau = np.asarray(nu, float), np.asarray(tau, float)
-        env = (0.0, 0.0, 0.0) if tau_env is None else np.moveaxis(np.asarray(tau_env, float), -1, 0)
-        if nu_c is None:
-            return np.stack(self._nu_dot(nu[..., 0], nu[..., 1], nu[..., 2], tau[..., 0], tau[..., 2],
-                                         *env), axis=-1)
-        nu_c = np.asarray(nu_c, float)
-        return np.stack(self._nu_dot(nu[..., 0], nu[..., 1], nu[..., 2], tau[..., 0], tau[..., 2],
-                                     *env, nu_c[..., 0], nu_c[..., 1]), axis=-1)
-
-    def _nu_dot(self, u, v, r, tu, tr, fu, fv, fr, uc=0.0, vc=0.0):
-        """Paper B eq. 1 on ``nu_r = nu - nu_c``, plus ``nu_c_dot`` (floats or arrays alike)."""
-        p = self.params
-        ur, vr = u - uc, v - vc
-        u_dot = (p.m22 * vr * r - (p.d11 + p.d11q * abs(ur)) * ur + tu + fu) / p.m11 + r * vc
-        v_dot = (-p.m11 * ur * r - (p.d22 + p.d22q * abs(vr)) * vr + fv) / p.m22 - r * uc
-        r_dot = ((p.m11 - p.m22) * ur * vr - (p.d33 + p.d33q * abs(r)) * r + tr + fr) / p.m33
-        return u_dot, v_dot, r_dot
-
-    def qacc_from_state(self, q, qvel, force, tau_env=None, current=None):
-        """Fused ``qacc`` for one hull, on Python floats (the single-vessel hot path).
-
-        ``current`` is the world-frame current ``[Vx, Vy]`` [m/s] or ``None``.
-        """
-        c, s = math.cos(q[2]), math.sin(q[2])
-        xd, yd, r = float(qvel[0]), float(qvel[1]), float(qvel[2])
-        u, v = c * xd + s * yd, -s * xd + c * yd
-        env = (0.0, 0.0, 0.0) if tau_env is None else tau_env
-        if current is None:
-            ud, vd, rd = self._nu_dot(u, v, r, float(force[0]), float(force[1]), *env)
-        else:
-            vx, vy = float(current[0]), float(current[1])
-            ud, vd, rd = self._nu_dot(u, v, r, float(force[0]), float(force[1]), *env,
-                                      c * vx + s * vy, -s * vx + c * vy)
-        return _planar_qacc(c, s, xd, yd, r, ud, vd, rd)
-
-
-def _planar_qacc(c, s, xd, yd, r, ud, vd, rd):
-    """``d/dt (R(psi) [u, v], r) = (R(psi) [u_dot, v_dot] + r [-y_dot, x_dot], r_dot)``."""
-    return c * ud - s * vd - r * yd, s * ud + c * vd + r * xd, rd

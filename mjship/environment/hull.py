@@ -66,7 +66,7 @@ class VesselFrame:
         return tuple(wrench[i] if i >= 0 else 0.0 for i in self.components)
 
 
-#: The planar surface vessel of :class:`mjship.core.dynamics.PlanarShip` (q = x, y, psi; nu = u, v, r).
+#: The planar surface vessel of :class:`mjship.vessels.cybership.dynamics.PlanarShip` (q = x, y, psi; nu = u, v, r).
 PLANAR = VesselFrame()
 
 

@@ -8,10 +8,10 @@ import pytest
 
 from controllers import LinearAlgebraController
 from mjship.core.batch_sim import simulate_batch
-from mjship.core.dynamics import PlanarShip
 from mjship.core.references import EightShape
 from mjship.core.simulate import Plant, model_path, simulate
 from mjship.environment.loads import ConstantLoad, PaperBDisturbance
+from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.fleet import BatchPlant, fleet_model, single_hull_ctrlrange
 from mjship.vessels.cybership.params import LEFEBER, PAPER_B
 

@@ -4,9 +4,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjship.core.dynamics import PlanarShip
 from mjship.core.simulate import Plant, model_path
 from mjship.core.vessel import SimulationError, check_warnings
+from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import LEFEBER, PAPER_B, PlanarShipParams
 
 SCENE = model_path("cybership/scene.xml")

@@ -7,10 +7,11 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from controllers import CommandSchedule
-from mjship.core.dynamics import PlanarShip, VesselDynamics
+from mjship.core.dynamics import VesselDynamics
 from mjship.core.simulate import Plant, model_path, simulate
 from mjship.environment import Current
 from mjship.environment.loads import Calm, ConstantLoad, SumOfLoads
+from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import LEFEBER, PAPER_B
 
 SCENE = model_path("cybership/scene.xml")

@@ -9,11 +9,11 @@ from scipy.optimize import brentq
 from scipy.special import gamma as G
 
 from controllers import CommandSchedule
-from mjship.core.dynamics import PlanarShip
 from mjship.core.simulate import Plant, model_path, simulate
 from mjship.environment import BlendermannCoefficients, ProjectedAreaCoefficients, Wind, spectra
 from mjship.environment.hull import RHO_AIR
 from mjship.vessels.container.hull import CONTAINER
+from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.hull import CYBERSHIP
 from mjship.vessels.cybership.params import PAPER_B
 

@@ -13,12 +13,12 @@ from scipy.integrate import solve_ivp
 
 from controllers import LinearAlgebraController
 from mjship import suite
-from mjship.core.dynamics import PlanarShip
 from mjship.core.references import StraightLine
 from mjship.core.simulate import Plant, model_path
 from mjship.core.vessel import SimulationError
 from mjship.environment.loads import ConstantLoad, EnvironmentLoad, PaperBDisturbance
 from mjship.suite.base import controller_policy
+from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import PAPER_B
 
 

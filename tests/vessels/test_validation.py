@@ -9,8 +9,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from controllers import CommandSchedule
-from mjship.core.dynamics import PlanarShip
 from mjship.core.simulate import Plant, model_path, simulate
+from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import LEFEBER, PAPER_B
 
 DURATION = 150.0  # s

@@ -39,8 +39,8 @@ import xml.etree.ElementTree as ET
 import mujoco
 import numpy as np
 
-from mjship.core.dynamics import PlanarShip, _planar_qacc
 from mjship.core.simulate import model_path
+from mjship.vessels.cybership.dynamics import PlanarShip, _planar_qacc
 from mjship.vessels.cybership.params import PlanarShipParams
 
 HULL_FILE = "cybership/cybership.xml"
@@ -201,7 +201,7 @@ class BatchPlant:
         """``qacc*`` of every hull, ``(n, 3)``, for actuator forces ``force`` ``(n, 2)``.
 
         The same operations, in the same order, as
-        :meth:`mjship.core.dynamics.PlanarShip.qacc_from_state` on one hull, so each
+        :meth:`mjship.vessels.cybership.dynamics.PlanarShip.qacc_from_state` on one hull, so each
         row equals the single-hull answer bit for bit.
         """
         q, qvel = self.qpos, self.qvel

@@ -6,7 +6,7 @@ Tasks
     point along it with a random position and heading offset.
     ``station_keep``: hold a pose against a steady load.
 
-The plant is :class:`mjship.core.dynamics.PlanarShip` with a parameter set of :mod:`mjship.vessels.cybership.params`
+The plant is :class:`mjship.vessels.cybership.dynamics.PlanarShip` with a parameter set of :mod:`mjship.vessels.cybership.params`
 (paper B's printed values by default), applied exactly at every physics step.  Actions are
 the surge thrust ``Tu`` and yaw moment ``Tr`` normalised to [-1, 1] over the MJCF's
 ``ctrlrange`` (paper B: ``|Tu| <= 1 N``, ``|Tr| <= 1 N m``); the agent acts every
@@ -30,10 +30,10 @@ import numpy as np
 from dm_control.utils import containers, rewards
 
 from mjship.core import references
-from mjship.core.dynamics import PlanarShip
 from mjship.core.simulate import model_path
 from mjship.environment.loads import ConstantLoad, EnvironmentLoad
 from mjship.suite import base
+from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import PlanarShipParams, parameter_set
 
 SUITE = containers.TaggedTasks()

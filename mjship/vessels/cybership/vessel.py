@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 
-from mjship.core.dynamics import PlanarShip
 from mjship.core.schema import Field, ScenarioError, positive
 from mjship.core.simulate import Plant, model_path
 from mjship.vessels.base import VesselType
+from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.hull import CYBERSHIP
 from mjship.vessels.cybership.params import PARAMETER_SETS, parameter_set
 
