@@ -19,7 +19,7 @@ from mjship.vessel import SimulationError
 #: Modules that add sub-commands (each has ``register(subparsers)``).
 COMMAND_MODULES = ["mjship.commands", "mjship.manoeuvre_command", "mjship.environment.commands",
                    "mjship.report_paper_a", "mjship.mc_command",
-                   "mjship.render.commands"]
+                   "mjship.render.commands", "mjship.show"]
 
 
 class UsageError(ValueError):
@@ -27,7 +27,10 @@ class UsageError(ValueError):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from mjship import __version__
     parser = argparse.ArgumentParser(prog="mjship", description="Marine-vessel simulation on MuJoCo.")
+    parser.add_argument("--version", action="version", version=f"mjship {__version__}",
+                        help="print mjship's version and exit")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in COMMAND_MODULES:
         importlib.import_module(name).register(sub)
@@ -44,21 +47,35 @@ def _quiet_mujoco_warnings() -> list[str]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    import signal
+
+    from mjship.outdir import OutputError, Terminated, install_sigterm_handler
     parser = build_parser()
     args = parser.parse_args(argv)
     mujoco_warnings = _quiet_mujoco_warnings()
+    previous = install_sigterm_handler()  # SIGTERM cleans up partial output like Ctrl-C
     try:
         return int(args.handler(args) or 0)
-    except (ScenarioError, UsageError) as err:
+    except (ScenarioError, UsageError, OutputError) as err:
         print(f"mjship: error: {err}", file=sys.stderr)
         return 2
     except SimulationError as err:
         detail = f" ({mujoco_warnings[0]})" if mujoco_warnings else ""
         print(f"mjship: simulation failed: {err}{detail}", file=sys.stderr)
         return 3
+    except Terminated:
+        print("mjship: terminated (SIGTERM); no partial output left", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print("mjship: interrupted", file=sys.stderr)
         return 130
+    except OSError as err:  # a file system problem met while writing (disk full, permissions)
+        where = f" {err.filename}" if err.filename else ""
+        print(f"mjship: error: cannot write{where}: {err.strerror or err}", file=sys.stderr)
+        return 2
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

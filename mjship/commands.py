@@ -10,6 +10,8 @@ from tqdm import tqdm
 
 from controllers.gains import PAPER_B_TABLE1
 from mjship import plots
+from mjship.checks import DEFAULT_MAX_STEPS, SECONDS_PER_STEP, step_budget
+from mjship.outdir import add_force_argument
 from mjship.output import atomic_directory, write_json, write_log_csv
 from mjship.scenario import Scenario, ScenarioError, load_scenario, shipped_scenarios
 
@@ -18,6 +20,9 @@ def add_overrides(parser) -> None:
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
                         help="override a scenario value, e.g. --set vessel.params=\"lefeber\" "
                              "(VALUE is a TOML value; repeatable)")
+    parser.add_argument("--max-steps", type=int, default=None, metavar="N",
+                        help=f"refuse a run of more than N physics steps (duration / timestep; default "
+                             f"{DEFAULT_MAX_STEPS:.0e}, about {DEFAULT_MAX_STEPS * SECONDS_PER_STEP / 60:.0f} min)")
 
 
 def scenario_from_args(args) -> Scenario:
@@ -32,7 +37,14 @@ def scenario_from_args(args) -> Scenario:
             parsed = tomllib.loads(f"v = {value}")["v"]
         except tomllib.TOMLDecodeError:
             parsed = value  # a bare word is a string
-        scenario = scenario.with_changes(section, **{name: parsed})
+        try:
+            scenario = scenario.with_changes(section, **{name: parsed})
+        except ScenarioError as err:
+            raise ScenarioError(f"--set {item}: {err}") from None
+    max_steps = getattr(args, "max_steps", None)
+    if max_steps is not None and max_steps < 1:
+        raise ScenarioError(f"--max-steps {max_steps}: must be at least 1")
+    step_budget(scenario.settings, max_steps=max_steps)
     return scenario
 
 
@@ -79,7 +91,7 @@ def cmd_run(args) -> int:
     if args.video:
         from mjship.render import commands as render
         render.check_gl()
-    with atomic_directory(args.out) as tmp:
+    with atomic_directory(args.out, force=args.force) as tmp:
         log, setup = scenario.run(progress=_progress(scenario.name))
         summary = write_run(tmp, scenario, log, setup, label=_controller_label(setup))
         if args.video:
@@ -111,8 +123,12 @@ def compare_variants(scenario: Scenario, roots: float | None = None) -> dict[str
 
 def cmd_compare(args) -> int:
     scenario = scenario_from_args(args)
+    if args.roots is not None and not 0 < args.roots < 1:
+        raise ScenarioError(f"--roots {args.roots:g}: must lie in (0, 1)")
     variants = compare_variants(scenario, args.roots)
-    with atomic_directory(args.out) as tmp:
+    for variant in variants.values():
+        variant.build()  # every controller's settings checked before the first run starts
+    with atomic_directory(args.out, force=args.force) as tmp:
         logs, summaries = {}, {}
         for label, variant in variants.items():
             log, setup = variant.run(progress=_progress(f"{scenario.name} {label}"))
@@ -138,7 +154,7 @@ def cmd_list(args) -> int:
 
 def cmd_demo(args) -> int:
     out = Path(args.out)
-    with atomic_directory(out) as tmp:
+    with atomic_directory(out, force=args.force) as tmp:
         eight = load_scenario("eight")
         log, setup = eight.run(progress=_progress("eight"))
         (tmp / "eight").mkdir()
@@ -160,16 +176,19 @@ def cmd_demo(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser("run", help="run a scenario: log.csv, summary.json, figures")
     p.add_argument("scenario", help="scenario file or shipped scenario name (see 'mjship list')")
-    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--out", required=True, help="output folder (new or empty; see --force)")
     p.add_argument("--video", action="store_true", help="also film the run: video.mp4 (see 'mjship render')")
+    add_force_argument(p)
     add_overrides(p)
     p.set_defaults(handler=cmd_run)
 
     p = sub.add_parser("compare", help="run C1, C2 and C3 on a scenario and plot them together")
-    p.add_argument("scenario")
-    p.add_argument("--out", required=True)
+    p.add_argument("scenario", help="scenario file or shipped scenario name with a linear_algebra controller")
+    p.add_argument("--out", required=True,
+                   help="output folder (new or empty; see --force): C1/, C2/, C3/, compare.png, summary.json")
     p.add_argument("--roots", type=float, default=None,
-                   help="one error-polynomial root for all controllers (default: the scenario's, or Table 1)")
+                   help="one error-polynomial root in (0, 1) for all controllers (default: the scenario's, or Table 1)")
+    add_force_argument(p)
     add_overrides(p)
     p.set_defaults(handler=cmd_compare)
 
@@ -177,5 +196,6 @@ def register(sub) -> None:
     p.set_defaults(handler=cmd_list)
 
     p = sub.add_parser("demo", help="run the showcase and say where its outputs are")
-    p.add_argument("--out", default="mjship-demo", help="output folder (default: ./mjship-demo)")
+    p.add_argument("--out", default="mjship-demo", help="output folder (new or empty; default: ./mjship-demo)")
+    add_force_argument(p)
     p.set_defaults(handler=cmd_demo)

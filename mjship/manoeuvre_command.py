@@ -11,6 +11,7 @@ import math
 
 from mjship import commands
 from mjship.container_scenarios import manoeuvre_metrics
+from mjship.outdir import add_force_argument
 from mjship.output import atomic_directory, write_json, write_log_csv
 from mjship.schema import ScenarioError
 
@@ -61,14 +62,23 @@ def _headline(m: dict) -> str:
     return f"overshoot angles {shots} deg, initial turning time {m['initial_turning_time_s']:.1f} s"
 
 
+def _too_short(scenario, log, err) -> str:
+    """The manoeuvre did not complete: say the run's length and the approach speed that set it."""
+    u0 = float(log.column("u")[0]) if "u" in log.state_names else math.nan
+    vessel = scenario.data.get("vessel", {})
+    rpm = f" at [vessel].n_rpm = {vessel['n_rpm']:g} rpm" if "n_rpm" in vessel else ""
+    return (f"{err} within [scenario].duration = {scenario.settings['duration']:g} s; the approach speed is "
+            f"{u0:.3g} m/s{rpm}: lengthen the run or raise the speed")
+
+
 def cmd_manoeuvre(args) -> int:
     scenario = commands.scenario_from_args(args)
-    with atomic_directory(args.out) as tmp:
+    with atomic_directory(args.out, force=args.force) as tmp:
         log, setup = scenario.run(progress=commands._progress(scenario.name))
         try:
             metrics = manoeuvre_metrics(setup, log)
         except ValueError as err:
-            raise ScenarioError(f"[scenario].duration: {err}") from None
+            raise ScenarioError(_too_short(scenario, log, err)) from None
         if metrics is None:
             raise ScenarioError("[controller].type: mjship manoeuvre needs a manoeuvre controller "
                                 "(rudder_step or zigzag)")
@@ -83,6 +93,7 @@ def cmd_manoeuvre(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser("manoeuvre", help="run a manoeuvre scenario (turning circle, zig-zag) and report its metrics")
     p.add_argument("scenario", help="scenario file or shipped scenario name")
-    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--out", required=True, help="output folder (new or empty; see --force)")
+    add_force_argument(p)
     commands.add_overrides(p)
     p.set_defaults(handler=cmd_manoeuvre)

@@ -48,18 +48,49 @@ class Interrupted(KeyboardInterrupt):
 
 def prepare_folder(out: Path, experiment: Experiment, *, resume: bool) -> None:
     """Create ``out`` with ``run.json``, or check it matches when resuming."""
-    config = json.loads(json.dumps(experiment.config(), default=float))
+    from mjship.jsonout import dumps
+    from mjship.outdir import check_out_folder
+    config = json.loads(dumps(experiment.config()))
     run_file = out / "run.json"
     if resume:
         if not run_file.exists():
             raise ScenarioError(f"--resume: {out} holds no run (no run.json)")
-        if json.loads(run_file.read_text()) != config:
-            raise ScenarioError(f"--resume: {out}/run.json is a different experiment (scenario, samples or seed)")
+        try:
+            saved = json.loads(run_file.read_text())
+        except (OSError, ValueError) as err:
+            raise ScenarioError(f"--resume: {out}/run.json cannot be read ({err})") from None
+        if saved != config:
+            raise ScenarioError(f"--resume: {out}/run.json is a different experiment: "
+                                f"{first_difference(saved, config)}")
         return
-    if out.exists() and any(out.iterdir()):
+    if out.is_dir() and any(out.iterdir()) and str(out).strip() not in (".", ".."):
         raise ScenarioError(f"--out: {out} exists and is not empty (use --resume to continue it)")
+    check_out_folder(out)
     out.mkdir(parents=True, exist_ok=True)
     write_json(config, run_file)
+
+
+def _setting_name(path: tuple) -> str:
+    """A run.json key path as the user sets it: ``--samples``, ``--chunk ([montecarlo].chunk)``, ``[vessel].scale``."""
+    flags = {("samples",): "--samples", ("seed",): "--seed",
+             ("scenario", "montecarlo", "chunk"): "--chunk ([montecarlo].chunk)",
+             ("scenario", "montecarlo", "samples"): "[montecarlo].samples"}
+    if path in flags:
+        return flags[path]
+    if len(path) >= 3 and path[0] == "scenario":
+        return f"[{path[1]}]." + ".".join(map(str, path[2:]))
+    if len(path) == 2 and path[0] == "scenario":
+        return f"[{path[1]}]"
+    return ".".join(map(str, path)) or "the experiment"
+
+
+def first_difference(saved, now, path: tuple = ()) -> str:
+    """The first setting that differs between two run.json contents, named as the user sets it."""
+    if isinstance(saved, dict) and isinstance(now, dict):
+        for key in sorted(set(saved) | set(now)):
+            if saved.get(key) != now.get(key):
+                return first_difference(saved.get(key), now.get(key), path + (key,))
+    return f"{_setting_name(path)} was {json.dumps(saved)}, now {json.dumps(now)}"
 
 
 def run_experiment(experiment: Experiment, out: str | Path, *, executor: Executor | None = None,

@@ -7,11 +7,6 @@ half-written output behind.
 
 from __future__ import annotations
 
-import contextlib
-import json
-import os
-import shutil
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -41,28 +36,17 @@ def read_log_csv(path: Path) -> dict[str, np.ndarray]:
     return {name: data[name] for name in data.dtype.names}
 
 
-@contextlib.contextmanager
-def atomic_directory(out: str | Path):
-    """Yield a temporary folder that becomes ``out`` only if the block succeeds."""
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
-    tmp.chmod(0o755)
-    try:
-        yield tmp
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    if out.exists():
-        backup = out.with_name(f".{out.name}.old-{os.getpid()}")
-        out.rename(backup)
-        tmp.rename(out)
-        shutil.rmtree(backup, ignore_errors=True)
-    else:
-        tmp.rename(out)
+def atomic_directory(out: str | Path, *, force: bool = False):
+    """Yield a temporary folder that becomes ``out`` only if the block succeeds.
+
+    The policy (refusing non-empty folders, ``--force``, the manifest) lives in
+    :func:`mjship.outdir.output_folder`.
+    """
+    from mjship.outdir import output_folder
+    return output_folder(out, force=force)
 
 
 def write_json(data: dict, path: Path) -> None:
-    with open(path, "w") as fh:
-        json.dump(data, fh, indent=2, sort_keys=True, default=float)
-        fh.write("\n")
+    """Strict JSON (NaN/inf -> null): :func:`mjship.jsonout.write_json`."""
+    from mjship.jsonout import write_json as _write_json
+    _write_json(data, path)

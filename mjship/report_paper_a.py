@@ -56,13 +56,15 @@ def register(sub) -> None:
     parser = sub.add_parser("report", help="generate a reproduction report")
     reports = parser.add_subparsers(dest="report", required=True, metavar="REPORT")
     a = reports.add_parser("paper-a", help="paper A (Tytus high-gain control, LOS) reproduced claim by claim")
-    a.add_argument("--out", required=True, help="output folder (replaced atomically)")
+    a.add_argument("--out", required=True, help="output folder (new or empty; see --force)")
+    from mjship.outdir import add_force_argument
+    add_force_argument(a)
     a.add_argument("--quick", action="store_true", help="shorter runs (for tests); the verdicts need the full runs")
     a.set_defaults(handler=cmd_report_paper_a)
 
 
 def cmd_report_paper_a(args) -> int:
-    with atomic_directory(args.out) as tmp:
+    with atomic_directory(args.out, force=args.force) as tmp:
         summary = build_report(tmp, quick=args.quick)
     print(f"paper A report: {len(summary['claims'])} claims -> {args.out}/report.md")
     return 0

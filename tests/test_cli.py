@@ -26,7 +26,8 @@ def _short(tmp_path, name="eight", duration=20.0, extra=""):
 def test_run_writes_log_summary_and_figures(tmp_path):
     out = tmp_path / "out"
     assert main(["run", str(_short(tmp_path)), "--out", str(out)]) == 0
-    assert {p.name for p in out.iterdir()} == {"log.csv", "summary.json", "tracking.png", "states.png"}
+    assert {p.name for p in out.iterdir()} == {"log.csv", "summary.json", "tracking.png", "states.png",
+                                             ".mjship-manifest.json"}
     header = (out / "log.csv").read_text().splitlines()[0].split(",")
     assert header[:10] == ["t", "x", "y", "psi", "u", "v", "r", "x_ref", "y_ref", "surge_cmd"]
     log = read_log_csv(out / "log.csv")

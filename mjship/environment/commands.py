@@ -183,8 +183,10 @@ def cmd_sea_compare(args) -> int:
     scenario = commands.scenario_from_args(args)
     if not scenario.data.get("disturbance"):
         raise ScenarioError("sea-compare needs a scenario with [[disturbance]] tables (its sea state)")
+    from mjship.checks import settle_time
+    settle_time(args.settle, scenario.settings["duration"])
     runs, summaries = {}, {}
-    with atomic_directory(args.out) as tmp:
+    with atomic_directory(args.out, force=args.force) as tmp:
         history, route = None, None
         for label, variant in variants(scenario).items():
             runs[label], summaries[label] = {}, {}
@@ -215,7 +217,9 @@ def cmd_sea_compare(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser("sea-compare", help="run a scenario in its sea state and in calm water; plot both")
     p.add_argument("scenario", help="scenario file or shipped scenario name with [[disturbance]] tables")
-    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--out", required=True, help="output folder (new or empty; see --force)")
+    from mjship.outdir import add_force_argument
+    add_force_argument(p)
     p.add_argument("--settle", type=float, default=0.0,
                    help="track metrics from this time on [s] (default 0: the whole run)")
     commands.add_overrides(p)

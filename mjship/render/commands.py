@@ -53,7 +53,9 @@ def cmd_render(args) -> int:
     kind = "frame" if args.frame is not None else ("sheet" if args.sheet else "video")
     if args.frame is not None and args.sheet:
         raise _usage("give --frame T or --sheet, not both")
+    from mjship.outdir import check_out_file, output_file
     out = Path(args.out)
+    check_out_file(args.out, force=args.force)
     if out.suffix.lower() != SUFFIX[kind]:
         raise _usage(f"--out {args.out!r}: a {kind} is written as {SUFFIX[kind]}")
     options = options_from_args(args)
@@ -62,8 +64,9 @@ def cmd_render(args) -> int:
     if args.frame is not None and not 0 <= args.frame <= duration:
         raise _usage(f"--frame {args.frame:g}: outside the run (0 to {duration:g} s)")
     check_gl()
-    log, setup = scenario.run(progress=_progress(scenario.name))
-    info = film(setup, log, out, kind=kind, options=options, title=scenario.name, t=args.frame)
+    with output_file(args.out, force=args.force) as tmp:
+        log, setup = scenario.run(progress=_progress(scenario.name))
+        info = film(setup, log, tmp, kind=kind, options=options, title=scenario.name, t=args.frame)
     if kind == "video":
         print(f"{scenario.name}: {info.frames} frames, {info.duration:.1f} s at {info.fps:g} frames/s "
               f"({info.speedup:g}x) -> {out}")
@@ -91,6 +94,8 @@ def register(sub) -> None:
     p.add_argument("--out", required=True, help="output file: .mp4 (video) or .png (--frame, --sheet)")
     p.add_argument("--frame", type=float, default=None, metavar="T", help="write the frame at T seconds as PNG")
     p.add_argument("--sheet", action="store_true", help="write a contact sheet of the route as PNG")
+    from mjship.outdir import add_force_argument
+    add_force_argument(p, what="file")
     add_video_options(p)
     add_overrides(p)
     p.set_defaults(handler=cmd_render)
