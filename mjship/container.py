@@ -340,7 +340,13 @@ class ContainerShip(RudderShip):
         if not n_rpm > 0:
             raise ValueError(f"steady speed needs a positive shaft speed, got {n_rpm!r} rpm")
         surge = lambda u: self._loads(math, 0.0, u, 0.0, 0.0, 0.0, 0.0, n_rpm)[1]  # noqa: E731
-        return float(brentq(surge, 0.05, 40.0, xtol=1e-12))
+        try:
+            return float(brentq(surge, 0.05, 40.0, xtol=1e-12))
+        except ValueError:  # below ~0.5 rpm the root lies under 0.05 m/s (u is about 0.105 n)
+            try:
+                return float(brentq(surge, 1e-4 * n_rpm, 0.05, xtol=1e-15))
+            except ValueError:
+                raise ValueError(f"no steady ahead speed found at a shaft speed of {n_rpm:g} rpm") from None
 
     def machinery_rates(self, machinery, command):
         rates = super().machinery_rates(machinery, command)

@@ -44,12 +44,17 @@ from mjship.schema import Field, ScenarioError, positive
 
 #: Spec "Actuators": a typical operating point is u = 7 m/s at n = 70 rpm.
 APPROACH_RPM = 70.0
+#: The shaft's speed limit [rpm] (:class:`mjship.container_params.Shaft`, spec "Actuators").
+SHAFT_MAX_RPM = 160.0
 
 _STEERING_FIELDS = {
     "steering": Field("str", "mss", choices=tuple(STEERING_MACHINES), doc="steering machine preset"),
-    "rudder_max_deg": Field("float", None, doc="rudder angle limit [deg] (overrides the preset)"),
-    "rudder_rate_deg_s": Field("float", None, doc="rudder rate limit [deg/s] (overrides the preset)"),
-    "rudder_time_constant": Field("float", None, doc="servo time constant [s], 0 = ideal"),
+    "rudder_max_deg": Field("float", None, lambda v: 0 < v <= 90, "must be in (0, 90] deg",
+                            doc="rudder angle limit [deg] (overrides the preset)"),
+    "rudder_rate_deg_s": Field("float", None, lambda v: v > 0, "must be positive [deg/s]",
+                               doc="rudder rate limit [deg/s] (overrides the preset)"),
+    "rudder_time_constant": Field("float", None, lambda v: v >= 0, "must not be negative [s]",
+                                  doc="servo time constant [s], 0 = ideal"),
 }
 
 
@@ -101,7 +106,8 @@ _COMMON_INITIAL = {
 
 scenario.VESSELS["container"] = scenario.VesselType(
     fields={"model": Field("str"), **_STEERING_FIELDS,
-            "n_rpm": Field("float", APPROACH_RPM, lambda v: v > 0, "must be positive", doc="approach shaft speed [rpm]"),
+            "n_rpm": Field("float", APPROACH_RPM, lambda v: 0 < v <= SHAFT_MAX_RPM,
+                           f"must be in (0, {SHAFT_MAX_RPM:g}] rpm (the shaft limit)", doc="approach shaft speed [rpm]"),
             "scale": positive("multiply every hull derivative (model mismatch)", 1.0)},
     initial_fields={**_COMMON_INITIAL,
                     "u": Field("float", None, lambda v: v > 0, "must be positive", doc="surge [m/s]; default steady"),

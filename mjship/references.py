@@ -59,6 +59,14 @@ class Reference(abc.ABC):
         return np.linalg.norm(self.velocity(t), axis=-1)
 
 
+def _check(reference, *rules) -> None:
+    """Raise ``ValueError("name: why, got value unit")`` for the first rule ``(name, unit, ok, why)`` broken."""
+    for name, unit, ok, why in rules:
+        value = getattr(reference, name)
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and ok(value)):
+            raise ValueError(f"{name}: {why}, got {value!r}{' ' + unit if unit else ''}")
+
+
 def _sin_derivative(amplitude, omega, phase, t, order):
     """``d^order/dt^order  amplitude sin(omega t + phase)``."""
     return amplitude * omega ** order * np.sin(omega * t + phase + order * math.pi / 2)
@@ -74,6 +82,9 @@ class StraightLine(Reference):
     start: tuple[float, float] = (0.0, 0.0)
     heading: float = 0.0
     speed: float = 0.1
+
+    def __post_init__(self):
+        _check(self, ("speed", "m/s", lambda v: v >= 0, "must not be negative"))
 
     def _derivatives(self, t, order):
         c, s = math.cos(self.heading), math.sin(self.heading)
@@ -97,6 +108,10 @@ class Sinusoid(Reference):
     speed: float = 0.1
     amplitude: float = 1.0
     wavelength: float = 20.0
+
+    def __post_init__(self):
+        _check(self, ("speed", "m/s", lambda v: v > 0, "must be positive"),
+               ("wavelength", "m", lambda v: v > 0, "must be positive"))
 
     def _derivatives(self, t, order):
         omega = 2 * math.pi * self.speed / self.wavelength
@@ -123,6 +138,11 @@ class Circle(Reference):
     speed: float = 0.1
     start_heading: float = 0.0
     direction: int = 1
+
+    def __post_init__(self):
+        _check(self, ("radius", "m", lambda v: v > 0, "must be positive"),
+               ("speed", "m/s", lambda v: v > 0, "must be positive"),
+               ("direction", "", lambda v: v in (1, -1), "must be 1 (counter-clockwise) or -1 (clockwise)"))
 
     def _derivatives(self, t, order):
         omega = self.direction * self.speed / self.radius
@@ -151,6 +171,9 @@ class EightShape(Reference):
     a: float = 4.0
     b: float = 2.0
     period: float = 400.0
+
+    def __post_init__(self):
+        _check(self, ("period", "s", lambda v: v > 0, "must be positive"))
 
     def _derivatives(self, t, order):
         w = 2 * math.pi / self.period

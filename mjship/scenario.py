@@ -298,7 +298,7 @@ class Scenario:
         self._vessel_type()
         _typed(self.data["controller"], CONTROLLERS, "controller")
         if "reference" in self.data:
-            _typed(self.data["reference"], REFERENCES, "reference")
+            self._reference()  # cheap: catches a zero radius or period before any work
         for table in self._disturbance_tables():
             _typed(table, DISTURBANCES, "disturbance")
         take(self.data.get("initial", {}), self._vessel_type()[0].initial_fields, "[initial]")
@@ -314,6 +314,17 @@ class Scenario:
             raise ScenarioError(f"[vessel].model: unknown vessel {vessel['model']!r} (known: {', '.join(VESSELS)})")
         vtype = VESSELS[vessel["model"]]
         return vtype, take(vessel, vtype.fields, "[vessel]")
+
+    def _reference(self):
+        """The built reference; its errors name ``[reference].KEY`` where they name a key."""
+        rtype, rvalues = _typed(self.data["reference"], REFERENCES, "reference")
+        try:
+            return rtype.build(rvalues)
+        except ScenarioError:
+            raise
+        except (TypeError, ValueError) as err:
+            key = str(err).partition(":")[0]
+            raise ScenarioError(f"[reference].{err}" if key in rtype.fields else f"[reference]: {err}") from None
 
     def _disturbance_tables(self) -> list:
         table = self.data.get("disturbance", [])
@@ -336,18 +347,14 @@ class Scenario:
         vtype, vessel = self._vessel_type()
         try:
             plant, plant_params = vtype.build(vessel, s["timestep"])
+        except ScenarioError:
+            raise  # already names its key
         except ValueError as err:
             raise ScenarioError(f"[vessel]: {err}") from None
         limits = np.maximum(np.abs(plant.vessel.index.ctrl_lo), np.abs(plant.vessel.index.ctrl_hi))
         ctx = {"period": s["control_period"], "limits": limits, "plant_params": plant_params,
                "plant": plant, "nominal": None, "vessel_model": vessel["model"]}
-        reference = None
-        if "reference" in self.data:
-            rtype, rvalues = _typed(self.data["reference"], REFERENCES, "reference")
-            try:
-                reference = rtype.build(rvalues)
-            except (TypeError, ValueError) as err:
-                raise ScenarioError(f"[reference]: {err}") from None
+        reference = self._reference() if "reference" in self.data else None
         ctx["reference"] = reference
         ctype, cvalues = _typed(self.data["controller"], CONTROLLERS, "controller")
         controller = ctype.build(cvalues, ctx)
@@ -380,6 +387,9 @@ def load_scenario(path: str | Path) -> Scenario:
             data = tomllib.load(fh)
     except tomllib.TOMLDecodeError as err:
         raise ScenarioError(f"{path}: not valid TOML: {err}") from None
+    except UnicodeDecodeError as err:
+        raise ScenarioError(f"{path}: not a UTF-8 text file (byte {err.object[err.start]:#04x} at "
+                            f"position {err.start}); save it as UTF-8") from None
     except OSError as err:
         raise ScenarioError(f"{path}: cannot read: {err.strerror}") from None
     try:

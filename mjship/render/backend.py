@@ -78,6 +78,10 @@ def select_backend() -> str | None:
     elif value not in _VALID.get(system, ("glfw",)) + _ON:
         PROBLEM = (f"MUJOCO_GL={requested!r} is not a backend MuJoCo knows "
                    f"(on {system}: {', '.join(_VALID.get(system, ('glfw',)))})")
+    elif (value in ("glfw", "glx") and system == "Linux"
+          and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))):
+        PROBLEM = (f"MUJOCO_GL={requested!r} needs a display and none is set (DISPLAY is empty); "
+                   f"use MUJOCO_GL=egl for offscreen rendering")
     elif not _loadable(value):
         PROBLEM = (f"MUJOCO_GL={requested!r} but its library ({_LIBRARIES[value][-1]}) cannot be loaded; "
                    f"install it or use MUJOCO_GL=egl")
