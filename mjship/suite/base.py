@@ -34,7 +34,16 @@ from dm_env import specs
 from mjship.disturbances import EnvironmentLoad
 from mjship.hydro import VesselDynamics
 from mjship.simulate import control_steps, substeps
-from mjship.vessel import Vessel, check_warnings
+from mjship.vessel import SimulationError, Vessel, check_warnings
+
+
+class VesselPhysicsError(control.PhysicsError, SimulationError):
+    """The physics blew up or was handed a non-finite action.
+
+    A :class:`dm_control.rl.control.PhysicsError` (dm_control's code ends the
+    episode on it; ``env.reset()`` starts a fresh one) and an
+    :class:`mjship.vessel.SimulationError` (mjship's own code catches that).
+    """
 
 #: Name of the mocap body that shows the task's goal (reference point and heading).
 TARGET = "target"
@@ -115,17 +124,23 @@ class VesselPhysics(dm_mujoco.Physics):
     def step(self, nstep: int = 1) -> None:
         """Advance ``nstep`` physics steps, recomputing every load before each ``mj_step``.
 
-        Raises :class:`mjship.vessel.SimulationError` on a non-finite model acceleration or a
-        MuJoCo instability warning (``mjWARN_BADQACC`` and the like).
+        Raises :class:`VesselPhysicsError` (a dm_control ``PhysicsError`` and an mjship
+        ``SimulationError``) on a non-finite model acceleration or a MuJoCo instability
+        warning (``mjWARN_BADQACC`` and the like).
         """
         m, d, vessel, load = self.model.ptr, self.data.ptr, self.vessel, self._load
         with self.check_invalid_state():
-            for _ in range(nstep):
-                # The load (and an ocean current, ``load.has_current``, which the hull model
-                # applies through the relative velocity) at this sub-step's time and state.
-                vessel.apply_environment(load)
-                mujoco.mj_step(m, d)
-            check_warnings(d, time=d.time)
+            try:
+                for _ in range(nstep):
+                    # The load (and an ocean current, ``load.has_current``, which the hull model
+                    # applies through the relative velocity) at this sub-step's time and state.
+                    vessel.apply_environment(load)
+                    mujoco.mj_step(m, d)
+                check_warnings(d, time=d.time)
+            except VesselPhysicsError:
+                raise
+            except SimulationError as err:
+                raise VesselPhysicsError(str(err)) from None
             if self.legacy_step:  # dm_control's convention: position/velocity fields up to date
                 mujoco.mj_step1(m, d)
 
@@ -325,12 +340,33 @@ class VesselTask(base.Task):
         return self._actuation(physics)[1:]
 
     def action_spec(self, physics):
-        return specs.BoundedArray(shape=(len(self.actuators),), dtype=np.float64, minimum=-1.0,
-                                  maximum=1.0, name="\t".join(self.actuators))
+        n = len(self.actuators)
+        return specs.BoundedArray(shape=(n,), dtype=np.float64, minimum=np.full(n, -1.0),
+                                  maximum=np.full(n, 1.0), name="\t".join(self.actuators))
 
     def before_step(self, action, physics):
+        """Check ``action`` against the spec, then set the actuators' ``ctrl``.
+
+        A wrong shape (also a scalar, or ``(1,)`` for two actuators: never broadcast) is a
+        ``ValueError`` naming the spec; a non-finite action a :class:`VesselPhysicsError`
+        (dm_control's ``PhysicsError``), raised before anything is stored in ``ctrl``.
+        """
         ids, lo, hi = self._actuation(physics)
-        physics.data.ctrl[ids] = action_to_ctrl(action, lo, hi)
+        try:
+            a = np.asarray(action, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"action {action!r} is not numeric: expected {self._spec_words()}") from None
+        if a.shape != (len(self.actuators),):
+            raise ValueError(f"action of shape {a.shape}: expected {self._spec_words()}")
+        if not np.all(np.isfinite(a)):
+            raise VesselPhysicsError(f"non-finite action {a.tolist()} (actuators {', '.join(self.actuators)}); "
+                                     "the episode ends, call reset()")
+        physics.data.ctrl[ids] = action_to_ctrl(a, lo, hi)
+
+    def _spec_words(self) -> str:
+        n = len(self.actuators)
+        return (f"BoundedArray(shape=({n},), dtype=float64, minimum=-1, maximum=1), "
+                f"one value per actuator ({', '.join(self.actuators)})")
 
     def normalised_control(self, physics) -> np.ndarray:
         """The actuators' current commands as normalised actions in [-1, 1]."""
