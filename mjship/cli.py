@@ -46,6 +46,17 @@ def _quiet_mujoco_warnings() -> list[str]:
     return seen
 
 
+def _say(message: str) -> None:
+    """Print ``message`` on stderr on a line of its own (open progress lines are closed first)."""
+    try:
+        from tqdm import tqdm
+        for bar in list(getattr(tqdm, "_instances", ())):
+            bar.close()
+    except Exception:  # noqa: BLE001 - a progress bar must never hide the message
+        pass
+    print(message, file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     import signal
 
@@ -57,21 +68,21 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.handler(args) or 0)
     except (ScenarioError, UsageError, OutputError) as err:
-        print(f"mjship: error: {err}", file=sys.stderr)
+        _say(f"mjship: error: {err}")
         return 2
     except SimulationError as err:
         detail = f" ({mujoco_warnings[0]})" if mujoco_warnings else ""
-        print(f"mjship: simulation failed: {err}{detail}", file=sys.stderr)
+        _say(f"mjship: simulation failed: {err}{detail}")
         return 3
     except Terminated:
-        print("mjship: terminated (SIGTERM); no partial output left", file=sys.stderr)
+        _say("mjship: terminated (SIGTERM); no partial output left")
         return 143
     except KeyboardInterrupt:
-        print("mjship: interrupted", file=sys.stderr)
+        _say("mjship: interrupted")
         return 130
     except OSError as err:  # a file system problem met while writing (disk full, permissions)
         where = f" {err.filename}" if err.filename else ""
-        print(f"mjship: error: cannot write{where}: {err.strerror or err}", file=sys.stderr)
+        _say(f"mjship: error: cannot write{where}: {err.strerror or err}")
         return 2
     finally:
         if previous is not None:

@@ -12,7 +12,7 @@ from controllers.gains import PAPER_B_TABLE1
 from mjship import plots
 from mjship.checks import DEFAULT_MAX_STEPS, SECONDS_PER_STEP, step_budget
 from mjship.outdir import add_force_argument
-from mjship.output import atomic_directory, write_json, write_log_csv
+from mjship.output import atomic_directory, log_columns, write_json, write_log_csv
 from mjship.scenario import Scenario, ScenarioError, load_scenario, shipped_scenarios
 
 
@@ -49,14 +49,16 @@ def scenario_from_args(args) -> Scenario:
 
 
 def _progress(description: str):
-    bar = tqdm(total=None, desc=description, unit="step", leave=False, disable=None, file=sys.stderr)
+    """A progress line on stderr for runs that last: in a terminal from the start, in a log
+    file (not a terminal) only once the run has taken 5 s, then every ~10 s and at the end."""
+    tty = sys.stderr.isatty()
+    bar = tqdm(total=None, desc=description, unit="step", leave=not tty, disable=False, file=sys.stderr,
+               mininterval=0.1 if tty else 10.0, delay=0.0 if tty else 5.0)
 
     def update(done, total):
         if bar.total is None:
             bar.total = total
-        bar.n = done
-        if done == total or done % 50 == 0:
-            bar.refresh()
+        bar.update(done - bar.n)
         if done == total:
             bar.close()
     return update
@@ -68,17 +70,25 @@ SUMMARY_HOOKS: list = []
 
 
 def write_run(folder: Path, scenario: Scenario, log, setup, *, label: str) -> dict:
-    """log.csv, summary.json and figures of one run into ``folder``."""
-    summary = {"scenario": scenario.name, "controller": label, **log.summary(setup.limits),
-               "settings": scenario.settings}
+    """log.csv, columns.json, summary.json and figures of one run into ``folder``.
+
+    The figures follow the run's kind (:mod:`mjship.explain`): ``tracking.png`` for a
+    path, ``heading.png`` for a heading, ``route.png`` for a route, ``manoeuvre.png``
+    for a manoeuvre; always ``states.png``.  ``summary["figures"]`` names them.
+    """
+    from mjship import explain, runfolder, show
+    summary = {"scenario": scenario.name, "controller": label, "kind": explain.run_kind(setup),
+               **log.summary(setup.limits), "settings": scenario.settings}
     for hook in SUMMARY_HOOKS:
         section = hook(setup, log)
         if section is not None:
             summary[section[0]] = section[1]
+    summary["resolved_scenario"] = show.resolved(scenario)
+    summary["provenance"] = runfolder.provenance()
     write_log_csv(log, folder / "log.csv")
+    runfolder.write_columns(log_columns(log)[0], folder / "columns.json")
+    summary["figures"] = explain.write_figures(folder, setup, log, title=scenario.name, label=label, summary=summary)
     write_json(summary, folder / "summary.json")
-    plots.tracking_figure({label: log}, folder / "tracking.png", title=f"{scenario.name}: {label}")
-    plots.states_figure(log, folder / "states.png", title=scenario.name)
     return summary
 
 
@@ -91,14 +101,17 @@ def cmd_run(args) -> int:
     if args.video:
         from mjship.render import commands as render
         render.check_gl()
+    from mjship.explain import headline
     with atomic_directory(args.out, force=args.force) as tmp:
         log, setup = scenario.run(progress=_progress(scenario.name))
         summary = write_run(tmp, scenario, log, setup, label=_controller_label(setup))
         if args.video:
             render.film(setup, log, tmp / "video.mp4", kind="video", options=render.default_options(),
                         title=scenario.name)
-    print(f"{scenario.name}: cost {summary['cost_eq29']:.6g} m^2, RMS error {summary['rms_position_error']:.4g} m, "
-          f"final {summary['final_position_error']:.4g} m -> {args.out}/")
+    files = ["log.csv", "columns.json", "summary.json", *summary["figures"]] + (["video.mp4"] if args.video else [])
+    print(f"{scenario.name}: {headline(summary)} -> {args.out}/ ({', '.join(files)})")
+    if args.video:
+        print(f"video: {Path(args.out) / 'video.mp4'}")
     return 0
 
 
@@ -139,7 +152,7 @@ def cmd_compare(args) -> int:
         write_json({"scenario": scenario.name, "controllers": summaries}, tmp / "summary.json")
     for label, s in summaries.items():
         print(f"{label}: cost {s['cost_eq29']:.6g} m^2, final error {s['final_position_error']:.4g} m, "
-              f"saturated {100 * s['saturated_fraction']:.0f} %")
+              f"actuators saturated {100 * s['saturated_fraction']:.0f} % of the time")
     print(f"-> {args.out}/compare.png")
     return 0
 
@@ -167,9 +180,11 @@ def cmd_demo(args) -> int:
             logs[label], setup = variant.run(progress=_progress(f"4.3 {label}"))
             final = logs[label].position_error[-1]
             print(f"paper B 4.3 (+15 % mismatch, Lefeber damping, anti-windup) {label}: final error {final:.2e} m")
-        plots.tracking_figure(logs, tmp / "paper-b-4.3-compare.png",
-                              title="paper B 4.3 with +15 % mismatch: C1 keeps an offset, C2/C3 remove it")
-    print(f"outputs in {out}/ (eight/log.csv, eight/summary.json, eight/tracking.png, paper-b-4.3-compare.png)")
+        from mjship.explain import error_figure
+        error_figure(logs, tmp / "paper-b-4.3-compare.png",
+                     title="paper B 4.3 with +15 % mismatch: C1 keeps an offset, C2/C3 remove it")
+        written = sorted(p.relative_to(tmp).as_posix() for p in tmp.rglob("*") if p.is_file())
+    print(f"outputs in {out}/ ({', '.join(written)})")
     return 0
 
 
@@ -192,7 +207,7 @@ def register(sub) -> None:
     add_overrides(p)
     p.set_defaults(handler=cmd_compare)
 
-    p = sub.add_parser("list", help="list the shipped scenarios")
+    p = sub.add_parser("list", help="list the shipped scenarios (print one with 'mjship show NAME')")
     p.set_defaults(handler=cmd_list)
 
     p = sub.add_parser("demo", help="run the showcase and say where its outputs are")

@@ -82,9 +82,13 @@ def cmd_manoeuvre(args) -> int:
         if metrics is None:
             raise ScenarioError("[controller].type: mjship manoeuvre needs a manoeuvre controller "
                                 "(rudder_step or zigzag)")
+        from mjship import runfolder, show
+        from mjship.output import log_columns
         write_log_csv(log, tmp / "log.csv")
+        runfolder.write_columns(log_columns(log)[0], tmp / "columns.json")
         write_json({"scenario": scenario.name, "manoeuvre": metrics, "settings": scenario.settings,
-                    "wall_time_s": log.wall_time}, tmp / "summary.json")
+                    "wall_time_s": log.wall_time, "resolved_scenario": show.resolved(scenario),
+                    "provenance": runfolder.provenance()}, tmp / "summary.json")
         manoeuvre_figure(log, metrics, tmp / "manoeuvre.png", title=scenario.name)
     print(f"{scenario.name}: {_headline(metrics)} -> {args.out}/")
     return 0

@@ -45,8 +45,10 @@ def figure3(path: Path, results: list[dict], *, title: str = "") -> None:
             best = np.flatnonzero(ok)[np.argmin(cost[ok])]
             ax.plot(sample[best], cost[best], "r*", ms=10, label=f"min {cost[best]:.4g}")
         if diverged.any():
-            ax.plot(sample[diverged], np.full(diverged.sum(), np.nanmax(cost) if ok.any() else 1.0), "x",
-                    color="tab:red", ms=4, label=f"diverged ({diverged.sum()})")
+            # A diverged trial has no cost: mark it in a strip above the axes (at its trial number),
+            # never at a made-up cost value on the cost axis.
+            ax.plot(sample[diverged], np.full(diverged.sum(), 1.03), "|", transform=ax.get_xaxis_transform(),
+                    clip_on=False, color="tab:red", ms=8, label=f"diverged, no cost ({diverged.sum()}; strip above)")
         ax.set(title=f"({'abcdefgh'[(2 * col + 1) % 8]}) trajectory cost of {label}", xlabel="trial",
                ylabel="cost eq. 29 [m^2]", yscale="log")
         ax.grid(alpha=0.3)

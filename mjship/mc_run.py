@@ -134,6 +134,9 @@ def run_experiment(experiment: Experiment, out: str | Path, *, executor: Executo
     results = [load_chunk(folder / f"{c.name}.npz") for c in chunks]
     write_samples(out, results)
     summary = summarize(experiment, results)
+    from mjship import runfolder, show
+    summary["resolved_scenario"] = show.resolved(experiment.scenario)
+    summary["provenance"] = runfolder.provenance()
     write_json(summary, out / "summary.json")
     write_table1(out / "table1.md", summary)
     from mjship.mc_plots import figure3

@@ -21,28 +21,31 @@ def tracking_figure(logs: dict[str, Log], path: Path, *, title: str = "", limits
     ax_ex, ax_ey = fig.add_subplot(grid[0, 1]), fig.add_subplot(grid[1, 1])
     ax_cmd = fig.add_subplot(grid[2, 1])
     first = next(iter(logs.values()))
+    colors = {}
     if not np.isnan(first.reference).all():
         ax_path.plot(first.reference[:, 0], first.reference[:, 1], "k--", lw=1.2, label="reference")
     for label, log in logs.items():
         line, = ax_path.plot(log.column("x"), log.column("y"), lw=1.4, label=label)
-        c = line.get_color()
+        c = colors[label] = line.get_color()
         ax_path.plot(log.column("x")[0], log.column("y")[0], "o", color=c, ms=4)
         ax_ex.plot(log.t, log.reference[:, 0] - log.column("x"), color=c, lw=1, label=label)
         ax_ey.plot(log.t, log.reference[:, 1] - log.column("y"), color=c, lw=1, label=label)
-        for j, name in enumerate(log.actuator_names):
-            ax_cmd.plot(log.t, log.applied[:, j], color=c, lw=0.9, ls="-" if j == 0 else ":",
-                        label=f"{label} {name}" if len(logs) > 1 else name)
     ax_path.set(xlabel="x [m]", ylabel="y [m]", title="path")
-    ax_path.axis("equal")
-    ax_path.legend(loc="best", fontsize=8)
-    ax_ex.set(ylabel="x_ref - x [m]", title="tracking error in x")
-    ax_ey.set(ylabel="y_ref - y [m]", title="tracking error in y")
-    ax_cmd.set(xlabel="time [s]", ylabel="applied command", title="actuators (after limits)")
-    ax_cmd.legend(loc="best", fontsize=7, ncol=2)
-    for ax in (ax_ex, ax_ey, ax_cmd):
-        ax.grid(alpha=0.3)
+    ax_path.set_aspect("equal", adjustable="box")  # the box fits the data, not the data the box
+    ax_path.legend(loc="upper left", bbox_to_anchor=(0.0, -0.1), ncol=4, fontsize=8)
+    ax_ex.set(xlabel="time [s]", ylabel="x_ref - x [m]", title="tracking error in x")
+    ax_ey.set(xlabel="time [s]", ylabel="y_ref - y [m]", title="tracking error in y")
+    from mjship.explain import actuator_axes, plain_axes
+    if len(logs) == 1:
+        actuator_axes(ax_cmd, first)
+    else:
+        twin = None
+        for label, log in logs.items():
+            twin = actuator_axes(ax_cmd, log, label_prefix=f"{label} ", color=colors[label], twin=twin)
+    ax_cmd.set(xlabel="time [s]", title="actuators (after limits)")
+    plain_axes(ax_ex, ax_ey)
     if len(logs) > 1:
-        ax_ex.legend(fontsize=8)
+        ax_ex.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     if title:
         fig.suptitle(title)
     fig.savefig(path, dpi=110)
@@ -53,10 +56,13 @@ def states_figure(log: Log, path: Path, *, title: str = "") -> None:
     """Every logged state against time."""
     n = len(log.state_names)
     fig, axes = plt.subplots(n, 1, figsize=(8, 1.6 * n), sharex=True, constrained_layout=True)
-    for ax, name in zip(axes, log.state_names):
-        ax.plot(log.t, log.column(name), lw=1)
-        ax.set_ylabel(name)
-        ax.grid(alpha=0.3)
+    from mjship.explain import plain_axes, unit_and_scale
+    for ax, name in zip(np.atleast_1d(axes), log.state_names):
+        unit, scale = unit_and_scale(name)
+        ax.plot(log.t, scale * log.column(name), lw=1)
+        ax.set_ylabel(f"{name} [{unit}]" if unit else name)
+        plain_axes(ax)
+    axes = np.atleast_1d(axes)
     axes[-1].set_xlabel("time [s]")
     if title:
         fig.suptitle(title)

@@ -27,7 +27,7 @@ def test_run_writes_log_summary_and_figures(tmp_path):
     out = tmp_path / "out"
     assert main(["run", str(_short(tmp_path)), "--out", str(out)]) == 0
     assert {p.name for p in out.iterdir()} == {"log.csv", "summary.json", "tracking.png", "states.png",
-                                             ".mjship-manifest.json"}
+                                             "columns.json", ".mjship-manifest.json"}
     header = (out / "log.csv").read_text().splitlines()[0].split(",")
     assert header[:10] == ["t", "x", "y", "psi", "u", "v", "r", "x_ref", "y_ref", "surge_cmd"]
     log = read_log_csv(out / "log.csv")
@@ -101,3 +101,8 @@ def test_installed_demo_runs_from_anywhere(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "outputs in" in result.stdout
     assert (tmp_path / "demo" / "eight" / "log.csv").exists()
+    last = result.stdout.strip().splitlines()[-1]
+    listed = set(last[last.index("(") + 1:last.rindex(")")].split(", "))
+    written = {p.relative_to(tmp_path / "demo").as_posix() for p in (tmp_path / "demo").rglob("*")
+               if p.is_file() and p.name != ".mjship-manifest.json"}
+    assert listed == written  # the last line names every file the demo wrote

@@ -127,7 +127,8 @@ def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptio
         writer.send(None)  # start ffmpeg
         try:
             for t in tqdm(times, desc=f"render {path.name}", unit="frame", leave=False,
-                          disable=None if progress else True, file=sys.stderr):
+                          disable=not progress, file=sys.stderr, mininterval=0.1 if sys.stderr.isatty() else 10.0,
+                          delay=0.0 if sys.stderr.isatty() else 5.0):
                 writer.send(np.ascontiguousarray(renderer.render(float(t), camera=options.camera)))
         finally:
             writer.close()

@@ -1,0 +1,113 @@
+"""What a run folder holds and how to read it back.
+
+``mjship run`` (and ``compare``, ``sea-compare``, ``manoeuvre``) write per run::
+
+    log.csv        one row per control period; columns below
+    columns.json   every log.csv column: unit and meaning
+    summary.json   metrics, the full resolved scenario (``resolved_scenario``),
+                   mjship / MuJoCo / numpy / Python versions and the machine
+                   (``provenance``)
+
+:func:`load_run` reads a folder back: ``{"log": ..., "summary": ..., "columns": ...}``
+with the log as a dict of numpy arrays, or a pandas DataFrame when pandas is
+installed (pandas is not a dependency of mjship).
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+from pathlib import Path
+
+import numpy as np
+
+#: Unit and meaning of each log.csv column that mjship's vessels write.  Angles
+#: are in radians and rates in rad/s everywhere in log.csv; the shaft in rpm.
+COLUMNS: dict[str, tuple[str, str]] = {
+    "t": ("s", "time"),
+    "x": ("m", "north/world-x position of the hull"),
+    "y": ("m", "east/world-y position of the hull"),
+    "psi": ("rad", "heading (yaw angle)"),
+    "phi": ("rad", "roll angle (> 0 starboard down)"),
+    "u": ("m/s", "surge velocity (body x)"),
+    "v": ("m/s", "sway velocity (body y)"),
+    "p": ("rad/s", "roll rate"),
+    "r": ("rad/s", "yaw rate"),
+    "delta": ("rad", "rudder angle (state of the steering machine)"),
+    "n": ("rpm", "propeller shaft speed"),
+    "x_ref": ("m", "reference position x (empty/NaN when the run follows a heading, not a path)"),
+    "y_ref": ("m", "reference position y (empty/NaN when the run follows a heading, not a path)"),
+    "surge": ("N", "surge force Tu applied (after the actuator limit)"),
+    "yaw_moment": ("N m", "yaw moment Tr applied (after the actuator limit)"),
+    "surge_cmd": ("N", "surge force Tu commanded by the controller"),
+    "yaw_moment_cmd": ("N m", "yaw moment Tr commanded by the controller"),
+    "rudder": ("rad", "rudder angle demand passed to the steering machine (after its limits)"),
+    "rudder_cmd": ("rad", "rudder angle commanded by the controller"),
+    "shaft": ("rpm", "shaft speed demand passed to the shaft (after its limit)"),
+    "shaft_cmd": ("rpm", "shaft speed commanded by the controller"),
+}
+
+
+def describe_columns(names) -> dict[str, dict[str, str]]:
+    """``{name: {"unit": ..., "meaning": ...}}`` for the columns ``names`` (in order)."""
+    out = {}
+    for name in names:
+        unit, meaning = COLUMNS.get(name, ("?", "not documented by mjship (added by a plugin vessel)"))
+        out[name] = {"unit": unit, "meaning": meaning}
+    return out
+
+
+def write_columns(names, path: Path) -> None:
+    from mjship.jsonout import write_json
+    write_json({"file": "log.csv", "angles": "rad (rates rad/s); the shaft in rpm",
+                "columns": describe_columns(names), "order": list(names)}, path)
+
+
+def provenance() -> dict:
+    """Versions and machine, so that a run folder says what produced it."""
+    import mujoco
+
+    import mjship
+    try:
+        import dm_control  # noqa: F401
+        from importlib.metadata import version
+        dmc = version("dm-control")
+    except Exception:  # noqa: BLE001 - optional for this record
+        dmc = None
+    return {"mjship": mjship.__version__, "mujoco": mujoco.__version__, "numpy": np.__version__,
+            "dm_control": dmc, "python": platform.python_version(),
+            "machine": {"system": platform.system(), "release": platform.release(),
+                        "processor": platform.machine(), "node": platform.node()}}
+
+
+def _read_log(path: Path):
+    with open(path) as fh:
+        header = fh.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def load_run(folder) -> dict:
+    """Read a run folder written by ``mjship run``.
+
+    Returns ``{"log": ..., "summary": dict, "columns": dict or None}``: the log is a
+    pandas DataFrame if pandas is importable, else a dict of ``(n,)`` numpy arrays
+    by column name.  For a ``compare`` or ``sea-compare`` folder, pass one run's
+    subfolder (e.g. ``out/C2`` or ``out/C2/sea``).
+    """
+    folder = Path(folder)
+    if not (folder / "log.csv").is_file():
+        subs = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("log.csv"))
+        hint = f" (runs inside: {', '.join(str(Path(s).parent) for s in subs)})" if subs else ""
+        raise FileNotFoundError(f"{folder}: no log.csv{hint}")
+    log = _read_log(folder / "log.csv")
+    summary = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").is_file() else {}
+    columns_file = folder / "columns.json"
+    columns = json.loads(columns_file.read_text())["columns"] if columns_file.is_file() else None
+    try:
+        import pandas
+    except ImportError:
+        pass
+    else:
+        log = pandas.DataFrame(log)
+    return {"log": log, "summary": summary, "columns": columns}
