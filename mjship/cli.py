@@ -80,9 +80,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         _say("mjship: interrupted")
         return 130
-    except OSError as err:  # a file system problem met while writing (disk full, permissions)
-        where = f" {err.filename}" if err.filename else ""
-        _say(f"mjship: error: cannot write{where}: {err.strerror or err}")
+    except OSError as err:  # a file system problem met on the way (disk full, permissions, a missing tool)
+        where = f"{err.filename}: " if err.filename else ""
+        _say(f"mjship: error: {where}{err.strerror or err}")
         return 2
     finally:
         if previous is not None:
