@@ -34,20 +34,20 @@ def test_run_writes_a_manifest_of_exactly_its_files(tmp_path):
 
 def test_force_replaces_only_mjship_files(tmp_path, capsys):
     out = tmp_path / "r"
-    assert main(["compare", "eight", *SHORT, "--out", str(out)]) == 0
+    assert main(["compare", "eight", "--set", "scenario.duration=1", "--out", str(out)]) == 0
     (out / "precious.txt").write_text("mine\n")
     (out / "notes").mkdir()
     (out / "notes" / "a.md").write_text("also mine\n")
     (out / "C1" / "extra.txt").write_text("mine too\n")
     old_log = (out / "C1" / "log.csv").read_text()
-    assert main(["compare", "eight", "--set", "scenario.duration=3", "--out", str(out)]) == 2  # no --force
+    assert main(["compare", "eight", "--set", "scenario.duration=2", "--out", str(out)]) == 2  # no --force
     assert "not empty" in capsys.readouterr().err
-    assert main(["compare", "eight", "--set", "scenario.duration=3", "--out", str(out), "--force"]) == 0
+    assert main(["compare", "eight", "--set", "scenario.duration=2", "--out", str(out), "--force"]) == 0
     assert (out / "precious.txt").read_text() == "mine\n"
     assert (out / "notes" / "a.md").read_text() == "also mine\n"
     assert (out / "C1" / "extra.txt").read_text() == "mine too\n"
     new_log = (out / "C1" / "log.csv").read_text()
-    assert new_log != old_log and len(new_log.splitlines()) == 1 + 31  # 3 s at 0.1 s, t = 0 included
+    assert new_log != old_log and len(new_log.splitlines()) == 1 + 21  # 2 s at 0.1 s, t = 0 included
     manifest = json.loads((out / MANIFEST).read_text())
     assert "precious.txt" not in manifest["files"] and "C1/extra.txt" not in manifest["files"]
     assert _hidden(tmp_path) == []

@@ -121,3 +121,27 @@ def test_video_line_says_where_the_video_is(tmp_path, capsys):
     out = _run(tmp_path, "eight", "--set", "scenario.duration=1", "--video")
     assert capsys.readouterr().out.strip().splitlines()[-1] == f"video: {out / 'video.mp4'}"
     assert (out / "video.mp4").stat().st_size > 0
+
+
+def test_monte_carlo_fig3_draws_diverged_trials_apart_from_the_costs(tmp_path, monkeypatch):
+    """Diverged trials have no cost: they go in a strip above the cost axes, not at a made-up cost."""
+    import matplotlib.pyplot as plt
+
+    from mjship import mc_plots
+    figures = []
+    monkeypatch.setattr(mc_plots.plt, "close", lambda fig: figures.append(fig))
+    cost = np.array([2.0, 3.0, 5.0, 7.0])
+    diverged = np.array([False, True, False, True])
+    traj = np.zeros((4, 5, 2))
+    traj[:, :, 0] = np.arange(5)
+    result = {"label": "C2", "trajectory": traj, "cost": cost, "sample": np.arange(4), "diverged": diverged,
+              "reference": traj[0]}
+    mc_plots.figure3(tmp_path / "fig3.png", [result])
+    ax = figures[0].axes[1]
+    strip = [ln for ln in ax.get_lines() if ln.get_label().startswith("diverged")]
+    assert len(strip) == 1
+    np.testing.assert_array_equal(strip[0].get_xdata(), [1, 3])
+    assert strip[0].get_transform() == ax.get_xaxis_transform() and np.all(strip[0].get_ydata() > 1.0)
+    on_cost_axis = np.concatenate([ln.get_ydata() for ln in ax.get_lines() if ln not in strip])
+    assert set(on_cost_axis) <= {2.0, 5.0}  # only converged trials' costs
+    plt.close(figures[0])
