@@ -7,7 +7,6 @@ and microseconds per controller call.
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import time
 
@@ -71,8 +70,8 @@ def main():
     for key, value in results.items():
         print(f"{key:24s} {value}")
     if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(results, fh, indent=2)
+        from mjship.jsonout import write_json
+        write_json(results, args.json)  # strict JSON, like every file mjship writes
 
 
 if __name__ == "__main__":

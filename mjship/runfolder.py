@@ -68,11 +68,10 @@ def provenance() -> dict:
     import mujoco
 
     import mjship
+    from importlib.metadata import PackageNotFoundError, version
     try:
-        import dm_control  # noqa: F401
-        from importlib.metadata import version
         dmc = version("dm-control")
-    except Exception:  # noqa: BLE001 - optional for this record
+    except PackageNotFoundError:
         dmc = None
     return {"mjship": mjship.__version__, "mujoco": mujoco.__version__, "numpy": np.__version__,
             "dm_control": dmc, "python": platform.python_version(),

@@ -13,6 +13,7 @@ import contextlib
 import dataclasses
 import math
 import os
+import re
 import sys
 import tempfile
 from pathlib import Path
@@ -126,7 +127,8 @@ def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptio
             output_params=["-crf", str(options.crf), "-preset", "veryfast", "-movflags", "+faststart"])
         writer.send(None)  # start ffmpeg
         try:
-            for t in tqdm(times, desc=f"render {path.name}", unit="frame", leave=False,
+            shown = re.sub(r"^\.(.+)\.partial-\d+-[^.]+(\.\w+)$", r"\1\2", path.name)  # the name it will get
+            for t in tqdm(times, desc=f"render {shown}", unit="frame", leave=False,
                           disable=not progress, file=sys.stderr, mininterval=0.1 if sys.stderr.isatty() else 10.0,
                           delay=0.0 if sys.stderr.isatty() else 5.0):
                 writer.send(np.ascontiguousarray(renderer.render(float(t), camera=options.camera)))
