@@ -22,7 +22,8 @@ def cmd_mc(args) -> int:
     executor = None
     if args.workers is not None:
         from concurrent.futures import ProcessPoolExecutor
-        executor = ProcessPoolExecutor(max_workers=args.workers)
+        from mjship.outdir import default_sigterm
+        executor = ProcessPoolExecutor(max_workers=args.workers, initializer=default_sigterm)
     try:
         summary = run_experiment(experiment, Path(args.out), executor=executor, resume=args.resume,
                                  progress=not args.quiet)

@@ -269,6 +269,7 @@ def default_executor(n_chunks: int) -> Executor:
 
 def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a forked worker must not inherit the CLI's cleanup handler
 
 
 def stop_workers(executor: Executor) -> None:

@@ -65,6 +65,11 @@ def install_sigterm_handler():
         return None
 
 
+def default_sigterm() -> None:
+    """Process-pool initializer: a worker forked from the CLI dies on SIGTERM (``terminate()``)."""
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 # ------------------------------------------------------------------ checks
 def add_force_argument(parser, *, what: str = "folder") -> None:
     """The ``--force`` option of a command that writes an output ``what``."""
