@@ -167,6 +167,8 @@ def build_report(out: Path, *, quick: bool = False) -> dict:
     from mjship import report_paper_a_runs as part2
     part2.closed_loop_sections(out, lines, summary, design, quick=quick, heading_figure=_heading_figure)
     lines.done()
+    from mjship.runfolder import provenance
+    summary["provenance"] = provenance()
     (out / "report.md").write_text("\n".join(lines) + "\n")
     write_json(summary, out / "summary.json")
     return summary
@@ -182,7 +184,7 @@ class _SectionProgress(list):
         super().__init__(lines)
         self._bar = tqdm(total=None, desc="paper A report", unit="section", file=sys.stderr,
                          mininterval=0.0 if sys.stderr.isatty() else 5.0, delay=0.0 if sys.stderr.isatty() else 5.0,
-                         bar_format="{desc}: {n} sections, {elapsed} elapsed")
+                         bar_format="{desc}{n} sections begun, {elapsed} elapsed")
 
     def _seen(self, items) -> None:
         for item in items:
