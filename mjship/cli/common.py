@@ -7,6 +7,7 @@ import tomllib
 
 from tqdm import tqdm
 
+from mjship.scenario.checks import DEFAULT_MAX_STEPS, SECONDS_PER_STEP, step_budget
 from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario
 
 
@@ -14,6 +15,9 @@ def add_overrides(parser) -> None:
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
                         help="override a scenario value, e.g. --set vessel.params=\"lefeber\" "
                              "(VALUE is a TOML value; repeatable)")
+    parser.add_argument("--max-steps", type=int, default=None, metavar="N",
+                        help=f"refuse a run of more than N physics steps (duration / timestep; default "
+                             f"{DEFAULT_MAX_STEPS:.0e}, about {DEFAULT_MAX_STEPS * SECONDS_PER_STEP / 60:.0f} min)")
 
 
 def scenario_from_args(args) -> Scenario:
@@ -28,19 +32,28 @@ def scenario_from_args(args) -> Scenario:
             parsed = tomllib.loads(f"v = {value}")["v"]
         except tomllib.TOMLDecodeError:
             parsed = value  # a bare word is a string
-        scenario = scenario.with_changes(section, **{name: parsed})
+        try:
+            scenario = scenario.with_changes(section, **{name: parsed})
+        except ScenarioError as err:
+            raise ScenarioError(f"--set {item}: {err}") from None
+    max_steps = getattr(args, "max_steps", None)
+    if max_steps is not None and max_steps < 1:
+        raise ScenarioError(f"--max-steps {max_steps}: must be at least 1")
+    step_budget(scenario.settings, max_steps=max_steps)
     return scenario
 
 
 def _progress(description: str):
-    bar = tqdm(total=None, desc=description, unit="step", leave=False, disable=None, file=sys.stderr)
+    """A progress line on stderr for runs that last: in a terminal from the start, in a log
+    file (not a terminal) only once the run has taken 5 s, then every ~10 s and at the end."""
+    tty = sys.stderr.isatty()
+    bar = tqdm(total=None, desc=description, unit="step", leave=not tty, disable=False, file=sys.stderr,
+               mininterval=0.1 if tty else 10.0, delay=0.0 if tty else 5.0)
 
     def update(done, total):
         if bar.total is None:
             bar.total = total
-        bar.n = done
-        if done == total or done % 50 == 0:
-            bar.refresh()
+        bar.update(done - bar.n)
         if done == total:
             bar.close()
     return update

@@ -5,6 +5,7 @@ from __future__ import annotations
 from controllers.gains import PAPER_B_TABLE1
 from mjship.cli.common import _progress, add_overrides, scenario_from_args
 from mjship.cli.run import write_run
+from mjship.core.outdir import add_force_argument
 from mjship.core.output import atomic_directory, write_json
 from mjship.render import plots
 from mjship.scenario.scenario import Scenario, ScenarioError
@@ -31,8 +32,12 @@ def compare_variants(scenario: Scenario, roots: float | None = None) -> dict[str
 
 def cmd_compare(args) -> int:
     scenario = scenario_from_args(args)
+    if args.roots is not None and not 0 < args.roots < 1:
+        raise ScenarioError(f"--roots {args.roots:g}: must lie in (0, 1)")
     variants = compare_variants(scenario, args.roots)
-    with atomic_directory(args.out) as tmp:
+    for variant in variants.values():
+        variant.build()  # every controller's settings checked before the first run starts
+    with atomic_directory(args.out, force=args.force) as tmp:
         logs, summaries = {}, {}
         for label, variant in variants.items():
             log, setup = variant.run(progress=_progress(f"{scenario.name} {label}"))
@@ -43,16 +48,18 @@ def cmd_compare(args) -> int:
         write_json({"scenario": scenario.name, "controllers": summaries}, tmp / "summary.json")
     for label, s in summaries.items():
         print(f"{label}: cost {s['cost_eq29']:.6g} m^2, final error {s['final_position_error']:.4g} m, "
-              f"saturated {100 * s['saturated_fraction']:.0f} %")
+              f"actuators saturated {100 * s['saturated_fraction']:.0f} % of the time")
     print(f"-> {args.out}/compare.png")
     return 0
 
 
 def register(sub) -> None:
     p = sub.add_parser("compare", help="run C1, C2 and C3 on a scenario and plot them together")
-    p.add_argument("scenario")
-    p.add_argument("--out", required=True)
+    p.add_argument("scenario", help="scenario file or shipped scenario name with a linear_algebra controller")
+    p.add_argument("--out", required=True,
+                   help="output folder (new or empty; see --force): C1/, C2/, C3/, compare.png, summary.json")
     p.add_argument("--roots", type=float, default=None,
-                   help="one error-polynomial root for all controllers (default: the scenario's, or Table 1)")
+                   help="one error-polynomial root in (0, 1) for all controllers (default: the scenario's, or Table 1)")
+    add_force_argument(p)
     add_overrides(p)
     p.set_defaults(handler=cmd_compare)

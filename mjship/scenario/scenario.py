@@ -112,7 +112,7 @@ class Scenario:
         self._vessel_type()
         _typed(self.data["controller"], CONTROLLERS, "controller")
         if "reference" in self.data:
-            _typed(self.data["reference"], REFERENCES, "reference")
+            self.build_reference()  # cheap: catches a zero radius or period before any work
         for table in self._disturbance_tables():
             _typed(table, DISTURBANCES, "disturbance")
         take(self.data.get("initial", {}), self._vessel_type()[0].initial_fields, "[initial]")
@@ -137,14 +137,18 @@ class Scenario:
         return [_typed(table, DISTURBANCES, "disturbance")[1] for table in self._disturbance_tables()]
 
     def build_reference(self):
-        """A fresh reference of the ``[reference]`` table, or ``None``."""
+        """A fresh reference of the ``[reference]`` table, or ``None``; its errors name
+        ``[reference].KEY`` where they name a key."""
         if "reference" not in self.data:
             return None
         rtype, rvalues = _typed(self.data["reference"], REFERENCES, "reference")
         try:
             return rtype.build(rvalues)
+        except ScenarioError:
+            raise
         except (TypeError, ValueError) as err:
-            raise ScenarioError(f"[reference]: {err}") from None
+            key = str(err).partition(":")[0]
+            raise ScenarioError(f"[reference].{err}" if key in rtype.fields else f"[reference]: {err}") from None
 
     def initial_state(self, reference) -> tuple[np.ndarray, np.ndarray]:
         """``(q0, nu0)`` of the ``[initial]`` table (``on_reference`` uses ``reference``)."""
@@ -182,6 +186,8 @@ class Scenario:
         vtype, vessel = self._vessel_type()
         try:
             plant, plant_params = vtype.build(vessel, s["timestep"])
+        except ScenarioError:
+            raise  # already names its key
         except ValueError as err:
             raise ScenarioError(f"[vessel]: {err}") from None
         limits = np.maximum(np.abs(plant.vessel.index.ctrl_lo), np.abs(plant.vessel.index.ctrl_hi))
@@ -228,6 +234,9 @@ def load_scenario(path: str | Path) -> Scenario:
             data = tomllib.load(fh)
     except tomllib.TOMLDecodeError as err:
         raise ScenarioError(f"{path}: not valid TOML: {err}") from None
+    except UnicodeDecodeError as err:
+        raise ScenarioError(f"{path}: not a UTF-8 text file (byte {err.object[err.start]:#04x} at "
+                            f"position {err.start}); save it as UTF-8") from None
     except OSError as err:
         raise ScenarioError(f"{path}: cannot read: {err.strerror}") from None
     try:
