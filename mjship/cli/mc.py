@@ -53,8 +53,10 @@ def _cmd_sweep(args, scenario) -> int:
     import csv
 
     from mjship.cli.main import UsageError
+    from mjship.core import runfolder
     from mjship.core.output import atomic_directory, write_json
     from mjship.experiments.sweep import Sweep
+    from mjship.scenario.resolved import resolved
 
     if args.resume:
         raise UsageError("--resume: a [sweep] runs in one go (no chunk files to resume from)")
@@ -64,7 +66,9 @@ def _cmd_sweep(args, scenario) -> int:
     executor = None
     if args.workers is not None and args.workers > 1:
         from concurrent.futures import ProcessPoolExecutor
-        executor = ProcessPoolExecutor(max_workers=args.workers)
+
+        from mjship.core.outdir import default_sigterm
+        executor = ProcessPoolExecutor(max_workers=args.workers, initializer=default_sigterm)
     try:
         with atomic_directory(args.out) as tmp:
             rows = sweep.run(executor)
@@ -74,6 +78,8 @@ def _cmd_sweep(args, scenario) -> int:
                 writer.writeheader()
                 writer.writerows(rows)
             summary = sweep.summary(rows)
+            summary["resolved_scenario"] = resolved(scenario)
+            summary["provenance"] = runfolder.provenance()
             write_json(summary, tmp / "summary.json")
     finally:
         if executor is not None:

@@ -55,3 +55,8 @@ def test_mjship_mc_runs_a_sweep(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert len(rows) == 2 and summary["samples"] == 2
     assert summary["best"]["score"] == pytest.approx(min(float(r["score"]) for r in rows), rel=1e-15)
+    # the summary explains itself (issue 12): the scenario as run, every key, and what ran it
+    import mjship
+    assert summary["resolved_scenario"]["scenario"]["duration"] == 10.0
+    assert summary["resolved_scenario"]["sweep"]["ranges"] == summary["ranges"]
+    assert summary["provenance"]["mjship"] == mjship.__version__
