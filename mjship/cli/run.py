@@ -19,16 +19,10 @@ def write_run(folder: Path, scenario: Scenario, log, setup, *, label: str) -> di
     """
     from mjship.core import runfolder
     from mjship.render import explain
-    from mjship.scenario.resolved import resolved
-    summary = scenario.summary(log, setup, label=label)
-    # the run's kind right after the controller, as the summary of the old layout had it
-    summary = {"scenario": summary.pop("scenario"), "controller": summary.pop("controller"),
-               "kind": explain.run_kind(setup), **summary}
-    summary["resolved_scenario"] = resolved(scenario)
-    summary["provenance"] = runfolder.provenance()
+    summary = scenario.summary(log, setup, label=label)  # the same as the Python API's
     write_log_csv(log, folder / "log.csv")
     runfolder.write_columns(log_columns(log)[0], folder / "columns.json")
-    summary["figures"] = explain.write_figures(folder, setup, log, title=scenario.name, label=label, summary=summary)
+    explain.write_figures(folder, setup, log, title=scenario.name, label=label, summary=summary)
     write_json(summary, folder / "summary.json")
     return summary
 

@@ -3,7 +3,7 @@
 A run follows a *path* (a time-parameterised reference: position error), a
 *heading* (paper A's ``psi_o``: heading error), a *route* (LOS guidance along
 waypoints: cross-track distance), or nothing (an open-loop command or a
-manoeuvre).  :func:`run_kind` tells them apart once; :func:`headline` and
+manoeuvre).  :func:`run_kind` (:mod:`mjship.scenario.summary`) tells them apart once; :func:`headline` and
 :func:`write_figures` then print and plot the quantities that kind is judged by.
 Figures are in degrees for angles (the log keeps radians) and every axis has a unit.
 """
@@ -20,21 +20,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from mjship.render.axes import actuator_axes, plain_axes, unit_and_scale  # noqa: E402,F401  (re-exported)
+from mjship.scenario.summary import figure_names, run_kind  # noqa: E402,F401  (run_kind re-exported)
 
 _DEG = math.degrees(1.0)
-
-
-def run_kind(setup) -> str:
-    """``"path"``, ``"heading"``, ``"route"`` or ``"none"``."""
-    from mjship.scenario.paper_a import HeadingReference, RouteReference
-    ref = setup.reference
-    if isinstance(ref, RouteReference):
-        return "route"
-    if isinstance(ref, HeadingReference):
-        return "heading"
-    if ref is not None and not np.isnan(ref.position(np.zeros(1))).all():
-        return "path"
-    return "none"
 
 
 def _f(value, fmt: str, scale: float = 1.0) -> str:
@@ -146,21 +134,19 @@ def error_figure(logs: dict, path: Path, *, title: str = "") -> None:
 
 
 def write_figures(folder: Path, setup, log, *, title: str, label: str, summary: dict) -> list[str]:
-    """The figures of one run for its kind; returns the file names written."""
+    """The figures of one run for its kind (:func:`mjship.scenario.summary.figure_names`);
+    returns the file names written."""
     from mjship.render import plots
-    kind = run_kind(setup)
-    if kind == "heading":
-        heading_figure(setup, log, folder / "heading.png", title=f"{title}: {label}")
-        names = ["heading.png"]
-    elif kind == "route":
-        route_figure(setup, log, folder / "route.png", title=f"{title}: {label}")
-        names = ["route.png"]
-    elif kind == "none" and isinstance(summary.get("manoeuvre"), dict) and "type" in summary["manoeuvre"]:
+    names = figure_names(run_kind(setup), summary)
+    first = names[0]
+    if first == "heading.png":
+        heading_figure(setup, log, folder / first, title=f"{title}: {label}")
+    elif first == "route.png":
+        route_figure(setup, log, folder / first, title=f"{title}: {label}")
+    elif first == "manoeuvre.png":
         from mjship.cli.manoeuvre import manoeuvre_figure
-        manoeuvre_figure(log, summary["manoeuvre"], folder / "manoeuvre.png", title=title)
-        names = ["manoeuvre.png"]
+        manoeuvre_figure(log, summary["manoeuvre"], folder / first, title=title)
     else:
-        plots.tracking_figure({label: log}, folder / "tracking.png", title=f"{title}: {label}")
-        names = ["tracking.png"]
+        plots.tracking_figure({label: log}, folder / first, title=f"{title}: {label}")
     plots.states_figure(log, folder / "states.png", title=title)
-    return names + ["states.png"]
+    return names

@@ -11,43 +11,17 @@ from __future__ import annotations
 import json
 import math
 import re
+from typing import TYPE_CHECKING
 
-from mjship.core.schema import ScenarioError, take
-from mjship.scenario import scenario as scn
-from mjship.scenario.registry import EXTRA_FIELDS
+from mjship.core.schema import ScenarioError
 
-
-def _sections(sc: scn.Scenario):
-    """``(name, fields or None, values)`` per section, in file order; disturbance is a list."""
-    vtype, vessel = sc._vessel_type()
-    out = [("scenario", scn.SCENARIO_FIELDS, sc.settings), ("vessel", vtype.fields, vessel)]
-    ctype, controller = scn._typed(sc.data["controller"], scn.CONTROLLERS, "controller")
-    out.append(("controller", ctype.fields, controller))
-    if "reference" in sc.data:
-        rtype, reference = scn._typed(sc.data["reference"], scn.REFERENCES, "reference")
-        out.append(("reference", rtype.fields, reference))
-    out.append(("initial", vtype.initial_fields, take(sc.data.get("initial", {}), vtype.initial_fields, "[initial]")))
-    tables = []
-    for table in sc._disturbance_tables():
-        dtype, values = scn._typed(table, scn.DISTURBANCES, "disturbance")
-        tables.append((dtype.fields, values))
-    if tables:
-        out.append(("disturbance", None, tables))
-    extra = EXTRA_FIELDS
-    for name in scn.EXTRA_SECTIONS:
-        if name in sc.data:
-            fields = extra.get(name)
-            values = take(sc.data[name], fields, f"[{name}]") if fields else dict(sc.data[name])
-            out.append((name, fields, values))
-    return out
+if TYPE_CHECKING:
+    from mjship.scenario.scenario import Scenario
 
 
-def resolved(sc: scn.Scenario) -> dict:
-    """Every section of ``sc`` with its defaults filled in (``None``: unset)."""
-    data = {}
-    for name, _fields, values in _sections(sc):
-        data[name] = [dict(v) for _, v in values] if name == "disturbance" else dict(values)
-    return data
+def resolved(sc: Scenario) -> dict:
+    """Every section of ``sc`` with its defaults filled in (``None``: unset): :meth:`Scenario.resolved`."""
+    return sc.resolved()
 
 
 def _key(k: str) -> str:
@@ -88,11 +62,11 @@ def _table(values: dict, fields: dict | None) -> list[str]:
     return lines
 
 
-def to_toml(sc: scn.Scenario) -> str:
+def to_toml(sc: Scenario) -> str:
     """The scenario as TOML, every key written (unset ones as comments)."""
     lines = [f"# {sc.name}: every key, defaults filled in (mjship show).  Angles in the file are in degrees",
              "# where the key says _deg; other units are given beside each key."]
-    for name, fields, values in _sections(sc):
+    for name, fields, values in sc.resolved_sections():
         if name == "disturbance":
             for dfields, dvalues in values:
                 lines += ["", "[[disturbance]]"] + _table(dvalues, dfields)

@@ -30,7 +30,7 @@ import numpy as np
 from mjship.core.schema import REQUIRED, Field, ScenarioError, positive, take  # noqa: F401  (re-exported)
 from mjship.core.simulate import Log, Plant, control_steps, simulate, substeps
 from mjship.environment import loads as dist
-from mjship.scenario.registry import CONTROLLERS, DISTURBANCES, EXTRA_SECTIONS, REFERENCES, VESSELS
+from mjship.scenario.registry import CONTROLLERS, DISTURBANCES, EXTRA_FIELDS, EXTRA_SECTIONS, REFERENCES, VESSELS
 from mjship.scenario.types import Registered, VesselType  # noqa: F401  (re-exported)
 
 SCENARIO_PACKAGE = "mjship.scenario.files"
@@ -155,6 +155,38 @@ class Scenario:
         vtype, _ = self._vessel_type()
         initial = take(self.data.get("initial", {}), vtype.initial_fields, "[initial]")
         return vtype.initial(dict(initial), reference)
+
+    def resolved_sections(self) -> list:
+        """``(name, fields or None, values)`` per section, defaults filled in, in file order;
+        disturbance is a list of ``(fields, values)``."""
+        vtype, vessel = self._vessel_type()
+        out = [("scenario", SCENARIO_FIELDS, self.settings), ("vessel", vtype.fields, vessel)]
+        ctype, controller = _typed(self.data["controller"], CONTROLLERS, "controller")
+        out.append(("controller", ctype.fields, controller))
+        if "reference" in self.data:
+            rtype, reference = _typed(self.data["reference"], REFERENCES, "reference")
+            out.append(("reference", rtype.fields, reference))
+        out.append(("initial", vtype.initial_fields, take(self.data.get("initial", {}), vtype.initial_fields, "[initial]")))
+        tables = []
+        for table in self._disturbance_tables():
+            dtype, values = _typed(table, DISTURBANCES, "disturbance")
+            tables.append((dtype.fields, values))
+        if tables:
+            out.append(("disturbance", None, tables))
+        for name in EXTRA_SECTIONS:
+            if name in self.data:
+                fields = EXTRA_FIELDS.get(name)
+                values = take(self.data[name], fields, f"[{name}]") if fields else dict(self.data[name])
+                out.append((name, fields, values))
+        return out
+
+    def resolved(self) -> dict:
+        """Every section with its defaults filled in (``None``: unset): ``summary.json``'s
+        ``resolved_scenario``; :func:`mjship.scenario.resolved.to_toml` writes it as TOML."""
+        data = {}
+        for name, _fields, values in self.resolved_sections():
+            data[name] = [dict(v) for _, v in values] if name == "disturbance" else dict(values)
+        return data
 
     def _vessel_type(self):
         vessel = self.data["vessel"]

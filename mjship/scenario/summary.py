@@ -7,9 +7,39 @@ their keys appear.
 
 from __future__ import annotations
 
+import numpy as np
+
 from mjship.metrics.heading import heading_summary
 from mjship.metrics.track import track_summary
 from mjship.scenario.container import manoeuvre_metrics
+from mjship.scenario.paper_a import HeadingReference, RouteReference
+
+
+def run_kind(setup) -> str:
+    """What the run follows: ``"path"`` (a time-parameterised reference: position error),
+    ``"heading"`` (paper A's ``psi_o``), ``"route"`` (LOS guidance along waypoints) or
+    ``"none"`` (an open-loop command or a manoeuvre)."""
+    ref = setup.reference
+    if isinstance(ref, RouteReference):
+        return "route"
+    if isinstance(ref, HeadingReference):
+        return "heading"
+    if ref is not None and not np.isnan(ref.position(np.zeros(1))).all():
+        return "path"
+    return "none"
+
+
+def figure_names(kind: str, summary: dict) -> list[str]:
+    """The figures ``mjship run`` draws for a run of ``kind`` (:func:`mjship.render.explain.write_figures`)."""
+    if kind == "heading":
+        first = "heading.png"
+    elif kind == "route":
+        first = "route.png"
+    elif kind == "none" and isinstance(summary.get("manoeuvre"), dict) and "type" in summary["manoeuvre"]:
+        first = "manoeuvre.png"
+    else:
+        first = "tracking.png"
+    return [first, "states.png"]
 
 
 def manoeuvre_section(setup, log):
@@ -26,11 +56,18 @@ SECTIONS = [manoeuvre_section, track_summary, heading_summary]
 
 
 def run_summary(scenario, log, setup, *, label: str) -> dict:
-    """``summary.json`` of one run: scenario, controller ``label``, the tracking figures, settings, sections."""
-    summary = {"scenario": scenario.name, "controller": label, **log.summary(setup.limits),
+    """``summary.json`` of one run: scenario, controller ``label``, the run's kind, the tracking
+    figures, settings, sections, the resolved scenario (every key), provenance (versions, machine)
+    and the names of the figures ``mjship run`` draws for it."""
+    from mjship.core.runfolder import provenance
+    kind = run_kind(setup)
+    summary = {"scenario": scenario.name, "controller": label, "kind": kind, **log.summary(setup.limits),
                "settings": scenario.settings}
     for section in SECTIONS:
         found = section(setup, log)
         if found is not None:
             summary[found[0]] = found[1]
+    summary["resolved_scenario"] = scenario.resolved()
+    summary["provenance"] = provenance()
+    summary["figures"] = figure_names(kind, summary)
     return summary
