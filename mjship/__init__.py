@@ -10,6 +10,8 @@ renderer nor matplotlib)::
     mjship.vessels.names(), mjship.vessels.get("container")
     log = mjship.simulate(plant, controller, reference, duration=..., control_period=..., q0=..., nu0=...)
     env = mjship.suite.load("cybership", "track_eight")   # dm_control environment (needs dm_control)
+    run = mjship.load_run("out/")                   # a run folder read back: log, summary, columns
+    mjship.__version__
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from mjship import suite, vessels
+    from mjship.core.runfolder import load_run
     from mjship.core.schema import ScenarioError
     from mjship.core.simulate import Log, Plant, simulate
     from mjship.core.vessel import SimulationError
@@ -35,15 +38,29 @@ _LAZY: dict[str, tuple[str, str | None]] = {
     "simulate": ("mjship.core.simulate", "simulate"),
     "Plant": ("mjship.core.simulate", "Plant"),
     "Log": ("mjship.core.simulate", "Log"),
+    "load_run": ("mjship.core.runfolder", "load_run"),
     "vessels": ("mjship.vessels", None),
     "suite": ("mjship.suite", None),
 }
 
-__all__ = ["Log", "Plant", "Scenario", "ScenarioError", "Setup", "SimulationError", "load_scenario",
+__all__ = ["Log", "Plant", "Scenario", "ScenarioError", "Setup", "SimulationError", "load_run", "load_scenario",
            "shipped_scenarios", "simulate", "suite", "vessels"]
 
 
+def _version() -> str:
+    from importlib import metadata
+
+    try:
+        return metadata.version("mjship")
+    except metadata.PackageNotFoundError:  # running from a source tree that is not installed
+        return "0+unknown"
+
+
 def __getattr__(name: str) -> Any:
+    if name == "__version__":
+        version = _version()
+        globals()["__version__"] = version  # looked up once
+        return version
     if name not in _LAZY:
         raise AttributeError(f"module 'mjship' has no attribute {name!r}")
     module, attribute = _LAZY[name]
@@ -55,4 +72,4 @@ assert sorted(__all__) == sorted(_LAZY)
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))
+    return sorted(set(globals()) | set(_LAZY) | {"__version__"})

@@ -16,5 +16,5 @@ def cmd_list(args) -> int:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("list", help="list the shipped scenarios")
+    p = sub.add_parser("list", help="list the shipped scenarios (print one with 'mjship show NAME')")
     p.set_defaults(handler=cmd_list)

@@ -39,3 +39,5 @@ DISTURBANCES: dict[str, Registered] = _merged(builders.DISTURBANCES, environment
 #: Further top-level sections: name -> validator(table), raising ScenarioError.
 EXTRA_SECTIONS: dict[str, Callable[[Any], None]] = {"montecarlo": mc_fields.check_montecarlo,
                                                      "sweep": sweep_fields.check_sweep}
+#: Field tables of those sections (``mjship show`` and ``resolved_scenario`` fill in their defaults).
+EXTRA_FIELDS: dict[str, dict] = {"montecarlo": mc_fields.MC_FIELDS, "sweep": sweep_fields.SWEEP_FIELDS}

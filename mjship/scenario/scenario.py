@@ -30,7 +30,7 @@ import numpy as np
 from mjship.core.schema import REQUIRED, Field, ScenarioError, positive, take  # noqa: F401  (re-exported)
 from mjship.core.simulate import Log, Plant, control_steps, simulate, substeps
 from mjship.environment import loads as dist
-from mjship.scenario.registry import CONTROLLERS, DISTURBANCES, EXTRA_SECTIONS, REFERENCES, VESSELS
+from mjship.scenario.registry import CONTROLLERS, DISTURBANCES, EXTRA_FIELDS, EXTRA_SECTIONS, REFERENCES, VESSELS
 from mjship.scenario.types import Registered, VesselType  # noqa: F401  (re-exported)
 
 SCENARIO_PACKAGE = "mjship.scenario.files"
@@ -112,7 +112,7 @@ class Scenario:
         self._vessel_type()
         _typed(self.data["controller"], CONTROLLERS, "controller")
         if "reference" in self.data:
-            _typed(self.data["reference"], REFERENCES, "reference")
+            self.build_reference()  # cheap: catches a zero radius or period before any work
         for table in self._disturbance_tables():
             _typed(table, DISTURBANCES, "disturbance")
         take(self.data.get("initial", {}), self._vessel_type()[0].initial_fields, "[initial]")
@@ -137,20 +137,56 @@ class Scenario:
         return [_typed(table, DISTURBANCES, "disturbance")[1] for table in self._disturbance_tables()]
 
     def build_reference(self):
-        """A fresh reference of the ``[reference]`` table, or ``None``."""
+        """A fresh reference of the ``[reference]`` table, or ``None``; its errors name
+        ``[reference].KEY`` where they name a key."""
         if "reference" not in self.data:
             return None
         rtype, rvalues = _typed(self.data["reference"], REFERENCES, "reference")
         try:
             return rtype.build(rvalues)
+        except ScenarioError:
+            raise
         except (TypeError, ValueError) as err:
-            raise ScenarioError(f"[reference]: {err}") from None
+            key = str(err).partition(":")[0]
+            raise ScenarioError(f"[reference].{err}" if key in rtype.fields else f"[reference]: {err}") from None
 
     def initial_state(self, reference) -> tuple[np.ndarray, np.ndarray]:
         """``(q0, nu0)`` of the ``[initial]`` table (``on_reference`` uses ``reference``)."""
         vtype, _ = self._vessel_type()
         initial = take(self.data.get("initial", {}), vtype.initial_fields, "[initial]")
         return vtype.initial(dict(initial), reference)
+
+    def resolved_sections(self) -> list:
+        """``(name, fields or None, values)`` per section, defaults filled in, in file order;
+        disturbance is a list of ``(fields, values)``."""
+        vtype, vessel = self._vessel_type()
+        out = [("scenario", SCENARIO_FIELDS, self.settings), ("vessel", vtype.fields, vessel)]
+        ctype, controller = _typed(self.data["controller"], CONTROLLERS, "controller")
+        out.append(("controller", ctype.fields, controller))
+        if "reference" in self.data:
+            rtype, reference = _typed(self.data["reference"], REFERENCES, "reference")
+            out.append(("reference", rtype.fields, reference))
+        out.append(("initial", vtype.initial_fields, take(self.data.get("initial", {}), vtype.initial_fields, "[initial]")))
+        tables = []
+        for table in self._disturbance_tables():
+            dtype, values = _typed(table, DISTURBANCES, "disturbance")
+            tables.append((dtype.fields, values))
+        if tables:
+            out.append(("disturbance", None, tables))
+        for name in EXTRA_SECTIONS:
+            if name in self.data:
+                fields = EXTRA_FIELDS.get(name)
+                values = take(self.data[name], fields, f"[{name}]") if fields else dict(self.data[name])
+                out.append((name, fields, values))
+        return out
+
+    def resolved(self) -> dict:
+        """Every section with its defaults filled in (``None``: unset): ``summary.json``'s
+        ``resolved_scenario``; :func:`mjship.scenario.resolved.to_toml` writes it as TOML."""
+        data = {}
+        for name, _fields, values in self.resolved_sections():
+            data[name] = [dict(v) for _, v in values] if name == "disturbance" else dict(values)
+        return data
 
     def _vessel_type(self):
         vessel = self.data["vessel"]
@@ -182,6 +218,8 @@ class Scenario:
         vtype, vessel = self._vessel_type()
         try:
             plant, plant_params = vtype.build(vessel, s["timestep"])
+        except ScenarioError:
+            raise  # already names its key
         except ValueError as err:
             raise ScenarioError(f"[vessel]: {err}") from None
         limits = np.maximum(np.abs(plant.vessel.index.ctrl_lo), np.abs(plant.vessel.index.ctrl_hi))
@@ -228,6 +266,9 @@ def load_scenario(path: str | Path) -> Scenario:
             data = tomllib.load(fh)
     except tomllib.TOMLDecodeError as err:
         raise ScenarioError(f"{path}: not valid TOML: {err}") from None
+    except UnicodeDecodeError as err:
+        raise ScenarioError(f"{path}: not a UTF-8 text file (byte {err.object[err.start]:#04x} at "
+                            f"position {err.start}); save it as UTF-8") from None
     except OSError as err:
         raise ScenarioError(f"{path}: cannot read: {err.strerror}") from None
     try:

@@ -29,6 +29,8 @@ def _check_finite(owner: str, obj, names) -> None:
 
 #: Spec "Actuators": a typical operating point is u = 7 m/s at n = 70 rpm (the approach shaft speed).
 APPROACH_RPM = 70.0
+#: The shaft's speed limit [rpm] (:class:`Shaft`, spec "Actuators").
+SHAFT_MAX_RPM = 160.0
 
 
 @dataclass(frozen=True)

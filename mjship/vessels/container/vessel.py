@@ -26,14 +26,23 @@ from mjship.core.schema import Field, ScenarioError, positive
 from mjship.vessels.base import VesselType
 from mjship.vessels.container.dynamics import ContainerShip
 from mjship.vessels.container.hull import CONTAINER
-from mjship.vessels.container.params import APPROACH_RPM, STEERING_MACHINES, ContainerParams, steering_machine
+from mjship.vessels.container.params import (
+    APPROACH_RPM,
+    SHAFT_MAX_RPM,
+    STEERING_MACHINES,
+    ContainerParams,
+    steering_machine,
+)
 from mjship.vessels.container.plant import RudderPlant
 
 STEERING_FIELDS = {
     "steering": Field("str", "mss", choices=tuple(STEERING_MACHINES), doc="steering machine preset"),
-    "rudder_max_deg": Field("float", None, doc="rudder angle limit [deg] (overrides the preset)"),
-    "rudder_rate_deg_s": Field("float", None, doc="rudder rate limit [deg/s] (overrides the preset)"),
-    "rudder_time_constant": Field("float", None, doc="servo time constant [s], 0 = ideal"),
+    "rudder_max_deg": Field("float", None, lambda v: 0 < v <= 90, "must be in (0, 90] deg",
+                            doc="rudder angle limit [deg] (overrides the preset)"),
+    "rudder_rate_deg_s": Field("float", None, lambda v: v > 0, "must be positive [deg/s]",
+                               doc="rudder rate limit [deg/s] (overrides the preset)"),
+    "rudder_time_constant": Field("float", None, lambda v: v >= 0, "must not be negative [s]",
+                                  doc="servo time constant [s], 0 = ideal"),
 }
 
 
@@ -81,7 +90,8 @@ COMMON_INITIAL = {
 
 VESSEL = VesselType(
     fields={"model": Field("str"), **STEERING_FIELDS,
-            "n_rpm": Field("float", APPROACH_RPM, lambda v: v > 0, "must be positive", doc="approach shaft speed [rpm]"),
+            "n_rpm": Field("float", APPROACH_RPM, lambda v: 0 < v <= SHAFT_MAX_RPM,
+                           f"must be in (0, {SHAFT_MAX_RPM:g}] rpm (the shaft limit)", doc="approach shaft speed [rpm]"),
             "scale": positive("multiply every hull derivative (model mismatch)", 1.0)},
     initial_fields={**COMMON_INITIAL,
                     "u": Field("float", None, lambda v: v > 0, "must be positive", doc="surge [m/s]; default steady"),
