@@ -11,10 +11,25 @@ from mjship.core import references as refs
 from mjship.core.schema import Field, ScenarioError, positive
 from mjship.environment import loads as dist
 from mjship.scenario.types import Registered
-from mjship.vessels.cybership.params import PARAMETER_SETS, parameter_set
+from mjship.vessels.cybership.params import PARAMETER_SETS, PlanarShipParams, parameter_set
 
 
 # ------------------------------------------------------------- controllers
+#: ``[controller].nominal`` naming the vessel's own design model (what its builder returns).
+PLANT_NOMINAL = "plant"
+
+
+def nominal_model(c: dict, plant_params):
+    """The model a ``linear_algebra`` controller inverts: a named parameter set, or with
+    ``nominal = "plant"`` the vessel's own design model ``plant_params`` (what its builder returns),
+    each times ``nominal_scale``."""
+    if c["nominal"] != PLANT_NOMINAL:
+        return parameter_set(c["nominal"], scale=c["nominal_scale"])
+    if not isinstance(plant_params, PlanarShipParams):
+        raise ScenarioError('[controller].nominal: "plant": this vessel has no planar design model')
+    return plant_params if c["nominal_scale"] == 1.0 else plant_params.scaled(c["nominal_scale"])
+
+
 def _build_linear_algebra(c: dict, ctx: dict):
     p = c["integrators"]
     if c["roots"] is not None and c["k"] is not None:
@@ -33,7 +48,7 @@ def _build_linear_algebra(c: dict, ctx: dict):
         if any(not 0 < r < 1 for r in roots):
             raise ScenarioError(f"[controller].roots: each root must lie in (0, 1), got {roots}")
         gains_kw = {"roots": roots}
-    nominal = parameter_set(c["nominal"], scale=c["nominal_scale"])
+    nominal = nominal_model(c, ctx["plant_params"])
     ctx["nominal"] = nominal
     try:
         return LinearAlgebraController(
@@ -60,7 +75,8 @@ CONTROLLERS: dict[str, Registered] = {
         "roots": Field("floats", None, doc="error-polynomial roots in (0, 1), one or p+1"),
         "k": Field("float", None, doc="gain k in (0, 1), instead of roots"),
         "gains": Field("floats", [], doc="K1..Kp with k"),
-        "nominal": Field("str", "paper_b", choices=tuple(PARAMETER_SETS), doc="model the controller inverts"),
+        "nominal": Field("str", "paper_b", choices=(*PARAMETER_SETS, PLANT_NOMINAL),
+                         doc="model the controller inverts ('plant': the vessel's own)"),
         "nominal_scale": positive("scale of the controller's model", 1.0),
         "taylor_order": Field("int", 1, choices=(0, 1, 2)),
         "heading": Field("str", "atan", choices=("atan", "atan2")),

@@ -185,13 +185,14 @@ class Scenario:
         except ValueError as err:
             raise ScenarioError(f"[vessel]: {err}") from None
         limits = np.maximum(np.abs(plant.vessel.index.ctrl_lo), np.abs(plant.vessel.index.ctrl_hi))
-        ctx = {"period": s["control_period"], "limits": limits, "plant_params": plant_params,
+        ctx = {"period": s["control_period"], "limits": vtype.controller_limits(vessel, limits),
+               "plant_params": plant_params,
                "plant": plant, "nominal": None, "vessel_model": vessel["model"],
                "vessel_type": vtype}
         reference = self.build_reference()
         ctx["reference"] = reference
         ctype, cvalues = _typed(self.data["controller"], CONTROLLERS, "controller")
-        controller = ctype.build(cvalues, ctx)
+        controller = vtype.wrap_controller(ctype.build(cvalues, ctx), vessel)
         loads = []
         for table in self._disturbance_tables():
             dtype, dvalues = _typed(table, DISTURBANCES, "disturbance")

@@ -11,6 +11,8 @@ import importlib
 from types import ModuleType
 from typing import Any, Callable
 
+import numpy as np
+
 from mjship.core.schema import Field
 from mjship.environment.hull import HullGeometry
 
@@ -30,7 +32,14 @@ class VesselType:
     wind_coefficients : the wind coefficient set that fits its hull (``"projected_area"``, ``"blendermann"``).
     suite : module of its dm_control suite domain (``SUITE``), or ``None``.
     fleet : ``fleet(section, scales, timestep) -> (batched plant, per-sample params)``, the batched
-        plant of the Monte Carlo experiment, or ``None`` where the vessel has none.
+        plant of the Monte Carlo experiment, or ``None`` where the vessel has none.  A vessel whose
+        ``fields`` have no ``scale`` gets ``scales`` all 1.
+    command : ``command(controller, section) -> controller`` for a vessel whose actuators are not the
+        generalised ``[Tu, Tr]`` a tracking controller gives (a thrust allocation, say): it wraps a
+        controller of ``[Tu, Tr]`` (single ``(6,)`` or batched ``(n, 6)`` states) into one of the
+        vessel's actuator commands; ``None``: the controller drives the actuators directly.
+    command_limits : ``command_limits(section) -> [|Tu|, |Tr|]``, the generalised limits handed to the
+        controller where ``command`` is set (instead of the actuators' ``ctrlrange``).
     """
 
     fields: dict[str, Field]
@@ -43,6 +52,23 @@ class VesselType:
     wind_coefficients: str = "projected_area"
     suite: str | None = None
     fleet: Callable[..., Any] | None = None
+    command: Callable[..., Any] | None = None
+    command_limits: Callable[[dict], Any] | None = None
+
+    def __post_init__(self):
+        if (self.command is None) != (self.command_limits is None):
+            raise ValueError(f"vessel {self.name!r}: give command and command_limits together")
+
+    def controller_limits(self, section: dict, actuator_limits):
+        """The limits a tracking controller is designed with: the generalised ``command_limits`` where
+        the vessel has a ``command`` wrapper, else its actuators' (``actuator_limits``)."""
+        if self.command_limits is None:
+            return actuator_limits
+        return np.asarray(self.command_limits(section), float)
+
+    def wrap_controller(self, controller, section: dict):
+        """``controller`` followed by the vessel's ``command`` (itself where there is none)."""
+        return controller if self.command is None else self.command(controller, section)
 
     @property
     def batchable(self) -> bool:

@@ -36,7 +36,7 @@ from mjship.core.schema import ScenarioError, take
 from mjship.environment.loads import ConstantLoad, PaperBDisturbance, SumOfLoads
 from mjship.experiments.paper_b.mc_fields import MC_FIELDS, check_montecarlo  # noqa: F401  (re-exported)
 from mjship.scenario import scenario as scn
-from mjship.vessels.cybership.params import parameter_set
+from mjship.scenario.builders import PLANT_NOMINAL, nominal_model
 
 
 def sample_size(eps: float, delta: float) -> int:
@@ -104,6 +104,11 @@ class Experiment:
         controller = scenario.data["controller"]
         if controller.get("type") != "linear_algebra":
             raise ScenarioError("[controller].type: the Monte Carlo experiment needs 'linear_algebra'")
+        if options["plant_scale_range"] is not None and "scale" not in vessel_type.fields:
+            raise ScenarioError(f"[montecarlo].plant_scale_range: vessel {vessel_type.name!r} has no [vessel].scale")
+        if options["plant_scale_range"] is not None and scenario.section("controller")["nominal"] == PLANT_NOMINAL:
+            raise ScenarioError('[montecarlo].plant_scale_range: with [controller].nominal = "plant" every '
+                                "sample would need its own controller model; name a parameter set")
         n = samples if samples is not None else options["samples"]
         if n is None:
             n = sample_size(options["eps"], options["delta"])
@@ -137,7 +142,7 @@ class Experiment:
         rng = np.random.default_rng([self.seed, variant.p, index])
         roots = rng.uniform(o["roots_range"][0], o["roots_range"][1], variant.p + 1)
         _, vessel = self.scenario.vessel()
-        scale = vessel["scale"]
+        scale = vessel.get("scale", 1.0)
         if o["plant_scale_range"] is not None:
             scale = float(rng.uniform(*o["plant_scale_range"]))
         dseed = int(rng.integers(2 ** 63)) if o["sample_disturbance_seeds"] else self.scenario.settings["seed"]
@@ -152,7 +157,8 @@ class Experiment:
                                   roots=[float(r) for r in d["roots"]])
         data["controller"].pop("k", None)
         data["controller"].pop("gains", None)
-        data["vessel"]["scale"] = d["scale"]
+        if "scale" in self.scenario.vessel()[0].fields:
+            data["vessel"]["scale"] = d["scale"]
         data["scenario"]["seed"] = d["disturbance_seed"]
         return scn.Scenario(data, self.scenario.source)
 
@@ -165,18 +171,19 @@ class Experiment:
         plant, params = vessel_type.fleet(vessel, [d["scale"] for d in draws], s["timestep"])
         cvalues = scenario.section("controller")
         roots = np.stack([d["roots"] for d in draws], axis=1)  # (p+1, n)
-        nominal = parameter_set(cvalues["nominal"], scale=cvalues["nominal_scale"])
-        controller = LinearAlgebraController(
+        nominal = nominal_model(cvalues, params[0])
+        design = LinearAlgebraController(
             params=nominal, period=s["control_period"], roots=roots, taylor_order=cvalues["taylor_order"],
             heading=cvalues["heading"], integral_on=cvalues["integral_on"], anti_windup=variant.anti_windup,
-            limits=plant.limits)
+            limits=vessel_type.controller_limits(vessel, plant.limits))
+        controller = vessel_type.wrap_controller(design, vessel)
         reference = scenario.build_reference()
         if reference is None:
             raise ScenarioError("[reference]: the Monte Carlo experiment needs a reference to score")
         q0, nu0 = scenario.initial_state(reference)
         load = batch_load(scenario, params, [d["disturbance_seed"] for d in draws], s["control_period"])
-        return {"plant": plant, "controller": controller, "reference": reference, "q0": q0, "nu0": nu0,
-                "load": load, "draws": draws}
+        return {"plant": plant, "controller": controller, "design": design, "reference": reference, "q0": q0,
+                "nu0": nu0, "load": load, "draws": draws}
 
 
 def batch_load(scenario: scn.Scenario, params, seeds, period: float):
@@ -210,7 +217,7 @@ def run_chunk(chunk: Chunk) -> dict:
                             control_period=s["control_period"], q0=setup["q0"], nu0=setup["nu0"],
                             load=setup["load"], divergence_error=o["divergence_error"],
                             max_speed=o["max_speed"], trajectory_every=o["trajectory_every"])
-    p, controller = chunk.variant.p, setup["controller"]
+    p, controller = chunk.variant.p, setup["design"]
     roots = np.stack([d["roots"] for d in setup["draws"]])
     gains = np.concatenate([controller.k[None, :], controller.integral_gains]).T  # (n, p+1), eq. 30-31
     return {"name": chunk.name, "label": chunk.variant.label, "p": p, "anti_windup": chunk.variant.anti_windup,
