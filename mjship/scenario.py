@@ -35,6 +35,7 @@ from mjship.hydro import PlanarShip
 from mjship.params import PARAMETER_SETS, parameter_set
 from mjship.schema import REQUIRED, Field, ScenarioError, positive, take
 from mjship.simulate import Log, Plant, control_steps, model_path, simulate, substeps
+from mjship.vessels import otter
 
 SCENARIO_PACKAGE = "mjship.scenarios"
 
@@ -75,6 +76,11 @@ class VesselType:
     initial_fields: dict[str, Field]
     build: Callable
     initial: Callable
+    #: ``command(controller, section) -> controller`` for a vessel whose actuators are not the
+    #: ``[Tu, Tr]`` a controller gives (e.g. the Otter's thrust allocation), else None.
+    command: Callable | None = None
+    #: ``[|Tu|, |Tr|]`` limits handed to the controller when ``command`` is set.
+    command_limits: Any = None
 
 
 def _planar_initial(values: dict, reference) -> tuple[np.ndarray, np.ndarray]:
@@ -113,6 +119,9 @@ VESSELS: dict[str, VesselType] = {
                 "params": Field("str", "paper_b", choices=tuple(PARAMETER_SETS)),
                 "scale": positive("multiply every hydrodynamic coefficient (paper B 4.3: 1.15)", 1.0)},
         initial_fields=PLANAR_INITIAL, build=_build_cybership, initial=_planar_initial),
+    "otter": VesselType(
+        fields=otter.FIELDS, initial_fields=PLANAR_INITIAL, build=otter.build_plant,
+        initial=_planar_initial, command=otter.wrap_controller, command_limits=otter.command_limits()),
 }
 
 
@@ -135,7 +144,10 @@ def _build_linear_algebra(c: dict, ctx: dict):
         if any(not 0 < r < 1 for r in roots):
             raise ScenarioError(f"[controller].roots: each root must lie in (0, 1), got {roots}")
         gains_kw = {"roots": roots}
-    nominal = parameter_set(c["nominal"], scale=c["nominal_scale"])
+    if c["nominal"] == "plant":  # the plant's own design model (its builder's nominal)
+        nominal = ctx["plant_params"] if c["nominal_scale"] == 1.0 else ctx["plant_params"].scaled(c["nominal_scale"])
+    else:
+        nominal = parameter_set(c["nominal"], scale=c["nominal_scale"])
     ctx["nominal"] = nominal
     try:
         return LinearAlgebraController(
@@ -162,7 +174,8 @@ CONTROLLERS: dict[str, Registered] = {
         "roots": Field("floats", None, doc="error-polynomial roots in (0, 1), one or p+1"),
         "k": Field("float", None, doc="gain k in (0, 1), instead of roots"),
         "gains": Field("floats", [], doc="K1..Kp with k"),
-        "nominal": Field("str", "paper_b", choices=tuple(PARAMETER_SETS), doc="model the controller inverts"),
+        "nominal": Field("str", "paper_b", choices=tuple(PARAMETER_SETS) + ("plant",),
+                         doc="model the controller inverts ('plant': the vessel's own)"),
         "nominal_scale": positive("scale of the controller's model", 1.0),
         "taylor_order": Field("int", 1, choices=(0, 1, 2)),
         "heading": Field("str", "atan", choices=("atan", "atan2")),
@@ -339,7 +352,8 @@ class Scenario:
         except ValueError as err:
             raise ScenarioError(f"[vessel]: {err}") from None
         limits = np.maximum(np.abs(plant.vessel.index.ctrl_lo), np.abs(plant.vessel.index.ctrl_hi))
-        ctx = {"period": s["control_period"], "limits": limits, "plant_params": plant_params,
+        ctx = {"period": s["control_period"],
+               "limits": limits if vtype.command is None else np.asarray(vtype.command_limits, float), "plant_params": plant_params,
                "plant": plant, "nominal": None, "vessel_model": vessel["model"]}
         reference = None
         if "reference" in self.data:
@@ -351,6 +365,8 @@ class Scenario:
         ctx["reference"] = reference
         ctype, cvalues = _typed(self.data["controller"], CONTROLLERS, "controller")
         controller = ctype.build(cvalues, ctx)
+        if vtype.command is not None:
+            controller = vtype.command(controller, vessel)
         loads = []
         for table in self._disturbance_tables():
             dtype, dvalues = _typed(table, DISTURBANCES, "disturbance")

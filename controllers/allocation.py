@@ -1,0 +1,104 @@
+"""Control allocation for a hull with two fixed stern propellers (differential thrust).
+
+Two propellers at ``y = +l`` (port) and ``y = -l`` (starboard), thrust along the
+body x axis (body y to port, z up), give the surge force and yaw moment
+
+    Tu = T_p + T_s,        Tr = l (T_s - T_p),
+
+so ``T_p = Tu / 2 - Tr / (2 l)`` and ``T_s = Tu / 2 + Tr / (2 l)``.  Each thrust is
+limited to ``[t_min, t_max]`` (astern, ahead).  When the demand lies outside the
+attainable set, the yaw moment has priority (a turning boat keeps turning; the
+usual choice for differential-thrust USVs): ``Tr`` is kept if ``|Tr| <= l (t_max -
+t_min)`` and only ``Tu`` is moved, to the nearest value that both propellers can
+give; otherwise ``Tr`` is clipped to that bound and ``Tu = t_min + t_max``.
+
+Pure numpy: nothing here imports mujoco or mjship.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def allocate(tau, *, lever: float, t_min: float, t_max: float) -> np.ndarray:
+    """Propeller thrusts ``[T_port, T_stbd]`` [N] for ``tau = [Tu, Tr]`` [N, N m], saturated.
+
+    Parameters
+    ----------
+    tau : (..., 2) demanded surge force and yaw moment.
+    lever : l, lateral distance of each propeller from the centre line [m].
+    t_min, t_max : thrust limits of one propeller [N], ``t_min < 0 < t_max``.
+
+    Returns
+    -------
+    (..., 2) thrusts inside ``[t_min, t_max]``; exactly the inverse of
+    :func:`generalised_force` where the demand is attainable.
+    """
+    if not (lever > 0 and t_min < 0 < t_max):
+        raise ValueError(f"need lever > 0 and t_min < 0 < t_max, got {lever}, {t_min}, {t_max}")
+    tau = np.asarray(tau, float)
+    tu, tr = tau[..., 0], tau[..., 1]
+    tr_max = lever * (t_max - t_min)
+    tr = np.clip(tr, -tr_max, tr_max)
+    half_diff = np.abs(tr) / (2.0 * lever)          # |T_s - T_p| / 2
+    tu = np.clip(tu, 2.0 * (t_min + half_diff), 2.0 * (t_max - half_diff))
+    delta = tr / (2.0 * lever)
+    return np.stack([tu / 2.0 - delta, tu / 2.0 + delta], axis=-1)
+
+
+def generalised_force(thrust, *, lever: float) -> np.ndarray:
+    """``[Tu, Tr]`` (..., 2) from the thrusts ``[T_port, T_stbd]`` (..., 2)."""
+    thrust = np.asarray(thrust, float)
+    tp, ts = thrust[..., 0], thrust[..., 1]
+    return np.stack([tp + ts, lever * (ts - tp)], axis=-1)
+
+
+def propeller_speed(thrust, *, k_forward: float, k_reverse: float) -> np.ndarray:
+    """Shaft speed ``n`` [rad/s] giving ``thrust`` [N] with ``T = k n |n|`` (k ahead/astern)."""
+    thrust = np.asarray(thrust, float)
+    k = np.where(thrust >= 0, k_forward, k_reverse)
+    return np.sign(thrust) * np.sqrt(np.abs(thrust) / k)
+
+
+class AllocatedController:
+    """A controller of ``[Tu, Tr]`` followed by :func:`allocate`: it commands two thrusts.
+
+    ``inner(t, state, reference) -> [Tu, Tr]`` is any controller of
+    :mod:`controllers` (e.g. paper B's :class:`~controllers.LinearAlgebraController`).
+    ``demand`` and ``saturated`` keep the last generalised demand and whether the
+    allocation had to change it.
+    """
+
+    def __init__(self, inner, *, lever: float, t_min: float, t_max: float):
+        allocate([0.0, 0.0], lever=lever, t_min=t_min, t_max=t_max)  # validate once
+        self.inner, self.lever, self.t_min, self.t_max = inner, float(lever), float(t_min), float(t_max)
+        self.period = getattr(inner, "period", None)
+        self.reset()
+
+    @property
+    def name(self) -> str:
+        return f"{getattr(self.inner, 'name', type(self.inner).__name__)}+allocation"
+
+    def reset(self) -> None:
+        self.inner.reset()
+        self.demand = None
+        self.saturated = False
+
+    def __call__(self, t: float, state, reference) -> np.ndarray:
+        demand = np.asarray(self.inner(t, state, reference), float)
+        thrust = allocate(demand, lever=self.lever, t_min=self.t_min, t_max=self.t_max)
+        achieved = generalised_force(thrust, lever=self.lever)
+        self.demand = demand
+        self.saturated = bool(np.any(np.abs(achieved - demand) > 1e-9 * (1.0 + np.abs(demand))))
+        return thrust
+
+    def __repr__(self) -> str:
+        return (f"AllocatedController({self.inner!r}, lever={self.lever:g}, "
+                f"t_min={self.t_min:g}, t_max={self.t_max:g})")
+
+
+def attainable_yaw_moment(*, lever: float, t_min: float, t_max: float) -> float:
+    """Largest ``|Tr|`` [N m] two propellers can give (at ``Tu = t_min + t_max``)."""
+    return lever * (t_max - t_min) if math.isfinite(t_max - t_min) else math.inf

@@ -1,0 +1,52 @@
+"""Control a point ahead of the body origin: ``x_p = x + l cos psi``, ``y_p = y + l sin psi``.
+
+A tracking controller designed on a diagonal surge-sway-yaw model (paper B's) sees a
+hull whose mass matrix has a sway-yaw coupling ``m23`` (a centre of gravity off the
+origin, ``m23 = m x_g``) as a mismatch that a fast yaw loop can turn into a limit
+cycle: yaw moment -> sway acceleration -> the sacrificed heading -> yaw moment.
+Moving the reference point forward by ``l = m23 / m22`` makes the mass matrix
+diagonal there (``M' = H^T M H``, ``v_o = v_p - l r``): the coupling term
+``m23 - l m22`` vanishes (Fossen 2021, sec. 3.3, change of the body reference point).
+
+The wrapped controller is called with the state of that point ``[x_p, y_p, psi, u,
+v + l r, r]``; it tracks the reference with the point.  Pure numpy.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class ControlPointController:
+    """``inner`` applied to the state of the point ``lever`` [m] ahead of the body origin.
+
+    Parameters
+    ----------
+    inner : a controller ``(t, state, reference) -> command`` on ``state = [x, y, psi, u, v, r]``.
+    lever : l, distance of the controlled point ahead of the origin along body x [m].
+    """
+
+    def __init__(self, inner, *, lever: float):
+        if not math.isfinite(lever):
+            raise ValueError(f"lever must be finite, got {lever!r}")
+        self.inner, self.lever = inner, float(lever)
+        self.period = getattr(inner, "period", None)
+
+    @property
+    def name(self) -> str:
+        return getattr(self.inner, "name", type(self.inner).__name__)
+
+    def reset(self) -> None:
+        self.inner.reset()
+
+    def point_state(self, state) -> np.ndarray:
+        """``[x_p, y_p, psi, u, v_p, r]`` (shape of ``state``, ``(..., 6)``) of the controlled point."""
+        state = np.asarray(state, float)
+        x, y, psi, u, v, r = np.moveaxis(state, -1, 0)
+        l = self.lever
+        return np.stack([x + l * np.cos(psi), y + l * np.sin(psi), psi, u, v + l * r, r], axis=-1)
+
+    def __call__(self, t: float, state, reference):
+        return self.inner(t, self.point_state(state), reference)

@@ -1,0 +1,108 @@
+"""Planar (surge, sway, yaw) equations of motion of the Otter USV, independent of MuJoCo.
+
+With ``nu = [u, v, r]``, the current ``nu_c = [u_c, v_c, 0]`` (body frame) and
+``nu_r = nu - nu_c`` (Fossen 2021, eq. 10.138 and otter.py)::
+
+    (M_RB + M_A) nu_r_dot + C_RB(nu_r) nu_r + C_A(nu_r) nu_r + D nu_r + d(nu_r)
+        = tau + tau_cf(nu_r) + tau_env,        nu_dot = nu_r_dot + [r v_c, -r u_c, 0]
+
+* ``M_RB`` about the body origin CO with the centre of gravity at ``(x_g, y_g)``,
+  ``M_A = diag(-X_udot, -Y_vdot, -N_rdot)`` (:mod:`mjship.vessels.otter.params`).
+* ``C_RB(nu) nu = [-m r (v + x_g r), m r (u - y_g r), m r (x_g u + y_g v)]``, the
+  parametrisation independent of the linear velocity, for which
+  ``M_RB nu_dot + C_RB(nu) nu = M_RB nu_r_dot + C_RB(nu_r) nu_r`` holds for a
+  current constant in the world frame (Fossen 2021, Property 10.1) -- that is
+  why the rigid and added parts can both act on ``nu_r``.
+* ``C_A(nu_r) nu_r = [Y_vdot v_r r, -X_udot u_r r, 0]``: otter.py drops the Munk
+  yaw moment ``(X_udot - Y_vdot) u_r v_r`` (its comment: if kept it would need
+  extra nonlinear damping), and so do we.
+* ``D nu_r = [d11 u_r, d22 v_r, d33 r]`` and ``d(nu_r) = [0, 0, d33q |r| r]``.
+* ``tau_cf`` is the cross-flow drag of strip theory (Fossen 2021, sec. 6.7):
+  ``Y = -1/2 rho T C_D int |v_r + x r| (v_r + x r) dx`` and ``N = -1/2 rho T C_D
+  int x |v_r + x r| (v_r + x r) dx`` over ``x in [-L/2, L/2]``, by the midpoint
+  rule on ``crossflow_strips`` strips.
+* ``tau = [T_p + T_s, 0, y_p (T_s - T_p)]`` from the port and starboard
+  propeller thrusts at ``y = +y_p`` and ``-y_p`` (mjship's y points to port).
+
+Roll, pitch and heave are not modelled (the hull is held level), nor the
+propellers' first-order lag (otter.py: T_n = 1 s): the thrust is the command,
+clamped to the actuator limits.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from mjship.hydro import PlanarShip, VesselDynamics
+from mjship.vessels.otter.params import RHO, OtterParams, otter_params
+
+
+class OtterDynamics(VesselDynamics):
+    """Otter USV, ``q = [x, y, psi]``, ``nu = [u, v, r]``, inputs ``(T_port, T_stbd)`` [N].
+
+    Parameters
+    ----------
+    params : the Otter's data (default: Fossen's, :func:`otter_params`).
+    """
+
+    joints = ("x", "y", "yaw")
+    q_names = ("x", "y", "psi")
+    nu_names = ("u", "v", "r")
+    actuators = ("thrust_port", "thrust_starboard")
+    supports_current = True
+    #: Body z axis up (MuJoCo's frame), for the environment's heeling-moment sign.
+    body_z_up = True
+
+    # The kinematics of every x, y, yaw hull are the same (they do not use the parameters).
+    nu_from_qvel = PlanarShip.nu_from_qvel
+    qvel_from_nu = PlanarShip.qvel_from_nu
+    qacc_from_nu_dot = PlanarShip.qacc_from_nu_dot
+    current_in_body = PlanarShip.current_in_body
+
+    def __init__(self, params: OtterParams | None = None):
+        self.params = p = params if params is not None else otter_params()
+        self.mass = p.mass
+        self.xg, self.yg = float(p.cg[0]), float(p.cg[1])
+        self.m_inv = np.linalg.inv(p.m_total)
+        self.a11, self.a22 = float(p.m_a[0, 0]), float(p.m_a[1, 1])
+        self.d = np.array([p.d11, p.d22, p.d33])
+        self.d33q = p.d33q
+        dx = p.length / p.crossflow_strips
+        #: (n,) midpoints of the cross-flow strips from CO [m]
+        self.strip_x = -0.5 * p.length + dx * (np.arange(p.crossflow_strips) + 0.5)
+        self._cf = 0.5 * RHO * p.draft * p.crossflow_cd * dx
+
+    def tau_from_actuators(self, force, q, nu):
+        force = np.asarray(force, float)
+        tp, ts = force[..., 0], force[..., 1]
+        return np.stack([tp + ts, np.zeros_like(tp), self.params.propeller_y * (ts - tp)], axis=-1)
+
+    def crossflow(self, v_r, r):
+        """Cross-flow drag ``(Y, N)`` [N, N m] for relative sway ``v_r`` and yaw rate ``r`` (any shape)."""
+        v_r, r = np.asarray(v_r, float), np.asarray(r, float)
+        w = v_r[..., None] + self.strip_x * r[..., None]   # (..., n) sectional cross-flow velocity
+        drag = -self._cf * np.abs(w) * w
+        return drag.sum(axis=-1), (drag * self.strip_x).sum(axis=-1)
+
+    def nu_dot(self, q, nu, tau, tau_env=None, nu_c=None):
+        nu, tau = np.asarray(nu, float), np.asarray(tau, float)
+        u, v, r = nu[..., 0], nu[..., 1], nu[..., 2]
+        uc, vc = (0.0, 0.0) if nu_c is None else (np.asarray(nu_c, float)[..., 0], np.asarray(nu_c, float)[..., 1])
+        ur, vr = u - uc, v - vc
+        m, xg, yg = self.mass, self.xg, self.yg
+        y_cf, n_cf = self.crossflow(vr, r)
+        force = np.stack([
+            m * r * (vr + xg * r) + self.a22 * vr * r - self.d[0] * ur,
+            -m * r * (ur - yg * r) - self.a11 * ur * r - self.d[1] * vr + y_cf,
+            -m * r * (xg * ur + yg * vr) - self.d[2] * r - self.d33q * np.abs(r) * r + n_cf,
+        ], axis=-1) + tau
+        if tau_env is not None:
+            force = force + np.asarray(tau_env, float)
+        nu_r_dot = force @ self.m_inv.T
+        if nu_c is None:
+            return nu_r_dot
+        return nu_r_dot + np.stack(np.broadcast_arrays(r * vc, -r * uc, 0.0 * r), axis=-1)
+
+    def steady_surge_speed(self, thrust_total: float) -> float:
+        """Straight-line speed [m/s] where total thrust balances the surge damping: ``u = T / d11``."""
+        return thrust_total / self.params.d11

@@ -1,0 +1,68 @@
+"""The Otter as a scenario vessel: its plant, the model its controllers invert, its command path.
+
+A controller of the generalised forces ``[Tu, Tr]`` (paper B's linear-algebra
+controller, say) drives the Otter through :class:`controllers.allocation.AllocatedController`,
+which turns them into the two propeller thrusts the MJCF's actuators take.
+Nothing here imports the scenario layer: the scenario's vessel entry calls these.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from controllers.allocation import AllocatedController, attainable_yaw_moment
+from controllers.control_point import ControlPointController
+from mjship.schema import Field
+from mjship.simulate import Plant, model_path
+from mjship.vessels.otter.dynamics import OtterDynamics
+from mjship.vessels.otter.params import OtterParams, otter_params
+
+#: MJCF of the vessel alone and of its scene, relative to ``models_xml/``.
+MJCF = "otter/otter.xml"
+SCENE = "otter/scene.xml"
+
+
+def make_plant(params: OtterParams | None = None, *, timestep: float) -> Plant:
+    """The Otter scene following :class:`OtterDynamics` with ``params`` (Fossen's by default)."""
+    return Plant(model_path(SCENE), OtterDynamics(params), timestep=timestep)
+
+
+#: Keys of the scenario's ``[vessel]`` table for the Otter.
+FIELDS = {
+    "model": Field("str"),
+    "decouple": Field("bool", True, doc="controllers track the point l = M23/M22 ahead of CO, where "
+                      "the mass matrix is diagonal (false: CO itself)"),
+}
+
+
+def control_point(section: dict, params: OtterParams | None = None) -> float:
+    """Where the controllers' reference point lies ahead of CO [m] for a ``[vessel]`` table."""
+    return (params or otter_params()).decoupling_point if section.get("decouple", True) else 0.0
+
+
+def build_plant(section: dict, timestep: float):
+    """Scenario builder: ``(plant, planar nominal model at the control point)``."""
+    params = otter_params()
+    return make_plant(params, timestep=timestep), params.planar_nominal(control_point(section, params))
+
+
+def controller_model(params: OtterParams | None = None, *, point: float = 0.0):
+    """The diagonal planar model (:class:`mjship.params.PlanarShipParams`) a model-based controller inverts."""
+    return (params or otter_params()).planar_nominal(point)
+
+
+def command_limits(params: OtterParams | None = None) -> np.ndarray:
+    """Largest generalised demands ``[|Tu|, |Tr|]`` [N, N m] the two propellers can give."""
+    p = params or otter_params()
+    return np.array([2.0 * p.thrust_max,
+                     attainable_yaw_moment(lever=p.propeller_y, t_min=p.thrust_min, t_max=p.thrust_max)])
+
+
+def wrap_controller(controller, section: dict | None = None, params: OtterParams | None = None):
+    """``controller`` (commands ``[Tu, Tr]``, on the state of the control point) followed by
+    the Otter's thrust allocation: a controller of the two propeller thrusts."""
+    p = params or otter_params()
+    point = control_point(section or {}, p)
+    if point:
+        controller = ControlPointController(controller, lever=point)
+    return AllocatedController(controller, lever=p.propeller_y, t_min=p.thrust_min, t_max=p.thrust_max)

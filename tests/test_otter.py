@@ -1,0 +1,230 @@
+"""Fossen's Otter USV: its MJCF against its data, its dynamics in MuJoCo against scipy,
+its thrust allocation, its steady speed against the force balance, and its shipped scenario."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from controllers.allocation import allocate, generalised_force, propeller_speed
+from mjship.scenario import load_scenario
+from mjship.simulate import model_path
+from mjship.vessels.otter import OtterDynamics, make_plant, otter_params
+from mjship.vessels.otter.params import KNOT
+
+P = otter_params()
+
+
+def _model():
+    return mujoco.MjModel.from_xml_path(str(model_path("otter/scene.xml")))
+
+
+# ----------------------------------------------------------------- the MJCF is the data
+def test_mjcf_rigid_body_is_the_parameter_set():
+    """Mass, CG and inertia of the MJCF body equal OtterParams' (Fossen's 55 + 25 kg),
+    and MuJoCo's joint-space mass matrix at any heading is J(psi) M_RB J(psi)^T."""
+    model = _model()
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "otter")
+    assert model.body_mass[body] == pytest.approx(P.mass, rel=1e-12)
+    np.testing.assert_allclose(model.body_ipos[body], P.cg, rtol=0, atol=1e-9)
+    # MuJoCo stores the principal inertia; its eigenvalues are I_g's.
+    np.testing.assert_allclose(np.sort(model.body_inertia[body]), np.sort(np.linalg.eigvalsh(P.inertia_cg)),
+                               rtol=1e-8)
+    data = mujoco.MjData(model)
+    for psi in (0.0, 0.9, -2.4):
+        data.qpos[:] = [1.0, -3.0, psi]
+        mujoco.mj_forward(model, data)
+        mass = np.zeros((3, 3))
+        mujoco.mj_fullM(model, data, mass)
+        c, s = math.cos(psi), math.sin(psi)
+        rot = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+        np.testing.assert_allclose(mass, rot @ P.m_rb @ rot.T, rtol=1e-9, atol=1e-9)
+
+
+def test_total_yaw_inertia_is_fossens():
+    """otter.py's heading autopilot quotes 'moment of inertia in yaw including added mass' 41.4 kg m^2."""
+    assert P.m_total[2, 2] == pytest.approx(41.4, abs=0.05)
+
+
+def test_mjcf_propellers_and_limits_are_the_parameter_set():
+    model = _model()
+    for name, side in (("thrust_port", 1.0), ("thrust_starboard", -1.0)):
+        act = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+        np.testing.assert_allclose(model.actuator_ctrlrange[act], [P.thrust_min, P.thrust_max], rtol=1e-12)
+        site = model.actuator_trnid[act, 0]
+        np.testing.assert_allclose(model.site_pos[site][:2], [P.propeller_x, side * P.propeller_y], atol=1e-12)
+    # the limits are Fossen's propeller-speed limits through T = k n |n|
+    assert P.thrust(P.n_max) == pytest.approx(P.thrust_max, rel=1e-12)
+    assert P.thrust(P.n_min) == pytest.approx(P.thrust_min, rel=1e-12)
+    assert P.n_max == pytest.approx(103.9, abs=0.05)  # rad/s, otter.py n_max = sqrt(0.5 * 24.4 g / k_pos)
+
+
+def test_mujoco_actuators_give_the_models_control_load():
+    """MuJoCo's own actuator forces through the MJCF sites (qfrc_actuator) equal the
+    model's tau = [T_p + T_s, 0, y_p (T_s - T_p)] mapped to the joints."""
+    plant = make_plant(timestep=0.01)
+    dyn, model, data = plant.dynamics, plant.model, plant.data
+    rng = np.random.default_rng(3)
+    for psi in (0.0, 1.1, -2.0):
+        plant.reset([0.5, 0.2, psi], [0.3, -0.1, 0.05])
+        data.ctrl[:] = rng.uniform(P.thrust_min, P.thrust_max, 2)
+        mujoco.mj_fwdActuation(model, data)
+        tau = dyn.tau_from_actuators(data.ctrl.copy(), plant.vessel.q, plant.vessel.nu)
+        c, s = math.cos(psi), math.sin(psi)
+        expected = [c * tau[0] - s * tau[1], s * tau[0] + c * tau[1], tau[2]]
+        np.testing.assert_allclose(data.qfrc_actuator, expected, rtol=1e-12, atol=1e-12)
+
+
+# ----------------------------------------------------------------- dynamics vs solve_ivp
+def _mujoco_run(thrust, duration, dt, q0, nu0, current=None):
+    plant = make_plant(timestep=dt)
+    plant.reset(q0, nu0)
+    plant.data.ctrl[:] = thrust
+    for _ in range(round(duration / dt)):
+        plant.vessel.step(None, current)
+    return np.concatenate([plant.vessel.q, plant.vessel.nu])
+
+
+def _scipy_run(thrust, duration, q0, nu0, current=None):
+    dyn = OtterDynamics()
+    current_of_t = None if current is None else (lambda t, q: np.asarray(current, float))
+    sol = solve_ivp(dyn.rhs, (0.0, duration), np.concatenate([q0, nu0]), method="DOP853", rtol=1e-11,
+                    atol=1e-11, args=(lambda t: np.asarray(thrust, float), None, current_of_t))
+    assert sol.success
+    return sol.y[:, -1]
+
+
+@pytest.mark.parametrize("current", [None, (0.3, -0.2)], ids=["calm", "current"])
+def test_mujoco_follows_solve_ivp_at_first_order(current):
+    """Held thrusts 40 N port, 100 N starboard (a turn to port of ~170 deg at up to
+    1.7 m/s, with sway and cross-flow drag), 20 s from a moving start: MuJoCo with the
+    exact coupling vs DOP853 on the same equations.  Semi-implicit Euler holds the loads
+    over a step, so the error halves with the step (measured ratio 1.995 calm, 1.997 in
+    the current); at the scene's default dt = 0.01 s the largest state error after 20 s
+    (~30 m run) is 0.023 m in x (calm; 0.026 m in the current), 7e-4 rad in psi."""
+    thrust, duration = (40.0, 100.0), 20.0
+    q0, nu0 = np.array([0.0, 0.0, 0.3]), np.array([0.5, 0.1, 0.0])
+    exact = _scipy_run(thrust, duration, q0, nu0, current)
+    errors = [np.max(np.abs(_mujoco_run(thrust, duration, dt, q0, nu0, current) - exact)) for dt in (0.01, 0.005)]
+    ratio = errors[0] / errors[1]
+    assert 1.8 < ratio < 2.2, (errors, ratio)
+    assert errors[0] < 0.05, errors  # [m, rad, m/s]: 0.1 % of the distance run
+    assert abs(exact[2] - q0[2]) > 2.9  # it really turned (~170 deg)
+
+
+def test_current_acts_through_relative_velocity():
+    """Zero thrust, drifting with a uniform current (nu_r = 0): no hydrodynamic load, so
+    the boat keeps the water's velocity exactly; an added-force current would push it on."""
+    current, psi, duration = np.array([0.4, 0.1]), 0.4, 20.0
+    c, s = math.cos(psi), math.sin(psi)
+    nu0 = [c * current[0] + s * current[1], -s * current[0] + c * current[1], 0.0]
+    state = _mujoco_run((0.0, 0.0), duration, 0.01, [0.0, 0.0, psi], nu0, current=tuple(current))
+    np.testing.assert_allclose(state[:3], [*(current * duration), psi], atol=1e-9)
+    np.testing.assert_allclose(state[3:], nu0, atol=1e-12)
+
+
+# ----------------------------------------------------------------- steady speed
+@pytest.mark.parametrize("thrust", [30.0, P.thrust_max])
+def test_steady_surge_speed_balances_thrust_and_damping(thrust):
+    """Equal thrusts, straight ahead: u -> 2 T / d11 (no sway, no yaw, no cross-flow).
+    At full thrust that is Fossen's design top speed U_max = 6 knots, which sets d11."""
+    state = _mujoco_run((thrust, thrust), 30.0, 0.01, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    expected = 2 * thrust / P.d11
+    assert state[3] == pytest.approx(expected, rel=1e-9)  # surge time constant m11/d11 = 1.1 s, 27 of them
+    np.testing.assert_allclose(state[[1, 2, 4, 5]], 0.0, atol=1e-12)
+    if thrust == P.thrust_max:
+        assert state[3] == pytest.approx(6 * KNOT, rel=1e-9)
+
+
+# ----------------------------------------------------------------- allocation
+_LIMITS = dict(lever=P.propeller_y, t_min=P.thrust_min, t_max=P.thrust_max)
+
+
+def test_allocation_inverts_the_propeller_map_where_attainable():
+    rng = np.random.default_rng(0)
+    thrust = rng.uniform(P.thrust_min, P.thrust_max, (1000, 2))
+    tau = generalised_force(thrust, lever=P.propeller_y)
+    np.testing.assert_allclose(allocate(tau, **_LIMITS), thrust, rtol=1e-12, atol=1e-10)
+    # and the model's control load is the same map
+    dyn_tau = OtterDynamics().tau_from_actuators(thrust, None, None)
+    np.testing.assert_allclose(dyn_tau[:, [0, 2]], tau, rtol=1e-12)
+
+
+def test_allocation_saturates_with_yaw_priority():
+    """Unattainable demands: thrusts inside the limits; the yaw moment is kept when two
+    propellers can give it and Tu is the nearest attainable one (checked against a brute
+    force over a 1 mN grid of thrust pairs with that moment)."""
+    rng = np.random.default_rng(1)
+    tau = np.column_stack([rng.uniform(-400, 400, 300), rng.uniform(-120, 120, 300)])
+    thrust = allocate(tau, **_LIMITS)
+    assert np.all(thrust >= P.thrust_min - 1e-12) and np.all(thrust <= P.thrust_max + 1e-12)
+    achieved = generalised_force(thrust, lever=P.propeller_y)
+    tr_max = P.propeller_y * (P.thrust_max - P.thrust_min)
+    keep = np.abs(tau[:, 1]) <= tr_max
+    np.testing.assert_allclose(achieved[keep, 1], tau[keep, 1], rtol=1e-12)
+    np.testing.assert_allclose(np.abs(achieved[~keep, 1]), tr_max, rtol=1e-12)
+    for (tu, tr), (au, _) in zip(tau[keep][:40], achieved[keep][:40]):
+        tp = np.arange(P.thrust_min, P.thrust_max, 1e-3)
+        ts = tp + tr / P.propeller_y
+        ok = (ts >= P.thrust_min) & (ts <= P.thrust_max)
+        best = (tp + ts)[ok][np.argmin(np.abs(tp + ts - tu)[ok])]
+        assert abs(au - tu) <= abs(best - tu) + 2e-3
+
+
+def test_propeller_speed_inverts_the_thrust_curve():
+    thrust = np.linspace(P.thrust_min, P.thrust_max, 51)
+    n = propeller_speed(thrust, k_forward=P.k_forward, k_reverse=P.k_reverse)
+    np.testing.assert_allclose(P.thrust(n), thrust, rtol=1e-12, atol=1e-12)
+    assert n.max() == pytest.approx(P.n_max) and n.min() == pytest.approx(P.n_min)
+
+
+# ----------------------------------------------------------------- the shipped scenario
+def test_control_point_state_is_the_points_own_motion():
+    """The controlled point l ahead of CO: its world velocity from the hull's state equals
+    R(psi) [u, v + l r], so the wrapper hands the controller that point's true state;
+    and at l = M23/M22 the Otter's mass matrix seen there is diagonal."""
+    from controllers.control_point import ControlPointController
+    l = P.decoupling_point
+    wrapper = ControlPointController(lambda t, s, r: s, lever=l)
+    rng = np.random.default_rng(4)
+    dyn = OtterDynamics()
+    for _ in range(20):
+        q, nu = rng.normal(size=3), rng.normal(size=3)
+        qdot = dyn.qvel_from_nu(q, nu)
+        point_velocity = [qdot[0] - l * math.sin(q[2]) * qdot[2], qdot[1] + l * math.cos(q[2]) * qdot[2]]
+        ps = wrapper.point_state(np.concatenate([q, nu]))
+        c, s = math.cos(q[2]), math.sin(q[2])
+        np.testing.assert_allclose(point_velocity, [c * ps[3] - s * ps[4], s * ps[3] + c * ps[4]], atol=1e-12)
+    h = np.array([[1, 0, 0], [0, 1, -l], [0, 0, 1]])
+    moved = h.T @ P.m_total @ h
+    assert abs(moved[1, 2]) < 1e-12 * moved[1, 1]
+    nominal = P.planar_nominal(l)
+    np.testing.assert_allclose([nominal.m11, nominal.m22, nominal.m33], np.diag(moved), rtol=1e-12)
+
+
+def test_shipped_otter_eight_tracks_its_reference():
+    """otter-eight: C2 (paper B, roots 0.9, Ts = 0.1 s) on the Otter's diagonal model, through
+    the allocation, from 2 m off the figure-eight; the controlled point is l = 0.068 m ahead
+    of CO.  Measured (second lap): point RMS 8.5 mm, max 16 mm, final 4 mm; CO RMS 0.063 m
+    (the offset l along the track).  Bounds at ~2x: the controller's model lacks the
+    quadratic yaw damping (10 x linear), the cross-flow drag and the Coriolis terms of the
+    coupling, and keeps a Munk moment the plant drops; the integrator takes them up.
+    The thrust difference changes by 0.2 N m rms per period (smooth; the limit cycle
+    without the control point measured 40 N m)."""
+    log, setup = load_scenario("otter-eight").run()
+    l = P.decoupling_point
+    psi = log.column("psi")
+    point = np.column_stack([log.column("x") + l * np.cos(psi), log.column("y") + l * np.sin(psi)])
+    err = np.hypot(*(point - log.reference).T)
+    second_lap = log.t >= 120.0
+    assert np.sqrt(np.mean(err[second_lap] ** 2)) < 0.02
+    assert err[second_lap].max() < 0.04
+    assert err[-1] < 0.01
+    assert log.position_error[second_lap].max() < l + 0.04  # CO: the offset plus the point's error
+    assert log.actuator_names == ("thrust_port", "thrust_starboard")
+    assert np.all(log.applied >= P.thrust_min) and np.all(log.applied <= P.thrust_max)
+    yaw_moment = P.propeller_y * (log.command[:, 1] - log.command[:, 0])
+    assert np.sqrt(np.mean(np.diff(yaw_moment[second_lap]) ** 2)) < 2.0  # N m: no limit cycle
+    assert log.column("u")[second_lap].min() > 0.4  # ahead all the way (reference: 0.55-1.18 m/s)
