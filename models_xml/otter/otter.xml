@@ -52,12 +52,12 @@
                 fullinertia="16.678919609 21.204443359 14.789843750 0 -1.866992188 0"/>
       <site name="co" pos="0 0 0" size="0.01"/>
 
-      <!-- Pontoons: 2.0 m x 0.25 m, keel 0.195 m below the waterline (the draft of
+      <!-- Pontoons: 2.0 m x 0.25 m (a box from the stern at -0.9 m and a rounded bow to +1.0 m), keel 0.195 m below the waterline (the draft of
            nabla = 80 kg / 1025 kg/m^3 at block coefficient 0.4). -->
-      <geom name="pontoon_port" class="otter/visual" type="box" size="0.90 0.125 0.16" pos="0.0 0.395 -0.035" material="otter/pontoon"/>
-      <geom name="bow_port" class="otter/visual" type="capsule" size="0.125 0.16" pos="0.90 0.395 -0.035" material="otter/pontoon"/>
-      <geom name="pontoon_starboard" class="otter/visual" type="box" size="0.90 0.125 0.16" pos="0.0 -0.395 -0.035" material="otter/pontoon"/>
-      <geom name="bow_starboard" class="otter/visual" type="capsule" size="0.125 0.16" pos="0.90 -0.395 -0.035" material="otter/pontoon"/>
+      <geom name="pontoon_port" class="otter/visual" type="box" size="0.85 0.125 0.16" pos="-0.05 0.395 -0.035" material="otter/pontoon"/>
+      <geom name="bow_port" class="otter/visual" type="ellipsoid" size="0.20 0.125 0.16" pos="0.80 0.395 -0.035" material="otter/pontoon"/>
+      <geom name="pontoon_starboard" class="otter/visual" type="box" size="0.85 0.125 0.16" pos="-0.05 -0.395 -0.035" material="otter/pontoon"/>
+      <geom name="bow_starboard" class="otter/visual" type="ellipsoid" size="0.20 0.125 0.16" pos="0.80 -0.395 -0.035" material="otter/pontoon"/>
       <!-- Deck bridging the pontoons (beam over all 1.08 m), payload box and mast. -->
       <geom name="deck" class="otter/visual" type="box" size="0.70 0.54 0.02" pos="0.0 0 0.145" material="otter/deck"/>
       <geom name="payload" class="otter/visual" type="box" size="0.25 0.20 0.08" pos="0.0 0 0.245" material="otter/box"/>
