@@ -228,3 +228,29 @@ def test_shipped_otter_eight_tracks_its_reference():
     yaw_moment = P.propeller_y * (log.command[:, 1] - log.command[:, 0])
     assert np.sqrt(np.mean(np.diff(yaw_moment[second_lap]) ** 2)) < 2.0  # N m: no limit cycle
     assert log.column("u")[second_lap].min() > 0.4  # ahead all the way (reference: 0.55-1.18 m/s)
+
+
+# ----------------------------------------------------------------- environment loads
+def test_wind_on_the_otter_uses_its_own_hull_geometry():
+    """A steady 8 m/s wind from astern, no thrust, no gusts: the Otter drifts ahead at
+    the speed where d11 u balances the wind's surge load on its frontal area.  mjship's
+    wind load is the relative wind's minus still air's (Fossen's projected-area fit,
+    C_X = -c_x cos gamma): X = rho_a A_F c_x ((U - u)^2 + u^2) / 2, a quadratic in u."""
+    from mjship.environment.hull import RHO_AIR
+    from mjship.scenario import Scenario
+    from mjship.vessels.otter.hull import OTTER_HULL
+    speed, cx = 8.0, 0.7
+    scenario = Scenario({
+        "scenario": {"name": "otter-wind", "duration": 60.0, "timestep": 0.01, "control_period": 0.1},
+        "vessel": {"model": "otter"},
+        "controller": {"type": "schedule", "times": [0.0], "commands": [[0.0, 0.0]]},
+        "disturbance": [{"type": "wind", "speed": speed, "direction_deg": 0.0, "cx": cx}],
+    })
+    log, setup = scenario.run()
+    assert setup.load.coefficients.hull is OTTER_HULL
+    k = 0.5 * RHO_AIR * OTTER_HULL.frontal_area * cx
+    # d11 u = k ((U - u)^2 + u^2)  ->  2 k u^2 - (2 k U + d11) u + k U^2 = 0, the smaller root
+    a, b, c = 2 * k, -(2 * k * speed + P.d11), k * speed ** 2
+    expected = (-b - math.sqrt(b * b - 4 * a * c)) / (2 * a)
+    assert log.column("u")[-1] == pytest.approx(expected, rel=1e-6)
+    np.testing.assert_allclose(log.column("v")[-1], 0.0, atol=1e-9)

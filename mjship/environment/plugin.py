@@ -62,6 +62,9 @@ def _hull(values: dict, ctx: dict):
     if name is None:
         model = ctx.get("vessel_model")
         if model not in VESSEL_HULLS:
+            own = getattr(ctx["plant"].dynamics, "hull_geometry", None)  # a vessel that carries its own
+            if own is not None:
+                return own
             raise ScenarioError(f"[disturbance].hull: no default hull for vessel {model!r}; "
                                 f"name one of {', '.join(HULLS)}")
         name = VESSEL_HULLS[model][0]

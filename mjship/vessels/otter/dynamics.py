@@ -34,6 +34,7 @@ from __future__ import annotations
 import numpy as np
 
 from mjship.hydro import PlanarShip, VesselDynamics
+from mjship.vessels.otter.hull import OTTER_HULL
 from mjship.vessels.otter.params import RHO, OtterParams, otter_params
 
 
@@ -71,6 +72,8 @@ class OtterDynamics(VesselDynamics):
         #: (n,) midpoints of the cross-flow strips from CO [m]
         self.strip_x = -0.5 * p.length + dx * (np.arange(p.crossflow_strips) + 0.5)
         self._cf = 0.5 * RHO * p.draft * p.crossflow_cd * dx
+        #: Main dimensions and wind areas for the environment's loads.
+        self.hull_geometry = OTTER_HULL
 
     def tau_from_actuators(self, force, q, nu):
         force = np.asarray(force, float)
