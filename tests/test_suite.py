@@ -25,6 +25,7 @@ REWARD = {
     ("cybership", "track_eight"): _track, ("cybership", "track_circle"): _track,
     ("cybership", "track_sine"): _track,
     ("cybership", "station_keep"): lambda t: _track(t) * (1 + t["small_velocity"]) / 2,
+    ("otter", "track_eight"): lambda t: t["position"] * (1 + t["heading"]) / 2 * (4 + t["small_thrust"]) / 5,
     ("container", "course_keep"): _course, ("container", "turn"): _course,
     ("container", "track_route"): lambda t: (t["track"] * (1 + t["heading"]) / 2 * (1 + t["small_roll"]) / 2
                                              * (4 + t["small_control"]) / 5),

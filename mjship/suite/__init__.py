@@ -19,6 +19,7 @@ import collections
 import inspect
 
 from mjship.suite import container, cybership
+from mjship.vessels.otter import suite as otter  # the lead moves domains into the vessel registry
 
 # Every imported module with a SUITE is a domain.
 _DOMAINS = {name: module for name, module in dict(locals()).items()

@@ -1,0 +1,169 @@
+"""Otter domain: Fossen's 2 m Otter USV tracking a figure-eight (dm_control style).
+
+Tasks
+    ``track_eight``: follow the figure-eight of ``otter-eight`` (32 m x 16 m, one lap in
+    120 s, 0.55-1.18 m/s), starting at a random point along it with a random position
+    and heading offset.
+
+The plant is :class:`~mjship.vessels.otter.dynamics.OtterDynamics` (Fossen's data),
+applied exactly at every physics step.  Actions are the two propeller thrusts
+``(T_port, T_stbd)`` normalised to [-1, 1] over the MJCF's ``ctrlrange`` (-66.7 N astern
+to 119.7 N ahead, so action 0 is 26.5 N ahead); the agent acts every
+``control_timestep`` (0.1 s by default).
+
+Observations: the error to the reference in the body frame [m], the heading error (sine
+and cosine), the body-frame velocities ``[u, v, r]`` and the reference's velocity in the
+body frame with its turn rate.  Reward ``position * (1 + heading) / 2 * (4 + small_thrust) / 5``,
+each a ``rewards.tolerance`` term in [0, 1], by name in ``env.task.reward_terms(physics)``.
+"""
+
+from __future__ import annotations
+
+import collections
+import dataclasses
+import math
+
+import numpy as np
+from dm_control.utils import containers, rewards
+
+from mjship import references
+from mjship.disturbances import EnvironmentLoad
+from mjship.simulate import model_path
+from mjship.suite import base
+from mjship.vessels.otter.dynamics import OtterDynamics
+from mjship.vessels.otter.params import OtterParams
+from mjship.vessels.otter.vessel import SCENE
+
+SUITE = containers.TaggedTasks()
+
+#: Bump when the dynamics, observations or rewards of the domain's tasks change.
+#: Changelog: 1 (2026-12) first release.
+VERSION = 1
+
+_DEFAULT_TIME_LIMIT = 120.0  # s: one lap of the eight
+_CONTROL_TIMESTEP = 0.1      # s: as the otter-eight scenario
+
+# Reward shaping (task design, not physics), against the hull length L = 2 m.
+_POSITION_BOUND, _POSITION_MARGIN = 0.2, 2.0    # full reward within 0.1 L, 0.1 at 1.1 L beyond
+_HEADING_BOUND, _HEADING_MARGIN = 0.25, math.pi / 2  # [rad]
+
+#: The reference of the ``otter-eight`` scenario, and its period [s].
+EIGHT = references.EightShape(a=16.0, b=8.0, period=120.0)
+
+
+def make_physics(params: OtterParams | None = None, *, physics_timestep: float | None = None) -> "Physics":
+    """The Otter scene with the suite's target marker and cameras, following ``params``."""
+    spec = base.scene_spec(model_path(SCENE), hull="otter")
+    return Physics.from_spec(spec, OtterDynamics(params), timestep=physics_timestep)
+
+
+class Physics(base.VesselPhysics):
+    """Otter physics: ``q = [x, y, psi]``, ``nu = [u, v, r]``, actuators ``(thrust_port, thrust_starboard)``."""
+
+    def body_velocity(self) -> np.ndarray:
+        """``[u, v, r]`` [m/s, m/s, rad/s]."""
+        return self.nu()
+
+    def thrust(self) -> np.ndarray:
+        """The propellers' thrusts this step ``[T_port, T_stbd]`` [N]."""
+        return self.actuator_force()
+
+
+@dataclasses.dataclass(frozen=True)
+class _Shifted(references.Reference):
+    """``base`` started ``t0`` seconds into itself."""
+
+    base: references.Reference
+    t0: float
+
+    def _derivatives(self, t, order):
+        return self.base._derivatives(t + self.t0, order)
+
+
+class Track(base.VesselTask):
+    """Follow :data:`EIGHT` in position, pointing along it.
+
+    Each episode starts ``t0 ~ U(0, period)`` into the path; the boat starts at the
+    reference point displaced by up to ``position_noise`` [m] (uniform over the disc), its
+    heading off the path tangent by up to ``heading_noise`` [rad], moving ahead at a random
+    fraction (0.5-1) of the reference speed.
+
+    Reward ``position * (1 + heading) / 2 * (4 + small_thrust) / 5`` with
+    ``position = tolerance(distance, (0, 0.2 m), margin 2 m)``,
+    ``heading = tolerance(heading error, (0, 0.25 rad), margin pi/2)`` and
+    ``small_thrust = tolerance(T / T_max, margin 1, quadratic)`` (mean over the propellers;
+    in thrust, not in the normalised action, whose zero is not zero thrust).
+    """
+
+    def __init__(self, *, position_noise: float = 1.0, heading_noise: float = 0.3, **kwargs):
+        for name, value in (("position_noise", position_noise), ("heading_noise", heading_noise)):
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"{name} must be non-negative and finite, got {value!r}")
+        self.position_noise, self.heading_noise = float(position_noise), float(heading_noise)
+        self.reference: references.Reference = EIGHT
+        self._ref_velocity, self._ref_turn_rate = np.zeros(2), 0.0
+        super().__init__(actuators=OtterDynamics.actuators, **kwargs)
+
+    def _initialize(self, physics):
+        self.reference = _Shifted(EIGHT, float(self.random.uniform(0.0, EIGHT.period)))
+        ref = self.reference
+        radius = self.position_noise * math.sqrt(self.random.uniform())
+        angle = self.random.uniform(-math.pi, math.pi)
+        x, y = ref.position(0.0) + radius * np.array([math.cos(angle), math.sin(angle)])
+        psi = float(ref.path_heading(0.0)) + self.random.uniform(-self.heading_noise, self.heading_noise)
+        u = float(ref.path_speed(0.0)) * self.random.uniform(0.5, 1.0)
+        physics.vessel.set_state([x, y, psi], [u, 0.0, 0.0])
+
+    def _update_target(self, physics):
+        t = physics.time()
+        (vx, vy), (ax, ay) = self.reference.velocity(t), self.reference.acceleration(t)
+        self._ref_velocity = np.array([vx, vy])
+        self._ref_turn_rate = (vx * ay - vy * ax) / (vx * vx + vy * vy)
+        physics.set_target(self.reference.position(t), math.atan2(vy, vx))
+
+    def _observe(self, physics):
+        e_psi = physics.heading_error()
+        obs = collections.OrderedDict()
+        obs["position_error"] = physics.position_error()
+        obs["heading_error"] = np.array([math.sin(e_psi), math.cos(e_psi)])
+        obs["velocity"] = physics.body_velocity()
+        obs["reference_velocity"] = np.append(base.body_frame(self._ref_velocity, physics.heading()),
+                                              self._ref_turn_rate)
+        return obs
+
+    def _reward_terms(self, physics):
+        _, _, hi = self._actuation(physics)
+        terms = collections.OrderedDict()
+        terms["position"] = float(rewards.tolerance(physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND),
+                                                    margin=_POSITION_MARGIN))
+        terms["heading"] = float(rewards.tolerance(abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND),
+                                                   margin=_HEADING_MARGIN))
+        terms["small_thrust"] = float(np.mean(rewards.tolerance(physics.thrust() / hi, margin=1.0,
+                                                                value_at_margin=0.0, sigmoid="quadratic")))
+        terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_thrust"]) / 5.0
+        return terms
+
+
+@SUITE.add("benchmarking", "tracking")
+def track_eight(time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *, params: OtterParams | None = None,
+                load: EnvironmentLoad | None = None, position_noise: float = 1.0, heading_noise: float = 0.3,
+                observe_reward_terms: bool = False, control_timestep: float = _CONTROL_TIMESTEP,
+                physics_timestep: float | None = None, environment_kwargs=None):
+    """Otter track eight: follow the 32 m x 16 m figure-eight (see :class:`Track`).
+
+    Parameters
+    ----------
+    time_limit : episode length [s], a whole number of control periods.
+    random : seed or ``numpy.random.RandomState``.
+    params : the Otter's data (Fossen's if None).
+    load : environmental load (any ``EnvironmentLoad``), applied every physics step.
+    position_noise, heading_noise : initial offset bounds [m], [rad].
+    observe_reward_terms : add the ``reward_terms`` vector to the observation.
+    control_timestep : agent period [s]; physics_timestep : MuJoCo step [s] (scene's if None).
+    environment_kwargs : passed to ``control.Environment``.
+    """
+    physics = make_physics(params, physics_timestep=physics_timestep)
+    task = Track(time_limit=time_limit, random=random, load=load, position_noise=position_noise,
+                 heading_noise=heading_noise, observe_reward_terms=observe_reward_terms)
+    return base.environment(physics, task, time_limit=time_limit, control_timestep=control_timestep,
+                            environment_kwargs=environment_kwargs)
