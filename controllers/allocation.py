@@ -68,7 +68,7 @@ class AllocatedController:
     ``inner(t, state, reference) -> [Tu, Tr]`` is any controller of
     :mod:`controllers` (e.g. paper B's :class:`~controllers.LinearAlgebraController`).
     ``demand`` and ``saturated`` keep the last generalised demand and whether the
-    allocation had to change it.
+    allocation had to change it (a bool, or ``(n,)`` for a batch of states ``(n, 6)``).
     """
 
     def __init__(self, inner, *, lever: float, t_min: float, t_max: float):
@@ -91,7 +91,8 @@ class AllocatedController:
         thrust = allocate(demand, lever=self.lever, t_min=self.t_min, t_max=self.t_max)
         achieved = generalised_force(thrust, lever=self.lever)
         self.demand = demand
-        self.saturated = bool(np.any(np.abs(achieved - demand) > 1e-9 * (1.0 + np.abs(demand))))
+        changed = np.any(np.abs(achieved - demand) > 1e-9 * (1.0 + np.abs(demand)), axis=-1)
+        self.saturated = bool(changed) if changed.ndim == 0 else changed  # (n,) for a batch
         return thrust
 
     def __repr__(self) -> str:

@@ -289,3 +289,48 @@ def test_suite_track_eight_is_the_simulators_closed_loop():
                    control_period=0.1, q0=q0, nu0=nu0)
     np.testing.assert_allclose(np.array(states), log.state, rtol=0, atol=1e-8)
     assert np.mean(rewards_[-600:]) > 0.9
+
+
+# ----------------------------------------------------------------- fast and batched paths
+def test_fused_float_path_equals_the_array_path():
+    """The single-hull hot path (floats) is the same model as the batched numpy one."""
+    dyn = OtterDynamics()
+    rng = np.random.default_rng(5)
+    for _ in range(100):
+        q, nu, f, env, cur = (rng.normal(size=3), rng.normal(size=3), rng.uniform(-60, 110, 2),
+                              rng.normal(size=3) * 10, rng.normal(size=2) * 0.5)
+        qvel = dyn.qvel_from_nu(q, nu)
+        for current in (None, cur):
+            nu_c = None if current is None else dyn.current_in_body(q, current)
+            slow = dyn.qacc_from_nu_dot(q, nu, dyn.nu_dot(q, nu, dyn.tau_from_actuators(f, q, nu), env, nu_c))
+            fast = dyn.qacc_from_state(q, qvel, f, env, current)
+            np.testing.assert_allclose(fast, slow, rtol=1e-12, atol=1e-12)
+
+
+def test_dynamics_and_command_path_take_a_batch():
+    """nu_dot on (n, 3) and the allocated, control-point C2 on (n, 6) states with (p+1, n)
+    roots give, row by row, what the single-hull calls give: ready for a batched Monte Carlo."""
+    from controllers import LinearAlgebraController
+    from mjship.references import EightShape
+    from mjship.vessels.otter import command_limits, wrap_controller
+    dyn = OtterDynamics()
+    rng = np.random.default_rng(6)
+    n = 8
+    q, nu, f = rng.normal(size=(n, 3)), rng.normal(size=(n, 3)), rng.uniform(-60, 110, (n, 2))
+    batched = dyn.nu_dot(q, nu, dyn.tau_from_actuators(f, q, nu))
+    for i in range(n):
+        np.testing.assert_allclose(batched[i], dyn.nu_dot(q[i], nu[i], dyn.tau_from_actuators(f[i], q[i], nu[i])),
+                                   rtol=1e-13, atol=1e-13)
+    roots = rng.uniform(0.85, 0.95, (2, n))
+    ref = EightShape(a=16.0, b=8.0, period=120.0)
+    make = lambda r: wrap_controller(LinearAlgebraController(  # noqa: E731
+        params=P.planar_nominal(P.decoupling_point), period=0.1, roots=r, heading="atan2", anti_windup=True,
+        limits=command_limits()), {"decouple": True})
+    batch, singles = make(roots), [make(roots[:, i]) for i in range(n)]
+    states = np.column_stack([rng.normal(size=(n, 2)) * 2, rng.normal(size=n), rng.uniform(0, 1.5, n),
+                              rng.normal(size=n) * 0.1, rng.normal(size=n) * 0.2])
+    for t in (0.0, 0.1, 0.2):
+        out = batch(t, states, ref)
+        assert out.shape == (n, 2)
+        for i in range(n):
+            np.testing.assert_allclose(out[i], singles[i](t, states[i], ref), rtol=1e-10, atol=1e-9)

@@ -31,9 +31,11 @@ clamped to the actuator limits.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from mjship.hydro import PlanarShip, VesselDynamics
+from mjship.hydro import PlanarShip, VesselDynamics, _planar_qacc
 from mjship.vessels.otter.hull import OTTER_HULL
 from mjship.vessels.otter.params import RHO, OtterParams, otter_params
 
@@ -72,6 +74,8 @@ class OtterDynamics(VesselDynamics):
         #: (n,) midpoints of the cross-flow strips from CO [m]
         self.strip_x = -0.5 * p.length + dx * (np.arange(p.crossflow_strips) + 0.5)
         self._cf = 0.5 * RHO * p.draft * p.crossflow_cd * dx
+        self._m_inv_rows = self.m_inv.tolist()
+        self._strips = self.strip_x.tolist()
         #: Main dimensions and wind areas for the environment's loads.
         self.hull_geometry = OTTER_HULL
 
@@ -105,6 +109,39 @@ class OtterDynamics(VesselDynamics):
         if nu_c is None:
             return nu_r_dot
         return nu_r_dot + np.stack(np.broadcast_arrays(r * vc, -r * uc, 0.0 * r), axis=-1)
+
+    def qacc_from_state(self, q, qvel, force, tau_env=None, current=None):
+        """Fused ``qacc`` for one hull on Python floats (the single-vessel hot path).
+
+        The same model as :meth:`nu_dot`; ``current`` is the world-frame ``[Vx, Vy]`` [m/s] or None.
+        """
+        c, s = math.cos(q[2]), math.sin(q[2])
+        xd, yd, r = float(qvel[0]), float(qvel[1]), float(qvel[2])
+        u, v = c * xd + s * yd, -s * xd + c * yd
+        uc = vc = 0.0
+        if current is not None:
+            vx, vy = float(current[0]), float(current[1])
+            uc, vc = c * vx + s * vy, -s * vx + c * vy
+        ur, vr = u - uc, v - vc
+        y_cf = n_cf = 0.0
+        for x in self._strips:
+            w = vr + x * r
+            drag = -self._cf * abs(w) * w
+            y_cf += drag
+            n_cf += drag * x
+        tp, ts = float(force[0]), float(force[1])
+        m, xg, yg = self.mass, self.xg, self.yg
+        f0 = m * r * (vr + xg * r) + self.a22 * vr * r - self.d[0] * ur + tp + ts
+        f1 = -m * r * (ur - yg * r) - self.a11 * ur * r - self.d[1] * vr + y_cf
+        f2 = -m * r * (xg * ur + yg * vr) - self.d[2] * r - self.d33q * abs(r) * r + n_cf \
+            + self.params.propeller_y * (ts - tp)
+        if tau_env is not None:
+            f0, f1, f2 = f0 + float(tau_env[0]), f1 + float(tau_env[1]), f2 + float(tau_env[2])
+        (a, b, e), (g, h, i), (j, k, l) = self._m_inv_rows
+        ud = a * f0 + b * f1 + e * f2 + r * vc
+        vd = g * f0 + h * f1 + i * f2 - r * uc
+        rd = j * f0 + k * f1 + l * f2
+        return _planar_qacc(c, s, xd, yd, r, ud, vd, rd)
 
     def steady_surge_speed(self, thrust_total: float) -> float:
         """Straight-line speed [m/s] where total thrust balances the surge damping: ``u = T / d11``."""
