@@ -334,3 +334,23 @@ def test_dynamics_and_command_path_take_a_batch():
         assert out.shape == (n, 2)
         for i in range(n):
             np.testing.assert_allclose(out[i], singles[i](t, states[i], ref), rtol=1e-10, atol=1e-9)
+
+
+# ----------------------------------------------------------------- scenario choices
+def test_otter_scenario_refuses_another_vessels_controller_model():
+    from mjship.schema import ScenarioError
+    scenario = load_scenario("otter-eight").with_changes("controller", nominal="paper_b")
+    with pytest.raises(ScenarioError, match=r"\[controller\]\.nominal"):
+        scenario.build()
+    with pytest.raises(ScenarioError, match=r"\[vessel\]"):
+        load_scenario("otter-eight").with_changes("vessel", params="paper_b")
+
+
+def test_without_the_control_point_the_yaw_loop_limit_cycles():
+    """Why otter-eight tracks the decoupling point: with [vessel].decouple = false (CO
+    tracked, the m x_g sway-yaw coupling left in) the same C2 chatters between the thrust
+    limits (measured 40 N m rms change of Tr per period, against 0.2 N m decoupled)."""
+    log, _ = load_scenario("otter-eight").with_changes("vessel", decouple=False).run()
+    second_lap = log.t >= 120.0
+    yaw_moment = P.propeller_y * (log.command[:, 1] - log.command[:, 0])
+    assert np.sqrt(np.mean(np.diff(yaw_moment[second_lap]) ** 2)) > 20.0

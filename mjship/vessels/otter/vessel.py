@@ -12,7 +12,7 @@ import numpy as np
 
 from controllers.allocation import AllocatedController, attainable_yaw_moment
 from controllers.control_point import ControlPointController
-from mjship.schema import Field
+from mjship.schema import Field, ScenarioError
 from mjship.simulate import Plant, model_path
 from mjship.vessels.otter.dynamics import OtterDynamics
 from mjship.vessels.otter.params import OtterParams, otter_params
@@ -63,6 +63,10 @@ def wrap_controller(controller, section: dict | None = None, params: OtterParams
     the Otter's thrust allocation: a controller of the two propeller thrusts."""
     p = params or otter_params()
     point = control_point(section or {}, p)
+    model = getattr(controller, "params", None)
+    if model is not None and getattr(model, "name", "otter") != "otter":
+        raise ScenarioError(f"[controller].nominal: the Otter's controller would invert the model "
+                            f"{model.name!r}; use nominal = \"plant\" (the Otter's own)")
     if point:
         controller = ControlPointController(controller, lever=point)
     return AllocatedController(controller, lever=p.propeller_y, t_min=p.thrust_min, t_max=p.thrust_max)
