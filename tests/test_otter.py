@@ -354,3 +354,10 @@ def test_without_the_control_point_the_yaw_loop_limit_cycles():
     second_lap = log.t >= 120.0
     yaw_moment = P.propeller_y * (log.command[:, 1] - log.command[:, 0])
     assert np.sqrt(np.mean(np.diff(yaw_moment[second_lap]) ** 2)) > 20.0
+
+
+@pytest.mark.parametrize("field,value", [("hull_mass", -1.0), ("k_forward", 0.0), ("crossflow_cd", float("nan"))])
+def test_invalid_otter_parameters_raise_a_clear_error(field, value):
+    import dataclasses
+    with pytest.raises(ValueError, match=field):
+        dataclasses.replace(P, **{field: value})

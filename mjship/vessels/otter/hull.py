@@ -3,6 +3,11 @@
 L, B and the displacement are Fossen's (otter.py: L = 2.0 m, B = 1.08 m, 55 kg hull
 + 25 kg payload).  The wind areas are the MJCF's geometry above the waterline
 (``models_xml/otter/otter.xml``): estimates, not measurements.
+
+Known limit: the wave loads of :mod:`mjship.environment.waves` act on a box of
+``L x B x nabla / (L B)``; for a catamaran with B over both pontoons that box is
+0.036 m deep where each pontoon draws 0.195 m, so the wave excitation is a rough
+stand-in (two pontoon boxes would be the next step).
 """
 
 from __future__ import annotations

@@ -119,6 +119,23 @@ class OtterParams:
     crossflow_strips: int = 20
     source: str = "Fossen 2021 / PythonVehicleSimulator vehicles/otter.py"
 
+    _POSITIVE = ("length", "beam", "hull_mass", "k_forward", "k_reverse", "propeller_y", "max_speed",
+                 "yaw_time_constant", "pontoon_beam", "pontoon_block_coefficient", "bollard_pull_forward",
+                 "bollard_pull_reverse")
+    _NONNEGATIVE = ("payload_mass", "added_mass_surge", "added_mass_sway", "added_inertia_yaw_ratio",
+                    "yaw_quadratic_factor", "crossflow_cd")
+
+    def __post_init__(self) -> None:
+        for name in self._POSITIVE + self._NONNEGATIVE:
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"otter: parameter {name} must be a finite number, got {value!r}")
+            if value < 0 or (value == 0 and name in self._POSITIVE):
+                raise ValueError(f"otter: parameter {name} must be {'positive' if name in self._POSITIVE else 'non-negative'}, "
+                                 f"got {value!r}")
+        if not (isinstance(self.crossflow_strips, int) and self.crossflow_strips >= 1):
+            raise ValueError(f"otter: crossflow_strips must be a positive integer, got {self.crossflow_strips!r}")
+
     # -- rigid body ----------------------------------------------------------
     @property
     def mass(self) -> float:
