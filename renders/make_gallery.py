@@ -33,6 +33,9 @@ ITEMS = [
     ("paper-a-los-route-chase", "paper-a-los-route", "chase", 900.0),
     # the sea surface follows the waves the hull felt (WMO rough, Hs 3.25 m, from the starboard bow)
     ("container-course-rough-sea-chase", "container-course-rough-sea", "chase", 300.0),
+    # Fossen's Otter USV (the third vessel, mjship/vessels/otter) on its figure-eight
+    ("otter-eight-chase", "otter-eight", "chase", 60.0),
+    ("otter-eight-top", "otter-eight", "top", 240.0),
 ]
 
 
