@@ -22,6 +22,8 @@ from __future__ import annotations
 import collections
 import dataclasses
 import math
+import tomllib
+from importlib import resources
 
 import numpy as np
 from dm_control.utils import containers, rewards
@@ -47,8 +49,17 @@ _CONTROL_TIMESTEP = 0.1      # s: as the otter-eight scenario
 _POSITION_BOUND, _POSITION_MARGIN = 0.2, 2.0    # full reward within 0.1 L, 0.1 at 1.1 L beyond
 _HEADING_BOUND, _HEADING_MARGIN = 0.25, math.pi / 2  # [rad]
 
-#: The reference of the ``otter-eight`` scenario, and its period [s].
-EIGHT = references.EightShape(a=16.0, b=8.0, period=120.0)
+
+
+def _scenario_eight() -> references.EightShape:
+    """The figure-eight of the shipped ``otter-eight`` scenario, read from its file (one source)."""
+    text = resources.files("mjship.scenarios").joinpath("otter-eight.toml").read_text()
+    table = tomllib.loads(text)["reference"]
+    return references.EightShape(a=float(table["a"]), b=float(table["b"]), period=float(table["period"]))
+
+
+#: The reference of the ``otter-eight`` scenario (its ``period`` [s] is one lap).
+EIGHT = _scenario_eight()
 
 
 def make_physics(params: OtterParams | None = None, *, physics_timestep: float | None = None) -> "Physics":
