@@ -361,3 +361,44 @@ def test_invalid_otter_parameters_raise_a_clear_error(field, value):
     import dataclasses
     with pytest.raises(ValueError, match=field):
         dataclasses.replace(P, **{field: value})
+
+
+def test_batch_plant_force_is_mujocos_inverse_dynamics():
+    """The closed-form joint forces of a hull with its CG off the yaw axis equal mj_inverse
+    on the fleet (heading-dependent mass matrix and centripetal bias force included)."""
+    from mjship.vessels.otter.batch import OtterBatchPlant
+    plant = OtterBatchPlant(5, timestep=0.01)
+    rng = np.random.default_rng(8)
+    plant.qpos[:] = rng.normal(size=(5, 3)) * [3, 3, 2]
+    plant.qvel[:] = rng.normal(size=(5, 3))
+    qacc = rng.normal(size=(5, 3))
+    mujoco.mj_forward(plant.model, plant.data)
+    plant.data.qacc[:] = qacc.ravel()
+    mujoco.mj_inverse(plant.model, plant.data)
+    np.testing.assert_allclose(plant.generalised_force(qacc).ravel(), plant.data.qfrc_inverse, rtol=1e-12,
+                               atol=1e-10)
+
+
+def test_batched_closed_loop_equals_single_runs():
+    """simulate_batch on the Otter fleet with a batch of C2 gains through the allocation equals
+    mjship.simulate hull by hull (measured: 3e-12 over 30 s): the Otter is ready for a Monte
+    Carlo once montecarlo.py asks the vessel for its batch plant."""
+    from controllers import LinearAlgebraController
+    from mjship.batch_sim import simulate_batch
+    from mjship.references import EightShape
+    from mjship.simulate import simulate
+    from mjship.vessels.otter import command_limits, wrap_controller
+    from mjship.vessels.otter.batch import OtterBatchPlant
+    roots = np.array([[0.85, 0.9, 0.93], [0.85, 0.9, 0.93]])
+    ref = EightShape(a=16.0, b=8.0, period=120.0)
+    make = lambda r: wrap_controller(LinearAlgebraController(  # noqa: E731
+        params=P.planar_nominal(P.decoupling_point), period=0.1, roots=r, heading="atan2", anti_windup=True,
+        limits=command_limits()), {"decouple": True})
+    q0, nu0 = [0.0, -2.0, math.pi / 4], [0.0, 0.0, 0.0]
+    batch = simulate_batch(OtterBatchPlant(3, timestep=0.01), make(roots), ref, duration=30.0, control_period=0.1,
+                           q0=q0, nu0=nu0, full=True)
+    assert not batch.diverged.any()
+    for i in range(3):
+        log = simulate(make_plant(timestep=0.01), make(roots[:, i]), ref, duration=30.0, control_period=0.1,
+                       q0=q0, nu0=nu0)
+        np.testing.assert_allclose(batch.states[:, i], log.state, rtol=0, atol=1e-8)
