@@ -28,6 +28,7 @@ _REGISTRY: dict[str, str] = {
     "cybership": "mjship.vessels.cybership.vessel",
     "container": "mjship.vessels.container.vessel",
     "linear": "mjship.vessels.linear.vessel",
+    "otter": "mjship.vessels.otter.vessel",
 }
 
 
