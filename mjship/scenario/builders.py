@@ -13,7 +13,6 @@ from mjship.environment import loads as dist
 from mjship.scenario.types import Registered
 from mjship.vessels.cybership.params import PARAMETER_SETS, PlanarShipParams, parameter_set
 
-
 # ------------------------------------------------------------- controllers
 #: ``[controller].nominal`` naming the vessel's own design model (what its builder returns).
 PLANT_NOMINAL = "plant"
