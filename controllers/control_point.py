@@ -45,8 +45,8 @@ class ControlPointController:
         """``[x_p, y_p, psi, u, v_p, r]`` (shape of ``state``, ``(..., 6)``) of the controlled point."""
         state = np.asarray(state, float)
         x, y, psi, u, v, r = np.moveaxis(state, -1, 0)
-        l = self.lever
-        return np.stack([x + l * np.cos(psi), y + l * np.sin(psi), psi, u, v + l * r, r], axis=-1)
+        lever = self.lever
+        return np.stack([x + lever * np.cos(psi), y + lever * np.sin(psi), psi, u, v + lever * r, r], axis=-1)
 
     def __call__(self, t: float, state, reference):
         return self.inner(t, self.point_state(state), reference)

@@ -9,8 +9,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from controllers.allocation import allocate, generalised_force, propeller_speed
-from mjship.scenario.scenario import load_scenario
 from mjship.core.simulate import model_path
+from mjship.scenario.scenario import load_scenario
 from mjship.vessels.otter import OtterDynamics, make_plant, otter_params
 from mjship.vessels.otter.params import KNOT
 
@@ -182,47 +182,47 @@ def test_propeller_speed_inverts_the_thrust_curve():
 
 # ----------------------------------------------------------------- the shipped scenario
 def test_control_point_state_is_the_points_own_motion():
-    """The controlled point l ahead of CO: its world velocity from the hull's state equals
-    R(psi) [u, v + l r], so the wrapper hands the controller that point's true state;
-    and at l = M23/M22 the Otter's mass matrix seen there is diagonal."""
+    """The controlled point lever ahead of CO: its world velocity from the hull's state equals
+    R(psi) [u, v + lever r], so the wrapper hands the controller that point's true state;
+    and at lever = M23/M22 the Otter's mass matrix seen there is diagonal."""
     from controllers.control_point import ControlPointController
-    l = P.decoupling_point
-    wrapper = ControlPointController(lambda t, s, r: s, lever=l)
+    lever = P.decoupling_point
+    wrapper = ControlPointController(lambda t, s, r: s, lever=lever)
     rng = np.random.default_rng(4)
     dyn = OtterDynamics()
     for _ in range(20):
         q, nu = rng.normal(size=3), rng.normal(size=3)
         qdot = dyn.qvel_from_nu(q, nu)
-        point_velocity = [qdot[0] - l * math.sin(q[2]) * qdot[2], qdot[1] + l * math.cos(q[2]) * qdot[2]]
+        point_velocity = [qdot[0] - lever * math.sin(q[2]) * qdot[2], qdot[1] + lever * math.cos(q[2]) * qdot[2]]
         ps = wrapper.point_state(np.concatenate([q, nu]))
         c, s = math.cos(q[2]), math.sin(q[2])
         np.testing.assert_allclose(point_velocity, [c * ps[3] - s * ps[4], s * ps[3] + c * ps[4]], atol=1e-12)
-    h = np.array([[1, 0, 0], [0, 1, -l], [0, 0, 1]])
+    h = np.array([[1, 0, 0], [0, 1, -lever], [0, 0, 1]])
     moved = h.T @ P.m_total @ h
     assert abs(moved[1, 2]) < 1e-12 * moved[1, 1]
-    nominal = P.planar_nominal(l)
+    nominal = P.planar_nominal(lever)
     np.testing.assert_allclose([nominal.m11, nominal.m22, nominal.m33], np.diag(moved), rtol=1e-12)
 
 
 def test_shipped_otter_eight_tracks_its_reference():
     """otter-eight: C2 (paper B, roots 0.9, Ts = 0.1 s) on the Otter's diagonal model, through
-    the allocation, from 2 m off the figure-eight; the controlled point is l = 0.068 m ahead
+    the allocation, from 2 m off the figure-eight; the controlled point is lever = 0.068 m ahead
     of CO.  Measured (second lap): point RMS 8.5 mm, max 16 mm, final 4 mm; CO RMS 0.063 m
-    (the offset l along the track).  Bounds at ~2x: the controller's model lacks the
+    (the offset lever along the track).  Bounds at ~2x: the controller's model lacks the
     quadratic yaw damping (10 x linear), the cross-flow drag and the Coriolis terms of the
     coupling, and keeps a Munk moment the plant drops; the integrator takes them up.
     The thrust difference changes by 0.2 N m rms per period (smooth; the limit cycle
     without the control point measured 40 N m)."""
     log, setup = load_scenario("otter-eight").run()
-    l = P.decoupling_point
+    lever = P.decoupling_point
     psi = log.column("psi")
-    point = np.column_stack([log.column("x") + l * np.cos(psi), log.column("y") + l * np.sin(psi)])
+    point = np.column_stack([log.column("x") + lever * np.cos(psi), log.column("y") + lever * np.sin(psi)])
     err = np.hypot(*(point - log.reference).T)
     second_lap = log.t >= 120.0
     assert np.sqrt(np.mean(err[second_lap] ** 2)) < 0.02
     assert err[second_lap].max() < 0.04
     assert err[-1] < 0.01
-    assert log.position_error[second_lap].max() < l + 0.04  # CO: the offset plus the point's error
+    assert log.position_error[second_lap].max() < lever + 0.04  # CO: the offset plus the point's error
     assert log.actuator_names == ("thrust_port", "thrust_starboard")
     assert np.all(log.applied >= P.thrust_min) and np.all(log.applied <= P.thrust_max)
     yaw_moment = P.propeller_y * (log.command[:, 1] - log.command[:, 0])

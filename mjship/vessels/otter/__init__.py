@@ -8,8 +8,17 @@ MJCF is ``models_xml/otter/``.
 
 from mjship.vessels.otter.dynamics import OtterDynamics
 from mjship.vessels.otter.params import OtterParams, otter_params
-from mjship.vessels.otter.vessel import (FIELDS, MJCF, SCENE, build_plant, control_point, command_limits, controller_model,
-                                         make_plant, wrap_controller)
+from mjship.vessels.otter.vessel import (
+                                         FIELDS,
+                                         MJCF,
+                                         SCENE,
+                                         build_plant,
+                                         command_limits,
+                                         control_point,
+                                         controller_model,
+                                         make_plant,
+                                         wrap_controller,
+)
 
 __all__ = ["FIELDS", "control_point", "OtterDynamics", "OtterParams", "otter_params", "MJCF", "SCENE", "build_plant",
            "command_limits", "controller_model", "make_plant", "wrap_controller"]

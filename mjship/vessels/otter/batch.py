@@ -21,11 +21,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from mjship.vessels.cybership.fleet import fleet_model
 from mjship.core.dynamics import _planar_qacc
+from mjship.vessels.cybership.fleet import fleet_model
 from mjship.vessels.otter.dynamics import OtterDynamics
-from mjship.vessels.otter.params import OtterParams
-from mjship.vessels.otter.vessel import MJCF
+from mjship.vessels.otter.params import MJCF, OtterParams
 
 
 class OtterBatchPlant:

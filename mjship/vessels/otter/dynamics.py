@@ -134,10 +134,10 @@ class OtterDynamics(VesselDynamics):
             + self.params.propeller_y * (ts - tp)
         if tau_env is not None:
             f0, f1, f2 = f0 + float(tau_env[0]), f1 + float(tau_env[1]), f2 + float(tau_env[2])
-        (a, b, e), (g, h, i), (j, k, l) = self._m_inv_rows
+        (a, b, e), (g, h, i), (j, k, m33i) = self._m_inv_rows
         ud = a * f0 + b * f1 + e * f2 + r * vc
         vd = g * f0 + h * f1 + i * f2 - r * uc
-        rd = j * f0 + k * f1 + l * f2
+        rd = j * f0 + k * f1 + m33i * f2
         return _planar_qacc(c, s, xd, yd, r, ud, vd, rd)
 
     def steady_surge_speed(self, thrust_total: float) -> float:

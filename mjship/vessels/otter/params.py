@@ -32,6 +32,10 @@ RHO = 1025.0
 #: 1 knot in m/s (definition: 1852 m/h, rounded as in otter.py).
 KNOT = 0.5144
 
+#: MJCF of the vessel alone and of its scene, relative to ``models_xml/``.
+MJCF = "otter/otter.xml"
+SCENE = "otter/scene.xml"
+
 
 @dataclasses.dataclass(frozen=True)
 class OtterParams:

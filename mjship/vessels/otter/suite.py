@@ -29,8 +29,8 @@ import numpy as np
 from dm_control.utils import containers, rewards
 
 from mjship.core import references
-from mjship.environment.loads import EnvironmentLoad
 from mjship.core.simulate import model_path
+from mjship.environment.loads import EnvironmentLoad
 from mjship.suite import base
 from mjship.vessels.otter.dynamics import OtterDynamics
 from mjship.vessels.otter.params import OtterParams

@@ -18,11 +18,7 @@ from mjship.vessels.base import VesselType
 from mjship.vessels.cybership.vessel import PLANAR_INITIAL, _planar_initial
 from mjship.vessels.otter.dynamics import OtterDynamics
 from mjship.vessels.otter.hull import OTTER_HULL
-from mjship.vessels.otter.params import OtterParams, otter_params
-
-#: MJCF of the vessel alone and of its scene, relative to ``models_xml/``.
-MJCF = "otter/otter.xml"
-SCENE = "otter/scene.xml"
+from mjship.vessels.otter.params import SCENE, OtterParams, otter_params
 
 
 def make_plant(params: OtterParams | None = None, *, timestep: float) -> Plant:
