@@ -7,11 +7,9 @@ MJCF is ``models_xml/otter/``.
 """
 
 from mjship.vessels.otter.dynamics import OtterDynamics
-from mjship.vessels.otter.params import OtterParams, otter_params
+from mjship.vessels.otter.params import MJCF, SCENE, OtterParams, otter_params
 from mjship.vessels.otter.vessel import (
                                          FIELDS,
-                                         MJCF,
-                                         SCENE,
                                          build_plant,
                                          command_limits,
                                          control_point,
