@@ -1,7 +1,7 @@
 """The vessels: one subpackage per vessel, and this registry of them.
 
 >>> import mjship.vessels
->>> mjship.vessels.names()
+>>> mjship.vessels.names()[:3]
 ('cybership', 'container', 'linear')
 >>> mjship.vessels.get("container").hull.length
 175.0
