@@ -381,8 +381,8 @@ def test_batch_plant_force_is_mujocos_inverse_dynamics():
 
 def test_batched_closed_loop_equals_single_runs():
     """simulate_batch on the Otter fleet with a batch of C2 gains through the allocation equals
-    mjship.core.simulate hull by hull (measured: 3e-12 over 30 s): the Otter is ready for a Monte
-    Carlo once montecarlo.py asks the vessel for its batch plant."""
+    mjship.core.simulate hull by hull (measured: 3e-12 over 30 s): what the Monte Carlo runs
+    on the vessel's fleet plant (tests/vessels/test_otter_integration.py)."""
     from controllers import LinearAlgebraController
     from mjship.core.batch_sim import simulate_batch
     from mjship.core.references import EightShape
