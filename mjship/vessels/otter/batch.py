@@ -21,7 +21,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from mjship.core.dynamics import _planar_qacc
+from mjship.vessels.cybership.dynamics import _planar_qacc
 from mjship.vessels.cybership.fleet import fleet_model
 from mjship.vessels.otter.dynamics import OtterDynamics
 from mjship.vessels.otter.params import MJCF, OtterParams

@@ -35,7 +35,8 @@ import math
 
 import numpy as np
 
-from mjship.core.dynamics import PlanarShip, VesselDynamics, _planar_qacc
+from mjship.core.dynamics import VesselDynamics
+from mjship.vessels.cybership.dynamics import PlanarShip, _planar_qacc
 from mjship.vessels.otter.params import RHO, OtterParams, otter_params
 
 
