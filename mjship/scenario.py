@@ -32,6 +32,7 @@ from controllers import CommandSchedule, LinearAlgebraController
 from mjship import disturbances as dist
 from mjship import references as refs
 from mjship.hydro import PlanarShip
+from mjship.native.plant import INTEGRATORS, use_integrator
 from mjship.params import PARAMETER_SETS, parameter_set
 from mjship.schema import REQUIRED, Field, ScenarioError, positive, take
 from mjship.simulate import Log, Plant, control_steps, model_path, simulate, substeps
@@ -243,6 +244,8 @@ SCENARIO_FIELDS = {
     "timestep": positive("physics timestep [s]", 0.005),
     "control_period": positive("Ts [s]", 0.1),
     "seed": Field("int", 0, lambda v: v >= 0, "must be non-negative"),
+    "integrator": Field("str", "auto", choices=INTEGRATORS,
+                        doc="rk4 (hydrodynamics in the engine), euler, or auto: rk4 where the vessel has it"),
 }
 SECTIONS = ("scenario", "vessel", "controller", "reference", "initial", "disturbance")
 #: Top-level sections that plugin modules add: name -> validator(table), raising ScenarioError.
@@ -338,6 +341,10 @@ class Scenario:
             plant, plant_params = vtype.build(vessel, s["timestep"])
         except ValueError as err:
             raise ScenarioError(f"[vessel]: {err}") from None
+        try:
+            use_integrator(plant, s["integrator"])
+        except ValueError as err:
+            raise ScenarioError(f"[scenario].integrator: {err}") from None
         limits = np.maximum(np.abs(plant.vessel.index.ctrl_lo), np.abs(plant.vessel.index.ctrl_hi))
         ctx = {"period": s["control_period"], "limits": limits, "plant_params": plant_params,
                "plant": plant, "nominal": None, "vessel_model": vessel["model"]}

@@ -18,6 +18,7 @@ import numpy as np
 
 from mjship.disturbances import EnvironmentLoad
 from mjship.hydro import VesselDynamics
+from mjship.native.plant import disable_idle_contacts, use_integrator
 from mjship.vessel import SimulationError, Vessel, check_warnings
 
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models_xml"
@@ -70,6 +71,12 @@ class Plant:
         self.data = mujoco.MjData(self.model)
         self.dynamics = dynamics
         self.vessel = Vessel(self.model, self.data, dynamics)
+        self.native, self.integrator = False, "euler"  # the Python reference path
+        disable_idle_contacts(self.model)
+
+    def use_integrator(self, name: str) -> str:
+        """``"rk4"``, ``"euler"`` or ``"auto"``: see :mod:`mjship.native.plant`."""
+        return use_integrator(self, name)
 
     def reset(self, q, nu) -> None:
         mujoco.mj_resetData(self.model, self.data)
@@ -148,6 +155,7 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
     applied = np.zeros((n_control + 1, nu_act))
     ref = np.asarray(reference.position(t_log), float) if reference is not None else np.full((n_control + 1, 2), np.nan)
     ctrl = data.ctrl[vessel.index.ctrl_slice]
+    engine_only = getattr(vessel, "native", False) and load is None
     started = time.perf_counter()
     for i in range(n_control):
         t = t_log[i]
@@ -159,9 +167,12 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
         commands[i] = command
         ctrl[:] = command
         applied[i] = vessel.actuator_force()
-        for j in range(n_sub):
-            vessel.apply_environment(load)
-            mujoco.mj_step(model, data)
+        if engine_only:  # the hydrodynamics run inside MuJoCo: one call per control period
+            mujoco.mj_step(model, data, n_sub)
+        else:
+            for j in range(n_sub):
+                vessel.apply_environment(load)
+                mujoco.mj_step(model, data)
         check_warnings(data, time=t_log[i + 1])
         if progress is not None:
             progress(i + 1, n_control)

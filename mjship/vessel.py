@@ -10,15 +10,18 @@ rigid body would do under the same forces.  Before every ``mj_step`` this module
    actuators will apply) as the control load ``tau``;
 3. evaluates the model's ``nu_dot = M^-1 (tau + tau_env - C nu - D nu)`` and the
    joint accelerations ``qacc*`` it implies;
-4. sets ``qacc = qacc*``, calls ``mj_inverse`` and writes
-   ``qfrc_applied = qfrc_inverse - qfrc_actuator``.
+4. sets ``qacc = qacc*``, calls ``mj_inverse`` and forms the generalised load
+   ``qfrc = qfrc_inverse - qfrc_actuator`` on the hull's joints;
+5. writes it as the world-frame wrench ``w`` at the hull's centre of mass
+   (``xipos``) in ``xfrc_applied``, the one with ``J' w = qfrc`` where ``J`` is the
+   hull body's COM Jacobian (translation and rotation rows, hull dofs).
 
 MuJoCo's forward dynamics then yields ``qacc = qacc*`` to round-off, with the
-actuators still acting as real MuJoCo actuators.  ``qfrc_applied`` is a
-generalised force on the hull's joints; it is the exact equivalent of an
-``xfrc_applied`` wrench at the centre of mass for these joints, without the
-frame conversion.  The loads are held over one physics step (MuJoCo's
-semi-implicit Euler), so the discretisation error is first order in the step.
+actuators still acting as real MuJoCo actuators.  The loads are held over one
+physics step (MuJoCo's semi-implicit Euler), so the discretisation error is
+first order in the step.  :mod:`mjship.native` evaluates the same model inside
+MuJoCo at every integrator stage instead (fourth order with ``RK4``);
+:meth:`Vessel.wrench` gives the hull's load as the same wrench on either path.
 """
 
 from __future__ import annotations
@@ -127,6 +130,9 @@ class Vessel:
         self.model, self.data, self.dynamics = model, data, dynamics
         self.index = hull_index(model, dynamics, prefix=prefix)
         self._tau_env = None
+        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix + dynamics.joints[0])
+        self.body = int(model.jnt_bodyid[jid])  # the hull body, which the loads act on
+        self._wrench_map = None
 
     # -- state ---------------------------------------------------------------
     @property
@@ -153,6 +159,48 @@ class Vessel:
         return [min(max(c, lo), hi) for c, lo, hi in zip(self.data.ctrl[ix.ctrl_slice].tolist(), ix.lo, ix.hi)]
 
     # -- loads ---------------------------------------------------------------
+    def _com_jacobian(self, data: mujoco.MjData) -> np.ndarray:
+        """(6, ndof) COM Jacobian of the hull body on its own dofs (translation; rotation)."""
+        jacp, jacr = np.zeros((3, self.model.nv)), np.zeros((3, self.model.nv))
+        mujoco.mj_jacBodyCom(self.model, data, jacp, jacr, self.body)
+        return np.vstack([jacp, jacr])[:, self.index.dof_slice]
+
+    def wrench_from_qfrc(self, qfrc) -> np.ndarray:
+        """World wrench ``w`` (6,) at the COM with ``J' w = qfrc`` on the hull's dofs.
+
+        ``w = J (J' J)^-1 qfrc``, the smallest such wrench; for a planar hull with
+        its COM on the yaw axis it is ``[X, Y, 0, 0, 0, N]`` with no round-off.
+        When the Jacobian does not depend on the configuration (checked once),
+        the map is kept and applied on plain floats.
+        """
+        if self._wrench_map is None:
+            probe = mujoco.MjData(self.model)
+            maps = []
+            for shift in (0.0, 0.7):
+                probe.qpos[:] = self.model.qpos0
+                probe.qpos[self.index.qpos_slice] += shift
+                mujoco.mj_kinematics(self.model, probe)
+                mujoco.mj_comPos(self.model, probe)
+                jac = self._com_jacobian(probe)
+                maps.append(jac @ np.linalg.inv(jac.T @ jac))
+            self._wrench_map = maps[0].tolist() if np.array_equal(maps[0], maps[1]) else False
+        qfrc = [float(f) for f in qfrc]
+        if self._wrench_map:
+            return np.array([sum(a * f for a, f in zip(row, qfrc)) for row in self._wrench_map])
+        jac = self._com_jacobian(self.data)
+        return jac @ np.linalg.solve(jac.T @ jac, np.asarray(qfrc))
+
+    def wrench(self, data: mujoco.MjData | None = None) -> np.ndarray:
+        """The load the model puts on the hull (hydrodynamics and environment), (6,).
+
+        A world-frame wrench ``[Fx, Fy, Fz, Mx, My, Mz]`` [N, N m] at the hull's
+        centre of mass (``xipos``), as MuJoCo's ``xfrc_applied``: on this (Python
+        reference) path it is what :meth:`apply_loads` wrote for the coming step,
+        plus the wrench equivalent of anything in ``qfrc_applied``.
+        """
+        d = self.data if data is None else data
+        return d.xfrc_applied[self.body] + self.wrench_from_qfrc(d.qfrc_applied[self.index.dof_slice])
+
     def model_qacc(self, tau_env: np.ndarray | None = None, current=None) -> tuple:
         """Joint accelerations the model demands in the current state.
 
@@ -170,15 +218,15 @@ class Vessel:
                                              self.actuator_force(), tau_env, current)
 
     def apply_loads(self, tau_env: np.ndarray | None = None, current=None) -> None:
-        """Write ``qfrc_applied`` so that the next ``mj_step`` produces the model's acceleration."""
+        """Write ``xfrc_applied`` so that the next ``mj_step`` produces the model's acceleration."""
         m, d, dof = self.model, self.data, self.index.dof_slice
         qacc = self.model_qacc(tau_env, current)
         if not math.isfinite(sum(qacc)):
             raise SimulationError(f"non-finite model acceleration at t = {d.time:.6g} s")
         d.qacc[dof] = qacc
-        mujoco.mj_inverse(m, d)
+        mujoco.mj_inverse(m, d)  # qfrc_inverse does not depend on xfrc_applied
         mujoco.mj_fwdActuation(m, d)
-        d.qfrc_applied[dof] = d.qfrc_inverse[dof] - d.qfrc_actuator[dof]
+        d.xfrc_applied[self.body] = self.wrench_from_qfrc(d.qfrc_inverse[dof] - d.qfrc_actuator[dof])
 
     def apply_environment(self, load) -> None:
         """:meth:`apply_loads` with the load and current of an

@@ -70,7 +70,7 @@ def test_blow_up_exit_3_and_no_output(tmp_path, capsys):
     MuJoCo flags BADQACC and resets silently; mjship must report it."""
     out = tmp_path / "out"
     code = main(["run", "open-loop-turn", "--out", str(out), "--set", "scenario.control_period=1.0",
-                 "--set", "scenario.timestep=1.0"])
+                 "--set", "scenario.timestep=1.0", "--set", "scenario.integrator=euler"])
     err = capsys.readouterr().err.strip()
     assert code == 3 and "mjWARN_BADQACC" in err and len(err.splitlines()) == 1
     assert not out.exists()

@@ -1,0 +1,71 @@
+"""Engine settings of a :class:`~mjship.simulate.Plant`: integrator, native hydrodynamics, contacts.
+
+``integrator`` (the scenario's ``[scenario] integrator``):
+
+* ``"rk4"`` — MuJoCo's fourth-order Runge-Kutta with the hydrodynamics in the
+  engine (:mod:`mjship.native`), evaluated at each of the four stages; needs a
+  vessel with a native model and a working C compiler.
+* ``"euler"`` — MuJoCo's semi-implicit Euler, first order; native hydrodynamics
+  where available (equal to the Python path to round-off), else the Python
+  reference path.
+* ``"auto"`` (default) — ``"rk4"`` where possible, else ``"euler"``.
+
+The control command and environment loads are held over a physics step on
+every path (zero-order hold), so a load that varies within a step (wind gusts,
+waves) stays first order in the step; the hull's own dynamics and any load
+held over a control period are integrated to fourth order by ``"rk4"``.
+"""
+
+from __future__ import annotations
+
+import mujoco
+
+INTEGRATORS = ("auto", "rk4", "euler")
+_ENGINE = {"rk4": mujoco.mjtIntegrator.mjINT_RK4, "euler": mujoco.mjtIntegrator.mjINT_EULER}
+
+
+def nothing_collides(model: mujoco.MjModel) -> bool:
+    """True when no geom pair can make a contact (every contype/conaffinity pairing is 0)."""
+    if model.npair or model.nflex:
+        return False
+    return not (_bits(model.geom_contype) & _bits(model.geom_conaffinity))
+
+
+def _bits(values) -> int:
+    out = 0
+    for v in values.tolist():
+        out |= int(v)
+    return out
+
+
+def disable_idle_contacts(model: mujoco.MjModel) -> None:
+    """Turn collision detection off in scenes where nothing collides (broad-phase costs time)."""
+    if nothing_collides(model):
+        model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+
+
+def use_integrator(plant, name: str) -> str:
+    """Configure ``plant`` for integrator ``name`` (see module doc); returns the one in use.
+
+    Raises ValueError for ``"rk4"`` where the vessel has no native model or it
+    cannot be built.
+    """
+    from mjship import native
+    if name not in INTEGRATORS:
+        raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {name!r}")
+    if not getattr(plant, "native", False) and native.has_native_model(plant.dynamics):
+        model = native.native_model(plant.scene, plant.dynamics)
+        if model is not None:
+            model.opt.timestep = plant.model.opt.timestep
+            disable_idle_contacts(model)
+            plant.model, plant.data = model, mujoco.MjData(model)
+            plant.vessel = native.native_vessel(plant.model, plant.data, plant.dynamics)
+            plant.native = True
+    if name == "auto":
+        name = "rk4" if getattr(plant, "native", False) else "euler"
+    if name == "rk4" and not getattr(plant, "native", False):
+        why = native.why_unavailable() or f"{type(plant.dynamics).__name__} has no native model"
+        raise ValueError(f"integrator 'rk4' needs native hydrodynamics ({why}); use 'euler'")
+    plant.model.opt.integrator = _ENGINE[name]
+    plant.integrator = name
+    return name
