@@ -25,6 +25,7 @@
 // the MJCF declares.
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
