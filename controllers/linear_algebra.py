@@ -110,6 +110,9 @@ class LinearAlgebraController:
 
     def reset(self) -> None:
         """Zero the integrators and forget the extrapolation history."""
+        # plain-float copies for the single-vessel call (numpy on scalars costs microseconds)
+        self._scalar_consts = (float(self.k), self.integral_gains.tolist(), self.limits.tolist()) \
+            if self.k.ndim == 0 and self.limits.shape == (2,) else None
         self._integrators = None  # {channel: [U1..Up]}
         self._history = {"psi": [], "u": [], "r": []}
         self._saturated = 0.0
@@ -163,18 +166,24 @@ class LinearAlgebraController:
     # -- the law -------------------------------------------------------------
     def __call__(self, t: float, state, reference) -> np.ndarray:
         """Commands ``[Tu, Tr]`` (shape ``(2,)`` or ``(n, 2)``) for ``state = [x, y, psi, u, v, r]``."""
-        state = np.asarray(state, float)
-        scalar = state.ndim == 1
+        if type(state) is not list:  # a list of floats is the single-vessel fast path
+            state = np.asarray(state, float)
+        scalar = type(state) is list or state.ndim == 1
         ops = _SCALAR_OPS if scalar else _ARRAY_OPS
-        x, y, psi, u, v, r = state.tolist() if scalar else np.moveaxis(state, -1, 0)
+        x, y, psi, u, v, r = (state if type(state) is list else state.tolist()) if scalar \
+            else np.moveaxis(state, -1, 0)
         ts, prm = self.period, self.params
-        ref_now = np.asarray(reference.position(t), float)
-        ref_next = np.asarray(reference.position(t + ts), float)
-        if scalar:
+        if scalar and self._scalar_consts is not None:
+            (xr, yr), (xr1, yr1) = _point(reference, t), _point(reference, t + ts)
+            k, self._K, limits = self._scalar_consts
+        else:
+            ref_now = np.asarray(reference.position(t), float)
+            ref_next = np.asarray(reference.position(t + ts), float)
+        if scalar and self._scalar_consts is None:  # one state, a batch of gains
             (xr, yr), (xr1, yr1) = ref_now.tolist(), ref_next.tolist()
             k = float(self.k)
             self._K = self.integral_gains.tolist()
-        else:
+        elif not scalar:
             xr, yr, xr1, yr1 = ref_now[..., 0], ref_now[..., 1], ref_next[..., 0], ref_next[..., 1]
             k = self.k
             self._K = list(self.integral_gains)
@@ -211,6 +220,9 @@ class LinearAlgebraController:
         tr = prm.m33 * ((r_next - r) / ts - (prm.m11 - prm.m22) / prm.m33 * u * v + prm.d33 / prm.m33 * r)
 
         self.sacrificed = (psi_ez, u_ez, r_ez)
+        if scalar and self._scalar_consts is not None:
+            self._saturated = float(abs(tu) > limits[0] or abs(tr) > limits[1])
+            return np.array([tu, tr])
         if scalar:
             command = np.array([tu, tr])
         else:
@@ -218,6 +230,12 @@ class LinearAlgebraController:
         saturated = np.any(np.abs(command) > self.limits, axis=-1)
         self._saturated = float(saturated) if scalar else saturated.astype(float)
         return command
+
+
+def _point(reference, t: float):
+    """``reference.position(t)`` as two floats (a reference may give a tuple directly)."""
+    p = reference.position(t)
+    return p if type(p) is tuple else tuple(np.asarray(p, float).tolist())
 
 
 def _gains_for(roots: np.ndarray, ts: float):

@@ -17,7 +17,9 @@ import mujoco
 import numpy as np
 
 from mjship.disturbances import EnvironmentLoad
-from mjship.hydro import VesselDynamics
+from mjship.references import Reference
+from mjship.hydro import PlanarShip, VesselDynamics
+from mjship.native.hotpath import SampledReference, planar_state
 from mjship.native.plant import disable_idle_contacts, use_integrator
 from mjship.vessel import SimulationError, Vessel, check_warnings
 
@@ -156,13 +158,21 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
     ref = np.asarray(reference.position(t_log), float) if reference is not None else np.full((n_control + 1, 2), np.nan)
     ctrl = data.ctrl[vessel.index.ctrl_slice]
     engine_only = getattr(vessel, "native", False) and load is None
+    # plain floats for state, reference and command where the hull is planar (mjship.native.hotpath)
+    plain = getattr(vessel, "native", False) and isinstance(plant.dynamics, PlanarShip)
+    if plain and isinstance(reference, Reference):
+        reference = SampledReference(reference, t_log[:-1], control_period)
+    qpos, qvel = data.qpos[vessel.index.qpos_slice], data.qvel[vessel.index.dof_slice]
+    times = t_log.tolist()
     started = time.perf_counter()
     for i in range(n_control):
-        t = t_log[i]
-        state = plant.measured_state()
+        t = times[i]
+        state = planar_state(qpos.tolist(), qvel.tolist()) if plain else plant.measured_state()
         states[i] = state
-        command = np.asarray(controller(t, state, reference), float)
-        if not np.all(np.isfinite(command)):
+        command = controller(t, state, reference)
+        command = command.tolist() if plain and type(command) is np.ndarray and command.shape == (nu_act,) \
+            else np.asarray(command, float)
+        if not math.isfinite(sum(command)) if plain else not np.all(np.isfinite(command)):
             raise SimulationError(f"controller returned a non-finite command {command} at t = {t:.6g} s")
         commands[i] = command
         ctrl[:] = command

@@ -1,0 +1,166 @@
+"""Native (in-engine) hydrodynamics: closed-loop speed as ratios to a bare mj_step, in one run.
+
+    python benchmarks/bench_native.py [--seconds 40] [--repeats 3]
+
+Prints, best of ``--repeats`` (the machine is shared: the best run is the least disturbed):
+
+* bare ``mj_step`` of the CyberShip scene without hydrodynamics, as MuJoCo loads it
+  (contacts on) and with contacts off (what mjship's plants use: nothing collides);
+* ``mj_step`` of the scene with the ``mjship.planar_hull`` plugin, Euler and RK4;
+* ``simulate`` of the ``eight`` scenario (controller C2 and log included) per physics
+  step: Python reference path (Euler), native Euler, native RK4;
+* controller calls C1/C2/C3 (paper B) and the Tytus chain (paper A), microseconds;
+* ``env.step`` of the suite's ``cybership/track_eight`` and dm_control's ``cartpole/swingup``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+
+from mjship import native  # noqa: E402
+from mjship.scenario import load_scenario  # noqa: E402
+from mjship.simulate import simulate  # noqa: E402
+
+
+class Timings:
+    """Closures timed round-robin (one of each per round), best round kept: the machine's
+    load then disturbs every figure alike, and ratios taken in one run stay meaningful."""
+
+    def __init__(self):
+        self.items: list[tuple[str, object, int]] = []
+
+    def add(self, name: str, fn, per: int) -> None:
+        """``fn()`` does ``per`` units of work (steps, calls)."""
+        self.items.append((name, fn, per))
+
+    def run(self, repeats: int) -> dict[str, float]:
+        out = {name: np.inf for name, _, _ in self.items}
+        for _ in range(repeats):
+            for name, fn, per in self.items:
+                start = time.perf_counter()
+                fn()
+                out[name] = min(out[name], (time.perf_counter() - start) / per)
+        return out
+
+
+def bare_steps(model, n: int):
+    data = mujoco.MjData(model)
+    data.qvel[:3] = [0.1, 0.0, 0.01]
+    data.ctrl[:] = [0.5, 0.1]
+    return lambda: mujoco.mj_step(model, data, n)
+
+
+def closed_loop(integrator: str, seconds: float):
+    """``simulate`` on ``eight`` with ``integrator`` ("python": the reference path), and its step count."""
+    scenario = load_scenario("eight").with_changes("scenario", duration=seconds)
+    s = scenario.settings
+    setup = scenario.with_changes("scenario", integrator="euler" if integrator == "python" else integrator).build()
+    if integrator == "python":
+        from mjship.simulate import Plant, model_path
+        setup.plant = Plant(model_path("cybership/scene.xml"), setup.plant.dynamics, timestep=s["timestep"])
+
+    def run():
+        simulate(setup.plant, setup.controller, setup.reference, duration=s["duration"],
+                 control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0, load=setup.load)
+    return run, round(s["duration"] / s["timestep"])
+
+
+def controller_calls(timings: Timings, n: int = 4000) -> None:
+    """Controller calls: numpy state and reference as before, and the plain-float loop's."""
+    from mjship.native.hotpath import SampledReference, planar_state
+    times = (np.arange(n) * 0.1).tolist()
+    for p in (0, 1, 2):
+        setup = load_scenario("eight").with_changes("controller", integrators=p, roots=[0.9] * (p + 1)).build()
+        state, c, ref = setup.plant.measured_state(), setup.controller, setup.reference
+        sampled = SampledReference(ref, np.asarray(times), 0.1)
+        floats = planar_state(state[:3].tolist(), setup.plant.data.qvel[:3].tolist())
+        timings.add(f"C{p + 1}, numpy state and reference", lambda c=c, s=state, r=ref: [c(t, s, r) for t in times], n)
+        timings.add(f"C{p + 1}, plain floats (simulate's loop)",
+                    lambda c=c, s=floats, r=sampled: [c(t, s, r) for t in times], n)
+    setup = load_scenario("paper-a-fig7").build()
+    state, c, ref = setup.plant.measured_state(), setup.controller, setup.reference
+    timings.add("Tytus chain (paper A), numpy", lambda: [c(t, state, ref) for t in times[:1000]], 1000)
+
+
+def env_steps(domain: str, task: str, n: int = 500):
+    """``env.step`` with uniform random actions."""
+    if domain == "cartpole":
+        from dm_control import suite as dm_suite
+        env = dm_suite.load(domain, task, task_kwargs={"random": 0})
+    else:
+        from mjship import suite
+        env = suite.load(domain, task, task_kwargs={"random": 0})
+    spec = env.action_spec()
+    actions = np.random.RandomState(0).uniform(spec.minimum, spec.maximum, size=(n,) + spec.shape)
+
+    def run():
+        ts = env.reset()
+        for a in actions:
+            if ts.last():
+                ts = env.reset()
+            ts = env.step(a)
+    return run
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=40.0, help="simulated seconds per closed-loop timing")
+    parser.add_argument("--repeats", type=int, default=3)
+    args = parser.parse_args()
+    if not native.available():
+        sys.exit("native hydrodynamics unavailable: nothing to compare")
+    load1 = os.getloadavg()[0]
+    print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, python "
+          f"{platform.python_version()}, mujoco {mujoco.__version__}; load average at start {load1:.2f}")
+    from mjship.hydro import PlanarShip
+    from mjship.native.planar import planar_hull_model
+    from mjship.params import parameter_set
+    from mjship.simulate import model_path
+    scene = model_path("cybership/scene.xml")
+    plain = mujoco.MjModel.from_xml_path(str(scene))
+    no_contact = mujoco.MjModel.from_xml_path(str(scene))
+    no_contact.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    n = 20000
+    steps, loops, calls, envs = Timings(), Timings(), Timings(), Timings()
+    steps.add("bare mj_step, scene as loaded (contacts on)", bare_steps(plain, n), n)
+    steps.add("bare mj_step, contacts off", bare_steps(no_contact, n), n)
+    for name, integ in (("Euler", mujoco.mjtIntegrator.mjINT_EULER), ("RK4", mujoco.mjtIntegrator.mjINT_RK4)):
+        model = planar_hull_model(scene, PlanarShip(parameter_set("paper_b")))
+        model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        model.opt.integrator = integ
+        steps.add(f"mj_step with the hydro plugin, {name}", bare_steps(model, n), n)
+    for name in ("python", "euler", "rk4"):
+        label = {"python": "Python reference path, Euler", "euler": "native, Euler", "rk4": "native, RK4"}[name]
+        steps.add(f"simulate eight (C2 + log), {label}", *closed_loop(name, args.seconds))
+    rows = steps.run(args.repeats)
+    bare = rows["bare mj_step, scene as loaded (contacts on)"]
+    print("\n| what | us per physics step | steps/s | x bare mj_step (contacts on) |\n|---|---|---|---|")
+    for name, sec in rows.items():
+        print(f"| {name} | {sec * 1e6:.2f} | {1 / sec:,.0f} | {sec / bare:.2f} |")
+    controller_calls(calls)
+    print("\n| controller | us per call |\n|---|---|")
+    for name, sec in calls.run(args.repeats).items():
+        print(f"| {name} | {sec * 1e6:.1f} |")
+    envs.add("mjship cybership/track_eight (0.1 s, 20 substeps)", env_steps("cybership", "track_eight"), 500)
+    envs.add("dm_control cartpole/swingup", env_steps("cartpole", "swingup"), 500)
+    env_rows = envs.run(args.repeats)
+    cart = env_rows["dm_control cartpole/swingup"]
+    print("\n| env.step | us per step | x cartpole/swingup |\n|---|---|---|")
+    for name, sec in env_rows.items():
+        print(f"| {name} | {sec * 1e6:.0f} | {sec / cart:.2f} |")
+    print(f"\n# load average at end {os.getloadavg()[0]:.2f}")
+
+
+if __name__ == "__main__":
+    main()
