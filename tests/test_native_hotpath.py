@@ -1,0 +1,50 @@
+"""The plain-float closed loop equals the numpy one: same references, same commands, bit for bit."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from controllers import LinearAlgebraController
+from mjship.native.hotpath import SampledReference, planar_state
+from mjship.params import parameter_set
+from mjship.references import EightShape, Sinusoid
+
+
+def test_sampled_reference_is_the_reference_bit_for_bit():
+    ref = Sinusoid(start=(3.0, 1.0), speed=0.1, amplitude=1.0, wavelength=20.0)
+    times = np.arange(500) * 0.1
+    sampled = SampledReference(ref, times, 0.1)
+    for t in times.tolist()[::7]:
+        for when in (t, t + 0.1):
+            assert sampled.position(when) == tuple(np.asarray(ref.position(when)).tolist())
+    # off the table it is still the reference; other methods pass through
+    assert np.array_equal(sampled.position(0.123), ref.position(0.123))
+    assert sampled.path_heading(1.0) == ref.path_heading(1.0)
+
+
+def test_planar_state_is_the_body_frame_velocity():
+    psi = 0.7
+    xd, yd = 0.1 * np.cos(psi) - 0.02 * np.sin(psi), 0.1 * np.sin(psi) + 0.02 * np.cos(psi)
+    assert np.allclose(planar_state([1.0, 2.0, psi], [xd, yd, 0.03]), [1.0, 2.0, psi, 0.1, 0.02, 0.03],
+                       rtol=0, atol=1e-15)
+
+
+def test_controller_float_path_equals_the_numpy_path():
+    """C1-C3 (with and without anti-windup) fed lists and a tabulated reference give the
+    numpy-path commands exactly, along a trajectory that saturates."""
+    ref = EightShape()
+    times = np.arange(300) * 0.1
+    sampled = SampledReference(ref, times, 0.1)
+    rng = np.random.default_rng(3)
+    states = rng.normal(0, 0.5, (300, 6)) * [1, 1, 1, 0.1, 0.05, 0.05]
+    for p, aw in ((0, False), (1, False), (2, False), (2, True)):
+        a, b = (LinearAlgebraController(params=parameter_set("paper_b"), period=0.1, roots=[0.9] * (p + 1),
+                                        anti_windup=aw, limits=(1.0, 1.0)) for _ in range(2))
+        saturated = 0
+        for t, s in zip(times, states):
+            slow = a(t, s, ref)
+            fast = b(float(t), s.tolist(), sampled)
+            assert np.array_equal(slow, fast), (p, aw, t)
+            assert a._saturated == b._saturated
+            saturated += a._saturated
+        assert 0 < saturated < len(times)
