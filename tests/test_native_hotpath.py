@@ -36,7 +36,10 @@ def test_controller_float_path_equals_the_numpy_path():
     times = np.arange(300) * 0.1
     sampled = SampledReference(ref, times, 0.1)
     rng = np.random.default_rng(3)
-    states = rng.normal(0, 0.5, (300, 6)) * [1, 1, 1, 0.1, 0.05, 0.05]
+    near = np.column_stack([ref.position(times), ref.path_heading(times), ref.path_speed(times),
+                            np.zeros(300), ref.path_heading_rate(times)])
+    # measurement noise that saturates the commands now and then (Ts = 0.1 s amplifies it)
+    states = near + rng.normal(0, 1.0, (300, 6)) * [1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5]
     for p, aw in ((0, False), (1, False), (2, False), (2, True)):
         a, b = (LinearAlgebraController(params=parameter_set("paper_b"), period=0.1, roots=[0.9] * (p + 1),
                                         anti_windup=aw, limits=(1.0, 1.0)) for _ in range(2))
