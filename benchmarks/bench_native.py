@@ -113,6 +113,49 @@ def env_steps(domain: str, task: str, n: int = 500):
     return run
 
 
+def accuracy_vs_cost(repeats: int, seconds: float = 120.0) -> list[tuple[str, float, float, float]]:
+    """Error against solve_ivp and cost, per integrator and step, on paper B 4.3's first ``seconds``.
+
+    The logged actuator forces of the default run are replayed open loop (held per control
+    period) through the native plant and through ``solve_ivp`` (DOP853, rtol 1e-13).
+    Returns ``(label, max position error [m], max heading error [rad], us per simulated s)``.
+    """
+    from scipy.integrate import solve_ivp
+    scenario = load_scenario("paper-b-4.3-sinusoid").with_changes("scenario", duration=seconds)
+    s = scenario.settings
+    setup = scenario.build()
+    log = simulate(setup.plant, setup.controller, setup.reference, duration=s["duration"],
+                   control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0)
+    dyn, period, forces = setup.plant.dynamics, s["control_period"], log.applied[:-1]
+    z, exact = log.state[0], [log.state[0]]
+    for k, f in enumerate(forces):
+        z = solve_ivp(dyn.rhs, (k * period, (k + 1) * period), z, method="DOP853", rtol=1e-13, atol=1e-14,
+                      args=(lambda t, f=f: f,)).y[:, -1]
+        exact.append(z)
+    exact = np.asarray(exact)
+    out = []
+    for integrator, dt in (("euler", 0.005), ("euler", 0.001), ("rk4", 0.1), ("rk4", 0.05), ("rk4", 0.02),
+                           ("rk4", 0.005)):
+        plant = scenario.with_changes("scenario", integrator=integrator, timestep=dt).build().plant
+        m, d, n_sub = plant.model, plant.data, round(period / dt)
+        states = np.empty_like(exact)
+
+        def run():
+            plant.reset(log.state[0, :3], log.state[0, 3:])
+            states[0] = plant.measured_state()
+            for k, f in enumerate(forces):
+                d.ctrl[:] = f
+                mujoco.mj_step(m, d, n_sub)
+                states[k + 1] = plant.measured_state()
+        timings = Timings()
+        timings.add("replay", run, 1)
+        cost = timings.run(repeats)["replay"] / seconds
+        err = states - exact
+        out.append((f"{integrator}, dt = {dt:g} s ({n_sub} steps per Ts)", float(np.hypot(err[:, 0], err[:, 1]).max()),
+                    float(np.abs(err[:, 2]).max()), cost * 1e6))
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=40.0, help="simulated seconds per closed-loop timing")
@@ -159,6 +202,10 @@ def main() -> None:
     print("\n| env.step | us per step | x cartpole/swingup |\n|---|---|---|")
     for name, sec in env_rows.items():
         print(f"| {name} | {sec * 1e6:.0f} | {sec / cart:.2f} |")
+    print("\n| integrator, step | position error over 120 s [m] | heading error [rad] | us per simulated s "
+          "(open-loop replay) |\n|---|---|---|---|")
+    for label, pos, psi, cost in accuracy_vs_cost(args.repeats):
+        print(f"| {label} | {pos:.2e} | {psi:.2e} | {cost:.0f} |")
     print(f"\n# load average at end {os.getloadavg()[0]:.2f}")
 
 

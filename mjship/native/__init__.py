@@ -8,8 +8,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from mjship.hydro import PlanarShip, VesselDynamics
 from mjship.native.build import load as available
 from mjship.native.build import why_unavailable
@@ -22,8 +20,9 @@ def has_native_model(dynamics: VesselDynamics) -> bool:
     return type(dynamics) is PlanarShip
 
 
-def native_model(scene: str | Path, dynamics: VesselDynamics):
-    """``scene`` compiled with ``dynamics`` as a plugin, or None (no native model / no build)."""
+def native_model(scene, dynamics: VesselDynamics):
+    """``scene`` (MJCF path or MjSpec) compiled with ``dynamics`` as a plugin, or None
+    (no native model for it, or the library cannot be built)."""
     if not has_native_model(dynamics) or not available():
         return None
     from mjship.native.planar import planar_hull_model
@@ -32,5 +31,10 @@ def native_model(scene: str | Path, dynamics: VesselDynamics):
 
 def native_vessel(model, data, dynamics):
     """The :class:`~mjship.vessel.Vessel` of a model from :func:`native_model`."""
+    return native_vessel_type(dynamics)(model, data, dynamics)
+
+
+def native_vessel_type(dynamics: VesselDynamics):
+    """The :class:`~mjship.vessel.Vessel` class for ``dynamics``'s native model."""
     from mjship.native.planar import NativePlanarVessel
-    return NativePlanarVessel(model, data, dynamics)
+    return NativePlanarVessel

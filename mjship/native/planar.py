@@ -33,7 +33,7 @@ import mujoco
 import numpy as np
 
 from mjship.hydro import PlanarShip
-from mjship.vessel import Vessel
+from mjship.vessel import SimulationError, Vessel
 
 PLUGIN = "mjship.planar_hull"
 _PARAMS = ("m11", "m22", "m33", "d11", "d22", "d33", "d11q", "d22q", "d33q")
@@ -46,15 +46,17 @@ def plugin_config(dynamics: PlanarShip, *, prefix: str = "") -> dict[str, str]:
     return config
 
 
-def planar_hull_model(scene: str | Path, dynamics: PlanarShip, *, body: str = "cybership",
+def planar_hull_model(scene: str | Path | mujoco.MjSpec, dynamics: PlanarShip, *, body: str = "cybership",
                       prefix: str = "") -> mujoco.MjModel:
-    """Compile ``scene`` with the plugin on ``body``; the native library must be loaded.
+    """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body``.
 
-    The MJCF is flattened by MuJoCo (includes resolved) and the plugin elements
-    are added to it: MjSpec's plugin attributes are not usable from Python in
-    MuJoCo 4.0.1 (setting a body's plugin config crashes), so the XML is edited.
+    The native library must be loaded (:func:`mjship.native.available`).  The
+    MJCF is flattened by MuJoCo (includes resolved) and the plugin elements are
+    added to it: MjSpec's plugin attributes are not usable from Python in MuJoCo
+    4.0.1 (setting a body's plugin config crashes), so the XML is edited.
     """
-    root = ET.fromstring(mujoco.MjSpec.from_file(str(scene)).to_xml())
+    spec = scene if isinstance(scene, mujoco.MjSpec) else mujoco.MjSpec.from_file(str(scene))
+    root = ET.fromstring(spec.to_xml())
     hull = next((b for b in root.iter("body") if b.get("name") == prefix + body), None)
     if hull is None:
         raise ValueError(f"scene {scene} has no body {prefix + body!r}")
@@ -105,11 +107,15 @@ class NativePlanarVessel(Vessel):
         if tau_env is None:
             w[:] = 0.0
         else:
-            q = d.qpos[self.index.qpos_slice]
-            w[:] = world_wrench(q, tau_env)
+            wrench = world_wrench(d.qpos[self.index.qpos_slice], tau_env)
+            if not math.isfinite(sum(wrench)):
+                raise SimulationError(f"non-finite environment load {list(tau_env)} at t = {d.time:.6g} s")
+            w[:] = wrench
         if current is None:
             self._current[:] = 0.0
         else:
+            if not math.isfinite(sum(current)):
+                raise SimulationError(f"non-finite current {list(current)} at t = {d.time:.6g} s")
             self._current[:] = current
 
     def wrench(self, data: mujoco.MjData | None = None) -> np.ndarray:

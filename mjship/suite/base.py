@@ -32,7 +32,9 @@ from dm_control.suite import base
 from dm_env import specs
 
 from mjship.disturbances import EnvironmentLoad
+from mjship import native
 from mjship.hydro import VesselDynamics
+from mjship.native.plant import disable_idle_contacts
 from mjship.simulate import control_steps, substeps
 from mjship.vessel import Vessel, check_warnings
 
@@ -64,7 +66,14 @@ class VesselPhysics(dm_mujoco.Physics):
         ``vessel_type`` is the coupling class (:class:`mjship.vessel.Vessel`, or a subclass
         such as the rudder ships' ``RudderVessel`` that also drives machinery joints).
         """
-        model = spec.compile()
+        # The hydrodynamics inside MuJoCo where the vessel has a native model (same dynamics
+        # to round-off: the suite keeps MuJoCo's Euler step, see mjship.native.plant).
+        model = native.native_model(spec, dynamics) if vessel_type is Vessel else None
+        if model is not None:
+            vessel_type = native.native_vessel_type(dynamics)
+            disable_idle_contacts(model)
+        else:
+            model = spec.compile()
         if timestep is not None:
             if not (math.isfinite(timestep) and timestep > 0):
                 raise ValueError(f"physics timestep must be positive and finite, got {timestep!r}")
@@ -120,7 +129,9 @@ class VesselPhysics(dm_mujoco.Physics):
         """
         m, d, vessel, load = self.model.ptr, self.data.ptr, self.vessel, self._load
         with self.check_invalid_state():
-            for _ in range(nstep):
+            if load is None and getattr(vessel, "native", False):
+                mujoco.mj_step(m, d, nstep)  # nothing to write from Python between steps
+            for _ in range(0 if load is None and getattr(vessel, "native", False) else nstep):
                 # The load (and an ocean current, ``load.has_current``, which the hull model
                 # applies through the relative velocity) at this sub-step's time and state.
                 vessel.apply_environment(load)
