@@ -10,7 +10,9 @@ Prints, best of ``--repeats`` (the machine is shared: the best run is the least 
 * ``simulate`` of the ``eight`` scenario (controller C2 and log included) per physics
   step: Python reference path (Euler), native Euler, native RK4;
 * controller calls C1/C2/C3 (paper B) and the Tytus chain (paper A), microseconds;
-* ``env.step`` of the suite's ``cybership/track_eight`` and dm_control's ``cartpole/swingup``.
+* ``env.step`` of the suite's ``cybership/track_eight`` and dm_control's ``cartpole/swingup``;
+* a fleet of 1000 CyberShips with the plugin on ``mujoco.batch.Batch`` (one and two threads);
+* error against ``solve_ivp`` and cost per integrator and step (paper B 4.3, 120 s).
 """
 
 from __future__ import annotations
@@ -186,6 +188,15 @@ def main() -> None:
     for name in ("python", "euler", "rk4"):
         label = {"python": "Python reference path, Euler", "euler": "native, Euler", "rk4": "native, RK4"}[name]
         steps.add(f"simulate eight (C2 + log), {label}", *closed_loop(name, args.seconds))
+    import mujoco.batch
+    for nthread in (1, 2):
+        fleet = planar_hull_model(scene, PlanarShip(parameter_set("paper_b")))
+        fleet.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        batch = mujoco.batch.Batch(fleet, 1000, nthread=nthread, persistent=True)
+        batch.bind("qvel")[:] = [0.1, 0.0, 0.01]
+        batch.bind("ctrl")[:] = np.random.default_rng(0).uniform(-1, 1, (1000, 2))
+        steps.add(f"fleet of 1000 on mujoco.batch.Batch, plugin, Euler, {nthread} thread(s), per vessel-step",
+                  lambda b=batch: b.step(nstep=10), 10 * 1000)
     rows = steps.run(args.repeats)
     bare = rows["bare mj_step, scene as loaded (contacts on)"]
     print("\n| what | us per physics step | steps/s | x bare mj_step (contacts on) |\n|---|---|---|---|")

@@ -169,3 +169,20 @@ def test_convergence_order(sinusoid_log, integrator, order):
         ratio = coarse / fine
         print(f"{integrator}: errors at 20 ms / 10 ms {coarse:.3g} / {fine:.3g}, ratio {ratio:.2f}")
         assert 2 ** order * 0.8 < ratio < 2 ** order * 1.2, (integrator, results, ratio)
+
+
+def test_engine_batch_runs_the_plugin_as_single_simulations():
+    """mujoco.batch.Batch (C plugins only) steps plugin hulls exactly as mj_step does one by one."""
+    import mujoco.batch
+    params = _params(d33q=0.3)
+    plant = _plant(params, "rk4")
+    rng = np.random.default_rng(5)
+    qvel, ctrl = rng.uniform(-0.2, 0.2, (6, 3)), rng.uniform(-1, 1, (6, 2))
+    batch = mujoco.batch.Batch(plant.model, 6, nthread=2, persistent=True)
+    batch.bind("qvel")[:], batch.bind("ctrl")[:] = qvel, ctrl
+    batch.step(nstep=50)
+    for i in range(6):
+        d = mujoco.MjData(plant.model)
+        d.qvel[:], d.ctrl[:] = qvel[i], ctrl[i]
+        mujoco.mj_step(plant.model, d, 50)
+        assert np.array_equal(batch.bind("qpos")[i], d.qpos) and np.array_equal(batch.bind("qvel")[i], d.qvel)
