@@ -166,7 +166,9 @@ class LinearAlgebraController:
     # -- the law -------------------------------------------------------------
     def __call__(self, t: float, state, reference) -> np.ndarray:
         """Commands ``[Tu, Tr]`` (shape ``(2,)`` or ``(n, 2)``) for ``state = [x, y, psi, u, v, r]``."""
-        if type(state) is not list:  # a list of floats is the single-vessel fast path
+        if type(state) is list and self._scalar_consts is not None and self.integral_on == "position":
+            return self._call_floats(t, state, reference)
+        if type(state) is not list:
             state = np.asarray(state, float)
         scalar = type(state) is list or state.ndim == 1
         ops = _SCALAR_OPS if scalar else _ARRAY_OPS
@@ -230,6 +232,62 @@ class LinearAlgebraController:
         saturated = np.any(np.abs(command) > self.limits, axis=-1)
         self._saturated = float(saturated) if scalar else saturated.astype(float)
         return command
+
+
+    def _call_floats(self, t: float, state: list, reference) -> np.ndarray:
+        """:meth:`__call__` for one vessel on Python floats (``integral_on="position"``).
+
+        The same operations in the same order as the general path (so the same
+        commands, bit for bit: ``tests/test_native_hotpath.py``), without numpy,
+        dictionaries or helper calls: the single-vessel loop's hot path.
+        """
+        x, y, psi, u, v, r = state
+        ts, prm, p = self.period, self.params, self.p
+        (xr, yr), (xr1, yr1) = _point(reference, t), _point(reference, t + ts)
+        k, gains, limits = self._scalar_consts
+        if self._integrators is None:
+            self._integrators = {c: [0.0] * p for c in self.channels}
+        gate = 1.0 - self._saturated if self.anti_windup else 1.0
+        ex, ey = xr - x, yr - y
+        int_x = int_y = 0.0
+        if p:
+            sx, sy = self._integrators["x"], self._integrators["y"]
+            src_x, src_y, step, int_x, int_y = ex, ey, gate * ts, 0, 0  # sum() starts from int 0 too
+            for j in range(p):
+                sx[j] = src_x = sx[j] + step * src_x
+                sy[j] = src_y = sy[j] + step * src_y
+                int_x += gains[j] * src_x
+                int_y += gains[j] * src_y
+        dx = xr1 - k * ex + int_x - x
+        dy = yr1 - k * ey + int_y - y
+        sin_psi, cos_psi = math.sin(psi), math.cos(psi)
+        a = dy / ts - v * cos_psi
+        b = dx / ts + v * sin_psi
+        period = self._period_heading
+        angle = math.atan2(a, b)
+        psi_ez = angle + period * math.floor((psi - angle) / period + 0.5)   # eq. 6, branch nearest psi
+        u_ez = a * math.sin(psi_ez) + b * math.cos(psi_ez)                  # eq. 7
+        e_psi = psi_ez - psi
+        r_ez = (self._taylor("psi", psi_ez) - k * e_psi + 0.0 - psi) / ts   # eq. 8
+        e_u, e_r = u_ez - u, r_ez - r
+        u_next = self._taylor("u", u_ez) - k * e_u + 0.0
+        r_next = self._taylor("r", r_ez) - k * e_r + 0.0
+        tu = prm.m11 * ((u_next - u) / ts - prm.m22 / prm.m11 * v * r + prm.d11 / prm.m11 * u)
+        tr = prm.m33 * ((r_next - r) / ts - (prm.m11 - prm.m22) / prm.m33 * u * v + prm.d33 / prm.m33 * r)
+        self.sacrificed = (psi_ez, u_ez, r_ez)
+        self._saturated = float(abs(tu) > limits[0] or abs(tr) > limits[1])
+        return np.array([tu, tr])
+
+    def _taylor(self, name: str, value: float) -> float:
+        """:meth:`_extrapolate` on floats, written out."""
+        h = self._history[name]
+        h.insert(0, value)
+        del h[self.taylor_order + 1:]
+        if len(h) == 1:
+            return 1.0 * h[0]
+        if len(h) == 2:
+            return 2.0 * h[0] + -1.0 * h[1]
+        return 3.0 * h[0] + -3.0 * h[1] + 1.0 * h[2]
 
 
 def _point(reference, t: float):

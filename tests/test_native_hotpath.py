@@ -40,14 +40,16 @@ def test_controller_float_path_equals_the_numpy_path():
                             np.zeros(300), ref.path_heading_rate(times)])
     # measurement noise that saturates the commands now and then (Ts = 0.1 s amplifies it)
     states = near + rng.normal(0, 1.0, (300, 6)) * [1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5]
-    for p, aw in ((0, False), (1, False), (2, False), (2, True)):
+    saturated = calls = 0
+    for p, aw, order in ((0, False, 1), (1, False, 0), (2, False, 2), (2, True, 1), (1, True, 2)):
         a, b = (LinearAlgebraController(params=parameter_set("paper_b"), period=0.1, roots=[0.9] * (p + 1),
-                                        anti_windup=aw, limits=(1.0, 1.0)) for _ in range(2))
-        saturated = 0
+                                        anti_windup=aw, limits=(1.0, 1.0), taylor_order=order)
+                for _ in range(2))
         for t, s in zip(times, states):
             slow = a(t, s, ref)
             fast = b(float(t), s.tolist(), sampled)
             assert np.array_equal(slow, fast), (p, aw, t)
             assert a._saturated == b._saturated
             saturated += a._saturated
-        assert 0 < saturated < len(times)
+            calls += 1
+    assert 0 < saturated < calls  # both branches of the saturation test are exercised
