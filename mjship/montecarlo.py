@@ -188,6 +188,7 @@ class Experiment:
         data["controller"].pop("gains", None)
         data["vessel"]["scale"] = d["scale"]
         data["scenario"]["seed"] = d["disturbance_seed"]
+        data["scenario"]["integrator"] = "euler"  # the batch fleet steps with MuJoCo's Euler
         return scn.Scenario(data, self.scenario.source)
 
     def chunk_setup(self, chunk: Chunk) -> dict:
