@@ -44,5 +44,6 @@ def test_rk4_asked_for_without_a_compiler_is_a_clear_input_error(tmp_path):
                          text=True, timeout=300,
                          env={**os.environ, "MJSHIP_NATIVE_CACHE": str(tmp_path), "CC": str(tmp_path / "no-cc")})
     assert out.returncode == 2, out.stderr
-    assert "integrator" in out.stderr and "Traceback" not in out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and "[scenario].integrator" in lines[0] and "rk4" in lines[0]
     assert not (tmp_path / "out").exists()

@@ -54,6 +54,7 @@ def use_integrator(plant, name: str) -> str:
     if name not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {name!r}")
     if not getattr(plant, "native", False) and native.has_native_model(plant.dynamics):
+        native.available(quiet=name == "rk4")  # asked for rk4: the error below is the one line
         model = native.native_model(plant.scene, plant.dynamics)
         if model is not None:
             model.opt.timestep = plant.model.opt.timestep
