@@ -166,7 +166,7 @@ class VesselPhysics(dm_mujoco.Physics):
 
     def heading(self) -> float:
         """Heading ``psi`` [rad] (not wrapped)."""
-        return float(self.vessel.q[self._ix_psi])
+        return float(self.data.qpos[self.vessel.index.qpos_slice.start + self._ix_psi])
 
     def actuator_force(self) -> np.ndarray:
         """What the actuators apply: ``ctrl`` clamped to ``ctrlrange`` (physical units)."""
@@ -191,8 +191,10 @@ class VesselPhysics(dm_mujoco.Physics):
         return body_frame(self.target_position() - self.position(), self.heading())
 
     def distance_to_target(self) -> float:
-        """``|target - position|`` [m]."""
-        return float(np.hypot(*(self.target_position() - self.position())))
+        """``|target - position|`` [m] (on floats: called every step)."""
+        tx, ty = self.data.mocap_pos[self._target_mocap, :2].tolist()
+        q = self.data.qpos[self.vessel.index.qpos_slice].tolist()
+        return math.hypot(tx - q[self._ix_x], ty - q[self._ix_y])
 
     def heading_error(self) -> float:
         """Target minus hull heading, wrapped to [-pi, pi) [rad]."""

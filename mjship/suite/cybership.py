@@ -27,14 +27,14 @@ import functools
 import math
 
 import numpy as np
-from dm_control.utils import containers, rewards
+from dm_control.utils import containers
 
 from mjship import references
 from mjship.disturbances import ConstantLoad, EnvironmentLoad
 from mjship.hydro import PlanarShip
 from mjship.params import PlanarShipParams, parameter_set
 from mjship.simulate import model_path
-from mjship.suite import base
+from mjship.suite import base, scalar
 
 SUITE = containers.TaggedTasks()
 
@@ -118,16 +118,17 @@ def _pose_observation(physics) -> collections.OrderedDict:
 def _pose_terms(physics) -> collections.OrderedDict:
     """The ``position`` and ``heading`` reward terms every CyberShip task shares."""
     terms = collections.OrderedDict()
-    terms["position"] = float(rewards.tolerance(physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND),
-                                                margin=_POSITION_MARGIN))
-    terms["heading"] = float(rewards.tolerance(abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND),
-                                               margin=_HEADING_MARGIN))
+    terms["position"] = scalar.tolerance(physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND),
+                                         margin=_POSITION_MARGIN)
+    terms["heading"] = scalar.tolerance(abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND),
+                                        margin=_HEADING_MARGIN)
     return terms
 
 
 def _small_control(action: np.ndarray) -> float:
     """1 for no thrust, falling quadratically to 0 at full normalised thrust."""
-    return float(np.mean(rewards.tolerance(action, margin=1.0, value_at_margin=0.0, sigmoid="quadratic")))
+    values = [scalar.tolerance(float(a), margin=1.0, value_at_margin=0.0, sigmoid="quadratic") for a in action]
+    return sum(values) / len(values)
 
 
 class Track(base.VesselTask):
@@ -168,11 +169,11 @@ class Track(base.VesselTask):
         physics.vessel.set_state([x, y, psi], [u, 0.0, 0.0])
 
     def _update_target(self, physics):
-        t = physics.time()
-        (vx, vy), (ax, ay) = self.reference.velocity(t), self.reference.acceleration(t)
+        t, ref = physics.time(), self.reference
+        (vx, vy), (ax, ay) = scalar.reference_point(ref, t, 1), scalar.reference_point(ref, t, 2)
         self._ref_velocity = np.array([vx, vy])
         self._ref_turn_rate = (vx * ay - vy * ax) / (vx * vx + vy * vy)  # d/dt atan2(vy, vx)
-        physics.set_target(self.reference.position(t), math.atan2(vy, vx))
+        physics.set_target(scalar.reference_point(ref, t, 0), math.atan2(vy, vx))
 
     def _observe(self, physics):
         obs = _pose_observation(physics)
@@ -247,7 +248,7 @@ class StationKeep(base.VesselTask):
 
     def _reward_terms(self, physics):
         terms = _pose_terms(physics)
-        terms["small_velocity"] = float(rewards.tolerance(physics.speed(), margin=_SPEED_MARGIN))
+        terms["small_velocity"] = scalar.tolerance(physics.speed(), margin=_SPEED_MARGIN)
         terms["small_control"] = _small_control(self.normalised_control(physics))
         terms["reward"] = (terms["position"] * (1.0 + terms["heading"]) / 2.0 * (1.0 + terms["small_velocity"]) / 2.0
                            * (4.0 + terms["small_control"]) / 5.0)
