@@ -35,6 +35,7 @@ import mujoco
 import numpy as np
 
 from mjship.container import RudderShip
+from mjship.native.plant import disable_idle_contacts
 from mjship.simulate import Plant, model_path
 from mjship.vessel import SimulationError, Vessel
 
@@ -159,6 +160,8 @@ class RudderPlant(Plant):
         self.scene = Path(scene or model_path("container/scene.xml"))  # the MJCF, for renderers
         self.model = mujoco.MjModel.from_xml_path(str(self.scene))
         self.model.opt.timestep = timestep
+        disable_idle_contacts(self.model)  # nothing in the scene collides
+        self.native, self.integrator = False, "euler"  # no native model: the Python path
         self.data = mujoco.MjData(self.model)
         self.dynamics = dynamics
         self.vessel = RudderVessel(self.model, self.data, dynamics)

@@ -186,3 +186,20 @@ def test_engine_batch_runs_the_plugin_as_single_simulations():
         d.qvel[:], d.ctrl[:] = qvel[i], ctrl[i]
         mujoco.mj_step(plant.model, d, 50)
         assert np.array_equal(batch.bind("qpos")[i], d.qpos) and np.array_equal(batch.bind("qvel")[i], d.qvel)
+
+
+def test_vessels_without_a_native_model_keep_euler_and_refuse_rk4():
+    from mjship.schema import ScenarioError
+    scenario = load_scenario("container-turning-circle")
+    setup = scenario.build()
+    assert not setup.plant.native and setup.plant.integrator == "euler"
+    assert setup.plant.model.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER
+    with pytest.raises(ScenarioError, match=r"\[scenario\]\.integrator: .*rk4"):
+        scenario.with_changes("scenario", integrator="rk4").build()
+
+
+def test_scenes_where_nothing_collides_run_without_collision_detection():
+    plant = _plant(_params(), "rk4")
+    assert plant.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT
+    assert Plant(SCENE, PlanarShip(_params()), timestep=0.005).model.opt.disableflags & \
+        mujoco.mjtDisableBit.mjDSBL_CONTACT
