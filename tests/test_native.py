@@ -203,3 +203,17 @@ def test_scenes_where_nothing_collides_run_without_collision_detection():
     assert plant.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT
     assert Plant(SCENE, PlanarShip(_params()), timestep=0.005).model.opt.disableflags & \
         mujoco.mjtDisableBit.mjDSBL_CONTACT
+
+
+def test_the_plugin_owns_the_hull_dofs_passive_force():
+    """MJCF joint damping or stiffness on the hull does not change the model's acceleration:
+    the plugin runs after MuJoCo's own passive terms and sets the hull dofs' total."""
+    dyn = PlanarShip(_params())
+    plant = _plant(_params(), "rk4")
+    m, d = plant.model, plant.data
+    m.dof_damping[:], m.jnt_stiffness[2] = 5.0, 3.0
+    plant.vessel.set_state([0.3, 0.2, 0.5], [0.1, 0.05, 0.02])
+    d.ctrl[:] = [0.4, -0.1]
+    mujoco.mj_forward(m, d)
+    assert d.qfrc_damper.any() and d.qfrc_spring.any()
+    assert_allclose(d.qacc, dyn.qacc_from_state(d.qpos, d.qvel, [0.4, -0.1]), rtol=0, atol=1e-15)
