@@ -28,6 +28,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 import mujoco  # noqa: E402
+import mujoco.batch  # noqa: E402
 import numpy as np  # noqa: E402
 
 from mjship import native  # noqa: E402
@@ -188,7 +189,7 @@ def main() -> None:
     for name in ("python", "euler", "rk4"):
         label = {"python": "Python reference path, Euler", "euler": "native, Euler", "rk4": "native, RK4"}[name]
         steps.add(f"simulate eight (C2 + log), {label}", *closed_loop(name, args.seconds))
-    import mujoco.batch
+
     for nthread in (1, 2):
         fleet = planar_hull_model(scene, PlanarShip(parameter_set("paper_b")))
         fleet.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
