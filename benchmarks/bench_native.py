@@ -11,7 +11,8 @@ Prints, best of ``--repeats`` (the machine is shared: the best run is the least 
   step: Python reference path (Euler), native Euler, native RK4;
 * controller calls C1/C2/C3 (paper B) and the Tytus chain (paper A), microseconds;
 * ``env.step`` of the suite's ``cybership/track_eight`` and dm_control's ``cartpole/swingup``;
-* a fleet of 1000 CyberShips with the plugin on ``mujoco.batch.Batch`` (one and two threads);
+* a fleet of 1000 CyberShips with the plugin on ``mujoco.batch.Batch`` (one and two threads),
+  against today's fleet (1000 hulls in one MjModel, loads in numpy: ``mjship.batch``);
 * error against ``solve_ivp`` and cost per integrator and step (paper B 4.3, 120 s).
 """
 
@@ -198,6 +199,16 @@ def main() -> None:
         batch.bind("ctrl")[:] = np.random.default_rng(0).uniform(-1, 1, (1000, 2))
         steps.add(f"fleet of 1000 on mujoco.batch.Batch, plugin, Euler, {nthread} thread(s), per vessel-step",
                   lambda b=batch: b.step(nstep=10), 10 * 1000)
+    from mjship.batch import BatchPlant
+    fleet_plant = BatchPlant([parameter_set("paper_b")] * 1000, timestep=0.005)
+    fleet_plant.reset([0.0, 0.0, 0.0], [0.1, 0.0, 0.01])
+    fleet_force = np.random.default_rng(0).uniform(-1, 1, (1000, 2))
+
+    def fleet_steps(plant=fleet_plant, force=fleet_force):
+        for _ in range(10):
+            plant.step(plant.model_qacc(force))
+    steps.add("fleet of 1000 in one MjModel (mjship.batch, numpy loads), Euler, per vessel-step", fleet_steps,
+              10 * 1000)
     rows = steps.run(args.repeats)
     bare = rows["bare mj_step, scene as loaded (contacts on)"]
     print("\n| what | us per physics step | steps/s | x bare mj_step (contacts on) |\n|---|---|---|---|")
