@@ -84,9 +84,13 @@ def test_python_path_writes_only_xfrc_applied_and_wrenches_agree():
     assert_allclose(ref.data.qacc, nat.data.qacc, rtol=0, atol=1e-14)
 
 
-@pytest.mark.parametrize("name, load", [("paper-b-4.3-sinusoid", None), ("paper-b-4.4-circle-5.5", "scenario"),
-                                        ("eight", ConstantLoad([0.02, -0.01, 0.005], frame="world"))])
-def test_native_euler_equals_the_python_path_element_by_element(name, load):
+# The sea state's loads go body -> world wrench -> body on the native path: one rounding per step,
+# which the straight-running hull's directional instability amplifies (2e-10 rad after 60 s).
+@pytest.mark.parametrize("name, load, atol", [("paper-b-4.3-sinusoid", None, 1e-10),
+                                              ("paper-b-4.4-circle-5.5", "scenario", 1e-10),
+                                              ("eight", ConstantLoad([0.02, -0.01, 0.005], frame="world"), 1e-10),
+                                              ("cybership-eight-moderate-sea", "scenario", 1e-9)])  # current, wind, waves
+def test_native_euler_equals_the_python_path_element_by_element(name, load, atol):
     scenario = load_scenario(name).with_changes("scenario", duration=60.0)
     logs = []
     for integrator in ("python", "euler"):
@@ -99,8 +103,10 @@ def test_native_euler_equals_the_python_path_element_by_element(name, load):
                              control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0,
                              load=setup.load if load == "scenario" else load, seed=s["seed"]))
     ref, nat = logs
-    assert_allclose(nat.state, ref.state, rtol=0, atol=1e-10)
-    assert_allclose(nat.command, ref.command, rtol=0, atol=1e-10)
+    assert_allclose(nat.state[:2], ref.state[:2], rtol=0, atol=1e-15)  # one control period: round-off
+    assert_allclose(nat.state, ref.state, rtol=0, atol=atol)
+    # commands before the limits reach 60 N in heavy seas (the law divides by Ts^2): relative too
+    assert_allclose(nat.command, ref.command, rtol=1e-9, atol=atol)
 
 
 def _replay(plant: Plant, q0, nu0, forces, period: float) -> tuple[np.ndarray, np.ndarray]:
@@ -217,3 +223,10 @@ def test_the_plugin_owns_the_hull_dofs_passive_force():
     mujoco.mj_forward(m, d)
     assert d.qfrc_damper.any() and d.qfrc_spring.any()
     assert_allclose(d.qacc, dyn.qacc_from_state(d.qpos, d.qvel, [0.4, -0.1]), rtol=0, atol=1e-15)
+
+
+def test_same_seed_same_run_bit_for_bit_on_the_native_path():
+    scenario = load_scenario("cybership-eight-moderate-sea").with_changes("scenario", duration=20.0)
+    (a, setup), (b, _) = scenario.run(), scenario.run()
+    assert setup.plant.native and setup.plant.integrator == "rk4"
+    assert np.array_equal(a.state, b.state) and np.array_equal(a.command, b.command)
