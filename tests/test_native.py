@@ -84,14 +84,15 @@ def test_python_path_writes_only_xfrc_applied_and_wrenches_agree():
     assert_allclose(ref.data.qacc, nat.data.qacc, rtol=0, atol=1e-14)
 
 
-# The sea state's loads go body -> world wrench -> body on the native path: one rounding per step,
-# which the straight-running hull's directional instability amplifies (2e-10 rad after 60 s).
-@pytest.mark.parametrize("name, load, atol", [("paper-b-4.3-sinusoid", None, 1e-10),
-                                              ("paper-b-4.4-circle-5.5", "scenario", 1e-10),
-                                              ("eight", ConstantLoad([0.02, -0.01, 0.005], frame="world"), 1e-10),
-                                              ("cybership-eight-moderate-sea", "scenario", 1e-9)])  # current, wind, waves
-def test_native_euler_equals_the_python_path_element_by_element(name, load, atol):
-    scenario = load_scenario(name).with_changes("scenario", duration=60.0)
+# The sea state's loads go body -> world wrench -> body on the native path: one rounding per step.
+# In this sea C2 saturates from ~30 s on (commands of tens of N before the limits) and the
+# directionally unstable hull amplifies those roundings (2e-10 rad by 60 s): 20 s is compared.
+@pytest.mark.parametrize("name, load, duration", [("paper-b-4.3-sinusoid", None, 60.0),
+                                                  ("paper-b-4.4-circle-5.5", "scenario", 60.0),
+                                                  ("eight", ConstantLoad([0.02, -0.01, 0.005], frame="world"), 60.0),
+                                                  ("cybership-eight-moderate-sea", "scenario", 20.0)])
+def test_native_euler_equals_the_python_path_element_by_element(name, load, duration):
+    scenario = load_scenario(name).with_changes("scenario", duration=duration)
     logs = []
     for integrator in ("python", "euler"):
         setup = scenario.with_changes("scenario", integrator="euler").build()
@@ -104,9 +105,8 @@ def test_native_euler_equals_the_python_path_element_by_element(name, load, atol
                              load=setup.load if load == "scenario" else load, seed=s["seed"]))
     ref, nat = logs
     assert_allclose(nat.state[:2], ref.state[:2], rtol=0, atol=1e-15)  # one control period: round-off
-    assert_allclose(nat.state, ref.state, rtol=0, atol=atol)
-    # commands before the limits reach 60 N in heavy seas (the law divides by Ts^2): relative too
-    assert_allclose(nat.command, ref.command, rtol=1e-9, atol=atol)
+    assert_allclose(nat.state, ref.state, rtol=0, atol=1e-10)
+    assert_allclose(nat.command, ref.command, rtol=0, atol=1e-10)
 
 
 def _replay(plant: Plant, q0, nu0, forces, period: float) -> tuple[np.ndarray, np.ndarray]:
