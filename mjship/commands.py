@@ -52,7 +52,11 @@ def _progress(description: str):
 
 #: Functions ``hook(setup, log) -> (key, dict) or None`` whose sections are added to every
 #: run's summary.json (plugins append to it).
-SUMMARY_HOOKS: list = []
+SUMMARY_HOOKS: list = [
+    # what "integrator = auto" resolved to, and whether the hydrodynamics ran inside MuJoCo
+    lambda setup, log: ("engine", {"integrator": getattr(setup.plant, "integrator", "euler"),
+                                   "native_hydrodynamics": bool(getattr(setup.plant, "native", False))}),
+]
 
 
 def write_run(folder: Path, scenario: Scenario, log, setup, *, label: str) -> dict:
