@@ -17,10 +17,10 @@ import mujoco
 import numpy as np
 
 from mjship.disturbances import EnvironmentLoad
-from mjship.references import Reference
 from mjship.hydro import PlanarShip, VesselDynamics
 from mjship.native.hotpath import SampledReference, planar_state
 from mjship.native.plant import disable_idle_contacts, use_integrator
+from mjship.references import Reference
 from mjship.vessel import SimulationError, Vessel, check_warnings
 
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models_xml"
@@ -172,7 +172,8 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
         command = controller(t, state, reference)
         command = command.tolist() if plain and type(command) is np.ndarray and command.shape == (nu_act,) \
             else np.asarray(command, float)
-        if not math.isfinite(sum(command)) if plain else not np.all(np.isfinite(command)):
+        finite = math.isfinite(sum(command)) if plain else bool(np.all(np.isfinite(command)))
+        if not finite:  # (a sum is NaN when any term is NaN or when +inf meets -inf)
             raise SimulationError(f"controller returned a non-finite command {command} at t = {t:.6g} s")
         commands[i] = command
         ctrl[:] = command

@@ -230,3 +230,21 @@ def test_same_seed_same_run_bit_for_bit_on_the_native_path():
     (a, setup), (b, _) = scenario.run(), scenario.run()
     assert setup.plant.native and setup.plant.integrator == "rk4"
     assert np.array_equal(a.state, b.state) and np.array_equal(a.command, b.command)
+
+
+@pytest.mark.parametrize("bad", [[float("nan"), 0.0], [float("inf"), float("-inf")]])
+def test_non_finite_command_is_reported_on_the_float_path(bad):
+    from mjship.vessel import SimulationError
+
+    class Bad:
+        period = 0.1
+
+        def reset(self):
+            pass
+
+        def __call__(self, t, state, reference):
+            assert type(state) is list  # the native single-vessel loop hands plain floats
+            return np.array(bad) if t >= 0.2 else np.zeros(2)
+    plant = _plant(_params(), "rk4")
+    with pytest.raises(SimulationError, match="non-finite command"):
+        simulate(plant, Bad(), None, duration=1.0, control_period=0.1, q0=[0, 0, 0], nu0=[0, 0, 0])
