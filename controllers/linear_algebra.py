@@ -113,6 +113,9 @@ class LinearAlgebraController:
         # plain-float copies for the single-vessel call (numpy on scalars costs microseconds)
         self._scalar_consts = (float(self.k), self.integral_gains.tolist(), self.limits.tolist()) \
             if self.k.ndim == 0 and self.limits.shape == (2,) else None
+        prm = self.params  # the model's ratios of the last two lines of the law, formed as they are there
+        self._law_consts = (prm.m11, prm.m22 / prm.m11, prm.d11 / prm.m11,
+                            prm.m33, (prm.m11 - prm.m22) / prm.m33, prm.d33 / prm.m33)
         self._integrators = None  # {channel: [U1..Up]}
         self._history = {"psi": [], "u": [], "r": []}
         self._saturated = 0.0
@@ -242,7 +245,7 @@ class LinearAlgebraController:
         dictionaries or helper calls: the single-vessel loop's hot path.
         """
         x, y, psi, u, v, r = state
-        ts, prm, p = self.period, self.params, self.p
+        ts, p = self.period, self.p
         (xr, yr), (xr1, yr1) = _point(reference, t), _point(reference, t + ts)
         k, gains, limits = self._scalar_consts
         if self._integrators is None:
@@ -272,8 +275,9 @@ class LinearAlgebraController:
         e_u, e_r = u_ez - u, r_ez - r
         u_next = self._taylor("u", u_ez) - k * e_u + 0.0
         r_next = self._taylor("r", r_ez) - k * e_r + 0.0
-        tu = prm.m11 * ((u_next - u) / ts - prm.m22 / prm.m11 * v * r + prm.d11 / prm.m11 * u)
-        tr = prm.m33 * ((r_next - r) / ts - (prm.m11 - prm.m22) / prm.m33 * u * v + prm.d33 / prm.m33 * r)
+        m11, m22_m11, d11_m11, m33, m11_m22_m33, d33_m33 = self._law_consts
+        tu = m11 * ((u_next - u) / ts - m22_m11 * v * r + d11_m11 * u)
+        tr = m33 * ((r_next - r) / ts - m11_m22_m33 * u * v + d33_m33 * r)
         self.sacrificed = (psi_ez, u_ez, r_ez)
         self._saturated = float(abs(tu) > limits[0] or abs(tr) > limits[1])
         return np.array([tu, tr])
