@@ -248,3 +248,15 @@ def test_non_finite_command_is_reported_on_the_float_path(bad):
     plant = _plant(_params(), "rk4")
     with pytest.raises(SimulationError, match="non-finite command"):
         simulate(plant, Bad(), None, duration=1.0, control_period=0.1, q0=[0, 0, 0], nu0=[0, 0, 0])
+
+
+def test_rk4_blow_up_is_exit_3_with_one_line(tmp_path, capsys):
+    """RK4's stability bound in yaw is dt d33/m33 < 2.79 (2.4 per second here): a 2.5 s step diverges,
+    inside one mj_step(nstep) call; the warning counter still reports it."""
+    from mjship.cli import main
+    out = tmp_path / "out"
+    code = main(["run", "open-loop-turn", "--out", str(out), "--set", "scenario.control_period=2.5",
+                 "--set", "scenario.timestep=2.5", "--set", "scenario.integrator=rk4"])
+    err = capsys.readouterr().err.strip()
+    assert code == 3 and "diverged" in err and len(err.splitlines()) == 1
+    assert not out.exists()
