@@ -2,7 +2,7 @@
 
 A scenario names everything a run needs::
 
-    [scenario]     name, description, duration [s], timestep [s], control_period [s], seed
+    [scenario]     name, description, duration [s], timestep [s], control_period [s], seed, integrator
     [vessel]       model ("cybership"), params, scale (plant mismatch)
     [controller]   type ("linear_algebra", "schedule", ...) and its options
     [reference]    type ("eight", "sinusoid", "circle", "line") and its geometry
@@ -30,6 +30,7 @@ import numpy as np
 from mjship.core.schema import REQUIRED, Field, ScenarioError, positive, take  # noqa: F401  (re-exported)
 from mjship.core.simulate import Log, Plant, control_steps, simulate, substeps
 from mjship.environment import loads as dist
+from mjship.native.plant import INTEGRATORS, use_integrator
 from mjship.scenario.registry import CONTROLLERS, DISTURBANCES, EXTRA_SECTIONS, REFERENCES, VESSELS
 from mjship.scenario.types import Registered, VesselType  # noqa: F401  (re-exported)
 
@@ -59,6 +60,8 @@ SCENARIO_FIELDS = {
     "timestep": positive("physics timestep [s]", 0.005),
     "control_period": positive("Ts [s]", 0.1),
     "seed": Field("int", 0, lambda v: v >= 0, "must be non-negative"),
+    "integrator": Field("str", "auto", choices=INTEGRATORS,
+                        doc="rk4 (hydrodynamics in the engine), euler, or auto: rk4 where the vessel has it"),
 }
 SECTIONS = ("scenario", "vessel", "controller", "reference", "initial", "disturbance")
 
@@ -184,6 +187,10 @@ class Scenario:
             plant, plant_params = vtype.build(vessel, s["timestep"])
         except ValueError as err:
             raise ScenarioError(f"[vessel]: {err}") from None
+        try:
+            use_integrator(plant, s["integrator"])
+        except ValueError as err:
+            raise ScenarioError(f"[scenario].integrator: {err}") from None
         limits = np.maximum(np.abs(plant.vessel.index.ctrl_lo), np.abs(plant.vessel.index.ctrl_hi))
         ctx = {"period": s["control_period"], "limits": limits, "plant_params": plant_params,
                "plant": plant, "nominal": None, "vessel_model": vessel["model"],

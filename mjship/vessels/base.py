@@ -31,6 +31,8 @@ class VesselType:
     suite : module of its dm_control suite domain (``SUITE``), or ``None``.
     fleet : ``fleet(section, scales, timestep) -> (batched plant, per-sample params)``, the batched
         plant of the Monte Carlo experiment, or ``None`` where the vessel has none.
+    native : module of its hull model compiled into MuJoCo (:mod:`mjship.native`: ``supports(dynamics)``,
+        ``model(scene, dynamics)``, ``vessel_type``), or ``None`` where it has none (the Python path only).
     """
 
     fields: dict[str, Field]
@@ -43,11 +45,16 @@ class VesselType:
     wind_coefficients: str = "projected_area"
     suite: str | None = None
     fleet: Callable[..., Any] | None = None
+    native: str | None = None
 
     @property
     def batchable(self) -> bool:
         """Whether the Monte Carlo experiment can run this vessel as a batch."""
         return self.fleet is not None
+
+    def native_hull(self) -> ModuleType | None:
+        """The native hull module (imported on first use), or ``None``."""
+        return None if self.native is None else importlib.import_module(self.native)
 
     def suite_module(self) -> ModuleType | None:
         """The suite domain module (imported on first use; it needs dm_control)."""

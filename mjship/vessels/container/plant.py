@@ -36,6 +36,7 @@ import numpy as np
 
 from mjship.core.simulate import Plant, model_path
 from mjship.core.vessel import SimulationError, Vessel
+from mjship.native.plant import disable_idle_contacts
 from mjship.vessels.container.dynamics import RudderShip
 
 _RPM = 60.0 / (2.0 * math.pi)  # rpm per rad/s
@@ -159,6 +160,8 @@ class RudderPlant(Plant):
         self.scene = Path(scene or model_path("container/scene.xml"))  # the MJCF, for renderers
         self.model = mujoco.MjModel.from_xml_path(str(self.scene))
         self.model.opt.timestep = timestep
+        disable_idle_contacts(self.model)  # nothing in the scene collides
+        self.native, self.integrator = False, "euler"  # no native model: the Python path
         self.data = mujoco.MjData(self.model)
         self.dynamics = dynamics
         self.vessel = RudderVessel(self.model, self.data, dynamics)
