@@ -110,6 +110,12 @@ class LinearAlgebraController:
 
     def reset(self) -> None:
         """Zero the integrators and forget the extrapolation history."""
+        # plain-float copies for the single-vessel call (numpy on scalars costs microseconds)
+        self._scalar_consts = (float(self.k), self.integral_gains.tolist(), self.limits.tolist()) \
+            if self.k.ndim == 0 and self.limits.shape == (2,) else None
+        prm = self.params  # the model's ratios of the last two lines of the law, formed as they are there
+        self._law_consts = (prm.m11, prm.m22 / prm.m11, prm.d11 / prm.m11,
+                            prm.m33, (prm.m11 - prm.m22) / prm.m33, prm.d33 / prm.m33)
         self._integrators = None  # {channel: [U1..Up]}
         self._history = {"psi": [], "u": [], "r": []}
         self._saturated = 0.0
@@ -163,18 +169,26 @@ class LinearAlgebraController:
     # -- the law -------------------------------------------------------------
     def __call__(self, t: float, state, reference) -> np.ndarray:
         """Commands ``[Tu, Tr]`` (shape ``(2,)`` or ``(n, 2)``) for ``state = [x, y, psi, u, v, r]``."""
-        state = np.asarray(state, float)
-        scalar = state.ndim == 1
+        if type(state) is list and self._scalar_consts is not None and self.integral_on == "position":
+            return self._call_floats(t, state, reference)
+        if type(state) is not list:
+            state = np.asarray(state, float)
+        scalar = type(state) is list or state.ndim == 1
         ops = _SCALAR_OPS if scalar else _ARRAY_OPS
-        x, y, psi, u, v, r = state.tolist() if scalar else np.moveaxis(state, -1, 0)
+        x, y, psi, u, v, r = (state if type(state) is list else state.tolist()) if scalar \
+            else np.moveaxis(state, -1, 0)
         ts, prm = self.period, self.params
-        ref_now = np.asarray(reference.position(t), float)
-        ref_next = np.asarray(reference.position(t + ts), float)
-        if scalar:
+        if scalar and self._scalar_consts is not None:
+            (xr, yr), (xr1, yr1) = _point(reference, t), _point(reference, t + ts)
+            k, self._K, limits = self._scalar_consts
+        else:
+            ref_now = np.asarray(reference.position(t), float)
+            ref_next = np.asarray(reference.position(t + ts), float)
+        if scalar and self._scalar_consts is None:  # one state, a batch of gains
             (xr, yr), (xr1, yr1) = ref_now.tolist(), ref_next.tolist()
             k = float(self.k)
             self._K = self.integral_gains.tolist()
-        else:
+        elif not scalar:
             xr, yr, xr1, yr1 = ref_now[..., 0], ref_now[..., 1], ref_next[..., 0], ref_next[..., 1]
             k = self.k
             self._K = list(self.integral_gains)
@@ -211,6 +225,9 @@ class LinearAlgebraController:
         tr = prm.m33 * ((r_next - r) / ts - (prm.m11 - prm.m22) / prm.m33 * u * v + prm.d33 / prm.m33 * r)
 
         self.sacrificed = (psi_ez, u_ez, r_ez)
+        if scalar and self._scalar_consts is not None:
+            self._saturated = float(abs(tu) > limits[0] or abs(tr) > limits[1])
+            return np.array([tu, tr])
         if scalar:
             command = np.array([tu, tr])
         else:
@@ -218,6 +235,69 @@ class LinearAlgebraController:
         saturated = np.any(np.abs(command) > self.limits, axis=-1)
         self._saturated = float(saturated) if scalar else saturated.astype(float)
         return command
+
+
+    def _call_floats(self, t: float, state: list, reference) -> np.ndarray:
+        """:meth:`__call__` for one vessel on Python floats (``integral_on="position"``).
+
+        The same operations in the same order as the general path (so the same
+        commands, bit for bit: ``tests/native/test_native_hotpath.py``), without numpy,
+        dictionaries or helper calls: the single-vessel loop's hot path.
+        """
+        x, y, psi, u, v, r = state
+        ts, p = self.period, self.p
+        (xr, yr), (xr1, yr1) = _point(reference, t), _point(reference, t + ts)
+        k, gains, limits = self._scalar_consts
+        if self._integrators is None:
+            self._integrators = {c: [0.0] * p for c in self.channels}
+        gate = 1.0 - self._saturated if self.anti_windup else 1.0
+        ex, ey = xr - x, yr - y
+        int_x = int_y = 0.0
+        if p:
+            sx, sy = self._integrators["x"], self._integrators["y"]
+            src_x, src_y, step, int_x, int_y = ex, ey, gate * ts, 0, 0  # sum() starts from int 0 too
+            for j in range(p):
+                sx[j] = src_x = sx[j] + step * src_x
+                sy[j] = src_y = sy[j] + step * src_y
+                int_x += gains[j] * src_x
+                int_y += gains[j] * src_y
+        dx = xr1 - k * ex + int_x - x
+        dy = yr1 - k * ey + int_y - y
+        sin_psi, cos_psi = math.sin(psi), math.cos(psi)
+        a = dy / ts - v * cos_psi
+        b = dx / ts + v * sin_psi
+        period = self._period_heading
+        angle = math.atan2(a, b)
+        psi_ez = angle + period * math.floor((psi - angle) / period + 0.5)   # eq. 6, branch nearest psi
+        u_ez = a * math.sin(psi_ez) + b * math.cos(psi_ez)                  # eq. 7
+        e_psi = psi_ez - psi
+        r_ez = (self._taylor("psi", psi_ez) - k * e_psi + 0.0 - psi) / ts   # eq. 8
+        e_u, e_r = u_ez - u, r_ez - r
+        u_next = self._taylor("u", u_ez) - k * e_u + 0.0
+        r_next = self._taylor("r", r_ez) - k * e_r + 0.0
+        m11, m22_m11, d11_m11, m33, m11_m22_m33, d33_m33 = self._law_consts
+        tu = m11 * ((u_next - u) / ts - m22_m11 * v * r + d11_m11 * u)
+        tr = m33 * ((r_next - r) / ts - m11_m22_m33 * u * v + d33_m33 * r)
+        self.sacrificed = (psi_ez, u_ez, r_ez)
+        self._saturated = float(abs(tu) > limits[0] or abs(tr) > limits[1])
+        return np.array([tu, tr])
+
+    def _taylor(self, name: str, value: float) -> float:
+        """:meth:`_extrapolate` on floats, written out."""
+        h = self._history[name]
+        h.insert(0, value)
+        del h[self.taylor_order + 1:]
+        if len(h) == 1:
+            return 1.0 * h[0]
+        if len(h) == 2:
+            return 2.0 * h[0] + -1.0 * h[1]
+        return 3.0 * h[0] + -3.0 * h[1] + 1.0 * h[2]
+
+
+def _point(reference, t: float):
+    """``reference.position(t)`` as two floats (a reference may give a tuple directly)."""
+    p = reference.position(t)
+    return p if type(p) is tuple else tuple(np.asarray(p, float).tolist())
 
 
 def _gains_for(roots: np.ndarray, ts: float):

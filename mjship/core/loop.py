@@ -6,7 +6,12 @@ state is logged at every period, the clock set to ``i Ts`` after period ``i`` (n
 drift from summing ``dt``).  :func:`run_periods` is that loop; :class:`Clock` its
 timing.  :func:`mjship.core.simulate.simulate` (one hull),
 :func:`mjship.core.batch_sim.simulate_batch` (a fleet) and the suite's
-``Physics.step`` (dm_control drives the periods, :func:`hold` the sub-steps) use them.
+``Physics.step`` (dm_control drives the periods, :func:`vessel_advance` the sub-steps) use them.
+
+The native fast path (:mod:`mjship.native`) lives here too: where a hull's hydrodynamics
+run inside MuJoCo and no environment is written from Python, :func:`vessel_advance`
+advances a whole period with one ``mj_step(model, data, n)``, the same sub-steps
+without a Python round trip; the times handed to ``sample`` are plain floats.
 """
 
 from __future__ import annotations
@@ -66,20 +71,30 @@ def hold(n: int, substep: Callable[[], None]) -> None:
         substep()
 
 
-def run_periods(clock: Clock, *, sample: Callable[[int, float], bool | None], substep: Callable[[], None],
-                end_period: Callable[[int, float], None], progress=None) -> int:
+def run_periods(clock: Clock, *, sample: Callable[[int, float], bool | None],
+                substep: Callable[[], None] | None = None, end_period: Callable[[int, float], None],
+                progress=None, advance: Callable[[int], None] | None = None) -> int:
     """The zero-order-hold loop; returns how many periods ran.
 
     For each period ``i``: ``sample(i, t_i)`` measures, calls the controller and sets the held
-    command (returning ``False`` ends the run there); :func:`hold` runs ``clock.substeps``
-    sub-steps; ``end_period(i, t_{i+1})`` checks the physics and sets the clock;
-    ``progress(i + 1, periods)`` if given.
+    command (returning ``False`` ends the run there); ``clock.substeps`` sub-steps run with it
+    held -- ``advance(n)`` where given (:func:`vessel_advance`), else :func:`hold` of ``substep``;
+    ``end_period(i, t_{i+1})`` checks the physics and sets the clock; ``progress(i + 1, periods)``
+    if given.  The times are plain floats ``i Ts``.
     """
-    times = clock.times
+    if advance is None:
+        if substep is None:
+            raise TypeError("run_periods needs substep or advance")
+        step_once = substep
+
+        def advance(n: int) -> None:
+            hold(n, step_once)
+    times = clock.times.tolist()
+    n_sub = clock.substeps
     for i in range(clock.periods):
         if sample(i, times[i]) is False:
             return i
-        hold(clock.substeps, substep)
+        advance(n_sub)
         end_period(i, times[i + 1])
         if progress is not None:
             progress(i + 1, clock.periods)
@@ -94,3 +109,24 @@ def vessel_substep(vessel, load, model, data) -> Callable[[], None]:
         apply_environment(load)
         mujoco.mj_step(model, data)
     return substep
+
+
+def vessel_advance(vessel, load, model, data) -> Callable[[int], None]:
+    """``advance(n)``: ``n`` physics sub-steps of a MuJoCo hull with the command held.
+
+    A hull whose hydrodynamics MuJoCo evaluates itself (``vessel.native``, :mod:`mjship.native`)
+    in calm water (``load is None``) has nothing to write from Python between steps: its
+    environment channels are cleared once here and ``advance(n)`` is one ``mj_step(model, data, n)``.
+    Otherwise it is :func:`hold` of :func:`vessel_substep` (the load before every ``mj_step``).
+    """
+    if load is None and getattr(vessel, "native", False):
+        vessel.apply_environment(None)
+
+        def engine(n: int) -> None:
+            mujoco.mj_step(model, data, n)
+        return engine
+    substep = vessel_substep(vessel, load, model, data)
+
+    def python(n: int) -> None:
+        hold(n, substep)
+    return python

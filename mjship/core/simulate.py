@@ -9,6 +9,7 @@ at every step (the kernel and its timing: :mod:`mjship.core.loop`).
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from pathlib import Path
 
@@ -16,9 +17,12 @@ import mujoco
 import numpy as np
 
 from mjship.core.dynamics import VesselDynamics
-from mjship.core.loop import Clock, control_steps, run_periods, substeps, vessel_substep  # noqa: F401  (timing re-exported)
+from mjship.core.loop import Clock, control_steps, run_periods, substeps, vessel_advance  # noqa: F401  (timing re-exported)
+from mjship.core.references import Reference
 from mjship.core.vessel import SimulationError, Vessel, check_warnings
 from mjship.environment.loads import EnvironmentLoad
+from mjship.native.hotpath import SampledReference
+from mjship.native.plant import disable_idle_contacts, use_integrator
 
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models_xml"
 
@@ -51,6 +55,12 @@ class Plant:
         self.data = mujoco.MjData(self.model)
         self.dynamics = dynamics
         self.vessel = Vessel(self.model, self.data, dynamics)
+        self.native, self.integrator = False, "euler"  # the Python reference path
+        disable_idle_contacts(self.model)
+
+    def use_integrator(self, name: str) -> str:
+        """``"rk4"``, ``"euler"`` or ``"auto"``: see :mod:`mjship.native.plant`."""
+        return use_integrator(self, name)
 
     def reset(self, q, nu) -> None:
         mujoco.mj_resetData(self.model, self.data)
@@ -129,12 +139,22 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
     applied = np.zeros((n_control + 1, nu_act))
     ref = np.asarray(reference.position(t_log), float) if reference is not None else np.full((n_control + 1, 2), np.nan)
     ctrl = data.ctrl[vessel.index.ctrl_slice]
+    # plain floats for state, reference and command where the vessel offers its state as floats
+    # (a native hull: mjship.native.hotpath); the reference is then tabulated at the control instants
+    state_floats = getattr(vessel, "state_floats", None)
+    plain = state_floats is not None
+    measure = state_floats if state_floats is not None else plant.measured_state
+    if plain and isinstance(reference, Reference):
+        reference = SampledReference(reference, t_log[:-1], control_period)
 
     def sample(i: int, t: float) -> None:
-        state = plant.measured_state()
+        state = measure()
         states[i] = state
-        command = np.asarray(controller(t, state, reference), float)
-        if not np.all(np.isfinite(command)):
+        command = controller(t, state, reference)
+        command = command.tolist() if plain and type(command) is np.ndarray and command.shape == (nu_act,) \
+            else np.asarray(command, float)
+        finite = math.isfinite(sum(command)) if plain else bool(np.all(np.isfinite(command)))
+        if not finite:  # (a sum is NaN when any term is NaN or when +inf meets -inf)
             raise SimulationError(f"controller returned a non-finite command {command} at t = {t:.6g} s")
         commands[i] = command
         ctrl[:] = command
@@ -145,7 +165,7 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
         data.time = t_next  # no drift of the clock from summing dt
 
     started = time.perf_counter()
-    run_periods(clock, sample=sample, substep=vessel_substep(vessel, load, model, data), end_period=end_period,
+    run_periods(clock, sample=sample, advance=vessel_advance(vessel, load, model, data), end_period=end_period,
                 progress=progress)
     states[-1] = plant.measured_state()
     if not np.all(np.isfinite(states)):

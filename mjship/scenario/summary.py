@@ -51,8 +51,14 @@ def manoeuvre_section(setup, log):
     return None if metrics is None else ("manoeuvre", metrics)
 
 
+def engine_section(setup, log):
+    """``("engine", ...)``: what ``integrator = "auto"`` resolved to, and whether the hydrodynamics ran inside MuJoCo."""
+    return "engine", {"integrator": getattr(setup.plant, "integrator", "euler"),
+                      "native_hydrodynamics": bool(getattr(setup.plant, "native", False))}
+
+
 #: The sections added after the tracking figures of every run (one line per section).
-SECTIONS = [manoeuvre_section, track_summary, heading_summary]
+SECTIONS = [engine_section, manoeuvre_section, track_summary, heading_summary]
 
 
 def run_summary(scenario, log, setup, *, label: str) -> dict:

@@ -5,8 +5,11 @@ Physics
     ``control.Environment`` steps the physics ``n_sub_steps`` times per action and has no
     hook between the sub-steps, so :meth:`VesselPhysics.step` itself runs, before *every*
     ``mj_step``, the exact coupling of :mod:`mjship.core.vessel` (model ``qacc`` ->
-    ``mj_inverse`` -> ``qfrc_applied``) with the environmental load evaluated at that
-    sub-step's time and state: nothing is frozen over a control step.
+    ``mj_inverse`` -> ``xfrc_applied``) with the environmental load evaluated at that
+    sub-step's time and state: nothing is frozen over a control step.  Where the vessel
+    has a native hull (:mod:`mjship.native`, ``VesselType.native``) MuJoCo evaluates the
+    hydrodynamics itself at every step (the suite keeps MuJoCo's Euler), and in calm water
+    ``nstep`` sub-steps are one ``mj_step(m, d, nstep)`` (:func:`mjship.core.loop.vessel_advance`).
 
 Task
     :class:`VesselTask` maps actions in ``[-1, 1]`` affinely onto each actuator's
@@ -31,11 +34,13 @@ from dm_control.rl import control
 from dm_control.suite import base
 from dm_env import specs
 
+from mjship import native
 from mjship.core.dynamics import VesselDynamics
 from mjship.core.frames import world_to_body, wrap_angle  # noqa: F401  (wrap_angle: used by the domains)
-from mjship.core.loop import control_steps, hold, substeps, vessel_substep
+from mjship.core.loop import control_steps, substeps, vessel_advance
 from mjship.core.vessel import SimulationError, Vessel, check_warnings
 from mjship.environment.loads import EnvironmentLoad
+from mjship.native.plant import disable_idle_contacts
 
 
 class VesselPhysicsError(control.PhysicsError, SimulationError):
@@ -74,7 +79,14 @@ class VesselPhysics(dm_mujoco.Physics):
         ``vessel_type`` is the coupling class (:class:`mjship.core.vessel.Vessel`, or a subclass
         such as the rudder ships' ``RudderVessel`` that also drives machinery joints).
         """
-        model = spec.compile()
+        # The hydrodynamics inside MuJoCo where the vessel has a native model (same dynamics
+        # to round-off: the suite keeps MuJoCo's Euler step, see mjship.native.plant).
+        model = native.native_model(spec, dynamics) if vessel_type is Vessel else None
+        if model is not None:
+            vessel_type = native.native_vessel_type(dynamics)
+            disable_idle_contacts(model)
+        else:
+            model = spec.compile()
         if timestep is not None:
             if not (math.isfinite(timestep) and timestep > 0):
                 raise ValueError(f"physics timestep must be positive and finite, got {timestep!r}")
@@ -133,9 +145,10 @@ class VesselPhysics(dm_mujoco.Physics):
         with self.check_invalid_state():
             try:
                 # The load (and an ocean current, ``load.has_current``, which the hull model
-                # applies through the relative velocity) at each sub-step's time and state:
-                # the sub-step of every mjship loop (mjship.core.loop).
-                hold(nstep, vessel_substep(vessel, load, m, d))
+                # applies through the relative velocity) at each sub-step's time and state, or one
+                # mj_step(nstep) for a native hull in calm water: the sub-steps of every mjship loop
+                # (mjship.core.loop).
+                vessel_advance(vessel, load, m, d)(nstep)
                 check_warnings(d, time=d.time)
             except VesselPhysicsError:
                 raise
@@ -170,7 +183,7 @@ class VesselPhysics(dm_mujoco.Physics):
 
     def heading(self) -> float:
         """Heading ``psi`` [rad] (not wrapped)."""
-        return float(self.vessel.q[self._ix_psi])
+        return float(self.data.qpos[self.vessel.index.qpos_slice.start + self._ix_psi])
 
     def actuator_force(self) -> np.ndarray:
         """What the actuators apply: ``ctrl`` clamped to ``ctrlrange`` (physical units)."""
@@ -195,8 +208,10 @@ class VesselPhysics(dm_mujoco.Physics):
         return body_frame(self.target_position() - self.position(), self.heading())
 
     def distance_to_target(self) -> float:
-        """``|target - position|`` [m]."""
-        return float(np.hypot(*(self.target_position() - self.position())))
+        """``|target - position|`` [m] (on floats: called every step)."""
+        tx, ty = self.data.mocap_pos[self._target_mocap, :2].tolist()
+        q = self.data.qpos[self.vessel.index.qpos_slice].tolist()
+        return math.hypot(tx - q[self._ix_x], ty - q[self._ix_y])
 
     def heading_error(self) -> float:
         """Target minus hull heading, wrapped to [-pi, pi) [rad]."""

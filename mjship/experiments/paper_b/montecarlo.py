@@ -160,6 +160,7 @@ class Experiment:
         if "scale" in self.scenario.vessel()[0].fields:
             data["vessel"]["scale"] = d["scale"]
         data["scenario"]["seed"] = d["disturbance_seed"]
+        data["scenario"]["integrator"] = "euler"  # the batch fleet steps with MuJoCo's Euler
         return scn.Scenario(data, self.scenario.source)
 
     def chunk_setup(self, chunk: Chunk) -> dict:

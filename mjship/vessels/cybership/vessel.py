@@ -1,4 +1,4 @@
-"""The CyberShip as a vessel of the registry: its scenario fields, initial state, plant and fleet."""
+"""The CyberShip as a vessel of the registry: its scenario fields, initial state, plant, fleet and native hull."""
 
 from __future__ import annotations
 
@@ -57,6 +57,7 @@ VESSEL = VesselType(
             "scale": positive("multiply every hydrodynamic coefficient (paper B 4.3: 1.15)", 1.0)},
     initial_fields=PLANAR_INITIAL, build=_build_cybership, initial=_planar_initial,
     name="cybership", description="CyberShip II 1:70 supply-ship model, 3 DOF, surge force and yaw moment (paper B)",
-    hull=CYBERSHIP, wind_coefficients="projected_area", suite="mjship.vessels.cybership.suite", fleet=_fleet)
+    hull=CYBERSHIP, wind_coefficients="projected_area", suite="mjship.vessels.cybership.suite", fleet=_fleet,
+    native="mjship.vessels.cybership.native")
 
 
