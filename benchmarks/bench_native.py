@@ -170,8 +170,8 @@ def main() -> None:
     load1 = os.getloadavg()[0]
     print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, python "
           f"{platform.python_version()}, mujoco {mujoco.__version__}; load average at start {load1:.2f}")
-    from mjship.core.dynamics import PlanarShip
     from mjship.core.simulate import model_path
+    from mjship.vessels.cybership.dynamics import PlanarShip
     from mjship.vessels.cybership.native import planar_hull_model
     from mjship.vessels.cybership.params import parameter_set
     scene = model_path("cybership/scene.xml")

@@ -24,10 +24,10 @@ from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
 from mjship import native
-from mjship.core.dynamics import PlanarShip
 from mjship.core.simulate import Plant, model_path, simulate
 from mjship.environment.loads import ConstantLoad
 from mjship.scenario.scenario import load_scenario
+from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import parameter_set
 
 pytestmark = pytest.mark.skipif(not native.available(quiet=True),

@@ -37,9 +37,10 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from mjship.core.dynamics import PlanarShip, VesselDynamics
+from mjship.core.dynamics import VesselDynamics
 from mjship.core.vessel import SimulationError, Vessel
 from mjship.native.hotpath import planar_state
+from mjship.vessels.cybership.dynamics import PlanarShip
 
 PLUGIN = "mjship.planar_hull"
 _PARAMS = ("m11", "m22", "m33", "d11", "d22", "d33", "d11q", "d22q", "d33q")
