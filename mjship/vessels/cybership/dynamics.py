@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 
-from mjship.core.dynamics import VesselDynamics
+from mjship.core.planar import PlanarHull, planar_qacc
 from mjship.vessels.cybership.params import PlanarShipParams
 
 
-class PlanarShip(VesselDynamics):
+class PlanarShip(PlanarHull):
     """Paper B eq. 1: ``q = [x, y, psi]``, ``nu = [u, v, r]``, inputs ``(Tu, Tr)``.
 
     ``x_dot = u cos psi - v sin psi``, ``y_dot = u sin psi + v cos psi``,
@@ -41,44 +41,16 @@ class PlanarShip(VesselDynamics):
     world-frame acceleration is neglected, as in Fossen's treatment.
     """
 
-    joints = ("x", "y", "yaw")
-    q_names = ("x", "y", "psi")
-    nu_names = ("u", "v", "r")
     actuators = ("surge", "yaw_moment")
     supports_current = True
 
     def __init__(self, params: PlanarShipParams):
         self.params = params
 
-    def nu_from_qvel(self, q, qvel):
-        q, qvel = np.asarray(q), np.asarray(qvel)
-        c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-        xd, yd = qvel[..., 0], qvel[..., 1]
-        return np.stack([c * xd + s * yd, -s * xd + c * yd, qvel[..., 2]], axis=-1)
-
-    def qvel_from_nu(self, q, nu):
-        q, nu = np.asarray(q), np.asarray(nu)
-        c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-        u, v = nu[..., 0], nu[..., 1]
-        return np.stack([c * u - s * v, s * u + c * v, nu[..., 2]], axis=-1)
-
-    def qacc_from_nu_dot(self, q, nu, nu_dot):
-        q, nu, nu_dot = np.asarray(q), np.asarray(nu), np.asarray(nu_dot)
-        c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-        u, v, r = nu[..., 0], nu[..., 1], nu[..., 2]
-        xd, yd = c * u - s * v, s * u + c * v
-        return np.stack(_planar_qacc(c, s, xd, yd, r, nu_dot[..., 0], nu_dot[..., 1], nu_dot[..., 2]), axis=-1)
-
     def tau_from_actuators(self, force, q, nu):
         force = np.asarray(force, float)
         zero = np.zeros_like(force[..., 0])
         return np.stack([force[..., 0], zero, force[..., 1]], axis=-1)
-
-    def current_in_body(self, q, current):
-        q, current = np.asarray(q, float), np.asarray(current, float)
-        c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-        vx, vy = current[..., 0], current[..., 1]
-        return np.stack(np.broadcast_arrays(c * vx + s * vy, -s * vx + c * vy, 0.0 * vx), axis=-1)
 
     def nu_dot(self, q, nu, tau, tau_env=None, nu_c=None):
         nu, tau = np.asarray(nu, float), np.asarray(tau, float)
@@ -114,9 +86,5 @@ class PlanarShip(VesselDynamics):
             vx, vy = float(current[0]), float(current[1])
             ud, vd, rd = self._nu_dot(u, v, r, float(force[0]), float(force[1]), *env,
                                       c * vx + s * vy, -s * vx + c * vy)
-        return _planar_qacc(c, s, xd, yd, r, ud, vd, rd)
+        return planar_qacc(c, s, xd, yd, r, ud, vd, rd)
 
-
-def _planar_qacc(c, s, xd, yd, r, ud, vd, rd):
-    """``d/dt (R(psi) [u, v], r) = (R(psi) [u_dot, v_dot] + r [-y_dot, x_dot], r_dot)``."""
-    return c * ud - s * vd - r * yd, s * ud + c * vd + r * xd, rd

@@ -39,8 +39,9 @@ import xml.etree.ElementTree as ET
 import mujoco
 import numpy as np
 
+from mjship.core.planar import planar_qacc
 from mjship.core.simulate import model_path
-from mjship.vessels.cybership.dynamics import PlanarShip, _planar_qacc
+from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import PlanarShipParams
 
 HULL_FILE = "cybership/cybership.xml"
@@ -212,7 +213,7 @@ class BatchPlant:
         nu_dot = self._linear_nu_dot if self._linear else self.dynamics._nu_dot
         ud, vd, rd = nu_dot(u, v, r, force[:, 0], force[:, 1], *env)
         out = self._qacc
-        out[:, 0], out[:, 1], out[:, 2] = _planar_qacc(c, s, xd, yd, r, ud, vd, rd)
+        out[:, 0], out[:, 1], out[:, 2] = planar_qacc(c, s, xd, yd, r, ud, vd, rd)
         return out
 
     def _linear_nu_dot(self, u, v, r, tu, tr, fu, fv, fr):

@@ -21,7 +21,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from mjship.vessels.cybership.dynamics import _planar_qacc
+from mjship.core.planar import planar_qacc
 from mjship.vessels.cybership.fleet import fleet_model
 from mjship.vessels.otter.dynamics import OtterDynamics
 from mjship.vessels.otter.params import MJCF, OtterParams
@@ -91,7 +91,7 @@ class OtterBatchPlant:
         nu = dyn.nu_from_qvel(q, qvel)
         nu_dot = dyn.nu_dot(q, nu, dyn.tau_from_actuators(force, q, nu), tau_env)
         c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
-        return np.stack(_planar_qacc(c, s, qvel[:, 0], qvel[:, 1], qvel[:, 2],
+        return np.stack(planar_qacc(c, s, qvel[:, 0], qvel[:, 1], qvel[:, 2],
                                      nu_dot[:, 0], nu_dot[:, 1], nu_dot[:, 2]), axis=-1)
 
     def generalised_force(self, qacc: np.ndarray) -> np.ndarray:

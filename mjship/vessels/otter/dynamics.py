@@ -35,12 +35,11 @@ import math
 
 import numpy as np
 
-from mjship.core.dynamics import VesselDynamics
-from mjship.vessels.cybership.dynamics import PlanarShip, _planar_qacc
+from mjship.core.planar import PlanarHull, planar_qacc
 from mjship.vessels.otter.params import RHO, OtterParams, otter_params
 
 
-class OtterDynamics(VesselDynamics):
+class OtterDynamics(PlanarHull):
     """Otter USV, ``q = [x, y, psi]``, ``nu = [u, v, r]``, inputs ``(T_port, T_stbd)`` [N].
 
     Parameters
@@ -48,19 +47,10 @@ class OtterDynamics(VesselDynamics):
     params : the Otter's data (default: Fossen's, :func:`otter_params`).
     """
 
-    joints = ("x", "y", "yaw")
-    q_names = ("x", "y", "psi")
-    nu_names = ("u", "v", "r")
     actuators = ("thrust_port", "thrust_starboard")
     supports_current = True
     #: Body z axis up (MuJoCo's frame), for the environment's heeling-moment sign.
     body_z_up = True
-
-    # The kinematics of every x, y, yaw hull are the same (they do not use the parameters).
-    nu_from_qvel = PlanarShip.nu_from_qvel
-    qvel_from_nu = PlanarShip.qvel_from_nu
-    qacc_from_nu_dot = PlanarShip.qacc_from_nu_dot
-    current_in_body = PlanarShip.current_in_body
 
     def __init__(self, params: OtterParams | None = None):
         self.params = p = params if params is not None else otter_params()
@@ -139,7 +129,7 @@ class OtterDynamics(VesselDynamics):
         ud = a * f0 + b * f1 + e * f2 + r * vc
         vd = g * f0 + h * f1 + i * f2 - r * uc
         rd = j * f0 + k * f1 + m33i * f2
-        return _planar_qacc(c, s, xd, yd, r, ud, vd, rd)
+        return planar_qacc(c, s, xd, yd, r, ud, vd, rd)
 
     def steady_surge_speed(self, thrust_total: float) -> float:
         """Straight-line speed [m/s] where total thrust balances the surge damping: ``u = T / d11``."""

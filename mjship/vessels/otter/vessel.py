@@ -12,10 +12,10 @@ import numpy as np
 
 from controllers.allocation import AllocatedController, attainable_yaw_moment
 from controllers.control_point import ControlPointController
+from mjship.core.planar import PLANAR_INITIAL, planar_initial
 from mjship.core.schema import Field, ScenarioError
 from mjship.core.simulate import Plant, model_path
 from mjship.vessels.base import VesselType
-from mjship.vessels.cybership.vessel import PLANAR_INITIAL, _planar_initial
 from mjship.vessels.otter.dynamics import OtterDynamics
 from mjship.vessels.otter.hull import OTTER_HULL
 from mjship.vessels.otter.params import SCENE, OtterParams, otter_params
@@ -80,7 +80,7 @@ def _fleet(section: dict, scales, timestep: float):
 
 
 VESSEL = VesselType(
-    fields=FIELDS, initial_fields=PLANAR_INITIAL, build=build_plant, initial=_planar_initial,
+    fields=FIELDS, initial_fields=PLANAR_INITIAL, build=build_plant, initial=planar_initial,
     name="otter", description="Fossen's Otter USV, 2 m catamaran, 3 DOF, two fixed propellers (differential thrust)",
     hull=OTTER_HULL, wind_coefficients="projected_area", suite="mjship.vessels.otter.suite", fleet=_fleet,
     command=wrap_controller, command_limits=lambda section: command_limits())
