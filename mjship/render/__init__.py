@@ -1,10 +1,8 @@
 """Offscreen rendering of mjship runs: frames, stills, contact sheets and H.264 videos.
 
-Importing this package (which ``import mjship`` does first) chooses MuJoCo's
-OpenGL backend -- ``MUJOCO_GL=egl`` unless the user has chosen -- before mujoco
-is imported; see :mod:`mjship.render.backend`.  If your code imports ``mujoco``
-itself, import ``mjship`` before it, or set ``MUJOCO_GL=egl`` in the
-environment.
+MuJoCo's OpenGL backend is chosen when the first frame is rendered, never at
+import -- ``MUJOCO_GL=egl`` (or ``osmesa``) unless the user has chosen; see
+:mod:`mjship.render.backend`.
 
 The renderer (:class:`~mjship.render.scene.ShipRenderer`) and the video writer
 (:mod:`mjship.render.video`) are loaded on first use, so ``import mjship``
@@ -14,9 +12,7 @@ stays light::
     render_video(load_scenario("eight"), "eight.mp4")
 """
 
-from mjship.render.backend import GLUnavailableError, select_backend
-
-select_backend()
+from mjship.render.backend import GLUnavailableError
 
 _LAZY = {
     "ShipRenderer": "mjship.render.scene",

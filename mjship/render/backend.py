@@ -1,19 +1,24 @@
-"""Choosing MuJoCo's OpenGL backend for offscreen rendering, before MuJoCo is imported.
+"""Choosing MuJoCo's OpenGL backend when something first renders, never at ``import mjship``.
 
-MuJoCo reads ``MUJOCO_GL`` once, when ``mujoco`` is first imported, and a bad
-choice (an unknown value, or ``osmesa``/``egl`` without its library) makes that
-import itself fail with a traceback, which would take the physics down with it.
-:func:`select_backend` therefore runs from ``mjship/__init__.py``, ahead of every
-``import mujoco`` in mjship:
+MuJoCo (``mujoco.gl_context``) and dm_control (``dm_control._render``) read ``MUJOCO_GL``
+once, when they are imported, and a value MuJoCo rejects makes ``import mujoco`` itself
+fail.  Choosing ``egl`` for the whole process at import time is harmful: with PyTorch
+installed, loading libEGL before torch lazily imports triton crashes the process on a
+headless machine (Stable-Baselines3's PPO segfaults building its optimiser).  So:
 
-* ``MUJOCO_GL`` unset: ``egl`` (headless, works through Mesa on CPU-only
-  machines), or ``osmesa`` when only libOSMesa is installed;
-* a value MuJoCo would reject, or a backend whose library cannot be loaded:
-  the problem is remembered, and ``MUJOCO_GL`` becomes ``disable`` so that the
-  physics still imports; rendering then raises :class:`GLUnavailableError`
-  with that one-line reason.
+* :func:`check_user_choice` runs at ``import mjship`` and only looks at a value the *user*
+  set: one MuJoCo would reject, or a backend whose library cannot be loaded, is remembered
+  and replaced by ``disable`` so that the physics still imports; rendering then raises
+  :class:`GLUnavailableError` with that one-line reason.  ``MUJOCO_GL`` unset stays unset
+  and no GL library is loaded.
+* :func:`select_backend` runs just before mjship makes its first GL context (the offscreen
+  renderer, the Gymnasium ``render()``).  With ``MUJOCO_GL`` unset on Linux it picks
+  ``egl`` (headless, works through Mesa on CPU-only machines), or ``osmesa`` when only
+  libOSMesa is installed, sets ``MUJOCO_GL`` and, when mujoco / dm_control were imported
+  earlier with the variable unset (they then chose GLFW), points their context class at
+  the chosen backend.  A value the user set is always respected.
 
-This module uses the standard library only: it must not import mujoco.
+This module uses the standard library only: it must not import mujoco at import time.
 """
 
 from __future__ import annotations
@@ -39,8 +44,8 @@ class GLUnavailableError(RuntimeError):
 
 #: Why rendering cannot work in this process (None: no problem known yet).
 PROBLEM: str | None = None
+_checked = False
 _selected = False
-_late = False  # mujoco was imported before the backend could be chosen
 
 
 def _loadable(backend: str) -> bool:
@@ -53,27 +58,19 @@ def _loadable(backend: str) -> bool:
     return backend not in _LIBRARIES
 
 
-def select_backend() -> str | None:
-    """Set ``MUJOCO_GL`` for this process if needed; return the reason rendering cannot work, or None."""
-    global PROBLEM, _selected, _late
-    if _selected:
+def check_user_choice() -> str | None:
+    """At import: validate a ``MUJOCO_GL`` the user set (nothing when unset); return the problem or None."""
+    global PROBLEM, _checked
+    if _checked or "mujoco" in sys.modules:  # mujoco has read the variable already
+        _checked = True
         return PROBLEM
-    _selected = True
-    if "mujoco" in sys.modules:  # too late to choose: MuJoCo has read MUJOCO_GL already
-        _late = not os.environ.get("MUJOCO_GL")
-        return None
+    _checked = True
     system = platform.system()
     requested = os.environ.get("MUJOCO_GL")
-    value = (requested or "").lower().strip()
-    if not value:
-        if system != "Linux":
-            return None  # MuJoCo's own default (cgl, wgl or glfw) is right there
-        for backend in ("egl", "osmesa"):
-            if _loadable(backend):
-                os.environ["MUJOCO_GL"] = backend
-                return None
-        PROBLEM = "no offscreen OpenGL library found (install Mesa's libEGL, e.g. apt install libegl1)"
-    elif value in _OFF:
+    if requested is None:
+        return None
+    value = requested.lower().strip()
+    if value in _OFF:
         PROBLEM = f"rendering is switched off (MUJOCO_GL={requested!r})"
     elif value not in _VALID.get(system, ("glfw",)) + _ON:
         PROBLEM = (f"MUJOCO_GL={requested!r} is not a backend MuJoCo knows "
@@ -86,11 +83,43 @@ def select_backend() -> str | None:
     return PROBLEM
 
 
+def select_backend() -> str | None:
+    """Before the first GL context: choose a backend if the user did not; return the problem or None."""
+    global PROBLEM, _selected
+    check_user_choice()
+    if _selected or PROBLEM is not None:
+        return PROBLEM
+    _selected = True
+    if os.environ.get("MUJOCO_GL") or platform.system() != "Linux":
+        return None  # the user's choice, or MuJoCo's own default (cgl, wgl or glfw) off Linux
+    for name in ("egl", "osmesa"):
+        if _loadable(name):
+            os.environ["MUJOCO_GL"] = name
+            _rebind(name)
+            return None
+    PROBLEM = "no offscreen OpenGL library found (install Mesa's libEGL, e.g. apt install libegl1)"
+    return PROBLEM
+
+
+def _rebind(name: str) -> None:
+    """Point an already imported mujoco / dm_control (which chose GLFW) at backend ``name``."""
+    if "mujoco" in sys.modules:
+        import importlib
+        gl_context = importlib.import_module("mujoco.rendering.classic.gl_context")
+        gl_context.GLContext = importlib.import_module(f"mujoco.{name}").GLContext
+    render = sys.modules.get("dm_control._render")
+    if render is not None:
+        if name == "egl":
+            from dm_control._render.pyopengl.egl_renderer import EGLContext as context
+        else:
+            from dm_control._render.pyopengl.osmesa_renderer import OSMesaContext as context
+        render.Renderer, render.BACKEND, render.USING_GPU = context, name, name == "egl"
+
+
 def gl_error(err: BaseException | None = None) -> GLUnavailableError:
     """The error to raise when a GL context could not be made (``err``: what MuJoCo raised)."""
     if PROBLEM is not None:
         return GLUnavailableError(f"no OpenGL for rendering: {PROBLEM}")
     backend = os.environ.get("MUJOCO_GL", "<unset>")
     reason = str(err).strip().splitlines()[0] if err is not None and str(err).strip() else type(err).__name__
-    hint = " (mujoco was imported before mjship with MUJOCO_GL unset: set MUJOCO_GL=egl)" if _late else ""
-    return GLUnavailableError(f"no OpenGL for rendering (MUJOCO_GL={backend!r}): {reason}{hint}")
+    return GLUnavailableError(f"no OpenGL for rendering (MUJOCO_GL={backend!r}): {reason}")

@@ -31,7 +31,7 @@ def default_options():
 
 def check_gl() -> None:
     """Fail early, before any simulation, when rendering cannot work in this process."""
-    if backend.PROBLEM is not None:
+    if backend.select_backend() is not None:
         raise _usage(str(backend.gl_error()))
 
 

@@ -76,7 +76,7 @@ class ShipRenderer:
                  waves=None, wave_scale: float = 1.0):
         if quality not in QUALITY:
             raise ValueError(f"quality must be one of {', '.join(QUALITY)}, got {quality!r}")
-        if backend.PROBLEM is not None:
+        if backend.select_backend() is not None:
             raise backend.gl_error()
         self.width, self.height = int(width), int(height)
         model = self._render_model(plant, waves, wave_scale)

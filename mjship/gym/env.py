@@ -1,0 +1,149 @@
+"""A native Gymnasium environment on one task of :mod:`mjship.suite`.
+
+:class:`SuiteEnv` drives the suite's ``dm_control.rl.control.Environment`` directly (no
+compatibility layer): the observation dict is flattened in the task's key order into one
+``float64`` vector; the action is the task's normalised action in ``[-1, 1]``.
+
+* ``terminated`` is true when the physics fails (a non-finite state or a MuJoCo
+  instability: :class:`mjship.vessel.SimulationError`, ``dm_control``'s ``PhysicsError``);
+  the step then returns reward 0, the last finite observation and the reason in
+  ``info["physics_error"]``.
+* ``truncated`` is true at the task's time limit (``info["time"]`` [s] says when).
+* ``reset(seed=s)`` gives exactly the episode of ``suite.load(domain, task,
+  task_kwargs={"random": s})``; ``reset()`` without a seed continues that random stream.
+* ``render_mode="rgb_array"``: ``render()`` returns an ``(height, width, 3)`` ``uint8`` frame
+  of the ``camera`` (``"chase"`` or ``"top"``); the OpenGL backend is chosen then
+  (:mod:`mjship.render.backend`), not at import.
+* ``info`` carries every reward term of the task by name (``info["reward_terms"]``).
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+from dm_control.rl import control
+
+from mjship import suite
+from mjship.vessel import SimulationError
+
+#: Observation keys whose bounds are known: (low, high) for every element.
+KNOWN_BOUNDS = {
+    "heading_error": (-1.0, 1.0),      # (sin, cos) of an angle
+    "leg_heading_error": (-1.0, 1.0),  # (sin, cos) of an angle
+    "reward_terms": (0.0, 1.0),        # rewards.tolerance terms
+}
+
+
+def observation_layout(spec) -> list[tuple[str, slice]]:
+    """``[(key, slice of the flat vector)]`` of a dm_env observation spec, in the task's order."""
+    layout, start = [], 0
+    for key, array_spec in spec.items():
+        size = int(np.prod(array_spec.shape, dtype=int))
+        layout.append((key, slice(start, start + size)))
+        start += size
+    return layout
+
+
+def observation_box(spec) -> gym.spaces.Box:
+    """A ``float64`` Box over the flattened observation, bounded where :data:`KNOWN_BOUNDS` knows."""
+    layout = observation_layout(spec)
+    size = layout[-1][1].stop
+    low, high = np.full(size, -np.inf), np.full(size, np.inf)
+    for key, part in layout:
+        if key in KNOWN_BOUNDS:
+            low[part], high[part] = KNOWN_BOUNDS[key]
+    return gym.spaces.Box(low, high, dtype=np.float64)
+
+
+def flatten(observation) -> np.ndarray:
+    """The observation dict as one ``float64`` vector (keys in the task's order)."""
+    return np.concatenate([np.asarray(v, np.float64).ravel() for v in observation.values()])
+
+
+class SuiteEnv(gym.Env):
+    """Gymnasium view of ``mjship.suite.load(domain, task, task_kwargs)``.
+
+    Parameters
+    ----------
+    domain, task : a pair of :data:`mjship.suite.ALL_TASKS`, e.g. ``("cybership", "track_circle")``.
+    render_mode : ``None`` or ``"rgb_array"``.
+    width, height : rendered frame size [px]; camera : ``"chase"`` or ``"top"``.
+    **task_kwargs : keyword arguments of the task factory (``time_limit`` [s], ``load``,
+        ``params``, ...); not ``random``: seed through :meth:`reset`.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(self, domain: str, task: str, *, render_mode: str | None = None, width: int = 480,
+                 height: int = 360, camera: str = "chase", **task_kwargs):
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        if "random" in task_kwargs:
+            raise ValueError("seed the environment with reset(seed=...), not random=")
+        self.domain, self.task = domain, task
+        self.render_mode, self.width, self.height, self.camera = render_mode, int(width), int(height), camera
+        self._env = suite.load(domain, task, task_kwargs=task_kwargs)
+        self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self._env.control_timestep())))
+        spec = self._env.action_spec()
+        self.action_space = gym.spaces.Box(spec.minimum.astype(np.float64), spec.maximum.astype(np.float64),
+                                           dtype=np.float64)
+        self.observation_space = observation_box(self._env.observation_spec())
+        self._last_obs = None
+
+    @property
+    def physics(self):
+        """The suite's physics (``dm_control`` ``Physics``; ``physics.vessel`` is the hull)."""
+        return self._env.physics
+
+    @property
+    def dm_env(self) -> control.Environment:
+        """The underlying ``dm_control`` environment."""
+        return self._env
+
+    def _info(self) -> dict:
+        terms = self._env.task.reward_terms(self._env.physics)
+        return {"time": float(self._env.physics.time()), "reward_terms": dict(terms)}
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if seed is not None:
+            self._env.task._random = np.random.RandomState(seed)
+        time_step = self._env.reset()
+        self._last_obs = flatten(time_step.observation)
+        return self._last_obs.copy(), self._info()
+
+    def step(self, action):
+        if self._last_obs is None:
+            raise RuntimeError("call reset() before step()")
+        try:
+            time_step = self._env.step(np.asarray(action, np.float64))
+        except (SimulationError, control.PhysicsError) as err:
+            self._env._reset_next_step = True
+            info = {"time": float(self._env.physics.time()), "physics_error": str(err)}
+            return self._last_obs.copy(), 0.0, True, False, info
+        obs = flatten(time_step.observation)
+        if not np.all(np.isfinite(obs)):  # a state gone non-finite without a MuJoCo warning
+            self._env._reset_next_step = True
+            return self._last_obs.copy(), 0.0, True, False, {"time": float(self._env.physics.time()),
+                                                             "physics_error": "non-finite observation"}
+        self._last_obs = obs
+        last = time_step.last()
+        terminated = bool(last and time_step.discount == 0.0)
+        truncated = bool(last and not terminated)
+        return obs.copy(), float(time_step.reward), terminated, truncated, self._info()
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        from mjship.render import backend
+        if backend.select_backend() is not None:
+            raise backend.gl_error()
+        return self._env.physics.render(self.height, self.width, camera_id=self.camera)
+
+    def close(self):
+        self._env.close()
+
+
+def episode_steps(env: SuiteEnv) -> int:
+    """Control steps per episode (time limit / control period)."""
+    return int(env.dm_env._step_limit)

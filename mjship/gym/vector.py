@@ -1,0 +1,78 @@
+"""A Gymnasium ``VectorEnv`` of the CyberShip tracking tasks on one fleet model.
+
+``gymnasium.make_vec("mjship/CyberShip-TrackCircle-v0", num_envs=1024,
+vectorization_mode="vector_entry_point")`` (after ``import mjship.gym``) or
+:class:`TrackVectorEnv` directly.  Every sub-environment is the single environment
+:class:`mjship.gym.SuiteEnv` of the same task (see :mod:`mjship.gym.fleet`):
+
+* ``reset(seed=s)`` seeds sub-environment ``i`` with ``s + i`` (a list: one seed each), the
+  single environment's ``reset(seed=s + i)``; ``reset()`` continues each one's random stream;
+* autoreset ``NEXT_STEP`` (Gymnasium's default): the step after a sub-environment ended
+  returns its first observation of a new episode, reward 0, neither terminated nor truncated;
+* ``terminated`` on a physics failure of that hull only, ``truncated`` at the time limit.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from mjship.gym.env import observation_box
+from mjship.gym.fleet import OBSERVATION, TrackFleet
+
+
+def _single_spaces():
+    from dm_env import specs
+    spec = {k: specs.Array((size,), np.float64, name=k) for k, size in OBSERVATION.items()}
+    return observation_box(spec), gym.spaces.Box(-1.0, 1.0, (2,), np.float64)
+
+
+class TrackVectorEnv(VectorEnv):
+    """``num_envs`` CyberShip tracking episodes stepped together.
+
+    Parameters
+    ----------
+    num_envs : fleet size.
+    reference : ``"eight"``, ``"circle"`` or ``"sine"``.
+    **fleet_kwargs : ``time_limit`` [s], ``control_timestep`` [s], ``physics_timestep`` [s],
+        ``params``, ``position_noise`` [m], ``heading_noise`` [rad] (:class:`~mjship.gym.fleet.TrackFleet`).
+    """
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(self, num_envs: int, *, reference: str = "circle", render_mode: str | None = None,
+                 **fleet_kwargs):
+        if render_mode is not None:
+            raise ValueError("the vector environment does not render; render a SuiteEnv of the same task")
+        self.fleet = TrackFleet(num_envs, reference=reference, **fleet_kwargs)
+        self.num_envs = self.fleet.n
+        self.single_observation_space, self.single_action_space = _single_spaces()
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.render_mode = None
+        self._restart = None
+
+    def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            seeds = [int(seed) + i for i in range(self.num_envs)] if isinstance(seed, (int, np.integer)) \
+                else [int(s) for s in seed]
+            super().reset(seed=seeds[0])
+            self.fleet.seed(seeds)
+        self.fleet.reset()
+        self._restart = np.zeros(self.num_envs, bool)
+        return self.fleet.obs.copy(), {}
+
+    def step(self, actions):
+        if self._restart is None:
+            raise RuntimeError("call reset() before step()")
+        fleet, restart = self.fleet, self._restart
+        reward, failed, timed_out = fleet.step(actions)
+        if restart.any():
+            fleet.reset(restart)
+            reward[restart] = 0.0
+        terminated = failed & ~restart
+        truncated = timed_out & ~restart & ~terminated
+        self._restart = terminated | truncated
+        return fleet.obs.copy(), reward, terminated, truncated, {}

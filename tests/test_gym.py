@@ -1,0 +1,144 @@
+"""Gymnasium registration and the native SuiteEnv: check_env, seeding, termination, rendering."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium")
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+import mjship.gym  # noqa: E402
+from mjship import suite  # noqa: E402
+from mjship.render import backend  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _python(code: str, **env):
+    environ = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    environ.update(env)
+    return subprocess.run([sys.executable, "-c", code], env=environ, capture_output=True, text=True, timeout=240)
+
+
+# ------------------------------------------------------------------ MUJOCO_GL
+def test_import_chooses_no_gl_backend():
+    """``import mjship`` / the suite / the Gymnasium envs neither set MUJOCO_GL nor load libEGL."""
+    out = _python("import os, mjship, mjship.suite, mjship.gym\n"
+                  "egl = any('libEGL' in line for line in open('/proc/self/maps'))\n"
+                  "print(os.environ.get('MUJOCO_GL', '<unset>'), egl)")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["<unset>", "False"]
+
+
+def test_a_user_choice_is_kept():
+    out = _python("import os, mjship, mjship.suite\nfrom mjship.render import backend\nbackend.select_backend()\n"
+                  "print(os.environ['MUJOCO_GL'])", MUJOCO_GL="glfw")
+    assert out.returncode == 0 and out.stdout.strip() == "glfw", out.stderr
+
+
+@pytest.mark.skipif(not backend._loadable("egl"), reason="no libEGL")
+def test_first_render_chooses_egl_even_after_mujoco_was_imported():
+    """mujoco and dm_control chose GLFW at import (MUJOCO_GL unset); the first frame still renders."""
+    out = _python("import os, gymnasium as gym, mjship.gym\n"
+                  "env = gym.make('mjship/CyberShip-TrackCircle-v0', render_mode='rgb_array', width=160, height=120)\n"
+                  "env.reset(seed=0)\n"
+                  "assert 'MUJOCO_GL' not in os.environ\n"
+                  "frame = env.render()\n"
+                  "print(os.environ['MUJOCO_GL'], frame.shape, frame.dtype, int(frame.std() > 5))")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["egl", "(120,", "160,", "3)", "uint8", "1"]
+
+
+# ------------------------------------------------------------------ registration
+def test_every_suite_task_is_registered():
+    assert len(mjship.gym.ENV_IDS) == len(suite.ALL_TASKS)
+    assert "mjship/CyberShip-TrackEight-v0" in mjship.gym.ENV_IDS
+    for env_id in mjship.gym.ENV_IDS:
+        assert env_id in gym.registry
+
+
+def test_make_with_module_prefix_imports_mjship_gym():
+    out = _python("import gymnasium as gym\n"
+                  "env = gym.make('mjship.gym:mjship/CyberShip-TrackSine-v0')\n"
+                  "print(env.observation_space.shape)")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "(10,)"
+
+
+@pytest.mark.parametrize("env_id", mjship.gym.ENV_IDS)
+def test_check_env(env_id):
+    env = gym.make(env_id, time_limit=20.0 if "Container" in env_id else 2.0)
+    check_env(env.unwrapped, skip_render_check=True)
+    obs, _ = env.reset(seed=1)
+    assert env.observation_space.contains(obs)
+    # the (sin, cos) pairs are bounded, and are a unit vector
+    layout = dict(mjship.gym.env.observation_layout(env.unwrapped.dm_env.observation_spec()))
+    sin, cos = obs[layout["heading_error"]]
+    assert env.observation_space.low[layout["heading_error"]].tolist() == [-1.0, -1.0]
+    assert sin ** 2 + cos ** 2 == pytest.approx(1.0, abs=1e-12)
+
+
+# ------------------------------------------------------------------ episodes
+def _episode(env, seed, actions):
+    obs, _ = env.reset(seed=seed)
+    out, rewards = [obs], []
+    for a in actions:
+        obs, reward, terminated, truncated, _ = env.step(a)
+        out.append(obs)
+        rewards.append(reward)
+        if terminated or truncated:
+            break
+    return np.array(out), np.array(rewards)
+
+
+def test_a_seeded_episode_is_reproducible_bit_for_bit_and_is_the_suites():
+    actions = np.random.default_rng(7).uniform(-1, 1, (60, 2))
+    obs_a, rew_a = _episode(gym.make("mjship/CyberShip-TrackEight-v0"), 5, actions)
+    env_b = gym.make("mjship/CyberShip-TrackEight-v0")
+    _episode(env_b, 9, actions[:10])  # another episode in between changes nothing
+    obs_b, rew_b = _episode(env_b, 5, actions)
+    assert np.array_equal(obs_a, obs_b) and np.array_equal(rew_a, rew_b)
+    # ... and it is the dm_control suite's episode with random=5
+    dm = suite.load("cybership", "track_eight", task_kwargs={"random": 5})
+    ts = dm.reset()
+    ref_obs, ref_rew = [mjship.gym.env.flatten(ts.observation)], []
+    for a in actions:
+        ts = dm.step(a)
+        ref_obs.append(mjship.gym.env.flatten(ts.observation))
+        ref_rew.append(ts.reward)
+    assert np.array_equal(obs_a, np.array(ref_obs)) and np.array_equal(rew_a, np.array(ref_rew))
+    # an unseeded reset continues the stream: another start
+    assert not np.array_equal(env_b.reset()[0], obs_a[0])
+
+
+def test_truncated_at_the_time_limit():
+    env = gym.make("mjship/CyberShip-TrackCircle-v0", time_limit=1.5)
+    env.reset(seed=0)
+    flags = [env.step(np.zeros(2))[2:5] for _ in range(15)]
+    assert [f[1] for f in flags] == [False] * 14 + [True]   # 1.5 s / 0.1 s = 15 control steps
+    assert not any(f[0] for f in flags)
+    assert flags[-1][2]["time"] == pytest.approx(1.5, abs=1e-12)
+
+
+def test_terminated_on_physics_failure():
+    env = gym.make("mjship/CyberShip-TrackCircle-v0")
+    obs, _ = env.reset(seed=0)
+    env.unwrapped.physics.data.qvel[:] = np.nan
+    obs2, reward, terminated, truncated, info = env.step(np.zeros(2))
+    assert terminated and not truncated and reward == 0.0
+    assert "physics_error" in info and np.array_equal(obs2, obs)  # the last finite observation
+    obs3, _ = env.reset(seed=0)  # and the environment recovers
+    assert np.array_equal(obs3, obs)
+
+
+def test_reward_terms_in_info():
+    env = gym.make("mjship/CyberShip-TrackCircle-v0")
+    env.reset(seed=0)
+    _, reward, _, _, info = env.step(np.array([0.5, 0.0]))
+    terms = info["reward_terms"]
+    assert terms["reward"] == reward
+    assert reward == pytest.approx(terms["position"] * (1 + terms["heading"]) / 2 * (4 + terms["small_control"]) / 5)
