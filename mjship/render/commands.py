@@ -29,10 +29,13 @@ def default_options():
     return VideoOptions()
 
 
-def check_gl() -> None:
-    """Fail early, before any simulation, when rendering cannot work in this process."""
+def check_gl(*, video: bool = True) -> None:
+    """Fail early, before any simulation, when rendering (or, ``video``, encoding) cannot work."""
     if backend.select_backend() is not None:
         raise _usage(str(backend.gl_error()))
+    import importlib.util
+    if video and importlib.util.find_spec("imageio_ffmpeg") is None:
+        raise _usage("writing videos needs imageio-ffmpeg: pip install 'mjship[video]'")
 
 
 def film(setup, log, path: Path, *, kind: str, options, title: str, t: float | None = None):
@@ -61,7 +64,7 @@ def cmd_render(args) -> int:
     duration = scenario.settings["duration"]
     if args.frame is not None and not 0 <= args.frame <= duration:
         raise _usage(f"--frame {args.frame:g}: outside the run (0 to {duration:g} s)")
-    check_gl()
+    check_gl(video=kind == "video")
     log, setup = scenario.run(progress=_progress(scenario.name))
     info = film(setup, log, out, kind=kind, options=options, title=scenario.name, t=args.frame)
     if kind == "video":

@@ -114,7 +114,10 @@ def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptio
 
     The frame size is the renderer's; fps and speed-up are ``options``'.
     """
-    import imageio_ffmpeg
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        raise ImportError("writing videos needs imageio-ffmpeg: pip install 'mjship[video]'") from None
 
     speedup = options.speedup_for(renderer.replay.t_end)
     times = frame_times(renderer.replay.t_end, fps=options.fps, speedup=speedup)
