@@ -19,6 +19,8 @@ def cmd_mc(args) -> int:
     if args.chunk is not None:
         scenario = scenario.with_changes("montecarlo", chunk=args.chunk)
     experiment = Experiment.from_scenario(scenario, samples=args.samples, seed=args.seed)
+    if args.scheduler is not None or args.dask:
+        return _on_dask(args, experiment)
     executor = None
     if args.workers is not None:
         from concurrent.futures import ProcessPoolExecutor
@@ -33,6 +35,31 @@ def cmd_mc(args) -> int:
     finally:
         if executor is not None:
             executor.shutdown(cancel_futures=True)
+    return _report(args, summary)
+
+
+def _on_dask(args, experiment) -> int:
+    """``--scheduler ADDRESS`` / ``--dask``: the same run on a Dask cluster (mjship.mc_dask)."""
+    from mjship.cli import UsageError
+    from mjship.mc_dask import DaskUnavailable, dask_executor
+    from mjship.mc_run import Interrupted, run_experiment
+
+    if args.scheduler is not None and args.dask:
+        raise UsageError("give --scheduler ADDRESS or --dask, not both")
+    try:
+        with dask_executor(scheduler=args.scheduler, workers=args.workers) as executor:
+            summary = run_experiment(experiment, Path(args.out), executor=executor, resume=args.resume,
+                                     progress=not args.quiet)
+    except DaskUnavailable as err:
+        raise UsageError(str(err)) from None
+    except Interrupted as stop:
+        print(f"mjship: interrupted: {stop.done} of {stop.total} chunks saved in {args.out}/ "
+              f"(samples.csv has them); continue with --resume", file=sys.stderr)
+        return 130
+    return _report(args, summary)
+
+
+def _report(args, summary) -> int:
     for label, c in summary["controllers"].items():
         best = c.get("best")
         gains = "" if best is None else ", ".join(
@@ -52,6 +79,10 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, default=None, help="master seed (default: [scenario].seed)")
     p.add_argument("--resume", action="store_true", help="continue an interrupted run in --out")
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per CPU)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run the chunks on this Dask scheduler (tcp://host:8786; needs mjship[dask])")
+    p.add_argument("--dask", action="store_true",
+                   help="run the chunks on a Dask LocalCluster of --workers processes (needs mjship[dask])")
     p.add_argument("--chunk", type=int, default=None, help="samples per batch (default: [montecarlo].chunk)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     add_overrides(p)

@@ -1,0 +1,49 @@
+"""The Monte Carlo experiment on Dask: byte-identical samples.csv against the local process pool."""
+
+import pytest
+
+distributed = pytest.importorskip("distributed")
+
+from mjship.cli import main  # noqa: E402
+from mjship.mc_run import run_experiment  # noqa: E402
+from tests.test_montecarlo import SMALL, _toml, small  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """One worker process (chunks are pickled to it and back), one thread, no dashboard."""
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        yield cluster
+
+
+def test_local_cluster_gives_byte_identical_samples(tmp_path, cluster):
+    run_experiment(small(), tmp_path / "pool", progress=False)  # the local process pool (default executor)
+    with distributed.Client(cluster) as client:
+        run_experiment(small(montecarlo={"chunk": 2}), tmp_path / "dask", executor=client.get_executor(),
+                       progress=False)
+    for name in ("samples.csv", "summary.json", "table1.md"):
+        assert (tmp_path / "dask" / name).read_bytes() == (tmp_path / "pool" / name).read_bytes(), name
+    assert len((tmp_path / "dask" / "samples.csv").read_text().splitlines()) == 1 + 2 * 7
+
+
+def _scenario(tmp_path):
+    path = tmp_path / "mc.toml"
+    path.write_text("".join(f"[{section}]\n" + "".join(f"{k} = {_toml(v)}\n" for k, v in table.items())
+                            for section, table in SMALL.items()))
+    return path
+
+
+def test_cli_scheduler_and_bad_address(tmp_path, cluster, capsys):
+    path = _scenario(tmp_path)
+    args = ["mc", str(path), "--samples", "3", "--quiet"]
+    assert main(args + ["--out", str(tmp_path / "local"), "--workers", "1"]) == 0
+    assert main(args + ["--out", str(tmp_path / "remote"), "--scheduler", cluster.scheduler_address]) == 0
+    local, remote = (tmp_path / d / "samples.csv" for d in ("local", "remote"))
+    assert remote.read_bytes() == local.read_bytes()
+    capsys.readouterr()
+    assert main(args + ["--out", str(tmp_path / "bad"), "--scheduler", "tcp://127.0.0.1:9"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--scheduler 'tcp://127.0.0.1:9': cannot connect" in err[0]
+    assert not (tmp_path / "bad").exists()
+    assert main(args + ["--out", str(tmp_path / "both"), "--dask", "--scheduler", "tcp://x:1"]) == 2
