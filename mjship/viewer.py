@@ -1,0 +1,155 @@
+"""``mjship view SCENARIO``: MuJoCo's interactive viewer on a live run.
+
+The scenario's closed loop (:func:`mjship.simulate.simulate`) runs in this thread on the
+plant's own ``MjModel`` / ``MjData``; after every control period the viewer (MuJoCo's
+*passive* viewer, ``mujoco.viewer.launch_passive``) is synchronised and the loop waits until
+the wall clock has caught up with ``ship time / speed`` -- real time at ``--speed 1``.  The
+reference path (dashed, light) and the track sailed so far (solid) are drawn as user-scene
+geoms, as in the videos.  Closing the window stops the run (exit status 0); a blow-up
+exits with status 3 as ``mjship run`` does.
+
+The viewer opens a GLFW window, so it needs a display (on a headless machine:
+``xvfb-run mjship view eight``); ``MUJOCO_GL`` is not used by it.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+
+#: Most line segments drawn for the reference path and for the track (user-scene budget).
+PATH_SEGMENTS = 400
+TRACK_SEGMENTS = 400
+_PATH_RGBA = np.array([1.0, 1.0, 1.0, 0.55], np.float32)
+_TRACK_RGBA = np.array([1.0, 0.45, 0.1, 0.9], np.float32)
+
+
+class ViewerClosed(Exception):
+    """The user closed the window."""
+
+
+def _segment(scene, a, b, rgba, width: float, z: float) -> None:
+    """Append a line from ``a`` to ``b`` (world ``[x, y]`` [m]) at height ``z`` to the user scene."""
+    import mujoco
+    if scene.ngeom >= scene.maxgeom:
+        return
+    geom = scene.geoms[scene.ngeom]
+    mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_LINE, np.zeros(3), np.zeros(3), np.zeros(9), rgba)
+    mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_LINE, width, np.array([a[0], a[1], z]),
+                         np.array([b[0], b[1], z]))
+    scene.ngeom += 1
+
+
+def path_points(reference, duration: float, n: int = PATH_SEGMENTS + 1) -> np.ndarray:
+    """``(m, 2)`` points [m] of the reference over the run (empty without a reference)."""
+    if reference is None:
+        return np.empty((0, 2))
+    return np.asarray(reference.position(np.linspace(0.0, duration, n)), float)
+
+
+class LiveRun:
+    """The pacing and drawing done after every control period (``simulate``'s ``progress`` hook).
+
+    Parameters
+    ----------
+    handle : the passive viewer's handle (``sync``, ``is_running``, ``lock``, ``user_scn``).
+    plant : the scenario's plant (its ``data.time`` and hull position are read).
+    path : ``(m, 2)`` reference path [m]; duration : run length [s]; speed : ship seconds per wall second.
+    control_period : [s]; the track gets one point every ``duration / TRACK_SEGMENTS`` seconds.
+    """
+
+    def __init__(self, handle, plant, *, path: np.ndarray, duration: float, speed: float, control_period: float):
+        self.handle, self.plant, self.path, self.speed = handle, plant, path, float(speed)
+        self.control_period = float(control_period)
+        self.every = max(1, int(round(duration / TRACK_SEGMENTS / self.control_period)))
+        self.track = [self._position()]
+        self.started = time.perf_counter()
+        self.ship_time = 0.0
+
+    def _position(self) -> np.ndarray:
+        q = self.plant.vessel.q
+        names = self.plant.dynamics.q_names
+        return np.array([q[names.index("x")], q[names.index("y")]])
+
+    def _redraw(self) -> None:
+        scene = self.handle.user_scn
+        scene.ngeom = 0
+        z = 0.01
+        for a, b in zip(self.path[:-1], self.path[1:]):
+            _segment(scene, a, b, _PATH_RGBA, 2.0, z)
+        for a, b in zip(self.track[:-1], self.track[1:]):
+            _segment(scene, a, b, _TRACK_RGBA, 3.0, z)
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.handle.is_running():
+            raise ViewerClosed
+        self.ship_time = done * self.control_period
+        if done % self.every == 0 or done == total:
+            self.track.append(self._position())
+        with self.handle.lock():
+            self._redraw()
+        self.handle.sync()
+        wait = self.started + self.ship_time / self.speed - time.perf_counter()
+        if wait > 0:
+            time.sleep(wait)
+
+
+def view(scenario, *, speed: float = 1.0, close_at_end: bool = False, out=sys.stdout) -> int:
+    """Run ``scenario`` live in the passive viewer; return the exit status."""
+    import threading
+
+    import mujoco.viewer
+
+    setup = scenario.build()
+    s = scenario.settings
+    plant = setup.plant
+    plant.reset(setup.q0, setup.nu0)
+    before = set(threading.enumerate())
+    handle = mujoco.viewer.launch_passive(plant.model, plant.data, show_left_ui=False, show_right_ui=False)
+    ui_threads = set(threading.enumerate()) - before
+    live = LiveRun(handle, plant, path=path_points(setup.reference, s["duration"]), duration=s["duration"],
+                   speed=speed, control_period=s["control_period"])
+    from mjship.simulate import simulate
+    closed = False
+    try:
+        simulate(plant, setup.controller, setup.reference, duration=s["duration"], control_period=s["control_period"],
+                 q0=setup.q0, nu0=setup.nu0, load=setup.load, seed=s["seed"], progress=live)
+        while not close_at_end and handle.is_running():  # the run is over: the window stays until closed
+            time.sleep(0.05)
+    except ViewerClosed:
+        closed = True
+    finally:
+        handle.close()
+        for thread in ui_threads:  # a daemon UI thread killed at exit aborts the interpreter
+            thread.join(timeout=10.0)
+    wall = time.perf_counter() - live.started
+    state = "window closed at" if closed else "ran"
+    print(f"{scenario.name}: {state} {live.ship_time:.1f} s of ship time in {wall:.2f} s of wall time "
+          f"(asked {speed:g}x)", file=out)
+    return 0
+
+
+def cmd_view(args) -> int:
+    from mjship.cli import UsageError
+    from mjship.commands import scenario_from_args
+
+    if not (args.speed > 0 and np.isfinite(args.speed)):
+        raise UsageError(f"--speed must be a positive number, got {args.speed:g}")
+    scenario = scenario_from_args(args)
+    try:
+        import mujoco.viewer  # noqa: F401
+    except ImportError as err:  # pragma: no cover - every mujoco wheel has it
+        raise UsageError(f"the MuJoCo viewer is not available: {err}") from None
+    return view(scenario, speed=args.speed, close_at_end=args.close_at_end)
+
+
+def register(sub) -> None:
+    from mjship.commands import add_overrides
+    p = sub.add_parser("view", help="watch a scenario run live in MuJoCo's interactive viewer")
+    p.add_argument("scenario", help="scenario file or shipped name (e.g. eight)")
+    p.add_argument("--speed", type=float, default=1.0, help="ship seconds per wall second (default 1: real time)")
+    p.add_argument("--close-at-end", action="store_true", help="close the window when the run ends")
+    add_overrides(p)
+    p.set_defaults(handler=cmd_view)

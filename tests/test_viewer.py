@@ -1,0 +1,126 @@
+"""``mjship view``: the live run's pacing and drawing, and the real viewer under Xvfb."""
+
+import contextlib
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mjship import viewer
+from mjship.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+class FakeHandle:
+    """What LiveRun uses of the passive viewer's handle, with a real MjvScene as the user scene."""
+
+    def __init__(self, maxgeom=1000):
+        import mujoco
+        self.user_scn = mujoco.MjvScene(mujoco.MjModel.from_xml_string("<mujoco/>"), maxgeom=maxgeom)
+        self.syncs = 0
+        self.running = True
+
+    def is_running(self):
+        return self.running
+
+    @contextlib.contextmanager
+    def lock(self):
+        yield
+
+    def sync(self):
+        self.syncs += 1
+
+
+def _live_run(speed, duration=6.0):
+    scenario = load_scenario("eight").with_changes("scenario", duration=duration)
+    setup = scenario.build()
+    s = scenario.settings
+    handle = FakeHandle()
+    live = viewer.LiveRun(handle, setup.plant, path=viewer.path_points(setup.reference, duration),
+                          duration=duration, speed=speed, control_period=s["control_period"])
+    from mjship.simulate import simulate
+    started = time.perf_counter()
+    log = simulate(setup.plant, setup.controller, setup.reference, duration=duration,
+                   control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0, load=setup.load,
+                   seed=s["seed"], progress=live)
+    return log, live, handle, time.perf_counter() - started, setup
+
+
+def test_live_run_is_paced_and_draws_the_path_and_the_track():
+    log, live, handle, wall, setup = _live_run(speed=4.0)
+    assert wall >= 6.0 / 4.0 - 0.02  # never ahead of ship time / speed
+    n = len(log.t) - 1
+    assert handle.syncs == n  # one viewer sync per control period
+    # the track points are the logged hull positions every `every` periods (and the last)
+    every = live.every
+    rows = sorted(set(range(0, n + 1, every)) | {n})
+    expected = np.column_stack([log.column("x"), log.column("y")])[rows]
+    np.testing.assert_allclose(np.array(live.track), expected, rtol=0, atol=1e-12)
+    # path segments then track segments, as lines at the water surface
+    n_path = viewer.PATH_SEGMENTS
+    assert handle.user_scn.ngeom == n_path + len(live.track) - 1
+    ref = setup.reference.position(np.linspace(0.0, 6.0, n_path + 1))
+    for k in (0, 137, n_path - 1):  # a line geom starts at its first point, its length along its z axis
+        g = handle.user_scn.geoms[k]
+        np.testing.assert_allclose(g.pos[:2], ref[k], atol=1e-6)
+        assert g.size[2] == pytest.approx(np.hypot(*(ref[k + 1] - ref[k])), rel=1e-5)
+    g = handle.user_scn.geoms[n_path]  # the track's first segment starts at the initial position
+    np.testing.assert_allclose(g.pos[:2], expected[0], atol=1e-6)
+
+
+def test_closing_the_window_stops_the_run():
+    scenario = load_scenario("eight").with_changes("scenario", duration=50.0)
+    setup = scenario.build()
+    handle = FakeHandle()
+    live = viewer.LiveRun(handle, setup.plant, path=np.zeros((0, 2)), duration=50.0, speed=1e6, control_period=0.1)
+    live(1, 500)
+    handle.running = False
+    with pytest.raises(viewer.ViewerClosed):
+        live(2, 500)
+
+
+def test_bad_speed_is_one_line_exit_2(capsys):
+    from mjship.cli import main
+    assert main(["view", "eight", "--speed", "0"]) == 2
+    assert capsys.readouterr().err.strip() == "mjship: error: --speed must be a positive number, got 0"
+
+
+@pytest.fixture
+def xvfb():
+    binary = shutil.which("Xvfb")
+    if binary is None:
+        pytest.skip("Xvfb is not installed")
+    for display in range(90, 110):
+        if not Path(f"/tmp/.X11-unix/X{display}").exists() and not Path(f"/tmp/.X{display}-lock").exists():
+            break
+    proc = subprocess.Popen([binary, f":{display}", "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    for _ in range(100):
+        if Path(f"/tmp/.X11-unix/X{display}").exists():
+            break
+        time.sleep(0.05)
+    else:
+        proc.kill()
+        pytest.skip("Xvfb did not start")
+    yield f":{display}"
+    proc.terminate()
+    proc.wait(timeout=10)
+
+
+def test_viewer_under_xvfb_runs_paced_and_closes_cleanly(xvfb):
+    env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    env.update(DISPLAY=xvfb, PYTHONPATH=str(ROOT))
+    out = subprocess.run([sys.executable, "-m", "mjship", "view", "eight", "--set", "scenario.duration=3.0",
+                          "--speed", "1.5", "--close-at-end"], env=env, capture_output=True, text=True, timeout=180)
+    assert out.returncode == 0, out.stderr
+    assert "Traceback" not in out.stderr and "Assertion" not in out.stderr
+    match = re.search(r"ran 3\.0 s of ship time in ([0-9.]+) s of wall time", out.stdout)
+    assert match, out.stdout
+    assert float(match.group(1)) >= 3.0 / 1.5 - 0.02  # paced: 3 s of ship time at 1.5x take 2 s
