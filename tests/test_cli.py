@@ -12,10 +12,11 @@ import pytest
 
 from mjship.cli import main
 from mjship.output import read_log_csv
+from mjship.scenario import shipped_scenarios
 
 
 def _short(tmp_path, name="eight", duration=20.0, extra=""):
-    src = Path(__file__).resolve().parent.parent / "mjship" / "scenarios" / f"{name}.toml"
+    src = shipped_scenarios()[name]  # the installed package's copy, not the source tree's
     text = src.read_text().replace("duration = 400.0", f"duration = {duration}")
     text = text.replace("duration = 300.0", f"duration = {duration}")
     path = tmp_path / f"{name}.toml"
