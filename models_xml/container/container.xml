@@ -77,6 +77,101 @@
     <material name="container/box7" rgba="0.20 0.55 0.65 1"/>
   </asset>
 
+  <!-- Son & Nomoto (1982) hull data mjship applies (mjship.container_params.ContainerParams;
+       units and sources there): main dimensions in SI [m, kg/m^3, m/s^2, m^3], the
+       hydrodynamic coefficients non-dimensional (prime system).  Read by
+       tests/test_models_xml.py against the Python parameters; MuJoCo does not use them. -->
+  <custom>
+    <text name="mjship/parameter_set" data="son_nomoto_1982"/>
+    <numeric name="mjship/L" data="175.0"/>
+    <numeric name="mjship/rho" data="1025.0"/>
+    <numeric name="mjship/g" data="9.81"/>
+    <numeric name="mjship/nabla" data="21222.0"/>
+    <numeric name="mjship/GM" data="0.3"/>
+    <numeric name="mjship/B" data="25.4"/>
+    <numeric name="mjship/dF" data="8.0"/>
+    <numeric name="mjship/dA" data="9.0"/>
+    <numeric name="mjship/d" data="8.5"/>
+    <numeric name="mjship/KM" data="10.39"/>
+    <numeric name="mjship/KB" data="4.6154"/>
+    <numeric name="mjship/m" data="0.00792"/>
+    <numeric name="mjship/mx" data="0.000238"/>
+    <numeric name="mjship/my" data="0.007049"/>
+    <numeric name="mjship/Ix" data="1.76e-05"/>
+    <numeric name="mjship/Iz" data="0.000456"/>
+    <numeric name="mjship/Jx" data="3.4e-06"/>
+    <numeric name="mjship/Jz" data="0.000419"/>
+    <numeric name="mjship/alpha_y" data="0.05"/>
+    <numeric name="mjship/lx" data="0.0313"/>
+    <numeric name="mjship/ly" data="0.0313"/>
+    <numeric name="mjship/xG" data="0.0"/>
+    <numeric name="mjship/Xuu" data="-0.0004226"/>
+    <numeric name="mjship/Xvr" data="-0.00311"/>
+    <numeric name="mjship/Xrr" data="0.0002"/>
+    <numeric name="mjship/Xphiphi" data="-0.0002"/>
+    <numeric name="mjship/Xvv" data="-0.00386"/>
+    <numeric name="mjship/Kv" data="0.0003026"/>
+    <numeric name="mjship/Kr" data="-6.3e-05"/>
+    <numeric name="mjship/Kp" data="-7.5e-06"/>
+    <numeric name="mjship/Kphi" data="-2.1e-05"/>
+    <numeric name="mjship/Kvvv" data="0.002843"/>
+    <numeric name="mjship/Krrr" data="-4.62e-05"/>
+    <numeric name="mjship/Kvvr" data="-0.000588"/>
+    <numeric name="mjship/Kvrr" data="0.0010565"/>
+    <numeric name="mjship/Kvvphi" data="-0.0012012"/>
+    <numeric name="mjship/Kvphiphi" data="-7.93e-05"/>
+    <numeric name="mjship/Krrphi" data="-0.000243"/>
+    <numeric name="mjship/Krphiphi" data="3.569e-05"/>
+    <numeric name="mjship/Yv" data="-0.0116"/>
+    <numeric name="mjship/Yr" data="0.00242"/>
+    <numeric name="mjship/Yp" data="0.0"/>
+    <numeric name="mjship/Yphi" data="-6.3e-05"/>
+    <numeric name="mjship/Yvvv" data="-0.109"/>
+    <numeric name="mjship/Yrrr" data="0.00177"/>
+    <numeric name="mjship/Yvvr" data="0.0214"/>
+    <numeric name="mjship/Yvrr" data="-0.0405"/>
+    <numeric name="mjship/Yvvphi" data="0.04605"/>
+    <numeric name="mjship/Yvphiphi" data="0.00304"/>
+    <numeric name="mjship/Yrrphi" data="0.009325"/>
+    <numeric name="mjship/Yrphiphi" data="-0.001368"/>
+    <numeric name="mjship/Nv" data="-0.0038545"/>
+    <numeric name="mjship/Nr" data="-0.00222"/>
+    <numeric name="mjship/Np" data="0.000213"/>
+    <numeric name="mjship/Nphi" data="-0.0001424"/>
+    <numeric name="mjship/Nvvv" data="0.001492"/>
+    <numeric name="mjship/Nrrr" data="-0.00229"/>
+    <numeric name="mjship/Nvvr" data="-0.0424"/>
+    <numeric name="mjship/Nvrr" data="0.00156"/>
+    <numeric name="mjship/Nvvphi" data="-0.019058"/>
+    <numeric name="mjship/Nvphiphi" data="-0.0053766"/>
+    <numeric name="mjship/Nrrphi" data="-0.0038592"/>
+    <numeric name="mjship/Nrphiphi" data="0.0024195"/>
+    <numeric name="mjship/AR" data="33.0376"/>
+    <numeric name="mjship/Delta" data="1.8219"/>
+    <numeric name="mjship/D" data="6.533"/>
+    <numeric name="mjship/t" data="0.175"/>
+    <numeric name="mjship/kk" data="0.631"/>
+    <numeric name="mjship/epsilon" data="0.921"/>
+    <numeric name="mjship/xR" data="-0.5"/>
+    <numeric name="mjship/wp" data="0.184"/>
+    <numeric name="mjship/tau" data="1.09"/>
+    <numeric name="mjship/xp" data="-0.526"/>
+    <numeric name="mjship/cpv" data="0.0"/>
+    <numeric name="mjship/cpr" data="0.0"/>
+    <numeric name="mjship/gamma" data="0.088"/>
+    <numeric name="mjship/cRr" data="-0.156"/>
+    <numeric name="mjship/cRrrr" data="-0.275"/>
+    <numeric name="mjship/cRrrv" data="1.96"/>
+    <numeric name="mjship/cRX" data="0.71"/>
+    <numeric name="mjship/aH" data="0.237"/>
+    <numeric name="mjship/zR" data="0.033"/>
+    <numeric name="mjship/xH" data="-0.48"/>
+    <numeric name="mjship/fujii_a" data="6.13"/>
+    <numeric name="mjship/fujii_b" data="2.25"/>
+    <numeric name="mjship/kt0" data="0.527"/>
+    <numeric name="mjship/kt1" data="-0.455"/>
+  </custom>
+
   <worldbody>
     <!-- The centre of gravity is 1.59 m above the waterline (header). -->
     <body name="container" pos="0 0 1.59" childclass="container">

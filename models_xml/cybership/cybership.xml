@@ -48,6 +48,23 @@
     <material name="cybership/dark" rgba="0.15 0.15 0.15 1"/>
   </asset>
 
+  <!-- Hydrodynamic parameters mjship applies (mjship.params.PAPER_B, paper B section 4):
+       M = diag(m11, m22, m33) rigid body plus added mass, linear damping dii and
+       quadratic damping diiq (force = -(dii + diiq |w|) w).  Read by tests/test_models_xml.py
+       against the Python parameter set; MuJoCo itself does not use them. -->
+  <custom>
+    <text name="mjship/parameter_set" data="paper_b"/>
+    <numeric name="mjship/m11" data="19.0"/>  <!-- [kg] -->
+    <numeric name="mjship/m22" data="35.2"/>  <!-- [kg] -->
+    <numeric name="mjship/m33" data="4.2"/>  <!-- [kg m^2] -->
+    <numeric name="mjship/d11" data="4.0"/>  <!-- [kg/s] -->
+    <numeric name="mjship/d22" data="1.0"/>  <!-- [kg/s] -->
+    <numeric name="mjship/d33" data="10.0"/>  <!-- [kg m^2/s] -->
+    <numeric name="mjship/d11q" data="0.0"/>  <!-- [kg/m] -->
+    <numeric name="mjship/d22q" data="0.0"/>  <!-- [kg/m] -->
+    <numeric name="mjship/d33q" data="0.0"/>  <!-- [kg m^2] -->
+  </custom>
+
   <worldbody>
     <body name="cybership" childclass="cybership">
       <joint name="x" type="slide" axis="1 0 0"/>
