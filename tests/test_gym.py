@@ -53,6 +53,16 @@ def test_first_render_chooses_egl_even_after_mujoco_was_imported():
     assert out.stdout.split() == ["egl", "(120,", "160,", "3)", "uint8", "1"]
 
 
+@pytest.mark.skipif(not backend._loadable("egl"), reason="no libEGL")
+def test_suite_physics_render_chooses_the_backend_too():
+    out = _python("import os\nfrom mjship import suite\n"
+                  "env = suite.load('cybership', 'track_eight', task_kwargs={'random': 0})\nenv.reset()\n"
+                  "frame = env.physics.render(90, 120, camera_id='top')\n"
+                  "print(os.environ['MUJOCO_GL'], frame.shape, int(frame.std() > 5))")
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["egl", "(90,", "120,", "3)", "1"]
+
+
 # ------------------------------------------------------------------ registration
 def test_every_suite_task_is_registered():
     assert len(mjship.gym.ENV_IDS) == len(suite.ALL_TASKS)

@@ -129,6 +129,13 @@ class VesselPhysics(dm_mujoco.Physics):
             if self.legacy_step:  # dm_control's convention: position/velocity fields up to date
                 mujoco.mj_step1(m, d)
 
+    def render(self, *args, **kwargs):
+        """``dm_control`` rendering, with the OpenGL backend chosen now (:mod:`mjship.render.backend`)."""
+        from mjship.render import backend
+        if backend.select_backend() is not None:
+            raise backend.gl_error()
+        return super().render(*args, **kwargs)
+
     # -- named queries -----------------------------------------------------------
     def q(self) -> np.ndarray:
         """Hull coordinates in :attr:`VesselDynamics.q_names` order, e.g. ``[x, y, psi]``."""
