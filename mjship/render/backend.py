@@ -105,8 +105,13 @@ def _rebind(name: str) -> None:
     """Point an already imported mujoco / dm_control (which chose GLFW) at backend ``name``."""
     if "mujoco" in sys.modules:
         import importlib
-        gl_context = importlib.import_module("mujoco.rendering.classic.gl_context")
-        gl_context.GLContext = importlib.import_module(f"mujoco.{name}").GLContext
+        context = importlib.import_module(f"mujoco.{name}").GLContext
+        # where mujoco.Renderer looks its context class up: mujoco 4 and mujoco 3.x
+        for module in ("mujoco.rendering.classic.gl_context", "mujoco.gl_context"):
+            try:
+                importlib.import_module(module).GLContext = context
+            except ImportError:
+                continue
     render = sys.modules.get("dm_control._render")
     if render is not None:
         if name == "egl":
