@@ -74,16 +74,18 @@ def test_per_env_seeds_and_make_vec():
     assert vec.observation_space.shape == (3, 10) and vec.action_space.shape == (3, 2)
 
 
-def test_a_failed_hull_terminates_alone():
+@pytest.mark.parametrize("engine", ["mujoco", "numpy"])
+def test_a_failed_hull_terminates_alone(engine):
     actions = np.full((N, 2), 0.3)
-    ref = TrackVectorEnv(N, time_limit=TIME_LIMIT)
-    vec = TrackVectorEnv(N, time_limit=TIME_LIMIT)
+    ref = TrackVectorEnv(N, time_limit=TIME_LIMIT, engine=engine)
+    vec = TrackVectorEnv(N, time_limit=TIME_LIMIT, engine=engine)
     ref.reset(seed=0)
-    vec.reset(seed=0)
+    first, _ = vec.reset(seed=0)
     vec.fleet.plant.qvel[2] = np.nan
     obs_ref, _, _, _, _ = ref.step(actions)
     obs, reward, terminated, truncated, _ = vec.step(actions)
     assert terminated.tolist() == [False, False, True, False] and reward[2] == 0.0
+    assert np.array_equal(obs[2], first[2])  # its last finite observation, as SuiteEnv gives
     keep = [0, 1, 3]
     assert np.array_equal(obs[keep], obs_ref[keep])  # the others are untouched, bit for bit
     obs, reward, terminated, _, _ = vec.step(actions)  # NEXT_STEP autoreset of hull 2

@@ -19,7 +19,10 @@ from __future__ import annotations
 
 import functools
 
-import gymnasium as gym
+try:
+    import gymnasium as gym
+except ImportError:
+    raise ImportError("mjship.gym needs Gymnasium: pip install 'mjship[gym]'") from None
 
 from mjship import suite
 from mjship.gym.env import SuiteEnv

@@ -121,6 +121,7 @@ class TrackFleet:
         self.steps = np.zeros(self.n, np.int64)    # control steps since each episode began
         self.ctrl = np.zeros((self.n, 2))          # held command, physical units [N, N m]
         self.obs = np.zeros((self.n, sum(OBSERVATION.values())))
+        self._previous_obs = np.zeros_like(self.obs)
         self._target = np.zeros((self.n, 2))
         self._target_heading = np.zeros(self.n)
         self._ref_velocity = np.zeros((self.n, 2))
@@ -164,8 +165,10 @@ class TrackFleet:
         """Advance every hull one control period under ``actions`` ``(n, 2)`` in [-1, 1] (clipped).
 
         Returns ``(reward (n,), failed (n,) bool, timed_out (n,) bool)``; :attr:`obs` is updated.
-        A failed hull (non-finite state or acceleration) is frozen and must be :meth:`reset`.
+        A failed hull (non-finite state or acceleration) keeps its last finite observation and
+        gets reward 0, as :class:`mjship.gym.SuiteEnv` does; it must be :meth:`reset`.
         """
+        np.copyto(self._previous_obs, self.obs)
         a = np.clip(np.asarray(actions, np.float64).reshape(self.n, 2), -1.0, 1.0)
         self.ctrl = self.lo + 0.5 * (a + 1.0) * (self.hi - self.lo)
         plant = self.plant
@@ -182,7 +185,9 @@ class TrackFleet:
         self._observe(every)
         failed |= ~np.all(np.isfinite(self.obs), axis=1)
         reward = self.reward()
-        reward[failed] = 0.0
+        if failed.any():
+            reward[failed] = 0.0
+            self.obs[failed] = self._previous_obs[failed]
         return reward, failed, self.steps >= self.step_limit
 
     def _advance_mujoco(self, force, failed) -> None:
