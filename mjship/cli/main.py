@@ -13,16 +13,14 @@ import argparse
 import importlib
 import sys
 
-# MuJoCo picks its OpenGL backend when it is first imported; the command line
-# chooses it (EGL for headless rendering) before any mjship module imports mujoco.
-import mjship.render  # noqa: F401  (before mujoco)
 from mjship.core.schema import ScenarioError
 from mjship.core.vessel import SimulationError
 
 #: Modules that add sub-commands (each has ``register(subparsers)``).
+# MuJoCo's OpenGL backend is chosen when something first renders (mjship.render.backend).
 COMMAND_MODULES = ["mjship.cli.run", "mjship.cli.compare", "mjship.cli.list", "mjship.cli.demo",
                    "mjship.cli.manoeuvre", "mjship.cli.sea_compare", "mjship.cli.report", "mjship.cli.mc",
-                   "mjship.cli.render"]
+                   "mjship.cli.render", "mjship.cli.view"]
 
 
 class UsageError(ValueError):

@@ -4,17 +4,17 @@ import json
 import os
 import shutil
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from mjship.cli.main import main
 from mjship.core.output import read_log_csv
+from mjship.scenario.scenario import shipped_scenarios
 
 
 def _short(tmp_path, name="eight", duration=20.0, extra=""):
-    src = Path(__file__).resolve().parents[2] / "mjship" / "scenario" / "files" / f"{name}.toml"
+    src = shipped_scenarios()[name]  # the installed package's copy, not the source tree's
     text = src.read_text().replace("duration = 400.0", f"duration = {duration}")
     text = text.replace("duration = 300.0", f"duration = {duration}")
     path = tmp_path / f"{name}.toml"
