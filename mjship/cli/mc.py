@@ -75,6 +75,7 @@ def _report(args, summary) -> int:
 
 def _cmd_sweep(args, scenario) -> int:
     """The scenario's ``[sweep]``: any vessel, any controller, samples through the scenario API."""
+    import contextlib
     import csv
 
     from mjship.cli.main import UsageError
@@ -86,11 +87,20 @@ def _cmd_sweep(args, scenario) -> int:
     if args.chunk is not None:
         scenario = scenario.with_changes("sweep", chunk=args.chunk)
     sweep = Sweep.from_scenario(scenario, samples=args.samples, seed=args.seed)
-    executor = None
-    if args.workers is not None and args.workers > 1:
-        from concurrent.futures import ProcessPoolExecutor
-        executor = ProcessPoolExecutor(max_workers=args.workers)
-    try:
+    if args.scheduler is not None and args.dask:
+        raise UsageError("give --scheduler ADDRESS or --dask, not both")
+    with contextlib.ExitStack() as stack:
+        executor = None
+        if args.scheduler is not None or args.dask:  # the chunks on Dask (mjship.experiments.mc_dask)
+            from mjship.experiments.mc_dask import DaskUnavailable, dask_executor
+            try:
+                executor = stack.enter_context(dask_executor(scheduler=args.scheduler, workers=args.workers))
+            except DaskUnavailable as err:
+                raise UsageError(str(err)) from None
+        elif args.workers is not None and args.workers > 1:
+            from concurrent.futures import ProcessPoolExecutor
+            executor = ProcessPoolExecutor(max_workers=args.workers)
+            stack.callback(executor.shutdown, cancel_futures=True)
         with atomic_directory(args.out) as tmp:
             rows = sweep.run(executor)
             columns = ["sample", *sorted(sweep.options["ranges"]), "score", "diverged", "reason"]
@@ -100,9 +110,6 @@ def _cmd_sweep(args, scenario) -> int:
                 writer.writerows(rows)
             summary = sweep.summary(rows)
             write_json(summary, tmp / "summary.json")
-    finally:
-        if executor is not None:
-            executor.shutdown(cancel_futures=True)
     best = summary["best"]
     found = "all diverged" if best is None else (
         f"best {summary['score']} = {best['score']:.4g} at "

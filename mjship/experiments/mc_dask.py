@@ -1,6 +1,6 @@
 """Running the Monte Carlo experiment on a Dask cluster (``mjship mc --scheduler`` / ``--dask``).
 
-:func:`mjship.experiments.paper_b.mc_run.run_experiment` takes any :class:`concurrent.futures.Executor`;
+:func:`mjship.experiments.paper_b.mc_run.run_experiment` (and :meth:`mjship.experiments.sweep.Sweep.run`) take any :class:`concurrent.futures.Executor`;
 ``distributed.Client.get_executor()`` is one.  Chunks are seeded by their position in the
 experiment, not by the worker that runs them, so ``samples.csv`` is byte-identical whatever
 runs it (tests/experiments/test_dask.py compares a ``LocalCluster`` with the local process pool).

@@ -48,3 +48,17 @@ def test_cli_scheduler_and_bad_address(tmp_path, cluster, capsys):
     assert not (tmp_path / "bad").exists()
     assert main(args + ["--out", str(tmp_path / "both"), "--dask", "--scheduler", "tcp://x:1"]) == 2
 
+
+def test_a_sweep_on_the_scheduler_writes_the_local_bytes(tmp_path, cluster, capsys):
+    """A [sweep] (any vessel; here the container ship's Tytus gains) takes --scheduler too."""
+    args = ["mc", "container-mc-tytus-heading", "--samples", "2", "--quiet", "--set", "scenario.duration=10.0",
+            "--set", "sweep.chunk=1"]
+    assert main(args + ["--out", str(tmp_path / "local")]) == 0
+    assert main(args + ["--out", str(tmp_path / "remote"), "--scheduler", cluster.scheduler_address]) == 0
+    for name in ("samples.csv", "summary.json"):
+        assert (tmp_path / "remote" / name).read_bytes() == (tmp_path / "local" / name).read_bytes(), name
+    capsys.readouterr()
+    assert main(args + ["--out", str(tmp_path / "bad"), "--scheduler", "tcp://127.0.0.1:9"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--scheduler 'tcp://127.0.0.1:9': cannot connect" in err[0]
+    assert not (tmp_path / "bad").exists()
