@@ -23,7 +23,7 @@ import platform
 import tempfile
 import time
 
-import mjship  # noqa: F401  (chooses MUJOCO_GL before mujoco is imported)
+import mjship  # noqa: F401  (checks a MUJOCO_GL you set before mujoco is imported; EGL is chosen at the first frame)
 from mjship.render.scene import ShipRenderer
 from mjship.render.sea import waves_of
 from mjship.render.video import VideoOptions, write_video
