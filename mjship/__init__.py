@@ -17,7 +17,20 @@ renderer nor matplotlib)::
 from __future__ import annotations
 
 import importlib
+from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING, Any
+
+# A MUJOCO_GL the user set is checked before any mjship module imports mujoco (a bad value
+# would make `import mujoco` fail); none is chosen here: the backend is chosen at the first
+# render (mjship.render.backend).  mjship.core.gl is standard library only.
+from mjship.core import gl as _gl
+
+_gl.check_user_choice()
+
+try:
+    __version__ = version("mjship")
+except PackageNotFoundError:  # a source tree that was never installed
+    __version__ = "0+unknown"
 
 if TYPE_CHECKING:
     from mjship import suite, vessels

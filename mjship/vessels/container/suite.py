@@ -42,6 +42,8 @@ SUITE = containers.TaggedTasks()
 #: Bump when the dynamics, observations or rewards of the domain's tasks change.
 #: Changelog: 1 (2026-12) first release.
 VERSION = 1
+#: The Gymnasium ids' vessel part (``mjship/ContainerShip-...-v0``, :mod:`mjship.gym`); no vector entry point.
+GYM_NAME = "ContainerShip"
 
 _CONTROL_TIMESTEP = 1.0      # s: autopilot period, 20 steps of the scene's 0.05 s
 _DEG = math.pi / 180.0

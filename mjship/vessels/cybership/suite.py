@@ -41,6 +41,10 @@ SUITE = containers.TaggedTasks()
 #: Bump when the dynamics, observations or rewards of the domain's tasks change.
 #: Changelog: 1 (2026-12) first release.
 VERSION = 1
+#: The Gymnasium ids' vessel part (``mjship/CyberShip-TrackEight-v0``, :mod:`mjship.gym`).
+GYM_NAME = "CyberShip"
+#: Tasks with a vector entry point, the fleet of :class:`mjship.gym.vector.TrackVectorEnv`: task -> reference.
+GYM_VECTOR_TASKS = {"track_eight": "eight", "track_circle": "circle", "track_sine": "sine"}
 
 _DEFAULT_TIME_LIMIT = 100.0  # s: 1000 control steps of Ts, as dm_control's 1000-step episodes
 _CONTROL_TIMESTEP = 0.1      # s: paper B section 4, sampling time Ts
