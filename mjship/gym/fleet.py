@@ -234,7 +234,7 @@ class TrackFleet:
                 div(add(sub(t1, mul(d33, r, out=t2), out=t1), tr, out=t1), m33, out=rd)
             else:
                 ud[:], vd[:], rd[:] = nu_dot(u, v, r, tu, tr, 0.0, 0.0, 0.0)
-            # qacc (hydro._planar_qacc), then qvel += h qacc and qpos += h qvel
+            # qacc (mjship.core.planar.planar_qacc), then qvel += h qacc and qpos += h qvel
             sub(sub(mul(c, ud, out=t1), mul(s, vd, out=t2), out=t1), mul(r, yd, out=t2), out=t1)
             add(add(mul(s, ud, out=t2), mul(c, vd, out=u), out=t2), mul(r, xd, out=v), out=t2)
             add(xd, mul(t1, h, out=t1), out=xd)
