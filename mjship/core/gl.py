@@ -61,8 +61,11 @@ def check_user_choice() -> str | None:
                    f"(on {system}: {', '.join(_VALID.get(system, ('glfw',)))})")
     elif (value in ("glfw", "glx") and system == "Linux"
           and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))):
+        # mujoco imports fine with it; only a GL context would fail (with GLFW's warnings first),
+        # so the user's value stays and rendering refuses with this line instead.
         PROBLEM = (f"MUJOCO_GL={requested!r} needs a display and none is set (DISPLAY is empty); "
                    f"use MUJOCO_GL=egl for offscreen rendering")
+        return PROBLEM
     elif not _loadable(value):
         PROBLEM = (f"MUJOCO_GL={requested!r} but its library ({_LIBRARIES[value][-1]}) cannot be loaded; "
                    f"install it or use MUJOCO_GL=egl")

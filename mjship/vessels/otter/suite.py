@@ -37,6 +37,8 @@ from mjship.vessels.otter.params import OtterParams
 from mjship.vessels.otter.vessel import SCENE
 
 SUITE = containers.TaggedTasks()
+#: The Gymnasium ids' vessel part (``mjship/Otter-...-v0``, :mod:`mjship.gym`); no vector entry point.
+GYM_NAME = "Otter"
 
 #: Bump when the dynamics, observations or rewards of the domain's tasks change.
 #: Changelog: 1 (2026-12) first release.
