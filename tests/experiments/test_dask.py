@@ -18,7 +18,9 @@ def cluster():
 
 
 def test_local_cluster_gives_byte_identical_samples(tmp_path, cluster):
-    run_experiment(small(), tmp_path / "pool", progress=False)  # the local process pool (default executor)
+    # The same experiment (chunk 2 in both, so that the resolved scenario in summary.json is the same)
+    # on the local process pool (the default executor) and on Dask.
+    run_experiment(small(montecarlo={"chunk": 2}), tmp_path / "pool", progress=False)
     with distributed.Client(cluster) as client:
         run_experiment(small(montecarlo={"chunk": 2}), tmp_path / "dask", executor=client.get_executor(),
                        progress=False)
