@@ -107,12 +107,22 @@ def _tytus(c: dict, ctx: dict):
     dyn = plant.dynamics
     if not dyn.actuators or dyn.actuators[0] != "rudder":
         raise ScenarioError(f"[controller].type: tytus steers a rudder; this vessel's actuators are {dyn.actuators}")
-    common = {"k": c["k"], "period": ctx["period"], "state_names": dyn.state_names}
+    design = None
+    k, lam = c["k"], c["lam"]
+    sign = c["rudder_sign"] if c["rudder_sign"] is not None else getattr(dyn, "yaw_sign", DEFAULT_RUDDER_SIGN)
+    if k == "auto":
+        if c["form"] != "chain":
+            raise ScenarioError("[controller].k: \"auto\" designs the chain form only")
+        design = _auto_design(c, ctx, sign)
+        k, lam = design.k, (design.lam if lam is None else lam)
+    lam = 1.0 if lam is None else lam
+    common = {"k": float(k), "period": ctx["period"], "state_names": dyn.state_names}
     try:
         if c["form"] == "chain":
-            sign = c["rudder_sign"] if c["rudder_sign"] is not None else getattr(dyn, "yaw_sign", DEFAULT_RUDDER_SIGN)
-            return ship_chain(lam=c["lam"], rudder_sign=sign, roll_weight=c["roll_weight"],
+            ctrl = ship_chain(lam=lam, rudder_sign=sign, roll_weight=c["roll_weight"],
                               extra_command=_extra_command(c, dyn), **common)
+            ctrl.design = design
+            return ctrl
         A, b = _plant_frame_model(c["design"], plant)
         if len(dyn.actuators) > 1:
             raise ScenarioError("[controller].form: the five-state forms are for the linear plants")
@@ -121,11 +131,40 @@ def _tytus(c: dict, ctx: dict):
         raise ScenarioError(f"[controller]: {err}") from None
 
 
+def _auto_design(c: dict, ctx: dict, sign: float):
+    """``k = "auto"``: the limit-aware design (:mod:`controllers.tytus_design`) for this plant and reference."""
+    from mjship.control_design import auto_chain_design
+
+    plant, ref = ctx["plant"], ctx["reference"]
+    dyn = plant.dynamics
+    steering = getattr(dyn, "steering", None)
+    if steering is None or not math.isfinite(steering.rate_max):
+        raise ScenarioError("[controller].k: \"auto\" needs a steering machine with a finite rudder rate limit")
+    kw = {}
+    if isinstance(ref, HarmonicSignal) and len(ref.omegas):
+        kw.update(bandwidth=float(np.max(ref.omegas)), amplitude=float(np.max(np.abs(ref.phasors))))
+    elif c.get("distance") is not None:
+        kw.update(distance=c["distance"])
+    else:
+        raise ScenarioError("[controller].k: \"auto\" needs a harmonic heading reference or LOS guidance")
+    try:
+        return auto_chain_design(dyn, period=ctx["period"], n_rpm=getattr(plant, "shaft_rpm", None) or c["shaft_rpm"],
+                                 rudder_sign=sign, **kw)
+    except ValueError as err:
+        raise ScenarioError(f"[controller].k: {err}") from None
+
+
+def _gain_ok(v) -> bool:
+    return v == "auto" or (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0)
+
+
 TYTUS_FIELDS = {
     "type": Field("str"),
     "form": Field("str", "chain", choices=("chain", "paper_canonical", "paper_physical")),
-    "k": positive("high gain k (paper A: 1000)", 1000.0),
-    "lam": positive("weight of the heading error in the chain", 1.0),
+    "k": Field("any", 1000.0, _gain_ok, 'must be a positive number or "auto"',
+               doc='high gain k (paper A: 1000); "auto": limit-aware design from the steering machine'),
+    "lam": Field("float", None, lambda v: v > 0, "must be positive",
+                 doc="weight of the heading error in the chain (default 1; with k = \"auto\" the design's)"),
     "rudder_sign": Field("float", None, lambda v: v in (-1.0, 1.0), "must be +1 or -1",
                          doc="sign of the rudder's high-frequency yaw-rate gain (default: the vessel's yaw_sign)"),
     "roll_weight": Field("float", 0.0, doc="weight of the p_o = 0 roll-rate term (0: none)"),
@@ -148,7 +187,7 @@ def _los_tytus(c: dict, ctx: dict):
     route = ctx["reference"]
     if not isinstance(route, Route):
         raise ScenarioError("[reference].type: los_tytus needs a [reference] of type \"route\"")
-    values = {**{key: c[key] for key in TYTUS_FIELDS if key in c}, "form": "chain"}
+    values = {**{key: c[key] for key in TYTUS_FIELDS if key in c}, "form": "chain", "distance": c["distance"]}
     autopilot = _tytus(values, ctx)
     try:
         if c["guidance"] == "enclosure":
