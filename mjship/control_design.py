@@ -62,3 +62,33 @@ def auto_chain_design(dynamics, *, period: float, bandwidth: float | None = None
     tc = steering.time_constant if steering.time_constant > 0 else 0.1
     return design_chain(A, b, delta_max=steering.delta_max, rate_max=steering.rate_max, time_constant=tc,
                         period=period, bandwidth=bandwidth, amplitude=amplitude, rudder_sign=rudder_sign)
+
+
+def turning_trajectory(dynamics, *, rudder: float, n_rpm: float | None = None, duration: float = 900.0,
+                       samples: int = 9001):
+    """A turning circle of ``dynamics`` from the steady straight run: ``(t, x, y, psi)`` (scipy).
+
+    The rudder command ``rudder`` [rad] is given at ``t = 0`` through the ship's
+    steering machine (its angle and rate limits and lag: the reach is in the data).
+    """
+    import scipy.integrate
+
+    u0 = dynamics.steady_speed(n_rpm) if n_rpm is not None else float(dynamics.speed)
+    nm = len(dynamics.machinery_names)
+    z0 = np.zeros(8 + nm)
+    z0[4] = u0
+    command = [rudder] + ([n_rpm] if nm > 1 else [])
+    if nm > 1:
+        z0[9] = n_rpm
+    t = np.linspace(0.0, duration, samples)
+    sol = scipy.integrate.solve_ivp(lambda _t, z: dynamics.rhs(_t, z, lambda _s: command), (0.0, duration), z0,
+                                    t_eval=t, rtol=1e-8, atol=1e-8, max_step=1.0)
+    return sol.t, sol.y[0], sol.y[1], sol.y[2]
+
+
+def wheel_over_distances(dynamics, route, *, rudder: float, n_rpm: float | None = None) -> np.ndarray:
+    """Wheel-over distance [m] of every inner waypoint of ``route`` (:mod:`controllers.wheel_over`)."""
+    from controllers.wheel_over import route_wheel_over, turn_data
+
+    t, x, y, psi = turning_trajectory(dynamics, rudder=rudder, n_rpm=n_rpm)
+    return route_wheel_over(route, turn_data(t, x, y, psi))

@@ -193,6 +193,8 @@ def _los_tytus(c: dict, ctx: dict):
         if c["guidance"] == "enclosure":
             guidance = EnclosureLOS(route, radius=c["distance"], outside=c["outside"],
                                     switch_distance=c["switch_distance"])
+        elif c["guidance"] == "ilos":
+            guidance = _ilos(c, ctx, route)
         else:
             guidance = LookaheadLOS(route, lookahead=c["distance"], switch_distance=c["switch_distance"])
         return ScenarioGuidedAutopilot(guidance, autopilot, state_names=ctx["plant"].dynamics.state_names,
@@ -201,10 +203,39 @@ def _los_tytus(c: dict, ctx: dict):
         raise ScenarioError(f"[controller]: {err}") from None
 
 
+def _ilos(c: dict, ctx: dict, route):
+    """Integral LOS (:mod:`controllers.ilos`) with optional wheel-over points from the ship's turning data."""
+    from controllers.ilos import IntegralLOS
+    from mjship.control_design import wheel_over_distances
+
+    plant = ctx["plant"]
+    dyn = plant.dynamics
+    n_rpm = getattr(plant, "shaft_rpm", None) or (c["shaft_rpm"] if "shaft" in dyn.actuators else None)
+    speed = dyn.steady_speed(n_rpm) if n_rpm is not None else getattr(dyn, "speed", None)
+    sigma = c["sigma"] if c["sigma"] is not None else (speed / 4.0 if speed else 1.0)
+    distances = None
+    if c["wheel_over"] == "auto":
+        steering = getattr(dyn, "steering", None)
+        if steering is None or not hasattr(dyn, "rhs"):
+            raise ScenarioError("[controller].wheel_over: \"auto\" needs a rudder ship's turning data")
+        rudder = math.radians(min(c["turn_rudder_deg"], math.degrees(steering.delta_max)))
+        try:
+            distances = wheel_over_distances(dyn, route, rudder=rudder, n_rpm=n_rpm)
+        except ValueError as err:
+            raise ScenarioError(f"[controller].wheel_over: {err}") from None
+    return IntegralLOS(route, lookahead=c["distance"], sigma=sigma if c["guidance"] == "ilos" else 0.0,
+                       period=ctx["period"], switch_distance=c["switch_distance"], switch_distances=distances)
+
+
 CONTROLLERS["tytus"] = Registered(TYTUS_FIELDS, _tytus, "paper A's Tytus high-gain heading autopilot")
 CONTROLLERS["los_tytus"] = Registered({
     **{key: f for key, f in TYTUS_FIELDS.items() if key not in ("form", "design")},
-    "guidance": Field("str", "enclosure", choices=("enclosure", "lookahead")),
+    "guidance": Field("str", "enclosure", choices=("enclosure", "lookahead", "ilos")),
+    "sigma": Field("float", None, lambda v: v >= 0, "must be non-negative",
+                   doc="ILOS integral gain sigma [m/s] (default U/4: the linearised loop critically damped)"),
+    "wheel_over": Field("str", "none", choices=("none", "auto"),
+                        doc="ilos: switch legs at the wheel-over point from the ship's turning circle"),
+    "turn_rudder_deg": positive("rudder of the turning data for the wheel-over points [deg]", 35.0),
     "distance": positive("enclosure radius d or lookahead Delta [m]", 1000.0),
     "outside": Field("str", "perpendicular", choices=("error", "perpendicular"),
                      doc="farther than d from the path: raise, or head straight for it"),

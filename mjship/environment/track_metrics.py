@@ -15,6 +15,9 @@
   steering machine's rate limit; ``saturated_<a>`` — fraction of control
   periods whose command is at or beyond the actuator's magnitude limit.
 * ``mean_heel``, ``rms_heel``, ``max_heel`` [rad] — roll angle ``phi`` (rolling hulls).
+* ``legs`` — guided route runs: per leg the steady straight-leg cross-track mean
+  and RMS, the overshoot after the turn and the settling time
+  (:mod:`mjship.leg_metrics`; over the whole run, not from ``settle``).
 
 Statistics run over the samples with ``t >= settle`` (default 0: the whole run).
 """
@@ -102,6 +105,11 @@ def track_metrics(setup, log, *, settle: float = 0.0) -> dict | None:
             out[f"rate_limited_{name}"] = float(np.mean(np.abs(rate) >= RATE_LIMIT_FRACTION * steering.rate_max))
         command = log.command[:-1, j][keep[:-1]]
         out[f"saturated_{name}"] = float(np.mean(np.abs(command) >= setup.limits[j])) if len(command) else 0.0
+    if isinstance(ref, RouteReference):  # per-leg straight-leg error, overshoot, settling (mjship.leg_metrics)
+        from mjship.leg_metrics import route_leg_metrics
+        legs = route_leg_metrics(setup, log)
+        if legs is not None:
+            out["legs"] = legs
     if "phi" in names:
         phi = log.column("phi")[keep]
         out.update(mean_heel=float(np.mean(phi)), rms_heel=float(np.sqrt(np.mean(phi ** 2))),
