@@ -247,6 +247,9 @@ SCENARIO_FIELDS = {
 SECTIONS = ("scenario", "vessel", "controller", "reference", "initial", "disturbance")
 #: Top-level sections that plugin modules add: name -> validator(table), raising ScenarioError.
 EXTRA_SECTIONS: dict[str, Callable[[Any], None]] = {}
+#: Top-level sections that wrap the built controller (e.g. ``[observer]``):
+#: name -> wrap(table, controller, ctx, loads) -> controller.
+CONTROLLER_WRAPPERS: dict[str, Callable[..., Any]] = {}
 
 
 def _typed(section: dict, registry: dict, where: str):
@@ -357,6 +360,9 @@ class Scenario:
             load = dtype.build(dvalues, ctx)
             if load is not None:
                 loads.append(load)
+        for name, wrap in CONTROLLER_WRAPPERS.items():
+            if name in self.data:
+                controller = wrap(self.data[name], controller, ctx, loads)
         load = loads[0] if len(loads) == 1 else (dist.SumOfLoads(loads) if loads else None)
         initial = take(self.data.get("initial", {}), vtype.initial_fields, "[initial]")
         q0, nu0 = vtype.initial(dict(initial), reference)
@@ -412,6 +418,7 @@ PLUGIN_MODULES: list[str] = [
     "mjship.container_scenarios",
     "mjship.paper_a",
     "mjship.montecarlo",
+    "mjship.observer_section",
 ]
 
 
