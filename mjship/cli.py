@@ -19,7 +19,7 @@ from mjship.vessel import SimulationError
 #: Modules that add sub-commands (each has ``register(subparsers)``).
 COMMAND_MODULES = ["mjship.commands", "mjship.manoeuvre_command", "mjship.environment.commands",
                    "mjship.report_paper_a", "mjship.mc_command",
-                   "mjship.render.commands"]
+                   "mjship.render.commands", "mjship.report_sea_keeping"]
 
 
 class UsageError(ValueError):

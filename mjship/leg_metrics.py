@@ -14,6 +14,8 @@ index replayed from a fresh copy of the run's guidance on the logged states):
 * ``settle_time`` [s] — from the switch until ``|e|`` stays within
   ``band`` [m] (default :data:`SETTLE_BAND`) for the rest of the leg; ``None``
   (and ``settled = false``) if it never does.
+* ``complete`` — the guidance went on to the next leg (or this is the route's
+  last leg, a ray): a leg cut off by the end of the run is not judged as one.
 * ``steady_mean``, ``steady_rms`` [m] — mean and RMS of ``e`` after the ship
   settled (if it never settled: over the last third of the leg); ``late_mean``,
   ``late_rms`` [m] the same over the second half of that window (the steady
@@ -70,7 +72,8 @@ def leg_metrics(route, t, x, y, legs, *, band: float = SETTLE_BAND) -> list[dict
         settled = first is not None and tt[-1] - tt[first] > 0.0
         steady = e[first:] if settled else e[int(2 * len(e) / 3):]
         late = steady[len(steady) // 2:]
-        out.append({"leg": j, "start_time": float(tt[0]), "end_time": float(tt[-1]),
+        complete = j == route.legs - 1 or bool(np.any(legs > j))
+        out.append({"leg": j, "start_time": float(tt[0]), "end_time": float(tt[-1]), "complete": complete,
                     "entry_cross_track": e0, "max_abs_cross_track": float(np.max(np.abs(e))),
                     "overshoot": overshoot, "settled": bool(settled),
                     "settle_time": float(tt[first] - tt[0]) if settled else None,

@@ -143,3 +143,12 @@ def test_cross_current_ilos_removes_the_plain_los_offset():
     assert ilos["settled"] and abs(ilos["late_mean"]) < 2.0
     expected = plain_los_offset(0.3, 7.18, lookahead=400.0)
     assert plain["late_mean"] == pytest.approx(expected, rel=0.15)
+
+
+def test_leg_cut_by_the_run_end_is_not_complete():
+    from mjship.leg_metrics import leg_metrics
+    route = Route([[0.0, 0.0], [1000.0, 0.0], [1000.0, 5000.0], [0.0, 5000.0]])
+    t = np.arange(0, 100.0, 1.0)
+    legs = np.where(t < 50, 0, 1)
+    ms = leg_metrics(route, t, 10.0 * t, np.zeros_like(t), legs)
+    assert [m["complete"] for m in ms] == [True, False]

@@ -1,0 +1,430 @@
+"""``mjship report sea-keeping --out DIR``: issue 14's targets, measured, with a verdict each.
+
+Every run is done on the spot, before and after each addition:
+
+1. limit-aware Tytus gains (``k = "auto"``, :mod:`controllers.tytus_design`) against paper A's
+   ``k = 100`` on paper A's route (``paper-a-los-route``, calm water);
+2. integral LOS with wheel-over points (:mod:`controllers.ilos`, :mod:`controllers.wheel_over`)
+   on the same route (``container-ilos-route``), per-leg metrics (:mod:`mjship.leg_metrics`), and
+   a straight leg in a 0.3 m/s cross current with ILOS and with plain LOS;
+3. the wave filter (:mod:`controllers.observer`) in the rough sea on the container route and in
+   the moderate sea on paper B's CyberShip eight;
+4. weathervaning station keeping (:mod:`controllers.station_keeping`) on the suite's
+   ``station_keep`` task over 40 seeds, against paper B's C1.
+
+Writes ``DIR/report.md``, ``DIR/summary.json`` (strict JSON) and figures.  ``--quick``
+shortens every run (for tests); its verdicts are not the targets' (the report says so).
+An existing ``DIR`` is replaced only if it holds an earlier sea-keeping report.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from mjship.output import atomic_directory, write_json  # noqa: E402
+
+MARKER = "sea-keeping-report.json"
+SETTLE_STATION = 60.0  # s: station_keep counts as held if the reward stays > 0.9 after this
+
+
+def _scenario(name: str, *, duration: float | None = None, drop=(), controller=None, observer=None):
+    from mjship.scenario import Scenario, load_scenario, resolve_scenario
+    data = copy.deepcopy(load_scenario(resolve_scenario(name)).data)
+    for key in drop:
+        data.pop(key, None)
+    if duration is not None:
+        data["scenario"]["duration"] = min(data["scenario"]["duration"], duration)
+    if controller:
+        data["controller"].update(controller)
+    if observer is not None:
+        data["observer"] = observer
+    return Scenario(data, name)
+
+
+def _run(label, sc, runs):
+    from mjship.environment.track_metrics import track_metrics
+    print(f"  running {label} ...", flush=True)
+    log, setup = sc.run()
+    m = track_metrics(setup, log)
+    runs[label] = (log, setup, m)
+    return log, setup, m
+
+
+def _late_rate_limited(log, setup, window=300.0):
+    rate = np.abs(np.diff(log.column("delta")) / np.diff(log.t))
+    late = log.t[1:] > log.t[-1] - window
+    return float(np.mean(rate[late] >= 0.99 * setup.plant.dynamics.steering.rate_max))
+
+
+def _turns(m):
+    return [leg for leg in m.get("legs", []) if leg["leg"] >= 1 and leg["complete"]]
+
+
+def _max(values, default=None):
+    values = [v for v in values if v is not None]
+    return max(values) if values else default
+
+
+def _verdict(value, limit, sense="<"):
+    if value is None:
+        return "not measured"
+    ok = value < limit if sense == "<" else (value <= limit if sense == "<=" else value >= limit)
+    return "met" if ok else "MISSED"
+
+
+# ------------------------------------------------------------------ sections
+def _gains(quick, runs, targets, lines, summary):
+    from mjship.control_design import auto_chain_design
+    from mjship.scenario import load_scenario, resolve_scenario
+    dur = 600.0 if quick else None
+    setup = load_scenario(resolve_scenario("paper-a-los-route")).with_changes("controller", k="auto").build()
+    design = setup.controller.autopilot.design
+    summary["tytus_design"] = design.as_dict()
+    _, _, before = _run("paper k=100", _scenario("paper-a-los-route", duration=dur), runs)
+    log, st, after = _run("k=auto", _scenario("paper-a-los-route", duration=dur, controller={"k": "auto"}), runs)
+    late = _late_rate_limited(log, st)
+    late_before = _late_rate_limited(*runs["paper k=100"][:2])
+    lines += ["## 1. Limit-aware Tytus gains (paper A's route, calm water)", "",
+              "The design check (`k = \"auto\"`), on the container ship linearised at its 70 rpm approach speed:", "",
+              "```", *design.lines(), "```", "",
+              "| run | rudder at rate limit | ... in the last 300 s | rudder rate RMS [deg/s] | route distance RMS [m] |",
+              "|---|---|---|---|---|",
+              f"| enclosure LOS d = 800 m, k = 100 (paper A) | {100 * before['rate_limited_rudder']:.1f} % | "
+              f"{100 * late_before:.1f} % | {math.degrees(before['rms_rate_rudder']):.3g} | {before['rms_cross_track']:.3g} |",
+              f"| enclosure LOS d = 800 m, k = auto ({design.k:.3g}), lambda = {design.lam:.3g} | "
+              f"{100 * after['rate_limited_rudder']:.1f} % | {100 * late:.1f} % | "
+              f"{math.degrees(after['rms_rate_rudder']):.3g} | {after['rms_cross_track']:.3g} |", ""]
+    targets.append(("1", "rudder at its rate limit, container route, calm, k = auto", "< 5 %",
+                    after["rate_limited_rudder"], _verdict(after["rate_limited_rudder"], 0.05), "fraction"))
+    targets.append(("1", "no limit cycle: rudder at rate limit in the last 300 s (straight last leg)", "= 0",
+                    late, "met" if late == 0.0 else "MISSED", "fraction"))
+    summary["gains"] = {"before": _strip(before), "after": _strip(after), "late_rate_limited_before": late_before,
+                        "late_rate_limited_after": late}
+
+
+def _strip(m):
+    return {k: v for k, v in m.items() if k != "legs"} | ({"legs": m["legs"]} if "legs" in m else {})
+
+
+def _legs_table(label, m):
+    out = [f"**{label}**", "", "| leg | complete | entry [m] | overshoot [m] | settle time [s] | steady mean [m] | steady RMS [m] "
+           "| late mean [m] | steady window [s] |", "|---|---|---|---|---|---|---|---|---|"]
+    for leg in m.get("legs", []):
+        ts = "never" if leg["settle_time"] is None else f"{leg['settle_time']:.0f}"
+        out.append(f"| {leg['leg']} | {'yes' if leg['complete'] else 'cut by the run end'} | {leg['entry_cross_track']:.0f} | {leg['overshoot']:.1f} | {ts} | "
+                   f"{leg['steady_mean']:.2f} | {leg['steady_rms']:.2f} | {leg['late_mean']:.2f} | "
+                   f"{leg['steady_duration']:.0f} |")
+    return out + [""]
+
+
+def _ilos(quick, runs, targets, lines, summary):
+    dur = 900.0 if quick else None
+    _, _, calm = _run("ILOS + wheel-over + k=auto", _scenario("container-ilos-route", duration=dur), runs)
+    _, _, ci = _run("cross current ILOS", _scenario("container-ilos-cross-current", duration=dur), runs)
+    _, _, cp = _run("cross current plain LOS", _scenario("container-ilos-cross-current", duration=dur,
+                                                          controller={"sigma": 0.0}), runs)
+    turns = _turns(calm)
+    rms = _max(leg["steady_rms"] for leg in turns if leg["settled"])
+    over = _max(leg["overshoot"] for leg in turns)
+    unsettled = [leg["leg"] for leg in turns if not leg["settled"]]
+    lines += ["## 2. Integral LOS and wheel-over points (container route)", "",
+              "Per leg: the signed cross-track error to that leg from the switch to the next "
+              f"(settled: within {turns[0]['band'] if turns else 10:g} m for the rest of the leg; "
+              "`mjship.leg_metrics`).  Leg 0 is the approach from 300 m off, not a turn.", ""]
+    lines += _legs_table("before: enclosure LOS d = 800 m, k = 100 (paper A)", runs["paper k=100"][2])
+    lines += _legs_table("before: enclosure LOS d = 800 m, k = auto", runs["k=auto"][2])
+    lines += _legs_table("after: ILOS Delta = 400 m, sigma = U/4, wheel-over from the 35 deg turning circle, "
+                         "k = auto", calm)
+    ilos_leg, plain_leg = ci["legs"][0], cp["legs"][0]
+    from controllers.ilos import plain_los_offset
+    speed = float(np.mean(runs["cross current plain LOS"][0].column("u")))
+    lines += ["**0.3 m/s cross current, one straight leg** (`container-ilos-cross-current`): steady offset "
+              f"(late mean) ILOS {ilos_leg['late_mean']:.2f} m, plain LOS {plain_leg['late_mean']:.2f} m "
+              f"(closed form Delta tan(asin(Vc / U)) = {plain_los_offset(0.3, speed, lookahead=400.0):.2f} m "
+              f"at U = {speed:.2f} m/s).", ""]
+    targets.append(("2", "straight-leg cross-track RMS after the turns settle, calm", "< 5 m", rms,
+                    _verdict(rms, 5.0) if not unsettled else f"MISSED (legs {unsettled} never settle)", "m"))
+    targets.append(("2", "overshoot after each turn, calm", "< 50 m", over, _verdict(over, 50.0), "m"))
+    targets.append(("2", "steady cross-track offset in a 0.3 m/s cross current, ILOS", "< 2 m",
+                    abs(ilos_leg["late_mean"]), _verdict(abs(ilos_leg["late_mean"]), 2.0), "m"))
+    targets.append(("2", "(for comparison) the same with plain LOS", "reported", abs(plain_leg["late_mean"]),
+                    "reported", "m"))
+    summary["ilos"] = {"calm": _strip(calm), "cross_current_ilos": _strip(ci), "cross_current_plain": _strip(cp)}
+
+
+def _wave_motion(log, observer_kw):
+    """RMS of the measured position minus the wave filter's low-frequency estimate [m] (the wave motion)."""
+    from controllers.observer import WaveObserver
+    ob = WaveObserver(log.state_names, **observer_kw)
+    est = np.array([ob(s) for s in log.state])
+    d = np.hypot(log.column("x") - est[:, log.state_names.index("x")],
+                 log.column("y") - est[:, log.state_names.index("y")])
+    return float(np.sqrt(np.mean(d ** 2)))
+
+
+def _filter(quick, runs, targets, lines, summary):
+    dur = 900.0 if quick else None
+    calm = runs["ILOS + wheel-over + k=auto"][2]
+    _, _, raw = _run("rough sea, raw measurement", _scenario("container-ilos-route-rough-sea", duration=dur,
+                                                               drop=("observer",)), runs)
+    _, _, filt = _run("rough sea, wave filter", _scenario("container-ilos-route-rough-sea", duration=dur), runs)
+    before = None
+    if not quick:
+        _, _, before = _run("rough sea, paper A (k = 100)", _scenario("container-los-route-rough-sea"), runs)
+    rate_ratio = filt["rms_rate_rudder"] / calm["rms_rate_rudder"]
+    xte_ratio = filt["rms_cross_track"] / calm["rms_cross_track"]
+    leg_calm = _max(leg["steady_rms"] for leg in _turns(calm))
+    leg_filt = _max(leg["steady_rms"] for leg in _turns(filt))
+    rows = [("calm (ILOS, k = auto)", calm), ("rough, raw measurement", raw), ("rough, wave filter", filt)]
+    if before is not None:
+        rows.insert(0, ("rough, paper A (enclosure, k = 100, raw)", before))
+    lines += ["## 3. Wave filter", "", "### Container route, WMO rough sea (`container-ilos-route-rough-sea`)", "",
+              "| run | rudder rate RMS [deg/s] | at rate limit | route distance RMS [m] | worst straight-leg RMS [m] |",
+              "|---|---|---|---|---|"]
+    for label, m in rows:
+        lines.append(f"| {label} | {math.degrees(m['rms_rate_rudder']):.3g} | {100 * m['rate_limited_rudder']:.1f} % | "
+                     f"{m['rms_cross_track']:.3g} | {_max(leg['steady_rms'] for leg in _turns(m)) or float('nan'):.3g} |")
+    lines.append("")
+    targets.append(("3", "container rough sea: rudder rate RMS / calm, wave filter", "<= 1.5", rate_ratio,
+                    _verdict(rate_ratio, 1.5, "<="), "ratio"))
+    targets.append(("3", "container rough sea: cross-track (route distance) RMS / calm, wave filter", "<= 1.2",
+                    xte_ratio, _verdict(xte_ratio, 1.2, "<="), "ratio"))
+    targets.append(("3", "(also) worst straight-leg RMS rough / calm, wave filter", "reported",
+                    None if not leg_calm else leg_filt / leg_calm, "reported", "ratio"))
+    # CyberShip eight, moderate sea
+    dur_b = 100.0 if quick else None
+    obs = {"type": "wave_filter", "channels": ["u", "v", "r"]}
+    out = {}
+    for label, o in (("eight, raw measurement", None), ("eight, wave filter (u, v, r)", obs),
+                     ("eight, wave filter (all channels)", {"type": "wave_filter"})):
+        log, setup, m = _run(label, _scenario("cybership-eight-moderate-sea", duration=dur_b, observer=o), runs)
+        sat = max(m["saturated_surge"], m["saturated_yaw_moment"])
+        back = float(np.mean(log.column("u") < 0))
+        out[label] = {"saturated": sat, "astern_fraction": back, "rms_heading_error": m["rms_heading_error"],
+                      "rms_cross_track": m["rms_cross_track"]}
+    w0 = 2 * math.pi / 0.82
+    wave = _wave_motion(runs["eight, raw measurement"][0], {"w0": w0, "period": 0.1})
+    lines += ["### CyberShip figure-eight, moderate sea (`cybership-eight-moderate-sea`, C2)", "",
+              f"Wave-induced motion (RMS of the measured position minus the filter's low-frequency estimate, raw run): "
+              f"{1000 * wave:.2g} mm.", "",
+              "| run | thrusters saturated (worst) | surging astern | heading error RMS [deg] | cross-track RMS [m] |",
+              "|---|---|---|---|---|"]
+    for label, v in out.items():
+        lines.append(f"| {label} | {100 * v['saturated']:.0f} % | {100 * v['astern_fraction']:.0f} % | "
+                     f"{math.degrees(v['rms_heading_error']):.3g} | {v['rms_cross_track']:.3g} |")
+    lines += ["", "Paper B's C2 derives its heading demand from the displacement it needs in one control period "
+              "(a few mm on this reference), so the millimetres of first-order wave motion in the *positions* swing "
+              "it; filtering the positions delays them and breaks the one-step law even in calm water, filtering "
+              "only the velocities leaves it exposed.  No filter setting tried meets paper B's targets: they need "
+              "a guidance law that does not steer on millimetre errors, not only a filter.", ""]
+    best = out["eight, wave filter (u, v, r)"]
+    targets.append(("3", "CyberShip eight: thrusters saturated, wave filter", "< 20 %", best["saturated"],
+                    _verdict(best["saturated"], 0.2), "fraction"))
+    targets.append(("3", "CyberShip eight: surging astern (reversals), wave filter", "= 0", best["astern_fraction"],
+                    "met" if best["astern_fraction"] == 0 else "MISSED", "fraction"))
+    targets.append(("3", "CyberShip eight: heading error RMS, wave filter", "< 10 deg",
+                    math.degrees(best["rms_heading_error"]), _verdict(math.degrees(best["rms_heading_error"]), 10.0),
+                    "deg"))
+    targets.append(("3", "CyberShip eight: cross-track RMS / wave-induced motion, wave filter", "<= 2",
+                    best["rms_cross_track"] / wave, _verdict(best["rms_cross_track"] / wave, 2.0, "<="), "ratio"))
+    summary["wave_filter"] = {"container": {"calm": _strip(calm), "raw": _strip(raw), "filtered": _strip(filt),
+                                            "rate_ratio": rate_ratio, "cross_track_ratio": xte_ratio},
+                              "cybership": out, "cybership_wave_motion": wave}
+
+
+def station_keep_runs(seeds, controller: str, *, settle: float = SETTLE_STATION):
+    """Rewards of ``controller`` ("weathervane" or "C1") on ``station_keep`` per seed, and held flags."""
+    from controllers.linear_algebra import LinearAlgebraController
+    from controllers.station_keeping import WeathervaningStationKeeper
+    from mjship import suite
+    from mjship.params import parameter_set
+    from mjship.references import StraightLine
+    from mjship.suite.base import controller_policy
+    P = parameter_set("paper_b")
+    rewards, held = [], []
+    for seed in seeds:
+        env = suite.load("cybership", "station_keep", task_kwargs={"random": seed})
+        ts = env.reset()
+        _, hi = env.task.limits(env.physics)
+        if controller == "weathervane":
+            ctl = WeathervaningStationKeeper(period=0.1, m11=P.m11, m33=P.m33, d11=P.d11, d33=P.d33,
+                                             thrust_limit=float(hi[0]), moment_limit=float(hi[1]),
+                                             heading=env.task._psi_target)
+            policy = controller_policy(env, ctl)
+        else:
+            ctl = LinearAlgebraController(params=P, period=0.1, roots=[0.98], heading="atan")
+            policy = controller_policy(env, ctl, StraightLine(start=(0.0, 0.0), heading=0.0, speed=0.0))
+        r, t = [], []
+        while not ts.last():
+            ts = env.step(policy(ts))
+            r.append(float(ts.reward))
+            t.append(env.physics.time())
+        r, t = np.array(r), np.array(t)
+        rewards.append(r)
+        held.append(bool(np.min(r[t > settle + 1e-9]) > 0.9))
+    return np.array(t), rewards, held
+
+
+def _station(quick, runs, targets, lines, summary, out: Path):
+    seeds = range(4) if quick else range(40)
+    print("  running station_keep ...", flush=True)
+    t, rw, hw = station_keep_runs(seeds, "weathervane")
+    _, rc, hc = station_keep_runs(seeds, "C1")
+    fw, fc = float(np.mean(hw)), float(np.mean(hc))
+    fig, ax = plt.subplots(1, 2, figsize=(10, 3.5), sharey=True, constrained_layout=True)
+    for a, rs, title in ((ax[0], rc, "paper B C1 (stationary reference)"), (ax[1], rw, "weathervaning keeper")):
+        for r in rs:
+            a.plot(t, r, lw=0.6)
+        a.axhline(0.9, color="k", ls=":")
+        a.axvline(SETTLE_STATION, color="k", ls="--", lw=0.8)
+        a.set(title=title, xlabel="time [s]")
+    ax[0].set_ylabel("station_keep reward [-]")
+    fig.savefig(out / "station_keep.png", dpi=80)
+    plt.close(fig)
+    lines += ["## 4. Station keeping (suite `station_keep`, CyberShip)", "",
+              f"Held = reward > 0.9 at every step after {SETTLE_STATION:g} s of the 100 s episode, seeds "
+              f"0-{len(hw) - 1}: weathervaning keeper {sum(hw)}/{len(hw)}, paper B's C1 {sum(hc)}/{len(hc)}.  "
+              "The CyberShip (surge thrust and yaw moment) and the Otter (two fixed propellers) have no sway "
+              "actuator: they hold a position only bow into the mean load.  A vessel with a tunnel thruster "
+              "would be dynamically positioned instead; mjship ships none.", "", "![station keeping](station_keep.png)", ""]
+    targets.append(("4", f"station_keep held from the task's random starts ({len(hw)} seeds)", ">= 95 %", fw,
+                    _verdict(fw, 0.95, ">="), "fraction"))
+    targets.append(("4", "(before) paper B's C1 on the same starts", "reported", fc, "reported", "fraction"))
+    summary["station_keep"] = {"weathervane_held": hw, "c1_held": hc, "settle": SETTLE_STATION}
+
+
+def _figures(out: Path, runs):
+    from mjship.leg_metrics import replay_legs
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), constrained_layout=True)
+    for label, color in (("paper k=100", "C3"), ("k=auto", "C1"), ("ILOS + wheel-over + k=auto", "C0")):
+        if label not in runs:
+            continue
+        log, setup, _ = runs[label]
+        route = setup.controller.guidance.route
+        legs = replay_legs(setup.controller.guidance, log)
+        for j, ax in zip(range(1, 4), axes.flat):
+            sel = legs == j
+            if not sel.any():
+                continue
+            d = np.column_stack([log.column("x")[sel], log.column("y")[sel]]) - route.waypoints[j]
+            e = -d[:, 0] * route.tangent[j][1] + d[:, 1] * route.tangent[j][0]
+            ax.plot(log.t[sel] - log.t[sel][0], e, color=color, lw=1, label=label)
+            ax.set(title=f"leg {j}", xlabel="time since the switch [s]", ylabel="cross-track to the leg [m]")
+        axes.flat[3].plot(log.t, np.degrees(log.column("delta")), color=color, lw=0.6, label=label)
+    axes.flat[3].set(title="rudder", xlabel="time [s]", ylabel="rudder angle [deg]")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
+    fig.suptitle("container route, calm water: per-leg cross-track and rudder, before and after")
+    fig.savefig(out / "legs.png", dpi=80)
+    plt.close(fig)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.5), constrained_layout=True)
+    for label, color in (("cross current plain LOS", "C3"), ("cross current ILOS", "C0")):
+        if label in runs:
+            log = runs[label][0]
+            axes[0].plot(log.t, log.column("y"), color=color, lw=1, label=label)
+    axes[0].set(title="0.3 m/s cross current", xlabel="time [s]", ylabel="cross-track y [m]")
+    for label, color in (("rough sea, raw measurement", "C3"), ("rough sea, wave filter", "C0"),
+                         ("ILOS + wheel-over + k=auto", "k")):
+        if label in runs:
+            log = runs[label][0]
+            axes[1].plot(log.t, np.degrees(log.column("delta")), color=color, lw=0.5, label=label)
+    axes[1].set(title="container route, rough sea", xlabel="time [s]", ylabel="rudder angle [deg]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.savefig(out / "current_and_sea.png", dpi=80)
+    plt.close(fig)
+
+
+def build_report(out: Path, *, quick: bool = False) -> dict:
+    runs, targets, summary = {}, [], {"quick": quick}
+    lines = ["# Sea-keeping report (issue 14)", "",
+             "Every number below was computed for this report" + (" from SHORTENED runs (`--quick`): the verdicts "
+                                                                    "are not the targets'." if quick else "."), ""]
+    body: list = []
+    _gains(quick, runs, targets, body, summary)
+    _ilos(quick, runs, targets, body, summary)
+    _filter(quick, runs, targets, body, summary)
+    _station(quick, runs, targets, body, summary, out)
+    _figures(out, runs)
+    lines += ["## Targets", "", "| item | target | limit | measured | verdict |", "|---|---|---|---|---|"]
+    for item, what, limit, value, verdict, unit in targets:
+        shown = "-" if value is None else (f"{100 * value:.1f} %" if unit == "fraction" else f"{value:.3g} {unit}")
+        lines.append(f"| {item} | {what} | {limit} | {shown} | {verdict} |")
+    lines += ["", *body, "![per-leg cross-track](legs.png)", "", "![current and sea](current_and_sea.png)", ""]
+    summary["targets"] = [{"item": i, "target": w, "limit": lim, "measured": v, "unit": u, "verdict": ver}
+                          for i, w, lim, v, ver, u in targets]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    write_json(_finite(summary), out / "summary.json")
+    write_json({"report": "sea-keeping", "quick": quick}, out / MARKER)
+    return summary
+
+
+def _finite(x):
+    """Strict JSON: NaN and infinities become null."""
+    if isinstance(x, dict):
+        return {str(k): _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    if isinstance(x, (float, np.floating)):
+        return float(x) if math.isfinite(x) else None
+    if isinstance(x, np.integer):
+        return int(x)
+    return x
+
+
+def design_summary(setup, log):
+    """:data:`mjship.commands.SUMMARY_HOOKS` entry: the ``k = "auto"`` design of a run, if any."""
+    ctrl = setup.controller
+    for obj in (ctrl, getattr(ctrl, "autopilot", None), getattr(getattr(ctrl, "controller", None), "autopilot", None)):
+        design = getattr(obj, "design", None)
+        if design is not None:
+            return "tytus_design", _finite(design.as_dict())
+    return None
+
+
+def _report_parsers(sub):
+    """The ``report`` command's sub-parsers (created here if no other module made ``report``)."""
+    import argparse
+    parser = sub.choices.get("report")
+    if parser is None:
+        parser = sub.add_parser("report", help="generate a reproduction report")
+        return parser.add_subparsers(dest="report", required=True, metavar="REPORT")
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return action
+    return parser.add_subparsers(dest="report", required=True, metavar="REPORT")
+
+
+def register(sub) -> None:
+    from mjship import commands
+    if design_summary not in commands.SUMMARY_HOOKS:
+        commands.SUMMARY_HOOKS.append(design_summary)
+    p = _report_parsers(sub).add_parser("sea-keeping", help="issue 14's control targets measured, with verdicts")
+    p.add_argument("--out", required=True, help="output folder (an earlier sea-keeping report there is replaced)")
+    p.add_argument("--quick", action="store_true", help="shorter runs (for tests); the verdicts need the full runs")
+    p.set_defaults(handler=cmd_report_sea_keeping)
+
+
+def cmd_report_sea_keeping(args) -> int:
+    from mjship.cli import UsageError
+    out = Path(args.out)
+    if out.exists() and (not out.is_dir() or (any(out.iterdir()) and not (out / MARKER).exists())):
+        raise UsageError(f"--out {args.out}: exists and is not a sea-keeping report; not replacing it")
+    with atomic_directory(out) as tmp:
+        summary = build_report(tmp, quick=args.quick)
+    missed = sum(1 for t in summary["targets"] if t["verdict"].startswith("MISSED"))
+    print(f"sea-keeping report: {len(summary['targets'])} rows, {missed} targets missed -> {out}/report.md")
+    return 0
