@@ -221,10 +221,11 @@ def _filter(quick, runs, targets, lines, summary):
         lines.append(f"| {label} | {100 * v['saturated']:.0f} % | {100 * v['astern_fraction']:.0f} % | "
                      f"{math.degrees(v['rms_heading_error']):.3g} | {v['rms_cross_track']:.3g} |")
     lines += ["", "Paper B's C2 derives its heading demand from the displacement it needs in one control period "
-              "(a few mm on this reference), so the millimetres of first-order wave motion in the *positions* swing "
-              "it; filtering the positions delays them and breaks the one-step law even in calm water, filtering "
-              "only the velocities leaves it exposed.  No filter setting tried meets paper B's targets: they need "
-              "a guidance law that does not steer on millimetre errors, not only a filter.", ""]
+              "(about 5 mm on this reference), of the size of the wave motion above; our reading (not proven here) "
+              "is that this is what swings the heading.  Measured: filtering the positions too delays them enough "
+              "to break C2 even in calm water (with the filter tuned to 0.82 s, calm: 87-95 % saturated); "
+              "filtering only the velocities keeps calm water intact and changes little in the sea.  No filter "
+              "setting tried meets paper B's targets.", ""]
     best = out["eight, wave filter (u, v, r)"]
     targets.append(("3", "CyberShip eight: thrusters saturated, wave filter", "< 20 %", best["saturated"],
                     _verdict(best["saturated"], 0.2), "fraction"))
