@@ -187,6 +187,9 @@ def _los_tytus(c: dict, ctx: dict):
     route = ctx["reference"]
     if not isinstance(route, Route):
         raise ScenarioError("[reference].type: los_tytus needs a [reference] of type \"route\"")
+    if c["guidance"] != "ilos" and (c["wheel_over"] != "none" or c["sigma"] is not None):
+        key = "wheel_over" if c["wheel_over"] != "none" else "sigma"
+        raise ScenarioError(f"[controller].{key}: only for guidance = \"ilos\" (this one is {c['guidance']!r})")
     values = {**{key: c[key] for key in TYTUS_FIELDS if key in c}, "form": "chain", "distance": c["distance"]}
     autopilot = _tytus(values, ctx)
     try:

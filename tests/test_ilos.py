@@ -152,3 +152,16 @@ def test_leg_cut_by_the_run_end_is_not_complete():
     legs = np.where(t < 50, 0, 1)
     ms = leg_metrics(route, t, 10.0 * t, np.zeros_like(t), legs)
     assert [m["complete"] for m in ms] == [True, False]
+
+
+def test_scenario_keys_of_ilos_are_checked():
+    from mjship.scenario import ScenarioError, load_scenario
+    sc = load_scenario("container-ilos-route")
+    with pytest.raises(ScenarioError, match=r"\[controller\].wheel_over"):
+        sc.with_changes("controller", guidance="lookahead").build()
+    with pytest.raises(ScenarioError, match=r"\[controller\].k"):
+        sc.with_changes("controller", k=-3.0)
+    setup = sc.build()
+    g = setup.controller.guidance
+    assert isinstance(g, IntegralLOS) and g.sigma == pytest.approx(7.3296 / 4, rel=1e-3)  # U/4 at 70 rpm
+    assert np.all(g.switch_distances > 300) and setup.controller.autopilot.design is not None
