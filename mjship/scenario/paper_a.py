@@ -12,7 +12,9 @@ Registered when :mod:`mjship.scenario.scenario` loads its plugins:
     or ``"paper_physical"`` (the paper's equal-weight five-state loops, designed on
     the linear model ``design``).
 ``[controller] type = "los_tytus"``
-    enclosure (paper A section 5) or lookahead LOS feeding the Tytus chain.
+    enclosure (paper A section 5), lookahead or integral LOS (``guidance = "ilos"``,
+    :mod:`controllers.ilos`, optional wheel-over points) feeding the Tytus chain; ``k = "auto"``
+    designs the chain gains from the steering machine (:mod:`controllers.tytus_design`).
 
 Neither reference has a planar position: ``position(t)`` is NaN, so a run's
 position-error summary is NaN; paper A's metrics are heading errors and
@@ -109,12 +111,22 @@ def _tytus(c: dict, ctx: dict):
     dyn = plant.dynamics
     if not dyn.actuators or dyn.actuators[0] != "rudder":
         raise ScenarioError(f"[controller].type: tytus steers a rudder; this vessel's actuators are {dyn.actuators}")
-    common = {"k": c["k"], "period": ctx["period"], "state_names": dyn.state_names}
+    design = None
+    k, lam = c["k"], c["lam"]
+    sign = c["rudder_sign"] if c["rudder_sign"] is not None else (DEFAULT_RUDDER_SIGN if dyn.yaw_sign is None else dyn.yaw_sign)
+    if k == "auto":
+        if c["form"] != "chain":
+            raise ScenarioError("[controller].k: \"auto\" designs the chain form only")
+        design = _auto_design(c, ctx, sign)
+        k, lam = design.k, (design.lam if lam is None else lam)
+    lam = 1.0 if lam is None else lam
+    common = {"k": float(k), "period": ctx["period"], "state_names": dyn.state_names}
     try:
         if c["form"] == "chain":
-            sign = c["rudder_sign"] if c["rudder_sign"] is not None else (DEFAULT_RUDDER_SIGN if dyn.yaw_sign is None else dyn.yaw_sign)
-            return ship_chain(lam=c["lam"], rudder_sign=sign, roll_weight=c["roll_weight"],
+            ctrl = ship_chain(lam=lam, rudder_sign=sign, roll_weight=c["roll_weight"],
                               extra_command=_extra_command(c, dyn), **common)
+            ctrl.design = design
+            return ctrl
         A, b = _plant_frame_model(c["design"], plant)
         if len(dyn.actuators) > 1:
             raise ScenarioError("[controller].form: the five-state forms are for the linear plants")
@@ -123,11 +135,40 @@ def _tytus(c: dict, ctx: dict):
         raise ScenarioError(f"[controller]: {err}") from None
 
 
+def _auto_design(c: dict, ctx: dict, sign: float):
+    """``k = "auto"``: the limit-aware design (:mod:`controllers.tytus_design`) for this plant and reference."""
+    from mjship.vessels.container.control_design import auto_chain_design
+
+    plant, ref = ctx["plant"], ctx["reference"]
+    dyn = plant.dynamics
+    steering = dyn.steering
+    if steering is None or not math.isfinite(steering.rate_max):
+        raise ScenarioError("[controller].k: \"auto\" needs a steering machine with a finite rudder rate limit")
+    kw = {}
+    if isinstance(ref, HarmonicSignal) and len(ref.omegas):
+        kw.update(bandwidth=float(np.max(ref.omegas)), amplitude=float(np.max(np.abs(ref.phasors))))
+    elif c.get("distance") is not None:
+        kw.update(distance=c["distance"])
+    else:
+        raise ScenarioError("[controller].k: \"auto\" needs a harmonic heading reference or LOS guidance")
+    try:
+        return auto_chain_design(dyn, period=ctx["period"], n_rpm=getattr(plant, "shaft_rpm", None) or c["shaft_rpm"],
+                                 rudder_sign=sign, **kw)
+    except ValueError as err:
+        raise ScenarioError(f"[controller].k: {err}") from None
+
+
+def _gain_ok(v) -> bool:
+    return v == "auto" or (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0)
+
+
 TYTUS_FIELDS = {
     "type": Field("str"),
     "form": Field("str", "chain", choices=("chain", "paper_canonical", "paper_physical")),
-    "k": positive("high gain k (paper A: 1000)", 1000.0),
-    "lam": positive("weight of the heading error in the chain", 1.0),
+    "k": Field("any", 1000.0, _gain_ok, 'must be a positive number or "auto"',
+               doc='high gain k (paper A: 1000); "auto": limit-aware design from the steering machine'),
+    "lam": Field("float", None, lambda v: v > 0, "must be positive",
+                 doc="weight of the heading error in the chain (default 1; with k = \"auto\" the design's)"),
     "rudder_sign": Field("float", None, lambda v: v in (-1.0, 1.0), "must be +1 or -1",
                          doc="sign of the rudder's high-frequency yaw-rate gain (default: the vessel's yaw_sign)"),
     "roll_weight": Field("float", 0.0, doc="weight of the p_o = 0 roll-rate term (0: none)"),
@@ -150,12 +191,17 @@ def _los_tytus(c: dict, ctx: dict):
     route = ctx["reference"]
     if not isinstance(route, Route):
         raise ScenarioError("[reference].type: los_tytus needs a [reference] of type \"route\"")
-    values = {**{key: c[key] for key in TYTUS_FIELDS if key in c}, "form": "chain"}
+    if c["guidance"] != "ilos" and (c["wheel_over"] != "none" or c["sigma"] is not None):
+        key = "wheel_over" if c["wheel_over"] != "none" else "sigma"
+        raise ScenarioError(f"[controller].{key}: only for guidance = \"ilos\" (this one is {c['guidance']!r})")
+    values = {**{key: c[key] for key in TYTUS_FIELDS if key in c}, "form": "chain", "distance": c["distance"]}
     autopilot = _tytus(values, ctx)
     try:
         if c["guidance"] == "enclosure":
             guidance = EnclosureLOS(route, radius=c["distance"], outside=c["outside"],
                                     switch_distance=c["switch_distance"])
+        elif c["guidance"] == "ilos":
+            guidance = _ilos(c, ctx, route)
         else:
             guidance = LookaheadLOS(route, lookahead=c["distance"], switch_distance=c["switch_distance"])
         return ScenarioGuidedAutopilot(guidance, autopilot, state_names=ctx["plant"].dynamics.state_names,
@@ -164,10 +210,39 @@ def _los_tytus(c: dict, ctx: dict):
         raise ScenarioError(f"[controller]: {err}") from None
 
 
+def _ilos(c: dict, ctx: dict, route):
+    """Integral LOS (:mod:`controllers.ilos`) with optional wheel-over points from the ship's turning data."""
+    from controllers.ilos import IntegralLOS
+    from mjship.vessels.container.control_design import wheel_over_distances
+
+    plant = ctx["plant"]
+    dyn = plant.dynamics
+    n_rpm = getattr(plant, "shaft_rpm", None) or (c["shaft_rpm"] if "shaft" in dyn.actuators else None)
+    speed = dyn.steady_speed(n_rpm) if n_rpm is not None else getattr(dyn, "speed", None)
+    sigma = c["sigma"] if c["sigma"] is not None else (speed / 4.0 if speed else 1.0)
+    distances = None
+    if c["wheel_over"] == "auto":
+        steering = dyn.steering
+        if steering is None or not hasattr(dyn, "rhs"):
+            raise ScenarioError("[controller].wheel_over: \"auto\" needs a rudder ship's turning data")
+        rudder = math.radians(min(c["turn_rudder_deg"], math.degrees(steering.delta_max)))
+        try:
+            distances = wheel_over_distances(dyn, route, rudder=rudder, n_rpm=n_rpm)
+        except ValueError as err:
+            raise ScenarioError(f"[controller].wheel_over: {err}") from None
+    return IntegralLOS(route, lookahead=c["distance"], sigma=sigma if c["guidance"] == "ilos" else 0.0,
+                       period=ctx["period"], switch_distance=c["switch_distance"], switch_distances=distances)
+
+
 CONTROLLERS = {"tytus": Registered(TYTUS_FIELDS, _tytus, "paper A's Tytus high-gain heading autopilot"),
 "los_tytus": Registered({
     **{key: f for key, f in TYTUS_FIELDS.items() if key not in ("form", "design")},
-    "guidance": Field("str", "enclosure", choices=("enclosure", "lookahead")),
+    "guidance": Field("str", "enclosure", choices=("enclosure", "lookahead", "ilos")),
+    "sigma": Field("float", None, lambda v: v >= 0, "must be non-negative",
+                   doc="ILOS integral gain sigma [m/s] (default U/4: the linearised loop critically damped)"),
+    "wheel_over": Field("str", "none", choices=("none", "auto"),
+                        doc="ilos: switch legs at the wheel-over point from the ship's turning circle"),
+    "turn_rudder_deg": positive("rudder of the turning data for the wheel-over points [deg]", 35.0),
     "distance": positive("enclosure radius d or lookahead Delta [m]", 1000.0),
     "outside": Field("str", "perpendicular", choices=("error", "perpendicular"),
                      doc="farther than d from the path: raise, or head straight for it"),

@@ -31,7 +31,15 @@ from mjship.core.schema import REQUIRED, Field, ScenarioError, positive, take  #
 from mjship.core.simulate import Log, Plant, control_steps, simulate, substeps
 from mjship.environment import loads as dist
 from mjship.native.plant import INTEGRATORS, use_integrator
-from mjship.scenario.registry import CONTROLLERS, DISTURBANCES, EXTRA_FIELDS, EXTRA_SECTIONS, REFERENCES, VESSELS
+from mjship.scenario.registry import (
+    CONTROLLER_WRAPPERS,
+    CONTROLLERS,
+    DISTURBANCES,
+    EXTRA_FIELDS,
+    EXTRA_SECTIONS,
+    REFERENCES,
+    VESSELS,
+)
 from mjship.scenario.types import Registered, VesselType  # noqa: F401  (re-exported)
 
 SCENARIO_PACKAGE = "mjship.scenario.files"
@@ -244,6 +252,9 @@ class Scenario:
             load = dtype.build(dvalues, ctx)
             if load is not None:
                 loads.append(load)
+        for name, wrap in CONTROLLER_WRAPPERS.items():
+            if name in self.data:
+                controller = wrap(self.data[name], controller, ctx, loads)
         load = loads[0] if len(loads) == 1 else (dist.SumOfLoads(loads) if loads else None)
         q0, nu0 = self.initial_state(reference)
         return Setup(plant, controller, reference, load, q0, nu0, limits, ctx["nominal"])

@@ -1,0 +1,1 @@
+"""Issue 14's sea-keeping report: the limit-aware control targets measured, with verdicts."""
