@@ -13,7 +13,7 @@ from typing import Any, Callable
 from mjship import vessels
 from mjship.experiments import sweep_fields
 from mjship.experiments.paper_b import mc_fields
-from mjship.scenario import builders, container, environment, paper_a
+from mjship.scenario import builders, container, environment, observer, paper_a
 from mjship.scenario.types import Registered, VesselType
 
 
@@ -38,6 +38,11 @@ REFERENCES: dict[str, Registered] = _merged(builders.REFERENCES, paper_a.REFEREN
 DISTURBANCES: dict[str, Registered] = _merged(builders.DISTURBANCES, environment.DISTURBANCES)
 #: Further top-level sections: name -> validator(table), raising ScenarioError.
 EXTRA_SECTIONS: dict[str, Callable[[Any], None]] = {"montecarlo": mc_fields.check_montecarlo,
-                                                     "sweep": sweep_fields.check_sweep}
+                                                     "sweep": sweep_fields.check_sweep,
+                                                     "observer": observer.check}
 #: Field tables of those sections (``mjship show`` and ``resolved_scenario`` fill in their defaults).
-EXTRA_FIELDS: dict[str, dict] = {"montecarlo": mc_fields.MC_FIELDS, "sweep": sweep_fields.SWEEP_FIELDS}
+EXTRA_FIELDS: dict[str, dict] = {"montecarlo": mc_fields.MC_FIELDS, "sweep": sweep_fields.SWEEP_FIELDS,
+                                 "observer": observer.FIELDS}
+#: Top-level sections that wrap the built controller, in this order (``[observer]``: a wave
+#: filter between the measured state and the controller): name -> wrap(table, controller, ctx, loads).
+CONTROLLER_WRAPPERS: dict[str, Callable[..., Any]] = {"observer": observer.wrap}

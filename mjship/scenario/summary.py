@@ -57,8 +57,19 @@ def engine_section(setup, log):
                       "native_hydrodynamics": bool(getattr(setup.plant, "native", False))}
 
 
+def design_section(setup, log):
+    """``("tytus_design", ...)``: the limit-aware design of a ``k = "auto"`` run (also behind
+    LOS guidance or a wave filter), else ``None``."""
+    ctrl = setup.controller
+    for obj in (ctrl, getattr(ctrl, "autopilot", None), getattr(getattr(ctrl, "controller", None), "autopilot", None)):
+        design = getattr(obj, "design", None)
+        if design is not None:
+            return "tytus_design", design.as_dict()
+    return None
+
+
 #: The sections added after the tracking figures of every run (one line per section).
-SECTIONS = [engine_section, manoeuvre_section, track_summary, heading_summary]
+SECTIONS = [engine_section, manoeuvre_section, track_summary, heading_summary, design_section]
 
 
 def run_summary(scenario, log, setup, *, label: str) -> dict:
