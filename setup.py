@@ -1,4 +1,9 @@
-"""Only what pyproject.toml cannot say: the package list (found, plus models_xml/ as mjship.models_xml)."""
+"""Only what pyproject.toml cannot say: the package list (found, plus models_xml/ as mjship.models_xml).
+
+The top-level source folder ``controllers/`` is installed as ``mjship.controllers`` (through the link
+``mjship/controllers -> ../controllers``), never as a top-level ``controllers`` package: that name is
+taken on the package index, and installing mjship must neither clobber it nor be clobbered by it.
+"""
 
 from pathlib import Path
 
@@ -8,8 +13,8 @@ HERE = Path(__file__).resolve().parent
 
 
 def packages() -> list[str]:
-    """Every package under mjship/ and controllers/, and the MJCF folder models_xml/ as mjship.models_xml."""
-    return [*find_packages(where=str(HERE), include=["mjship", "mjship.*", "controllers", "controllers.*"]),
+    """Every package under mjship/ (controllers/ as mjship.controllers), and models_xml/ as mjship.models_xml."""
+    return [*find_packages(where=str(HERE), include=["mjship", "mjship.*"]),
             "mjship.models_xml"]
 
 

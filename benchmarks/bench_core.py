@@ -13,7 +13,7 @@ import time
 import mujoco
 import numpy as np
 
-from controllers import LinearAlgebraController
+from mjship.controllers import LinearAlgebraController
 from mjship.core.references import EightShape
 from mjship.core.simulate import Plant, model_path
 from mjship.core.vessel import check_warnings

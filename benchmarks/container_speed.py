@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 
-from controllers.manoeuvre import RudderStep
+from mjship.controllers.manoeuvre import RudderStep
 from mjship.core.simulate import simulate
 from mjship.vessels.container.dynamics import ContainerShip, LinearShip
 from mjship.vessels.container.params import steering_machine

@@ -1,13 +1,13 @@
 """Integral line-of-sight guidance (Børhaug, Pavlov & Pettersen 2008; Fossen 2011, ch. 10).
 
 On leg ``k`` with angle ``gamma_k`` and cross-track error ``e`` (left positive,
-as in :mod:`controllers.los`)::
+as in :mod:`mjship.controllers.los`)::
 
     psi_o = gamma_k - atan((e + sigma y_i) / Delta)
     y_i'  = Delta e / ((e + sigma y_i)^2 + Delta^2)
 
 ``Delta`` [m] is the lookahead distance, ``sigma`` [-] the integral gain
-(``sigma = 0``: plain lookahead LOS, :class:`controllers.los.LookaheadLOS`).
+(``sigma = 0``: plain lookahead LOS, :class:`mjship.controllers.los.LookaheadLOS`).
 The integral state absorbs whatever keeps the ship off the line: in a steady
 cross current ``V_c`` (to the left of the leg) the equilibrium is ``e = 0`` with
 the ship crabbing at ``psi - gamma = -asin(V_c / U)`` (``U`` the speed through the
@@ -19,7 +19,7 @@ The integral is advanced once a call by the control ``period`` (forward Euler),
 clamped to ``|sigma y_i| <= windup Delta``, frozen while ``|e| > band``
 (anti-windup: the approach and the turns do not charge it) and set to zero when
 the leg changes.  Legs switch at per-waypoint ``switch_distances`` before the
-waypoint (a wheel-over point, :mod:`controllers.wheel_over`) or a scalar
+waypoint (a wheel-over point, :mod:`mjship.controllers.wheel_over`) or a scalar
 ``switch_distance``.
 
 Pure numpy: nothing here imports mujoco or mjship.
@@ -32,7 +32,7 @@ from typing import Sequence
 
 import numpy as np
 
-from controllers.los import GuidanceOutput, LookaheadLOS, Route
+from .los import GuidanceOutput, LookaheadLOS, Route
 
 
 def equilibrium_integral(current_cross: float, speed: float, *, lookahead: float, sigma: float) -> float:

@@ -35,7 +35,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from controllers.gains import gains_from_roots
+from .gains import gains_from_roots
 
 _SCALAR_OPS = SimpleNamespace(sin=math.sin, cos=math.cos, atan2=math.atan2, floor=math.floor)
 _ARRAY_OPS = SimpleNamespace(sin=np.sin, cos=np.cos, atan2=np.arctan2, floor=np.floor)

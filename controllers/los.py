@@ -31,7 +31,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from controllers.tytus import HeadingJet
+from .tytus import HeadingJet
 
 
 class GuidanceError(ValueError):
@@ -198,7 +198,7 @@ class GuidedAutopilot:
     ----------
     guidance : :class:`EnclosureLOS` or :class:`LookaheadLOS`.
     autopilot : a controller taking a reference with ``jet(t, order)`` (e.g. the
-        Tytus chain, :func:`controllers.tytus.ship_chain`).
+        Tytus chain, :func:`mjship.controllers.tytus.ship_chain`).
     state_names : names of the measured state entries; it must hold ``x, y, psi, u, v``
         (``phi`` too if the ship rolls: ``y_dot = u sin psi + v cos psi cos phi``).
     aliases : ``{symbol: state name}`` for differently named entries.

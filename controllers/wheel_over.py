@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from controllers.los import Route
+from .los import Route
 
 
 @dataclasses.dataclass(frozen=True)

@@ -34,3 +34,19 @@ def test_without_imageio_ffmpeg_the_video_paths_say_which_extra(monkeypatch):
         commands.check_gl(video=True)
     with pytest.raises(ImportError, match=r"pip install 'mjship\[video\]'"):
         video.write_video(None, "x.mp4", options=None)
+
+
+def test_controllers_install_as_a_subpackage_only():
+    """controllers/ is shipped as mjship.controllers: a top-level `controllers` (a name taken on the
+    package index) is neither installed by mjship nor needed by it."""
+    # The installed wheel's RECORD (a source checkout's mjship.egg-info, first on sys.path, lists the tree).
+    dists = [d for d in md.distributions() if d.metadata["Name"] == "mjship" and str(d._path).endswith(".dist-info")]
+    files = [f for d in dists for f in (d.files or [])]
+    installed = {f.parts[0] for f in files if f.suffix == ".py"}
+    if "mjship" not in installed:
+        pytest.skip("an editable install lists no package files")
+    assert "controllers" not in installed
+    assert any(f.parts[:2] == ("mjship", "controllers") and f.name == "tytus.py" for f in files)
+    import mjship.controllers.tytus as tytus
+    assert tytus.__name__ == "mjship.controllers.tytus"
+    assert not any(name == "controllers" or name.startswith("controllers.") for name in sys.modules)

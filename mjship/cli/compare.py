@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from controllers.gains import PAPER_B_TABLE1
 from mjship.cli.common import _progress, add_overrides, scenario_from_args
 from mjship.cli.run import write_run
+from mjship.controllers.gains import PAPER_B_TABLE1
 from mjship.core.outdir import add_force_argument
 from mjship.core.output import atomic_directory, write_json
 from mjship.render import plots

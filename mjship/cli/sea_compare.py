@@ -79,7 +79,7 @@ def environment_history(setup, log) -> dict[str, np.ndarray]:
 def comparison_figure(runs: dict, path: Path, *, title: str, route=None) -> None:
     """Paths (x, y) and position error (or heading/roll without a reference), sea (solid) vs calm (dashed).
 
-    With ``route`` (a :class:`controllers.los.Route`) the waypoints are drawn and the error panel
+    With ``route`` (a :class:`mjship.controllers.los.Route`) the waypoints are drawn and the error panel
     shows the distance to the route.
     """
     fig, (ax_path, ax_err) = plt.subplots(1, 2, figsize=(12, 5), constrained_layout=True)

@@ -86,7 +86,7 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
     ----------
     plant : the fleet.
     controller : a controller that accepts states ``(n, 6)`` and returns ``(n, 2)``; with
-        ``take(indices)`` (as :class:`controllers.LinearAlgebraController`) diverged samples can be dropped.
+        ``take(indices)`` (as :class:`mjship.controllers.LinearAlgebraController`) diverged samples can be dropped.
     reference : the (shared) reference trajectory.
     q0, nu0 : (3,) or (n, 3) initial state.
     load : a batched environmental load (``(n, 3)`` rows: :class:`~mjship.environment.loads.ConstantLoad`

@@ -3,7 +3,7 @@
 Each reference gives ``position(t)``, ``velocity(t)`` and ``acceleration(t)``
 (shape ``(2,)`` for a scalar ``t``, ``(n, 2)`` for an array of times), the
 path heading ``heading(t) = atan2(y_dot, x_dot)`` and its rate.  They satisfy
-:class:`controllers.base.Trajectory`.
+:class:`mjship.controllers.base.Trajectory`.
 
 Speeds: with ``|Tu| <= 1 N`` the CyberShip's top speed is ``1/d11 = 0.25 m/s``;
 the defaults stay at or below ~0.15 m/s so that the thrust limit leaves room

@@ -6,7 +6,7 @@ moment the guidance switched to it until it switched to the next (the leg
 index replayed from a fresh copy of the run's guidance on the logged states):
 
 * ``e`` — the signed cross-track error to *this* leg [m] (left of the leg
-  positive, :meth:`controllers.los.Route.leg_frame`); ``entry_cross_track`` its
+  positive, :meth:`mjship.controllers.los.Route.leg_frame`); ``entry_cross_track`` its
   value at the switch.
 * ``overshoot`` [m] — the largest excursion to the far side of the leg from
   the side the ship came from (``max(-sign(e_entry) e, 0)``); for an entry within

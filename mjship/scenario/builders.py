@@ -6,7 +6,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from controllers import CommandSchedule, LinearAlgebraController
+from mjship.controllers import CommandSchedule, LinearAlgebraController
 from mjship.core import references as refs
 from mjship.core.schema import Field, ScenarioError, positive
 from mjship.environment import loads as dist

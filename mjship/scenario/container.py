@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from controllers.manoeuvre import RudderStep, ZigZag
+from mjship.controllers.manoeuvre import RudderStep, ZigZag
 from mjship.core.schema import Field, ScenarioError
 from mjship.metrics import manoeuvres
 from mjship.scenario.types import Registered

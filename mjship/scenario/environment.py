@@ -31,8 +31,8 @@ from __future__ import annotations
 
 import math
 
-from controllers.heading_hold import HeadingHold
 from mjship import vessels
+from mjship.controllers.heading_hold import HeadingHold
 from mjship.core.schema import Field, ScenarioError
 from mjship.environment.current import Current
 from mjship.environment.hull import HullGeometry, VesselFrame

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 
-from controllers.observer import ObservedController, WaveObserver
+from mjship.controllers.observer import ObservedController, WaveObserver
 from mjship.core.schema import Field, ScenarioError, positive, take
 
 FIELDS = {

@@ -13,8 +13,8 @@ Registered when :mod:`mjship.scenario.scenario` loads its plugins:
     the linear model ``design``).
 ``[controller] type = "los_tytus"``
     enclosure (paper A section 5), lookahead or integral LOS (``guidance = "ilos"``,
-    :mod:`controllers.ilos`, optional wheel-over points) feeding the Tytus chain; ``k = "auto"``
-    designs the chain gains from the steering machine (:mod:`controllers.tytus_design`).
+    :mod:`mjship.controllers.ilos`, optional wheel-over points) feeding the Tytus chain; ``k = "auto"``
+    designs the chain gains from the steering machine (:mod:`mjship.controllers.tytus_design`).
 
 Neither reference has a planar position: ``position(t)`` is NaN, so a run's
 position-error summary is NaN; paper A's metrics are heading errors and
@@ -27,8 +27,8 @@ import math
 
 import numpy as np
 
-from controllers.los import EnclosureLOS, GuidanceError, GuidedAutopilot, LookaheadLOS, Route
-from controllers.tytus import HarmonicSignal, paper_five_state, ship_chain
+from mjship.controllers.los import EnclosureLOS, GuidanceError, GuidedAutopilot, LookaheadLOS, Route
+from mjship.controllers.tytus import HarmonicSignal, paper_five_state, ship_chain
 from mjship.core.schema import Field, ScenarioError, positive
 from mjship.core.vessel import SimulationError
 from mjship.scenario.types import Registered
@@ -136,7 +136,7 @@ def _tytus(c: dict, ctx: dict):
 
 
 def _auto_design(c: dict, ctx: dict, sign: float):
-    """``k = "auto"``: the limit-aware design (:mod:`controllers.tytus_design`) for this plant and reference."""
+    """``k = "auto"``: the limit-aware design (:mod:`mjship.controllers.tytus_design`) for this plant and reference."""
     from mjship.vessels.container.control_design import auto_chain_design
 
     plant, ref = ctx["plant"], ctx["reference"]
@@ -211,8 +211,8 @@ def _los_tytus(c: dict, ctx: dict):
 
 
 def _ilos(c: dict, ctx: dict, route):
-    """Integral LOS (:mod:`controllers.ilos`) with optional wheel-over points from the ship's turning data."""
-    from controllers.ilos import IntegralLOS
+    """Integral LOS (:mod:`mjship.controllers.ilos`) with optional wheel-over points from the ship's turning data."""
+    from mjship.controllers.ilos import IntegralLOS
     from mjship.vessels.container.control_design import wheel_over_distances
 
     plant = ctx["plant"]

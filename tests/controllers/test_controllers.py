@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from controllers import LinearAlgebraController, gains_from_roots, roots_from_gains
-from controllers.gains import error_polynomial
+from mjship.controllers import LinearAlgebraController, gains_from_roots, roots_from_gains
+from mjship.controllers.gains import error_polynomial
 from mjship.core.references import Sinusoid, StraightLine
 from mjship.scenario.scenario import Scenario, load_scenario
 from mjship.vessels.cybership.params import PAPER_B

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from controllers.ilos import IntegralLOS, equilibrium_integral, plain_los_offset
-from controllers.los import LookaheadLOS, Route
-from controllers.wheel_over import TurnData, route_course_changes, turn_data, wheel_over_distance
+from mjship.controllers.ilos import IntegralLOS, equilibrium_integral, plain_los_offset
+from mjship.controllers.los import LookaheadLOS, Route
+from mjship.controllers.wheel_over import TurnData, route_course_changes, turn_data, wheel_over_distance
 
 ROUTE = Route([[0.0, 0.0], [3000.0, 0.0], [5000.0, 2000.0], [5000.0, 5000.0], [2500.0, 7000.0]])
 

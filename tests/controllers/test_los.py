@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from controllers.los import EnclosureLOS, GuidanceError, GuidedAutopilot, LookaheadLOS, Route
-from controllers.tytus import ship_chain
+from mjship.controllers.los import EnclosureLOS, GuidanceError, GuidedAutopilot, LookaheadLOS, Route
+from mjship.controllers.tytus import ship_chain
 
 ROUTE = Route([[0, 0], [1000, 0], [1800, 600], [1800, 1600]])
 

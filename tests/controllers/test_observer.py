@@ -7,7 +7,7 @@ import pytest
 import scipy.integrate
 import scipy.linalg
 
-from controllers.observer import WaveFilter, WaveObserver, discretise, expm, wave_model
+from mjship.controllers.observer import WaveFilter, WaveObserver, discretise, expm, wave_model
 
 W0 = 2 * math.pi / 9.0
 
@@ -92,7 +92,7 @@ def test_recovers_low_frequency_motion_of_a_simulated_run():
 
 
 def test_observer_section_builds_and_rejects():
-    from controllers.observer import ObservedController
+    from mjship.controllers.observer import ObservedController
     from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario, resolve_scenario
     sc = load_scenario(resolve_scenario("container-ilos-route-rough-sea"))
     setup = sc.build()

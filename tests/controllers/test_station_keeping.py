@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from controllers.station_keeping import WeathervaningStationKeeper
+from mjship.controllers.station_keeping import WeathervaningStationKeeper
 
 M11, M33, D11, D33 = 19.0, 4.2, 4.0, 10.0  # paper B's printed CyberShip
 

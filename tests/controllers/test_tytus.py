@@ -6,7 +6,7 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
-from controllers.tytus import HarmonicSignal, cosine_heading, paper_five_state, ship_chain
+from mjship.controllers.tytus import HarmonicSignal, cosine_heading, paper_five_state, ship_chain
 from mjship.experiments.paper_a.analysis import (
     UnstableLoopWarning,
     controllability,
@@ -156,7 +156,7 @@ def test_tracking_error_falls_as_one_over_k():
     ((-0.005, -3.18e-4), (1.0, 0.25, 0.03), 1000.0, -1.0),
 ])
 def test_theorem2_infimum_against_a_brute_force_search(num, den, k, sign):
-    from controllers.tytus import Rational
+    from mjship.controllers.tytus import Rational
     from mjship.experiments.paper_a.analysis import theorem2_infimum
     P = Rational(num, den)
     re = np.concatenate([[0.0], np.geomspace(1e-4, 1e3, 120)])
@@ -170,7 +170,7 @@ def test_theorem2_infimum_against_a_brute_force_search(num, den, k, sign):
 
 
 def test_theorem2_infimum_is_zero_when_the_stage_loop_has_a_right_half_plane_root():
-    from controllers.tytus import Rational
+    from mjship.controllers.tytus import Rational
     from mjship.experiments.paper_a.analysis import theorem2_infimum
     # 1/2 - 1/(s + 1) vanishes at s = 1
     assert theorem2_infimum(Rational((1.0,), (1.0, 1.0)), 2.0, -1.0) == 0.0

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import scipy.integrate
 
-from controllers.tytus import HarmonicSignal, ship_chain
-from controllers.tytus_design import design_chain, rate_limiter_df
+from mjship.controllers.tytus import HarmonicSignal, ship_chain
+from mjship.controllers.tytus_design import design_chain, rate_limiter_df
 
 RATE, DMAX, TC = math.radians(2.3), math.radians(35.0), 1.0
 

@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from controllers import LinearAlgebraController
+from mjship.controllers import LinearAlgebraController
 from mjship.core.batch_sim import simulate_batch
 from mjship.core.references import EightShape
 from mjship.core.simulate import Plant, model_path, simulate

@@ -9,8 +9,8 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from controllers.heading_hold import HeadingHold
-from controllers.manoeuvre import RudderStep
+from mjship.controllers.heading_hold import HeadingHold
+from mjship.controllers.manoeuvre import RudderStep
 from mjship.core.simulate import simulate
 from mjship.environment import BlendermannCoefficients, Current, VesselFrame, Waves, Wind
 from mjship.environment.spectra import GRAVITY

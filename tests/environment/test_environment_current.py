@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from controllers import CommandSchedule
+from mjship.controllers import CommandSchedule
 from mjship.core.dynamics import VesselDynamics
 from mjship.core.simulate import Plant, model_path, simulate
 from mjship.environment import Current

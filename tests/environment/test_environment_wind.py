@@ -8,7 +8,7 @@ from scipy import integrate, signal
 from scipy.optimize import brentq
 from scipy.special import gamma as G
 
-from controllers import CommandSchedule
+from mjship.controllers import CommandSchedule
 from mjship.core.simulate import Plant, model_path, simulate
 from mjship.environment import BlendermannCoefficients, ProjectedAreaCoefficients, Wind, spectra
 from mjship.environment.hull import RHO_AIR

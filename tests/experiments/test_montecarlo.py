@@ -6,8 +6,8 @@ from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from controllers.gains import gains_from_roots
 from mjship.cli.main import main
+from mjship.controllers.gains import gains_from_roots
 from mjship.experiments.paper_b.mc_run import Interrupted, run_experiment
 from mjship.experiments.paper_b.montecarlo import Experiment, achieved_eps, sample_size
 from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from controllers.tytus import cosine_heading, ship_chain
+from mjship.controllers.tytus import cosine_heading, ship_chain
 from mjship.experiments.paper_a.analysis import design_check, fit_poles, simulate_linear
 from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario
 from mjship.vessels.container.dynamics import linear_model_in_mjship_frame

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from controllers.manoeuvre import ZigZag
 from mjship.cli.main import main
+from mjship.controllers.manoeuvre import ZigZag
 from mjship.metrics import manoeuvres
 from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario
 from mjship.vessels.container.dynamics import ContainerShip

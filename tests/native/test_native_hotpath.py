@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from controllers import LinearAlgebraController
+from mjship.controllers import LinearAlgebraController
 from mjship.core.references import EightShape, Sinusoid
 from mjship.native.hotpath import SampledReference, planar_state
 from mjship.vessels.cybership.params import parameter_set

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from controllers.observer import ObservedController
+from mjship.controllers.observer import ObservedController
 
 
 def test_observer_is_declared_in_the_registry_without_import_side_effects():
@@ -36,8 +36,8 @@ def test_observer_section_resolved_with_its_defaults():
 
 def test_auto_design_in_the_run_summary():
     """``summary.json`` of a ``k = "auto"`` route run holds the design that
-    :func:`controllers.tytus_design.design_chain` gives for the container ship's linearisation."""
-    from controllers.tytus_design import design_chain
+    :func:`mjship.controllers.tytus_design.design_chain` gives for the container ship's linearisation."""
+    from mjship.controllers.tytus_design import design_chain
     from mjship.scenario.scenario import load_scenario, resolve_scenario
     from mjship.vessels.container.control_design import linear_design_model
     sc = load_scenario(resolve_scenario("paper-a-los-route")).with_changes("controller", k="auto")

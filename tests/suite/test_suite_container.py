@@ -11,9 +11,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from controllers.los import GuidedAutopilot
-from controllers.tytus import HeadingJet, ship_chain
 from mjship import suite
+from mjship.controllers.los import GuidedAutopilot
+from mjship.controllers.tytus import HeadingJet, ship_chain
 from mjship.environment.loads import EnvironmentLoad
 from mjship.suite.base import controller_policy
 from mjship.vessels.container.dynamics import ContainerShip
@@ -130,9 +130,9 @@ def test_route_goal_is_the_line_of_sight_point(guidance):
 
 
 def _tytus(env):
-    """Paper A's Tytus chain ``delta -> r -> psi`` (:func:`controllers.tytus.ship_chain`) steering
+    """Paper A's Tytus chain ``delta -> r -> psi`` (:func:`mjship.controllers.tytus.ship_chain`) steering
     through the normalised action; on the route, fed by its own copy of the task's LOS law
-    (:class:`controllers.los.GuidedAutopilot`).  Call after ``env.reset()`` (the route is drawn there).
+    (:class:`mjship.controllers.los.GuidedAutopilot`).  Call after ``env.reset()`` (the route is drawn there).
 
     ``k = 100`` as paper A's container-ship runs (``mjship/scenario/files/paper-a-*``);
     ``lam = 0.1 1/s`` sets the heading loop's 10 s time constant.  The chain's default

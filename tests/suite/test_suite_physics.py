@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from controllers import LinearAlgebraController
 from mjship import suite
+from mjship.controllers import LinearAlgebraController
 from mjship.core.references import StraightLine
 from mjship.core.simulate import Plant, model_path
 from mjship.core.vessel import SimulationError

@@ -12,7 +12,7 @@ from scipy.linalg import expm
 from scipy.optimize import brentq
 from scipy.signal import ss2tf
 
-from controllers.manoeuvre import RudderStep
+from mjship.controllers.manoeuvre import RudderStep
 from mjship.core.simulate import model_path, simulate
 from mjship.vessels.container.dynamics import ContainerShip, LinearShip, linear_model_in_mjship_frame
 from mjship.vessels.container.params import ContainerParams, Shaft, SteeringMachine, steering_machine

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from controllers.allocation import allocate, generalised_force, propeller_speed
+from mjship.controllers.allocation import allocate, generalised_force, propeller_speed
 from mjship.core.simulate import model_path
 from mjship.scenario.scenario import load_scenario
 from mjship.vessels.otter import OtterDynamics, make_plant, otter_params
@@ -185,7 +185,7 @@ def test_control_point_state_is_the_points_own_motion():
     """The controlled point lever ahead of CO: its world velocity from the hull's state equals
     R(psi) [u, v + lever r], so the wrapper hands the controller that point's true state;
     and at lever = M23/M22 the Otter's mass matrix seen there is diagonal."""
-    from controllers.control_point import ControlPointController
+    from mjship.controllers.control_point import ControlPointController
     lever = P.decoupling_point
     wrapper = ControlPointController(lambda t, s, r: s, lever=lever)
     rng = np.random.default_rng(4)
@@ -258,7 +258,7 @@ def test_wind_on_the_otter_uses_its_own_hull_geometry():
 
 # ----------------------------------------------------------------- suite domain
 def _allocated_c2(period=0.1):
-    from controllers import LinearAlgebraController
+    from mjship.controllers import LinearAlgebraController
     from mjship.vessels.otter import command_limits, wrap_controller
     inner = LinearAlgebraController(params=P.planar_nominal(P.decoupling_point), period=period, roots=[0.9, 0.9],
                                     heading="atan2", anti_windup=True, limits=command_limits())
@@ -310,7 +310,7 @@ def test_fused_float_path_equals_the_array_path():
 def test_dynamics_and_command_path_take_a_batch():
     """nu_dot on (n, 3) and the allocated, control-point C2 on (n, 6) states with (p+1, n)
     roots give, row by row, what the single-hull calls give: ready for a batched Monte Carlo."""
-    from controllers import LinearAlgebraController
+    from mjship.controllers import LinearAlgebraController
     from mjship.core.references import EightShape
     from mjship.vessels.otter import command_limits, wrap_controller
     dyn = OtterDynamics()
@@ -383,7 +383,7 @@ def test_batched_closed_loop_equals_single_runs():
     """simulate_batch on the Otter fleet with a batch of C2 gains through the allocation equals
     mjship.core.simulate hull by hull (measured: 3e-12 over 30 s): what the Monte Carlo runs
     on the vessel's fleet plant (tests/vessels/test_otter_integration.py)."""
-    from controllers import LinearAlgebraController
+    from mjship.controllers import LinearAlgebraController
     from mjship.core.batch_sim import simulate_batch
     from mjship.core.references import EightShape
     from mjship.core.simulate import simulate

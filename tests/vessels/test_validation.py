@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from controllers import CommandSchedule
+from mjship.controllers import CommandSchedule
 from mjship.core.simulate import Plant, model_path, simulate
 from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import LEFEBER, PAPER_B

@@ -4,7 +4,7 @@ For a linear plant ``x_dot = A x + b delta`` (paper A's A1/A2,
 :mod:`mjship.vessels.linear.models`): eigenvalues, transfer functions to each state at
 full precision (``scipy.signal``), controllability, and why paper A's printed
 eq. (20) is wrong (:func:`eq20_check`).  :func:`design_check` reports, for a
-:class:`controllers.tytus.TytusController` on such a plant, the closed-loop poles
+:class:`mjship.controllers.tytus.TytusController` on such a plant, the closed-loop poles
 and Theorem 2's per-stage condition ``inf_{Re s >= 0} |1/k + s_i P_i(s)|``, and
 warns when the loop is unstable.  :func:`simulate_linear` is the exact
 zero-order-hold simulation of a controller on the plant (an independent check of
@@ -22,7 +22,7 @@ import scipy.linalg
 import scipy.optimize
 import scipy.signal
 
-from controllers.tytus import SHIP_STATES, Rational, measure_vector, reduce
+from mjship.controllers.tytus import SHIP_STATES, Rational, measure_vector, reduce
 
 #: Paper A eq. (20) as printed: psi/delta of A1 with coefficients rounded to 4 decimals.
 EQ20_NUM = (-0.005, -0.0003, -0.0001, 0.0)

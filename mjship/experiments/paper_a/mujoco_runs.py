@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
-from controllers.los import Route
 from mjship import vessels
+from mjship.controllers.los import Route
 from mjship.experiments.paper_a import runs
 
 #: Physics timesteps of the report's MuJoCo runs [s]; they divide every control period used.

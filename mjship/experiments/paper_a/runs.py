@@ -13,7 +13,7 @@ import dataclasses
 
 import numpy as np
 
-from controllers.tytus import HarmonicSignal, cosine_heading, paper_five_state, ship_chain
+from mjship.controllers.tytus import HarmonicSignal, cosine_heading, paper_five_state, ship_chain
 from mjship.core.frames import wrap_angle
 from mjship.experiments.paper_a.analysis import simulate_linear
 from mjship.scenario.scenario import Scenario

@@ -29,8 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-from controllers import LinearAlgebraController
 from mjship import vessels
+from mjship.controllers import LinearAlgebraController
 from mjship.core.batch_sim import simulate_batch
 from mjship.core.schema import ScenarioError, take
 from mjship.environment.loads import ConstantLoad, PaperBDisturbance, SumOfLoads

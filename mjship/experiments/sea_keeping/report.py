@@ -2,14 +2,14 @@
 
 Every run is done on the spot, before and after each addition:
 
-1. limit-aware Tytus gains (``k = "auto"``, :mod:`controllers.tytus_design`) against paper A's
+1. limit-aware Tytus gains (``k = "auto"``, :mod:`mjship.controllers.tytus_design`) against paper A's
    ``k = 100`` on paper A's route (``paper-a-los-route``, calm water);
-2. integral LOS with wheel-over points (:mod:`controllers.ilos`, :mod:`controllers.wheel_over`)
+2. integral LOS with wheel-over points (:mod:`mjship.controllers.ilos`, :mod:`mjship.controllers.wheel_over`)
    on the same route (``container-ilos-route``), per-leg metrics (:mod:`mjship.metrics.legs`), and
    a straight leg in a 0.3 m/s cross current with ILOS and with plain LOS;
-3. the wave filter (:mod:`controllers.observer`) in the rough sea on the container route and in
+3. the wave filter (:mod:`mjship.controllers.observer`) in the rough sea on the container route and in
    the moderate sea on paper B's CyberShip eight;
-4. weathervaning station keeping (:mod:`controllers.station_keeping`,
+4. weathervaning station keeping (:mod:`mjship.controllers.station_keeping`,
    :mod:`mjship.vessels.cybership.station_keeping`) on the suite's ``station_keep`` task over 40 seeds, against paper B's C1.
 
 Writes ``DIR/report.md``, ``DIR/summary.json`` (strict JSON) and figures.  ``--quick``
@@ -142,7 +142,7 @@ def _ilos(quick, runs, targets, lines, summary):
     lines += _legs_table("after: ILOS Delta = 400 m, sigma = U/4, wheel-over from the 35 deg turning circle, "
                          "k = auto", calm)
     ilos_leg, plain_leg = ci["legs"][0], cp["legs"][0]
-    from controllers.ilos import plain_los_offset
+    from mjship.controllers.ilos import plain_los_offset
     speed = float(np.mean(runs["cross current plain LOS"][0].column("u")))
     lines += ["**0.3 m/s cross current, one straight leg** (`container-ilos-cross-current`): steady offset "
               f"(late mean) ILOS {ilos_leg['late_mean']:.2f} m, plain LOS {plain_leg['late_mean']:.2f} m "
@@ -160,7 +160,7 @@ def _ilos(quick, runs, targets, lines, summary):
 
 def _wave_motion(log, observer_kw):
     """RMS of the measured position minus the wave filter's low-frequency estimate [m] (the wave motion)."""
-    from controllers.observer import WaveObserver
+    from mjship.controllers.observer import WaveObserver
     ob = WaveObserver(log.state_names, **observer_kw)
     est = np.array([ob(s) for s in log.state])
     d = np.hypot(log.column("x") - est[:, log.state_names.index("x")],

@@ -4,7 +4,7 @@
 steady run (central differences of the hull's ``nu_dot``) on paper A's state
 ``[v, r, p, phi, psi]`` in mjship's frame; :func:`auto_chain_design` feeds it, the
 steering machine and a reference bandwidth to
-:func:`controllers.tytus_design.design_chain` (``k = "auto"`` in a scenario).
+:func:`mjship.controllers.tytus_design.design_chain` (``k = "auto"`` in a scenario).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from controllers.tytus_design import ChainDesign, design_chain
+from mjship.controllers.tytus_design import ChainDesign, design_chain
 
 
 def linear_design_model(dynamics, *, n_rpm: float | None = None, step: float = 1e-6):
@@ -87,8 +87,8 @@ def turning_trajectory(dynamics, *, rudder: float, n_rpm: float | None = None, d
 
 
 def wheel_over_distances(dynamics, route, *, rudder: float, n_rpm: float | None = None) -> np.ndarray:
-    """Wheel-over distance [m] of every inner waypoint of ``route`` (:mod:`controllers.wheel_over`)."""
-    from controllers.wheel_over import route_wheel_over, turn_data
+    """Wheel-over distance [m] of every inner waypoint of ``route`` (:mod:`mjship.controllers.wheel_over`)."""
+    from mjship.controllers.wheel_over import route_wheel_over, turn_data
 
     t, x, y, psi = turning_trajectory(dynamics, rudder=rudder, n_rpm=n_rpm)
     return route_wheel_over(route, turn_data(t, x, y, psi))

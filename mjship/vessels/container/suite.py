@@ -4,7 +4,7 @@ Tasks
     ``course_keep``: hold a course a few degrees from the initial heading.
     ``turn``: change course by 30 to 90 degrees to either side, without heeling much.
     ``track_route``: follow a random multi-leg waypoint route; the goal shown and observed is
-    the line-of-sight (LOS) point of :mod:`controllers.los` (lookahead by default,
+    the line-of-sight (LOS) point of :mod:`mjship.controllers.los` (lookahead by default,
     ``psi_LOS = gamma - atan(e / Delta)``; paper A's enclosure LOS with ``guidance="enclosure"``).
 
 The plant is :class:`mjship.vessels.container.dynamics.ContainerShip` in :class:`mjship.vessels.container.plant.RudderVessel`
@@ -29,7 +29,7 @@ import math
 import numpy as np
 from dm_control.utils import containers, rewards
 
-from controllers.los import EnclosureLOS, LookaheadLOS, Route
+from mjship.controllers.los import EnclosureLOS, LookaheadLOS, Route
 from mjship.core.simulate import model_path
 from mjship.environment.loads import EnvironmentLoad
 from mjship.suite import base
@@ -168,14 +168,14 @@ def _enclosure(route: Route, length: float) -> EnclosureLOS:
     return EnclosureLOS(route, radius=_LOOKAHEAD * length, outside="perpendicular", switch_distance=_SWITCH * length)
 
 
-#: The route task's line-of-sight laws (:mod:`controllers.los`), by name: ``(route, L [m]) -> guidance``.
+#: The route task's line-of-sight laws (:mod:`mjship.controllers.los`), by name: ``(route, L [m]) -> guidance``.
 GUIDANCE = {"lookahead": _lookahead, "enclosure": _enclosure}
 
 
 class TrackRoute(_Steering):
     """Follow a random route of ``legs`` legs of ``leg_length`` [m], turning ``turn_min..turn_max`` [rad].
 
-    Guidance is :mod:`controllers.los` on the route (leg angle ``gamma``, cross-track error
+    Guidance is :mod:`mjship.controllers.los` on the route (leg angle ``gamma``, cross-track error
     ``e`` positive left of the leg), chosen by ``guidance``: ``"lookahead"``, the heading
     ``gamma - atan(e / Delta)`` with ``Delta = 3 L``, or ``"enclosure"`` (paper A section 5),
     the bearing to the path point ``d = 3 L`` from the ship.  Legs switch when the

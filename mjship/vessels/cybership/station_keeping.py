@@ -12,9 +12,9 @@ SETTLE_STATION = 60.0  # s: station_keep counts as held if the reward stays > 0.
 
 def station_keep_runs(seeds, controller: str, *, settle: float = SETTLE_STATION):
     """Rewards of ``controller`` ("weathervane" or "C1") on ``station_keep`` per seed, and held flags."""
-    from controllers.linear_algebra import LinearAlgebraController
-    from controllers.station_keeping import WeathervaningStationKeeper
     from mjship import suite
+    from mjship.controllers.linear_algebra import LinearAlgebraController
+    from mjship.controllers.station_keeping import WeathervaningStationKeeper
     from mjship.core.references import StraightLine
     from mjship.suite.base import controller_policy
     from mjship.vessels.cybership.params import parameter_set

@@ -1,7 +1,7 @@
 """The Otter as a vessel of the registry: its plant, the model its controllers invert, its command path.
 
 A controller of the generalised forces ``[Tu, Tr]`` (paper B's linear-algebra
-controller, say) drives the Otter through :class:`controllers.allocation.AllocatedController`,
+controller, say) drives the Otter through :class:`mjship.controllers.allocation.AllocatedController`,
 which turns them into the two propeller thrusts the MJCF's actuators take.
 Nothing here imports the scenario layer: :data:`VESSEL` tells it what to call.
 """
@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from controllers.allocation import AllocatedController, attainable_yaw_moment
-from controllers.control_point import ControlPointController
+from mjship.controllers.allocation import AllocatedController, attainable_yaw_moment
+from mjship.controllers.control_point import ControlPointController
 from mjship.core.planar import PLANAR_INITIAL, planar_initial
 from mjship.core.schema import Field, ScenarioError
 from mjship.core.simulate import Plant, model_path
