@@ -14,8 +14,7 @@ HERE = Path(__file__).resolve().parent
 
 def packages() -> list[str]:
     """Every package under mjship/ (controllers/ as mjship.controllers), and models_xml/ as mjship.models_xml."""
-    return [*find_packages(where=str(HERE), include=["mjship", "mjship.*"]),
-            "mjship.models_xml"]
+    return [*find_packages(where=str(HERE), include=["mjship", "mjship.*"]), "mjship.models_xml"]
 
 
 if __name__ == "__main__":

@@ -46,9 +46,18 @@ def batch_throughput(n: int, duration: float) -> tuple[float, float]:
     s = scenario.settings
 
     def run():
-        simulate_batch(setup["plant"], setup["controller"], setup["reference"], duration=duration,
-                       control_period=s["control_period"], q0=setup["q0"], nu0=setup["nu0"], load=setup["load"],
-                       divergence_error=experiment.options["divergence_error"])
+        simulate_batch(
+            setup["plant"],
+            setup["controller"],
+            setup["reference"],
+            duration=duration,
+            control_period=s["control_period"],
+            q0=setup["q0"],
+            nu0=setup["nu0"],
+            load=setup["load"],
+            divergence_error=experiment.options["divergence_error"],
+        )
+
     wall, cpu = _timed(run)
     steps = n * round(duration / s["timestep"])
     return steps / wall, steps / cpu
@@ -63,8 +72,18 @@ def loop_throughput(n: int, duration: float) -> tuple[float, float]:
 
     def run():
         for setup in setups:
-            simulate(setup.plant, setup.controller, setup.reference, duration=duration,
-                     control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0, load=setup.load, seed=s["seed"])
+            simulate(
+                setup.plant,
+                setup.controller,
+                setup.reference,
+                duration=duration,
+                control_period=s["control_period"],
+                q0=setup.q0,
+                nu0=setup.nu0,
+                load=setup.load,
+                seed=s["seed"],
+            )
+
     wall, cpu = _timed(run)
     steps = n * round(duration / s["timestep"])
     return steps / wall, steps / cpu
@@ -77,8 +96,16 @@ def full_experiment() -> tuple[float, float, dict]:
         before, started = os.times(), time.perf_counter()
         summary = run_experiment(experiment, Path(tmp) / "mc", progress=False)
         wall, after = time.perf_counter() - started, os.times()
-    cpu = (after.user + after.system + after.children_user + after.children_system
-           - before.user - before.system - before.children_user - before.children_system)
+    cpu = (
+        after.user
+        + after.system
+        + after.children_user
+        + after.children_system
+        - before.user
+        - before.system
+        - before.children_user
+        - before.children_system
+    )
     return wall, cpu, summary
 
 
@@ -88,18 +115,25 @@ def main() -> None:
     args = parser.parse_args()
     print(f"machine: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f} at start")
     loop_wall, loop_cpu = loop_throughput(4, 40.0)
-    print(f"per-vessel Python loop (mjship.core.simulate, 4 vessels x 40 s): {loop_wall / 1e3:.1f} k vessel-steps/s "
-          f"wall, {loop_cpu / 1e3:.1f} k per CPU-s")
+    print(
+        f"per-vessel Python loop (mjship.core.simulate, 4 vessels x 40 s): {loop_wall / 1e3:.1f} k vessel-steps/s "
+        f"wall, {loop_cpu / 1e3:.1f} k per CPU-s"
+    )
     for n in (100, 1000):
         wall, cpu = batch_throughput(n, 40.0)
-        print(f"batch of {n:4d} (one process, 40 s): {wall / 1e6:.2f} M vessel-steps/s wall "
-              f"({wall / loop_wall:.0f}x the loop), {cpu / 1e6:.2f} M per CPU-s ({cpu / loop_cpu:.0f}x)")
+        print(
+            f"batch of {n:4d} (one process, 40 s): {wall / 1e6:.2f} M vessel-steps/s wall "
+            f"({wall / loop_wall:.0f}x the loop), {cpu / 1e6:.2f} M per CPU-s ({cpu / loop_cpu:.0f}x)"
+        )
     if not args.quick:
         wall, cpu, summary = full_experiment()
-        costs = ", ".join(f"{label} {c['best']['cost']:.3g}" for label, c in summary["controllers"].items()
-                          if "best" in c)
-        print(f"paper B experiment, 3 x 1000 samples, {os.cpu_count()} processes: {wall:.1f} s wall, "
-              f"{cpu:.1f} CPU-s (min costs: {costs})")
+        costs = ", ".join(
+            f"{label} {c['best']['cost']:.3g}" for label, c in summary["controllers"].items() if "best" in c
+        )
+        print(
+            f"paper B experiment, 3 x 1000 samples, {os.cpu_count()} processes: {wall:.1f} s wall, "
+            f"{cpu:.1f} CPU-s (min costs: {costs})"
+        )
     print(f"load average {os.getloadavg()[0]:.1f} at the end")
 
 

@@ -55,9 +55,15 @@ def main():
             if i % 20 == 19:
                 check_warnings(d)
 
-    results = {"machine": f"{platform.processor() or platform.machine()}, {platform.system()}, "
-                          f"python {platform.python_version()}, mujoco {mujoco.__version__}"}
-    for name, fn in [("bare_mj_step", bare), ("vessel_step", hydro), ("simulator_inner_step", hydro_checked_per_control)]:
+    results = {
+        "machine": f"{platform.processor() or platform.machine()}, {platform.system()}, "
+        f"python {platform.python_version()}, mujoco {mujoco.__version__}"
+    }
+    for name, fn in [
+        ("bare_mj_step", bare),
+        ("vessel_step", hydro),
+        ("simulator_inner_step", hydro_checked_per_control),
+    ]:
         plant.reset([0, 0, 0.3], [0.1, 0.0, 0.01])
         seconds = best_of(fn, 20000)
         results[name] = {"us_per_step": seconds * 1e6, "steps_per_s": 1 / seconds}
@@ -71,6 +77,7 @@ def main():
         print(f"{key:24s} {value}")
     if args.json:
         from mjship.core.jsonout import write_json
+
         write_json(results, args.json)  # strict JSON, like every file mjship writes
 
 

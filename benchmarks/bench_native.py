@@ -72,17 +72,28 @@ def closed_loop(integrator: str, seconds: float):
     setup = scenario.with_changes("scenario", integrator="euler" if integrator == "python" else integrator).build()
     if integrator == "python":
         from mjship.core.simulate import Plant, model_path
+
         setup.plant = Plant(model_path("cybership/scene.xml"), setup.plant.dynamics, timestep=s["timestep"])
 
     def run():
-        simulate(setup.plant, setup.controller, setup.reference, duration=s["duration"],
-                 control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0, load=setup.load)
+        simulate(
+            setup.plant,
+            setup.controller,
+            setup.reference,
+            duration=s["duration"],
+            control_period=s["control_period"],
+            q0=setup.q0,
+            nu0=setup.nu0,
+            load=setup.load,
+        )
+
     return run, round(s["duration"] / s["timestep"])
 
 
 def controller_calls(timings: Timings, n: int = 4000) -> None:
     """Controller calls: numpy state and reference as before, and the plain-float loop's."""
     from mjship.native.hotpath import SampledReference, planar_state
+
     times = (np.arange(n) * 0.1).tolist()
     for p in (0, 1, 2):
         setup = load_scenario("eight").with_changes("controller", integrators=p, roots=[0.9] * (p + 1)).build()
@@ -90,8 +101,9 @@ def controller_calls(timings: Timings, n: int = 4000) -> None:
         sampled = SampledReference(ref, np.asarray(times), 0.1)
         floats = planar_state(state[:3].tolist(), setup.plant.data.qvel[:3].tolist())
         timings.add(f"C{p + 1}, numpy state and reference", lambda c=c, s=state, r=ref: [c(t, s, r) for t in times], n)
-        timings.add(f"C{p + 1}, plain floats (simulate's loop)",
-                    lambda c=c, s=floats, r=sampled: [c(t, s, r) for t in times], n)
+        timings.add(
+            f"C{p + 1}, plain floats (simulate's loop)", lambda c=c, s=floats, r=sampled: [c(t, s, r) for t in times], n
+        )
     setup = load_scenario("paper-a-fig7").build()
     state, c, ref = setup.plant.measured_state(), setup.controller, setup.reference
     timings.add("Tytus chain (paper A), numpy", lambda: [c(t, state, ref) for t in times[:1000]], 1000)
@@ -101,9 +113,11 @@ def env_steps(domain: str, task: str, n: int = 500):
     """``env.step`` with uniform random actions."""
     if domain == "cartpole":
         from dm_control import suite as dm_suite
+
         env = dm_suite.load(domain, task, task_kwargs={"random": 0})
     else:
         from mjship import suite
+
         env = suite.load(domain, task, task_kwargs={"random": 0})
     spec = env.action_spec()
     actions = np.random.RandomState(0).uniform(spec.minimum, spec.maximum, size=(n,) + spec.shape)
@@ -114,6 +128,7 @@ def env_steps(domain: str, task: str, n: int = 500):
             if ts.last():
                 ts = env.reset()
             ts = env.step(a)
+
     return run
 
 
@@ -125,21 +140,42 @@ def accuracy_vs_cost(repeats: int, seconds: float = 120.0) -> list[tuple[str, fl
     Returns ``(label, max position error [m], max heading error [rad], us per simulated s)``.
     """
     from scipy.integrate import solve_ivp
+
     scenario = load_scenario("paper-b-4.3-sinusoid").with_changes("scenario", duration=seconds)
     s = scenario.settings
     setup = scenario.build()
-    log = simulate(setup.plant, setup.controller, setup.reference, duration=s["duration"],
-                   control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0)
+    log = simulate(
+        setup.plant,
+        setup.controller,
+        setup.reference,
+        duration=s["duration"],
+        control_period=s["control_period"],
+        q0=setup.q0,
+        nu0=setup.nu0,
+    )
     dyn, period, forces = setup.plant.dynamics, s["control_period"], log.applied[:-1]
     z, exact = log.state[0], [log.state[0]]
     for k, f in enumerate(forces):
-        z = solve_ivp(dyn.rhs, (k * period, (k + 1) * period), z, method="DOP853", rtol=1e-13, atol=1e-14,
-                      args=(lambda t, f=f: f,)).y[:, -1]
+        z = solve_ivp(
+            dyn.rhs,
+            (k * period, (k + 1) * period),
+            z,
+            method="DOP853",
+            rtol=1e-13,
+            atol=1e-14,
+            args=(lambda t, f=f: f,),
+        ).y[:, -1]
         exact.append(z)
     exact = np.asarray(exact)
     out = []
-    for integrator, dt in (("euler", 0.005), ("euler", 0.001), ("rk4", 0.1), ("rk4", 0.05), ("rk4", 0.02),
-                           ("rk4", 0.005)):
+    for integrator, dt in (
+        ("euler", 0.005),
+        ("euler", 0.001),
+        ("rk4", 0.1),
+        ("rk4", 0.05),
+        ("rk4", 0.02),
+        ("rk4", 0.005),
+    ):
         plant = scenario.with_changes("scenario", integrator=integrator, timestep=dt).build().plant
         m, d, n_sub = plant.model, plant.data, round(period / dt)
         states = np.empty_like(exact)
@@ -151,12 +187,19 @@ def accuracy_vs_cost(repeats: int, seconds: float = 120.0) -> list[tuple[str, fl
                 d.ctrl[:] = f
                 mujoco.mj_step(m, d, n_sub)
                 states[k + 1] = plant.measured_state()
+
         timings = Timings()
         timings.add("replay", run, 1)
         cost = timings.run(repeats)["replay"] / seconds
         err = states - exact
-        out.append((f"{integrator}, dt = {dt:g} s ({n_sub} steps per Ts)", float(np.hypot(err[:, 0], err[:, 1]).max()),
-                    float(np.abs(err[:, 2]).max()), cost * 1e6))
+        out.append(
+            (
+                f"{integrator}, dt = {dt:g} s ({n_sub} steps per Ts)",
+                float(np.hypot(err[:, 0], err[:, 1]).max()),
+                float(np.abs(err[:, 2]).max()),
+                cost * 1e6,
+            )
+        )
     return out
 
 
@@ -168,12 +211,15 @@ def main() -> None:
     if not native.available():
         sys.exit("native hydrodynamics unavailable: nothing to compare")
     load1 = os.getloadavg()[0]
-    print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, python "
-          f"{platform.python_version()}, mujoco {mujoco.__version__}; load average at start {load1:.2f}")
+    print(
+        f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, python "
+        f"{platform.python_version()}, mujoco {mujoco.__version__}; load average at start {load1:.2f}"
+    )
     from mjship.core.simulate import model_path
     from mjship.vessels.cybership.dynamics import PlanarShip
     from mjship.vessels.cybership.native import planar_hull_model
     from mjship.vessels.cybership.params import parameter_set
+
     scene = model_path("cybership/scene.xml")
     plain = mujoco.MjModel.from_xml_path(str(scene))
     no_contact = mujoco.MjModel.from_xml_path(str(scene))
@@ -197,9 +243,13 @@ def main() -> None:
         batch = mujoco.batch.Batch(fleet, 1000, nthread=nthread, persistent=True)
         batch.bind("qvel")[:] = [0.1, 0.0, 0.01]
         batch.bind("ctrl")[:] = np.random.default_rng(0).uniform(-1, 1, (1000, 2))
-        steps.add(f"fleet of 1000 on mujoco.batch.Batch, plugin, Euler, {nthread} thread(s), per vessel-step",
-                  lambda b=batch: b.step(nstep=10), 10 * 1000)
+        steps.add(
+            f"fleet of 1000 on mujoco.batch.Batch, plugin, Euler, {nthread} thread(s), per vessel-step",
+            lambda b=batch: b.step(nstep=10),
+            10 * 1000,
+        )
     from mjship.vessels.cybership.fleet import BatchPlant
+
     fleet_plant = BatchPlant([parameter_set("paper_b")] * 1000, timestep=0.005)
     fleet_plant.reset([0.0, 0.0, 0.0], [0.1, 0.0, 0.01])
     fleet_force = np.random.default_rng(0).uniform(-1, 1, (1000, 2))
@@ -207,8 +257,12 @@ def main() -> None:
     def fleet_steps(plant=fleet_plant, force=fleet_force):
         for _ in range(10):
             plant.step(plant.model_qacc(force))
-    steps.add("fleet of 1000 in one MjModel (mjship.vessels.cybership.fleet, numpy loads), Euler, per vessel-step", fleet_steps,
-              10 * 1000)
+
+    steps.add(
+        "fleet of 1000 in one MjModel (mjship.vessels.cybership.fleet, numpy loads), Euler, per vessel-step",
+        fleet_steps,
+        10 * 1000,
+    )
     rows = steps.run(args.repeats)
     bare = rows["bare mj_step, scene as loaded (contacts on)"]
     print("\n| what | us per physics step | steps/s | x bare mj_step (contacts on) |\n|---|---|---|---|")
@@ -225,8 +279,10 @@ def main() -> None:
     print("\n| env.step | us per step | x cartpole/swingup |\n|---|---|---|")
     for name, sec in env_rows.items():
         print(f"| {name} | {sec * 1e6:.0f} | {sec / cart:.2f} |")
-    print("\n| integrator, step | position error over 120 s [m] | heading error [rad] | us per simulated s "
-          "(open-loop replay) |\n|---|---|---|---|")
+    print(
+        "\n| integrator, step | position error over 120 s [m] | heading error [rad] | us per simulated s "
+        "(open-loop replay) |\n|---|---|---|---|"
+    )
     for label, pos, psi, cost in accuracy_vs_cost(args.repeats):
         print(f"| {label} | {pos:.2e} | {psi:.2e} | {cost:.0f} |")
     print(f"\n# load average at end {os.getloadavg()[0]:.2f}")

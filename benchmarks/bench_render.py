@@ -60,19 +60,33 @@ def main() -> None:
         for name, draw in cases:  # side by side: the same load on the machine
             log, setup = runs[name]
             waves = waves_of(setup.load) if draw else None  # a wavy run drawn on a flat sea, then its own sea
-            with ShipRenderer(setup.plant, log, width=640, height=480, quality=quality, speedup=20.0,
-                              title=name, stern_view=inset, waves=waves) as r:
+            with ShipRenderer(
+                setup.plant,
+                log,
+                width=640,
+                height=480,
+                quality=quality,
+                speedup=20.0,
+                title=name,
+                stern_view=inset,
+                waves=waves,
+            ) as r:
                 r.render(0.0)  # warm-up: texture upload, shaders
                 gl = best_rate(lambda: [r.render(t, caption=False) for t in times], n, args.repeats)
                 frame = best_rate(lambda: [r.render(t) for t in times], n, args.repeats)
                 # n frames: a run of n * speedup / fps seconds (the log is 400 s long)
                 opts = VideoOptions(fps=30.0, speedup=400.0 * 30.0 / (n - 1), quality=quality)
                 with tempfile.TemporaryDirectory() as tmp:
-                    encode = best_rate(lambda: write_video(r, os.path.join(tmp, "b.mp4"), options=opts,
-                                                           progress=False), n, args.repeats)
+                    encode = best_rate(
+                        lambda: write_video(r, os.path.join(tmp, "b.mp4"), options=opts, progress=False),
+                        n,
+                        args.repeats,
+                    )
             sea = f"{name}: " + ("sea surface" if waves is not None else "flat sea")
-            print(f"| {sea} | {quality} | {'yes' if inset else 'no'} | {gl:.1f} | {frame:.1f} | {encode:.1f} |",
-                  flush=True)
+            print(
+                f"| {sea} | {quality} | {'yes' if inset else 'no'} | {gl:.1f} | {frame:.1f} | {encode:.1f} |",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

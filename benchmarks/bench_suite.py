@@ -51,6 +51,7 @@ def time_task(domain: str, task: str, steps: int, repeats: int) -> tuple[float, 
             if ts.last():
                 ts = env.reset()
             ts = env.step(a)
+
     wall, cpu = _best(run, repeats)
     return steps / wall, steps / cpu, n_sub
 
@@ -59,6 +60,7 @@ def time_bare_loop(steps: int, repeats: int, n_sub: int) -> tuple[float, float]:
     plant = Plant(model_path("cybership/scene.xml"), PlanarShip(PAPER_B), timestep=0.005)
     rng = np.random.RandomState(0)
     actions = rng.uniform(-1, 1, size=(steps, 2))
+
     def run():
         plant.reset([0.0, 0.0, 0.0], [0.1, 0.0, 0.0])
         for a in actions:
@@ -66,6 +68,7 @@ def time_bare_loop(steps: int, repeats: int, n_sub: int) -> tuple[float, float]:
             for _ in range(n_sub):
                 plant.vessel.apply_loads(None)
                 mujoco.mj_step(plant.model, plant.data)
+
     wall, cpu = _best(run, repeats)
     return steps / wall, steps / cpu
 
@@ -75,10 +78,14 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=2000, help="control steps per timing")
     parser.add_argument("--repeats", type=int, default=3, help="timings per task (best is kept)")
     args = parser.parse_args()
-    print(f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-          f"python {platform.python_version()}, mujoco {mujoco.__version__}\n")
-    print("| domain | task | control step [s] | physics steps / control step | control steps/s (wall) "
-          "| control steps/s (CPU) | physics steps/s (CPU) |")
+    print(
+        f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
+        f"python {platform.python_version()}, mujoco {mujoco.__version__}\n"
+    )
+    print(
+        "| domain | task | control step [s] | physics steps / control step | control steps/s (wall) "
+        "| control steps/s (CPU) | physics steps/s (CPU) |"
+    )
     print("|---|---|---|---|---|---|---|")
     for domain, task in suite.ALL_TASKS:
         wall, cpu, n_sub = time_task(domain, task, args.steps, args.repeats)

@@ -46,6 +46,7 @@ def fleet_rate(n: int, steps: int, engine: str, repeats: int) -> tuple[float, fl
     def run():
         for a in actions:
             env.step(a)
+
     wall, cpu = _best(run, repeats)
     return n * steps / wall, n * steps / cpu
 
@@ -60,6 +61,7 @@ def single_rate(count: int, steps: int, repeats: int) -> tuple[float, float]:
         for a in actions:
             for env, action in zip(envs, a):
                 env.step(action)
+
     wall, cpu = _best(run, repeats)
     return count * steps / wall, count * steps / cpu
 
@@ -71,7 +73,8 @@ def breakdown(n: int, steps: int, engine: str) -> dict[str, float]:
     fleet = env.fleet
     force = fleet.plant.actuator_force(fleet.ctrl)
     parts = {
-        "physics (20 sub-steps)": (lambda: fleet._advance_numpy(force)) if engine == "numpy"
+        "physics (20 sub-steps)": (lambda: fleet._advance_numpy(force))
+        if engine == "numpy"
         else (lambda: fleet._advance_mujoco(force, np.zeros(n, bool))),
         "reference/target": lambda: fleet._update_target(slice(None)),
         "observation": lambda: fleet._observe(slice(None)),
@@ -104,13 +107,14 @@ def main() -> None:
     print(f"{args.single} single SuiteEnvs in a loop: {base:10,.0f} env-steps/s wall, {base_cpu:10,.0f} per CPU s")
     for engine in ("mujoco", "numpy"):
         rate, cpu = fleet_rate(args.n, args.steps, engine, args.repeats)
-        print(f"fleet N={args.n}, engine={engine:6s}: {rate:10,.0f} env-steps/s wall, {cpu:10,.0f} per CPU s "
-              f"({cpu / base_cpu:5.1f}x the single envs; target 200,000: "
-              f"{'met' if rate >= 2e5 else 'met in CPU time' if cpu >= 2e5 else 'NOT met'})")
+        print(
+            f"fleet N={args.n}, engine={engine:6s}: {rate:10,.0f} env-steps/s wall, {cpu:10,.0f} per CPU s "
+            f"({cpu / base_cpu:5.1f}x the single envs; target 200,000: "
+            f"{'met' if rate >= 2e5 else 'met in CPU time' if cpu >= 2e5 else 'NOT met'})"
+        )
     for engine in ("mujoco", "numpy"):
         parts = breakdown(args.n, max(20, args.steps // 4), engine)
-        print(f"where a fleet step goes (engine={engine}, ms): "
-              + ", ".join(f"{k} {v:.2f}" for k, v in parts.items()))
+        print(f"where a fleet step goes (engine={engine}, ms): " + ", ".join(f"{k} {v:.2f}" for k, v in parts.items()))
 
 
 if __name__ == "__main__":

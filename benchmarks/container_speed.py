@@ -29,7 +29,9 @@ def rate(dyn, hold, duration=600.0, h=0.05):
 
 
 if __name__ == "__main__":
-    for name, dyn, hold in (("container ship", ContainerShip(steering=steering_machine("imo_35")), [70.0]),
-                            ("linear A1", LinearShip("A1", steering=steering_machine("paper_a_2.3")), [])):
+    for name, dyn, hold in (
+        ("container ship", ContainerShip(steering=steering_machine("imo_35")), [70.0]),
+        ("linear A1", LinearShip("A1", steering=steering_machine("paper_a_2.3")), []),
+    ):
         wall, cpu = rate(dyn, hold)
         print(f"{name:15s} {wall:9,.0f} steps/s wall, {cpu:9,.0f} steps/s of CPU time")

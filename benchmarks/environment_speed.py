@@ -40,8 +40,10 @@ def loop(name, duration=100.0, calm=False):
 
 if __name__ == "__main__":
     print(f"current (Gauss-Markov): {per_call(Current(speed=0.02, speed_std=0.005, direction_std=0.1)):.1f} us/call")
-    print(f"wind + Harris gusts (200 harmonics): "
-          f"{per_call(Wind(speed=1.1, coefficients=ProjectedAreaCoefficients(CYBERSHIP), gusts='harris')):.1f} us/call")
+    print(
+        f"wind + Harris gusts (200 harmonics): "
+        f"{per_call(Wind(speed=1.1, coefficients=ProjectedAreaCoefficients(CYBERSHIP), gusts='harris')):.1f} us/call"
+    )
     for n in (50, 100, 200):
         print(f"waves, {n} harmonics: {per_call(Waves(hs=0.027, tp=0.82, hull=CYBERSHIP, n_components=n)):.1f} us/call")
     for name in ("cybership-eight-moderate-sea", "container-course-rough-sea"):

@@ -11,6 +11,12 @@ from .linear_algebra import LinearAlgebraController
 from .open_loop import CommandSchedule
 
 __all__ = [
-    "Controller", "ModelParams", "Trajectory", "error_polynomial", "gains_from_roots",
-    "roots_from_gains", "LinearAlgebraController", "CommandSchedule",
+    "Controller",
+    "ModelParams",
+    "Trajectory",
+    "error_polynomial",
+    "gains_from_roots",
+    "roots_from_gains",
+    "LinearAlgebraController",
+    "CommandSchedule",
 ]

@@ -42,7 +42,7 @@ def allocate(tau, *, lever: float, t_min: float, t_max: float) -> np.ndarray:
     tu, tr = tau[..., 0], tau[..., 1]
     tr_max = lever * (t_max - t_min)
     tr = np.clip(tr, -tr_max, tr_max)
-    half_diff = np.abs(tr) / (2.0 * lever)          # |T_s - T_p| / 2
+    half_diff = np.abs(tr) / (2.0 * lever)  # |T_s - T_p| / 2
     tu = np.clip(tu, 2.0 * (t_min + half_diff), 2.0 * (t_max - half_diff))
     delta = tr / (2.0 * lever)
     return np.stack([tu / 2.0 - delta, tu / 2.0 + delta], axis=-1)
@@ -96,8 +96,7 @@ class AllocatedController:
         return thrust
 
     def __repr__(self) -> str:
-        return (f"AllocatedController({self.inner!r}, lever={self.lever:g}, "
-                f"t_min={self.t_min:g}, t_max={self.t_max:g})")
+        return f"AllocatedController({self.inner!r}, lever={self.lever:g}, t_min={self.t_min:g}, t_max={self.t_max:g})"
 
 
 def attainable_yaw_moment(*, lever: float, t_min: float, t_max: float) -> float:

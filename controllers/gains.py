@@ -24,7 +24,7 @@ def _basis(p: int, ts: float) -> tuple[np.ndarray, np.ndarray]:
     base = P.polymul(z, P.polypow(zm1, p))
     cols = [-P.polypow(zm1, p)]
     for j in range(1, p + 1):
-        cols.append(ts ** j * P.polymul(P.polypow(z, j), P.polypow(zm1, p - j)))
+        cols.append(ts**j * P.polymul(P.polypow(z, j), P.polypow(zm1, p - j)))
     width = p + 2
     pad = lambda c: np.pad(c, (0, width - len(c)))
     return pad(base), np.stack([pad(c) for c in cols], axis=1)

@@ -28,8 +28,18 @@ class HeadingHold:
 
     name = "heading_hold"
 
-    def __init__(self, *, heading: float, kp: float, kd: float, heading_index: int, yaw_rate_index: int,
-                 yaw_sign: float, hold=(), period: float):
+    def __init__(
+        self,
+        *,
+        heading: float,
+        kp: float,
+        kd: float,
+        heading_index: int,
+        yaw_rate_index: int,
+        yaw_sign: float,
+        hold=(),
+        period: float,
+    ):
         for label, value in (("heading", heading), ("kp", kp), ("kd", kd), ("period", period)):
             if not math.isfinite(value):
                 raise ValueError(f"heading hold: {label} must be finite, got {value!r}")
@@ -38,7 +48,11 @@ class HeadingHold:
         if yaw_sign not in (-1, 1, -1.0, 1.0):
             raise ValueError(f"yaw_sign must be +1 or -1, got {yaw_sign!r}")
         self.heading, self.kp, self.kd, self.period = float(heading), float(kp), float(kd), float(period)
-        self.heading_index, self.yaw_rate_index, self.yaw_sign = int(heading_index), int(yaw_rate_index), float(yaw_sign)
+        self.heading_index, self.yaw_rate_index, self.yaw_sign = (
+            int(heading_index),
+            int(yaw_rate_index),
+            float(yaw_sign),
+        )
         self.hold = [float(h) for h in hold]
 
     def reset(self) -> None:

@@ -61,9 +61,18 @@ class IntegralLOS(LookaheadLOS):
         no wind-up while the ship approaches the path or turns onto a new leg.
     """
 
-    def __init__(self, route: Route, *, lookahead: float, sigma: float, period: float,
-                 switch_distance: float = 0.0, switch_distances: Sequence[float] | None = None,
-                 windup: float = 1.0, band: float | None = None):
+    def __init__(
+        self,
+        route: Route,
+        *,
+        lookahead: float,
+        sigma: float,
+        period: float,
+        switch_distance: float = 0.0,
+        switch_distances: Sequence[float] | None = None,
+        windup: float = 1.0,
+        band: float | None = None,
+    ):
         super().__init__(route, lookahead=lookahead, switch_distance=switch_distance)
         if not (math.isfinite(sigma) and sigma >= 0):
             raise ValueError(f"sigma must be non-negative, got {sigma}")

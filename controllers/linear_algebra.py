@@ -65,9 +65,20 @@ class LinearAlgebraController:
         and for reporting saturation.
     """
 
-    def __init__(self, *, params, period: float, roots=None, k=None, integral_gains=(),
-                 taylor_order: int = 1, heading: str = "atan", integral_on: str = "position",
-                 anti_windup: bool = False, limits=(np.inf, np.inf)):
+    def __init__(
+        self,
+        *,
+        params,
+        period: float,
+        roots=None,
+        k=None,
+        integral_gains=(),
+        taylor_order: int = 1,
+        heading: str = "atan",
+        integral_on: str = "position",
+        anti_windup: bool = False,
+        limits=(np.inf, np.inf),
+    ):
         if not (period > 0 and math.isfinite(period)):
             raise ValueError(f"control period must be positive and finite, got {period!r}")
         if taylor_order not in (0, 1, 2):
@@ -111,11 +122,20 @@ class LinearAlgebraController:
     def reset(self) -> None:
         """Zero the integrators and forget the extrapolation history."""
         # plain-float copies for the single-vessel call (numpy on scalars costs microseconds)
-        self._scalar_consts = (float(self.k), self.integral_gains.tolist(), self.limits.tolist()) \
-            if self.k.ndim == 0 and self.limits.shape == (2,) else None
+        self._scalar_consts = (
+            (float(self.k), self.integral_gains.tolist(), self.limits.tolist())
+            if self.k.ndim == 0 and self.limits.shape == (2,)
+            else None
+        )
         prm = self.params  # the model's ratios of the last two lines of the law, formed as they are there
-        self._law_consts = (prm.m11, prm.m22 / prm.m11, prm.d11 / prm.m11,
-                            prm.m33, (prm.m11 - prm.m22) / prm.m33, prm.d33 / prm.m33)
+        self._law_consts = (
+            prm.m11,
+            prm.m22 / prm.m11,
+            prm.d11 / prm.m11,
+            prm.m33,
+            (prm.m11 - prm.m22) / prm.m33,
+            prm.d33 / prm.m33,
+        )
         self._integrators = None  # {channel: [U1..Up]}
         self._history = {"psi": [], "u": [], "r": []}
         self._saturated = 0.0
@@ -144,7 +164,7 @@ class LinearAlgebraController:
     def _extrapolate(self, name, value):
         history = self._history[name]
         history.insert(0, value)
-        del history[self.taylor_order + 1:]
+        del history[self.taylor_order + 1 :]
         coeffs = _TAYLOR[len(history) - 1]
         return sum(c * w for c, w in zip(coeffs, history))
 
@@ -175,8 +195,7 @@ class LinearAlgebraController:
             state = np.asarray(state, float)
         scalar = type(state) is list or state.ndim == 1
         ops = _SCALAR_OPS if scalar else _ARRAY_OPS
-        x, y, psi, u, v, r = (state if type(state) is list else state.tolist()) if scalar \
-            else np.moveaxis(state, -1, 0)
+        x, y, psi, u, v, r = (state if type(state) is list else state.tolist()) if scalar else np.moveaxis(state, -1, 0)
         ts, prm = self.period, self.params
         if scalar and self._scalar_consts is not None:
             (xr, yr), (xr1, yr1) = _point(reference, t), _point(reference, t + ts)
@@ -207,8 +226,8 @@ class LinearAlgebraController:
         sin_psi, cos_psi = ops.sin(psi), ops.cos(psi)
         a = dy / ts - v * cos_psi
         b = dx / ts + v * sin_psi
-        psi_ez = self._unwrap(ops, ops.atan2(a, b), psi)       # eq. 6, branch nearest psi
-        u_ez = a * ops.sin(psi_ez) + b * ops.cos(psi_ez)      # eq. 7
+        psi_ez = self._unwrap(ops, ops.atan2(a, b), psi)  # eq. 6, branch nearest psi
+        u_ez = a * ops.sin(psi_ez) + b * ops.cos(psi_ez)  # eq. 7
 
         e_psi = psi_ez - psi
         if "psi" in self.channels:
@@ -235,7 +254,6 @@ class LinearAlgebraController:
         saturated = np.any(np.abs(command) > self.limits, axis=-1)
         self._saturated = float(saturated) if scalar else saturated.astype(float)
         return command
-
 
     def _call_floats(self, t: float, state: list, reference) -> np.ndarray:
         """:meth:`__call__` for one vessel on Python floats (``integral_on="position"``).
@@ -268,10 +286,10 @@ class LinearAlgebraController:
         b = dx / ts + v * sin_psi
         period = self._period_heading
         angle = math.atan2(a, b)
-        psi_ez = angle + period * math.floor((psi - angle) / period + 0.5)   # eq. 6, branch nearest psi
-        u_ez = a * math.sin(psi_ez) + b * math.cos(psi_ez)                  # eq. 7
+        psi_ez = angle + period * math.floor((psi - angle) / period + 0.5)  # eq. 6, branch nearest psi
+        u_ez = a * math.sin(psi_ez) + b * math.cos(psi_ez)  # eq. 7
         e_psi = psi_ez - psi
-        r_ez = (self._taylor("psi", psi_ez) - k * e_psi + 0.0 - psi) / ts   # eq. 8
+        r_ez = (self._taylor("psi", psi_ez) - k * e_psi + 0.0 - psi) / ts  # eq. 8
         e_u, e_r = u_ez - u, r_ez - r
         u_next = self._taylor("u", u_ez) - k * e_u + 0.0
         r_next = self._taylor("r", r_ez) - k * e_r + 0.0
@@ -286,7 +304,7 @@ class LinearAlgebraController:
         """:meth:`_extrapolate` on floats, written out."""
         h = self._history[name]
         h.insert(0, value)
-        del h[self.taylor_order + 1:]
+        del h[self.taylor_order + 1 :]
         if len(h) == 1:
             return 1.0 * h[0]
         if len(h) == 2:

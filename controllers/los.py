@@ -128,7 +128,7 @@ class LookaheadLOS(_LegGuidance):
         _, e_dot = self._cross_rate(self.leg, velocity)
         delta = self.lookahead
         psi_o = self.route.gamma[self.leg] - math.atan(e / delta)
-        rate = -delta / (delta ** 2 + e ** 2) * e_dot
+        rate = -delta / (delta**2 + e**2) * e_dot
         target = self.route.waypoints[self.leg] + (s + delta) * self.route.tangent[self.leg]
         return GuidanceOutput(psi_o, rate, e, self.leg, tuple(target))
 
@@ -172,8 +172,10 @@ class EnclosureLOS(_LegGuidance):
         leg = self.leg
         if hit is None:
             if self.outside == "error":
-                raise GuidanceError(f"the ship is {abs(e):.4g} m from leg {leg}, farther than the enclosure "
-                                    f"radius d = {self.radius:g} m: no intersection with the path")
+                raise GuidanceError(
+                    f"the ship is {abs(e):.4g} m from leg {leg}, farther than the enclosure "
+                    f"radius d = {self.radius:g} m: no intersection with the path"
+                )
             psi_o = self.route.gamma[leg] - math.copysign(math.pi / 2, e)
             foot = self.route.waypoints[leg] + s * self.route.tangent[leg]
             return GuidanceOutput(psi_o, 0.0, e, leg, tuple(foot), fallback=True)
@@ -206,8 +208,15 @@ class GuidedAutopilot:
     ``history`` keeps ``(t, cross_track, leg, fallback)`` of every call since ``reset``.
     """
 
-    def __init__(self, guidance, autopilot, *, state_names: Sequence[str],
-                 aliases: Mapping[str, str] | None = None, name: str | None = None):
+    def __init__(
+        self,
+        guidance,
+        autopilot,
+        *,
+        state_names: Sequence[str],
+        aliases: Mapping[str, str] | None = None,
+        name: str | None = None,
+    ):
         names, aliases = tuple(state_names), dict(aliases or {})
 
         def index(symbol, required=True):

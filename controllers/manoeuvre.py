@@ -26,7 +26,9 @@ class RudderStep:
 
     def __init__(self, *, rudder: float, at: float = 0.0, hold=(), period: float):
         if not (math.isfinite(rudder) and math.isfinite(at) and at >= 0):
-            raise ValueError(f"rudder step needs a finite rudder angle and an execute time >= 0, got {rudder!r}, {at!r}")
+            raise ValueError(
+                f"rudder step needs a finite rudder angle and an execute time >= 0, got {rudder!r}, {at!r}"
+            )
         self.rudder, self.at, self.period = float(rudder), float(at), float(period)
         self.hold = [float(h) for h in hold]
 
@@ -58,8 +60,18 @@ class ZigZag:
     period : control period [s].
     """
 
-    def __init__(self, *, rudder: float, heading: float, heading_index: int, yaw_sign: float,
-                 first: int = 1, at: float = 0.0, hold=(), period: float):
+    def __init__(
+        self,
+        *,
+        rudder: float,
+        heading: float,
+        heading_index: int,
+        yaw_sign: float,
+        first: int = 1,
+        at: float = 0.0,
+        hold=(),
+        period: float,
+    ):
         if not (rudder > 0 and heading > 0 and math.isfinite(rudder) and math.isfinite(heading)):
             raise ValueError(f"zig-zag needs positive finite rudder and heading angles, got {rudder!r}, {heading!r}")
         if first not in (1, -1) or yaw_sign not in (1, -1, 1.0, -1.0):

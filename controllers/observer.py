@@ -40,7 +40,7 @@ def expm(M: np.ndarray) -> np.ndarray:
     M = np.asarray(M, float)
     norm = np.max(np.sum(np.abs(M), axis=1)) if M.size else 0.0
     s = max(0, int(math.ceil(math.log2(norm))) + 1) if norm > 0.5 else 0
-    A = M / (2.0 ** s)
+    A = M / (2.0**s)
     out, term = np.eye(len(M)), np.eye(len(M))
     for k in range(1, 21):
         term = term @ A / k
@@ -52,10 +52,9 @@ def expm(M: np.ndarray) -> np.ndarray:
 
 def wave_model(w0: float, zeta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Continuous ``(A, G, C)`` of one degree of freedom, state ``[xi_1, xi_2, eta, nu]``."""
-    A = np.array([[0.0, 1.0, 0.0, 0.0],
-                  [-w0 * w0, -2.0 * zeta * w0, 0.0, 0.0],
-                  [0.0, 0.0, 0.0, 1.0],
-                  [0.0, 0.0, 0.0, 0.0]])
+    A = np.array(
+        [[0.0, 1.0, 0.0, 0.0], [-w0 * w0, -2.0 * zeta * w0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 0.0]]
+    )
     G = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [0.0, 1.0]])
     C = np.array([0.0, 1.0, 1.0, 0.0])
     return A, G, C
@@ -101,10 +100,24 @@ class WaveFilter:
     angle : the measurement is an angle (innovations wrapped to (-pi, pi]).
     """
 
-    def __init__(self, *, w0: float, zeta: float = 0.1, period: float, sigma_w: float, sigma_b: float,
-                 sigma_y: float, angle: bool = False):
-        for name, value in (("w0", w0), ("period", period), ("sigma_w", sigma_w), ("sigma_b", sigma_b),
-                            ("sigma_y", sigma_y)):
+    def __init__(
+        self,
+        *,
+        w0: float,
+        zeta: float = 0.1,
+        period: float,
+        sigma_w: float,
+        sigma_b: float,
+        sigma_y: float,
+        angle: bool = False,
+    ):
+        for name, value in (
+            ("w0", w0),
+            ("period", period),
+            ("sigma_w", sigma_w),
+            ("sigma_b", sigma_b),
+            ("sigma_y", sigma_y),
+        ):
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be positive and finite, got {value}")
         if not 0 < zeta < 1:
@@ -112,8 +125,8 @@ class WaveFilter:
         self.w0, self.zeta, self.period, self.angle = float(w0), float(zeta), float(period), bool(angle)
         A, G, C = wave_model(w0, zeta)
         self.A, self.C = A, np.array([0.0, 1.0, 1.0, 0.0])
-        self.Phi, self.Qd = discretise(A, G, np.diag([sigma_w ** 2, sigma_b ** 2]), period)
-        self.K, self.P = steady_kalman_gain(self.Phi, self.Qd, self.C, sigma_y ** 2)
+        self.Phi, self.Qd = discretise(A, G, np.diag([sigma_w**2, sigma_b**2]), period)
+        self.K, self.P = steady_kalman_gain(self.Phi, self.Qd, self.C, sigma_y**2)
         self.x: np.ndarray | None = None
 
     def reset(self, y0: float | None = None, rate0: float = 0.0) -> None:
@@ -167,9 +180,18 @@ class WaveObserver:
 
     ANGLES = ("psi",)
 
-    def __init__(self, state_names: Sequence[str], *, w0: float, zeta: float = 0.1, period: float,
-                 lf_bandwidth: float | None = None, wave_ratio: float = 1.0,
-                 channels: Sequence[str] | None = None, aliases: Mapping[str, str] | None = None):
+    def __init__(
+        self,
+        state_names: Sequence[str],
+        *,
+        w0: float,
+        zeta: float = 0.1,
+        period: float,
+        lf_bandwidth: float | None = None,
+        wave_ratio: float = 1.0,
+        channels: Sequence[str] | None = None,
+        aliases: Mapping[str, str] | None = None,
+    ):
         names, aliases = tuple(state_names), dict(aliases or {})
         lf = w0 / 4.0 if lf_bandwidth is None else float(lf_bandwidth)
         if not (math.isfinite(lf) and lf > 0):
@@ -187,8 +209,18 @@ class WaveObserver:
                 self.index[s] = names.index(key)
             elif channels is not None:
                 raise ValueError(f"observer channel {key!r} is not among {names}")
-        self.filters = {s: WaveFilter(w0=w0, zeta=zeta, period=period, sigma_w=wave_ratio * w0, sigma_b=lf * lf,
-                                      sigma_y=1.0, angle=s in self.ANGLES) for s in self.index}
+        self.filters = {
+            s: WaveFilter(
+                w0=w0,
+                zeta=zeta,
+                period=period,
+                sigma_w=wave_ratio * w0,
+                sigma_b=lf * lf,
+                sigma_y=1.0,
+                angle=s in self.ANGLES,
+            )
+            for s in self.index
+        }
         self.w0, self.lf_bandwidth, self.period = float(w0), lf, float(period)
 
     def reset(self) -> None:

@@ -61,14 +61,34 @@ class WeathervaningStationKeeper:
     state_names : the measured state's names (``x, y, psi, u, v, r`` needed).
     """
 
-    def __init__(self, *, target=(0.0, 0.0), heading: float | None = None, period: float, m11: float,
-                 m33: float, d11: float = 0.0, d33: float = 0.0, thrust_limit: float, moment_limit: float,
-                 bandwidth: float = 0.15, heading_bandwidth: float = 1.0, max_deviation: float = math.radians(60.0),
-                 integral_band: float = 0.3,
-                 state_names: Sequence[str] = ("x", "y", "psi", "u", "v", "r"), name: str = "weathervane"):
-        for key, value in (("period", period), ("m11", m11), ("m33", m33), ("thrust_limit", thrust_limit),
-                           ("moment_limit", moment_limit), ("bandwidth", bandwidth),
-                           ("heading_bandwidth", heading_bandwidth)):
+    def __init__(
+        self,
+        *,
+        target=(0.0, 0.0),
+        heading: float | None = None,
+        period: float,
+        m11: float,
+        m33: float,
+        d11: float = 0.0,
+        d33: float = 0.0,
+        thrust_limit: float,
+        moment_limit: float,
+        bandwidth: float = 0.15,
+        heading_bandwidth: float = 1.0,
+        max_deviation: float = math.radians(60.0),
+        integral_band: float = 0.3,
+        state_names: Sequence[str] = ("x", "y", "psi", "u", "v", "r"),
+        name: str = "weathervane",
+    ):
+        for key, value in (
+            ("period", period),
+            ("m11", m11),
+            ("m33", m33),
+            ("thrust_limit", thrust_limit),
+            ("moment_limit", moment_limit),
+            ("bandwidth", bandwidth),
+            ("heading_bandwidth", heading_bandwidth),
+        ):
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"{key} must be positive and finite, got {value!r}")
         names = tuple(state_names)
@@ -82,7 +102,7 @@ class WeathervaningStationKeeper:
         self.m11, self.m33, self.d11, self.d33 = float(m11), float(m33), float(d11), float(d33)
         self.thrust_limit, self.moment_limit = float(thrust_limit), float(moment_limit)
         w, wh = float(bandwidth), float(heading_bandwidth)
-        self.kp, self.kd, self.ki = 3 * w * w * m11, 3 * w * m11, w ** 3 * m11
+        self.kp, self.kd, self.ki = 3 * w * w * m11, 3 * w * m11, w**3 * m11
         # heading loop m33 s^2 + (d33 + kr) s + kh: a double pole at wh (kr >= 0: the hull's own damping
         # is kept when it already damps more)
         self.kh, self.kr = wh * wh * m33, max(0.0, 2 * wh * m33 - d33)
@@ -128,5 +148,6 @@ class WeathervaningStationKeeper:
         self.psi_d = psi_d
         tu = float(f[0] * c + f[1] * s) + self.d11 * u
         tr = self.kh * _wrap(psi_d - psi) - self.kr * r
-        return np.array([min(max(tu, -self.thrust_limit), self.thrust_limit),
-                         min(max(tr, -self.moment_limit), self.moment_limit)])
+        return np.array(
+            [min(max(tu, -self.thrust_limit), self.thrust_limit), min(max(tr, -self.moment_limit), self.moment_limit)]
+        )

@@ -48,7 +48,7 @@ def _trim(p) -> np.ndarray:
     p = np.atleast_1d(np.asarray(p, float))
     scale = np.max(np.abs(p)) if p.size else 0.0
     nz = np.nonzero(np.abs(p) > 1e-12 * scale)[0]
-    return p[nz[0]:] if len(nz) else np.zeros(1)
+    return p[nz[0] :] if len(nz) else np.zeros(1)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -182,7 +182,7 @@ class HeadingJet:
     def jet(self, t: float, order: int) -> np.ndarray:
         if order >= len(self.values):
             raise ValueError(f"this reference has {len(self.values) - 1} derivatives, {order} were needed")
-        return np.asarray(self.values[:order + 1], float)
+        return np.asarray(self.values[: order + 1], float)
 
 
 # ------------------------------------------------------------------ loops
@@ -257,9 +257,17 @@ class TytusController:
     reference is a polynomial operator.
     """
 
-    def __init__(self, loops: Sequence[Loop], *, k: float, period: float,
-                 state_names: Sequence[str] = SHIP_STATES, aliases: Mapping[str, str] | None = None,
-                 extra_command: Sequence[float] = (), name: str = "tytus"):
+    def __init__(
+        self,
+        loops: Sequence[Loop],
+        *,
+        k: float,
+        period: float,
+        state_names: Sequence[str] = SHIP_STATES,
+        aliases: Mapping[str, str] | None = None,
+        extra_command: Sequence[float] = (),
+        name: str = "tytus",
+    ):
         if not (math.isfinite(k) and k > 0):
             raise ValueError(f"k must be positive and finite, got {k}")
         if not (math.isfinite(period) and period > 0):
@@ -268,8 +276,7 @@ class TytusController:
         self.k, self.period, self.name = float(k), float(period), name
         self.state_names = tuple(state_names)
         self.aliases = dict(aliases or {})
-        self.measure = np.array([measure_vector(lp.measure, self.state_names, self.aliases)
-                                 for lp in self.loops])
+        self.measure = np.array([measure_vector(lp.measure, self.state_names, self.aliases) for lp in self.loops])
         self.gains = np.array([lp.sign * lp.weight for lp in self.loops])  # s_i w_i
         self.angle = np.array([lp.angle for lp in self.loops])
         self.extra_command = np.asarray(extra_command, float)
@@ -281,7 +288,7 @@ class TytusController:
         for i, lp in enumerate(self.loops):
             if lp.reference.is_polynomial and not lp.reference.is_zero:
                 c = np.asarray(lp.reference.num) / lp.reference.den[0]
-                self.jet_matrix[i, :len(c)] = c[::-1]
+                self.jet_matrix[i, : len(c)] = c[::-1]
         self._images: tuple | None = None
 
     def reset(self) -> None:
@@ -300,8 +307,10 @@ class TytusController:
         if not isinstance(reference, HarmonicSignal):
             raise TypeError("loops with rational reference operators need a HarmonicSignal reference")
         if self._images is None or self._images[0] is not reference:
-            self._images = (reference, [None if lp.reference.is_zero else reference.through(lp.reference)
-                                        for lp in self.loops])
+            self._images = (
+                reference,
+                [None if lp.reference.is_zero else reference.through(lp.reference) for lp in self.loops],
+            )
         return np.array([0.0 if im is None else float(im(t)) for im in self._images[1]])
 
     def __call__(self, t: float, state, reference) -> np.ndarray:
@@ -314,8 +323,9 @@ class TytusController:
         return np.concatenate([np.asarray(u)[..., None], extra], axis=-1)
 
 
-def measure_vector(measure: Mapping[str, float], state_names: Sequence[str],
-                   aliases: Mapping[str, str] | None = None) -> np.ndarray:
+def measure_vector(
+    measure: Mapping[str, float], state_names: Sequence[str], aliases: Mapping[str, str] | None = None
+) -> np.ndarray:
     """The row ``c`` with ``x_i = c @ state``; ``aliases`` maps symbols to state names."""
     names = tuple(state_names)
     row = np.zeros(len(names))
@@ -353,9 +363,17 @@ def reduce(r: Rational, *, tol: float = 1e-7) -> Rational:
     return Rational(gain * np.real(np.poly(zeros)) if zeros else [gain], np.real(np.poly(poles)) if poles else [1.0])
 
 
-def linear_loops(A, b, outputs: Sequence[Mapping[str, float]], y: Mapping[str, float], *,
-                 names: Sequence[str] | None = None, weights: Sequence[float] | None = None,
-                 angles: Sequence[bool] | None = None, state_names: Sequence[str] = SHIP_STATES) -> list[Loop]:
+def linear_loops(
+    A,
+    b,
+    outputs: Sequence[Mapping[str, float]],
+    y: Mapping[str, float],
+    *,
+    names: Sequence[str] | None = None,
+    weights: Sequence[float] | None = None,
+    angles: Sequence[bool] | None = None,
+    state_names: Sequence[str] = SHIP_STATES,
+) -> list[Loop]:
     """Loops for the outputs ``x_i = c_i x`` of ``x_dot = A x + b u`` tracking ``y_o`` (``y = c_y x``).
 
     ``x_oi = (T_i / T_y)(s) y_o`` with ``T_i = c_i (sI - A)^-1 b``: the chain's
@@ -388,10 +406,19 @@ def canonical_states(A, b, state_names: Sequence[str] = SHIP_STATES) -> list[dic
     return [dict(zip(state_names, row)) for row in rows]
 
 
-def ship_chain(*, k: float = 1000.0, lam: float = 1.0, rudder_sign: float = -1.0, roll_weight: float = 0.0,
-               roll_sign: float | None = None, period: float, state_names: Sequence[str] = SHIP_STATES,
-               aliases: Mapping[str, str] | None = None, extra_command: Sequence[float] = (),
-               name: str = "tytus-chain") -> TytusController:
+def ship_chain(
+    *,
+    k: float = 1000.0,
+    lam: float = 1.0,
+    rudder_sign: float = -1.0,
+    roll_weight: float = 0.0,
+    roll_sign: float | None = None,
+    period: float,
+    state_names: Sequence[str] = SHIP_STATES,
+    aliases: Mapping[str, str] | None = None,
+    extra_command: Sequence[float] = (),
+    name: str = "tytus-chain",
+) -> TytusController:
     """The ship default, the chain ``delta -> r -> psi`` (``P1`` rudder-to-yaw-rate, ``P2 = 1/s``).
 
     ``delta = k rudder_sign ((r_o - r) + lam (psi_o - psi)) + k roll_sign roll_weight (0 - p)``,
@@ -402,19 +429,31 @@ def ship_chain(*, k: float = 1000.0, lam: float = 1.0, rudder_sign: float = -1.0
     """
     if rudder_sign not in (-1.0, 1.0, -1, 1):
         raise ValueError(f"rudder_sign must be +1 or -1, got {rudder_sign}")
-    stages = [Stage("r", {"r": 1.0}, Rational((float(rudder_sign),), (1.0, 0.0))),
-              Stage("psi", {"psi": 1.0}, INTEGRATOR, angle=True)]
+    stages = [
+        Stage("r", {"r": 1.0}, Rational((float(rudder_sign),), (1.0, 0.0))),
+        Stage("psi", {"psi": 1.0}, INTEGRATOR, angle=True),
+    ]
     loops = chain_loops(stages, [1.0, lam])
     if roll_weight:
         sign = float(rudder_sign if roll_sign is None else roll_sign)
         loops.append(Loop("p", {"p": 1.0}, ZERO, sign, float(roll_weight)))
-    return TytusController(loops, k=k, period=period, state_names=state_names, aliases=aliases,
-                           extra_command=extra_command, name=name)
+    return TytusController(
+        loops, k=k, period=period, state_names=state_names, aliases=aliases, extra_command=extra_command, name=name
+    )
 
 
-def paper_five_state(A, b, *, k: float = 1000.0, period: float, state_names: Sequence[str] = SHIP_STATES,
-                     aliases: Mapping[str, str] | None = None, heading: str = "psi", physical: bool = False,
-                     name: str | None = None) -> TytusController:
+def paper_five_state(
+    A,
+    b,
+    *,
+    k: float = 1000.0,
+    period: float,
+    state_names: Sequence[str] = SHIP_STATES,
+    aliases: Mapping[str, str] | None = None,
+    heading: str = "psi",
+    physical: bool = False,
+    name: str | None = None,
+) -> TytusController:
     """Paper A's literal version: equal weights on five states, ``u = k sum e_i``.
 
     ``physical=False`` uses the canonical states ``u, u', ..., u''''`` of eqs. (22)-(23)
@@ -431,5 +470,11 @@ def paper_five_state(A, b, *, k: float = 1000.0, period: float, state_names: Seq
         names = ["u", "u'", "u''", "u'''", "u''''"]
     loops = linear_loops(A, b, outputs, {heading: 1.0}, names=names, state_names=model_names)
     loops = [dataclasses.replace(lp, sign=1.0) for lp in loops]
-    return TytusController(loops, k=k, period=period, state_names=state_names, aliases=aliases,
-                           name=name or ("paper-5-physical" if physical else "paper-5-canonical"))
+    return TytusController(
+        loops,
+        k=k,
+        period=period,
+        state_names=state_names,
+        aliases=aliases,
+        name=name or ("paper-5-physical" if physical else "paper-5-canonical"),
+    )

@@ -104,24 +104,38 @@ class ChainDesign:
     candidates: tuple
 
     def lines(self) -> list[str]:
-        out = [f"limit-aware Tytus design: rudder <= {math.degrees(self.delta_max):.3g} deg, "
-               f"rate <= {math.degrees(self.rate_max):.3g} deg/s; reference {math.degrees(self.amplitude):.3g} deg "
-               f"at {self.bandwidth:.4g} rad/s, accuracy {math.degrees(self.accuracy):.3g} deg",
-               f"  the reference alone needs {math.degrees(self.reference_rate):.3g} deg/s of rudder rate "
-               f"({'within' if self.reference_rate <= self.rate_max else 'ABOVE'} the limit)"]
+        out = [
+            f"limit-aware Tytus design: rudder <= {math.degrees(self.delta_max):.3g} deg, "
+            f"rate <= {math.degrees(self.rate_max):.3g} deg/s; reference {math.degrees(self.amplitude):.3g} deg "
+            f"at {self.bandwidth:.4g} rad/s, accuracy {math.degrees(self.accuracy):.3g} deg",
+            f"  the reference alone needs {math.degrees(self.reference_rate):.3g} deg/s of rudder rate "
+            f"({'within' if self.reference_rate <= self.rate_max else 'ABOVE'} the limit)",
+        ]
         for lam, k1, k2 in self.candidates:
             span = f"[{k1:.4g}, {k2:.4g}]" if k1 <= k2 else f"empty (accuracy needs {k1:.4g}, rate allows {k2:.4g})"
             out.append(f"  lambda = {lam:.4g} 1/s: admissible k {span}")
-        out.append(f"  picked lambda = {self.lam:.4g} 1/s, k = {self.k:.4g} "
-                   f"(admissible [{self.k_min:.4g}, {self.k_max:.4g}]{'' if self.feasible else ', NOT feasible'})")
+        out.append(
+            f"  picked lambda = {self.lam:.4g} 1/s, k = {self.k:.4g} "
+            f"(admissible [{self.k_min:.4g}, {self.k_max:.4g}]{'' if self.feasible else ', NOT feasible'})"
+        )
         return out
 
     def as_dict(self) -> dict:
-        return {"k": self.k, "lam": self.lam, "k_min": self.k_min, "k_max": self.k_max,
-                "reference_rate": self.reference_rate, "rate_max": self.rate_max, "delta_max": self.delta_max,
-                "bandwidth": self.bandwidth, "amplitude": self.amplitude, "accuracy": self.accuracy,
-                "margin": self.margin, "feasible": self.feasible,
-                "candidates": [{"lam": c[0], "k_min": c[1], "k_max": c[2]} for c in self.candidates]}
+        return {
+            "k": self.k,
+            "lam": self.lam,
+            "k_min": self.k_min,
+            "k_max": self.k_max,
+            "reference_rate": self.reference_rate,
+            "rate_max": self.rate_max,
+            "delta_max": self.delta_max,
+            "bandwidth": self.bandwidth,
+            "amplitude": self.amplitude,
+            "accuracy": self.accuracy,
+            "margin": self.margin,
+            "feasible": self.feasible,
+            "candidates": [{"lam": c[0], "k_min": c[1], "k_max": c[2]} for c in self.candidates],
+        }
 
 
 class _Loop:
@@ -173,10 +187,22 @@ def _margin(L, rho, df, rho_min) -> float:
     return float(min(np.min(d), np.min(np.abs(1.0 + L))))
 
 
-def design_chain(A, b, *, delta_max: float, rate_max: float, time_constant: float = 1.0,
-                 period: float = 0.1, bandwidth: float, amplitude: float = math.radians(10.0),
-                 accuracy: float | None = None, rudder_sign: float = -1.0, margin: float = 0.5,
-                 lams=None, k_grid=None) -> ChainDesign:
+def design_chain(
+    A,
+    b,
+    *,
+    delta_max: float,
+    rate_max: float,
+    time_constant: float = 1.0,
+    period: float = 0.1,
+    bandwidth: float,
+    amplitude: float = math.radians(10.0),
+    accuracy: float | None = None,
+    rudder_sign: float = -1.0,
+    margin: float = 0.5,
+    lams=None,
+    k_grid=None,
+) -> ChainDesign:
     """Admissible ``k`` range of the chain per ``lambda``, and the picked ``(k, lambda)``.
 
     Parameters
@@ -226,7 +252,18 @@ def design_chain(A, b, *, delta_max: float, rate_max: float, time_constant: floa
         lam, k1, k2 = max(candidates, key=lambda c: c[2] / c[1] if c[1] > 0 else 0.0)
         k = k2 if k2 > 0 else float(k_grid[0])
         feasible = False
-    return ChainDesign(k=float(k), lam=float(lam), k_min=float(k1), k_max=float(k2), reference_rate=ref_rate,
-                       rate_max=float(rate_max), delta_max=float(delta_max), bandwidth=float(bandwidth),
-                       amplitude=float(amplitude), accuracy=float(accuracy), margin=float(margin),
-                       feasible=bool(feasible), candidates=tuple(candidates))
+    return ChainDesign(
+        k=float(k),
+        lam=float(lam),
+        k_min=float(k1),
+        k_max=float(k2),
+        reference_rate=ref_rate,
+        rate_max=float(rate_max),
+        delta_max=float(delta_max),
+        bandwidth=float(bandwidth),
+        amplitude=float(amplitude),
+        accuracy=float(accuracy),
+        margin=float(margin),
+        feasible=bool(feasible),
+        candidates=tuple(candidates),
+    )

@@ -38,10 +38,14 @@ class TurnData:
     def at(self, alpha: float) -> tuple[float, float]:
         a = abs(float(alpha))
         if a > self.heading_change[-1]:
-            raise ValueError(f"the turning data reach {math.degrees(self.heading_change[-1]):.4g} deg of "
-                             f"heading change, {math.degrees(a):.4g} deg were asked for")
-        return (float(np.interp(a, self.heading_change, self.advance)),
-                float(np.interp(a, self.heading_change, self.transfer)))
+            raise ValueError(
+                f"the turning data reach {math.degrees(self.heading_change[-1]):.4g} deg of "
+                f"heading change, {math.degrees(a):.4g} deg were asked for"
+            )
+        return (
+            float(np.interp(a, self.heading_change, self.advance)),
+            float(np.interp(a, self.heading_change, self.transfer)),
+        )
 
 
 def turn_data(t, x, y, psi, *, execute: float = 0.0) -> TurnData:

@@ -43,8 +43,8 @@ N_PARAMS = N_ACT * N_OBS + N_ACT
 
 def actions(theta: np.ndarray, obs: np.ndarray) -> np.ndarray:
     """Actions ``(n, 2)`` of per-hull parameters ``theta`` ``(n, 22)`` on observations ``(n, 10)``."""
-    w = theta[:, :N_ACT * N_OBS].reshape(-1, N_ACT, N_OBS)
-    return np.tanh(np.einsum("nij,nj->ni", w, obs / SCALE) + theta[:, N_ACT * N_OBS:])
+    w = theta[:, : N_ACT * N_OBS].reshape(-1, N_ACT, N_OBS)
+    return np.tanh(np.einsum("nij,nj->ni", w, obs / SCALE) + theta[:, N_ACT * N_OBS :])
 
 
 def returns(fleet: TrackFleet, theta: np.ndarray, seeds) -> np.ndarray:
@@ -92,8 +92,11 @@ def main() -> None:
         score = returns(evaluate, np.tile(theta, (args.eval_episodes, 1)), eval_seeds)
         env_steps += evaluate.n * evaluate.step_limit
         rows.append((it, env_steps, float(score.mean()), float(score.std()), time.perf_counter() - start))
-        print(f"iteration {it:3d}: mean return {score.mean():7.1f} +- {score.std():5.1f} of 1000 "
-              f"({env_steps:,} env-steps, {time.perf_counter() - start:6.1f} s)", flush=True)
+        print(
+            f"iteration {it:3d}: mean return {score.mean():7.1f} +- {score.std():5.1f} of 1000 "
+            f"({env_steps:,} env-steps, {time.perf_counter() - start:6.1f} s)",
+            flush=True,
+        )
         if it == args.iterations:
             break
         noise = rng.standard_normal((pop, N_PARAMS))
@@ -106,7 +109,7 @@ def main() -> None:
         grad = (shaped[:pop] - shaped[pop:]) @ noise / (2 * pop * args.sigma)
         # Adam ascent on the ES gradient
         m = 0.9 * m + 0.1 * grad
-        v = 0.999 * v + 0.001 * grad ** 2
+        v = 0.999 * v + 0.001 * grad**2
         theta = theta + args.lr * (m / (1 - 0.9 ** (it + 1))) / (np.sqrt(v / (1 - 0.999 ** (it + 1))) + 1e-8)
 
     out = Path(args.out)
@@ -122,6 +125,7 @@ def main() -> None:
 
 def plot(rows, path: Path, args) -> None:
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -131,10 +135,16 @@ def plot(rows, path: Path, args) -> None:
     ax.plot(it, mean, color="C0", label=f"mean policy, {args.eval_episodes} held-out starts (+- 1 sd)")
     ax.axhline(mean[0], color="0.5", ls=":", label=f"zero policy: {mean[0]:.0f}")
     ax.axhline(800, color="C3", ls="--", lw=0.8, label="800")
-    ax.set(xlabel="ES iteration", ylabel="episode return (of 1000)", ylim=(0, 1000), xlim=(0, it[-1]),
-           title="CyberShip track_circle: linear policy, evolution strategy")
-    top = ax.secondary_xaxis("top", functions=(lambda x: np.interp(x, it, steps / 1e6),
-                                               lambda s: np.interp(s, steps / 1e6, it)))
+    ax.set(
+        xlabel="ES iteration",
+        ylabel="episode return (of 1000)",
+        ylim=(0, 1000),
+        xlim=(0, it[-1]),
+        title="CyberShip track_circle: linear policy, evolution strategy",
+    )
+    top = ax.secondary_xaxis(
+        "top", functions=(lambda x: np.interp(x, it, steps / 1e6), lambda s: np.interp(s, steps / 1e6, it))
+    )
     top.set_xlabel("env-steps [millions]")
     ax.legend(loc="lower right", fontsize=8)
     fig.savefig(path, dpi=120)

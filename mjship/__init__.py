@@ -56,8 +56,20 @@ _LAZY: dict[str, tuple[str, str | None]] = {
     "suite": ("mjship.suite", None),
 }
 
-__all__ = ["Log", "Plant", "Scenario", "ScenarioError", "Setup", "SimulationError", "load_run", "load_scenario",
-           "shipped_scenarios", "simulate", "suite", "vessels"]
+__all__ = [
+    "Log",
+    "Plant",
+    "Scenario",
+    "ScenarioError",
+    "Setup",
+    "SimulationError",
+    "load_run",
+    "load_scenario",
+    "shipped_scenarios",
+    "simulate",
+    "suite",
+    "vessels",
+]
 
 
 def _version() -> str:

@@ -43,8 +43,7 @@ def gif(renderer, path: Path, *, camera: str, frames: int = 60, fps: float = 10.
     """A looping GIF of ``frames`` frames over the whole run (adaptive palette per frame)."""
     times = np.linspace(0.0, renderer.replay.t_end, frames)
     images = [Image.fromarray(renderer.render(float(t), camera=camera)).quantize(colors=96) for t in times]
-    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0,
-                   optimize=True)
+    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0, optimize=True)
 
 
 def main(only: list[str]) -> int:
@@ -68,8 +67,13 @@ def main(only: list[str]) -> int:
         small = VideoOptions(width=320, height=180, quality="high")
         with make_renderer(setup, log, small, title="eight") as renderer:
             gif(renderer, HERE / "eight-top.gif", camera="top")
-        contact_sheet(setup, log, HERE / "eight-sheet.png",
-                      options=VideoOptions(width=720, height=408, quality="high"), title="eight")
+        contact_sheet(
+            setup,
+            log,
+            HERE / "eight-sheet.png",
+            options=VideoOptions(width=720, height=408, quality="high"),
+            title="eight",
+        )
     for path in sorted(HERE.iterdir()):
         if path.suffix in (".mp4", ".png", ".gif"):
             size = path.stat().st_size

@@ -85,8 +85,10 @@ def test_no_import_cycles():
 
 
 def test_import_mjship_is_light():
-    code = ("import sys, mjship, mjship.vessels; "
-            "print(sorted(m for m in sys.modules if m.startswith(('mjship.render', 'matplotlib', 'mjship.vessels.'))))")
+    code = (
+        "import sys, mjship, mjship.vessels; "
+        "print(sorted(m for m in sys.modules if m.startswith(('mjship.render', 'matplotlib', 'mjship.vessels.'))))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
     assert out.stdout.strip() == "[]"
 
@@ -111,9 +113,14 @@ def test_no_vessel_name_outside_the_vessel_packages():
         if module.startswith("mjship.vessels.") or module == "mjship.vessels":
             continue
         tree = ast.parse(path.read_text())
-        docstrings = {id(n.body[0].value) for n in ast.walk(tree)
-                      if isinstance(n, (ast.Module, ast.ClassDef, ast.FunctionDef)) and n.body
-                      and isinstance(n.body[0], ast.Expr) and isinstance(n.body[0].value, ast.Constant)}
+        docstrings = {
+            id(n.body[0].value)
+            for n in ast.walk(tree)
+            if isinstance(n, (ast.Module, ast.ClassDef, ast.FunctionDef))
+            and n.body
+            and isinstance(n.body[0], ast.Expr)
+            and isinstance(n.body[0].value, ast.Constant)
+        }
         for node in ast.walk(tree):
             if isinstance(node, ast.Constant) and node.value in names and id(node) not in docstrings:
                 literals.add((module, node.value))
@@ -122,5 +129,7 @@ def test_no_vessel_name_outside_the_vessel_packages():
                     if isinstance(operand, ast.Constant) and operand.value in names:
                         comparisons.append((module, node.lineno))
     assert comparisons == []
-    assert literals <= {("mjship.experiments.paper_a.mujoco_runs", "linear"),
-                        ("mjship.experiments.paper_a.mujoco_runs", "container")}
+    assert literals <= {
+        ("mjship.experiments.paper_a.mujoco_runs", "linear"),
+        ("mjship.experiments.paper_a.mujoco_runs", "container"),
+    }

@@ -17,8 +17,10 @@ def test_version_and_licence_come_from_the_distribution():
     assert {"video", "gym", "dask", "test"} <= extras
     requires = md.requires("mjship")
     assert not any(r.startswith("imageio-ffmpeg") and "extra" not in r for r in requires)  # video is optional
-    assert any(r.replace(" ", "").startswith("mujoco<5,>=3.3.6") or r.replace(" ", "").startswith("mujoco>=3.3.6")
-               for r in requires)
+    assert any(
+        r.replace(" ", "").startswith("mujoco<5,>=3.3.6") or r.replace(" ", "").startswith("mujoco>=3.3.6")
+        for r in requires
+    )
 
 
 def test_py_typed_is_shipped():
@@ -30,6 +32,7 @@ def test_without_imageio_ffmpeg_the_video_paths_say_which_extra(monkeypatch):
     from mjship.cli import UsageError
     from mjship.cli import render as commands
     from mjship.render import video
+
     with pytest.raises(UsageError, match=r"^writing videos needs imageio-ffmpeg: pip install 'mjship\[video\]'$"):
         commands.check_gl(video=True)
     with pytest.raises(ImportError, match=r"pip install 'mjship\[video\]'"):
@@ -48,5 +51,6 @@ def test_controllers_install_as_a_subpackage_only():
     assert "controllers" not in installed
     assert any(f.parts[:2] == ("mjship", "controllers") and f.name == "tytus.py" for f in files)
     import mjship.controllers.tytus as tytus
+
     assert tytus.__name__ == "mjship.controllers.tytus"
     assert not any(name == "controllers" or name.startswith("controllers.") for name in sys.modules)

@@ -26,8 +26,12 @@ def test_every_python_package_is_installed_by_pyproject():
     import tomllib
 
     setuptools_config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
-    listed = set(setuptools_config.get("packages") or runpy.run_path(str(ROOT / "setup.py"), run_name="setup")["packages"]())
+    listed = set(
+        setuptools_config.get("packages") or runpy.run_path(str(ROOT / "setup.py"), run_name="setup")["packages"]()
+    )
     # controllers/ is installed as mjship.controllers (setup.py), through the link mjship/controllers.
     found = {".".join(p.parent.relative_to(ROOT).parts) for p in (ROOT / "mjship").rglob("__init__.py")}
-    found |= {".".join(("mjship", *p.parent.relative_to(ROOT).parts)) for p in (ROOT / "controllers").rglob("__init__.py")}
+    found |= {
+        ".".join(("mjship", *p.parent.relative_to(ROOT).parts)) for p in (ROOT / "controllers").rglob("__init__.py")
+    }
     assert found <= listed, f"not installed: {sorted(found - listed)}"

@@ -12,12 +12,22 @@ from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario
 
 
 def add_overrides(parser) -> None:
-    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
-                        help="override a scenario value, e.g. --set vessel.params=\"lefeber\" "
-                             "(VALUE is a TOML value; repeatable)")
-    parser.add_argument("--max-steps", type=int, default=None, metavar="N",
-                        help=f"refuse a run of more than N physics steps (duration / timestep; default "
-                             f"{DEFAULT_MAX_STEPS:.0e}, about {DEFAULT_MAX_STEPS * SECONDS_PER_STEP / 60:.0f} min)")
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="SECTION.KEY=VALUE",
+        help='override a scenario value, e.g. --set vessel.params="lefeber" (VALUE is a TOML value; repeatable)',
+    )
+    parser.add_argument(
+        "--max-steps",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"refuse a run of more than N physics steps (duration / timestep; default "
+        f"{DEFAULT_MAX_STEPS:.0e}, about {DEFAULT_MAX_STEPS * SECONDS_PER_STEP / 60:.0f} min)",
+    )
 
 
 def scenario_from_args(args) -> Scenario:
@@ -47,8 +57,16 @@ def _progress(description: str):
     """A progress line on stderr for runs that last: in a terminal from the start, in a log
     file (not a terminal) only once the run has taken 5 s, then every ~10 s and at the end."""
     tty = sys.stderr.isatty()
-    bar = tqdm(total=None, desc=description, unit="step", leave=not tty, disable=False, file=sys.stderr,
-               mininterval=0.1 if tty else 10.0, delay=0.0 if tty else 5.0)
+    bar = tqdm(
+        total=None,
+        desc=description,
+        unit="step",
+        leave=not tty,
+        disable=False,
+        file=sys.stderr,
+        mininterval=0.1 if tty else 10.0,
+        delay=0.0 if tty else 5.0,
+    )
 
     def update(done, total):
         if bar.total is None:
@@ -56,4 +74,5 @@ def _progress(description: str):
         bar.update(done - bar.n)
         if done == total:
             bar.close()
+
     return update

@@ -47,8 +47,10 @@ def cmd_compare(args) -> int:
         plots.tracking_figure(logs, tmp / "compare.png", title=f"{scenario.name}: C1, C2, C3")
         write_json({"scenario": scenario.name, "controllers": summaries}, tmp / "summary.json")
     for label, s in summaries.items():
-        print(f"{label}: cost {s['cost_eq29']:.6g} m^2, final error {s['final_position_error']:.4g} m, "
-              f"actuators saturated {100 * s['saturated_fraction']:.0f} % of the time")
+        print(
+            f"{label}: cost {s['cost_eq29']:.6g} m^2, final error {s['final_position_error']:.4g} m, "
+            f"actuators saturated {100 * s['saturated_fraction']:.0f} % of the time"
+        )
     print(f"-> {args.out}/compare.png")
     return 0
 
@@ -56,10 +58,17 @@ def cmd_compare(args) -> int:
 def register(sub) -> None:
     p = sub.add_parser("compare", help="run C1, C2 and C3 on a scenario and plot them together")
     p.add_argument("scenario", help="scenario file or shipped scenario name with a linear_algebra controller")
-    p.add_argument("--out", required=True,
-                   help="output folder (new or empty; see --force): C1/, C2/, C3/, compare.png, summary.json")
-    p.add_argument("--roots", type=float, default=None,
-                   help="one error-polynomial root in (0, 1) for all controllers (default: the scenario's, or Table 1)")
+    p.add_argument(
+        "--out",
+        required=True,
+        help="output folder (new or empty; see --force): C1/, C2/, C3/, compare.png, summary.json",
+    )
+    p.add_argument(
+        "--roots",
+        type=float,
+        default=None,
+        help="one error-polynomial root in (0, 1) for all controllers (default: the scenario's, or Table 1)",
+    )
     add_force_argument(p)
     add_overrides(p)
     p.set_defaults(handler=cmd_compare)

@@ -18,9 +18,19 @@ from mjship.core.vessel import SimulationError
 
 #: Modules that add sub-commands (each has ``register(subparsers)``).
 # MuJoCo's OpenGL backend is chosen when something first renders (mjship.render.backend).
-COMMAND_MODULES = ["mjship.cli.run", "mjship.cli.compare", "mjship.cli.list", "mjship.cli.demo",
-                   "mjship.cli.manoeuvre", "mjship.cli.sea_compare", "mjship.cli.report", "mjship.cli.mc",
-                   "mjship.cli.render", "mjship.cli.show", "mjship.cli.view"]
+COMMAND_MODULES = [
+    "mjship.cli.run",
+    "mjship.cli.compare",
+    "mjship.cli.list",
+    "mjship.cli.demo",
+    "mjship.cli.manoeuvre",
+    "mjship.cli.sea_compare",
+    "mjship.cli.report",
+    "mjship.cli.mc",
+    "mjship.cli.render",
+    "mjship.cli.show",
+    "mjship.cli.view",
+]
 
 
 class UsageError(ValueError):
@@ -29,9 +39,11 @@ class UsageError(ValueError):
 
 def build_parser() -> argparse.ArgumentParser:
     from mjship import __version__
+
     parser = argparse.ArgumentParser(prog="mjship", description="Marine-vessel simulation on MuJoCo.")
-    parser.add_argument("--version", action="version", version=f"mjship {__version__}",
-                        help="print mjship's version and exit")
+    parser.add_argument(
+        "--version", action="version", version=f"mjship {__version__}", help="print mjship's version and exit"
+    )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name in COMMAND_MODULES:
         importlib.import_module(name).register(sub)
@@ -51,6 +63,7 @@ def _say(message: str) -> None:
     """Print ``message`` on stderr on a line of its own (open progress lines are closed first)."""
     try:
         from tqdm import tqdm
+
         for bar in list(getattr(tqdm, "_instances", ())):
             bar.close()
     except Exception:  # noqa: BLE001 - a progress bar must never hide the message
@@ -62,6 +75,7 @@ def main(argv: list[str] | None = None) -> int:
     import signal
 
     from mjship.core.outdir import OutputError, Terminated, install_sigterm_handler
+
     parser = build_parser()
     args = parser.parse_args(argv)
     mujoco_warnings = _quiet_mujoco_warnings()

@@ -19,8 +19,10 @@ from mjship.scenario.container import manoeuvre_metrics
 def manoeuvre_figure(log, metrics: dict, path, *, title: str = "") -> None:
     """Track, heading, rudder and roll of a manoeuvre."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), constrained_layout=True)
     ax = axes[0, 0]
     ax.plot(log.column("x"), log.column("y"), lw=1.3)
@@ -43,9 +45,11 @@ def manoeuvre_figure(log, metrics: dict, path, *, title: str = "") -> None:
 
 def _headline(m: dict) -> str:
     if m["type"] == "turning_circle":
-        return (f"advance {m['advance_m']:.0f} m, transfer {m['transfer_m']:.0f} m, tactical diameter "
-                f"{m['tactical_diameter_m']:.0f} m, steady diameter {m['steady_turning_diameter_m']:.0f} m, "
-                f"steady heel {m['steady_heel_outward_deg']:.2f} deg outward")
+        return (
+            f"advance {m['advance_m']:.0f} m, transfer {m['transfer_m']:.0f} m, tactical diameter "
+            f"{m['tactical_diameter_m']:.0f} m, steady diameter {m['steady_turning_diameter_m']:.0f} m, "
+            f"steady heel {m['steady_heel_outward_deg']:.2f} deg outward"
+        )
     shots = ", ".join(f"{o:.2f}" for o in m["overshoot_deg"][:2])
     return f"overshoot angles {shots} deg, initial turning time {m['initial_turning_time_s']:.1f} s"
 
@@ -55,8 +59,10 @@ def _too_short(scenario, log, err) -> str:
     u0 = float(log.column("u")[0]) if "u" in log.state_names else math.nan
     vessel = scenario.data.get("vessel", {})
     rpm = f" at [vessel].n_rpm = {vessel['n_rpm']:g} rpm" if "n_rpm" in vessel else ""
-    return (f"{err} within [scenario].duration = {scenario.settings['duration']:g} s; the approach speed is "
-            f"{u0:.3g} m/s{rpm}: lengthen the run or raise the speed")
+    return (
+        f"{err} within [scenario].duration = {scenario.settings['duration']:g} s; the approach speed is "
+        f"{u0:.3g} m/s{rpm}: lengthen the run or raise the speed"
+    )
 
 
 def cmd_manoeuvre(args) -> int:
@@ -68,16 +74,26 @@ def cmd_manoeuvre(args) -> int:
         except ValueError as err:
             raise ScenarioError(_too_short(scenario, log, err)) from None
         if metrics is None:
-            raise ScenarioError("[controller].type: mjship manoeuvre needs a manoeuvre controller "
-                                "(rudder_step or zigzag)")
+            raise ScenarioError(
+                "[controller].type: mjship manoeuvre needs a manoeuvre controller (rudder_step or zigzag)"
+            )
         from mjship.core import runfolder
         from mjship.core.output import log_columns
         from mjship.scenario.resolved import resolved
+
         write_log_csv(log, tmp / "log.csv")
         runfolder.write_columns(log_columns(log)[0], tmp / "columns.json")
-        write_json({"scenario": scenario.name, "manoeuvre": metrics, "settings": scenario.settings,
-                    "wall_time_s": log.wall_time, "resolved_scenario": resolved(scenario),
-                    "provenance": runfolder.provenance()}, tmp / "summary.json")
+        write_json(
+            {
+                "scenario": scenario.name,
+                "manoeuvre": metrics,
+                "settings": scenario.settings,
+                "wall_time_s": log.wall_time,
+                "resolved_scenario": resolved(scenario),
+                "provenance": runfolder.provenance(),
+            },
+            tmp / "summary.json",
+        )
         manoeuvre_figure(log, metrics, tmp / "manoeuvre.png", title=scenario.name)
     print(f"{scenario.name}: {_headline(metrics)} -> {args.out}/")
     return 0

@@ -29,13 +29,18 @@ def cmd_mc(args) -> int:
         from concurrent.futures import ProcessPoolExecutor
 
         from mjship.core.outdir import default_sigterm
+
         executor = ProcessPoolExecutor(max_workers=args.workers, initializer=default_sigterm)
     try:
-        summary = run_experiment(experiment, Path(args.out), executor=executor, resume=args.resume,
-                                 progress=not args.quiet)
+        summary = run_experiment(
+            experiment, Path(args.out), executor=executor, resume=args.resume, progress=not args.quiet
+        )
     except Interrupted as stop:
-        print(f"mjship: interrupted: {stop.done} of {stop.total} chunks saved in {args.out}/ "
-              f"(samples.csv has them); continue with --resume", file=sys.stderr)
+        print(
+            f"mjship: interrupted: {stop.done} of {stop.total} chunks saved in {args.out}/ "
+            f"(samples.csv has them); continue with --resume",
+            file=sys.stderr,
+        )
         return 130
     finally:
         if executor is not None:
@@ -53,13 +58,17 @@ def _on_dask(args, experiment) -> int:
         raise UsageError("give --scheduler ADDRESS or --dask, not both")
     try:
         with dask_executor(scheduler=args.scheduler, workers=args.workers) as executor:
-            summary = run_experiment(experiment, Path(args.out), executor=executor, resume=args.resume,
-                                     progress=not args.quiet)
+            summary = run_experiment(
+                experiment, Path(args.out), executor=executor, resume=args.resume, progress=not args.quiet
+            )
     except DaskUnavailable as err:
         raise UsageError(str(err)) from None
     except Interrupted as stop:
-        print(f"mjship: interrupted: {stop.done} of {stop.total} chunks saved in {args.out}/ "
-              f"(samples.csv has them); continue with --resume", file=sys.stderr)
+        print(
+            f"mjship: interrupted: {stop.done} of {stop.total} chunks saved in {args.out}/ "
+            f"(samples.csv has them); continue with --resume",
+            file=sys.stderr,
+        )
         return 130
     return _report(args, summary)
 
@@ -67,8 +76,13 @@ def _on_dask(args, experiment) -> int:
 def _report(args, summary) -> int:
     for label, c in summary["controllers"].items():
         best = c.get("best")
-        gains = "" if best is None else ", ".join(
-            [f"k = {best['k']:.4f}"] + [f"K{j + 1} = {g:.4g}" for j, g in enumerate(best["integral_gains"])])
+        gains = (
+            ""
+            if best is None
+            else ", ".join(
+                [f"k = {best['k']:.4f}"] + [f"K{j + 1} = {g:.4g}" for j, g in enumerate(best["integral_gains"])]
+            )
+        )
         cost = "all diverged" if best is None else f"min cost {best['cost']:.4g} m^2 ({gains})"
         print(f"{label}: {cost}; {c['diverged']} of {c['samples']} diverged")
     print(f"-> {args.out}/ (samples.csv, summary.json, table1.md, fig3.png)")
@@ -97,6 +111,7 @@ def _cmd_sweep(args, scenario) -> int:
         executor = None
         if args.scheduler is not None or args.dask:  # the chunks on Dask (mjship.experiments.mc_dask)
             from mjship.experiments.mc_dask import DaskUnavailable, dask_executor
+
             try:
                 executor = stack.enter_context(dask_executor(scheduler=args.scheduler, workers=args.workers))
             except DaskUnavailable as err:
@@ -105,6 +120,7 @@ def _cmd_sweep(args, scenario) -> int:
             from concurrent.futures import ProcessPoolExecutor
 
             from mjship.core.outdir import default_sigterm
+
             executor = ProcessPoolExecutor(max_workers=args.workers, initializer=default_sigterm)
             stack.callback(executor.shutdown, cancel_futures=True)
         with atomic_directory(args.out) as tmp:
@@ -119,28 +135,49 @@ def _cmd_sweep(args, scenario) -> int:
             summary["provenance"] = runfolder.provenance()
             write_json(summary, tmp / "summary.json")
     best = summary["best"]
-    found = "all diverged" if best is None else (
-        f"best {summary['score']} = {best['score']:.4g} at "
-        + ", ".join(f"{k} = {best[k]:.4g}" for k in sorted(sweep.options["ranges"])))
-    print(f"{scenario.name}: {found}; {summary['diverged']} of {sweep.samples} diverged -> {args.out}/ "
-          "(samples.csv, summary.json)")
+    found = (
+        "all diverged"
+        if best is None
+        else (
+            f"best {summary['score']} = {best['score']:.4g} at "
+            + ", ".join(f"{k} = {best[k]:.4g}" for k in sorted(sweep.options["ranges"]))
+        )
+    )
+    print(
+        f"{scenario.name}: {found}; {summary['diverged']} of {sweep.samples} diverged -> {args.out}/ "
+        "(samples.csv, summary.json)"
+    )
     return 0
 
 
 def register(sub) -> None:
     p = sub.add_parser("mc", help="Monte Carlo: paper B's C1/C2/C3 tuning ([montecarlo]) or a [sweep] of any scenario")
-    p.add_argument("scenario", help="scenario with a [montecarlo] table (e.g. paper-b-mc-eight) or a [sweep] table "
-                                   "(e.g. container-mc-tytus-heading)")
+    p.add_argument(
+        "scenario",
+        help="scenario with a [montecarlo] table (e.g. paper-b-mc-eight) or a [sweep] table "
+        "(e.g. container-mc-tytus-heading)",
+    )
     p.add_argument("--out", required=True, help="output folder (new, or an interrupted run with --resume)")
-    p.add_argument("--samples", type=int, default=None,
-                   help="samples per controller (default: [montecarlo].samples, else Tempo & Ishii from eps, delta)")
+    p.add_argument(
+        "--samples",
+        type=int,
+        default=None,
+        help="samples per controller (default: [montecarlo].samples, else Tempo & Ishii from eps, delta)",
+    )
     p.add_argument("--seed", type=int, default=None, help="master seed (default: [scenario].seed)")
     p.add_argument("--resume", action="store_true", help="continue an interrupted run in --out")
     p.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per CPU)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="run the chunks on this Dask scheduler (tcp://host:8786; needs mjship[dask])")
-    p.add_argument("--dask", action="store_true",
-                   help="run the chunks on a Dask LocalCluster of --workers processes (needs mjship[dask])")
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="run the chunks on this Dask scheduler (tcp://host:8786; needs mjship[dask])",
+    )
+    p.add_argument(
+        "--dask",
+        action="store_true",
+        help="run the chunks on a Dask LocalCluster of --workers processes (needs mjship[dask])",
+    )
     p.add_argument("--chunk", type=int, default=None, help="samples per batch (default: [montecarlo].chunk)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     add_overrides(p)

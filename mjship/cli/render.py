@@ -11,21 +11,30 @@ SUFFIX = {"video": ".mp4", "frame": ".png", "sheet": ".png"}
 
 def _usage(message: str):
     from mjship.cli.main import UsageError
+
     return UsageError(message)
 
 
 def options_from_args(args):
     """:class:`~mjship.render.video.VideoOptions` from the command line (UsageError when wrong)."""
     from mjship.render.video import VideoOptions
+
     try:
-        return VideoOptions(width=args.width, height=args.height, fps=args.fps, speedup=args.speedup,
-                            camera=args.camera, quality=args.quality)
+        return VideoOptions(
+            width=args.width,
+            height=args.height,
+            fps=args.fps,
+            speedup=args.speedup,
+            camera=args.camera,
+            quality=args.quality,
+        )
     except ValueError as err:
         raise _usage(str(err)) from None
 
 
 def default_options():
     from mjship.render.video import VideoOptions
+
     return VideoOptions()
 
 
@@ -34,6 +43,7 @@ def check_gl(*, video: bool = True) -> None:
     if backend.select_backend() is not None:
         raise _usage(str(backend.gl_error()))
     import importlib.util
+
     if video and importlib.util.find_spec("imageio_ffmpeg") is None:
         raise _usage("writing videos needs imageio-ffmpeg: pip install 'mjship[video]'")
 
@@ -41,6 +51,7 @@ def check_gl(*, video: bool = True) -> None:
 def film(setup, log, path: Path, *, kind: str, options, title: str, t: float | None = None):
     """Write the video, still (at ``t``) or contact sheet of a logged run; GL problems -> UsageError."""
     from mjship.render import video
+
     try:
         if kind == "frame":
             return video.render_still(setup, log, path, t, options=options, title=title)
@@ -53,10 +64,12 @@ def film(setup, log, path: Path, *, kind: str, options, title: str, t: float | N
 
 def cmd_render(args) -> int:
     from mjship.cli.common import _progress, scenario_from_args
+
     kind = "frame" if args.frame is not None else ("sheet" if args.sheet else "video")
     if args.frame is not None and args.sheet:
         raise _usage("give --frame T or --sheet, not both")
     from mjship.core.outdir import check_out_file, output_file
+
     out = Path(args.out)
     check_out_file(args.out, force=args.force)
     if out.suffix.lower() != SUFFIX[kind]:
@@ -71,8 +84,10 @@ def cmd_render(args) -> int:
         log, setup = scenario.run(progress=_progress(scenario.name))
         info = film(setup, log, tmp, kind=kind, options=options, title=scenario.name, t=args.frame)
     if kind == "video":
-        print(f"{scenario.name}: {info.frames} frames, {info.duration:.1f} s at {info.fps:g} frames/s "
-              f"({info.speedup:g}x) -> {out}")
+        print(
+            f"{scenario.name}: {info.frames} frames, {info.duration:.1f} s at {info.fps:g} frames/s "
+            f"({info.speedup:g}x) -> {out}"
+        )
     else:
         print(f"{scenario.name}: {kind} -> {out}")
     return 0
@@ -82,22 +97,33 @@ def add_video_options(p) -> None:
     p.add_argument("--width", type=int, default=640, help="frame width [px] (even; default 640)")
     p.add_argument("--height", type=int, default=480, help="frame height [px] (even; default 480)")
     p.add_argument("--fps", type=float, default=30.0, help="video frames per second (default 30)")
-    p.add_argument("--speedup", type=float, default=None,
-                   help="simulated seconds per video second (default: fit the run into 20 s)")
-    p.add_argument("--camera", choices=("chase", "top"), default="chase",
-                   help="chase: follow the vessel; top: the whole route from above")
-    p.add_argument("--quality", choices=("fast", "high"), default="fast",
-                   help="high: shadows, reflections, anti-aliasing (slower)")
+    p.add_argument(
+        "--speedup",
+        type=float,
+        default=None,
+        help="simulated seconds per video second (default: fit the run into 20 s)",
+    )
+    p.add_argument(
+        "--camera",
+        choices=("chase", "top"),
+        default="chase",
+        help="chase: follow the vessel; top: the whole route from above",
+    )
+    p.add_argument(
+        "--quality", choices=("fast", "high"), default="fast", help="high: shadows, reflections, anti-aliasing (slower)"
+    )
 
 
 def register(sub) -> None:
     from mjship.cli.common import add_overrides
+
     p = sub.add_parser("render", help="film a scenario: H.264 mp4, a still (--frame T) or a contact sheet")
     p.add_argument("scenario", help="scenario file or shipped scenario name (see 'mjship list')")
     p.add_argument("--out", required=True, help="output file: .mp4 (video) or .png (--frame, --sheet)")
     p.add_argument("--frame", type=float, default=None, metavar="T", help="write the frame at T seconds as PNG")
     p.add_argument("--sheet", action="store_true", help="write a contact sheet of the route as PNG")
     from mjship.core.outdir import add_force_argument
+
     add_force_argument(p, what="file")
     add_video_options(p)
     add_overrides(p)

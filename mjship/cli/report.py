@@ -33,6 +33,7 @@ def cmd_report_paper_a(args) -> int:
 
 def cmd_report_sea_keeping(args) -> int:
     from mjship.experiments.sea_keeping import report as sea_keeping_report
+
     with atomic_directory(args.out, force=args.force) as tmp:
         summary = sea_keeping_report.build_report(tmp, quick=args.quick)
     missed = sum(1 for t in summary["targets"] if t["verdict"].startswith("MISSED"))

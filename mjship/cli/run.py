@@ -19,6 +19,7 @@ def write_run(folder: Path, scenario: Scenario, log, setup, *, label: str) -> di
     """
     from mjship.core import runfolder
     from mjship.render import explain
+
     summary = scenario.summary(log, setup, label=label)  # the same as the Python API's
     write_log_csv(log, folder / "log.csv")
     runfolder.write_columns(log_columns(log)[0], folder / "columns.json")
@@ -35,14 +36,17 @@ def cmd_run(args) -> int:
     scenario = scenario_from_args(args)
     if args.video:
         from mjship.cli import render
+
         render.check_gl()
     from mjship.render.explain import headline
+
     with atomic_directory(args.out, force=args.force) as tmp:
         log, setup = scenario.run(progress=_progress(scenario.name))
         summary = write_run(tmp, scenario, log, setup, label=_controller_label(setup))
         if args.video:
-            render.film(setup, log, tmp / "video.mp4", kind="video", options=render.default_options(),
-                        title=scenario.name)
+            render.film(
+                setup, log, tmp / "video.mp4", kind="video", options=render.default_options(), title=scenario.name
+            )
     files = ["log.csv", "columns.json", "summary.json", *summary["figures"]] + (["video.mp4"] if args.video else [])
     print(f"{scenario.name}: {headline(summary)} -> {args.out}/ ({', '.join(files)})")
     if args.video:

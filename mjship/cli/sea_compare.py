@@ -55,19 +55,25 @@ def environment_history(setup, log) -> dict[str, np.ndarray]:
     """
     load, dyn = setup.load, setup.plant.dynamics
     n_q = len(dyn.q_names)
-    q, nu = log.state[:, :n_q], log.state[:, n_q:n_q + len(dyn.nu_names)]
+    q, nu = log.state[:, :n_q], log.state[:, n_q : n_q + len(dyn.nu_names)]
     out = {"t": log.t}
     if load is None:
         return out
-    tau = np.array([np.zeros(len(dyn.nu_names)) if (v := load(t, qi, ni)) is None else np.asarray(v, float)
-                    for t, qi, ni in zip(log.t, q, nu)])
+    tau = np.array(
+        [
+            np.zeros(len(dyn.nu_names)) if (v := load(t, qi, ni)) is None else np.asarray(v, float)
+            for t, qi, ni in zip(log.t, q, nu)
+        ]
+    )
     for j, name in enumerate(dyn.nu_names):
         out[f"load_{name}"] = tau[:, j]
     members = load.loads if isinstance(load, SumOfLoads) else [load]
     ix, iy = dyn.q_names.index("x"), dyn.q_names.index("y")
     for member in members:
         if hasattr(member, "elevation"):
-            out["elevation"] = np.array([float(member.elevation(x, y, t)) for x, y, t in zip(q[:, ix], q[:, iy], log.t)])
+            out["elevation"] = np.array(
+                [float(member.elevation(x, y, t)) for x, y, t in zip(q[:, ix], q[:, iy], log.t)]
+            )
         if hasattr(member, "wind_speed"):
             out["wind_speed"] = np.asarray(member.wind_speed(log.t), float)
     if getattr(load, "has_current", False):
@@ -91,15 +97,21 @@ def comparison_figure(runs: dict, path: Path, *, title: str, route=None) -> None
             color = None
             for kind, style in (("sea", "-"), ("calm", "--")):
                 log = pair[kind]
-                line, = ax_err.plot(log.t, route.distance(np.column_stack([log.column("x"), log.column("y")])),
-                                    style, color=color, lw=1, label=f"{label} {kind}")
+                (line,) = ax_err.plot(
+                    log.t,
+                    route.distance(np.column_stack([log.column("x"), log.column("y")])),
+                    style,
+                    color=color,
+                    lw=1,
+                    label=f"{label} {kind}",
+                )
                 color = line.get_color()
         ax_err.set(xlabel="time [s]", ylabel="distance to the route [m]", title="cross-track error")
     if has_ref:
         ax_path.plot(first.reference[:, 0], first.reference[:, 1], "k:", lw=1, label="reference")
     for label, pair in runs.items():
         sea, calm = pair["sea"], pair["calm"]
-        line, = ax_path.plot(sea.column("x"), sea.column("y"), lw=1.3, label=f"{label} sea")
+        (line,) = ax_path.plot(sea.column("x"), sea.column("y"), lw=1.3, label=f"{label} sea")
         ax_path.plot(calm.column("x"), calm.column("y"), "--", color=line.get_color(), lw=1, label=f"{label} calm")
         if route is not None:
             continue
@@ -109,8 +121,9 @@ def comparison_figure(runs: dict, path: Path, *, title: str, route=None) -> None
         else:
             name = "phi" if "phi" in sea.state_names else "psi"
             ax_err.plot(sea.t, np.degrees(sea.column(name)), color=line.get_color(), lw=1, label=f"{label} sea {name}")
-            ax_err.plot(calm.t, np.degrees(calm.column(name)), "--", color=line.get_color(), lw=1,
-                        label=f"{label} calm {name}")
+            ax_err.plot(
+                calm.t, np.degrees(calm.column(name)), "--", color=line.get_color(), lw=1, label=f"{label} calm {name}"
+            )
     ax_path.set(xlabel="x [m]", ylabel="y [m]", title="path")
     ax_path.axis("equal")
     ax_path.legend(fontsize=7)
@@ -144,8 +157,9 @@ def loads_figure(history: dict, path: Path, *, title: str) -> None:
             ax.legend(fontsize=7)
         else:
             ax.plot(t, history[key], lw=0.8)
-            ax.set_ylabel({"elevation": "zeta at hull [m]", "wind_speed": "wind [m/s]"}.get(key)
-                          or units.get(key[5:], key))
+            ax.set_ylabel(
+                {"elevation": "zeta at hull [m]", "wind_speed": "wind [m/s]"}.get(key) or units.get(key[5:], key)
+            )
         ax.grid(alpha=0.3)
     axes[-1].set_xlabel("time [s]")
     fig.suptitle(title)
@@ -155,16 +169,19 @@ def loads_figure(history: dict, path: Path, *, title: str) -> None:
 
 #: (key, heading, scale to the printed unit, format) of the printed comparison.
 TABLE_ROWS = (
-    ("rms_cross_track", "cross-track RMS [m]", 1.0, ".4g"), ("max_cross_track", "cross-track max [m]", 1.0, ".4g"),
+    ("rms_cross_track", "cross-track RMS [m]", 1.0, ".4g"),
+    ("max_cross_track", "cross-track max [m]", 1.0, ".4g"),
     ("rms_heading_error", "heading error RMS [deg]", math.degrees(1.0), ".3g"),
     ("max_heading_error", "heading error max [deg]", math.degrees(1.0), ".3g"),
     ("rms_rate_rudder", "rudder rate RMS [deg/s]", math.degrees(1.0), ".3g"),
     ("rate_limited_rudder", "rudder at rate limit [%]", 100.0, ".3g"),
     ("saturated_rudder", "rudder at angle limit [%]", 100.0, ".3g"),
-    ("rms_rate_surge", "Tu rate RMS [N/s]", 1.0, ".3g"), ("saturated_surge", "Tu saturated [%]", 100.0, ".3g"),
+    ("rms_rate_surge", "Tu rate RMS [N/s]", 1.0, ".3g"),
+    ("saturated_surge", "Tu saturated [%]", 100.0, ".3g"),
     ("rms_rate_yaw_moment", "Tr rate RMS [N m/s]", 1.0, ".3g"),
     ("saturated_yaw_moment", "Tr saturated [%]", 100.0, ".3g"),
-    ("mean_heel", "heel mean [deg]", math.degrees(1.0), ".3g"), ("rms_heel", "heel RMS [deg]", math.degrees(1.0), ".3g"),
+    ("mean_heel", "heel mean [deg]", math.degrees(1.0), ".3g"),
+    ("rms_heel", "heel RMS [deg]", math.degrees(1.0), ".3g"),
     ("max_heel", "heel max [deg]", math.degrees(1.0), ".3g"),
 )
 
@@ -185,6 +202,7 @@ def cmd_sea_compare(args) -> int:
     if not scenario.data.get("disturbance"):
         raise ScenarioError("sea-compare needs a scenario with [[disturbance]] tables (its sea state)")
     from mjship.scenario.checks import settle_time
+
     settle_time(args.settle, scenario.settings["duration"])
     runs, summaries = {}, {}
     with atomic_directory(args.out, force=args.force) as tmp:
@@ -205,8 +223,9 @@ def cmd_sea_compare(args) -> int:
                 if kind == "sea" and history is None:
                     history = environment_history(setup, log)
                     route = setup.reference if hasattr(setup.reference, "waypoints") else None
-        comparison_figure(runs, tmp / "sea-vs-calm.png", title=f"{scenario.name}: in its sea state vs calm water",
-                          route=route)
+        comparison_figure(
+            runs, tmp / "sea-vs-calm.png", title=f"{scenario.name}: in its sea state vs calm water", route=route
+        )
         loads_figure(history, tmp / "loads.png", title=f"{scenario.name}: environment along the first run")
         write_json({"scenario": scenario.name, "runs": summaries}, tmp / "summary.json")
     for label, pair in summaries.items():
@@ -220,8 +239,10 @@ def register(sub) -> None:
     p.add_argument("scenario", help="scenario file or shipped scenario name with [[disturbance]] tables")
     p.add_argument("--out", required=True, help="output folder (new or empty; see --force)")
     from mjship.core.outdir import add_force_argument
+
     add_force_argument(p)
-    p.add_argument("--settle", type=float, default=0.0,
-                   help="track metrics from this time on [s] (default 0: the whole run)")
+    p.add_argument(
+        "--settle", type=float, default=0.0, help="track metrics from this time on [s] (default 0: the whole run)"
+    )
     common.add_overrides(p)
     p.set_defaults(handler=cmd_sea_compare)

@@ -64,7 +64,7 @@ class BatchResult:
     @property
     def cost(self) -> np.ndarray:
         """(n,) paper B eq. 29, ``mean_i |p_i - p_ref,i|^2`` [m^2]; NaN for diverged samples."""
-        return np.mean(self.error ** 2, axis=1)
+        return np.mean(self.error**2, axis=1)
 
     @property
     def max_error(self) -> np.ndarray:
@@ -76,10 +76,23 @@ class BatchResult:
         return self.error[:, -1]
 
 
-def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float, control_period: float,
-                   q0, nu0, load: EnvironmentLoad | None = None, divergence_error: float = math.inf,
-                   max_speed: float = math.inf, trajectory_every: int = 10, full: bool = False,
-                   compact_below: float = 0.5, progress=None) -> BatchResult:
+def simulate_batch(
+    plant: BatchPlant,
+    controller,
+    reference,
+    *,
+    duration: float,
+    control_period: float,
+    q0,
+    nu0,
+    load: EnvironmentLoad | None = None,
+    divergence_error: float = math.inf,
+    max_speed: float = math.inf,
+    trajectory_every: int = 10,
+    full: bool = False,
+    compact_below: float = 0.5,
+    progress=None,
+) -> BatchResult:
     """Run ``n`` closed loops together for ``duration`` seconds.
 
     Parameters
@@ -199,9 +212,18 @@ def simulate_batch(plant: BatchPlant, controller, reference, *, duration: float,
     if commands is not None and applied is not None:  # full=True
         commands[-1], applied[-1] = commands[-2], applied[-2]
     diverged = reason > 0
-    return BatchResult(t_log, ref, np.ascontiguousarray(error.T), diverged,
-                       np.array(REASONS, dtype=object)[reason], diverged_at, trajectory.transpose(1, 0, 2),
-                       states, commands, applied)
+    return BatchResult(
+        t_log,
+        ref,
+        np.ascontiguousarray(error.T),
+        diverged,
+        np.array(REASONS, dtype=object)[reason],
+        diverged_at,
+        trajectory.transpose(1, 0, 2),
+        states,
+        commands,
+        applied,
+    )
 
 
 __all__ = ["BatchResult", "simulate_batch", "SimulationError", "MAX_QACC"]

@@ -88,8 +88,7 @@ class VesselDynamics(abc.ABC):
 
     def _check_current(self, current) -> None:
         if current is not None and not self.supports_current:
-            raise ValueError(f"{type(self).__name__} does not model ocean currents "
-                             "(supports_current is False)")
+            raise ValueError(f"{type(self).__name__} does not model ocean currents (supports_current is False)")
 
     def qacc_from_state(self, q, qvel, force, tau_env=None, current=None):
         """Joint accelerations straight from joint state and actuator forces (one hull).
@@ -105,8 +104,14 @@ class VesselDynamics(abc.ABC):
         return self.qacc_from_nu_dot(q, nu, self.nu_dot(q, nu, tau, tau_env, nu_c=nu_c))
 
     @abc.abstractmethod
-    def nu_dot(self, q: np.ndarray, nu: np.ndarray, tau: np.ndarray,
-               tau_env: np.ndarray | None = None, nu_c: np.ndarray | None = None) -> np.ndarray:
+    def nu_dot(
+        self,
+        q: np.ndarray,
+        nu: np.ndarray,
+        tau: np.ndarray,
+        tau_env: np.ndarray | None = None,
+        nu_c: np.ndarray | None = None,
+    ) -> np.ndarray:
         """Model acceleration ``M^-1 (tau + tau_env - C(nu) nu - D(nu) nu)``.
 
         With a current ``nu_c`` (body frame, shape of ``nu``; only for models

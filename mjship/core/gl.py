@@ -57,18 +57,27 @@ def check_user_choice() -> str | None:
     if value in _OFF:
         PROBLEM = f"rendering is switched off (MUJOCO_GL={requested!r})"
     elif value not in _VALID.get(system, ("glfw",)) + _ON:
-        PROBLEM = (f"MUJOCO_GL={requested!r} is not a backend MuJoCo knows "
-                   f"(on {system}: {', '.join(_VALID.get(system, ('glfw',)))})")
-    elif (value in ("glfw", "glx") and system == "Linux"
-          and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))):
+        PROBLEM = (
+            f"MUJOCO_GL={requested!r} is not a backend MuJoCo knows "
+            f"(on {system}: {', '.join(_VALID.get(system, ('glfw',)))})"
+        )
+    elif (
+        value in ("glfw", "glx")
+        and system == "Linux"
+        and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    ):
         # mujoco imports fine with it; only a GL context would fail (with GLFW's warnings first),
         # so the user's value stays and rendering refuses with this line instead.
-        PROBLEM = (f"MUJOCO_GL={requested!r} needs a display and none is set (DISPLAY is empty); "
-                   f"use MUJOCO_GL=egl for offscreen rendering")
+        PROBLEM = (
+            f"MUJOCO_GL={requested!r} needs a display and none is set (DISPLAY is empty); "
+            f"use MUJOCO_GL=egl for offscreen rendering"
+        )
         return PROBLEM
     elif not _loadable(value):
-        PROBLEM = (f"MUJOCO_GL={requested!r} but its library ({_LIBRARIES[value][-1]}) cannot be loaded; "
-                   f"install it or use MUJOCO_GL=egl")
+        PROBLEM = (
+            f"MUJOCO_GL={requested!r} but its library ({_LIBRARIES[value][-1]}) cannot be loaded; "
+            f"install it or use MUJOCO_GL=egl"
+        )
     if PROBLEM is not None:
         os.environ["MUJOCO_GL"] = "disable"  # keep `import mujoco` (the physics) working
     return PROBLEM

@@ -71,9 +71,15 @@ def hold(n: int, substep: Callable[[], None]) -> None:
         substep()
 
 
-def run_periods(clock: Clock, *, sample: Callable[[int, float], bool | None],
-                substep: Callable[[], None] | None = None, end_period: Callable[[int, float], None],
-                progress=None, advance: Callable[[int], None] | None = None) -> int:
+def run_periods(
+    clock: Clock,
+    *,
+    sample: Callable[[int, float], bool | None],
+    substep: Callable[[], None] | None = None,
+    end_period: Callable[[int, float], None],
+    progress=None,
+    advance: Callable[[int], None] | None = None,
+) -> int:
     """The zero-order-hold loop; returns how many periods ran.
 
     For each period ``i``: ``sample(i, t_i)`` measures, calls the controller and sets the held
@@ -89,6 +95,7 @@ def run_periods(clock: Clock, *, sample: Callable[[int, float], bool | None],
 
         def advance(n: int) -> None:
             hold(n, step_once)
+
     times = clock.times.tolist()
     n_sub = clock.substeps
     for i in range(clock.periods):
@@ -108,6 +115,7 @@ def vessel_substep(vessel, load, model, data) -> Callable[[], None]:
     def substep() -> None:
         apply_environment(load)
         mujoco.mj_step(model, data)
+
     return substep
 
 
@@ -124,9 +132,11 @@ def vessel_advance(vessel, load, model, data) -> Callable[[int], None]:
 
         def engine(n: int) -> None:
             mujoco.mj_step(model, data, n)
+
         return engine
     substep = vessel_substep(vessel, load, model, data)
 
     def python(n: int) -> None:
         hold(n, substep)
+
     return python

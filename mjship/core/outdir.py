@@ -56,6 +56,7 @@ def install_sigterm_handler():
     Returns the previous handler (restore it with :func:`signal.signal`), or
     ``None`` when not called from the main thread (signals cannot be set there).
     """
+
     def handler(signum, frame):
         raise Terminated("terminated (SIGTERM)")
 
@@ -74,8 +75,10 @@ def default_sigterm() -> None:
 def add_force_argument(parser, *, what: str = "folder") -> None:
     """The ``--force`` option of a command that writes an output ``what``."""
     if what == "folder":
-        text = ("replace mjship's own earlier output in an existing --out folder (only files listed in its "
-                f"{MANIFEST} are removed; other files are kept)")
+        text = (
+            "replace mjship's own earlier output in an existing --out folder (only files listed in its "
+            f"{MANIFEST} are removed; other files are kept)"
+        )
     else:
         text = "replace an existing --out file"
     parser.add_argument("--force", action="store_true", help=text)
@@ -93,8 +96,9 @@ def _basic_checks(out, flag: str) -> Path:
         raise OutputError(f"{flag} {text!r}: empty; name a new folder, e.g. {flag} runs/first")
     path = Path(text)
     if path.name in ("", ".", "..") or _is_cwd_or_above(path):
-        raise OutputError(f"{flag} {text!r}: is the current folder or one above it; name a new folder, "
-                          f"e.g. {flag} runs/first")
+        raise OutputError(
+            f"{flag} {text!r}: is the current folder or one above it; name a new folder, e.g. {flag} runs/first"
+        )
     return path
 
 
@@ -152,16 +156,22 @@ def check_out_folder(out, *, force: bool = False, flag: str = "--out") -> Path:
         raise OutputError(f"{flag} {text!r}: is an existing file, not a folder; name a new folder")
     if path.is_dir() and any(p.name != MANIFEST for p in path.iterdir()):
         if not force:
-            raise OutputError(f"{flag} {text!r}: folder exists and is not empty; name a new folder, or add "
-                              f"--force to replace mjship's earlier output there (your other files are kept)")
+            raise OutputError(
+                f"{flag} {text!r}: folder exists and is not empty; name a new folder, or add "
+                f"--force to replace mjship's earlier output there (your other files are kept)"
+            )
         manifest = read_manifest(path)
         if manifest is None:
-            raise OutputError(f"{flag} {text!r}: not a folder mjship wrote (no {MANIFEST}); --force only replaces "
-                              f"mjship's own output, so name a new folder")
+            raise OutputError(
+                f"{flag} {text!r}: not a folder mjship wrote (no {MANIFEST}); --force only replaces "
+                f"mjship's own output, so name a new folder"
+            )
         changed = _own_files(path, manifest)[1]
         if changed:
-            raise OutputError(f"{flag} {text!r}: {changed[0]} was changed since mjship wrote it; move it away "
-                              f"before --force replaces the folder's output")
+            raise OutputError(
+                f"{flag} {text!r}: {changed[0]} was changed since mjship wrote it; move it away "
+                f"before --force replaces the folder's output"
+            )
     elif not path.exists():
         _creatable_parent(path, flag, text)
     if path.is_dir() and not os.access(path, os.W_OK | os.X_OK):
@@ -191,7 +201,7 @@ def _remove_stale_partials(parent: Path, name: str) -> None:
     except OSError:
         return
     for entry in entries:
-        m = _PARTIAL.match(entry.name[len(name) + 1:]) if entry.name.startswith(prefix) else None
+        m = _PARTIAL.match(entry.name[len(name) + 1 :]) if entry.name.startswith(prefix) else None
         if m and int(m.group(1)) != os.getpid() and not _pid_alive(int(m.group(1))):
             if entry.is_dir():
                 shutil.rmtree(entry, ignore_errors=True)
@@ -222,9 +232,12 @@ def _remove_empty(dirs: list[Path]) -> None:
 
 def write_manifest(folder: Path, files: dict[str, dict]) -> None:
     from mjship import __version__
-    data = {"written_by": f"mjship {__version__}",
-            "note": "files mjship wrote here; 'mjship ... --force' replaces only these (if unchanged)",
-            "files": dict(sorted(files.items()))}
+
+    data = {
+        "written_by": f"mjship {__version__}",
+        "note": "files mjship wrote here; 'mjship ... --force' replaces only these (if unchanged)",
+        "files": dict(sorted(files.items())),
+    }
     (folder / MANIFEST).write_text(json.dumps(data, indent=2) + "\n")
 
 
@@ -243,8 +256,10 @@ def _merge_into(tmp: Path, out: Path, flag: str) -> None:
     new = _listing(tmp)
     clash = [rel for rel in new if (out / rel).exists() and rel not in own]
     if clash:
-        raise OutputError(f"{flag} {str(out)!r}: {clash[0]} is not mjship's and would be overwritten; "
-                          "nothing was changed, move it away and run again")
+        raise OutputError(
+            f"{flag} {str(out)!r}: {clash[0]} is not mjship's and would be overwritten; "
+            "nothing was changed, move it away and run again"
+        )
     for rel in own:
         with contextlib.suppress(OSError):
             (out / rel).unlink()
@@ -304,8 +319,10 @@ def check_out_file(out, *, force: bool = False, flag: str = "--out") -> Path:
         raise OutputError(f"{flag} {text!r}: empty; name a file")
     path = Path(text)
     if path.is_dir():
-        raise OutputError(f"{flag} {text!r}: is an existing folder; name a file in it, e.g. {flag} "
-                          f"{(path / ('render' + path.suffix)).as_posix() if path.suffix else text.rstrip('/') + '/render.mp4'}")
+        raise OutputError(
+            f"{flag} {text!r}: is an existing folder; name a file in it, e.g. {flag} "
+            f"{(path / ('render' + path.suffix)).as_posix() if path.suffix else text.rstrip('/') + '/render.mp4'}"
+        )
     if path.exists() and not force:
         raise OutputError(f"{flag} {text!r}: file exists; name a new file, or add --force to replace it")
     if not path.exists():

@@ -43,10 +43,12 @@ def atomic_directory(out: str | Path, *, force: bool = False):
     :func:`mjship.core.outdir.output_folder`.
     """
     from mjship.core.outdir import output_folder
+
     return output_folder(out, force=force)
 
 
 def write_json(data: dict, path: Path) -> None:
     """Strict JSON (NaN/inf -> null): :func:`mjship.core.jsonout.write_json`."""
     from mjship.core.jsonout import write_json as _write_json
+
     _write_json(data, path)

@@ -62,9 +62,11 @@ class PlanarHull(VesselDynamics):
 #: The ``[initial]`` table of a planar hull.
 PLANAR_INITIAL = {
     "on_reference": Field("bool", False, doc="start exactly on the reference"),
-    "x": Field("float", 0.0, doc="[m]"), "y": Field("float", 0.0, doc="[m]"),
+    "x": Field("float", 0.0, doc="[m]"),
+    "y": Field("float", 0.0, doc="[m]"),
     "psi_deg": Field("float", 0.0, doc="heading [deg]"),
-    "u": Field("float", 0.0, doc="surge [m/s]"), "v": Field("float", 0.0, doc="sway [m/s]"),
+    "u": Field("float", 0.0, doc="surge [m/s]"),
+    "v": Field("float", 0.0, doc="sway [m/s]"),
     "r": Field("float", 0.0, doc="yaw rate [rad/s]"),
 }
 
@@ -72,8 +74,10 @@ PLANAR_INITIAL = {
 def on_reference_state(reference, t: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Planar state exactly on the reference: its position, tangent heading, speed, turn rate."""
     pos = reference.position(t)
-    return (np.array([pos[0], pos[1], float(reference.path_heading(t))]),
-            np.array([float(reference.path_speed(t)), 0.0, float(reference.path_heading_rate(t))]))
+    return (
+        np.array([pos[0], pos[1], float(reference.path_heading(t))]),
+        np.array([float(reference.path_speed(t)), 0.0, float(reference.path_heading_rate(t))]),
+    )
 
 
 def planar_initial(values: dict, reference) -> tuple[np.ndarray, np.ndarray]:

@@ -52,7 +52,7 @@ class Reference(abc.ABC):
     def path_heading_rate(self, t):
         """``d/dt path_heading = (x_dot y_ddot - y_dot x_ddot) / |v|^2`` [rad/s]."""
         vel, acc = self.velocity(t), self.acceleration(t)
-        return (vel[..., 0] * acc[..., 1] - vel[..., 1] * acc[..., 0]) / np.sum(vel ** 2, axis=-1)
+        return (vel[..., 0] * acc[..., 1] - vel[..., 1] * acc[..., 0]) / np.sum(vel**2, axis=-1)
 
     def path_speed(self, t):
         """``|p_dot(t)|`` [m/s]."""
@@ -69,7 +69,7 @@ def _check(reference, *rules) -> None:
 
 def _sin_derivative(amplitude, omega, phase, t, order):
     """``d^order/dt^order  amplitude sin(omega t + phase)``."""
-    return amplitude * omega ** order * np.sin(omega * t + phase + order * math.pi / 2)
+    return amplitude * omega**order * np.sin(omega * t + phase + order * math.pi / 2)
 
 
 @dataclass(frozen=True)
@@ -110,8 +110,11 @@ class Sinusoid(Reference):
     wavelength: float = 20.0
 
     def __post_init__(self):
-        _check(self, ("speed", "m/s", lambda v: v > 0, "must be positive"),
-               ("wavelength", "m", lambda v: v > 0, "must be positive"))
+        _check(
+            self,
+            ("speed", "m/s", lambda v: v > 0, "must be positive"),
+            ("wavelength", "m", lambda v: v > 0, "must be positive"),
+        )
 
     def _derivatives(self, t, order):
         omega = 2 * math.pi * self.speed / self.wavelength
@@ -140,9 +143,12 @@ class Circle(Reference):
     direction: int = 1
 
     def __post_init__(self):
-        _check(self, ("radius", "m", lambda v: v > 0, "must be positive"),
-               ("speed", "m/s", lambda v: v > 0, "must be positive"),
-               ("direction", "", lambda v: v in (1, -1), "must be 1 (counter-clockwise) or -1 (clockwise)"))
+        _check(
+            self,
+            ("radius", "m", lambda v: v > 0, "must be positive"),
+            ("speed", "m/s", lambda v: v > 0, "must be positive"),
+            ("direction", "", lambda v: v in (1, -1), "must be 1 (counter-clockwise) or -1 (clockwise)"),
+        )
 
     def _derivatives(self, t, order):
         omega = self.direction * self.speed / self.radius
@@ -185,5 +191,8 @@ class EightShape(Reference):
 
 
 REFERENCES: dict[str, type[Reference]] = {
-    "eight": EightShape, "sinusoid": Sinusoid, "circle": Circle, "line": StraightLine,
+    "eight": EightShape,
+    "sinusoid": Sinusoid,
+    "circle": Circle,
+    "line": StraightLine,
 }

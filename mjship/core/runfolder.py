@@ -59,8 +59,16 @@ def describe_columns(names) -> dict[str, dict[str, str]]:
 
 def write_columns(names, path: Path) -> None:
     from mjship.core.jsonout import write_json
-    write_json({"file": "log.csv", "angles": "rad (rates rad/s); the shaft in rpm",
-                "columns": describe_columns(names), "order": list(names)}, path)
+
+    write_json(
+        {
+            "file": "log.csv",
+            "angles": "rad (rates rad/s); the shaft in rpm",
+            "columns": describe_columns(names),
+            "order": list(names),
+        },
+        path,
+    )
 
 
 def provenance() -> dict:
@@ -70,14 +78,24 @@ def provenance() -> dict:
     import mujoco
 
     import mjship
+
     try:
         dmc = version("dm-control")
     except PackageNotFoundError:
         dmc = None
-    return {"mjship": mjship.__version__, "mujoco": mujoco.__version__, "numpy": np.__version__,
-            "dm_control": dmc, "python": platform.python_version(),
-            "machine": {"system": platform.system(), "release": platform.release(),
-                        "processor": platform.machine(), "node": platform.node()}}
+    return {
+        "mjship": mjship.__version__,
+        "mujoco": mujoco.__version__,
+        "numpy": np.__version__,
+        "dm_control": dmc,
+        "python": platform.python_version(),
+        "machine": {
+            "system": platform.system(),
+            "release": platform.release(),
+            "processor": platform.machine(),
+            "node": platform.node(),
+        },
+    }
 
 
 def _read_log(path: Path):

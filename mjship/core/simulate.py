@@ -32,6 +32,7 @@ def model_path(relative: str) -> Path:
     path = MODELS_DIR / relative
     if not path.exists():  # installed as a package: models_xml is mjship.models_xml
         from importlib import resources
+
         path = Path(str(resources.files("mjship.models_xml").joinpath(relative)))
     if not path.exists():
         raise FileNotFoundError(f"no shipped model {relative!r}")
@@ -106,8 +107,8 @@ class Log:
         err = self.position_error
         saturated = np.any(np.abs(self.command[:-1]) > np.asarray(limits), axis=1)
         return {
-            "cost_eq29": float(np.mean(err ** 2)),
-            "rms_position_error": float(np.sqrt(np.mean(err ** 2))),
+            "cost_eq29": float(np.mean(err**2)),
+            "rms_position_error": float(np.sqrt(np.mean(err**2))),
             "max_position_error": float(err.max()),
             "final_position_error": float(err[-1]),
             "saturated_fraction": float(saturated.mean()) if len(saturated) else 0.0,
@@ -116,8 +117,19 @@ class Log:
         }
 
 
-def simulate(plant: Plant, controller, reference, *, duration: float, control_period: float,
-             q0, nu0, load: EnvironmentLoad | None = None, seed: int = 0, progress=None) -> Log:
+def simulate(
+    plant: Plant,
+    controller,
+    reference,
+    *,
+    duration: float,
+    control_period: float,
+    q0,
+    nu0,
+    load: EnvironmentLoad | None = None,
+    seed: int = 0,
+    progress=None,
+) -> Log:
     """Run the closed loop for ``duration`` seconds and log it at the control period.
 
     ``load`` draws its randomness from ``numpy.random.default_rng(seed)``; a load
@@ -151,8 +163,11 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
         state = measure()
         states[i] = state
         command = controller(t, state, reference)
-        command = command.tolist() if plain and type(command) is np.ndarray and command.shape == (nu_act,) \
+        command = (
+            command.tolist()
+            if plain and type(command) is np.ndarray and command.shape == (nu_act,)
             else np.asarray(command, float)
+        )
         finite = math.isfinite(sum(command)) if plain else bool(np.all(np.isfinite(command)))
         if not finite:  # (a sum is NaN when any term is NaN or when +inf meets -inf)
             raise SimulationError(f"controller returned a non-finite command {command} at t = {t:.6g} s")
@@ -165,11 +180,24 @@ def simulate(plant: Plant, controller, reference, *, duration: float, control_pe
         data.time = t_next  # no drift of the clock from summing dt
 
     started = time.perf_counter()
-    run_periods(clock, sample=sample, advance=vessel_advance(vessel, load, model, data), end_period=end_period,
-                progress=progress)
+    run_periods(
+        clock,
+        sample=sample,
+        advance=vessel_advance(vessel, load, model, data),
+        end_period=end_period,
+        progress=progress,
+    )
     states[-1] = plant.measured_state()
     if not np.all(np.isfinite(states)):
         raise SimulationError("the state became non-finite")
     commands[-1], applied[-1] = commands[-2], applied[-2]
-    return Log(t_log, states, ref, commands, applied, plant.dynamics.state_names,
-               plant.dynamics.actuators, wall_time=time.perf_counter() - started)
+    return Log(
+        t_log,
+        states,
+        ref,
+        commands,
+        applied,
+        plant.dynamics.state_names,
+        plant.dynamics.actuators,
+        wall_time=time.perf_counter() - started,
+    )

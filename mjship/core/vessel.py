@@ -40,12 +40,17 @@ class SimulationError(RuntimeError):
 
 
 # Warnings after which MuJoCo's state is not the model's any more.
-_FATAL_WARNINGS = np.array([int(w) for w in (
-    mujoco.mjtWarning.mjWARN_BADQACC,
-    mujoco.mjtWarning.mjWARN_BADQVEL,
-    mujoco.mjtWarning.mjWARN_BADQPOS,
-    mujoco.mjtWarning.mjWARN_BADCTRL,
-)])
+_FATAL_WARNINGS = np.array(
+    [
+        int(w)
+        for w in (
+            mujoco.mjtWarning.mjWARN_BADQACC,
+            mujoco.mjtWarning.mjWARN_BADQVEL,
+            mujoco.mjtWarning.mjWARN_BADQPOS,
+            mujoco.mjtWarning.mjWARN_BADCTRL,
+        )
+    ]
+)
 
 
 def check_warnings(data: mujoco.MjData, *, time: float | None = None) -> None:
@@ -112,10 +117,16 @@ def hull_index(model: mujoco.MjModel, dynamics: VesselDynamics, *, prefix: str =
         if aid < 0:
             raise ValueError(f"model has no actuator {prefix + name!r} (needs {dynamics.actuators})")
         ctrl.append(aid)
-    ctrlrange = np.where(model.actuator_ctrllimited[ctrl, None].astype(bool),
-                         model.actuator_ctrlrange[ctrl], [-np.inf, np.inf])
-    return HullIndex(_contiguous(qpos, "joints (qpos)"), _contiguous(dof, "joints (dofs)"),
-                     _contiguous(ctrl, "actuators"), ctrlrange[:, 0].copy(), ctrlrange[:, 1].copy())
+    ctrlrange = np.where(
+        model.actuator_ctrllimited[ctrl, None].astype(bool), model.actuator_ctrlrange[ctrl], [-np.inf, np.inf]
+    )
+    return HullIndex(
+        _contiguous(qpos, "joints (qpos)"),
+        _contiguous(dof, "joints (dofs)"),
+        _contiguous(ctrl, "actuators"),
+        ctrlrange[:, 0].copy(),
+        ctrlrange[:, 1].copy(),
+    )
 
 
 class Vessel:
@@ -128,8 +139,7 @@ class Vessel:
     prefix : name prefix of the hull's joints and actuators.
     """
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, dynamics: VesselDynamics,
-                 *, prefix: str = ""):
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, dynamics: VesselDynamics, *, prefix: str = ""):
         self.model, self.data, self.dynamics = model, data, dynamics
         self.index = hull_index(model, dynamics, prefix=prefix)
         self._tau_env = None
@@ -213,13 +223,16 @@ class Vessel:
         """
         ix = self.index
         if current is None:  # keep the calm-water call as it was for models without current support
-            return self.dynamics.qacc_from_state(self.data.qpos[ix.qpos_slice], self.data.qvel[ix.dof_slice],
-                                                 self.actuator_force(), tau_env)
+            return self.dynamics.qacc_from_state(
+                self.data.qpos[ix.qpos_slice], self.data.qvel[ix.dof_slice], self.actuator_force(), tau_env
+            )
         if not self.dynamics.supports_current:
-            raise ValueError(f"{type(self.dynamics).__name__} does not model ocean currents "
-                             "(supports_current is False)")
-        return self.dynamics.qacc_from_state(self.data.qpos[ix.qpos_slice], self.data.qvel[ix.dof_slice],
-                                             self.actuator_force(), tau_env, current)
+            raise ValueError(
+                f"{type(self.dynamics).__name__} does not model ocean currents (supports_current is False)"
+            )
+        return self.dynamics.qacc_from_state(
+            self.data.qpos[ix.qpos_slice], self.data.qvel[ix.dof_slice], self.actuator_force(), tau_env, current
+        )
 
     def apply_loads(self, tau_env: np.ndarray | None = None, current=None) -> None:
         """Write ``xfrc_applied`` so that the next ``mj_step`` produces the model's acceleration."""

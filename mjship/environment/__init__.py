@@ -45,6 +45,16 @@ def sea_surface(load):
 
 
 __all__ = [
-    "BlendermannCoefficients", "ConstantLoad", "Current", "HullGeometry",
-    "PLANAR", "PaperBDisturbance", "ProjectedAreaCoefficients", "SumOfLoads", "VesselFrame", "Waves", "Wind", "sea_surface",
+    "BlendermannCoefficients",
+    "ConstantLoad",
+    "Current",
+    "HullGeometry",
+    "PLANAR",
+    "PaperBDisturbance",
+    "ProjectedAreaCoefficients",
+    "SumOfLoads",
+    "VesselFrame",
+    "Waves",
+    "Wind",
+    "sea_surface",
 ]

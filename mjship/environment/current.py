@@ -23,8 +23,7 @@ import numpy as np
 from mjship.environment.loads import EnvironmentLoad
 
 
-def gauss_markov(rng: np.random.Generator, *, n: int, step: float, std: float,
-                 time_constant: float) -> np.ndarray:
+def gauss_markov(rng: np.random.Generator, *, n: int, step: float, std: float, time_constant: float) -> np.ndarray:
     """``n`` exact samples, ``step`` [s] apart, of a stationary zero-mean Gauss-Markov process.
 
     The first sample is drawn from the stationary law ``N(0, std^2)``.
@@ -60,8 +59,16 @@ class Current(EnvironmentLoad):
     needs_state = False
     has_current = True
 
-    def __init__(self, *, speed: float, direction: float = 0.0, speed_std: float = 0.0,
-                 direction_std: float = 0.0, time_constant: float = 300.0, sample_period: float = 1.0):
+    def __init__(
+        self,
+        *,
+        speed: float,
+        direction: float = 0.0,
+        speed_std: float = 0.0,
+        direction_std: float = 0.0,
+        time_constant: float = 300.0,
+        sample_period: float = 1.0,
+    ):
         for name, value in (("speed", speed), ("speed_std", speed_std), ("direction_std", direction_std)):
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"current {name} must be a non-negative finite number, got {value!r}")
@@ -84,10 +91,14 @@ class Current(EnvironmentLoad):
         if not self.varies:
             return
         n = int(math.ceil(duration / self.sample_period)) + 2
-        speed = np.maximum(self.speed + gauss_markov(rng, n=n, step=self.sample_period, std=self.speed_std,
-                                                     time_constant=self.time_constant), 0.0)
-        angle = self.direction + gauss_markov(rng, n=n, step=self.sample_period, std=self.direction_std,
-                                              time_constant=self.time_constant)
+        speed = np.maximum(
+            self.speed
+            + gauss_markov(rng, n=n, step=self.sample_period, std=self.speed_std, time_constant=self.time_constant),
+            0.0,
+        )
+        angle = self.direction + gauss_markov(
+            rng, n=n, step=self.sample_period, std=self.direction_std, time_constant=self.time_constant
+        )
         self._vx = (speed * np.cos(angle)).tolist()
         self._vy = (speed * np.sin(angle)).tolist()
 

@@ -141,8 +141,10 @@ class PaperBDisturbance(EnvironmentLoad):
         """Draw the run's table from ``rng`` (a batched load draws from its seeds and ignores ``rng``)."""
         n = int(math.ceil(duration / self.hold)) + 2
         if self.seeds is not None:
-            per_sample = [np.random.default_rng(seed).uniform(0.0, 1.0, size=(n, 3)) * amp
-                          for seed, amp in zip(self.seeds, self.amplitude)]
+            per_sample = [
+                np.random.default_rng(seed).uniform(0.0, 1.0, size=(n, 3)) * amp
+                for seed, amp in zip(self.seeds, self.amplitude)
+            ]
             self._table = np.stack(per_sample, axis=1)  # (rows, n, 3)
             return
         self._table = rng.uniform(0.0, 1.0, size=(n, 3)) * self.amplitude
@@ -156,8 +158,7 @@ class PaperBDisturbance(EnvironmentLoad):
 
     def take(self, indices) -> PaperBDisturbance:
         """The batched load of hulls ``indices`` only, with what it has drawn."""
-        out = PaperBDisturbance.batched(self.amplitude[indices], hold=self.hold,
-                                        seeds=np.asarray(self.seeds)[indices])
+        out = PaperBDisturbance.batched(self.amplitude[indices], hold=self.hold, seeds=np.asarray(self.seeds)[indices])
         out._table = None if self._table is None else self._table[:, indices]
         return out
 

@@ -18,13 +18,13 @@ from mjship.environment.spectra import GRAVITY
 
 #: WMO code table 3700: name -> (lower, upper) significant wave height [m].
 WMO_SEA_STATES: dict[str, tuple[float, float]] = {
-    "smooth": (0.1, 0.5),        # code 2
-    "slight": (0.5, 1.25),       # code 3
-    "moderate": (1.25, 2.5),     # code 4
-    "rough": (2.5, 4.0),         # code 5
-    "very_rough": (4.0, 6.0),    # code 6
-    "high": (6.0, 9.0),          # code 7
-    "very_high": (9.0, 14.0),    # code 8
+    "smooth": (0.1, 0.5),  # code 2
+    "slight": (0.5, 1.25),  # code 3
+    "moderate": (1.25, 2.5),  # code 4
+    "rough": (2.5, 4.0),  # code 5
+    "very_rough": (4.0, 6.0),  # code 6
+    "high": (6.0, 9.0),  # code 7
+    "very_high": (9.0, 14.0),  # code 8
 }
 
 #: Pierson-Moskowitz (1964) fully developed sea: Hs = 0.21 U^2/g, w_p = 0.877 g/U (U at 19.5 m).

@@ -47,7 +47,7 @@ def pierson_moskowitz(omega, *, hs: float, tp: float) -> np.ndarray:
     omega = np.asarray(omega, float)
     wp = 2.0 * math.pi / tp
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-        s = 5.0 / 16.0 * hs ** 2 * wp ** 4 * omega ** -5.0 * np.exp(-1.25 * (wp / omega) ** 4)
+        s = 5.0 / 16.0 * hs**2 * wp**4 * omega**-5.0 * np.exp(-1.25 * (wp / omega) ** 4)
     return np.where(omega > 0, s, 0.0)
 
 
@@ -64,9 +64,11 @@ def jonswap_normalisation(gamma: float) -> float:
     """
     if gamma == 1.0:
         return 1.0
+
     # Dimensionless: hs = 4 (m0 = 1), wp = 1.
     def f(w):
         return float(pierson_moskowitz(w, hs=4.0, tp=2 * math.pi) * _peak_enhancement(w, 1.0, gamma))
+
     m0 = sum(integrate.quad(f, a, b, limit=200)[0] for a, b in ((0.0, 1.0), (1.0, 3.0), (3.0, np.inf)))
     return 1.0 / m0
 
@@ -92,7 +94,7 @@ def harris(f, *, mean_speed: float) -> np.ndarray:
     if mean_speed <= 0:
         return np.zeros_like(f)
     x = HARRIS_LENGTH * f / mean_speed
-    return 4.0 * HARRIS_KAPPA * HARRIS_LENGTH * mean_speed / (2.0 + x ** 2) ** (5.0 / 6.0)
+    return 4.0 * HARRIS_KAPPA * HARRIS_LENGTH * mean_speed / (2.0 + x**2) ** (5.0 / 6.0)
 
 
 def norsok(f, *, mean_speed: float, height: float = 10.0) -> np.ndarray:
@@ -107,8 +109,7 @@ def norsok(f, *, mean_speed: float, height: float = 10.0) -> np.ndarray:
         return np.zeros_like(f)
     n = NORSOK_EXPONENT
     fh = NORSOK_FREQ_SCALE * f * (height / 10.0) ** (2.0 / 3.0) * (mean_speed / 10.0) ** -0.75
-    return (NORSOK_AMPLITUDE * (mean_speed / 10.0) ** 2 * (height / 10.0) ** 0.45
-            / (1.0 + fh ** n) ** (5.0 / (3.0 * n)))
+    return NORSOK_AMPLITUDE * (mean_speed / 10.0) ** 2 * (height / 10.0) ** 0.45 / (1.0 + fh**n) ** (5.0 / (3.0 * n))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -129,7 +130,7 @@ class Harmonics:
     @property
     def variance(self) -> float:
         """``sum a_i^2 / 2``: the process variance [unit^2]."""
-        return float(0.5 * np.sum(self.amplitude ** 2))
+        return float(0.5 * np.sum(self.amplitude**2))
 
     def __call__(self, t):
         """Value at the times ``t`` (scalar or array of shape ``(m,)``)."""
@@ -137,8 +138,7 @@ class Harmonics:
         return np.cos(np.multiply.outer(t, self.omega) + self.phase) @ self.amplitude
 
 
-def draw_harmonics(rng: np.random.Generator, spectrum: Callable, *, band: tuple[float, float],
-                   n: int) -> Harmonics:
+def draw_harmonics(rng: np.random.Generator, spectrum: Callable, *, band: tuple[float, float], n: int) -> Harmonics:
     """Random-phase realisation of a one-sided spectrum ``S(omega)`` on ``band`` [rad/s].
 
     ``n`` equal bins; one frequency uniform in each bin, amplitude

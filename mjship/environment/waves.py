@@ -93,10 +93,21 @@ class Waves(EnvironmentLoad):
     water_density : [kg/m^3].
     """
 
-    def __init__(self, *, hs: float, tp: float, direction: float = 0.0, hull: HullGeometry,
-                 spectrum: str = "jonswap", gamma: float = 3.3, n_components: int = 100,
-                 band: tuple[float, float] | None = None, drift_coefficient: float = 0.0,
-                 frame: VesselFrame = PLANAR, water_density: float = RHO_WATER):
+    def __init__(
+        self,
+        *,
+        hs: float,
+        tp: float,
+        direction: float = 0.0,
+        hull: HullGeometry,
+        spectrum: str = "jonswap",
+        gamma: float = 3.3,
+        n_components: int = 100,
+        band: tuple[float, float] | None = None,
+        drift_coefficient: float = 0.0,
+        frame: VesselFrame = PLANAR,
+        water_density: float = RHO_WATER,
+    ):
         if not (math.isfinite(hs) and hs >= 0):
             raise ValueError(f"Hs must be a non-negative finite number, got {hs!r}")
         if not (math.isfinite(tp) and tp > 0):
@@ -112,8 +123,9 @@ class Waves(EnvironmentLoad):
         self.hs, self.tp, self.direction, self.hull = float(hs), float(tp), float(direction), hull
         self.spectrum_name, self.gamma, self.n_components = spectrum, float(gamma), int(n_components)
         self.drift_coefficient, self.frame, self.rho = float(drift_coefficient), frame, float(water_density)
-        self.band = band if band is not None else spectra.spectrum_band(self.spectrum, peak=2 * math.pi / tp,
-                                                                        fraction=0.998)
+        self.band = (
+            band if band is not None else spectra.spectrum_band(self.spectrum, peak=2 * math.pi / tp, fraction=0.998)
+        )
         self._cb, self._sb = math.cos(self.direction), math.sin(self.direction)
         self._components = None
 
@@ -126,11 +138,11 @@ class Waves(EnvironmentLoad):
 
     def reset(self, rng, duration):
         h = spectra.draw_harmonics(rng, self.spectrum, band=self.band, n=self.n_components)
-        k = h.omega ** 2 / spectra.GRAVITY
+        k = h.omega**2 / spectra.GRAVITY
         self._components = h
         self._omega, self._amp, self._phase, self._k = h.omega, h.amplitude, h.phase, k
         hull = self.hull
-        self._z = (1.0 - np.exp(-k * hull.box_draft)) / k       # depth integral of e^{kz} [m]
+        self._z = (1.0 - np.exp(-k * hull.box_draft)) / k  # depth integral of e^{kz} [m]
         self._rga = self.rho * spectra.GRAVITY * h.amplitude * self._z  # [N/m^2 * m]
         self._m0 = h.variance
         self._half_l, self._half_b = k * hull.length / 2.0, k * hull.beam / 2.0
@@ -168,7 +180,7 @@ class Waves(EnvironmentLoad):
         chi = self.direction - psi
         c, s = math.cos(chi), math.sin(chi)
         theta = self._omega * t - self._k * (x * self._cb + y * self._sb) + self._phase
-        half_x, half_y = self._half_l * c, self._half_b * s   # k_x L/2, k_y B/2
+        half_x, half_y = self._half_l * c, self._half_b * s  # k_x L/2, k_y B/2
         # One sine call for sin/cos of the three phases (the per-step hot path).
         trig = np.sin(np.concatenate((half_x, half_y, theta, half_x, half_y, theta)) + self._quarter)
         trig = trig.reshape(2, 3, n)
@@ -182,8 +194,13 @@ class Waves(EnvironmentLoad):
         big_n = float((rga * (beam * beam * sx * h_y - length * length * sy * h_x)) @ cos_t)
         big_k = self.frame.heel_sign() * hull.metacentric_height * big_y if self.frame.has_roll else 0.0
         if self.drift_coefficient:
-            drift = (self.drift_coefficient * self.rho * spectra.GRAVITY * self._m0
-                     * (hull.length * abs(s) + hull.beam * abs(c)))
+            drift = (
+                self.drift_coefficient
+                * self.rho
+                * spectra.GRAVITY
+                * self._m0
+                * (hull.length * abs(s) + hull.beam * abs(c))
+            )
             big_x, big_y = big_x + drift * c, big_y + drift * s
         return big_x, big_y, big_k, big_n
 

@@ -123,9 +123,20 @@ class Wind(EnvironmentLoad):
     air_density : [kg/m^3].
     """
 
-    def __init__(self, *, speed: float, direction: float = 0.0, coefficients, gusts: str | None = None,
-                 gust_band: tuple[float, float] = (1e-3, 0.5), n_gusts: int = 200, height: float = 10.0,
-                 frame: VesselFrame = PLANAR, subtract_still_air: bool = True, air_density: float = RHO_AIR):
+    def __init__(
+        self,
+        *,
+        speed: float,
+        direction: float = 0.0,
+        coefficients,
+        gusts: str | None = None,
+        gust_band: tuple[float, float] = (1e-3, 0.5),
+        n_gusts: int = 200,
+        height: float = 10.0,
+        frame: VesselFrame = PLANAR,
+        subtract_still_air: bool = True,
+        air_density: float = RHO_AIR,
+    ):
         if not (math.isfinite(speed) and speed >= 0):
             raise ValueError(f"wind speed must be a non-negative finite number, got {speed!r}")
         if not math.isfinite(direction):
@@ -160,8 +171,9 @@ class Wind(EnvironmentLoad):
             return
         band = (2 * math.pi * self.gust_band[0], 2 * math.pi * self.gust_band[1])
         # S_omega(w) = S_f(w / 2 pi) / (2 pi): the same variance per unit of band.
-        self._gust = spectra.draw_harmonics(rng, lambda w: self.gust_spectrum(w / (2 * math.pi)) / (2 * math.pi),
-                                            band=band, n=self.n_gusts)
+        self._gust = spectra.draw_harmonics(
+            rng, lambda w: self.gust_spectrum(w / (2 * math.pi)) / (2 * math.pi), band=band, n=self.n_gusts
+        )
         self._omega, self._amp, self._phase = self._gust.omega, self._gust.amplitude, self._gust.phase
 
     def wind_speed(self, t) -> np.ndarray | float:
@@ -184,8 +196,11 @@ class Wind(EnvironmentLoad):
         """Body-frame ``(X, Y, K, N)`` [N, N, N m, N m] for heading ``psi`` and ground velocity ``(u, v)``."""
         if self.speed == 0.0:
             return 0.0, 0.0, 0.0, 0.0
-        speed = self.speed if self._gust is None else max(
-            self.speed + float(np.cos(self._omega * t + self._phase) @ self._amp), 0.0)
+        speed = (
+            self.speed
+            if self._gust is None
+            else max(self.speed + float(np.cos(self._omega * t + self._phase) @ self._amp), 0.0)
+        )
         c, s = math.cos(psi), math.sin(psi)
         vx, vy = speed * self._cos, speed * self._sin
         u_w, v_w = c * vx + s * vy, -s * vx + c * vy

@@ -86,8 +86,10 @@ class Sweep:
 
     def chunks(self) -> list[SweepChunk]:
         size = self.options["chunk"]
-        return [SweepChunk(self.scenario.data, start, min(start + size, self.samples), self.seed)
-                for start in range(0, self.samples, size)]
+        return [
+            SweepChunk(self.scenario.data, start, min(start + size, self.samples), self.seed)
+            for start in range(0, self.samples, size)
+        ]
 
     def run(self, executor: Executor | None = None) -> list[dict]:
         """Every sample's row (``sample``, the drawn values, ``score``, ``diverged``), in sample order."""
@@ -99,12 +101,18 @@ class Sweep:
         """Strict-JSON summary: the best sample (least score) and the score's spread."""
         scores = np.array([r["score"] for r in rows if not r["diverged"]], float)
         best = min((r for r in rows if not r["diverged"]), key=lambda r: r["score"], default=None)
-        return {"scenario": self.scenario.name, "samples": self.samples, "seed": self.seed,
-                "score": self.options["score"], "ranges": self.options["ranges"],
-                "diverged": sum(r["diverged"] for r in rows), "best": best,
-                "score_min": float(scores.min()) if len(scores) else None,
-                "score_median": float(np.median(scores)) if len(scores) else None,
-                "score_max": float(scores.max()) if len(scores) else None}
+        return {
+            "scenario": self.scenario.name,
+            "samples": self.samples,
+            "seed": self.seed,
+            "score": self.options["score"],
+            "ranges": self.options["ranges"],
+            "diverged": sum(r["diverged"] for r in rows),
+            "best": best,
+            "score_min": float(scores.min()) if len(scores) else None,
+            "score_median": float(np.median(scores)) if len(scores) else None,
+            "score_max": float(scores.max()) if len(scores) else None,
+        }
 
 
 def score_of(summary: dict, key: str) -> float:
@@ -112,8 +120,9 @@ def score_of(summary: dict, key: str) -> float:
     value = summary
     for part in key.split("."):
         if not isinstance(value, dict) or part not in value:
-            raise ScenarioError(f"[sweep].score: {key!r} is not in this run's summary.json "
-                                f"(top-level keys: {', '.join(summary)})")
+            raise ScenarioError(
+                f"[sweep].score: {key!r} is not in this run's summary.json (top-level keys: {', '.join(summary)})"
+            )
         value = value[part]
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ScenarioError(f"[sweep].score: {key!r} is not a number ({value!r})")

@@ -33,8 +33,11 @@ from mjship.gym.vector import TrackVectorEnv
 VESSELS = {domain: vessels.get(domain).suite_module().GYM_NAME for domain in suite.TASKS_BY_DOMAIN}
 #: Tracking tasks the fleet (vector entry point) implements: ``(domain, task)`` -> reference
 #: (each suite domain's ``GYM_VECTOR_TASKS``).
-VECTOR_TASKS = {(domain, task): reference for domain in suite.TASKS_BY_DOMAIN
-                for task, reference in getattr(vessels.get(domain).suite_module(), "GYM_VECTOR_TASKS", {}).items()}
+VECTOR_TASKS = {
+    (domain, task): reference
+    for domain in suite.TASKS_BY_DOMAIN
+    for task, reference in getattr(vessels.get(domain).suite_module(), "GYM_VECTOR_TASKS", {}).items()
+}
 
 
 def env_id(domain: str, task: str) -> str:
@@ -63,8 +66,13 @@ def register_all() -> tuple[str, ...]:
         vector = None
         if (domain, task) in VECTOR_TASKS:
             vector = functools.partial(make_vector_env, reference=VECTOR_TASKS[domain, task])
-        gym.register(name, entry_point=functools.partial(make_env, domain, task), vector_entry_point=vector,
-                     disable_env_checker=False, order_enforce=True)
+        gym.register(
+            name,
+            entry_point=functools.partial(make_env, domain, task),
+            vector_entry_point=vector,
+            disable_env_checker=False,
+            order_enforce=True,
+        )
     return tuple(ids)
 
 

@@ -28,9 +28,9 @@ from mjship.core.vessel import SimulationError
 
 #: Observation keys whose bounds are known: (low, high) for every element.
 KNOWN_BOUNDS = {
-    "heading_error": (-1.0, 1.0),      # (sin, cos) of an angle
+    "heading_error": (-1.0, 1.0),  # (sin, cos) of an angle
     "leg_heading_error": (-1.0, 1.0),  # (sin, cos) of an angle
-    "reward_terms": (0.0, 1.0),        # rewards.tolerance terms
+    "reward_terms": (0.0, 1.0),  # rewards.tolerance terms
 }
 
 
@@ -74,8 +74,17 @@ class SuiteEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, domain: str, task: str, *, render_mode: str | None = None, width: int = 480,
-                 height: int = 360, camera: str = "chase", **task_kwargs):
+    def __init__(
+        self,
+        domain: str,
+        task: str,
+        *,
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 360,
+        camera: str = "chase",
+        **task_kwargs,
+    ):
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         if "random" in task_kwargs:
@@ -85,8 +94,9 @@ class SuiteEnv(gym.Env):
         self._env = suite.load(domain, task, task_kwargs=task_kwargs)
         self.metadata = dict(self.metadata, render_fps=int(round(1.0 / self._env.control_timestep())))
         spec = self._env.action_spec()
-        self.action_space = gym.spaces.Box(spec.minimum.astype(np.float64), spec.maximum.astype(np.float64),
-                                           dtype=np.float64)
+        self.action_space = gym.spaces.Box(
+            spec.minimum.astype(np.float64), spec.maximum.astype(np.float64), dtype=np.float64
+        )
         self.observation_space = observation_box(self._env.observation_spec())
         self._last_obs = None
 
@@ -124,8 +134,13 @@ class SuiteEnv(gym.Env):
         obs = flatten(time_step.observation)
         if not np.all(np.isfinite(obs)):  # a state gone non-finite without a MuJoCo warning
             self._env._reset_next_step = True
-            return self._last_obs.copy(), 0.0, True, False, {"time": float(self._env.physics.time()),
-                                                             "physics_error": "non-finite observation"}
+            return (
+                self._last_obs.copy(),
+                0.0,
+                True,
+                False,
+                {"time": float(self._env.physics.time()), "physics_error": "non-finite observation"},
+            )
         self._last_obs = obs
         last = time_step.last()
         terminated = bool(last and time_step.discount == 0.0)
@@ -136,6 +151,7 @@ class SuiteEnv(gym.Env):
         if self.render_mode != "rgb_array":
             return None
         from mjship.render import backend
+
         if backend.select_backend() is not None:
             raise backend.gl_error()
         return self._env.physics.render(self.height, self.width, camera_id=self.camera)

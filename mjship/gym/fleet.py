@@ -93,10 +93,19 @@ class TrackFleet:
     engine : ``"mujoco"`` or ``"numpy"`` (see the module docstring).
     """
 
-    def __init__(self, n: int, *, reference: str = "circle", time_limit: float = cybership._DEFAULT_TIME_LIMIT,
-                 control_timestep: float = cybership._CONTROL_TIMESTEP, physics_timestep: float = 0.005,
-                 params: str | PlanarShipParams = "paper_b", position_noise: float = 0.3,
-                 heading_noise: float = 0.3, engine: str = "mujoco"):
+    def __init__(
+        self,
+        n: int,
+        *,
+        reference: str = "circle",
+        time_limit: float = cybership._DEFAULT_TIME_LIMIT,
+        control_timestep: float = cybership._CONTROL_TIMESTEP,
+        physics_timestep: float = 0.005,
+        params: str | PlanarShipParams = "paper_b",
+        position_noise: float = 0.3,
+        heading_noise: float = 0.3,
+        engine: str = "mujoco",
+    ):
         if engine not in ("mujoco", "numpy"):
             raise ValueError(f"engine must be 'mujoco' or 'numpy', got {engine!r}")
         self.engine = engine
@@ -116,10 +125,10 @@ class TrackFleet:
         self.lo, self.hi = self.plant.ctrl_lo, self.plant.ctrl_hi
         self._dt = float(physics_timestep)
         self.randoms = [np.random.RandomState() for _ in range(self.n)]
-        self.t0 = np.zeros(self.n)         # each episode's start along the reference [s]
+        self.t0 = np.zeros(self.n)  # each episode's start along the reference [s]
         self.substep = np.zeros(self.n, np.int64)  # physics steps since each episode began
-        self.steps = np.zeros(self.n, np.int64)    # control steps since each episode began
-        self.ctrl = np.zeros((self.n, 2))          # held command, physical units [N, N m]
+        self.steps = np.zeros(self.n, np.int64)  # control steps since each episode began
+        self.ctrl = np.zeros((self.n, 2))  # held command, physical units [N, N m]
         self.obs = np.zeros((self.n, sum(OBSERVATION.values())))
         self._previous_obs = np.zeros_like(self.obs)
         self._target = np.zeros((self.n, 2))
@@ -223,9 +232,9 @@ class TrackFleet:
         for _ in range(self.n_sub):
             np.cos(psi, out=c)
             np.sin(psi, out=s)
-            add(mul(c, xd, out=u), mul(s, yd, out=t1), out=u)       # u = c xd + s yd
-            sub(mul(c, yd, out=v), mul(s, xd, out=t1), out=v)       # v = -s xd + c yd
-            if plant._linear:                                       # BatchPlant._linear_nu_dot
+            add(mul(c, xd, out=u), mul(s, yd, out=t1), out=u)  # u = c xd + s yd
+            sub(mul(c, yd, out=v), mul(s, xd, out=t1), out=v)  # v = -s xd + c yd
+            if plant._linear:  # BatchPlant._linear_nu_dot
                 mul(mul(m22, v, out=t1), r, out=t1)
                 div(add(sub(t1, mul(d11, u, out=t2), out=t1), tu, out=t1), m11, out=ud)
                 mul(mul(minus_m11, u, out=t1), r, out=t1)
@@ -271,8 +280,11 @@ class TrackFleet:
         obs = self.obs
         obs[idx, 0], obs[idx, 1] = c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]
         obs[idx, 2], obs[idx, 3] = np.sin(e_psi), np.cos(e_psi)
-        obs[idx, 4], obs[idx, 5], obs[idx, 6] = (c * vel[:, 0] + s * vel[:, 1], -s * vel[:, 0] + c * vel[:, 1],
-                                                 vel[:, 2])
+        obs[idx, 4], obs[idx, 5], obs[idx, 6] = (
+            c * vel[:, 0] + s * vel[:, 1],
+            -s * vel[:, 0] + c * vel[:, 1],
+            vel[:, 2],
+        )
         obs[idx, 7], obs[idx, 8] = c * rv[:, 0] + s * rv[:, 1], -s * rv[:, 0] + c * rv[:, 1]
         obs[idx, 9] = self._turn_rate[idx]
 
@@ -284,12 +296,15 @@ class TrackFleet:
         e_psi = np.abs(np.arctan2(self.obs[:, 2], self.obs[:, 3]))
         norm = np.clip(2.0 * (self.ctrl - self.lo) / (self.hi - self.lo) - 1.0, -1.0, 1.0)
         terms = collections.OrderedDict()
-        terms["position"] = rewards.tolerance(distance, bounds=(0.0, cybership._POSITION_BOUND),
-                                              margin=cybership._POSITION_MARGIN)
-        terms["heading"] = rewards.tolerance(e_psi, bounds=(0.0, cybership._HEADING_BOUND),
-                                             margin=cybership._HEADING_MARGIN)
-        terms["small_control"] = np.mean(rewards.tolerance(norm, margin=1.0, value_at_margin=0.0,
-                                                           sigmoid="quadratic"), axis=1)
+        terms["position"] = rewards.tolerance(
+            distance, bounds=(0.0, cybership._POSITION_BOUND), margin=cybership._POSITION_MARGIN
+        )
+        terms["heading"] = rewards.tolerance(
+            e_psi, bounds=(0.0, cybership._HEADING_BOUND), margin=cybership._HEADING_MARGIN
+        )
+        terms["small_control"] = np.mean(
+            rewards.tolerance(norm, margin=1.0, value_at_margin=0.0, sigmoid="quadratic"), axis=1
+        )
         terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_control"]) / 5.0
         return terms
 
@@ -300,7 +315,7 @@ class TrackFleet:
         """:attr:`obs` split by key: ``{key: (n, k)}`` (copies)."""
         out, start = collections.OrderedDict(), 0
         for key, size in OBSERVATION.items():
-            out[key] = self.obs[:, start:start + size].copy()
+            out[key] = self.obs[:, start : start + size].copy()
             start += size
         return out
 
@@ -325,8 +340,9 @@ class BatchEnvironment:
         self.fleet.reset()
         n = self.fleet.n
         self._last = np.zeros(n, bool)
-        return BatchTimeStep(np.full(n, int(dm_env.StepType.FIRST)), np.zeros(n), np.ones(n),
-                             self.fleet.observation_dict())
+        return BatchTimeStep(
+            np.full(n, int(dm_env.StepType.FIRST)), np.zeros(n), np.ones(n), self.fleet.observation_dict()
+        )
 
     def step(self, actions) -> BatchTimeStep:
         if self._last is None:
@@ -335,8 +351,9 @@ class BatchEnvironment:
         reward, failed, timed_out = fleet.step(actions)
         fleet.reset(restart)  # episodes that were LAST start again (their step is discarded)
         last = (failed | timed_out) & ~restart
-        step_type = np.where(restart, int(dm_env.StepType.FIRST),
-                             np.where(last, int(dm_env.StepType.LAST), int(dm_env.StepType.MID)))
+        step_type = np.where(
+            restart, int(dm_env.StepType.FIRST), np.where(last, int(dm_env.StepType.LAST), int(dm_env.StepType.MID))
+        )
         reward = np.where(restart, 0.0, reward)
         discount = np.where(failed & ~restart, 0.0, 1.0)
         self._last = last
@@ -344,12 +361,15 @@ class BatchEnvironment:
 
     def action_spec(self):
         from dm_env import specs
+
         return specs.BoundedArray((self.fleet.n, 2), np.float64, -1.0, 1.0, name="surge\tyaw_moment")
 
     def observation_spec(self):
         from dm_env import specs
-        return collections.OrderedDict((k, specs.Array((self.fleet.n, size), np.float64, name=k))
-                                       for k, size in OBSERVATION.items())
+
+        return collections.OrderedDict(
+            (k, specs.Array((self.fleet.n, size), np.float64, name=k)) for k, size in OBSERVATION.items()
+        )
 
 
 __all__ = ["BatchEnvironment", "BatchTimeStep", "TrackFleet", "OBSERVATION"]

@@ -25,6 +25,7 @@ from mjship.gym.fleet import OBSERVATION, TrackFleet
 
 def _single_spaces():
     from dm_env import specs
+
     spec = {k: specs.Array((size,), np.float64, name=k) for k, size in OBSERVATION.items()}
     return observation_box(spec), gym.spaces.Box(-1.0, 1.0, (2,), np.float64)
 
@@ -42,8 +43,7 @@ class TrackVectorEnv(VectorEnv):
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
-    def __init__(self, num_envs: int, *, reference: str = "circle", render_mode: str | None = None,
-                 **fleet_kwargs):
+    def __init__(self, num_envs: int, *, reference: str = "circle", render_mode: str | None = None, **fleet_kwargs):
         if render_mode is not None:
             raise ValueError("the vector environment does not render; render a SuiteEnv of the same task")
         self.fleet = TrackFleet(num_envs, reference=reference, **fleet_kwargs)
@@ -56,8 +56,11 @@ class TrackVectorEnv(VectorEnv):
 
     def reset(self, *, seed=None, options=None):
         if seed is not None:
-            seeds = [int(seed) + i for i in range(self.num_envs)] if isinstance(seed, (int, np.integer)) \
+            seeds = (
+                [int(seed) + i for i in range(self.num_envs)]
+                if isinstance(seed, (int, np.integer))
                 else [int(s) for s in seed]
+            )
             super().reset(seed=seeds[0])
             self.fleet.seed(seeds)
         self.fleet.reset()

@@ -70,17 +70,28 @@ def leg_metrics(route, t, x, y, legs, *, band: float = SETTLE_BAND) -> list[dict
         else:
             first = None
         settled = first is not None and tt[-1] - tt[first] > 0.0
-        steady = e[first:] if settled else e[int(2 * len(e) / 3):]
-        late = steady[len(steady) // 2:]
+        steady = e[first:] if settled else e[int(2 * len(e) / 3) :]
+        late = steady[len(steady) // 2 :]
         complete = j == route.legs - 1 or bool(np.any(legs > j))
-        out.append({"leg": j, "start_time": float(tt[0]), "end_time": float(tt[-1]), "complete": complete,
-                    "entry_cross_track": e0, "max_abs_cross_track": float(np.max(np.abs(e))),
-                    "overshoot": overshoot, "settled": bool(settled),
-                    "settle_time": float(tt[first] - tt[0]) if settled else None,
-                    "steady_mean": float(np.mean(steady)), "steady_rms": float(np.sqrt(np.mean(steady ** 2))),
-                    "late_mean": float(np.mean(late)), "late_rms": float(np.sqrt(np.mean(late ** 2))),
-                    "steady_duration": float(tt[-1] - tt[first]) if settled else float(tt[-1] - tt[int(2 * len(e) / 3)]),
-                    "band": float(band)})
+        out.append(
+            {
+                "leg": j,
+                "start_time": float(tt[0]),
+                "end_time": float(tt[-1]),
+                "complete": complete,
+                "entry_cross_track": e0,
+                "max_abs_cross_track": float(np.max(np.abs(e))),
+                "overshoot": overshoot,
+                "settled": bool(settled),
+                "settle_time": float(tt[first] - tt[0]) if settled else None,
+                "steady_mean": float(np.mean(steady)),
+                "steady_rms": float(np.sqrt(np.mean(steady**2))),
+                "late_mean": float(np.mean(late)),
+                "late_rms": float(np.sqrt(np.mean(late**2))),
+                "steady_duration": float(tt[-1] - tt[first]) if settled else float(tt[-1] - tt[int(2 * len(e) / 3)]),
+                "band": float(band),
+            }
+        )
     return out
 
 

@@ -63,8 +63,9 @@ def fit_circle(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
     return float(xc), float(yc), float(math.sqrt(sol[2] + xc * xc + yc * yc))
 
 
-def turning_circle(t, x, y, psi, *, execute: float, u=None, v=None, r=None, phi=None,
-                   length: float | None = None) -> dict:
+def turning_circle(
+    t, x, y, psi, *, execute: float, u=None, v=None, r=None, phi=None, length: float | None = None
+) -> dict:
     """Turning-circle metrics (module docstring) from a track sampled at times ``t`` (shape ``(n,)``).
 
     ``x, y`` [m], ``psi`` [rad] (continuous, not wrapped), ``execute`` the rudder
@@ -94,8 +95,10 @@ def turning_circle(t, x, y, psi, *, execute: float, u=None, v=None, r=None, phi=
         else:
             out["tactical_diameter_m"] = lat
     if change[-1] < math.radians(540.0):
-        raise ValueError(f"turning circle: the run ends at {math.degrees(change[-1]):.0f} deg of heading change; "
-                         f"the steady turn needs 540 deg (lengthen the scenario)")
+        raise ValueError(
+            f"turning circle: the run ends at {math.degrees(change[-1]):.0f} deg of heading change; "
+            f"the steady turn needs 540 deg (lengthen the scenario)"
+        )
     steady = change >= math.radians(360.0)
     xc, yc, radius = fit_circle(x[steady], y[steady])
     out["steady_turning_diameter_m"] = 2 * radius
@@ -149,10 +152,14 @@ def zigzag(t, psi, *, execute: float, heading: float) -> dict:
         overshoots.append(math.degrees(_peak(t[segment], h[segment]) - heading))
         reversals.append(nxt[0])
         start, side = nxt[1], -side
-    out = {"execute_s": float(execute), "heading_deg": math.degrees(heading),
-           "first_direction": "port" if first_side > 0 else "starboard",
-           "reversal_times_s": reversals, "overshoot_deg": overshoots,
-           "initial_turning_time_s": reversals[0] - execute}
+    out = {
+        "execute_s": float(execute),
+        "heading_deg": math.degrees(heading),
+        "first_direction": "port" if first_side > 0 else "starboard",
+        "reversal_times_s": reversals,
+        "overshoot_deg": overshoots,
+        "initial_turning_time_s": reversals[0] - execute,
+    }
     if overshoots:
         out["first_overshoot_deg"] = overshoots[0]
     if len(overshoots) > 1:
@@ -162,14 +169,14 @@ def zigzag(t, psi, *, execute: float, heading: float) -> dict:
     return out
 
 
-def from_log(log, *, kind: str, execute: float, heading: float | None = None,
-             length: float | None = None) -> dict:
+def from_log(log, *, kind: str, execute: float, heading: float | None = None, length: float | None = None) -> dict:
     """Turning-circle (``kind = "turning_circle"``) or zig-zag metrics of a :class:`~mjship.core.simulate.Log`."""
     if kind == "turning_circle":
         names = set(log.state_names)
         extra = {k: log.column(k) for k in ("u", "v", "r", "phi") if k in names}
-        return turning_circle(log.t, log.column("x"), log.column("y"), log.column("psi"),
-                              execute=execute, length=length, **extra)
+        return turning_circle(
+            log.t, log.column("x"), log.column("y"), log.column("psi"), execute=execute, length=length, **extra
+        )
     if kind == "zigzag":
         return zigzag(log.t, log.column("psi"), execute=execute, heading=heading)
     raise ValueError(f"unknown manoeuvre kind {kind!r} (turning_circle, zigzag)")

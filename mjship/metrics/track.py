@@ -86,11 +86,14 @@ def track_metrics(setup, log, *, settle: float = 0.0) -> dict | None:
         psi_ref = np.asarray(ref.path_heading(log.t), float)
     else:
         return None
-    out = {"settle": float(settle), "rms_cross_track": float(np.sqrt(np.mean(xte[keep] ** 2))),
-           "max_cross_track": float(np.max(xte[keep]))}
+    out = {
+        "settle": float(settle),
+        "rms_cross_track": float(np.sqrt(np.mean(xte[keep] ** 2))),
+        "max_cross_track": float(np.max(xte[keep])),
+    }
     if psi_ref is not None:
         err = wrap(psi_ref - log.column("psi"))[keep]
-        out["rms_heading_error"] = float(np.sqrt(np.mean(err ** 2)))
+        out["rms_heading_error"] = float(np.sqrt(np.mean(err**2)))
         out["max_heading_error"] = float(np.max(np.abs(err)))
     dyn = setup.plant.dynamics
     steps = keep[1:] & keep[:-1]
@@ -100,7 +103,7 @@ def track_metrics(setup, log, *, settle: float = 0.0) -> dict | None:
             rate = (np.diff(log.column("delta")) / dt)[steps]
         else:  # the last sample has no command: rates between the commanded periods only
             rate = (np.diff(log.applied[:-1, j]) / dt[:-1])[steps[:-1]]
-        out[f"rms_rate_{name}"] = float(np.sqrt(np.mean(rate ** 2))) if len(rate) else 0.0
+        out[f"rms_rate_{name}"] = float(np.sqrt(np.mean(rate**2))) if len(rate) else 0.0
         steering = dyn.steering
         if name == "rudder" and steering is not None and math.isfinite(steering.rate_max) and len(rate):
             out[f"rate_limited_{name}"] = float(np.mean(np.abs(rate) >= RATE_LIMIT_FRACTION * steering.rate_max))
@@ -108,13 +111,15 @@ def track_metrics(setup, log, *, settle: float = 0.0) -> dict | None:
         out[f"saturated_{name}"] = float(np.mean(np.abs(command) >= setup.limits[j])) if len(command) else 0.0
     if isinstance(ref, RouteReference):  # per-leg straight-leg error, overshoot, settling (mjship.metrics.legs)
         from mjship.metrics.legs import route_leg_metrics
+
         legs = route_leg_metrics(setup, log)
         if legs is not None:
             out["legs"] = legs
     if "phi" in names:
         phi = log.column("phi")[keep]
-        out.update(mean_heel=float(np.mean(phi)), rms_heel=float(np.sqrt(np.mean(phi ** 2))),
-                   max_heel=float(np.max(np.abs(phi))))
+        out.update(
+            mean_heel=float(np.mean(phi)), rms_heel=float(np.sqrt(np.mean(phi**2))), max_heel=float(np.max(np.abs(phi)))
+        )
     return out
 
 

@@ -17,13 +17,21 @@ from mjship.core.dynamics import VesselDynamics
 from mjship.native.build import load as available
 from mjship.native.build import why_unavailable
 
-__all__ = ["available", "why_unavailable", "native_hull", "has_native_model", "native_model", "native_vessel",
-           "native_vessel_type"]
+__all__ = [
+    "available",
+    "why_unavailable",
+    "native_hull",
+    "has_native_model",
+    "native_model",
+    "native_vessel",
+    "native_vessel_type",
+]
 
 
 def native_hull(dynamics: VesselDynamics):
     """The native hull module of the registered vessel whose model ``dynamics`` is, or None."""
     from mjship import vessels
+
     for name in vessels.names():
         hull = vessels.get(name).native_hull()
         if hull is not None and hull.supports(dynamics):

@@ -54,8 +54,20 @@ def _mujoco_paths() -> tuple[Path, Path]:
 
 def _command(sources: list[Path], include: Path, lib: Path, out: Path) -> list[str]:
     cc = shlex.split(os.environ.get("CC", "cc"))
-    return [*cc, "-O2", "-shared", "-fPIC", "-std=c99", f"-I{include}", *map(str, sources),
-            "-o", str(out), str(lib), f"-Wl,-rpath,{lib.parent}", "-lm"]
+    return [
+        *cc,
+        "-O2",
+        "-shared",
+        "-fPIC",
+        "-std=c99",
+        f"-I{include}",
+        *map(str, sources),
+        "-o",
+        str(out),
+        str(lib),
+        f"-Wl,-rpath,{lib.parent}",
+        "-lm",
+    ]
 
 
 def library_path() -> Path:
@@ -76,8 +88,11 @@ def library_path() -> Path:
     try:
         proc = subprocess.run(_command(sources, include, lib, Path(tmp)), capture_output=True, text=True)
         if proc.returncode != 0:
-            raise RuntimeError(proc.stderr.strip().splitlines()[-1] if proc.stderr.strip() else
-                               f"compiler exit status {proc.returncode}")
+            raise RuntimeError(
+                proc.stderr.strip().splitlines()[-1]
+                if proc.stderr.strip()
+                else f"compiler exit status {proc.returncode}"
+            )
         os.replace(tmp, target)
     finally:
         if os.path.exists(tmp):
@@ -103,8 +118,7 @@ def load(*, quiet: bool = False) -> bool:
     except (OSError, RuntimeError, FileNotFoundError, subprocess.SubprocessError) as err:
         _state["ok"], _state["why"] = False, str(err)
         if not quiet:
-            print(f"mjship: native hydrodynamics unavailable ({err}); using the Python path",
-                  file=sys.stderr)
+            print(f"mjship: native hydrodynamics unavailable ({err}); using the Python path", file=sys.stderr)
     return _state["ok"]
 
 

@@ -51,6 +51,7 @@ def use_integrator(plant, name: str) -> str:
     cannot be built.
     """
     from mjship import native
+
     if name not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {name!r}")
     if not getattr(plant, "native", False) and native.has_native_model(plant.dynamics):

@@ -28,5 +28,6 @@ __all__ = ["GLUnavailableError", *_LAZY]
 def __getattr__(name):
     if name in _LAZY:
         import importlib
+
         return getattr(importlib.import_module(_LAZY[name]), name)
     raise AttributeError(f"module 'mjship.render' has no attribute {name!r}")

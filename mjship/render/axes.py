@@ -40,8 +40,14 @@ def actuator_axes(ax, log, *, label_prefix: str = "", color=None, twin=None):
         for n, j in enumerate(idx):
             name = log.actuator_names[j]
             scale = unit_and_scale(name)[1]
-            a.plot(log.t, scale * log.applied[:, j], lw=0.9, ls=("-", ":", "--")[(k + n) % 3], color=color,
-                   label=f"{label_prefix}{name} [{unit}]")
+            a.plot(
+                log.t,
+                scale * log.applied[:, j],
+                lw=0.9,
+                ls=("-", ":", "--")[(k + n) % 3],
+                color=color,
+                label=f"{label_prefix}{name} [{unit}]",
+            )
         a.set_ylabel(" / ".join(f"{log.actuator_names[j]} [{unit}]" for j in idx))
         a.ticklabel_format(axis="y", useOffset=False)
     ax.grid(alpha=0.3)

@@ -69,6 +69,7 @@ def _rebind(name: str) -> None:
     """Point an already imported mujoco / dm_control (which chose GLFW) at backend ``name``."""
     if "mujoco" in sys.modules:
         import importlib
+
         context = importlib.import_module(f"mujoco.{name}").GLContext
         # where mujoco.Renderer looks its context class up: mujoco 4 and mujoco 3.x
         for module in ("mujoco.rendering.classic.gl_context", "mujoco.gl_context"):

@@ -44,8 +44,11 @@ class Caption:
         return font
 
     def text(self, values: dict[str, float]) -> str:
-        parts = [f"{label} {fmt(values[key])}" for key, label, fmt in FIELDS
-                 if key in values and (self.fields is None or key in self.fields)]
+        parts = [
+            f"{label} {fmt(values[key])}"
+            for key, label, fmt in FIELDS
+            if key in values and (self.fields is None or key in self.fields)
+        ]
         return "  ".join(([self.title] if self.title else []) + parts)
 
     def draw(self, frame: np.ndarray, values: dict[str, float]) -> np.ndarray:
@@ -54,10 +57,11 @@ class Caption:
         if self.font is None:
             self.font = self._fit(text)
         out = frame.copy()
-        band = out[self.top:].astype(np.uint16)
-        out[self.top:] = (band * 2 // 5).astype(np.uint8)  # darken to 40 %
-        image = Image.fromarray(out[self.top:])
-        ImageDraw.Draw(image).text((max(4, self.strip // 3), self.strip // 2), text,
-                                   font=self.font, fill=(255, 255, 255), anchor="lm")
-        out[self.top:] = np.asarray(image)
+        band = out[self.top :].astype(np.uint16)
+        out[self.top :] = (band * 2 // 5).astype(np.uint8)  # darken to 40 %
+        image = Image.fromarray(out[self.top :])
+        ImageDraw.Draw(image).text(
+            (max(4, self.strip // 3), self.strip // 2), text, font=self.font, fill=(255, 255, 255), anchor="lm"
+        )
+        out[self.top :] = np.asarray(image)
         return out

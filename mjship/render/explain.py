@@ -33,15 +33,19 @@ def headline(summary: dict) -> str:
     """One line of the metrics that matter for this run's kind (angles in deg)."""
     if "heading" in summary:
         h = summary["heading"]
-        line = (f"heading error RMS {_f(h['rms_heading_error'], '.3g', _DEG)} deg, max "
-                f"{_f(h['max_heading_error'], '.3g', _DEG)} deg (second half {_f(h['late_max_heading_error'], '.3g', _DEG)} deg)")
+        line = (
+            f"heading error RMS {_f(h['rms_heading_error'], '.3g', _DEG)} deg, max "
+            f"{_f(h['max_heading_error'], '.3g', _DEG)} deg (second half {_f(h['late_max_heading_error'], '.3g', _DEG)} deg)"
+        )
         if "max_rudder" in h:
             line += f", rudder max {_f(h['max_rudder'], '.3g', _DEG)} deg"
         return line
     if "route" in summary:
         r = summary["route"]
-        line = (f"cross-track RMS {_f(r['rms_distance'], '.4g')} m, max {_f(r['max_distance'], '.4g')} m, "
-                f"final {_f(r['final_distance'], '.4g')} m")
+        line = (
+            f"cross-track RMS {_f(r['rms_distance'], '.4g')} m, max {_f(r['max_distance'], '.4g')} m, "
+            f"final {_f(r['final_distance'], '.4g')} m"
+        )
         track = summary.get("track") or {}
         if "rms_heading_error" in track:
             line += f", heading error to LOS RMS {_f(track['rms_heading_error'], '.3g', _DEG)} deg"
@@ -49,12 +53,15 @@ def headline(summary: dict) -> str:
     m = summary.get("manoeuvre")
     if isinstance(m, dict) and "type" in m:
         from mjship.cli.manoeuvre import _headline
+
         return _headline(m)
     if isinstance(m, dict) and "error" in m:
         return f"manoeuvre metrics unavailable: {m['error']}"
     if summary.get("rms_position_error") is not None:
-        return (f"cost {_f(summary['cost_eq29'], '.6g')} m^2, RMS error {_f(summary['rms_position_error'], '.4g')} m, "
-                f"final {_f(summary['final_position_error'], '.4g')} m")
+        return (
+            f"cost {_f(summary['cost_eq29'], '.6g')} m^2, RMS error {_f(summary['rms_position_error'], '.4g')} m, "
+            f"final {_f(summary['final_position_error'], '.4g')} m"
+        )
     return f"no reference to score against; {summary.get('samples', 0)} samples logged"
 
 
@@ -99,6 +106,7 @@ def route_figure(setup, log, path: Path, *, title: str = "") -> None:
     ax_xte.set(ylabel="distance [m]", title="cross-track distance to the route")
     if hasattr(setup.controller, "guidance"):
         from mjship.metrics.track import _los_heading
+
         ax_psi.plot(log.t, _DEG * np.unwrap(_los_heading(setup.controller, log)), "k--", lw=1.0, label="psi_o (LOS)")
     ax_psi.plot(log.t, _DEG * log.column("psi"), lw=1.0, label="psi")
     ax_psi.set(ylabel="heading [deg]", title="heading against the LOS heading")
@@ -114,8 +122,9 @@ def route_figure(setup, log, path: Path, *, title: str = "") -> None:
 
 def error_figure(logs: dict, path: Path, *, title: str = "") -> None:
     """Runs on one path: the paths (data-sized panel) and the position error on a log scale."""
-    fig, (ax_path, ax_err) = plt.subplots(2, 1, figsize=(10, 8), constrained_layout=True,
-                                          gridspec_kw={"height_ratios": [1, 1.4]})
+    fig, (ax_path, ax_err) = plt.subplots(
+        2, 1, figsize=(10, 8), constrained_layout=True, gridspec_kw={"height_ratios": [1, 1.4]}
+    )
     first = next(iter(logs.values()))
     ax_path.plot(first.reference[:, 0], first.reference[:, 1], "k--", lw=1.2, label="reference")
     for label, log in logs.items():
@@ -137,6 +146,7 @@ def write_figures(folder: Path, setup, log, *, title: str, label: str, summary: 
     """The figures of one run for its kind (:func:`mjship.scenario.summary.figure_names`);
     returns the file names written."""
     from mjship.render import plots
+
     names = figure_names(run_kind(setup), summary)
     first = names[0]
     if first == "heading.png":
@@ -145,6 +155,7 @@ def write_figures(folder: Path, setup, log, *, title: str, label: str, summary: 
         route_figure(setup, log, folder / first, title=f"{title}: {label}")
     elif first == "manoeuvre.png":
         from mjship.cli.manoeuvre import manoeuvre_figure
+
         manoeuvre_figure(log, summary["manoeuvre"], folder / first, title=title)
     else:
         plots.tracking_figure({label: log}, folder / first, title=f"{title}: {label}")

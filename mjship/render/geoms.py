@@ -30,8 +30,9 @@ def add_geom(scn: mujoco.MjvScene, kind, size, pos, mat, rgba) -> mujoco.MjvGeom
     return g
 
 
-def polyline(scn: mujoco.MjvScene, points: np.ndarray, *, z: float, rgba, width: float,
-             alpha: np.ndarray | None = None) -> None:
+def polyline(
+    scn: mujoco.MjvScene, points: np.ndarray, *, z: float, rgba, width: float, alpha: np.ndarray | None = None
+) -> None:
     """Line segments through ``points`` (n, 2) at height ``z`` [m]; ``width`` in pixels.
 
     ``alpha`` (n - 1,) scales the opacity of each segment (fading trails).
@@ -68,8 +69,9 @@ def _rot_z(angle: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def propeller_blades(scn: mujoco.MjvScene, model: mujoco.MjModel, data: mujoco.MjData, geoms, angle: float,
-                     rgba) -> None:
+def propeller_blades(
+    scn: mujoco.MjvScene, model: mujoco.MjModel, data: mujoco.MjData, geoms, angle: float, rgba
+) -> None:
     """Three blades on each propeller geom (a disc whose z axis is the shaft), turned by ``angle`` [rad]."""
     box = mujoco.mjtGeom.mjGEOM_BOX
     colour = np.asarray(rgba, float)

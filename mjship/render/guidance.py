@@ -28,7 +28,7 @@ def los_points(controller, log, dynamics) -> np.ndarray | None:
     if guidance is None:
         return None
     nq, nv = len(dynamics.joints), len(dynamics.nu_names)
-    q, nu = log.state[:, :nq], log.state[:, nq:nq + nv]
+    q, nu = log.state[:, :nq], log.state[:, nq : nq + nv]
     velocity = np.asarray(dynamics.qvel_from_nu(q, nu))[:, :2]
     guidance.reset()
     points = np.full((len(log.t), 2), np.nan)

@@ -62,8 +62,14 @@ class SternView:
         cam.azimuth = heading + 20.0  # from astern, a little off the starboard quarter
         cam.elevation = -8.0
         self.renderer.update_scene(data, cam, scene_option=self.option)
-        add_geom(self.scene, mujoco.mjtGeom.mjGEOM_BOX, np.array([2 * L, 2 * L, 0.5 * L]),
-                 np.array([stern[0], stern[1], -0.5 * L]), np.eye(3).ravel(), np.array(WATER_RGBA))
+        add_geom(
+            self.scene,
+            mujoco.mjtGeom.mjGEOM_BOX,
+            np.array([2 * L, 2 * L, 0.5 * L]),
+            np.array([stern[0], stern[1], -0.5 * L]),
+            np.eye(3).ravel(),
+            np.array(WATER_RGBA),
+        )
 
     def render(self) -> np.ndarray:
         image = self.renderer.render()

@@ -33,12 +33,12 @@ class ViewerClosed(Exception):
 def _segment(scene, a, b, rgba, width: float, z: float) -> None:
     """Append a line from ``a`` to ``b`` (world ``[x, y]`` [m]) at height ``z`` to the user scene."""
     import mujoco
+
     if scene.ngeom >= scene.maxgeom:
         return
     geom = scene.geoms[scene.ngeom]
     mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_LINE, np.zeros(3), np.zeros(3), np.zeros(9), rgba)
-    mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_LINE, width, np.array([a[0], a[1], z]),
-                         np.array([b[0], b[1], z]))
+    mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_LINE, width, np.array([a[0], a[1], z]), np.array([b[0], b[1], z]))
     scene.ngeom += 1
 
 
@@ -109,13 +109,30 @@ def view(scenario, *, speed: float = 1.0, close_at_end: bool = False, out=sys.st
     before = set(threading.enumerate())
     handle = mujoco.viewer.launch_passive(plant.model, plant.data, show_left_ui=False, show_right_ui=False)
     ui_threads = set(threading.enumerate()) - before
-    live = LiveRun(handle, plant, path=path_points(setup.reference, s["duration"]), duration=s["duration"],
-                   speed=speed, control_period=s["control_period"])
+    live = LiveRun(
+        handle,
+        plant,
+        path=path_points(setup.reference, s["duration"]),
+        duration=s["duration"],
+        speed=speed,
+        control_period=s["control_period"],
+    )
     from mjship.core.simulate import simulate
+
     closed = False
     try:
-        simulate(plant, setup.controller, setup.reference, duration=s["duration"], control_period=s["control_period"],
-                 q0=setup.q0, nu0=setup.nu0, load=setup.load, seed=s["seed"], progress=live)
+        simulate(
+            plant,
+            setup.controller,
+            setup.reference,
+            duration=s["duration"],
+            control_period=s["control_period"],
+            q0=setup.q0,
+            nu0=setup.nu0,
+            load=setup.load,
+            seed=s["seed"],
+            progress=live,
+        )
         while not close_at_end and handle.is_running():  # the run is over: the window stays until closed
             time.sleep(0.05)
     except ViewerClosed:
@@ -126,6 +143,8 @@ def view(scenario, *, speed: float = 1.0, close_at_end: bool = False, out=sys.st
             thread.join(timeout=10.0)
     wall = time.perf_counter() - live.started
     state = "window closed at" if closed else "ran"
-    print(f"{scenario.name}: {state} {live.ship_time:.1f} s of ship time in {wall:.2f} s of wall time "
-          f"(asked {speed:g}x)", file=out)
+    print(
+        f"{scenario.name}: {state} {live.ship_time:.1f} s of ship time in {wall:.2f} s of wall time (asked {speed:g}x)",
+        file=out,
+    )
     return 0

@@ -25,7 +25,7 @@ def tracking_figure(logs: dict[str, Log], path: Path, *, title: str = "", limits
     if not np.isnan(first.reference).all():
         ax_path.plot(first.reference[:, 0], first.reference[:, 1], "k--", lw=1.2, label="reference")
     for label, log in logs.items():
-        line, = ax_path.plot(log.column("x"), log.column("y"), lw=1.4, label=label)
+        (line,) = ax_path.plot(log.column("x"), log.column("y"), lw=1.4, label=label)
         c = colors[label] = line.get_color()
         ax_path.plot(log.column("x")[0], log.column("y")[0], "o", color=c, ms=4)
         ax_ex.plot(log.t, log.reference[:, 0] - log.column("x"), color=c, lw=1, label=label)
@@ -36,6 +36,7 @@ def tracking_figure(logs: dict[str, Log], path: Path, *, title: str = "", limits
     ax_ex.set(xlabel="time [s]", ylabel="x_ref - x [m]", title="tracking error in x")
     ax_ey.set(xlabel="time [s]", ylabel="y_ref - y [m]", title="tracking error in y")
     from mjship.render.axes import actuator_axes, plain_axes
+
     if len(logs) == 1:
         actuator_axes(ax_cmd, first)
     else:
@@ -57,6 +58,7 @@ def states_figure(log: Log, path: Path, *, title: str = "") -> None:
     n = len(log.state_names)
     fig, axes = plt.subplots(n, 1, figsize=(8, 1.6 * n), sharex=True, constrained_layout=True)
     from mjship.render.axes import plain_axes, unit_and_scale
+
     for ax, name in zip(np.atleast_1d(axes), log.state_names):
         unit, scale = unit_and_scale(name)
         ax.plot(log.t, scale * log.column(name), lw=1)

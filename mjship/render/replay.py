@@ -52,10 +52,10 @@ def signed_distance_to_path(points: np.ndarray, path: np.ndarray) -> np.ndarray:
     points = np.atleast_2d(np.asarray(points, float))
     a, b = path[:-1], path[1:]
     seg = b - a
-    length2 = np.maximum(np.sum(seg ** 2, axis=1), 1e-300)
+    length2 = np.maximum(np.sum(seg**2, axis=1), 1e-300)
     out = np.empty(len(points))
     for start in range(0, len(points), 256):  # (chunk, m) work arrays stay small
-        p = points[start:start + 256, None, :]
+        p = points[start : start + 256, None, :]
         s = np.clip(np.sum((p - a) * seg, axis=2) / length2, 0.0, 1.0)
         closest = a + s[..., None] * seg
         d2 = np.sum((p - closest) ** 2, axis=2)
@@ -63,7 +63,7 @@ def signed_distance_to_path(points: np.ndarray, path: np.ndarray) -> np.ndarray:
         rows = np.arange(len(k))
         rel = p[:, 0, :] - closest[rows, k]
         side = seg[k, 0] * rel[:, 1] - seg[k, 1] * rel[:, 0]
-        out[start:start + 256] = np.sqrt(d2[rows, k]) * np.where(side < 0, -1.0, 1.0)
+        out[start : start + 256] = np.sqrt(d2[rows, k]) * np.where(side < 0, -1.0, 1.0)
     return out
 
 
@@ -84,7 +84,7 @@ class Replay:
         self.nv = index.dof_slice.stop - index.dof_slice.start
         joints = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n) for n in dynamics.joints]
         self._angle = np.zeros(log.state.shape[1], bool)
-        self._angle[:self.nq] = [model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE for j in joints]
+        self._angle[: self.nq] = [model.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE for j in joints]
         self._state = log.state.copy()
         self._state[:, self._angle] = np.unwrap(self._state[:, self._angle], axis=0)
         self.has_reference = not np.isnan(log.reference).all()
@@ -103,15 +103,16 @@ class Replay:
         """One state column at time(s) ``t`` (hinge angles unwrapped)."""
         return np.interp(np.asarray(t, float), self.log.t, self._state[:, self.log.state_names.index(name)])
 
-    def set(self, data: mujoco.MjData, model: mujoco.MjModel, t: float, *,
-            extra_qpos: Sequence[tuple[int, float]] = ()) -> np.ndarray:
+    def set(
+        self, data: mujoco.MjData, model: mujoco.MjModel, t: float, *, extra_qpos: Sequence[tuple[int, float]] = ()
+    ) -> np.ndarray:
         """Write the hull's state at ``t`` into ``data`` and run ``mj_forward``; returns the state.
 
         ``extra_qpos`` are ``(qpos address, value)`` pairs of other joints to set
         (the rudder angle, a propeller's spin angle).
         """
         z = self.state(t)
-        q, nu = z[:self.nq], z[self.nq:self.nq + self.nv]
+        q, nu = z[: self.nq], z[self.nq : self.nq + self.nv]
         for adr, value in extra_qpos:
             data.qpos[adr] = value
         data.qpos[self.index.qpos_slice] = q

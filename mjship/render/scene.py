@@ -36,15 +36,15 @@ QUALITY = {
     "fast": (False, False, 0),
     "high": (True, True, 4),
 }
-PATH_RGBA = (1.0, 0.85, 0.2, 0.9)     # reference path: amber
-TRAIL_RGBA = (0.55, 0.9, 1.0, 0.9)    # the track sailed: pale cyan, fading with age
-WAKE_RGBA = (1.0, 1.0, 1.0, 0.7)      # Kelvin wake arms: white foam
-LOS_RGBA = (1.0, 0.2, 0.8, 1.0)       # line-of-sight point: magenta
+PATH_RGBA = (1.0, 0.85, 0.2, 0.9)  # reference path: amber
+TRAIL_RGBA = (0.55, 0.9, 1.0, 0.9)  # the track sailed: pale cyan, fading with age
+WAKE_RGBA = (1.0, 1.0, 1.0, 0.7)  # Kelvin wake arms: white foam
+LOS_RGBA = (1.0, 0.2, 0.8, 1.0)  # line-of-sight point: magenta
 BLADE_RGBA = (0.75, 0.65, 0.25, 1.0)  # bronze propeller blades
-MAX_SEGMENTS = 300                    # per polyline: keeps the per-frame geom count and cost bounded
-MARKER_PX = 24                        # from above, hulls shorter than this many pixels get a ring
+MAX_SEGMENTS = 300  # per polyline: keeps the per-frame geom count and cost bounded
+MARKER_PX = 24  # from above, hulls shorter than this many pixels get a ring
 MARKER_RGBA = (1.0, 1.0, 1.0, 0.9)
-WAKE_LENGTHS = 2.0                    # Kelvin wake drawn over the last 2 hull lengths sailed
+WAKE_LENGTHS = 2.0  # Kelvin wake drawn over the last 2 hull lengths sailed
 
 
 class ShipRenderer:
@@ -69,11 +69,23 @@ class ShipRenderer:
     wave_scale : vertical exaggeration of the drawn waves (1: true scale).
     """
 
-    def __init__(self, plant, log, *, width: int = 640, height: int = 480, quality: str = "fast",
-                 speedup: float = 1.0, los: np.ndarray | None = None, path: np.ndarray | None = None,
-                 title: str = "",
-                 caption_fields: tuple[str, ...] | None = None, stern_view: bool | None = None,
-                 waves=None, wave_scale: float = 1.0):
+    def __init__(
+        self,
+        plant,
+        log,
+        *,
+        width: int = 640,
+        height: int = 480,
+        quality: str = "fast",
+        speedup: float = 1.0,
+        los: np.ndarray | None = None,
+        path: np.ndarray | None = None,
+        title: str = "",
+        caption_fields: tuple[str, ...] | None = None,
+        stern_view: bool | None = None,
+        waves=None,
+        wave_scale: float = 1.0,
+    ):
         if quality not in QUALITY:
             raise ValueError(f"quality must be one of {', '.join(QUALITY)}, got {quality!r}")
         if backend.select_backend() is not None:
@@ -111,8 +123,9 @@ class ShipRenderer:
         self.stern = None
         if stern_view if stern_view is not None else bool(self.propellers or self._joints):
             w = max(16, round(self.width * 0.3) // 2 * 2)
-            self.stern = SternView(model, width=w, height=max(16, round(w * 0.75) // 2 * 2),
-                                   length=self.length, stern_x=self.stern_x)
+            self.stern = SternView(
+                model, width=w, height=max(16, round(w * 0.75) // 2 * 2), length=self.length, stern_x=self.stern_x
+            )
 
     # ------------------------------------------------------------ set-up
     @staticmethod
@@ -154,8 +167,11 @@ class ShipRenderer:
             if jid >= 0 and m.body_rootid[m.jnt_bodyid[jid]] == root:
                 self.joint_qpos[name] = int(m.jnt_qposadr[jid])
         # a propeller without a joint gets blades drawn on its disc geoms
-        self.propellers = [] if "propeller" in self.joint_qpos else \
-            [int(g) for g in self.vessel_geoms if "propeller" in m.geom(g).name]
+        self.propellers = (
+            []
+            if "propeller" in self.joint_qpos
+            else [int(g) for g in self.vessel_geoms if "propeller" in m.geom(g).name]
+        )
 
     def _prepare_overlays(self, log, path) -> None:
         r = self.replay
@@ -255,8 +271,14 @@ class ShipRenderer:
             p = np.array([np.interp(t, log.t, self.los[:, j]) for j in range(2)])
             if np.all(np.isfinite(p)):
                 radius = max(0.12 * self.length, 4 * px * metres_per_px)
-                geoms.add_geom(scn, mujoco.mjtGeom.mjGEOM_SPHERE, np.full(3, radius),
-                               np.array([p[0], p[1], z]), np.eye(3).ravel(), np.array(LOS_RGBA))
+                geoms.add_geom(
+                    scn,
+                    mujoco.mjtGeom.mjGEOM_SPHERE,
+                    np.full(3, radius),
+                    np.array([p[0], p[1], z]),
+                    np.eye(3).ravel(),
+                    np.array(LOS_RGBA),
+                )
                 geoms.polyline(scn, np.array([state[:2], p]), z=z, rgba=LOS_RGBA, width=px)
 
     def _kelvin_wake(self, scn: mujoco.MjvScene, k: int, state: np.ndarray) -> None:
@@ -269,7 +291,7 @@ class ShipRenderer:
         rows = np.arange(first, k)[::-1]
         if len(rows) < 2:
             return
-        rows = rows[::max(1, len(rows) // 40)]
+        rows = rows[:: max(1, len(rows) // 40)]
         psi = log.state[rows, psi_col]
         stern = log.state[rows, :2] - 0.5 * L * np.column_stack([np.cos(psi), np.sin(psi)])
         travelled = self._sailed[k - 1] - self._sailed[rows]
@@ -280,8 +302,14 @@ class ShipRenderer:
     def _moving_parts(self, scn: mujoco.MjvScene, t: float) -> None:
         """Propeller blades at their spin angle (hulls without a propeller joint)."""
         if self._spin is not None:
-            geoms.propeller_blades(scn, self.model, self.data, self.propellers,
-                                   float(np.interp(t, self.replay.log.t, self._spin)), BLADE_RGBA)
+            geoms.propeller_blades(
+                scn,
+                self.model,
+                self.data,
+                self.propellers,
+                float(np.interp(t, self.replay.log.t, self._spin)),
+                BLADE_RGBA,
+            )
 
     def _set_state(self, t: float) -> np.ndarray:
         extra = [(adr, float(np.interp(t, self.replay.log.t, values))) for adr, values in self._joints]
@@ -305,7 +333,7 @@ class ShipRenderer:
             self._moving_parts(self.stern.scene, t)
             inset = self.stern.render()
             m = max(4, self.height // 80)
-            frame[m:m + inset.shape[0], -m - inset.shape[1]:-m] = inset
+            frame[m : m + inset.shape[0], -m - inset.shape[1] : -m] = inset
         if caption:
             frame = self.caption.draw(frame, self.caption_values(t, state))
         return frame

@@ -36,10 +36,10 @@ import numpy as np
 from mjship.environment import sea_surface
 
 NAME = "sea_surface"
-NCOL = 256           # vertices along the wave direction
-NROW = 8             # vertices across the crests (constant there: only the edge rows taper)
-TAPER = 0.15         # fraction of each half-side blended down to the sea plane
-CHASE_HALF = 6.0     # half-side of the chase camera's patch [hull lengths]
+NCOL = 256  # vertices along the wave direction
+NROW = 8  # vertices across the crests (constant there: only the edge rows taper)
+TAPER = 0.15  # fraction of each half-side blended down to the sea plane
+CHASE_HALF = 6.0  # half-side of the chase camera's patch [hull lengths]
 
 
 def waves_of(load):
@@ -136,9 +136,9 @@ class SeaPatch:
         self.body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, NAME)
         self.geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, NAME)
         adr = model.hfield_adr[self.hfield]
-        self.values = model.hfield_data[adr:adr + NROW * NCOL].reshape(NROW, NCOL)  # a view [row, col]
+        self.values = model.hfield_data[adr : adr + NROW * NCOL].reshape(NROW, NCOL)  # a view [row, col]
         beta = waves.direction
-        self.axis = np.array([math.cos(beta), math.sin(beta)])     # the field's x: along the waves
+        self.axis = np.array([math.cos(beta), math.sin(beta)])  # the field's x: along the waves
         self.across = np.array([-math.sin(beta), math.cos(beta)])  # its y
         model.body_quat[self.body] = (math.cos(beta / 2), 0.0, 0.0, math.sin(beta / 2))
         self.bound = depth(waves, self.scale)  # deepest possible trough [m]
@@ -182,7 +182,7 @@ class SeaPatch:
     def fill(self, t: float) -> None:
         """Write the surface at time ``t`` [s] into the model's height field (normalised to [0, 1])."""
         u = np.linspace(-self.half, self.half, NCOL)
-        points = self.centre[:, None] + self.axis[:, None] * u          # the centre line, (2, NCOL)
+        points = self.centre[:, None] + self.axis[:, None] * u  # the centre line, (2, NCOL)
         zeta = self.scale * self.waves.elevation(points[0], points[1], t)  # (NCOL,): constant across crests
         bound = self.bound
         self.values[:] = self.weight * ((zeta + bound) / (2.0 * bound))

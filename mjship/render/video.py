@@ -102,15 +102,23 @@ def make_renderer(setup, log, options: VideoOptions, *, title: str, width=None, 
     """A :class:`ShipRenderer` of the run ``setup`` made, with its LOS points, route and waves if it has any."""
     from mjship.render.guidance import los_points, route_of
     from mjship.render.sea import waves_of
+
     kwargs.setdefault("waves", waves_of(setup.load))  # the sea the hull felt (None: calm water)
-    return ShipRenderer(setup.plant, log, width=width or options.width, height=height or options.height,
-                        quality=options.quality, speedup=options.speedup_for(float(log.t[-1])), title=title,
-                        los=los_points(setup.controller, log, setup.plant.dynamics),
-                        path=route_of(setup.controller), **kwargs)
+    return ShipRenderer(
+        setup.plant,
+        log,
+        width=width or options.width,
+        height=height or options.height,
+        quality=options.quality,
+        speedup=options.speedup_for(float(log.t[-1])),
+        title=title,
+        los=los_points(setup.controller, log, setup.plant.dynamics),
+        path=route_of(setup.controller),
+        **kwargs,
+    )
 
 
-def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptions,
-                progress: bool = True) -> VideoInfo:
+def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptions, progress: bool = True) -> VideoInfo:
     """Render ``renderer``'s run at the video frame times and encode it to ``path`` (H.264 mp4).
 
     The frame size is the renderer's; fps and speed-up are ``options``'.
@@ -125,30 +133,46 @@ def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptio
     path = Path(path)
     with atomic_file(path) as tmp:
         writer = imageio_ffmpeg.write_frames(
-            str(tmp), (renderer.width, renderer.height), fps=options.fps, codec="libx264",
-            pix_fmt_out="yuv420p", quality=None, macro_block_size=2, ffmpeg_log_level="error",
-            output_params=["-crf", str(options.crf), "-preset", "veryfast", "-movflags", "+faststart"])
+            str(tmp),
+            (renderer.width, renderer.height),
+            fps=options.fps,
+            codec="libx264",
+            pix_fmt_out="yuv420p",
+            quality=None,
+            macro_block_size=2,
+            ffmpeg_log_level="error",
+            output_params=["-crf", str(options.crf), "-preset", "veryfast", "-movflags", "+faststart"],
+        )
         writer.send(None)  # start ffmpeg
         try:
             shown = re.sub(r"^\.(.+)\.partial-\d+-[^.]+(\.\w+)$", r"\1\2", path.name)  # the name it will get
-            for t in tqdm(times, desc=f"render {shown}", unit="frame", leave=False,
-                          disable=not progress, file=sys.stderr, mininterval=0.1 if sys.stderr.isatty() else 10.0,
-                          delay=0.0 if sys.stderr.isatty() else 5.0):
+            for t in tqdm(
+                times,
+                desc=f"render {shown}",
+                unit="frame",
+                leave=False,
+                disable=not progress,
+                file=sys.stderr,
+                mininterval=0.1 if sys.stderr.isatty() else 10.0,
+                delay=0.0 if sys.stderr.isatty() else 5.0,
+            ):
                 writer.send(np.ascontiguousarray(renderer.render(float(t), camera=options.camera)))
         finally:
             writer.close()
     return VideoInfo(path, len(times), options.fps, speedup)
 
 
-def render_log(setup, log, path: str | Path, *, options: VideoOptions = VideoOptions(), title: str = "",
-               progress: bool = True) -> VideoInfo:
+def render_log(
+    setup, log, path: str | Path, *, options: VideoOptions = VideoOptions(), title: str = "", progress: bool = True
+) -> VideoInfo:
     """Film the logged run of ``setup`` (a :class:`~mjship.scenario.scenario.Setup`) into an mp4 at ``path``."""
     with make_renderer(setup, log, options, title=title) as renderer:
         return write_video(renderer, path, options=options, progress=progress)
 
 
-def render_video(scenario, path: str | Path, *, options: VideoOptions = VideoOptions(),
-                 progress: bool = True) -> VideoInfo:
+def render_video(
+    scenario, path: str | Path, *, options: VideoOptions = VideoOptions(), progress: bool = True
+) -> VideoInfo:
     """Run ``scenario`` (a :class:`~mjship.scenario.scenario.Scenario`) and film it into ``path``."""
     log, setup = scenario.run()
     return render_log(setup, log, path, options=options, title=scenario.name, progress=progress)
@@ -159,8 +183,9 @@ def save_png(frame: np.ndarray, path: str | Path) -> None:
         Image.fromarray(frame).save(tmp, format="PNG", optimize=True)
 
 
-def render_still(setup, log, path: str | Path, t: float, *, options: VideoOptions = VideoOptions(),
-                 title: str = "") -> None:
+def render_still(
+    setup, log, path: str | Path, t: float, *, options: VideoOptions = VideoOptions(), title: str = ""
+) -> None:
     """One frame at simulation time ``t`` [s] as a PNG."""
     if not (0 <= t <= float(log.t[-1])):
         raise ValueError(f"frame time {t:g} s lies outside the run (0 to {float(log.t[-1]):g} s)")
@@ -168,8 +193,16 @@ def render_still(setup, log, path: str | Path, t: float, *, options: VideoOption
         save_png(renderer.render(t, camera=options.camera), path)
 
 
-def contact_sheet(setup, log, path: str | Path, *, options: VideoOptions = VideoOptions(), title: str = "",
-                  columns: int = 3, rows: int = 3) -> np.ndarray:
+def contact_sheet(
+    setup,
+    log,
+    path: str | Path,
+    *,
+    options: VideoOptions = VideoOptions(),
+    title: str = "",
+    columns: int = 3,
+    rows: int = 3,
+) -> np.ndarray:
     """A grid of frames along the route as a PNG: the whole route from above, then chase views.
 
     The first tile is the top-down view at the end of the run (the whole wake);
@@ -183,12 +216,20 @@ def contact_sheet(setup, log, path: str | Path, *, options: VideoOptions = Video
     t_end = float(log.t[-1])
     times = np.linspace(0.0, t_end, columns * rows - 1)
     sheet = np.zeros((rows * tile_h, columns * tile_w, 3), np.uint8)
-    with make_renderer(setup, log, options, title="", width=tile_w, height=tile_h,
-                       caption_fields=("t", "cross_track"), stern_view=False) as renderer:
+    with make_renderer(
+        setup,
+        log,
+        options,
+        title="",
+        width=tile_w,
+        height=tile_h,
+        caption_fields=("t", "cross_track"),
+        stern_view=False,
+    ) as renderer:
         tiles = [renderer.render(t_end, camera="top")] + [renderer.render(float(t), camera="chase") for t in times]
     for k, tile in enumerate(tiles):
         r, c = divmod(k, columns)
-        sheet[r * tile_h:(r + 1) * tile_h, c * tile_w:(c + 1) * tile_w] = tile
+        sheet[r * tile_h : (r + 1) * tile_h, c * tile_w : (c + 1) * tile_w] = tile
     if title:
         image = Image.fromarray(sheet)
         font = ImageFont.load_default(size=max(10, tile_h // 12))

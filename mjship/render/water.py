@@ -15,9 +15,9 @@ import functools
 import mujoco
 import numpy as np
 
-DEEP = np.array([0.05, 0.22, 0.35])     # RGB in [0, 1], trough colour
-LIGHT = np.array([0.16, 0.42, 0.56])    # crest facing the sun
-GLINT = np.array([0.80, 0.90, 0.95])    # sun glint
+DEEP = np.array([0.05, 0.22, 0.35])  # RGB in [0, 1], trough colour
+LIGHT = np.array([0.16, 0.42, 0.56])  # crest facing the sun
+GLINT = np.array([0.80, 0.90, 0.95])  # sun glint
 
 
 @functools.lru_cache(maxsize=4)
@@ -40,7 +40,7 @@ def water_texture(size: int, *, seed: int = 7, waves: int = 48) -> np.ndarray:
         # gradient of amp sin(phase): slopes give the shading
         hx += amp * kx * np.cos(phase)
         hy += amp * ky * np.cos(phase)
-    scale = np.sqrt(np.mean(hx ** 2 + hy ** 2))
+    scale = np.sqrt(np.mean(hx**2 + hy**2))
     hx, hy = hx / scale, hy / scale
     normal = np.stack([-0.25 * hx, -0.25 * hy, np.ones_like(hx)], axis=-1)
     normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
@@ -73,7 +73,7 @@ def paint_water(model: mujoco.MjModel, *, tile: float) -> bool:
     w, h, adr = model.tex_width[tex], model.tex_height[tex], model.tex_adr[tex]
     size = min(w, h)
     pixels = np.resize(water_texture(size), (h, w, 3)) if (w, h) != (size, size) else water_texture(size)
-    model.tex_data[adr:adr + w * h * 3] = pixels.reshape(-1)
+    model.tex_data[adr : adr + w * h * 3] = pixels.reshape(-1)
     model.mat_texuniform[mat] = True
     model.mat_texrepeat[mat] = 1.0 / tile  # repeats per metre with texuniform
     return True

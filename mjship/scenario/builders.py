@@ -51,8 +51,15 @@ def _build_linear_algebra(c: dict, ctx: dict):
     ctx["nominal"] = nominal
     try:
         return LinearAlgebraController(
-            params=nominal, period=ctx["period"], taylor_order=c["taylor_order"], heading=c["heading"],
-            integral_on=c["integral_on"], anti_windup=c["anti_windup"], limits=ctx["limits"], **gains_kw)
+            params=nominal,
+            period=ctx["period"],
+            taylor_order=c["taylor_order"],
+            heading=c["heading"],
+            integral_on=c["integral_on"],
+            anti_windup=c["anti_windup"],
+            limits=ctx["limits"],
+            **gains_kw,
+        )
     except ValueError as err:
         raise ScenarioError(f"[controller]: {err}") from None
 
@@ -68,25 +75,37 @@ def _build_schedule(c: dict, ctx: dict):
 
 
 CONTROLLERS: dict[str, Registered] = {
-    "linear_algebra": Registered({
-        "type": Field("str"),
-        "integrators": Field("int", 0, lambda v: 0 <= v <= 6, "must be 0..6", doc="p (C1: 0, C2: 1, C3: 2)"),
-        "roots": Field("floats", None, doc="error-polynomial roots in (0, 1), one or p+1"),
-        "k": Field("float", None, doc="gain k in (0, 1), instead of roots"),
-        "gains": Field("floats", [], doc="K1..Kp with k"),
-        "nominal": Field("str", "paper_b", choices=(*PARAMETER_SETS, PLANT_NOMINAL),
-                         doc="model the controller inverts ('plant': the vessel's own)"),
-        "nominal_scale": positive("scale of the controller's model", 1.0),
-        "taylor_order": Field("int", 1, choices=(0, 1, 2)),
-        "heading": Field("str", "atan", choices=("atan", "atan2")),
-        "integral_on": Field("str", "position", choices=("position", "all")),
-        "anti_windup": Field("bool", False),
-    }, _build_linear_algebra, "paper B's C1/C2/C3"),
-    "schedule": Registered({
-        "type": Field("str"),
-        "times": Field("floats", doc="switch times [s], from 0"),
-        "commands": Field("any", doc="[[Tu, Tr], ...] held from each switch time"),
-    }, _build_schedule, "open-loop command schedule"),
+    "linear_algebra": Registered(
+        {
+            "type": Field("str"),
+            "integrators": Field("int", 0, lambda v: 0 <= v <= 6, "must be 0..6", doc="p (C1: 0, C2: 1, C3: 2)"),
+            "roots": Field("floats", None, doc="error-polynomial roots in (0, 1), one or p+1"),
+            "k": Field("float", None, doc="gain k in (0, 1), instead of roots"),
+            "gains": Field("floats", [], doc="K1..Kp with k"),
+            "nominal": Field(
+                "str",
+                "paper_b",
+                choices=(*PARAMETER_SETS, PLANT_NOMINAL),
+                doc="model the controller inverts ('plant': the vessel's own)",
+            ),
+            "nominal_scale": positive("scale of the controller's model", 1.0),
+            "taylor_order": Field("int", 1, choices=(0, 1, 2)),
+            "heading": Field("str", "atan", choices=("atan", "atan2")),
+            "integral_on": Field("str", "position", choices=("position", "all")),
+            "anti_windup": Field("bool", False),
+        },
+        _build_linear_algebra,
+        "paper B's C1/C2/C3",
+    ),
+    "schedule": Registered(
+        {
+            "type": Field("str"),
+            "times": Field("floats", doc="switch times [s], from 0"),
+            "commands": Field("any", doc="[[Tu, Tr], ...] held from each switch time"),
+        },
+        _build_schedule,
+        "open-loop command schedule",
+    ),
 }
 
 
@@ -117,6 +136,7 @@ def _build_reference(cls):
             else:
                 kwargs[f.name] = values[f.name]
         return cls(**kwargs)
+
     return build
 
 
@@ -139,10 +159,18 @@ def _build_constant(values: dict, ctx: dict):
 
 DISTURBANCES: dict[str, Registered] = {
     "none": Registered({"type": Field("str")}, lambda values, ctx: None, "calm water"),
-    "paper_b": Registered({"type": Field("str"),
-                           "scale": Field("floats", [0.005, 0.0025, 0.02], doc="x m11, m22, m33 rand")},
-                          _build_paper_b, "paper B 4.4 non-zero-mean random loads"),
-    "constant": Registered({"type": Field("str"), "force": Field("floats", doc="[X N, Y N, N N m]"),
-                            "frame": Field("str", "body", choices=("body", "world"))},
-                           _build_constant, "a steady load"),
+    "paper_b": Registered(
+        {"type": Field("str"), "scale": Field("floats", [0.005, 0.0025, 0.02], doc="x m11, m22, m33 rand")},
+        _build_paper_b,
+        "paper B 4.4 non-zero-mean random loads",
+    ),
+    "constant": Registered(
+        {
+            "type": Field("str"),
+            "force": Field("floats", doc="[X N, Y N, N N m]"),
+            "frame": Field("str", "body", choices=("body", "world")),
+        },
+        _build_constant,
+        "a steady load",
+    ),
 }

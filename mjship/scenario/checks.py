@@ -27,6 +27,7 @@ def step_budget(settings: dict, *, max_steps: int | None = None) -> None:
     (``duration``, ``timestep``, ``control_period`` in s).
     """
     from mjship.core.schema import ScenarioError
+
     budget = DEFAULT_MAX_STEPS if max_steps is None else max_steps
     steps = settings["duration"] / settings["timestep"]
     if steps <= budget:
@@ -35,12 +36,15 @@ def step_budget(settings: dict, *, max_steps: int | None = None) -> None:
     raise ScenarioError(
         f"[scenario].duration = {settings['duration']:g} s at [scenario].timestep = {settings['timestep']:g} s is "
         f"{steps:.3g} physics steps (about {_duration_words(steps * SECONDS_PER_STEP)}, {rows:.3g} log rows), over "
-        f"the budget of {budget:.3g}; shorten the run, or pass --max-steps {int(steps) + 1} to run it anyway")
+        f"the budget of {budget:.3g}; shorten the run, or pass --max-steps {int(steps) + 1} to run it anyway"
+    )
 
 
 def settle_time(settle: float, duration: float, *, flag: str = "--settle") -> None:
     """``--settle`` [s] must lie in [0, duration)."""
     from mjship.core.schema import ScenarioError
+
     if not (settle == settle and 0 <= settle < duration):
-        raise ScenarioError(f"{flag} {settle:g}: must be at least 0 s and less than the run's "
-                            f"[scenario].duration = {duration:g} s")
+        raise ScenarioError(
+            f"{flag} {settle:g}: must be at least 0 s and less than the run's [scenario].duration = {duration:g} s"
+        )

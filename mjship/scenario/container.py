@@ -42,30 +42,56 @@ def _build_zigzag(c: dict, ctx: dict):
     plant = ctx["plant"]
     hold = _hold(c, ctx)
     try:
-        return ZigZag(rudder=math.radians(c["rudder_deg"]), heading=math.radians(c["heading_deg"]),
-                      heading_index=plant.dynamics.state_names.index("psi"), yaw_sign=plant.dynamics.yaw_sign,
-                      first=1 if c["first"] == "positive" else -1, at=c["at"], hold=hold, period=ctx["period"])
+        return ZigZag(
+            rudder=math.radians(c["rudder_deg"]),
+            heading=math.radians(c["heading_deg"]),
+            heading_index=plant.dynamics.state_names.index("psi"),
+            yaw_sign=plant.dynamics.yaw_sign,
+            first=1 if c["first"] == "positive" else -1,
+            at=c["at"],
+            hold=hold,
+            period=ctx["period"],
+        )
     except ValueError as err:
         raise ScenarioError(f"[controller]: {err}") from None
 
 
-_N_FIELD = Field("float", None, lambda v: v > 0, "must be positive", doc="shaft command [rpm] (default: [vessel].n_rpm)")
+_N_FIELD = Field(
+    "float", None, lambda v: v > 0, "must be positive", doc="shaft command [rpm] (default: [vessel].n_rpm)"
+)
 _AT_FIELD = Field("float", 0.0, lambda v: v >= 0, "must be >= 0", doc="execute time [s]")
 
-CONTROLLERS = {"rudder_step": Registered({
-    "type": Field("str"),
-    "rudder_deg": Field("float", 35.0, lambda v: 0 < abs(v) <= 90, "must be non-zero, at most 90 deg in size",
-                        doc="rudder after the execute [deg]; > 0 turns to starboard"),
-    "at": _AT_FIELD, "n_rpm": _N_FIELD,
-}, _build_rudder_step, "rudder step (turning circle)"),
-
-"zigzag": Registered({
-    "type": Field("str"),
-    "rudder_deg": Field("float", 10.0, lambda v: 0 < v <= 90, "must lie in (0, 90]", doc="rudder angle [deg]"),
-    "heading_deg": Field("float", 10.0, lambda v: 0 < v < 180, "must lie in (0, 180)", doc="reversal heading change [deg]"),
-    "first": Field("str", "positive", choices=("positive", "negative"), doc="sign of the first rudder"),
-    "at": _AT_FIELD, "n_rpm": _N_FIELD,
-}, _build_zigzag, "zig-zag manoeuvre (10/10, 20/20, ...)"),
+CONTROLLERS = {
+    "rudder_step": Registered(
+        {
+            "type": Field("str"),
+            "rudder_deg": Field(
+                "float",
+                35.0,
+                lambda v: 0 < abs(v) <= 90,
+                "must be non-zero, at most 90 deg in size",
+                doc="rudder after the execute [deg]; > 0 turns to starboard",
+            ),
+            "at": _AT_FIELD,
+            "n_rpm": _N_FIELD,
+        },
+        _build_rudder_step,
+        "rudder step (turning circle)",
+    ),
+    "zigzag": Registered(
+        {
+            "type": Field("str"),
+            "rudder_deg": Field("float", 10.0, lambda v: 0 < v <= 90, "must lie in (0, 90]", doc="rudder angle [deg]"),
+            "heading_deg": Field(
+                "float", 10.0, lambda v: 0 < v < 180, "must lie in (0, 180)", doc="reversal heading change [deg]"
+            ),
+            "first": Field("str", "positive", choices=("positive", "negative"), doc="sign of the first rudder"),
+            "at": _AT_FIELD,
+            "n_rpm": _N_FIELD,
+        },
+        _build_zigzag,
+        "zig-zag manoeuvre (10/10, 20/20, ...)",
+    ),
 }
 
 
@@ -80,9 +106,15 @@ def manoeuvre_metrics(setup, log) -> dict | None:
     # The rudder the ship got: the command after the steering machine's angle limit.
     rudder = lambda c: math.degrees(steering.saturate(c.rudder))  # noqa: E731
     if isinstance(controller, RudderStep):
-        return {"type": "turning_circle", "rudder_deg": rudder(controller),
-                **manoeuvres.from_log(log, kind="turning_circle", execute=controller.at, length=length)}
+        return {
+            "type": "turning_circle",
+            "rudder_deg": rudder(controller),
+            **manoeuvres.from_log(log, kind="turning_circle", execute=controller.at, length=length),
+        }
     if isinstance(controller, ZigZag):
-        return {"type": "zigzag", "rudder_deg": rudder(controller),
-                **manoeuvres.from_log(log, kind="zigzag", execute=controller.at, heading=controller.heading)}
+        return {
+            "type": "zigzag",
+            "rudder_deg": rudder(controller),
+            **manoeuvres.from_log(log, kind="zigzag", execute=controller.at, heading=controller.heading),
+        }
     return None

@@ -42,8 +42,9 @@ from mjship.environment.wind import BlendermannCoefficients, ProjectedAreaCoeffi
 from mjship.scenario.types import Registered
 
 #: The hull geometries a ``[disturbance].hull`` may name: those of the registered vessels.
-HULLS: dict[str, HullGeometry] = {hull.name: hull for hull in (vessels.get(name).hull for name in vessels.names())
-                                  if hull is not None}
+HULLS: dict[str, HullGeometry] = {
+    hull.name: hull for hull in (vessels.get(name).hull for name in vessels.names()) if hull is not None
+}
 
 COEFFICIENT_SETS = ("projected_area", "blendermann")
 
@@ -62,8 +63,10 @@ def _hull(values: dict, ctx: dict):
         vessel = ctx.get("vessel_type")
         hull = None if vessel is None else vessel.hull
         if hull is None:
-            raise ScenarioError(f"[disturbance].hull: no default hull for vessel {ctx.get('vessel_model')!r}; "
-                                f"name one of {', '.join(HULLS)}")
+            raise ScenarioError(
+                f"[disturbance].hull: no default hull for vessel {ctx.get('vessel_model')!r}; "
+                f"name one of {', '.join(HULLS)}"
+            )
         return hull
     return HULLS[name]
 
@@ -83,14 +86,20 @@ def _sea(values: dict, hull):
 
 def _build_current(values: dict, ctx: dict):
     try:
-        current = Current(speed=values["speed"], direction=math.radians(values["direction_deg"]),
-                          speed_std=values["speed_std"], direction_std=math.radians(values["direction_std_deg"]),
-                          time_constant=values["time_constant"], sample_period=values["sample_period"])
+        current = Current(
+            speed=values["speed"],
+            direction=math.radians(values["direction_deg"]),
+            speed_std=values["speed_std"],
+            direction_std=math.radians(values["direction_std_deg"]),
+            time_constant=values["time_constant"],
+            sample_period=values["sample_period"],
+        )
     except ValueError as err:
         raise ScenarioError(f"[disturbance] current: {err}") from None
     if not ctx["plant"].dynamics.supports_current:
-        raise ScenarioError(f"[disturbance] current: the vessel model {ctx.get('vessel_model')!r} "
-                            "does not support currents")
+        raise ScenarioError(
+            f"[disturbance] current: the vessel model {ctx.get('vessel_model')!r} does not support currents"
+        )
     return current
 
 
@@ -110,9 +119,17 @@ def _build_wind(values: dict, ctx: dict):
         raise ScenarioError("[disturbance].gust_band: expected [lo, hi] in Hz")
     gusts = None if values["gusts"] == "none" else values["gusts"]
     try:
-        return Wind(speed=speed, direction=math.radians(values["direction_deg"]), coefficients=coefficients,
-                    gusts=gusts, gust_band=tuple(values["gust_band"]), n_gusts=values["n_gusts"],
-                    height=values["height"], frame=_frame(ctx), subtract_still_air=values["subtract_still_air"])
+        return Wind(
+            speed=speed,
+            direction=math.radians(values["direction_deg"]),
+            coefficients=coefficients,
+            gusts=gusts,
+            gust_band=tuple(values["gust_band"]),
+            n_gusts=values["n_gusts"],
+            height=values["height"],
+            frame=_frame(ctx),
+            subtract_still_air=values["subtract_still_air"],
+        )
     except ValueError as err:
         raise ScenarioError(f"[disturbance] wind: {err}") from None
 
@@ -125,9 +142,17 @@ def _build_waves(values: dict, ctx: dict):
     if hs is None or tp is None:
         raise ScenarioError(f"[disturbance].{'hs' if hs is None else 'tp'}: missing (give hs and tp, or sea_state)")
     try:
-        return Waves(hs=hs, tp=tp, direction=math.radians(values["direction_deg"]), hull=hull,
-                     spectrum=values["spectrum"], gamma=values["gamma"], n_components=values["n_components"],
-                     drift_coefficient=values["drift_coefficient"], frame=_frame(ctx))
+        return Waves(
+            hs=hs,
+            tp=tp,
+            direction=math.radians(values["direction_deg"]),
+            hull=hull,
+            spectrum=values["spectrum"],
+            gamma=values["gamma"],
+            n_components=values["n_components"],
+            drift_coefficient=values["drift_coefficient"],
+            frame=_frame(ctx),
+        )
     except ValueError as err:
         raise ScenarioError(f"[disturbance] waves: {err}") from None
 
@@ -135,46 +160,62 @@ def _build_waves(values: dict, ctx: dict):
 _HULL = Field("str", None, choices=tuple(HULLS), doc="hull geometry (default: the vessel's)")
 _SEA_STATE = Field("str", None, choices=tuple(WMO_SEA_STATES), doc="WMO sea state, Froude-scaled to the hull")
 
-DISTURBANCES = {"current": Registered({
-    "type": Field("str"),
-    "speed": _nonnegative("mean speed [m/s]"),
-    "direction_deg": Field("float", 0.0, doc="direction the water moves towards [deg]"),
-    "speed_std": _nonnegative("Gauss-Markov standard deviation of the speed [m/s]"),
-    "direction_std_deg": _nonnegative("Gauss-Markov standard deviation of the direction [deg]"),
-    "time_constant": _positive("Gauss-Markov time constant [s]", 300.0),
-    "sample_period": _positive("grid step of the sampled process [s]", 1.0),
-}, _build_current, "ocean current (relative velocity), constant or Gauss-Markov"),
-
-"wind": Registered({
-    "type": Field("str"),
-    "speed": Field("float", None, lambda v: v >= 0, "must be non-negative", doc="mean wind speed [m/s]"),
-    "sea_state": _SEA_STATE,
-    "direction_deg": Field("float", 0.0, doc="direction the air moves towards [deg]"),
-    "gusts": Field("str", "none", choices=("none", "harris", "norsok")),
-    "gust_band": Field("floats", [1e-3, 0.5], doc="[lo, hi] frequency band of the gusts [Hz]"),
-    "n_gusts": Field("int", 200, lambda v: v >= 1, "must be at least 1"),
-    "height": _positive("height of the NORSOK spectrum [m]", 10.0),
-    "coefficients": Field("str", None, choices=COEFFICIENT_SETS, doc="default: the vessel's"),
-    "cx": _nonnegative("projected-area c_x", 0.70),
-    "cy": _nonnegative("projected-area c_y", 0.80),
-    "cn": Field("float", 0.10, doc="projected-area c_n"),
-    "hull": _HULL,
-    "subtract_still_air": Field("bool", True, doc="no wind, no load (still-air drag is in the hull model)"),
-}, _build_wind, "mean wind plus gusts, loads from the relative wind"),
-
-"waves": Registered({
-    "type": Field("str"),
-    "hs": Field("float", None, lambda v: v >= 0, "must be non-negative", doc="significant wave height [m]"),
-    "tp": Field("float", None, lambda v: v > 0, "must be positive", doc="peak period [s]"),
-    "sea_state": _SEA_STATE,
-    "direction_deg": Field("float", 0.0, doc="direction the waves travel towards [deg]"),
-    "spectrum": Field("str", "jonswap", choices=WAVE_SPECTRA),
-    "gamma": Field("float", 3.3, lambda v: v >= 1, "must be >= 1", doc="JONSWAP peak enhancement"),
-    "n_components": Field("int", 100, lambda v: v >= 1, "must be at least 1"),
-    "drift_coefficient": Field("float", 0.0, lambda v: 0 <= v <= 1, "must lie in [0, 1]",
-                               doc="mean drift force coefficient C_d (0: off)"),
-    "hull": _HULL,
-}, _build_waves, "irregular long-crested waves: first-order Froude-Krylov loads, optional drift"),
+DISTURBANCES = {
+    "current": Registered(
+        {
+            "type": Field("str"),
+            "speed": _nonnegative("mean speed [m/s]"),
+            "direction_deg": Field("float", 0.0, doc="direction the water moves towards [deg]"),
+            "speed_std": _nonnegative("Gauss-Markov standard deviation of the speed [m/s]"),
+            "direction_std_deg": _nonnegative("Gauss-Markov standard deviation of the direction [deg]"),
+            "time_constant": _positive("Gauss-Markov time constant [s]", 300.0),
+            "sample_period": _positive("grid step of the sampled process [s]", 1.0),
+        },
+        _build_current,
+        "ocean current (relative velocity), constant or Gauss-Markov",
+    ),
+    "wind": Registered(
+        {
+            "type": Field("str"),
+            "speed": Field("float", None, lambda v: v >= 0, "must be non-negative", doc="mean wind speed [m/s]"),
+            "sea_state": _SEA_STATE,
+            "direction_deg": Field("float", 0.0, doc="direction the air moves towards [deg]"),
+            "gusts": Field("str", "none", choices=("none", "harris", "norsok")),
+            "gust_band": Field("floats", [1e-3, 0.5], doc="[lo, hi] frequency band of the gusts [Hz]"),
+            "n_gusts": Field("int", 200, lambda v: v >= 1, "must be at least 1"),
+            "height": _positive("height of the NORSOK spectrum [m]", 10.0),
+            "coefficients": Field("str", None, choices=COEFFICIENT_SETS, doc="default: the vessel's"),
+            "cx": _nonnegative("projected-area c_x", 0.70),
+            "cy": _nonnegative("projected-area c_y", 0.80),
+            "cn": Field("float", 0.10, doc="projected-area c_n"),
+            "hull": _HULL,
+            "subtract_still_air": Field("bool", True, doc="no wind, no load (still-air drag is in the hull model)"),
+        },
+        _build_wind,
+        "mean wind plus gusts, loads from the relative wind",
+    ),
+    "waves": Registered(
+        {
+            "type": Field("str"),
+            "hs": Field("float", None, lambda v: v >= 0, "must be non-negative", doc="significant wave height [m]"),
+            "tp": Field("float", None, lambda v: v > 0, "must be positive", doc="peak period [s]"),
+            "sea_state": _SEA_STATE,
+            "direction_deg": Field("float", 0.0, doc="direction the waves travel towards [deg]"),
+            "spectrum": Field("str", "jonswap", choices=WAVE_SPECTRA),
+            "gamma": Field("float", 3.3, lambda v: v >= 1, "must be >= 1", doc="JONSWAP peak enhancement"),
+            "n_components": Field("int", 100, lambda v: v >= 1, "must be at least 1"),
+            "drift_coefficient": Field(
+                "float",
+                0.0,
+                lambda v: 0 <= v <= 1,
+                "must lie in [0, 1]",
+                doc="mean drift force coefficient C_d (0: off)",
+            ),
+            "hull": _HULL,
+        },
+        _build_waves,
+        "irregular long-crested waves: first-order Froude-Krylov loads, optional drift",
+    ),
 }
 
 
@@ -188,18 +229,32 @@ def _build_heading_hold(c: dict, ctx: dict):
     if "shaft" in dyn.actuators:
         hold = [c["n_rpm"] if c["n_rpm"] is not None else ctx["plant"].shaft_rpm]
     try:
-        return HeadingHold(heading=math.radians(c["heading_deg"]), kp=c["kp"], kd=c["kd"],
-                           heading_index=names.index("psi"), yaw_rate_index=names.index("r"),
-                           yaw_sign=dyn.yaw_sign, hold=hold, period=ctx["period"])
+        return HeadingHold(
+            heading=math.radians(c["heading_deg"]),
+            kp=c["kp"],
+            kd=c["kd"],
+            heading_index=names.index("psi"),
+            yaw_rate_index=names.index("r"),
+            yaw_sign=dyn.yaw_sign,
+            hold=hold,
+            period=ctx["period"],
+        )
     except ValueError as err:
         raise ScenarioError(f"[controller]: {err}") from None
 
 
-CONTROLLERS = {"heading_hold": Registered({
-    "type": Field("str"),
-    "heading_deg": Field("float", 0.0, doc="set heading [deg]"),
-    "kp": _positive("rudder per heading error [rad/rad]", 3.0),
-    "kd": _nonnegative("rudder per yaw rate [s]", 60.0),
-    "n_rpm": Field("float", None, lambda v: v > 0, "must be positive", doc="shaft command [rpm] (default: [vessel].n_rpm)"),
-}, _build_heading_hold, "PD heading autopilot of a rudder ship (course keeping)"),
+CONTROLLERS = {
+    "heading_hold": Registered(
+        {
+            "type": Field("str"),
+            "heading_deg": Field("float", 0.0, doc="set heading [deg]"),
+            "kp": _positive("rudder per heading error [rad/rad]", 3.0),
+            "kd": _nonnegative("rudder per yaw rate [s]", 60.0),
+            "n_rpm": Field(
+                "float", None, lambda v: v > 0, "must be positive", doc="shaft command [rpm] (default: [vessel].n_rpm)"
+            ),
+        },
+        _build_heading_hold,
+        "PD heading autopilot of a rudder ship (course keeping)",
+    ),
 }

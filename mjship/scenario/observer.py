@@ -27,14 +27,29 @@ from mjship.core.schema import Field, ScenarioError, positive, take
 
 FIELDS = {
     "type": Field("str", "wave_filter", choices=("wave_filter",)),
-    "peak_period": Field("float", None, lambda v: v > 0, "must be positive",
-                         doc="wave peak period Tp [s] the filter is tuned to (default: the scenario's waves)"),
+    "peak_period": Field(
+        "float",
+        None,
+        lambda v: v > 0,
+        "must be positive",
+        doc="wave peak period Tp [s] the filter is tuned to (default: the scenario's waves)",
+    ),
     "zeta": Field("float", 0.1, lambda v: 0 < v < 1, "must lie in (0, 1)", doc="wave model damping"),
-    "lf_bandwidth": Field("float", None, lambda v: v > 0, "must be positive",
-                          doc="[rad/s] low-frequency bandwidth of the filter (default w0 / 4)"),
+    "lf_bandwidth": Field(
+        "float",
+        None,
+        lambda v: v > 0,
+        "must be positive",
+        doc="[rad/s] low-frequency bandwidth of the filter (default w0 / 4)",
+    ),
     "wave_ratio": positive("wave noise over measurement noise [-]", 1.0),
-    "channels": Field("any", None, lambda v: isinstance(v, list) and all(isinstance(c, str) for c in v) and v,
-                      "must be a non-empty list of state names", doc="states to filter (default x, y, psi, u, v, r)"),
+    "channels": Field(
+        "any",
+        None,
+        lambda v: isinstance(v, list) and all(isinstance(c, str) for c in v) and v,
+        "must be a non-empty list of state names",
+        doc="states to filter (default x, y, psi, u, v, r)",
+    ),
 }
 
 
@@ -62,10 +77,15 @@ def wrap(table, controller, ctx, loads):
     values = take(table, FIELDS, "[observer]")
     tp = _peak_period(values, loads)
     try:
-        observer = WaveObserver(ctx["plant"].dynamics.state_names, w0=2 * math.pi / tp, zeta=values["zeta"],
-                                period=ctx["period"], lf_bandwidth=values["lf_bandwidth"],
-                                wave_ratio=values["wave_ratio"], channels=values["channels"])
+        observer = WaveObserver(
+            ctx["plant"].dynamics.state_names,
+            w0=2 * math.pi / tp,
+            zeta=values["zeta"],
+            period=ctx["period"],
+            lf_bandwidth=values["lf_bandwidth"],
+            wave_ratio=values["wave_ratio"],
+            channels=values["channels"],
+        )
     except ValueError as err:
         raise ScenarioError(f"[observer]: {err}") from None
     return ObservedController(observer, controller)
-

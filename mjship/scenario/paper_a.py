@@ -57,8 +57,9 @@ class RouteReference(Route):
 
 
 def _build_heading_cosine(v: dict):
-    return HeadingReference(offset=math.radians(v["offset_deg"]), amplitudes=[-math.radians(v["amplitude_deg"])],
-                            omegas=[v["omega"]])
+    return HeadingReference(
+        offset=math.radians(v["offset_deg"]), amplitudes=[-math.radians(v["amplitude_deg"])], omegas=[v["omega"]]
+    )
 
 
 def _build_route(v: dict):
@@ -71,16 +72,25 @@ def _build_route(v: dict):
         raise ScenarioError(f"[reference].waypoints: {err}") from None
 
 
-REFERENCES = {"heading_cosine": Registered({
-    "type": Field("str"),
-    "amplitude_deg": Field("float", math.degrees(0.1), doc="[deg] (paper A Fig. 7: 0.1 rad)"),
-    "offset_deg": Field("float", math.degrees(0.1), doc="[deg]"),
-    "omega": positive("[rad/s] (paper A Fig. 7: 1; time-scaled: e.g. 0.05)", 1.0),
-}, _build_heading_cosine, "paper A Fig. 7 heading psi_o = offset - amplitude cos(omega t)"),
-"route": Registered({
-    "type": Field("str"),
-    "waypoints": Field("any", doc="[[x, y], ...] [m]"),
-}, _build_route, "waypoint route for LOS guidance"),
+REFERENCES = {
+    "heading_cosine": Registered(
+        {
+            "type": Field("str"),
+            "amplitude_deg": Field("float", math.degrees(0.1), doc="[deg] (paper A Fig. 7: 0.1 rad)"),
+            "offset_deg": Field("float", math.degrees(0.1), doc="[deg]"),
+            "omega": positive("[rad/s] (paper A Fig. 7: 1; time-scaled: e.g. 0.05)", 1.0),
+        },
+        _build_heading_cosine,
+        "paper A Fig. 7 heading psi_o = offset - amplitude cos(omega t)",
+    ),
+    "route": Registered(
+        {
+            "type": Field("str"),
+            "waypoints": Field("any", doc="[[x, y], ...] [m]"),
+        },
+        _build_route,
+        "waypoint route for LOS guidance",
+    ),
 }
 
 
@@ -113,18 +123,23 @@ def _tytus(c: dict, ctx: dict):
         raise ScenarioError(f"[controller].type: tytus steers a rudder; this vessel's actuators are {dyn.actuators}")
     design = None
     k, lam = c["k"], c["lam"]
-    sign = c["rudder_sign"] if c["rudder_sign"] is not None else (DEFAULT_RUDDER_SIGN if dyn.yaw_sign is None else dyn.yaw_sign)
+    sign = (
+        c["rudder_sign"]
+        if c["rudder_sign"] is not None
+        else (DEFAULT_RUDDER_SIGN if dyn.yaw_sign is None else dyn.yaw_sign)
+    )
     if k == "auto":
         if c["form"] != "chain":
-            raise ScenarioError("[controller].k: \"auto\" designs the chain form only")
+            raise ScenarioError('[controller].k: "auto" designs the chain form only')
         design = _auto_design(c, ctx, sign)
         k, lam = design.k, (design.lam if lam is None else lam)
     lam = 1.0 if lam is None else lam
     common = {"k": float(k), "period": ctx["period"], "state_names": dyn.state_names}
     try:
         if c["form"] == "chain":
-            ctrl = ship_chain(lam=lam, rudder_sign=sign, roll_weight=c["roll_weight"],
-                              extra_command=_extra_command(c, dyn), **common)
+            ctrl = ship_chain(
+                lam=lam, rudder_sign=sign, roll_weight=c["roll_weight"], extra_command=_extra_command(c, dyn), **common
+            )
             ctrl.design = design
             return ctrl
         A, b = _plant_frame_model(c["design"], plant)
@@ -143,17 +158,18 @@ def _auto_design(c: dict, ctx: dict, sign: float):
     dyn = plant.dynamics
     steering = dyn.steering
     if steering is None or not math.isfinite(steering.rate_max):
-        raise ScenarioError("[controller].k: \"auto\" needs a steering machine with a finite rudder rate limit")
+        raise ScenarioError('[controller].k: "auto" needs a steering machine with a finite rudder rate limit')
     kw = {}
     if isinstance(ref, HarmonicSignal) and len(ref.omegas):
         kw.update(bandwidth=float(np.max(ref.omegas)), amplitude=float(np.max(np.abs(ref.phasors))))
     elif c.get("distance") is not None:
         kw.update(distance=c["distance"])
     else:
-        raise ScenarioError("[controller].k: \"auto\" needs a harmonic heading reference or LOS guidance")
+        raise ScenarioError('[controller].k: "auto" needs a harmonic heading reference or LOS guidance')
     try:
-        return auto_chain_design(dyn, period=ctx["period"], n_rpm=getattr(plant, "shaft_rpm", None) or c["shaft_rpm"],
-                                 rudder_sign=sign, **kw)
+        return auto_chain_design(
+            dyn, period=ctx["period"], n_rpm=getattr(plant, "shaft_rpm", None) or c["shaft_rpm"], rudder_sign=sign, **kw
+        )
     except ValueError as err:
         raise ScenarioError(f"[controller].k: {err}") from None
 
@@ -165,12 +181,27 @@ def _gain_ok(v) -> bool:
 TYTUS_FIELDS = {
     "type": Field("str"),
     "form": Field("str", "chain", choices=("chain", "paper_canonical", "paper_physical")),
-    "k": Field("any", 1000.0, _gain_ok, 'must be a positive number or "auto"',
-               doc='high gain k (paper A: 1000); "auto": limit-aware design from the steering machine'),
-    "lam": Field("float", None, lambda v: v > 0, "must be positive",
-                 doc="weight of the heading error in the chain (default 1; with k = \"auto\" the design's)"),
-    "rudder_sign": Field("float", None, lambda v: v in (-1.0, 1.0), "must be +1 or -1",
-                         doc="sign of the rudder's high-frequency yaw-rate gain (default: the vessel's yaw_sign)"),
+    "k": Field(
+        "any",
+        1000.0,
+        _gain_ok,
+        'must be a positive number or "auto"',
+        doc='high gain k (paper A: 1000); "auto": limit-aware design from the steering machine',
+    ),
+    "lam": Field(
+        "float",
+        None,
+        lambda v: v > 0,
+        "must be positive",
+        doc='weight of the heading error in the chain (default 1; with k = "auto" the design\'s)',
+    ),
+    "rudder_sign": Field(
+        "float",
+        None,
+        lambda v: v in (-1.0, 1.0),
+        "must be +1 or -1",
+        doc="sign of the rudder's high-frequency yaw-rate gain (default: the vessel's yaw_sign)",
+    ),
     "roll_weight": Field("float", 0.0, doc="weight of the p_o = 0 roll-rate term (0: none)"),
     "design": Field("str", "A1", choices=tuple(linear_models.MODELS), doc="model of the five-state forms"),
     "shaft_rpm": positive("constant shaft-speed command [rpm] for ships with a propeller", DEFAULT_SHAFT_RPM),
@@ -190,22 +221,24 @@ class ScenarioGuidedAutopilot(GuidedAutopilot):
 def _los_tytus(c: dict, ctx: dict):
     route = ctx["reference"]
     if not isinstance(route, Route):
-        raise ScenarioError("[reference].type: los_tytus needs a [reference] of type \"route\"")
+        raise ScenarioError('[reference].type: los_tytus needs a [reference] of type "route"')
     if c["guidance"] != "ilos" and (c["wheel_over"] != "none" or c["sigma"] is not None):
         key = "wheel_over" if c["wheel_over"] != "none" else "sigma"
-        raise ScenarioError(f"[controller].{key}: only for guidance = \"ilos\" (this one is {c['guidance']!r})")
+        raise ScenarioError(f'[controller].{key}: only for guidance = "ilos" (this one is {c["guidance"]!r})')
     values = {**{key: c[key] for key in TYTUS_FIELDS if key in c}, "form": "chain", "distance": c["distance"]}
     autopilot = _tytus(values, ctx)
     try:
         if c["guidance"] == "enclosure":
-            guidance = EnclosureLOS(route, radius=c["distance"], outside=c["outside"],
-                                    switch_distance=c["switch_distance"])
+            guidance = EnclosureLOS(
+                route, radius=c["distance"], outside=c["outside"], switch_distance=c["switch_distance"]
+            )
         elif c["guidance"] == "ilos":
             guidance = _ilos(c, ctx, route)
         else:
             guidance = LookaheadLOS(route, lookahead=c["distance"], switch_distance=c["switch_distance"])
-        return ScenarioGuidedAutopilot(guidance, autopilot, state_names=ctx["plant"].dynamics.state_names,
-                                       name=f"{c['guidance']}-LOS + tytus")
+        return ScenarioGuidedAutopilot(
+            guidance, autopilot, state_names=ctx["plant"].dynamics.state_names, name=f"{c['guidance']}-LOS + tytus"
+        )
     except ValueError as err:
         raise ScenarioError(f"[controller]: {err}") from None
 
@@ -224,29 +257,58 @@ def _ilos(c: dict, ctx: dict, route):
     if c["wheel_over"] == "auto":
         steering = dyn.steering
         if steering is None or not hasattr(dyn, "rhs"):
-            raise ScenarioError("[controller].wheel_over: \"auto\" needs a rudder ship's turning data")
+            raise ScenarioError('[controller].wheel_over: "auto" needs a rudder ship\'s turning data')
         rudder = math.radians(min(c["turn_rudder_deg"], math.degrees(steering.delta_max)))
         try:
             distances = wheel_over_distances(dyn, route, rudder=rudder, n_rpm=n_rpm)
         except ValueError as err:
             raise ScenarioError(f"[controller].wheel_over: {err}") from None
-    return IntegralLOS(route, lookahead=c["distance"], sigma=sigma if c["guidance"] == "ilos" else 0.0,
-                       period=ctx["period"], switch_distance=c["switch_distance"], switch_distances=distances)
+    return IntegralLOS(
+        route,
+        lookahead=c["distance"],
+        sigma=sigma if c["guidance"] == "ilos" else 0.0,
+        period=ctx["period"],
+        switch_distance=c["switch_distance"],
+        switch_distances=distances,
+    )
 
 
-CONTROLLERS = {"tytus": Registered(TYTUS_FIELDS, _tytus, "paper A's Tytus high-gain heading autopilot"),
-"los_tytus": Registered({
-    **{key: f for key, f in TYTUS_FIELDS.items() if key not in ("form", "design")},
-    "guidance": Field("str", "enclosure", choices=("enclosure", "lookahead", "ilos")),
-    "sigma": Field("float", None, lambda v: v >= 0, "must be non-negative",
-                   doc="ILOS integral gain sigma [m/s] (default U/4: the linearised loop critically damped)"),
-    "wheel_over": Field("str", "none", choices=("none", "auto"),
-                        doc="ilos: switch legs at the wheel-over point from the ship's turning circle"),
-    "turn_rudder_deg": positive("rudder of the turning data for the wheel-over points [deg]", 35.0),
-    "distance": positive("enclosure radius d or lookahead Delta [m]", 1000.0),
-    "outside": Field("str", "perpendicular", choices=("error", "perpendicular"),
-                     doc="farther than d from the path: raise, or head straight for it"),
-    "switch_distance": Field("float", 0.0, lambda v: v >= 0, "must be non-negative",
-                             doc="switch legs this far before the waypoint [m]"),
-}, _los_tytus, "LOS guidance -> psi_o -> Tytus chain"),
+CONTROLLERS = {
+    "tytus": Registered(TYTUS_FIELDS, _tytus, "paper A's Tytus high-gain heading autopilot"),
+    "los_tytus": Registered(
+        {
+            **{key: f for key, f in TYTUS_FIELDS.items() if key not in ("form", "design")},
+            "guidance": Field("str", "enclosure", choices=("enclosure", "lookahead", "ilos")),
+            "sigma": Field(
+                "float",
+                None,
+                lambda v: v >= 0,
+                "must be non-negative",
+                doc="ILOS integral gain sigma [m/s] (default U/4: the linearised loop critically damped)",
+            ),
+            "wheel_over": Field(
+                "str",
+                "none",
+                choices=("none", "auto"),
+                doc="ilos: switch legs at the wheel-over point from the ship's turning circle",
+            ),
+            "turn_rudder_deg": positive("rudder of the turning data for the wheel-over points [deg]", 35.0),
+            "distance": positive("enclosure radius d or lookahead Delta [m]", 1000.0),
+            "outside": Field(
+                "str",
+                "perpendicular",
+                choices=("error", "perpendicular"),
+                doc="farther than d from the path: raise, or head straight for it",
+            ),
+            "switch_distance": Field(
+                "float",
+                0.0,
+                lambda v: v >= 0,
+                "must be non-negative",
+                doc="switch legs this far before the waypoint [m]",
+            ),
+        },
+        _los_tytus,
+        "LOS guidance -> psi_o -> Tytus chain",
+    ),
 }

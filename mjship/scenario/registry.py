@@ -30,19 +30,25 @@ def _merged(*tables: dict) -> dict:
 #: ``[vessel] model = ...``: every vessel of the registry :mod:`mjship.vessels`
 VESSELS: dict[str, VesselType] = {name: vessels.get(name) for name in vessels.names()}
 #: ``[controller] type = ...``
-CONTROLLERS: dict[str, Registered] = _merged(builders.CONTROLLERS, environment.CONTROLLERS, container.CONTROLLERS,
-                                             paper_a.CONTROLLERS)
+CONTROLLERS: dict[str, Registered] = _merged(
+    builders.CONTROLLERS, environment.CONTROLLERS, container.CONTROLLERS, paper_a.CONTROLLERS
+)
 #: ``[reference] type = ...``
 REFERENCES: dict[str, Registered] = _merged(builders.REFERENCES, paper_a.REFERENCES)
 #: ``[disturbance] type = ...`` (or ``[[disturbance]]`` tables)
 DISTURBANCES: dict[str, Registered] = _merged(builders.DISTURBANCES, environment.DISTURBANCES)
 #: Further top-level sections: name -> validator(table), raising ScenarioError.
-EXTRA_SECTIONS: dict[str, Callable[[Any], None]] = {"montecarlo": mc_fields.check_montecarlo,
-                                                     "sweep": sweep_fields.check_sweep,
-                                                     "observer": observer.check}
+EXTRA_SECTIONS: dict[str, Callable[[Any], None]] = {
+    "montecarlo": mc_fields.check_montecarlo,
+    "sweep": sweep_fields.check_sweep,
+    "observer": observer.check,
+}
 #: Field tables of those sections (``mjship show`` and ``resolved_scenario`` fill in their defaults).
-EXTRA_FIELDS: dict[str, dict] = {"montecarlo": mc_fields.MC_FIELDS, "sweep": sweep_fields.SWEEP_FIELDS,
-                                 "observer": observer.FIELDS}
+EXTRA_FIELDS: dict[str, dict] = {
+    "montecarlo": mc_fields.MC_FIELDS,
+    "sweep": sweep_fields.SWEEP_FIELDS,
+    "observer": observer.FIELDS,
+}
 #: Top-level sections that wrap the built controller, in this order (``[observer]``: a wave
 #: filter between the measured state and the controller): name -> wrap(table, controller, ctx, loads).
 CONTROLLER_WRAPPERS: dict[str, Callable[..., Any]] = {"observer": observer.wrap}

@@ -64,8 +64,10 @@ def _table(values: dict, fields: dict | None) -> list[str]:
 
 def to_toml(sc: Scenario) -> str:
     """The scenario as TOML, every key written (unset ones as comments)."""
-    lines = [f"# {sc.name}: every key, defaults filled in (mjship show).  Angles in the file are in degrees",
-             "# where the key says _deg; other units are given beside each key."]
+    lines = [
+        f"# {sc.name}: every key, defaults filled in (mjship show).  Angles in the file are in degrees",
+        "# where the key says _deg; other units are given beside each key.",
+    ]
     for name, fields, values in sc.resolved_sections():
         if name == "disturbance":
             for dfields, dvalues in values:

@@ -68,8 +68,12 @@ SCENARIO_FIELDS = {
     "timestep": positive("physics timestep [s]", 0.005),
     "control_period": positive("Ts [s]", 0.1),
     "seed": Field("int", 0, lambda v: v >= 0, "must be non-negative"),
-    "integrator": Field("str", "auto", choices=INTEGRATORS,
-                        doc="rk4 (hydrodynamics in the engine), euler, or auto: rk4 where the vessel has it"),
+    "integrator": Field(
+        "str",
+        "auto",
+        choices=INTEGRATORS,
+        doc="rk4 (hydrodynamics in the engine), euler, or auto: rk4 where the vessel has it",
+    ),
 }
 SECTIONS = ("scenario", "vessel", "controller", "reference", "initial", "disturbance")
 
@@ -177,7 +181,9 @@ class Scenario:
         if "reference" in self.data:
             rtype, reference = _typed(self.data["reference"], REFERENCES, "reference")
             out.append(("reference", rtype.fields, reference))
-        out.append(("initial", vtype.initial_fields, take(self.data.get("initial", {}), vtype.initial_fields, "[initial]")))
+        out.append(
+            ("initial", vtype.initial_fields, take(self.data.get("initial", {}), vtype.initial_fields, "[initial]"))
+        )
         tables = []
         for table in self._disturbance_tables():
             dtype, values = _typed(table, DISTURBANCES, "disturbance")
@@ -238,10 +244,15 @@ class Scenario:
         except ValueError as err:
             raise ScenarioError(f"[scenario].integrator: {err}") from None
         limits = np.maximum(np.abs(plant.vessel.index.ctrl_lo), np.abs(plant.vessel.index.ctrl_hi))
-        ctx = {"period": s["control_period"], "limits": vtype.controller_limits(vessel, limits),
-               "plant_params": plant_params,
-               "plant": plant, "nominal": None, "vessel_model": vessel["model"],
-               "vessel_type": vtype}
+        ctx = {
+            "period": s["control_period"],
+            "limits": vtype.controller_limits(vessel, limits),
+            "plant_params": plant_params,
+            "plant": plant,
+            "nominal": None,
+            "vessel_model": vessel["model"],
+            "vessel_type": vtype,
+        }
         reference = self.build_reference()
         ctx["reference"] = reference
         ctype, cvalues = _typed(self.data["controller"], CONTROLLERS, "controller")
@@ -263,6 +274,7 @@ class Scenario:
         """``summary.json`` of a run of this scenario, as ``mjship run`` writes it (``label``: the
         controller's name by default)."""
         from mjship.scenario.summary import run_summary
+
         if label is None:
             label = getattr(setup.controller, "name", type(setup.controller).__name__)
         return run_summary(self, log, setup, label=label)
@@ -271,9 +283,18 @@ class Scenario:
         """Build and simulate; returns the log and the setup it ran."""
         setup = self.build()
         s = self.settings
-        log = simulate(setup.plant, setup.controller, setup.reference, duration=s["duration"],
-                       control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0,
-                       load=setup.load, seed=s["seed"], progress=progress)
+        log = simulate(
+            setup.plant,
+            setup.controller,
+            setup.reference,
+            duration=s["duration"],
+            control_period=s["control_period"],
+            q0=setup.q0,
+            nu0=setup.nu0,
+            load=setup.load,
+            seed=s["seed"],
+            progress=progress,
+        )
         return log, setup
 
 
@@ -286,8 +307,10 @@ def load_scenario(path: str | Path) -> Scenario:
     except tomllib.TOMLDecodeError as err:
         raise ScenarioError(f"{path}: not valid TOML: {err}") from None
     except UnicodeDecodeError as err:
-        raise ScenarioError(f"{path}: not a UTF-8 text file (byte {err.object[err.start]:#04x} at "
-                            f"position {err.start}); save it as UTF-8") from None
+        raise ScenarioError(
+            f"{path}: not a UTF-8 text file (byte {err.object[err.start]:#04x} at "
+            f"position {err.start}); save it as UTF-8"
+        ) from None
     except OSError as err:
         raise ScenarioError(f"{path}: cannot read: {err.strerror}") from None
     try:
@@ -299,8 +322,11 @@ def load_scenario(path: str | Path) -> Scenario:
 def shipped_scenarios() -> dict[str, Path]:
     """Shipped scenario names and their files."""
     folder = resources.files(SCENARIO_PACKAGE)
-    return {Path(str(f)).stem: Path(str(f)) for f in sorted(folder.iterdir(), key=lambda f: f.name)
-            if f.name.endswith(".toml")}
+    return {
+        Path(str(f)).stem: Path(str(f))
+        for f in sorted(folder.iterdir(), key=lambda f: f.name)
+        if f.name.endswith(".toml")
+    }
 
 
 def resolve_scenario(name_or_path: str | Path) -> Path:

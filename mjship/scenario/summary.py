@@ -53,8 +53,10 @@ def manoeuvre_section(setup, log):
 
 def engine_section(setup, log):
     """``("engine", ...)``: what ``integrator = "auto"`` resolved to, and whether the hydrodynamics ran inside MuJoCo."""
-    return "engine", {"integrator": getattr(setup.plant, "integrator", "euler"),
-                      "native_hydrodynamics": bool(getattr(setup.plant, "native", False))}
+    return "engine", {
+        "integrator": getattr(setup.plant, "integrator", "euler"),
+        "native_hydrodynamics": bool(getattr(setup.plant, "native", False)),
+    }
 
 
 def design_section(setup, log):
@@ -77,9 +79,15 @@ def run_summary(scenario, log, setup, *, label: str) -> dict:
     figures, settings, sections, the resolved scenario (every key), provenance (versions, machine)
     and the names of the figures ``mjship run`` draws for it."""
     from mjship.core.runfolder import provenance
+
     kind = run_kind(setup)
-    summary = {"scenario": scenario.name, "controller": label, "kind": kind, **log.summary(setup.limits),
-               "settings": scenario.settings}
+    summary = {
+        "scenario": scenario.name,
+        "controller": label,
+        "kind": kind,
+        **log.summary(setup.limits),
+        "settings": scenario.settings,
+    }
     for section in SECTIONS:
         found = section(setup, log)
         if found is not None:

@@ -82,16 +82,16 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None, visu
     return build_environment(domain_name, task_name, task_kwargs, environment_kwargs, visualize_reward)
 
 
-def build_environment(domain_name, task_name, task_kwargs=None, environment_kwargs=None,
-                      visualize_reward=False):
+def build_environment(domain_name, task_name, task_kwargs=None, environment_kwargs=None, visualize_reward=False):
     """Same as :func:`load`."""
     domains = _domains()
     if domain_name not in domains:
         raise ValueError(f"Domain {domain_name!r} does not exist (known: {', '.join(sorted(domains))}).")
     domain = domains[domain_name]
     if task_name not in domain.SUITE:
-        raise ValueError(f"Level {task_name!r} does not exist in domain {domain_name!r} "
-                         f"(known: {', '.join(domain.SUITE)}).")
+        raise ValueError(
+            f"Level {task_name!r} does not exist in domain {domain_name!r} (known: {', '.join(domain.SUITE)})."
+        )
     task_kwargs = dict(task_kwargs or {})
     if environment_kwargs is not None:
         task_kwargs["environment_kwargs"] = environment_kwargs

@@ -51,6 +51,7 @@ class VesselPhysicsError(control.PhysicsError, SimulationError):
     :class:`mjship.core.vessel.SimulationError` (mjship's own code catches that).
     """
 
+
 #: Name of the mocap body that shows the task's goal (reference point and heading).
 TARGET = "target"
 
@@ -72,8 +73,14 @@ class VesselPhysics(dm_mujoco.Physics):
     _vessel_type: type[Vessel] = Vessel
 
     @classmethod
-    def from_spec(cls, spec: mujoco.MjSpec, dynamics: VesselDynamics, *, timestep: float | None = None,
-                  vessel_type: type[Vessel] = Vessel) -> "VesselPhysics":
+    def from_spec(
+        cls,
+        spec: mujoco.MjSpec,
+        dynamics: VesselDynamics,
+        *,
+        timestep: float | None = None,
+        vessel_type: type[Vessel] = Vessel,
+    ) -> "VesselPhysics":
         """Compile ``spec`` and attach ``dynamics`` to the hull; ``timestep`` [s] overrides the scene's.
 
         ``vessel_type`` is the coupling class (:class:`mjship.core.vessel.Vessel`, or a subclass
@@ -160,6 +167,7 @@ class VesselPhysics(dm_mujoco.Physics):
     def render(self, *args, **kwargs):
         """``dm_control`` rendering, with the OpenGL backend chosen now (:mod:`mjship.render.backend`)."""
         from mjship.render import backend
+
         if backend.select_backend() is not None:
             raise backend.gl_error()
         return super().render(*args, **kwargs)
@@ -260,10 +268,19 @@ def scene_spec(scene: str | Path, *, hull: str) -> mujoco.MjSpec:
     target = spec.worldbody.add_body(name=TARGET, mocap=True)
     # Flat, translucent, visual only: a hull-sized footprint with a bow marker showing the heading.
     visual = dict(material="target", contype=0, conaffinity=0, group=1, density=0)
-    target.add_geom(name="target_footprint", type=mujoco.mjtGeom.mjGEOM_BOX,
-                    size=[0.5 * length, 0.08 * length, 0.002 * length], **visual)
-    target.add_geom(name="target_bow", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[0.06 * length, 0, 0],
-                    pos=[0.5 * length, 0, 0], **visual)
+    target.add_geom(
+        name="target_footprint",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[0.5 * length, 0.08 * length, 0.002 * length],
+        **visual,
+    )
+    target.add_geom(
+        name="target_bow",
+        type=mujoco.mjtGeom.mjGEOM_SPHERE,
+        size=[0.06 * length, 0, 0],
+        pos=[0.5 * length, 0, 0],
+        **visual,
+    )
     cameras = {c.name for c in spec.cameras}
     if "top" not in cameras:  # top-down, following the hull's position (world-fixed orientation)
         body.add_camera(name="top", pos=[0, 0, 5.0 * length], mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM)
@@ -309,8 +326,9 @@ def controller_policy(env: control.Environment, controller, reference=None):
     """
     physics = env.physics
     lo, hi = env.task.limits(physics)
-    return lambda timestep: np.clip(ctrl_to_action(controller(physics.time(), physics.state_vector(), reference),
-                                                   lo, hi), -1.0, 1.0)
+    return lambda timestep: np.clip(
+        ctrl_to_action(controller(physics.time(), physics.state_vector(), reference), lo, hi), -1.0, 1.0
+    )
 
 
 class VesselTask(base.Task):
@@ -330,8 +348,15 @@ class VesselTask(base.Task):
     random : seed or ``numpy.random.RandomState`` of the episodes.
     """
 
-    def __init__(self, *, actuators, time_limit: float, load: EnvironmentLoad | None = None,
-                 observe_reward_terms: bool = False, random=None):
+    def __init__(
+        self,
+        *,
+        actuators,
+        time_limit: float,
+        load: EnvironmentLoad | None = None,
+        observe_reward_terms: bool = False,
+        random=None,
+    ):
         if load is not None and not isinstance(load, EnvironmentLoad):
             raise TypeError(f"load must be an mjship.environment.loads.EnvironmentLoad, got {type(load).__name__}")
         if not (math.isfinite(time_limit) and time_limit > 0):
@@ -357,8 +382,13 @@ class VesselTask(base.Task):
 
     def action_spec(self, physics):
         n = len(self.actuators)
-        return specs.BoundedArray(shape=(n,), dtype=np.float64, minimum=np.full(n, -1.0),
-                                  maximum=np.full(n, 1.0), name="\t".join(self.actuators))
+        return specs.BoundedArray(
+            shape=(n,),
+            dtype=np.float64,
+            minimum=np.full(n, -1.0),
+            maximum=np.full(n, 1.0),
+            name="\t".join(self.actuators),
+        )
 
     def before_step(self, action, physics):
         """Check ``action`` against the spec, then set the actuators' ``ctrl``.
@@ -375,14 +405,18 @@ class VesselTask(base.Task):
         if a.shape != (len(self.actuators),):
             raise ValueError(f"action of shape {a.shape}: expected {self._spec_words()}")
         if not np.all(np.isfinite(a)):
-            raise VesselPhysicsError(f"non-finite action {a.tolist()} (actuators {', '.join(self.actuators)}); "
-                                     "the episode ends, call reset()")
+            raise VesselPhysicsError(
+                f"non-finite action {a.tolist()} (actuators {', '.join(self.actuators)}); "
+                "the episode ends, call reset()"
+            )
         physics.data.ctrl[ids] = action_to_ctrl(a, lo, hi)
 
     def _spec_words(self) -> str:
         n = len(self.actuators)
-        return (f"BoundedArray(shape=({n},), dtype=float64, minimum=-1, maximum=1), "
-                f"one value per actuator ({', '.join(self.actuators)})")
+        return (
+            f"BoundedArray(shape=({n},), dtype=float64, minimum=-1, maximum=1), "
+            f"one value per actuator ({', '.join(self.actuators)})"
+        )
 
     def normalised_control(self, physics) -> np.ndarray:
         """The actuators' current commands as normalised actions in [-1, 1]."""
@@ -394,8 +428,7 @@ class VesselTask(base.Task):
         self._initialize(physics)
         if self.load is not None:
             # The load gets its own Generator, seeded from the episode's random state.
-            self.load.reset(np.random.default_rng(self.random.randint(0, 2 ** 31 - 1, size=4)),
-                            self.time_limit + 1.0)
+            self.load.reset(np.random.default_rng(self.random.randint(0, 2**31 - 1, size=4)), self.time_limit + 1.0)
         physics.set_load(self.load)
         super().initialize_episode(physics)  # -> after_step: target and colours
 
@@ -421,8 +454,14 @@ class VesselTask(base.Task):
 
 
 # ------------------------------------------------------------ the environment
-def environment(physics: VesselPhysics, task: VesselTask, *, time_limit: float,
-                control_timestep: float, environment_kwargs: dict | None = None) -> control.Environment:
+def environment(
+    physics: VesselPhysics,
+    task: VesselTask,
+    *,
+    time_limit: float,
+    control_timestep: float,
+    environment_kwargs: dict | None = None,
+) -> control.Environment:
     """A ``control.Environment`` whose control step is a checked whole number of physics steps.
 
     ``environment_kwargs`` go to ``control.Environment``; ``control_timestep`` or

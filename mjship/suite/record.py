@@ -70,7 +70,14 @@ def rollout(env: control.Environment, policy: Callable, *, max_steps: int | None
         record()
     commands[0] = commands[1] if len(commands) > 1 else commands[0]  # the command held over step 0
     applied[0] = applied[1] if len(applied) > 1 else applied[0]
-    log = Log(np.array(t), np.array(states), np.array(targets), np.array(commands), np.array(applied),
-              tuple(vessel.dynamics.state_names), tuple(vessel.dynamics.actuators),
-              wall_time=time.perf_counter() - started)
+    log = Log(
+        np.array(t),
+        np.array(states),
+        np.array(targets),
+        np.array(commands),
+        np.array(applied),
+        tuple(vessel.dynamics.state_names),
+        tuple(vessel.dynamics.actuators),
+        wall_time=time.perf_counter() - started,
+    )
     return EpisodePlant(physics.model.ptr, physics.data.ptr, vessel.dynamics, vessel), log

@@ -11,8 +11,9 @@ from __future__ import annotations
 import math
 
 
-def tolerance(x: float, *, bounds=(0.0, 0.0), margin: float = 0.0, sigmoid: str = "gaussian",
-              value_at_margin: float = 0.1) -> float:
+def tolerance(
+    x: float, *, bounds=(0.0, 0.0), margin: float = 0.0, sigmoid: str = "gaussian", value_at_margin: float = 0.1
+) -> float:
     """``dm_control.utils.rewards.tolerance`` for one float and the gaussian or quadratic sigmoid."""
     lower, upper = bounds
     if lower <= x <= upper:
@@ -25,7 +26,7 @@ def tolerance(x: float, *, bounds=(0.0, 0.0), margin: float = 0.0, sigmoid: str 
         return math.exp(-0.5 * (d * scale) ** 2)
     if sigmoid == "quadratic":
         scaled = d * math.sqrt(1 - value_at_margin)
-        return 1 - scaled ** 2 if abs(scaled) < 1 else 0.0
+        return 1 - scaled**2 if abs(scaled) < 1 else 0.0
     raise ValueError(f"sigmoid {sigmoid!r} has no scalar version here (gaussian, quadratic)")
 
 

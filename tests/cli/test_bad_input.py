@@ -33,59 +33,131 @@ CASES = [
     ("force-not-mjship", ["run", "eight", "--out", "full", "--force"], 2, "not a folder mjship wrote"),
     ("compare-out-not-empty", ["compare", "eight", "--out", "full"], 2, "folder exists and is not empty"),
     ("manoeuvre-out-not-empty", ["manoeuvre", "container-turning-circle", "--out", "full"], 2, "not empty"),
-    ("sea-compare-out-is-file", ["sea-compare", "cybership-eight-moderate-sea", "--out", "afile.txt"], 2,
-     "is an existing file"),
+    (
+        "sea-compare-out-is-file",
+        ["sea-compare", "cybership-eight-moderate-sea", "--out", "afile.txt"],
+        2,
+        "is an existing file",
+    ),
     ("report-out-dot", ["report", "paper-a", "--quick", "--out", "."], 2, "is the current folder"),
     ("demo-out-not-empty", ["demo", "--out", "full"], 2, "folder exists and is not empty"),
     ("mc-out-is-file", ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "afile.txt"], 2, "is an existing file"),
     ("mc-out-dot", ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "."], 2, "is the current folder"),
     # render writes one file
-    ("render-out-proc", ["render", "eight", "--frame", "1", "--out", "/proc/x.png"], 2,
-     "--out '/proc/x.png': cannot write there"),
+    (
+        "render-out-proc",
+        ["render", "eight", "--frame", "1", "--out", "/proc/x.png"],
+        2,
+        "--out '/proc/x.png': cannot write there",
+    ),
     ("render-out-dir", ["render", "eight", "--out", "full"], 2, "--out 'full': is an existing folder"),
     ("render-out-exists", ["render", "eight", "--frame", "1", "--out", "still.png"], 2, "file exists"),
     # the scenario file
     ("non-utf8", ["run", "latin1.toml", "--out", "o"], 2, "latin1.toml: not a UTF-8 text file (byte 0xe9"),
     # reference geometry (ZeroDivisionError or a blow-up before)
-    ("circle-radius-0", ["run", "paper-b-4.4-circle-5.5", "--set", "reference.radius=0", "--out", "o"], 2,
-     "[reference].radius: must be positive, got 0.0 m"),
-    ("circle-radius-negative", ["run", "paper-b-4.4-circle-5.5", "--set", "reference.radius=-3", "--out", "o"], 2,
-     "[reference].radius: must be positive, got -3.0 m"),
-    ("circle-speed-0", ["run", "paper-b-4.4-circle-5.5", "--set", "reference.speed=0", "--out", "o"], 2,
-     "[reference].speed: must be positive, got 0.0 m/s"),
-    ("circle-direction", ["run", "paper-b-4.4-circle-5.5", "--set", "reference.direction=2", "--out", "o"], 2,
-     "[reference].direction: must be 1 (counter-clockwise) or -1"),
-    ("eight-period-0", ["run", "eight", "--set", "reference.period=0", "--out", "o"], 2,
-     "[reference].period: must be positive, got 0.0 s"),
-    ("sinusoid-wavelength-0", ["run", "paper-b-4.3-sinusoid", "--set", "reference.wavelength=0", "--out", "o"], 2,
-     "[reference].wavelength: must be positive"),
+    (
+        "circle-radius-0",
+        ["run", "paper-b-4.4-circle-5.5", "--set", "reference.radius=0", "--out", "o"],
+        2,
+        "[reference].radius: must be positive, got 0.0 m",
+    ),
+    (
+        "circle-radius-negative",
+        ["run", "paper-b-4.4-circle-5.5", "--set", "reference.radius=-3", "--out", "o"],
+        2,
+        "[reference].radius: must be positive, got -3.0 m",
+    ),
+    (
+        "circle-speed-0",
+        ["run", "paper-b-4.4-circle-5.5", "--set", "reference.speed=0", "--out", "o"],
+        2,
+        "[reference].speed: must be positive, got 0.0 m/s",
+    ),
+    (
+        "circle-direction",
+        ["run", "paper-b-4.4-circle-5.5", "--set", "reference.direction=2", "--out", "o"],
+        2,
+        "[reference].direction: must be 1 (counter-clockwise) or -1",
+    ),
+    (
+        "eight-period-0",
+        ["run", "eight", "--set", "reference.period=0", "--out", "o"],
+        2,
+        "[reference].period: must be positive, got 0.0 s",
+    ),
+    (
+        "sinusoid-wavelength-0",
+        ["run", "paper-b-4.3-sinusoid", "--set", "reference.wavelength=0", "--out", "o"],
+        2,
+        "[reference].wavelength: must be positive",
+    ),
     # the step budget
-    ("duration-1e9", ["run", "eight", "--set", "scenario.duration=1e9", "--out", "o"], 2,
-     "[scenario].duration = 1e+09 s at [scenario].timestep = 0.005 s is 2e+11 physics steps"),
-    ("duration-1e6", ["run", "eight", "--set", "scenario.duration=1e6", "--out", "o"], 2,
-     "is 2e+08 physics steps (about 50 min, 1e+07 log rows), over the budget of 5e+06"),
-    ("timestep-1e-7", ["run", "eight", "--set", "scenario.timestep=1e-7", "--out", "o"], 2,
-     "[scenario].timestep = 1e-07 s is 4e+09 physics steps (about 16.7 h"),
-    ("budget-names-flag", ["compare", "eight", "--set", "scenario.duration=1e6", "--out", "o"], 2,
-     "pass --max-steps 200000001 to run it anyway"),
+    (
+        "duration-1e9",
+        ["run", "eight", "--set", "scenario.duration=1e9", "--out", "o"],
+        2,
+        "[scenario].duration = 1e+09 s at [scenario].timestep = 0.005 s is 2e+11 physics steps",
+    ),
+    (
+        "duration-1e6",
+        ["run", "eight", "--set", "scenario.duration=1e6", "--out", "o"],
+        2,
+        "is 2e+08 physics steps (about 50 min, 1e+07 log rows), over the budget of 5e+06",
+    ),
+    (
+        "timestep-1e-7",
+        ["run", "eight", "--set", "scenario.timestep=1e-7", "--out", "o"],
+        2,
+        "[scenario].timestep = 1e-07 s is 4e+09 physics steps (about 16.7 h",
+    ),
+    (
+        "budget-names-flag",
+        ["compare", "eight", "--set", "scenario.duration=1e6", "--out", "o"],
+        2,
+        "pass --max-steps 200000001 to run it anyway",
+    ),
     ("max-steps-0", ["run", "eight", "--max-steps", "0", "--out", "o"], 2, "--max-steps 0: must be at least 1"),
     ("max-steps-too-small", ["run", "eight", "--max-steps", "1000", "--out", "o"], 2, "over the budget of 1e+03"),
     # sea-compare --settle
-    ("settle-huge", ["sea-compare", "cybership-eight-moderate-sea", "--settle", "1e6", "--out", "o"], 2,
-     "--settle 1e+06: must be at least 0 s and less than the run's [scenario].duration = 400 s"),
-    ("settle-negative", ["sea-compare", "cybership-eight-moderate-sea", "--settle", "-5", "--out", "o"], 2,
-     "--settle -5: must be at least 0 s"),
+    (
+        "settle-huge",
+        ["sea-compare", "cybership-eight-moderate-sea", "--settle", "1e6", "--out", "o"],
+        2,
+        "--settle 1e+06: must be at least 0 s and less than the run's [scenario].duration = 400 s",
+    ),
+    (
+        "settle-negative",
+        ["sea-compare", "cybership-eight-moderate-sea", "--settle", "-5", "--out", "o"],
+        2,
+        "--settle -5: must be at least 0 s",
+    ),
     # container steering machine and shaft, in the user's units
-    ("rudder-max-negative", ["run", "container-turning-circle", "--set", "vessel.rudder_max_deg=-35", "--out", "o"], 2,
-     "--set vessel.rudder_max_deg=-35: [vessel].rudder_max_deg: must be in (0, 90] deg, got -35.0"),
-    ("rudder-rate-0", ["run", "container-turning-circle", "--set", "vessel.rudder_rate_deg_s=0", "--out", "o"], 2,
-     "[vessel].rudder_rate_deg_s: must be positive [deg/s], got 0.0"),
-    ("n-rpm-over-limit", ["run", "container-turning-circle", "--set", "vessel.n_rpm=1000", "--out", "o"], 2,
-     "[vessel].n_rpm: must be in (0, 160] rpm (the shaft limit), got 1000.0"),
+    (
+        "rudder-max-negative",
+        ["run", "container-turning-circle", "--set", "vessel.rudder_max_deg=-35", "--out", "o"],
+        2,
+        "--set vessel.rudder_max_deg=-35: [vessel].rudder_max_deg: must be in (0, 90] deg, got -35.0",
+    ),
+    (
+        "rudder-rate-0",
+        ["run", "container-turning-circle", "--set", "vessel.rudder_rate_deg_s=0", "--out", "o"],
+        2,
+        "[vessel].rudder_rate_deg_s: must be positive [deg/s], got 0.0",
+    ),
+    (
+        "n-rpm-over-limit",
+        ["run", "container-turning-circle", "--set", "vessel.n_rpm=1000", "--out", "o"],
+        2,
+        "[vessel].n_rpm: must be in (0, 160] rpm (the shaft limit), got 1000.0",
+    ),
     # compare
     ("compare-roots", ["compare", "eight", "--roots", "1.5", "--out", "o"], 2, "--roots 1.5: must lie in (0, 1)"),
-    ("compare-needs-linear-algebra", ["compare", "container-turning-circle", "--out", "o"], 2,
-     "compare needs a [controller] of type 'linear_algebra'"),
+    (
+        "compare-needs-linear-algebra",
+        ["compare", "container-turning-circle", "--out", "o"],
+        2,
+        "compare needs a [controller] of type 'linear_algebra'",
+    ),
     ("set-malformed", ["run", "eight", "--set", "scenario.duration", "--out", "o"], 2, "expected SECTION.KEY=VALUE"),
 ]
 
@@ -102,8 +174,9 @@ def workdir(tmp_path, monkeypatch):
 
 
 def _snapshot(folder: Path) -> dict:
-    return {p.relative_to(folder).as_posix(): (p.read_bytes() if p.is_file() else None)
-            for p in sorted(folder.rglob("*"))}
+    return {
+        p.relative_to(folder).as_posix(): (p.read_bytes() if p.is_file() else None) for p in sorted(folder.rglob("*"))
+    }
 
 
 def _one_line(err: str) -> str:
@@ -127,8 +200,16 @@ def test_bad_input_is_one_line_exit_2_nothing_written(workdir, capsys, argv, sta
 
 def test_manoeuvre_too_short_names_the_run_length_and_the_shaft_speed(workdir, capsys):
     """n_rpm = 0.01: the turning circle never completes; the message says why, naming n_rpm, not only duration."""
-    argv = ["manoeuvre", "container-turning-circle", "--set", "vessel.n_rpm=0.01", "--set", "scenario.duration=50",
-            "--out", "o"]
+    argv = [
+        "manoeuvre",
+        "container-turning-circle",
+        "--set",
+        "vessel.n_rpm=0.01",
+        "--set",
+        "scenario.duration=50",
+        "--out",
+        "o",
+    ]
     assert main(argv) == 2
     line = _one_line(capsys.readouterr().err)
     assert "within [scenario].duration = 50 s" in line
@@ -140,16 +221,20 @@ def _mc_folder(out: Path, *, chunk: int = 5, samples: int = 4):
     from mjship.experiments.paper_b.mc_run import prepare_folder
     from mjship.experiments.paper_b.montecarlo import Experiment
     from mjship.scenario.scenario import load_scenario
+
     sc = load_scenario("paper-b-mc-eight").with_changes("montecarlo", chunk=chunk)
     prepare_folder(out, Experiment.from_scenario(sc, samples=samples, seed=None), resume=False)
 
 
-@pytest.mark.parametrize("changed, fragment", [
-    (["--chunk", "7"], "--chunk ([montecarlo].chunk) was 5, now 7"),
-    (["--samples", "9"], "--samples was 4, now 9"),
-    (["--seed", "3"], "--seed was 2024, now 3"),
-    (["--set", "vessel.scale=1.1"], "[vessel].scale was 1.15, now 1.1"),
-])
+@pytest.mark.parametrize(
+    "changed, fragment",
+    [
+        (["--chunk", "7"], "--chunk ([montecarlo].chunk) was 5, now 7"),
+        (["--samples", "9"], "--samples was 4, now 9"),
+        (["--seed", "3"], "--seed was 2024, now 3"),
+        (["--set", "vessel.scale=1.1"], "[vessel].scale was 1.15, now 1.1"),
+    ],
+)
 def test_mc_resume_names_the_changed_setting(workdir, capsys, changed, fragment):
     _mc_folder(workdir / "mc")
     before = _snapshot(workdir)
@@ -180,8 +265,13 @@ def _env_without_display(**extra) -> dict:
 
 def test_glx_without_display_is_one_clean_line(tmp_path):
     """MUJOCO_GL=glx with no display: refused before the run, and no GLFW warnings printed first."""
-    proc = subprocess.run([sys.executable, "-m", "mjship", "run", "eight", "--video", "--out", str(tmp_path / "v")],
-                          env=_env_without_display(MUJOCO_GL="glx"), capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "mjship", "run", "eight", "--video", "--out", str(tmp_path / "v")],
+        env=_env_without_display(MUJOCO_GL="glx"),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 2
     line = _one_line(proc.stderr)
     assert "MUJOCO_GL='glx' needs a display" in line and "MUJOCO_GL=egl" in line

@@ -25,8 +25,14 @@ def _short(tmp_path, name="eight", duration=20.0, extra=""):
 def test_run_writes_log_summary_and_figures(tmp_path):
     out = tmp_path / "out"
     assert main(["run", str(_short(tmp_path)), "--out", str(out)]) == 0
-    assert {p.name for p in out.iterdir()} == {"log.csv", "summary.json", "tracking.png", "states.png",
-                                             "columns.json", ".mjship-manifest.json"}
+    assert {p.name for p in out.iterdir()} == {
+        "log.csv",
+        "summary.json",
+        "tracking.png",
+        "states.png",
+        "columns.json",
+        ".mjship-manifest.json",
+    }
     header = (out / "log.csv").read_text().splitlines()[0].split(",")
     assert header[:10] == ["t", "x", "y", "psi", "u", "v", "r", "x_ref", "y_ref", "surge_cmd"]
     log = read_log_csv(out / "log.csv")
@@ -39,15 +45,31 @@ def test_run_writes_log_summary_and_figures(tmp_path):
 
 def test_overrides_change_the_run(tmp_path):
     out = tmp_path / "o"
-    assert main(["run", str(_short(tmp_path)), "--out", str(out), "--set", "controller.integrators=0",
-                 "--set", "controller.roots=[0.9]"]) == 0
+    assert (
+        main(
+            [
+                "run",
+                str(_short(tmp_path)),
+                "--out",
+                str(out),
+                "--set",
+                "controller.integrators=0",
+                "--set",
+                "controller.roots=[0.9]",
+            ]
+        )
+        == 0
+    )
     assert json.loads((out / "summary.json").read_text())["controller"] == "C1"
 
 
-@pytest.mark.parametrize("extra,message", [
-    ("\n[weather]\nwind = 1\n", "unknown section"),
-    ("", "no scenario file"),
-])
+@pytest.mark.parametrize(
+    "extra,message",
+    [
+        ("\n[weather]\nwind = 1\n", "unknown section"),
+        ("", "no scenario file"),
+    ],
+)
 def test_bad_input_exit_2_and_no_output(tmp_path, capsys, extra, message):
     path = _short(tmp_path, extra=extra) if extra else tmp_path / "missing.toml"
     out = tmp_path / "out"
@@ -69,8 +91,20 @@ def test_blow_up_exit_3_and_no_output(tmp_path, capsys):
     """A 1 s physics step makes semi-implicit Euler unstable in yaw (dt d33/m33 = 2.4 > 2):
     MuJoCo flags BADQACC and resets silently; mjship must report it."""
     out = tmp_path / "out"
-    code = main(["run", "open-loop-turn", "--out", str(out), "--set", "scenario.control_period=1.0",
-                 "--set", "scenario.timestep=1.0", "--set", "scenario.integrator=euler"])
+    code = main(
+        [
+            "run",
+            "open-loop-turn",
+            "--out",
+            str(out),
+            "--set",
+            "scenario.control_period=1.0",
+            "--set",
+            "scenario.timestep=1.0",
+            "--set",
+            "scenario.integrator=euler",
+        ]
+    )
     err = capsys.readouterr().err.strip()
     assert code == 3 and "mjWARN_BADQACC" in err and len(err.splitlines()) == 1
     assert not out.exists()
@@ -78,8 +112,10 @@ def test_blow_up_exit_3_and_no_output(tmp_path, capsys):
 
 def test_compare_runs_c1_c2_c3(tmp_path):
     out = tmp_path / "cmp"
-    assert main(["compare", str(_short(tmp_path, "paper-b-4.3-sinusoid", 30.0)), "--out", str(out),
-                 "--roots", "0.95"]) == 0
+    assert (
+        main(["compare", str(_short(tmp_path, "paper-b-4.3-sinusoid", 30.0)), "--out", str(out), "--roots", "0.95"])
+        == 0
+    )
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary["controllers"]) == {"C1", "C2", "C3"}
     assert (out / "compare.png").stat().st_size > 10000
@@ -95,13 +131,22 @@ def test_list_names_the_shipped_scenarios(capsys):
 def test_installed_demo_runs_from_anywhere(tmp_path):
     """The README's quick start: the installed `mjship demo`, run outside the source tree."""
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    result = subprocess.run(["mjship", "demo", "--out", str(tmp_path / "demo")], cwd=tmp_path, env=env,
-                            capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        ["mjship", "demo", "--out", str(tmp_path / "demo")],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert result.returncode == 0, result.stderr
     assert "outputs in" in result.stdout
     assert (tmp_path / "demo" / "eight" / "log.csv").exists()
     last = result.stdout.strip().splitlines()[-1]
-    listed = set(last[last.index("(") + 1:last.rindex(")")].split(", "))
-    written = {p.relative_to(tmp_path / "demo").as_posix() for p in (tmp_path / "demo").rglob("*")
-               if p.is_file() and p.name != ".mjship-manifest.json"}
+    listed = set(last[last.index("(") + 1 : last.rindex(")")].split(", "))
+    written = {
+        p.relative_to(tmp_path / "demo").as_posix()
+        for p in (tmp_path / "demo").rglob("*")
+        if p.is_file() and p.name != ".mjship-manifest.json"
+    }
     assert listed == written  # the last line names every file the demo wrote

@@ -22,15 +22,32 @@ from mjship.scenario.scenario import Scenario, load_scenario, shipped_scenarios
 def _strict(text: str):
     def refuse(name):
         raise AssertionError(f"non-JSON constant {name}")
+
     return json.loads(text, parse_constant=refuse)
 
 
 def test_json_writer_is_strict():
-    data = {"nan": math.nan, "inf": np.inf, "neg": -np.inf, "b": np.bool_(True), "i": np.int64(3),
-            "arr": np.array([1.0, np.nan]), "t": (1, 2.5), "f": np.float32(0.5)}
+    data = {
+        "nan": math.nan,
+        "inf": np.inf,
+        "neg": -np.inf,
+        "b": np.bool_(True),
+        "i": np.int64(3),
+        "arr": np.array([1.0, np.nan]),
+        "t": (1, 2.5),
+        "f": np.float32(0.5),
+    }
     text = jsonout.dumps(data)
-    assert _strict(text) == {"nan": None, "inf": None, "neg": None, "b": True, "i": 3, "arr": [1.0, None],
-                             "t": [1, 2.5], "f": 0.5}
+    assert _strict(text) == {
+        "nan": None,
+        "inf": None,
+        "neg": None,
+        "b": True,
+        "i": 3,
+        "arr": [1.0, None],
+        "t": [1, 2.5],
+        "f": 0.5,
+    }
     assert "NaN" not in text and "Infinity" not in text
 
 
@@ -44,6 +61,7 @@ def test_every_argument_of_every_command_has_help():
                     walk(sub, f"{prefix} {name}")
             elif not isinstance(action, argparse._HelpAction) and not (action.help and action.help.strip()):
                 missing.append(f"{prefix} {'/'.join(action.option_strings) or action.dest}")
+
     walk(build_parser(), "mjship")
     assert missing == []
 
@@ -92,7 +110,7 @@ def test_run_folder_explains_itself_and_loads_back(tmp_path, capsys):
     log = {k: np.asarray(run["log"][k]) for k in header}
     assert len(log["t"]) == summary["samples"] == 31
     err = np.hypot(log["x"] - log["x_ref"], log["y"] - log["y_ref"])
-    assert np.sqrt(np.mean(err ** 2)) == pytest.approx(summary["rms_position_error"], rel=1e-9)
+    assert np.sqrt(np.mean(err**2)) == pytest.approx(summary["rms_position_error"], rel=1e-9)
     assert run["summary"] == summary and run["columns"] == columns["columns"]
 
 
@@ -117,6 +135,7 @@ def test_route_run_prints_the_cross_track_distance(tmp_path, capsys):
 
 def test_video_line_says_where_the_video_is(tmp_path, capsys):
     from mjship.render import backend
+
     if backend.PROBLEM is not None:
         pytest.skip(backend.PROBLEM)
     out = _run(tmp_path, "eight", "--set", "scenario.duration=1", "--video")
@@ -129,14 +148,21 @@ def test_monte_carlo_fig3_draws_diverged_trials_apart_from_the_costs(tmp_path, m
     import matplotlib.pyplot as plt
 
     from mjship.experiments.paper_b import mc_plots
+
     figures = []
     monkeypatch.setattr(mc_plots.plt, "close", lambda fig: figures.append(fig))
     cost = np.array([2.0, 3.0, 5.0, 7.0])
     diverged = np.array([False, True, False, True])
     traj = np.zeros((4, 5, 2))
     traj[:, :, 0] = np.arange(5)
-    result = {"label": "C2", "trajectory": traj, "cost": cost, "sample": np.arange(4), "diverged": diverged,
-              "reference": traj[0]}
+    result = {
+        "label": "C2",
+        "trajectory": traj,
+        "cost": cost,
+        "sample": np.arange(4),
+        "diverged": diverged,
+        "reference": traj[0],
+    }
     mc_plots.figure3(tmp_path / "fig3.png", [result])
     ax = figures[0].axes[1]
     strip = [ln for ln in ax.get_lines() if ln.get_label().startswith("diverged")]

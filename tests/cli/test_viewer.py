@@ -23,6 +23,7 @@ class FakeHandle:
 
     def __init__(self, maxgeom=1000):
         import mujoco
+
         self.user_scn = mujoco.MjvScene(mujoco.MjModel.from_xml_string("<mujoco/>"), maxgeom=maxgeom)
         self.syncs = 0
         self.running = True
@@ -43,13 +44,29 @@ def _live_run(speed, duration=6.0):
     setup = scenario.build()
     s = scenario.settings
     handle = FakeHandle()
-    live = viewer.LiveRun(handle, setup.plant, path=viewer.path_points(setup.reference, duration),
-                          duration=duration, speed=speed, control_period=s["control_period"])
+    live = viewer.LiveRun(
+        handle,
+        setup.plant,
+        path=viewer.path_points(setup.reference, duration),
+        duration=duration,
+        speed=speed,
+        control_period=s["control_period"],
+    )
     from mjship.core.simulate import simulate
+
     started = time.perf_counter()
-    log = simulate(setup.plant, setup.controller, setup.reference, duration=duration,
-                   control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0, load=setup.load,
-                   seed=s["seed"], progress=live)
+    log = simulate(
+        setup.plant,
+        setup.controller,
+        setup.reference,
+        duration=duration,
+        control_period=s["control_period"],
+        q0=setup.q0,
+        nu0=setup.nu0,
+        load=setup.load,
+        seed=s["seed"],
+        progress=live,
+    )
     return log, live, handle, time.perf_counter() - started, setup
 
 
@@ -88,6 +105,7 @@ def test_closing_the_window_stops_the_run():
 
 def test_bad_speed_is_one_line_exit_2(capsys):
     from mjship.cli import main
+
     assert main(["view", "eight", "--speed", "0"]) == 2
     assert capsys.readouterr().err.strip() == "mjship: error: --speed must be a positive number, got 0"
 
@@ -100,8 +118,11 @@ def xvfb():
     for display in range(90, 110):
         if not Path(f"/tmp/.X11-unix/X{display}").exists() and not Path(f"/tmp/.X{display}-lock").exists():
             break
-    proc = subprocess.Popen([binary, f":{display}", "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [binary, f":{display}", "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     for _ in range(100):
         if Path(f"/tmp/.X11-unix/X{display}").exists():
             break
@@ -117,8 +138,24 @@ def xvfb():
 def test_viewer_under_xvfb_runs_paced_and_closes_cleanly(xvfb):
     env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
     env.update(DISPLAY=xvfb, PYTHONPATH=str(ROOT))
-    out = subprocess.run([sys.executable, "-m", "mjship", "view", "eight", "--set", "scenario.duration=3.0",
-                          "--speed", "1.5", "--close-at-end"], env=env, capture_output=True, text=True, timeout=180)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mjship",
+            "view",
+            "eight",
+            "--set",
+            "scenario.duration=3.0",
+            "--speed",
+            "1.5",
+            "--close-at-end",
+        ],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
     assert out.returncode == 0, out.stderr
     assert "Traceback" not in out.stderr and "Assertion" not in out.stderr
     match = re.search(r"ran 3\.0 s of ship time in ([0-9.]+) s of wall time", out.stdout)

@@ -23,11 +23,12 @@ def test_gains_match_paper_b_eq_30_and_31():
         s2 = r1 * r2 + r1 * r3 + r2 * r3
         assert k == pytest.approx(r1 * r2 * r3, rel=1e-12)
         assert K1 == pytest.approx((2 * r1 * r2 * r3 + 1 - s2) / TS, rel=1e-9, abs=1e-10)
-        assert K2 == pytest.approx((1 - r1 - r2 - r3 - r1 * r2 * r3 + s2) / TS ** 2, rel=1e-8, abs=1e-8)
+        assert K2 == pytest.approx((1 - r1 - r2 - r3 - r1 * r2 * r3 + s2) / TS**2, rel=1e-8, abs=1e-8)
 
 
-@pytest.mark.parametrize("roots", [[0.7], [0.9, 0.6], [0.8, 0.55, 0.95], [0.9, 0.5, 0.7, 0.6],
-                                   [0.8, 0.6 + 0.2j, 0.6 - 0.2j]])
+@pytest.mark.parametrize(
+    "roots", [[0.7], [0.9, 0.6], [0.8, 0.55, 0.95], [0.9, 0.5, 0.7, 0.6], [0.8, 0.6 + 0.2j, 0.6 - 0.2j]]
+)
 def test_general_p_polynomial_has_the_requested_roots(roots):
     k, gains = gains_from_roots(roots, TS)
     np.testing.assert_allclose(np.sort_complex(roots_from_gains(k, gains, TS)), np.sort_complex(roots), atol=1e-7)
@@ -62,15 +63,14 @@ def test_closed_loop_error_recursion_has_the_requested_roots(roots):
         state[1] = y + TS * (u_ez * np.sin(psi_ez) + v * np.cos(psi))
     e = np.array(errors)
     order = len(roots)
-    hankel = np.array([e[i:i + order] for i in range(len(e) - order)])
+    hankel = np.array([e[i : i + order] for i in range(len(e) - order)])
     coeffs, *_ = np.linalg.lstsq(hankel, e[order:], rcond=None)
     fitted = np.roots(np.concatenate([[1.0], -coeffs[::-1]]))
     np.testing.assert_allclose(np.sort_complex(fitted), np.sort_complex(roots), atol=1e-6)
 
 
 def _run(reference: dict, integrators: int, *, duration=200.0, disturbance=None, params="paper_b"):
-    data = load_scenario("eight").with_changes("controller", integrators=integrators, roots=[0.9],
-                                                nominal=params).data
+    data = load_scenario("eight").with_changes("controller", integrators=integrators, roots=[0.9], nominal=params).data
     data["scenario"]["duration"] = duration
     data["vessel"]["params"] = params
     data["reference"] = reference
@@ -111,8 +111,10 @@ def test_batch_call_equals_single_calls():
     roots = rng.uniform(0.6, 0.95, (3, 5))
     batch = LinearAlgebraController(params=PAPER_B, period=TS, roots=roots, anti_windup=True, limits=(1, 1))
     reference = Sinusoid()
-    singles = [LinearAlgebraController(params=PAPER_B, period=TS, roots=roots[:, i], anti_windup=True,
-                                       limits=(1, 1)) for i in range(5)]
+    singles = [
+        LinearAlgebraController(params=PAPER_B, period=TS, roots=roots[:, i], anti_windup=True, limits=(1, 1))
+        for i in range(5)
+    ]
     for n in range(5):
         out = batch(n * TS, states, reference)
         for i, c in enumerate(singles):

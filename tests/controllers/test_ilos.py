@@ -56,11 +56,11 @@ def test_integral_frozen_outside_band_and_reset_on_leg_change():
     g((100.0, -300.0), (7.0, 0.0))  # 300 m off: outside the 100 m band
     assert g.integral == 0.0
     g((100.0, -50.0), (7.0, 0.0))
-    assert g.integral == pytest.approx(400.0 * -50.0 / (50.0 ** 2 + 400.0 ** 2))
+    assert g.integral == pytest.approx(400.0 * -50.0 / (50.0**2 + 400.0**2))
     out = g((3001.0, 10.0), (7.0, 0.0))  # past the end of leg 0: leg 1, integral reset, then one step
     e1 = ROUTE.leg_frame(1, (3001.0, 10.0))[1]
     assert g.leg == 1 and out.cross_track == pytest.approx(e1)
-    assert g.integral == pytest.approx(400.0 * e1 / (e1 ** 2 + 400.0 ** 2))
+    assert g.integral == pytest.approx(400.0 * e1 / (e1**2 + 400.0**2))
 
 
 def test_per_waypoint_switch_distances():
@@ -80,7 +80,9 @@ def test_wheel_over_on_a_circle_is_r_tan_half_alpha():
     for deg in (10, 45, 90, 135):
         a = math.radians(deg)
         assert wheel_over_distance(data, a) == pytest.approx(R * math.tan(a / 2), rel=1e-5)
-    assert np.allclose(np.degrees(route_course_changes(ROUTE)), [45.0, 45.0, math.degrees(math.atan2(2000, -2500)) - 90])
+    assert np.allclose(
+        np.degrees(route_course_changes(ROUTE)), [45.0, 45.0, math.degrees(math.atan2(2000, -2500)) - 90]
+    )
 
 
 def test_wheel_over_at_90_deg_is_the_manoeuvre_modules_advance():
@@ -88,6 +90,7 @@ def test_wheel_over_at_90_deg_is_the_manoeuvre_modules_advance():
     from mjship.vessels.container.control_design import turning_trajectory
     from mjship.vessels.container.dynamics import ContainerShip
     from mjship.vessels.container.params import ContainerParams, steering_machine
+
     dyn = ContainerShip(ContainerParams(), steering=steering_machine("paper_a_2.3"))
     t, x, y, psi = turning_trajectory(dyn, rudder=math.radians(35.0), n_rpm=70.0)
     m = manoeuvres.turning_circle(t, x, y, psi, execute=0.0)
@@ -101,6 +104,7 @@ def test_wheel_over_at_90_deg_is_the_manoeuvre_modules_advance():
 def test_leg_metrics_synthetic_track():
     """A track that enters leg 1 from 200 m left, overshoots 30 m to the right, then sits 2 m left."""
     from mjship.metrics.legs import leg_metrics
+
     route = Route([[0.0, 0.0], [1000.0, 0.0], [1000.0, 5000.0]])  # leg 1 along +y; left of it is -x
     t = np.arange(0, 1000.0, 1.0)
     e = np.where(t < 100, 200 - 2.3 * t, np.where(t < 200, -30 * np.sin(np.pi * (t - 100) / 100), 2.0))
@@ -117,6 +121,7 @@ def test_leg_metrics_synthetic_track():
 def _legs(name, **changes):
     from mjship.metrics.track import track_metrics
     from mjship.scenario.scenario import load_scenario, resolve_scenario
+
     sc = load_scenario(resolve_scenario(name))
     if changes:
         sc = sc.with_changes("controller", **changes)
@@ -147,6 +152,7 @@ def test_cross_current_ilos_removes_the_plain_los_offset():
 
 def test_leg_cut_by_the_run_end_is_not_complete():
     from mjship.metrics.legs import leg_metrics
+
     route = Route([[0.0, 0.0], [1000.0, 0.0], [1000.0, 5000.0], [0.0, 5000.0]])
     t = np.arange(0, 100.0, 1.0)
     legs = np.where(t < 50, 0, 1)
@@ -156,6 +162,7 @@ def test_leg_cut_by_the_run_end_is_not_complete():
 
 def test_scenario_keys_of_ilos_are_checked():
     from mjship.scenario.scenario import ScenarioError, load_scenario
+
     sc = load_scenario("container-ilos-route")
     with pytest.raises(ScenarioError, match=r"\[controller\].wheel_over"):
         sc.with_changes("controller", guidance="lookahead").build()

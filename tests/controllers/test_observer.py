@@ -30,7 +30,7 @@ def test_discrete_noise_against_quadrature():
 
 
 def test_steady_gain_solves_the_riccati_equation():
-    f = WaveFilter(w0=W0, period=0.1, sigma_w=W0, sigma_b=0.08 ** 2, sigma_y=1.0)
+    f = WaveFilter(w0=W0, period=0.1, sigma_w=W0, sigma_b=0.08**2, sigma_y=1.0)
     C, P, K = f.C, f.P, f.K
     assert np.allclose(f.Phi @ (P - np.outer(K, C @ P)) @ f.Phi.T + f.Qd, P, rtol=1e-8, atol=1e-12)
     P_ref = scipy.linalg.solve_discrete_are(f.Phi.T, C[:, None], f.Qd, np.array([[1.0]]))
@@ -40,7 +40,7 @@ def test_steady_gain_solves_the_riccati_equation():
 @pytest.mark.parametrize("w, bound", [(W0, (0.0, 0.1)), (0.05 * W0, (0.9, 1.12))])
 def test_notch_at_the_wave_frequency_time_domain(w, bound):
     """The low-frequency estimate of a sinusoid: blocked at w0, passed well below it (time run vs the formula)."""
-    f = WaveFilter(w0=W0, period=0.1, sigma_w=W0, sigma_b=0.08 ** 2, sigma_y=1.0)
+    f = WaveFilter(w0=W0, period=0.1, sigma_w=W0, sigma_b=0.08**2, sigma_y=1.0)
     t = np.arange(0, 40 * 2 * math.pi / w, 0.1)
     f.reset(0.0)
     eta = np.array([f.update(math.sin(w * ti))[2] for ti in t])
@@ -54,7 +54,7 @@ def test_notch_at_the_wave_frequency_time_domain(w, bound):
 
 def test_ramp_is_followed_without_steady_error():
     """The low-frequency model is a double integrator: a constant-rate signal has no steady error, rate exact."""
-    f = WaveFilter(w0=W0, period=0.1, sigma_w=W0, sigma_b=0.08 ** 2, sigma_y=1.0)
+    f = WaveFilter(w0=W0, period=0.1, sigma_w=W0, sigma_b=0.08**2, sigma_y=1.0)
     f.reset(0.0)
     for i in range(20000):
         post = f.update(5.0 + 0.3 * i * 0.1)
@@ -73,12 +73,16 @@ def test_recovers_low_frequency_motion_of_a_simulated_run():
     """Container ship, rudder amidships, beam waves (no drift): the filtered sway and yaw rates stay
     within a fifth of their wave motion from the calm-water run (the known low-frequency motion)."""
     from mjship.scenario.scenario import Scenario
-    base = {"scenario": {"name": "obs", "duration": 300.0, "timestep": 0.01, "control_period": 0.1, "seed": 5},
-            "vessel": {"model": "container", "steering": "paper_a_2.3"},
-            "controller": {"type": "rudder_step", "rudder_deg": 0.001, "at": 0.0}}
+
+    base = {
+        "scenario": {"name": "obs", "duration": 300.0, "timestep": 0.01, "control_period": 0.1, "seed": 5},
+        "vessel": {"model": "container", "steering": "paper_a_2.3"},
+        "controller": {"type": "rudder_step", "rudder_deg": 0.001, "at": 0.0},
+    }
     calm, _ = Scenario(base, "calm").run()
-    sea_data = dict(base, disturbance=[{"type": "waves", "sea_state": "rough", "direction_deg": 90.0,
-                                         "drift_coefficient": 0.0}])
+    sea_data = dict(
+        base, disturbance=[{"type": "waves", "sea_state": "rough", "direction_deg": 90.0, "drift_coefficient": 0.0}]
+    )
     sea, _ = Scenario(sea_data, "sea").run()
     names = list(sea.state_names)
     ob = WaveObserver(names, w0=W0, period=0.1, lf_bandwidth=0.08)
@@ -94,6 +98,7 @@ def test_recovers_low_frequency_motion_of_a_simulated_run():
 def test_observer_section_builds_and_rejects():
     from mjship.controllers.observer import ObservedController
     from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario, resolve_scenario
+
     sc = load_scenario(resolve_scenario("container-ilos-route-rough-sea"))
     setup = sc.build()
     assert isinstance(setup.controller, ObservedController)
@@ -113,6 +118,7 @@ def test_rough_sea_filter_halves_the_rudder_rate():
     """The wave filter takes the wave motion out of the autopilot's input: rudder rate RMS at least 40 % lower."""
     from mjship.metrics.track import track_metrics
     from mjship.scenario.scenario import Scenario, load_scenario, resolve_scenario
+
     sc = load_scenario(resolve_scenario("container-ilos-route-rough-sea"))
     raw = Scenario({k: v for k, v in sc.data.items() if k != "observer"}, "raw")
     rates = []

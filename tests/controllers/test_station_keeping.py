@@ -11,8 +11,9 @@ M11, M33, D11, D33 = 19.0, 4.2, 4.0, 10.0  # paper B's printed CyberShip
 
 
 def _keeper(**kw):
-    return WeathervaningStationKeeper(period=0.1, m11=M11, m33=M33, d11=D11, d33=D33, thrust_limit=1.0,
-                                      moment_limit=1.0, **kw)
+    return WeathervaningStationKeeper(
+        period=0.1, m11=M11, m33=M33, d11=D11, d33=D33, thrust_limit=1.0, moment_limit=1.0, **kw
+    )
 
 
 def test_equilibrium_bow_into_the_load():
@@ -55,15 +56,23 @@ def _held(seeds, settle=60.0):
     from mjship import suite
     from mjship.suite.base import controller_policy
     from mjship.vessels.cybership.params import parameter_set
+
     P = parameter_set("paper_b")
     held = []
     for seed in seeds:
         env = suite.load("cybership", "station_keep", task_kwargs={"random": seed})
         ts = env.reset()
         _, hi = env.task.limits(env.physics)
-        ctl = WeathervaningStationKeeper(period=0.1, m11=P.m11, m33=P.m33, d11=P.d11, d33=P.d33,
-                                         thrust_limit=float(hi[0]), moment_limit=float(hi[1]),
-                                         heading=env.task._psi_target)
+        ctl = WeathervaningStationKeeper(
+            period=0.1,
+            m11=P.m11,
+            m33=P.m33,
+            d11=P.d11,
+            d33=P.d33,
+            thrust_limit=float(hi[0]),
+            moment_limit=float(hi[1]),
+            heading=env.task._psi_target,
+        )
         policy = controller_policy(env, ctl)
         late = []
         while not ts.last():

@@ -1,6 +1,5 @@
 """Paper A's linear models, the Tytus controller and its design check (physics facts)."""
 
-
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -28,10 +27,12 @@ def _sorted(z):
 
 def test_eigenvalues_match_hand_values():
     # /work/shared/papers/README.md, computed independently
-    assert_allclose(eigenvalues(A1), _sorted([0, 0.009464, -0.247857, -0.010053 + 0.157779j,
-                                              -0.010053 - 0.157779j]), atol=2e-6)
-    assert_allclose(eigenvalues(A2), _sorted([0, -1.231e-4, -0.235449, -0.036364 + 0.233680j,
-                                              -0.036364 - 0.233680j]), atol=2e-6)
+    assert_allclose(
+        eigenvalues(A1), _sorted([0, 0.009464, -0.247857, -0.010053 + 0.157779j, -0.010053 - 0.157779j]), atol=2e-6
+    )
+    assert_allclose(
+        eigenvalues(A2), _sorted([0, -1.231e-4, -0.235449, -0.036364 + 0.233680j, -0.036364 - 0.233680j]), atol=2e-6
+    )
 
 
 @pytest.mark.parametrize("A, b", [(A1, B1), (A2, B2)])
@@ -66,8 +67,9 @@ def test_eq20_rounding_breaks_the_transfer_function():
 def test_design_check_passes_the_chain_with_the_quoted_poles():
     chk = design_check(A1, B1, ship_chain(k=1000.0, lam=1.0, period=0.01))
     assert chk.stable and all(st.holds for st in chk.stages)
-    assert_allclose(chk.poles, _sorted([-3.92429, -1.27064, -0.048751, -0.0074085 + 0.167958j,
-                                        -0.0074085 - 0.167958j]), rtol=1e-4)
+    assert_allclose(
+        chk.poles, _sorted([-3.92429, -1.27064, -0.048751, -0.0074085 + 0.167958j, -0.0074085 - 0.167958j]), rtol=1e-4
+    )
     assert design_check(A2, B2, ship_chain(k=1000.0, period=0.01)).stable
 
 
@@ -88,6 +90,7 @@ def test_design_check_flags_the_equal_weight_five_state_loops(A, b):
 def _closed_loop_rhs(A, b, ctrl, ref):
     def rhs(t, x):
         return A @ x + b * ctrl(t, x, ref)[0]
+
     return rhs
 
 
@@ -98,8 +101,15 @@ def test_simulated_closed_loop_poles_match_the_analytic_ones():
     h, n = 0.05, 400
     runs = []
     for x0 in np.eye(5) * np.array([0.5, 0.01, 0.01, 0.05, 0.1]):
-        sol = solve_ivp(_closed_loop_rhs(A1, B1, ctrl, ref), (0, h * n), x0, method="LSODA",
-                        t_eval=np.arange(n + 1) * h, rtol=1e-11, atol=1e-13)
+        sol = solve_ivp(
+            _closed_loop_rhs(A1, B1, ctrl, ref),
+            (0, h * n),
+            x0,
+            method="LSODA",
+            t_eval=np.arange(n + 1) * h,
+            rtol=1e-11,
+            atol=1e-13,
+        )
         runs.append(sol.y.T)
     fitted = fit_poles(np.array(runs), h)
     analytic = design_check(A1, B1, ctrl).poles
@@ -143,21 +153,32 @@ def test_tracking_error_falls_as_one_over_k():
     peaks = []
     for k in (100.0, 1000.0, 10000.0):
         ctrl = ship_chain(k=k, period=0.01)
-        sol = solve_ivp(_closed_loop_rhs(A1, B1, ctrl, ref), (0, t_eval[-1]), _ideal_state(A1, B1, ref, 0.0)[0],
-                        method="Radau", t_eval=t_eval, rtol=1e-9, atol=1e-12)
+        sol = solve_ivp(
+            _closed_loop_rhs(A1, B1, ctrl, ref),
+            (0, t_eval[-1]),
+            _ideal_state(A1, B1, ref, 0.0)[0],
+            method="Radau",
+            t_eval=t_eval,
+            rtol=1e-9,
+            atol=1e-12,
+        )
         peaks.append(np.max(np.abs(ref(sol.t) - sol.y[PSI])))
     ratios = np.array(peaks[:-1]) / np.array(peaks[1:])
     assert np.all((ratios > 7) & (ratios < 13)), (peaks, ratios)
 
 
-@pytest.mark.parametrize("num, den, k, sign", [
-    ((1.0,), (1.0, 0.0), 50.0, 1.0),              # integrator: inf = 1/k at s -> infinity
-    ((1.0, 2.0), (1.0, 0.5, 4.0), 3.0, 1.0),      # lightly damped stable stage
-    ((-0.005, -3.18e-4), (1.0, 0.25, 0.03), 1000.0, -1.0),
-])
+@pytest.mark.parametrize(
+    "num, den, k, sign",
+    [
+        ((1.0,), (1.0, 0.0), 50.0, 1.0),  # integrator: inf = 1/k at s -> infinity
+        ((1.0, 2.0), (1.0, 0.5, 4.0), 3.0, 1.0),  # lightly damped stable stage
+        ((-0.005, -3.18e-4), (1.0, 0.25, 0.03), 1000.0, -1.0),
+    ],
+)
 def test_theorem2_infimum_against_a_brute_force_search(num, den, k, sign):
     from mjship.controllers.tytus import Rational
     from mjship.experiments.paper_a.analysis import theorem2_infimum
+
     P = Rational(num, den)
     re = np.concatenate([[0.0], np.geomspace(1e-4, 1e3, 120)])
     im = np.concatenate([-np.geomspace(1e3, 1e-4, 150), [0.0], np.geomspace(1e-4, 1e3, 150)])
@@ -172,5 +193,6 @@ def test_theorem2_infimum_against_a_brute_force_search(num, den, k, sign):
 def test_theorem2_infimum_is_zero_when_the_stage_loop_has_a_right_half_plane_root():
     from mjship.controllers.tytus import Rational
     from mjship.experiments.paper_a.analysis import theorem2_infimum
+
     # 1/2 - 1/(s + 1) vanishes at s = 1
     assert theorem2_infimum(Rational((1.0,), (1.0, 1.0)), 2.0, -1.0) == 0.0

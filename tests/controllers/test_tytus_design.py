@@ -38,6 +38,7 @@ def _container_model():
     from mjship.vessels.container.control_design import linear_design_model
     from mjship.vessels.container.dynamics import ContainerShip
     from mjship.vessels.container.params import ContainerParams, steering_machine
+
     dyn = ContainerShip(ContainerParams(), steering=steering_machine("paper_a_2.3"))
     return dyn, *linear_design_model(dyn, n_rpm=70.0)
 
@@ -49,8 +50,9 @@ def test_linear_design_model_steady_turn_gain():
     r_lin = np.linalg.solve(A[:4, :4], -b[:4])[1] * math.radians(1.0)
     z0 = np.zeros(10)
     z0[4], z0[8], z0[9] = u0, math.radians(1.0), 70.0
-    sol = scipy.integrate.solve_ivp(lambda t, z: dyn.rhs(t, z, lambda _t: [math.radians(1.0), 70.0]),
-                                    (0, 1500), z0, rtol=1e-8, atol=1e-10)
+    sol = scipy.integrate.solve_ivp(
+        lambda t, z: dyn.rhs(t, z, lambda _t: [math.radians(1.0), 70.0]), (0, 1500), z0, rtol=1e-8, atol=1e-10
+    )
     r_nl = sol.y[7, -1]
     assert r_lin < 0 and r_nl < 0  # starboard rudder turns clockwise (mjship frame)
     assert abs(r_nl - r_lin) < 0.1 * abs(r_lin)
@@ -63,12 +65,14 @@ def _servo(demand, delta, h):
 
 def _rate_limited(A, b, k, lam, duration=900.0):
     from mjship.experiments.paper_a.analysis import simulate_linear
+
     ctrl = ship_chain(k=k, lam=lam, period=0.1)
     ref = HarmonicSignal(offset=0.0, amplitudes=[1e-9], omegas=[1e-3])
     x0 = np.zeros(5)
     x0[4] = math.radians(5.0)  # 5 deg heading error to recover from
-    t, x, demand, rudder = simulate_linear(A, b, ctrl, ref, duration=duration, period=0.1, rudder=_servo,
-                                           substeps=10, x0=x0)
+    t, x, demand, rudder = simulate_linear(
+        A, b, ctrl, ref, duration=duration, period=0.1, rudder=_servo, substeps=10, x0=x0
+    )
     rate = np.diff(rudder) / 0.1
     late = t[1:] > duration / 2
     return float(np.mean(np.abs(rate[late]) >= 0.99 * RATE)), float(np.max(np.abs(x[t > duration / 2, 4])))
@@ -85,6 +89,7 @@ def test_design_interval_and_pick_on_the_container_ship():
     # accuracy (Definition 1, lower end): the unlimited linear loop tracks the 10 deg reference at the
     # bandwidth within 1 deg at k = k_min (exact ZOH simulation, steady state) ...
     from mjship.experiments.paper_a.analysis import simulate_linear
+
     ref = HarmonicSignal(offset=0.0, amplitudes=[d.amplitude], omegas=[bw])
     for k, ok in ((d.k_min, True), (d.k_min / 3, False)):
         ctrl = ship_chain(k=k, lam=d.lam, period=0.1)

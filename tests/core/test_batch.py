@@ -57,10 +57,12 @@ def test_numpy_generalised_force_equals_mj_inverse_on_the_whole_fleet():
 @pytest.mark.parametrize("quadratic", [0.0, 0.7])
 def test_batch_acceleration_equals_the_single_hull_model_element_by_element(quadratic):
     import dataclasses
+
     n = 20
     rng = np.random.default_rng(2)
-    params = [dataclasses.replace(PAPER_B.scaled(s), d11q=quadratic, d33q=quadratic / 2)
-              for s in rng.uniform(0.8, 1.2, n)]
+    params = [
+        dataclasses.replace(PAPER_B.scaled(s), d11q=quadratic, d33q=quadratic / 2) for s in rng.uniform(0.8, 1.2, n)
+    ]
     plant = BatchPlant(params, timestep=0.01)
     plant.qpos[:] = rng.uniform(-5, 5, (n, 3))
     plant.qvel[:] = rng.uniform(-0.3, 0.3, (n, 3))
@@ -87,8 +89,9 @@ def test_batched_paper_b_disturbance_draws_each_samples_table_as_alone():
 
 def _eight_setup(n, roots, *, anti_windup=False):
     reference = EightShape(period=400.0)
-    controller = LinearAlgebraController(params=PAPER_B, period=0.1, roots=roots, anti_windup=anti_windup,
-                                         limits=(1.0, 1.0))
+    controller = LinearAlgebraController(
+        params=PAPER_B, period=0.1, roots=roots, anti_windup=anti_windup, limits=(1.0, 1.0)
+    )
     return reference, controller
 
 
@@ -119,14 +122,33 @@ def test_batch_equals_single_vessel_simulate_to_rounding():
     amp = np.stack([np.array((0.005, 0.0025, 0.02)) * [p.m11, p.m22, p.m33] for p in params])
     seeds = [5, 6, 7]
     ctrl = LinearAlgebraController(params=PAPER_B, period=0.1, roots=roots, limits=(1.0, 1.0), anti_windup=True)
-    batch = simulate_batch(BatchPlant(params, timestep=0.02), ctrl, reference, duration=30.0, control_period=0.1,
-                           q0=q0, nu0=nu0, load=PaperBDisturbance.batched(amp, hold=0.1, seeds=seeds), full=True)
+    batch = simulate_batch(
+        BatchPlant(params, timestep=0.02),
+        ctrl,
+        reference,
+        duration=30.0,
+        control_period=0.1,
+        q0=q0,
+        nu0=nu0,
+        load=PaperBDisturbance.batched(amp, hold=0.1, seeds=seeds),
+        full=True,
+    )
     for i in range(3):
         plant = Plant(model_path("cybership/scene.xml"), PlanarShip(params[i]), timestep=0.02)
-        single_ctrl = LinearAlgebraController(params=PAPER_B, period=0.1, roots=roots[:, i], limits=(1.0, 1.0),
-                                              anti_windup=True)
-        log = simulate(plant, single_ctrl, reference, duration=30.0, control_period=0.1, q0=q0, nu0=nu0,
-                       load=PaperBDisturbance(params[i], hold=0.1), seed=seeds[i])
+        single_ctrl = LinearAlgebraController(
+            params=PAPER_B, period=0.1, roots=roots[:, i], limits=(1.0, 1.0), anti_windup=True
+        )
+        log = simulate(
+            plant,
+            single_ctrl,
+            reference,
+            duration=30.0,
+            control_period=0.1,
+            q0=q0,
+            nu0=nu0,
+            load=PaperBDisturbance(params[i], hold=0.1),
+            seed=seeds[i],
+        )
         np.testing.assert_allclose(batch.states[:, i], log.state, rtol=0, atol=1e-12)
         np.testing.assert_allclose(batch.cost[i], log.summary((1.0, 1.0))["cost_eq29"], rtol=1e-12)
         np.testing.assert_allclose(batch.applied[:, i], log.applied, rtol=0, atol=1e-9)
@@ -138,14 +160,22 @@ def test_batched_controller_equals_scalar_controllers_with_anti_windup():
     n = 6
     roots = rng.uniform(0.5, 0.99, (3, n))
     reference, batch = _eight_setup(n, roots, anti_windup=True)
-    run = simulate_batch(BatchPlant([PAPER_B] * n, timestep=0.1), batch, reference, duration=30.0,
-                         control_period=0.1, q0=np.array([0.0, 0.0, math.pi / 4]), nu0=np.array([0.089, 0, 0]),
-                         full=True)  # on the eight, which saturates some samples, not all
+    run = simulate_batch(
+        BatchPlant([PAPER_B] * n, timestep=0.1),
+        batch,
+        reference,
+        duration=30.0,
+        control_period=0.1,
+        q0=np.array([0.0, 0.0, math.pi / 4]),
+        nu0=np.array([0.089, 0, 0]),
+        full=True,
+    )  # on the eight, which saturates some samples, not all
     saturated = np.any(np.abs(run.commands[:-1]) > 1.0, axis=2)  # (T-1, n)
     assert np.any(saturated.any(axis=1) & ~saturated.all(axis=1))  # the anti-windup gate differs across samples
     for i in range(n):
-        single = LinearAlgebraController(params=PAPER_B, period=0.1, roots=roots[:, i], anti_windup=True,
-                                         limits=(1.0, 1.0))
+        single = LinearAlgebraController(
+            params=PAPER_B, period=0.1, roots=roots[:, i], anti_windup=True, limits=(1.0, 1.0)
+        )
         replay = np.array([single(t, state, reference) for t, state in zip(run.t[:-1], run.states[:-1, i])])
         np.testing.assert_allclose(replay, run.commands[:-1, i], rtol=1e-10, atol=1e-12)
 
@@ -156,8 +186,14 @@ def test_diverging_samples_are_flagged_and_frozen_while_the_rest_carry_on():
     # sample 3: a 3 N head-on load beats the 1 N thruster: the ship is pushed off and lost
     load = ConstantLoad(np.array([[0, 0, 0], [0, 0, 0], [0, 0, 0], [-3.0, 0, 0]]))
     reference, controller = _eight_setup(4, roots)
-    kw = dict(duration=60.0, control_period=0.1, q0=np.array([0.0, 0.0, 0.4636]), nu0=np.zeros(3),
-              divergence_error=5.0, full=True)
+    kw = dict(
+        duration=60.0,
+        control_period=0.1,
+        q0=np.array([0.0, 0.0, 0.4636]),
+        nu0=np.zeros(3),
+        divergence_error=5.0,
+        full=True,
+    )
     result = simulate_batch(BatchPlant(params, timestep=0.02), controller, reference, load=load, **kw)
     assert result.diverged.tolist() == [False, True, False, True]
     assert result.reason.tolist() == ["", "non-finite", "", "error"]
@@ -169,7 +205,7 @@ def test_diverging_samples_are_flagged_and_frozen_while_the_rest_carry_on():
     alone = simulate_batch(BatchPlant([PAPER_B], timestep=0.02), controller, reference, **kw)
     np.testing.assert_array_equal(result.states[:, 0], alone.states[:, 0])
     np.testing.assert_array_equal(result.states[:, 2], alone.states[:, 0])
-    frozen = result.states[int(result.diverged_at[3] / 0.1) + 1:, 3]
+    frozen = result.states[int(result.diverged_at[3] / 0.1) + 1 :, 3]
     assert np.all(frozen == frozen[0])
 
 
@@ -179,10 +215,21 @@ def test_dropping_diverged_samples_from_the_fleet_changes_nothing():
     runs = []
     for compact_below in (0.0, 0.5, 0.9):
         reference, controller = _eight_setup(5, roots)
-        runs.append(simulate_batch(BatchPlant([PAPER_B] * 5, timestep=0.02), controller, reference, load=load,
-                                   duration=40.0, control_period=0.1, q0=np.array([0.0, 0.0, math.pi / 4]),
-                                   nu0=np.array([0.089, 0, 0]), divergence_error=3.0, full=True,
-                                   compact_below=compact_below))
+        runs.append(
+            simulate_batch(
+                BatchPlant([PAPER_B] * 5, timestep=0.02),
+                controller,
+                reference,
+                load=load,
+                duration=40.0,
+                control_period=0.1,
+                q0=np.array([0.0, 0.0, math.pi / 4]),
+                nu0=np.array([0.089, 0, 0]),
+                divergence_error=3.0,
+                full=True,
+                compact_below=compact_below,
+            )
+        )
     assert runs[0].diverged.tolist() == [False, True, False, True, True]
     for run in runs[1:]:
         np.testing.assert_array_equal(run.error, runs[0].error)
@@ -194,10 +241,16 @@ def test_a_shared_gain_controller_runs_a_batch_and_is_never_split():
     # one k for all samples: the controller cannot be split, so flagged samples stay frozen in the fleet
     load = ConstantLoad(np.array([[0, 0, 0], [-3.0, 0, 0], [-3.0, 0, 0]]))
     controller = LinearAlgebraController(params=PAPER_B, period=0.1, roots=[0.9, 0.9], limits=(1.0, 1.0))
-    kw = dict(duration=30.0, control_period=0.1, q0=np.array([0.0, 0.0, math.pi / 4]),
-              nu0=np.array([0.089, 0, 0]), divergence_error=3.0)
-    shared = simulate_batch(BatchPlant([PAPER_B] * 3, timestep=0.02), controller, EightShape(period=400.0),
-                            load=load, **kw)
+    kw = dict(
+        duration=30.0,
+        control_period=0.1,
+        q0=np.array([0.0, 0.0, math.pi / 4]),
+        nu0=np.array([0.089, 0, 0]),
+        divergence_error=3.0,
+    )
+    shared = simulate_batch(
+        BatchPlant([PAPER_B] * 3, timestep=0.02), controller, EightShape(period=400.0), load=load, **kw
+    )
     reference, per_sample = _eight_setup(3, np.full((2, 3), 0.9))
     split = simulate_batch(BatchPlant([PAPER_B] * 3, timestep=0.02), per_sample, reference, load=load, **kw)
     assert shared.diverged.tolist() == [False, True, True]

@@ -56,10 +56,10 @@ def test_force_replaces_only_mjship_files(tmp_path, capsys):
 def test_force_refuses_a_changed_mjship_file_before_work(tmp_path, capsys):
     out = tmp_path / "r"
     assert main(["run", "eight", *SHORT, "--out", str(out)]) == 0
-    (out / "summary.json").write_text("{\"edited\": true}\n")
+    (out / "summary.json").write_text('{"edited": true}\n')
     assert main(["run", "eight", *SHORT, "--out", str(out), "--force"]) == 2
     assert "summary.json was changed since mjship wrote it" in capsys.readouterr().err
-    assert (out / "summary.json").read_text() == "{\"edited\": true}\n"
+    assert (out / "summary.json").read_text() == '{"edited": true}\n'
 
 
 def test_force_never_overwrites_a_user_file_at_an_output_name(tmp_path):
@@ -83,8 +83,9 @@ def test_failure_leaves_nothing_not_even_created_parents(tmp_path):
 
 
 def test_stale_partial_of_a_dead_process_is_removed(tmp_path):
-    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
-                          text=True).stdout.strip()
+    dead = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True
+    ).stdout.strip()
     stale = tmp_path / f".run.partial-{dead}-abcd"
     stale.mkdir()
     (stale / "log.csv").write_text("half")
@@ -108,8 +109,12 @@ def test_output_file_refuses_existing_and_replaces_with_force(tmp_path):
 def test_sigterm_leaves_no_partial_folder(tmp_path):
     """SIGTERM during a run: exit status 143, one line, no hidden partial folder, no output folder."""
     out = tmp_path / "run"
-    proc = subprocess.Popen([sys.executable, "-m", "mjship", "run", "eight", "--out", str(out)],
-                            stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "mjship", "run", "eight", "--out", str(out)],
+        stderr=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     deadline = time.monotonic() + 60
     while not _hidden(tmp_path) and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.05)

@@ -28,8 +28,8 @@ def _unpowered(duration):
 def test_relative_velocity_form_equals_fossen_form_with_mjcf_rigid_body():
     """nu_dot with a current equals M^-1 of Fossen's M_RB/M_A split, M_RB from the MJCF body."""
     plant = _plant(LEFEBER)
-    m = float(plant.model.body_mass[1])          # 17.6 kg (MJCF)
-    iz = float(plant.model.body_inertia[1, 2])   # yaw inertia (MJCF)
+    m = float(plant.model.body_mass[1])  # 17.6 kg (MJCF)
+    iz = float(plant.model.body_inertia[1, 2])  # yaw inertia (MJCF)
     p = LEFEBER
     a11, a22, a33 = p.m11 - m, p.m22 - m, p.m33 - iz
     rng = np.random.default_rng(3)
@@ -38,7 +38,7 @@ def test_relative_velocity_form_equals_fossen_form_with_mjcf_rigid_body():
         nu = rng.normal(0, 0.3, 3)
         tau = rng.normal(0, 1, 3) * [1, 0, 1]
         env = rng.normal(0, 0.5, 3)
-        vc = rng.normal(0, 0.2, 2)                 # world-frame current
+        vc = rng.normal(0, 0.2, 2)  # world-frame current
         c, s = math.cos(q[2]), math.sin(q[2])
         uc, vcb = c * vc[0] + s * vc[1], -s * vc[0] + c * vc[1]
         u, v, r = nu
@@ -60,8 +60,16 @@ def test_unpowered_vessel_reaches_the_current_speed_closed_form():
     speed = 0.05
     plant = _plant(dt=0.001)
     duration = 60.0  # 12.6 time constants m11/d11
-    log = simulate(plant, _unpowered(duration), None, duration=duration, control_period=0.1,
-                   q0=[0, 0, 0], nu0=[0, 0, 0], load=Current(speed=speed, direction=0.0))
+    log = simulate(
+        plant,
+        _unpowered(duration),
+        None,
+        duration=duration,
+        control_period=0.1,
+        q0=[0, 0, 0],
+        nu0=[0, 0, 0],
+        load=Current(speed=speed, direction=0.0),
+    )
     p = PAPER_B
     expected = speed * (1.0 - np.exp(-p.d11 * log.t / p.m11))
     # MuJoCo's semi-implicit Euler is first order: error ~ dt * max|u_dot| = 1e-3 * 0.0105.
@@ -77,10 +85,15 @@ def _independent_drift_rhs(params, current):
     def rhs(t, z):
         x, y, psi, ur, vr, r = z
         c, s = math.cos(psi), math.sin(psi)
-        return [c * ur - s * vr + current[0], s * ur + c * vr + current[1], r,
-                (p.m22 * vr * r - p.d11 * ur) / p.m11,
-                (-p.m11 * ur * r - p.d22 * vr) / p.m22,
-                ((p.m11 - p.m22) * ur * vr - p.d33 * r) / p.m33]
+        return [
+            c * ur - s * vr + current[0],
+            s * ur + c * vr + current[1],
+            r,
+            (p.m22 * vr * r - p.d11 * ur) / p.m11,
+            (-p.m11 * ur * r - p.d22 * vr) / p.m22,
+            ((p.m11 - p.m22) * ur * vr - p.d33 * r) / p.m33,
+        ]
+
     return rhs
 
 
@@ -92,12 +105,26 @@ def test_oblique_current_drift_matches_solve_ivp(params):
     current = (speed * math.cos(direction), speed * math.sin(direction))
     duration = 300.0  # > 8 sway time constants m22/d22 of paper B's set
     plant = _plant(params, dt=0.005)
-    log = simulate(plant, _unpowered(duration), None, duration=duration, control_period=0.1,
-                   q0=[1.0, -2.0, 0.3], nu0=[0.02, 0.0, 0.0], load=Current(speed=speed, direction=direction))
+    log = simulate(
+        plant,
+        _unpowered(duration),
+        None,
+        duration=duration,
+        control_period=0.1,
+        q0=[1.0, -2.0, 0.3],
+        nu0=[0.02, 0.0, 0.0],
+        load=Current(speed=speed, direction=direction),
+    )
     c, s = math.cos(0.3), math.sin(0.3)
     uc0, vc0 = c * current[0] + s * current[1], -s * current[0] + c * current[1]
-    ref = solve_ivp(_independent_drift_rhs(params, current), (0, duration), [1.0, -2.0, 0.3, 0.02 - uc0, -vc0, 0.0],
-                    t_eval=log.t, rtol=1e-10, atol=1e-12)
+    ref = solve_ivp(
+        _independent_drift_rhs(params, current),
+        (0, duration),
+        [1.0, -2.0, 0.3, 0.02 - uc0, -vc0, 0.0],
+        t_eval=log.t,
+        rtol=1e-10,
+        atol=1e-12,
+    )
     np.testing.assert_allclose(log.column("x"), ref.y[0], atol=2e-3)
     np.testing.assert_allclose(log.column("y"), ref.y[1], atol=2e-3)
     np.testing.assert_allclose(log.column("psi"), ref.y[2], atol=5e-3)
@@ -140,8 +167,16 @@ def test_current_needs_a_model_that_supports_it():
 
     plant = Plant(SCENE, NoCurrent(PAPER_B), timestep=0.005)
     with pytest.raises(ValueError, match="does not model ocean currents"):
-        simulate(plant, _unpowered(1.0), None, duration=1.0, control_period=0.1, q0=[0, 0, 0], nu0=[0, 0, 0],
-                 load=Current(speed=0.1))
+        simulate(
+            plant,
+            _unpowered(1.0),
+            None,
+            duration=1.0,
+            control_period=0.1,
+            q0=[0, 0, 0],
+            nu0=[0, 0, 0],
+            load=Current(speed=0.1),
+        )
     assert not VesselDynamics.supports_current
     assert Calm().current(0.0, None) is None
 

@@ -24,26 +24,31 @@ def _scenario(*tables, **sections):
     return Scenario(data)
 
 
-@pytest.mark.parametrize("table, key", [
-    ({"type": "wind", "speed": 2.0, "directon_deg": 3.0}, "directon_deg"),
-    ({"type": "wind", "speed": -1.0}, "speed"),
-    ({"type": "waves", "tp": 1.0}, "hs"),
-    ({"type": "waves", "hs": 0.02, "tp": 1.0, "spectrum": "bretschneider"}, "spectrum"),
-    ({"type": "waves", "sea_state": "stormy"}, "sea_state"),
-    ({"type": "waves", "hs": 0.02, "tp": 1.0, "gamma": 0.5}, "gamma"),
-    ({"type": "current", "speed": 0.1, "time_constant": 0.0}, "time_constant"),
-    ({"type": "current", "speed": "fast"}, "speed"),
-    ({"type": "wind", "speed": 1.0, "gusts": "kaimal"}, "gusts"),
-])
+@pytest.mark.parametrize(
+    "table, key",
+    [
+        ({"type": "wind", "speed": 2.0, "directon_deg": 3.0}, "directon_deg"),
+        ({"type": "wind", "speed": -1.0}, "speed"),
+        ({"type": "waves", "tp": 1.0}, "hs"),
+        ({"type": "waves", "hs": 0.02, "tp": 1.0, "spectrum": "bretschneider"}, "spectrum"),
+        ({"type": "waves", "sea_state": "stormy"}, "sea_state"),
+        ({"type": "waves", "hs": 0.02, "tp": 1.0, "gamma": 0.5}, "gamma"),
+        ({"type": "current", "speed": 0.1, "time_constant": 0.0}, "time_constant"),
+        ({"type": "current", "speed": "fast"}, "speed"),
+        ({"type": "wind", "speed": 1.0, "gusts": "kaimal"}, "gusts"),
+    ],
+)
 def test_bad_tables_name_the_key(table, key):
     with pytest.raises(ScenarioError, match=key):
         _scenario(table).build()
 
 
 def test_tables_build_the_loads_in_radians_and_add_up():
-    setup = _scenario({"type": "current", "speed": 0.02, "direction_deg": 90.0},
-                      {"type": "wind", "speed": 1.0, "direction_deg": 45.0, "gusts": "harris"},
-                      {"type": "waves", "sea_state": "moderate", "direction_deg": -30.0}).build()
+    setup = _scenario(
+        {"type": "current", "speed": 0.02, "direction_deg": 90.0},
+        {"type": "wind", "speed": 1.0, "direction_deg": 45.0, "gusts": "harris"},
+        {"type": "waves", "sea_state": "moderate", "direction_deg": -30.0},
+    ).build()
     current, wind, waves = setup.load.loads
     assert isinstance(current, Current) and isinstance(wind, Wind) and isinstance(waves, Waves)
     np.testing.assert_allclose(current.current(0.0, None), [0.0, 0.02], atol=1e-15)
@@ -57,7 +62,7 @@ def test_named_sea_states_follow_pierson_moskowitz_and_froude_scaling():
     full = sea_state("moderate")
     assert full.hs == pytest.approx((1.25 + 2.5) / 2)
     # Fully developed: Hs = 0.21 U^2 / g and Tp = 2 pi U / (0.877 g) (Pierson & Moskowitz 1964), ~ 5 sqrt(Hs).
-    assert full.hs == pytest.approx(0.21 * full.wind_speed ** 2 / 9.80665)
+    assert full.hs == pytest.approx(0.21 * full.wind_speed**2 / 9.80665)
     assert full.tp == pytest.approx(5.0 * math.sqrt(full.hs), rel=0.01)
     model = sea_state("moderate", scale=70.0)
     assert model.hs == pytest.approx(full.hs / 70) and model.tp == pytest.approx(full.tp / math.sqrt(70))
@@ -75,8 +80,11 @@ def test_same_seed_same_run_different_seed_different_sea():
 def test_a_calm_sea_state_is_bit_identical_to_calm_water():
     """Hs = 0, no wind, no current: exactly the calm-water run."""
     calm, _ = Scenario({**BASE}).run()
-    still, setup = _scenario({"type": "current", "speed": 0.0}, {"type": "wind", "speed": 0.0, "gusts": "harris"},
-                             {"type": "waves", "hs": 0.0, "tp": 1.0, "drift_coefficient": 1.0}).run()
+    still, setup = _scenario(
+        {"type": "current", "speed": 0.0},
+        {"type": "wind", "speed": 0.0, "gusts": "harris"},
+        {"type": "waves", "hs": 0.0, "tp": 1.0, "drift_coefficient": 1.0},
+    ).run()
     assert len(setup.load.loads) == 3
     assert np.array_equal(calm.state, still.state)
 
@@ -99,7 +107,13 @@ def test_sea_compare_cli(tmp_path, capsys):
     out = tmp_path / "cmp"
     code = main(["sea-compare", "container-course-rough-sea", "--out", str(out), "--set", "scenario.duration=5.0"])
     assert code == 0
-    for name in ("sea-vs-calm.png", "loads.png", "summary.json", "heading_hold/sea/log.csv", "heading_hold/calm/log.csv"):
+    for name in (
+        "sea-vs-calm.png",
+        "loads.png",
+        "summary.json",
+        "heading_hold/sea/log.csv",
+        "heading_hold/calm/log.csv",
+    ):
         assert (out / name).exists(), name
     # Bad input: exit 2, one line naming the key, no output folder.
     bad = tmp_path / "bad"
@@ -112,6 +126,7 @@ def test_sea_compare_cli(tmp_path, capsys):
 
 def test_sea_surface_is_the_sea_the_hull_felt_and_apply_environment_matches_simulate():
     from mjship.environment import sea_surface
+
     scenario = load_scenario("cybership-eight-moderate-sea")
     scenario.data["scenario"]["duration"] = 1.0
     log, setup = scenario.run()

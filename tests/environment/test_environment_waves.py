@@ -16,10 +16,12 @@ G = spectra.GRAVITY
 def test_pierson_moskowitz_and_jonswap_have_m0_hs2_over_16_and_peak_at_tp():
     hs, tp = 3.0, 9.0
     wp = 2 * math.pi / tp
-    for name, s in (("pm", lambda w: spectra.pierson_moskowitz(w, hs=hs, tp=tp)),
-                    ("jonswap", lambda w: spectra.jonswap(w, hs=hs, tp=tp, gamma=3.3))):
+    for name, s in (
+        ("pm", lambda w: spectra.pierson_moskowitz(w, hs=hs, tp=tp)),
+        ("jonswap", lambda w: spectra.jonswap(w, hs=hs, tp=tp, gamma=3.3)),
+    ):
         m0 = integrate.quad(s, 0, wp, limit=200)[0] + integrate.quad(s, wp, np.inf, limit=200)[0]
-        assert m0 == pytest.approx(hs ** 2 / 16, rel=1e-6), name
+        assert m0 == pytest.approx(hs**2 / 16, rel=1e-6), name
         w = np.linspace(0.5 * wp, 2 * wp, 200_001)
         assert w[np.argmax(s(w))] == pytest.approx(wp, rel=1e-4), name
 
@@ -43,7 +45,7 @@ def _record_variance_std(h, duration):
     """
     a, w = h.amplitude, h.omega
     sinc2 = lambda x: np.sinc(x * duration / (2 * math.pi)) ** 2  # noqa: E731  (sin(xT/2) / (xT/2))^2
-    var = np.sum((a ** 2 / 2) ** 2 * np.sinc(w * duration / math.pi) ** 2 / 2)
+    var = np.sum((a**2 / 2) ** 2 * np.sinc(w * duration / math.pi) ** 2 / 2)
     i, j = np.triu_indices(len(a), 1)
     pair = (a[i] * a[j]) ** 2
     var += np.sum(pair * (sinc2(w[i] - w[j]) + sinc2(w[i] + w[j])) / 2)
@@ -55,7 +57,7 @@ def test_realised_elevation_variance_is_hs2_over_16_and_its_spectrum_peaks_at_tp
     waves = Waves(hs=hs, tp=tp, direction=0.7, hull=CYBERSHIP, n_components=400)
     waves.reset(np.random.default_rng(5), duration)
     t, zeta = _record(waves, duration, dt)
-    m0 = hs ** 2 / 16
+    m0 = hs**2 / 16
     # Sampling error, stated: (1) the band leaves out < 0.2 % of m0 (quadrature); (2) sum S(w_i) dw with w_i
     # uniform in each bin is unbiased for the band integral, std = sqrt(sum dw^2 Var_bin S); (3) the record's
     # variance scatters about sum a^2/2 by _record_variance_std. Tolerance: truncation + 4 combined std.
@@ -66,7 +68,7 @@ def test_realised_elevation_variance_is_hs2_over_16_and_its_spectrum_peaks_at_tp
     edges = np.linspace(lo, hi, waves.n_components + 1)
     dw = edges[1] - edges[0]
     fine = waves.spectrum(np.linspace(lo, hi, 400 * 200).reshape(400, 200))
-    std_bins = math.sqrt(np.sum(dw ** 2 * fine.var(axis=1)))
+    std_bins = math.sqrt(np.sum(dw**2 * fine.var(axis=1)))
     std_record = _record_variance_std(waves.components, duration)
     tol = truncation + 4 * math.hypot(std_bins, std_record)
     assert tol < 0.035 * m0  # about 0.2 % + 4 x 0.4-0.6 %
@@ -134,8 +136,9 @@ def test_froude_krylov_closed_form_matches_pressure_integration(k):
         fx, fy, fk, fn = waves.wrench(t, x, y, psi)
         ex, ey, en = _numeric_froude_krylov(waves, t, x, y, psi)
         scale = RHO_WATER * G * waves.components.amplitude[0] * CYBERSHIP.length * CYBERSHIP.box_draft
-        np.testing.assert_allclose([fx, fy, fn / CYBERSHIP.length], [ex, ey, en / CYBERSHIP.length],
-                                   atol=1e-9 * scale, rtol=1e-7)
+        np.testing.assert_allclose(
+            [fx, fy, fn / CYBERSHIP.length], [ex, ey, en / CYBERSHIP.length], atol=1e-9 * scale, rtol=1e-7
+        )
     # Head and beam seas: the symmetric terms vanish.
     assert waves.wrench(1.3, 0.0, 0.0, waves.direction)[1] == pytest.approx(0.0, abs=1e-12 * scale)
     assert waves.wrench(1.3, 0.0, 0.0, waves.direction - math.pi / 2)[0] == pytest.approx(0.0, abs=1e-12 * scale)
@@ -185,8 +188,9 @@ def test_mean_drift_force():
     first_order = Waves(hs=3.0, tp=9.0, direction=0.0, hull=hull, n_components=200)
     first_order.reset(np.random.default_rng(2), 7200.0)
     fo = np.array([first_order.wrench(ti, 0.0, 0.0, -chi) for ti in t])
-    np.testing.assert_allclose(loads[:, :2] - fo[:, :2], [[drift * math.cos(chi), drift * math.sin(chi)]] * len(t),
-                               rtol=1e-9)
+    np.testing.assert_allclose(
+        loads[:, :2] - fo[:, :2], [[drift * math.cos(chi), drift * math.sin(chi)]] * len(t), rtol=1e-9
+    )
     # The first-order part averages out: its record mean is within 3 % of the drift force's size.
     assert abs(fo[:, 1].mean()) < 0.03 * drift
 

@@ -23,7 +23,7 @@ def test_harris_spectrum_total_variance_closed_form():
     = 4 kappa U^2 2^(-1/3) sqrt(pi) Gamma(1/3) / (2 Gamma(5/6))."""
     u = 12.0
     total = integrate.quad(lambda f: spectra.harris(f, mean_speed=u), 0, np.inf, limit=400)[0]
-    closed = 4 * spectra.HARRIS_KAPPA * u ** 2 * 2 ** (-1 / 3) * math.sqrt(math.pi) * G(1 / 3) / (2 * G(5 / 6))
+    closed = 4 * spectra.HARRIS_KAPPA * u**2 * 2 ** (-1 / 3) * math.sqrt(math.pi) * G(1 / 3) / (2 * G(5 / 6))
     assert total == pytest.approx(closed, rel=1e-6)
 
 
@@ -43,7 +43,7 @@ def _record_variance_std(h, duration):
     """Std of a record's mean of x^2 about sum a^2/2 over the random phases (see test_environment_waves)."""
     a, w = h.amplitude, h.omega
     sinc2 = lambda x: np.sinc(x * duration / (2 * math.pi)) ** 2  # noqa: E731
-    var = np.sum((a ** 2 / 2) ** 2 * np.sinc(w * duration / math.pi) ** 2 / 2)
+    var = np.sum((a**2 / 2) ** 2 * np.sinc(w * duration / math.pi) ** 2 / 2)
     i, j = np.triu_indices(len(a), 1)
     var += np.sum((a[i] * a[j]) ** 2 * (sinc2(w[i] - w[j]) + sinc2(w[i] + w[j])) / 2)
     return math.sqrt(var)
@@ -52,8 +52,14 @@ def _record_variance_std(h, duration):
 @pytest.mark.parametrize("kind", ["harris", "norsok"])
 def test_gust_variance_and_spectrum_match_the_requested_spectrum(kind):
     speed, band, n, duration, fs = 10.0, (2e-3, 0.5), 400, 6 * 3600.0, 2.0
-    wind = Wind(speed=speed, direction=0.3, coefficients=ProjectedAreaCoefficients(CYBERSHIP), gusts=kind,
-                gust_band=band, n_gusts=n)
+    wind = Wind(
+        speed=speed,
+        direction=0.3,
+        coefficients=ProjectedAreaCoefficients(CYBERSHIP),
+        gusts=kind,
+        gust_band=band,
+        n_gusts=n,
+    )
     wind.reset(np.random.default_rng(21), duration)
     t = np.arange(0.0, duration, 1 / fs)
     gust = np.concatenate([wind.wind_speed(chunk) for chunk in np.array_split(t, 30)]) - speed
@@ -64,7 +70,7 @@ def test_gust_variance_and_spectrum_match_the_requested_spectrum(kind):
     # Stated sampling error: harmonic placement (std over bins) and the finite record (as for waves).
     df = (band[1] - band[0]) / n
     fine = s(np.linspace(*band, n * 100).reshape(n, 100))
-    std = math.hypot(math.sqrt(np.sum(df ** 2 * fine.var(axis=1))), _record_variance_std(wind._gust, duration))
+    std = math.hypot(math.sqrt(np.sum(df**2 * fine.var(axis=1))), _record_variance_std(wind._gust, duration))
     assert 4 * std < 0.05 * in_band
     assert np.var(gust) == pytest.approx(in_band, abs=4 * std)
     print(f"{kind}: sigma {math.sqrt(np.var(gust)):.3f} m/s; the band holds {in_band / total:.1%} of the variance")
@@ -96,15 +102,15 @@ def test_head_and_beam_wind_on_a_hull_at_rest():
     speed = 4.0
     head = Wind(speed=speed, direction=math.pi, coefficients=coefficients)
     x, y, n = head(0.0, (0, 0, 0), (0, 0, 0))
-    assert x == pytest.approx(-0.5 * RHO_AIR * speed ** 2 * CYBERSHIP.frontal_area * coefficients.cx, rel=1e-12)
+    assert x == pytest.approx(-0.5 * RHO_AIR * speed**2 * CYBERSHIP.frontal_area * coefficients.cx, rel=1e-12)
     assert y == pytest.approx(0.0, abs=1e-12) and n == pytest.approx(0.0, abs=1e-12)
     beam = Wind(speed=speed, direction=-math.pi / 2, coefficients=coefficients)
     x, y, n = beam(0.0, (0, 0, 0), (0, 0, 0))
-    assert y == pytest.approx(-0.5 * RHO_AIR * speed ** 2 * CYBERSHIP.lateral_area * coefficients.cy, rel=1e-12)
+    assert y == pytest.approx(-0.5 * RHO_AIR * speed**2 * CYBERSHIP.lateral_area * coefficients.cy, rel=1e-12)
     assert abs(x) < 1e-12 and abs(n) < 1e-12
     # The load turns with the hull: headed into that wind (psi = 90 deg) it is a head wind.
     x90, y90, _ = beam(0.0, (0, 0, math.pi / 2), (0, 0, 0))
-    assert x90 == pytest.approx(-0.5 * RHO_AIR * speed ** 2 * CYBERSHIP.frontal_area * coefficients.cx, rel=1e-12)
+    assert x90 == pytest.approx(-0.5 * RHO_AIR * speed**2 * CYBERSHIP.frontal_area * coefficients.cx, rel=1e-12)
 
 
 def test_blendermann_coefficients_published_values_and_symmetry():
@@ -131,10 +137,18 @@ def test_unpowered_hull_drifts_downwind_at_the_speed_where_damping_balances_the_
     wind = Wind(speed=speed, direction=-math.pi / 2, coefficients=coefficients)
     # The steady state of MuJoCo's Euler step is the ODE's equilibrium whatever the step: a coarse one is fine.
     plant = Plant(model_path("cybership/scene.xml"), PlanarShip(PAPER_B), timestep=0.02)
-    log = simulate(plant, CommandSchedule([0.0], [[0.0, 0.0]], period=0.1), None, duration=400.0,
-                   control_period=0.1, q0=[0, 0, 0], nu0=[0, 0, 0], load=wind)
+    log = simulate(
+        plant,
+        CommandSchedule([0.0], [[0.0, 0.0]], period=0.1),
+        None,
+        duration=400.0,
+        control_period=0.1,
+        q0=[0, 0, 0],
+        nu0=[0, 0, 0],
+        load=wind,
+    )
     k = 0.5 * RHO_AIR * CYBERSHIP.lateral_area * coefficients.cy
-    v_ss = brentq(lambda v: PAPER_B.d22 * v + k * ((speed + v) ** 2 + v ** 2), -speed, 0.0, xtol=1e-15)
+    v_ss = brentq(lambda v: PAPER_B.d22 * v + k * ((speed + v) ** 2 + v**2), -speed, 0.0, xtol=1e-15)
     # Sway time constant m22 / d22 = 35 s: after 400 s the transient is e^-11 of it.
     assert log.column("v")[-1] == pytest.approx(v_ss, rel=1e-4)
     assert abs(log.column("psi")[-1]) < 1e-9 and abs(log.column("u")[-1]) < 1e-9

@@ -12,8 +12,7 @@ from tests.experiments.test_montecarlo import SMALL, _toml, small  # noqa: E402
 @pytest.fixture(scope="module")
 def cluster():
     """One worker process (chunks are pickled to it and back), one thread, no dashboard."""
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         yield cluster
 
 
@@ -22,8 +21,9 @@ def test_local_cluster_gives_byte_identical_samples(tmp_path, cluster):
     # on the local process pool (the default executor) and on Dask.
     run_experiment(small(montecarlo={"chunk": 2}), tmp_path / "pool", progress=False)
     with distributed.Client(cluster) as client:
-        run_experiment(small(montecarlo={"chunk": 2}), tmp_path / "dask", executor=client.get_executor(),
-                       progress=False)
+        run_experiment(
+            small(montecarlo={"chunk": 2}), tmp_path / "dask", executor=client.get_executor(), progress=False
+        )
     for name in ("samples.csv", "summary.json", "table1.md"):
         assert (tmp_path / "dask" / name).read_bytes() == (tmp_path / "pool" / name).read_bytes(), name
     assert len((tmp_path / "dask" / "samples.csv").read_text().splitlines()) == 1 + 2 * 7
@@ -31,8 +31,12 @@ def test_local_cluster_gives_byte_identical_samples(tmp_path, cluster):
 
 def _scenario(tmp_path):
     path = tmp_path / "mc.toml"
-    path.write_text("".join(f"[{section}]\n" + "".join(f"{k} = {_toml(v)}\n" for k, v in table.items())
-                            for section, table in SMALL.items()))
+    path.write_text(
+        "".join(
+            f"[{section}]\n" + "".join(f"{k} = {_toml(v)}\n" for k, v in table.items())
+            for section, table in SMALL.items()
+        )
+    )
     return path
 
 
@@ -53,8 +57,17 @@ def test_cli_scheduler_and_bad_address(tmp_path, cluster, capsys):
 
 def test_a_sweep_on_the_scheduler_writes_the_local_bytes(tmp_path, cluster, capsys):
     """A [sweep] (any vessel; here the container ship's Tytus gains) takes --scheduler too."""
-    args = ["mc", "container-mc-tytus-heading", "--samples", "2", "--quiet", "--set", "scenario.duration=10.0",
-            "--set", "sweep.chunk=1"]
+    args = [
+        "mc",
+        "container-mc-tytus-heading",
+        "--samples",
+        "2",
+        "--quiet",
+        "--set",
+        "scenario.duration=10.0",
+        "--set",
+        "sweep.chunk=1",
+    ]
     assert main(args + ["--out", str(tmp_path / "local")]) == 0
     assert main(args + ["--out", str(tmp_path / "remote"), "--scheduler", cluster.scheduler_address]) == 0
     for name in ("samples.csv", "summary.json"):

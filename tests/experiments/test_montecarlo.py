@@ -19,8 +19,13 @@ SMALL = {
     "reference": {"type": "eight", "a": 4.0, "b": 2.0, "period": 400.0},
     "initial": {"x": -0.5, "y": -0.5},
     "disturbance": {"type": "paper_b"},
-    "montecarlo": {"integrators": [0, 2], "samples": 7, "chunk": 3, "plant_scale_range": [1.0, 1.3],
-                   "sample_disturbance_seeds": True},
+    "montecarlo": {
+        "integrators": [0, 2],
+        "samples": 7,
+        "chunk": 3,
+        "plant_scale_range": [1.0, 1.3],
+        "sample_disturbance_seeds": True,
+    },
 }
 
 
@@ -68,15 +73,23 @@ def test_a_sample_of_the_experiment_equals_its_scenario_run_alone(tmp_path):
     rows = (tmp_path / "run" / "samples.csv").read_text().splitlines()
     header = rows[0].split(",")
     for variant, index in [(experiment.variants[0], 4), (experiment.variants[1], 6)]:
-        row = dict(zip(header, next(r for r in rows[1:] if r.startswith(f"{variant.label},")
-                                    and r.split(",")[3] == str(index)).split(",")))
+        row = dict(
+            zip(
+                header,
+                next(r for r in rows[1:] if r.startswith(f"{variant.label},") and r.split(",")[3] == str(index)).split(
+                    ","
+                ),
+            )
+        )
         log, setup = experiment.single_scenario(variant, index).run()
         assert math.isclose(float(row["cost"]), log.summary(setup.limits)["cost_eq29"], rel_tol=1e-11)
         assert math.isclose(float(row["max_error"]), log.position_error.max(), rel_tol=1e-11)
     assert set(summary["controllers"]) == {"C1", "C3"}
     # summary: the best sample is the least cost in samples.csv, the empirical maximum the largest
-    costs = {label: [float(r.split(",")[header.index("cost")]) for r in rows[1:] if r.startswith(label + ",")]
-             for label in ("C1", "C3")}
+    costs = {
+        label: [float(r.split(",")[header.index("cost")]) for r in rows[1:] if r.startswith(label + ",")]
+        for label in ("C1", "C3")
+    }
     for label, c in summary["controllers"].items():
         assert c["best"]["cost"] == min(costs[label]) and c["empirical_max_cost"] == max(costs[label])
         assert c["guarantee"]["eps"] == pytest.approx(1 - 0.01 ** (1 / 7)) and c["guarantee"]["delta"] == 0.01
@@ -129,19 +142,23 @@ def test_resume_after_an_interruption_equals_an_uninterrupted_run(tmp_path):
 
 def test_diverging_samples_are_flagged_in_samples_csv_and_the_summary(tmp_path):
     # a 3 N head-on load beats the 1 N thruster: every ship is pushed away and lost
-    experiment = small(disturbance={"type": "constant", "force": [-3.0, 0.0, 0.0]},
-                       montecarlo={"divergence_error": 3.0, "integrators": [1]})
+    experiment = small(
+        disturbance={"type": "constant", "force": [-3.0, 0.0, 0.0]},
+        montecarlo={"divergence_error": 3.0, "integrators": [1]},
+    )
     summary = run_experiment(experiment, tmp_path / "d", executor=ThreadPoolExecutor(1), progress=False)
     rows = [r.split(",") for r in (tmp_path / "d" / "samples.csv").read_text().splitlines()]
     col = {name: i for i, name in enumerate(rows[0])}
-    assert all(r[col["diverged"]] == "1" and r[col["diverged_reason"]] == "error" and r[col["cost"]] == "nan"
-               for r in rows[1:])
+    assert all(
+        r[col["diverged"]] == "1" and r[col["diverged_reason"]] == "error" and r[col["cost"]] == "nan" for r in rows[1:]
+    )
     c2 = summary["controllers"]["C2"]
     assert c2["diverged"] == 7 and "best" not in c2 and c2["empirical_max_cost"] == math.inf
 
 
 def test_cli_runs_and_rejects_bad_input_without_output(tmp_path, capsys):
     import tomllib  # noqa: F401  (the scenario is written as TOML below)
+
     path = tmp_path / "mc.toml"
     lines = []
     for section, table in SMALL.items():

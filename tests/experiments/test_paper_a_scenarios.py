@@ -1,6 +1,5 @@
 """Paper A scenario types on the MuJoCo rudder plants, against the exact linear simulation."""
 
-
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -17,21 +16,24 @@ LINEAR_ORDER = ("v", "r", "p", "phi", "psi")
 def test_fig7_on_the_mujoco_plant_matches_the_exact_zoh_loop():
     sc = load_scenario("paper-a-fig7").with_changes("scenario", duration=20.0)
     log, setup = sc.run()
-    t, x, demand, _ = simulate_linear(A1, B1, ship_chain(k=1000.0, period=0.01), cosine_heading(),
-                                      duration=20.0, period=0.01)
+    t, x, demand, _ = simulate_linear(
+        A1, B1, ship_chain(k=1000.0, period=0.01), cosine_heading(), duration=20.0, period=0.01
+    )
     # heading obeys the same loop in mjship's frame (psi, r, p, delta map by signs)
     assert_allclose(log.column("psi"), x[:, 4], atol=5e-4)
     assert_allclose(np.abs(log.command[:-1, 0]), np.abs(demand[:-1]), rtol=0.02, atol=0.05)
     err = cosine_heading()(log.t) - log.column("psi")
-    assert 0.01 < np.max(np.abs(err[log.t > 10])) < 0.02     # ~1/k of the ~20 rad rudder demand
-    assert np.max(np.abs(log.command[:, 0])) > 15.0           # why no steering machine can do it
+    assert 0.01 < np.max(np.abs(err[log.t > 10])) < 0.02  # ~1/k of the ~20 rad rudder demand
+    assert np.max(np.abs(log.command[:, 0])) > 15.0  # why no steering machine can do it
 
 
 def test_closed_loop_poles_fitted_from_mujoco_runs_match_the_analytic_ones():
-    base = {"scenario": {"name": "poles", "duration": 6.0, "timestep": 0.002, "control_period": 0.002},
-            "vessel": {"model": "linear", "system": "A1", "steering": "ideal"},
-            "controller": {"type": "tytus", "k": 1000.0},
-            "reference": {"type": "heading_cosine", "amplitude_deg": 0.0, "offset_deg": 0.0}}
+    base = {
+        "scenario": {"name": "poles", "duration": 6.0, "timestep": 0.002, "control_period": 0.002},
+        "vessel": {"model": "linear", "system": "A1", "steering": "ideal"},
+        "controller": {"type": "tytus", "k": 1000.0},
+        "reference": {"type": "heading_cosine", "amplitude_deg": 0.0, "offset_deg": 0.0},
+    }
     starts = [{"v": 0.5}, {"r_deg_s": 0.5}, {"p_deg_s": 0.5}, {"phi_deg": 2.0}, {"psi_deg": 5.0}]
     runs = []
     for start in starts:
@@ -62,6 +64,7 @@ def test_cli_run_reports_the_heading_error_of_the_logged_states(tmp_path):
 
     from mjship.cli.main import main
     from mjship.core.output import read_log_csv
+
     out = tmp_path / "f7"
     assert main(["run", "paper-a-fig7", "--out", str(out), "--set", "scenario.duration=6.0"]) == 0
     heading = json.loads((out / "summary.json").read_text())["heading"]
@@ -75,8 +78,21 @@ def test_cli_run_reports_the_heading_error_of_the_logged_states(tmp_path):
 
 def test_enclosure_guidance_without_a_solution_ends_the_run_cleanly(tmp_path, capsys):
     from mjship.cli.main import main
+
     out = tmp_path / "los"
-    code = main(["run", "paper-a-los-route", "--out", str(out), "--set", "scenario.duration=10.0",
-                 "--set", "controller.distance=100.0", "--set", 'controller.outside="error"'])
+    code = main(
+        [
+            "run",
+            "paper-a-los-route",
+            "--out",
+            str(out),
+            "--set",
+            "scenario.duration=10.0",
+            "--set",
+            "controller.distance=100.0",
+            "--set",
+            'controller.outside="error"',
+        ]
+    )
     assert code == 3 and not out.exists()
     assert "farther than the enclosure radius d = 100 m" in capsys.readouterr().err

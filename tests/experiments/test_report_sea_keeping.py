@@ -23,6 +23,7 @@ def test_refuses_to_replace_a_folder_it_did_not_write(tmp_path, capsys):
 
 def test_paper_a_report_still_registered():
     from mjship.cli.main import build_parser
+
     args = build_parser().parse_args(["report", "paper-a", "--out", "x"])
     assert args.report == "paper-a"
 
@@ -34,8 +35,10 @@ def test_quick_report(tmp_path):
     summary = json.loads((out / "summary.json").read_text(), parse_constant=lambda c: pytest.fail(c))
     items = {row["item"] for row in summary["targets"]}
     assert items == {"1", "2", "3", "4"}
-    assert all(row["verdict"] in ("met", "reported", "not measured") or row["verdict"].startswith("MISSED")
-               for row in summary["targets"])
+    assert all(
+        row["verdict"] in ("met", "reported", "not measured") or row["verdict"].startswith("MISSED")
+        for row in summary["targets"]
+    )
     # the cross-current row holds the measured ILOS offset of the run it reports
     ilos = summary["ilos"]["cross_current_ilos"]["legs"][0]["late_mean"]
     row = next(r for r in summary["targets"] if "ILOS" in r["target"] and "cross current" in r["target"])

@@ -29,7 +29,7 @@ def test_each_score_is_the_rms_heading_error_of_that_gain_run_alone():
         alone = _short().with_changes("controller", k=row["controller.k"], lam=row["controller.lam"])
         log, setup = alone.run()
         error = np.angle(np.exp(1j * (setup.reference(log.t) - log.column("psi"))))
-        assert row["score"] == pytest.approx(float(np.sqrt(np.mean(error ** 2))), rel=1e-9)
+        assert row["score"] == pytest.approx(float(np.sqrt(np.mean(error**2))), rel=1e-9)
         assert not row["diverged"]
 
 
@@ -57,6 +57,7 @@ def test_mjship_mc_runs_a_sweep(tmp_path):
     assert summary["best"]["score"] == pytest.approx(min(float(r["score"]) for r in rows), rel=1e-15)
     # the summary explains itself (issue 12): the scenario as run, every key, and what ran it
     import mjship
+
     assert summary["resolved_scenario"]["scenario"]["duration"] == 10.0
     assert summary["resolved_scenario"]["sweep"]["ranges"] == summary["ranges"]
     assert summary["provenance"]["mjship"] == mjship.__version__

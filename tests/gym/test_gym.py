@@ -27,38 +27,47 @@ def _python(code: str, **env):
 # ------------------------------------------------------------------ MUJOCO_GL
 def test_import_chooses_no_gl_backend():
     """``import mjship`` / the suite / the Gymnasium envs neither set MUJOCO_GL nor load libEGL."""
-    out = _python("import os, mjship, mjship.suite, mjship.gym\n"
-                  "egl = any('libEGL' in line for line in open('/proc/self/maps'))\n"
-                  "print(os.environ.get('MUJOCO_GL', '<unset>'), egl)")
+    out = _python(
+        "import os, mjship, mjship.suite, mjship.gym\n"
+        "egl = any('libEGL' in line for line in open('/proc/self/maps'))\n"
+        "print(os.environ.get('MUJOCO_GL', '<unset>'), egl)"
+    )
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["<unset>", "False"]
 
 
 def test_a_user_choice_is_kept():
-    out = _python("import os, mjship, mjship.suite\nfrom mjship.render import backend\nbackend.select_backend()\n"
-                  "print(os.environ['MUJOCO_GL'])", MUJOCO_GL="glfw")
+    out = _python(
+        "import os, mjship, mjship.suite\nfrom mjship.render import backend\nbackend.select_backend()\n"
+        "print(os.environ['MUJOCO_GL'])",
+        MUJOCO_GL="glfw",
+    )
     assert out.returncode == 0 and out.stdout.strip() == "glfw", out.stderr
 
 
 @pytest.mark.skipif(not backend._loadable("egl"), reason="no libEGL")
 def test_first_render_chooses_egl_even_after_mujoco_was_imported():
     """mujoco and dm_control chose GLFW at import (MUJOCO_GL unset); the first frame still renders."""
-    out = _python("import os, gymnasium as gym, mjship.gym\n"
-                  "env = gym.make('mjship/CyberShip-TrackCircle-v0', render_mode='rgb_array', width=160, height=120)\n"
-                  "env.reset(seed=0)\n"
-                  "assert 'MUJOCO_GL' not in os.environ\n"
-                  "frame = env.render()\n"
-                  "print(os.environ['MUJOCO_GL'], frame.shape, frame.dtype, int(frame.std() > 5))")
+    out = _python(
+        "import os, gymnasium as gym, mjship.gym\n"
+        "env = gym.make('mjship/CyberShip-TrackCircle-v0', render_mode='rgb_array', width=160, height=120)\n"
+        "env.reset(seed=0)\n"
+        "assert 'MUJOCO_GL' not in os.environ\n"
+        "frame = env.render()\n"
+        "print(os.environ['MUJOCO_GL'], frame.shape, frame.dtype, int(frame.std() > 5))"
+    )
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["egl", "(120,", "160,", "3)", "uint8", "1"]
 
 
 @pytest.mark.skipif(not backend._loadable("egl"), reason="no libEGL")
 def test_suite_physics_render_chooses_the_backend_too():
-    out = _python("import os\nfrom mjship import suite\n"
-                  "env = suite.load('cybership', 'track_eight', task_kwargs={'random': 0})\nenv.reset()\n"
-                  "frame = env.physics.render(90, 120, camera_id='top')\n"
-                  "print(os.environ['MUJOCO_GL'], frame.shape, int(frame.std() > 5))")
+    out = _python(
+        "import os\nfrom mjship import suite\n"
+        "env = suite.load('cybership', 'track_eight', task_kwargs={'random': 0})\nenv.reset()\n"
+        "frame = env.physics.render(90, 120, camera_id='top')\n"
+        "print(os.environ['MUJOCO_GL'], frame.shape, int(frame.std() > 5))"
+    )
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["egl", "(90,", "120,", "3)", "1"]
 
@@ -72,9 +81,11 @@ def test_every_suite_task_is_registered():
 
 
 def test_make_with_module_prefix_imports_mjship_gym():
-    out = _python("import gymnasium as gym\n"
-                  "env = gym.make('mjship.gym:mjship/CyberShip-TrackSine-v0')\n"
-                  "print(env.observation_space.shape)")
+    out = _python(
+        "import gymnasium as gym\n"
+        "env = gym.make('mjship.gym:mjship/CyberShip-TrackSine-v0')\n"
+        "print(env.observation_space.shape)"
+    )
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "(10,)"
 
@@ -89,7 +100,7 @@ def test_check_env(env_id):
     layout = dict(mjship.gym.env.observation_layout(env.unwrapped.dm_env.observation_spec()))
     sin, cos = obs[layout["heading_error"]]
     assert env.observation_space.low[layout["heading_error"]].tolist() == [-1.0, -1.0]
-    assert sin ** 2 + cos ** 2 == pytest.approx(1.0, abs=1e-12)
+    assert sin**2 + cos**2 == pytest.approx(1.0, abs=1e-12)
 
 
 # ------------------------------------------------------------------ episodes
@@ -129,7 +140,7 @@ def test_truncated_at_the_time_limit():
     env = gym.make("mjship/CyberShip-TrackCircle-v0", time_limit=1.5)
     env.reset(seed=0)
     flags = [env.step(np.zeros(2))[2:5] for _ in range(15)]
-    assert [f[1] for f in flags] == [False] * 14 + [True]   # 1.5 s / 0.1 s = 15 control steps
+    assert [f[1] for f in flags] == [False] * 14 + [True]  # 1.5 s / 0.1 s = 15 control steps
     assert not any(f[0] for f in flags)
     assert flags[-1][2]["time"] == pytest.approx(1.5, abs=1e-12)
 

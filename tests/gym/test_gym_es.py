@@ -17,9 +17,21 @@ ROOT = Path(__file__).resolve().parents[2]
 
 @pytest.mark.skipif(not (ROOT / "examples" / "train_es.py").exists(), reason="examples/ is not installed")
 def test_a_few_es_iterations_improve_the_return(tmp_path):
-    out = subprocess.run([sys.executable, str(ROOT / "examples" / "train_es.py"), "--iterations", "2",
-                          "--eval-episodes", "4", "--out", str(tmp_path)], capture_output=True, text=True,
-                         timeout=600)
+    out = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "examples" / "train_es.py"),
+            "--iterations",
+            "2",
+            "--eval-episodes",
+            "4",
+            "--out",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert out.returncode == 0, out.stderr
     with open(tmp_path / "learning_curve.csv") as f:
         rows = list(csv.DictReader(f))

@@ -25,8 +25,9 @@ def ode_zigzag(dyn, *, duration: float, period: float, execute: float, commands=
 
     ``commands`` (one row per control period) replaces the zig-zag controller.
     """
-    ctl = ZigZag(rudder=PSI_Z, heading=PSI_Z, heading_index=2, yaw_sign=dyn.yaw_sign, at=execute,
-                 hold=[N_RPM], period=period)
+    ctl = ZigZag(
+        rudder=PSI_Z, heading=PSI_Z, heading_index=2, yaw_sign=dyn.yaw_sign, at=execute, hold=[N_RPM], period=period
+    )
     z = np.array([0, 0, 0, 0, dyn.steady_speed(N_RPM), 0, 0, 0, 0, N_RPM], float)
     names = dyn.state_names
     extrema, ts, psis = [], [], []
@@ -37,8 +38,16 @@ def ode_zigzag(dyn, *, duration: float, period: float, execute: float, commands=
     for k in range(int(round(duration / period))):
         t0 = k * period
         command = ctl(t0, z) if commands is None else commands[k]
-        sol = solve_ivp(dyn.rhs, (t0, t0 + period), z, method="DOP853", rtol=1e-10, atol=1e-10,
-                        events=yaw_rate, args=(lambda t, c=command: c,))
+        sol = solve_ivp(
+            dyn.rhs,
+            (t0, t0 + period),
+            z,
+            method="DOP853",
+            rtol=1e-10,
+            atol=1e-10,
+            events=yaw_rate,
+            args=(lambda t, c=command: c,),
+        )
         ts.append(t0)
         psis.append(z[names.index("psi")])
         extrema += [float(e[2]) for e in sol.y_events[0]] if sol.t_events[0].size else []
@@ -59,8 +68,11 @@ def test_zigzag_overshoot_from_the_log_equals_the_ode_extrema():
     np.testing.assert_allclose(ode_metrics["overshoot_deg"][:2], np.degrees(exact[:2]), atol=2e-3)
     # The MuJoCo run of the same scenario (h = 0.05 s): its reversals fall on control samples, which
     # a heading error of O(h) can move by one period, so the reference replays the logged commands.
-    sc = load_scenario("container-zigzag-10-10").with_changes("scenario", duration=duration) \
+    sc = (
+        load_scenario("container-zigzag-10-10")
+        .with_changes("scenario", duration=duration)
         .with_changes("controller", at=execute)
+    )
     log, setup = sc.run()
     mj = manoeuvres.from_log(log, kind="zigzag", execute=execute, heading=PSI_Z)
     _, _, replay = ode_zigzag(dyn, duration=duration, period=0.5, execute=execute, commands=log.command)
@@ -95,19 +107,25 @@ def test_shipped_turning_circle_reports_its_metrics(tmp_path):
     assert (out / "manoeuvre.png").exists() and (out / "log.csv").exists()
 
 
-BASE = {"scenario": {"name": "t", "duration": 10.0, "timestep": 0.05, "control_period": 0.5},
-        "vessel": {"model": "container"}, "controller": {"type": "rudder_step"}}
+BASE = {
+    "scenario": {"name": "t", "duration": 10.0, "timestep": 0.05, "control_period": 0.5},
+    "vessel": {"model": "container"},
+    "controller": {"type": "rudder_step"},
+}
 
 
-@pytest.mark.parametrize("section, key, value, message", [
-    ("vessel", "steering", "fast", "[vessel].steering"),
-    ("vessel", "n_rpm", -5.0, "[vessel].n_rpm"),
-    ("vessel", "rudder_time_constant", 0.0, "cannot have a finite rate limit"),
-    ("vessel", "rudder_time_constant", 0.01, "time constant"),
-    ("controller", "rudder_deg", 0.0, "[controller].rudder_deg"),
-    ("initial", "phi_deg", "x", "[initial].phi_deg"),
-    ("initial", "u", -1.0, "[initial].u"),
-])
+@pytest.mark.parametrize(
+    "section, key, value, message",
+    [
+        ("vessel", "steering", "fast", "[vessel].steering"),
+        ("vessel", "n_rpm", -5.0, "[vessel].n_rpm"),
+        ("vessel", "rudder_time_constant", 0.0, "cannot have a finite rate limit"),
+        ("vessel", "rudder_time_constant", 0.01, "time constant"),
+        ("controller", "rudder_deg", 0.0, "[controller].rudder_deg"),
+        ("initial", "phi_deg", "x", "[initial].phi_deg"),
+        ("initial", "u", -1.0, "[initial].u"),
+    ],
+)
 def test_bad_scenario_values_name_the_key(section, key, value, message):
     data = json.loads(json.dumps(BASE))
     data.setdefault(section, {})[key] = value

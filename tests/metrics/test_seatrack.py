@@ -51,12 +51,12 @@ def test_cross_track_metric_is_the_distance_to_the_route_polyline(compared):
         log = read_log_csv(folder / "log.csv")
         track = json.loads((folder / "summary.json").read_text())["track"]
         d = _polyline_distance(np.column_stack([log["x"], log["y"]]), waypoints)
-        assert track["rms_cross_track"] == pytest.approx(math.sqrt(np.mean(d ** 2)), rel=1e-12)
+        assert track["rms_cross_track"] == pytest.approx(math.sqrt(np.mean(d**2)), rel=1e-12)
         assert track["max_cross_track"] == pytest.approx(d.max(), rel=1e-12)
         assert d[0] == pytest.approx(300.0)  # the scenario starts 300 m off the first leg
         # rudder rate from the logged rudder angle, and the rate-limit fraction (2.3 deg/s machine)
         rate = np.diff(log["delta"]) / np.diff(log["t"])
-        assert track["rms_rate_rudder"] == pytest.approx(math.sqrt(np.mean(rate ** 2)), rel=1e-12)
+        assert track["rms_rate_rudder"] == pytest.approx(math.sqrt(np.mean(rate**2)), rel=1e-12)
         assert np.max(np.abs(rate)) <= math.radians(2.3) * (1 + 1e-9)
         assert track["rate_limited_rudder"] == pytest.approx(np.mean(np.abs(rate) >= 0.99 * math.radians(2.3)))
 
@@ -71,7 +71,7 @@ def test_los_heading_is_the_enclosure_bearing_on_a_straight_leg():
     np.testing.assert_allclose(psi_o, -np.arcsin(y / 800.0), rtol=0, atol=1e-12)
     track = track_metrics(setup, log)
     err = np.remainder(psi_o - log.column("psi") + math.pi, 2 * math.pi) - math.pi
-    assert track["rms_heading_error"] == pytest.approx(math.sqrt(np.mean(err ** 2)), rel=1e-12)
+    assert track["rms_heading_error"] == pytest.approx(math.sqrt(np.mean(err**2)), rel=1e-12)
 
 
 def _beam_wind_heel(direction_deg: float) -> tuple[float, float]:
@@ -79,7 +79,7 @@ def _beam_wind_heel(direction_deg: float) -> tuple[float, float]:
     and the hydrostatic estimate ``K_wind / (rho g nabla GM)`` [rad] of the wind's mean heeling moment."""
     data = copy.deepcopy(load_scenario("paper-a-los-route").data)
     data["scenario"]["duration"] = 150.0
-    data["controller"]["k"] = 3.0          # a loop that settles (k = 100 rate-limits, see README)
+    data["controller"]["k"] = 3.0  # a loop that settles (k = 100 rate-limits, see README)
     data["initial"] = {"y": 0.0, "psi_deg": 0.0}
     calm = Scenario(copy.deepcopy(data))
     data["disturbance"] = [{"type": "wind", "speed": 15.0, "direction_deg": direction_deg}]
@@ -89,8 +89,12 @@ def _beam_wind_heel(direction_deg: float) -> tuple[float, float]:
         heel.append(track_metrics(setup, log, settle=60.0)["mean_heel"])
         if setup.load is not None:
             late = log.t >= 60.0
-            k_wind = [setup.load.wrench(t, psi, u, v)[2] for t, psi, u, v in
-                      zip(log.t[late], log.column("psi")[late], log.column("u")[late], log.column("v")[late])]
+            k_wind = [
+                setup.load.wrench(t, psi, u, v)[2]
+                for t, psi, u, v in zip(
+                    log.t[late], log.column("psi")[late], log.column("u")[late], log.column("v")[late]
+                )
+            ]
             P = setup.plant.dynamics.params
             hydrostatic = float(np.mean(k_wind)) / (P.rho * P.g * P.nabla * P.GM)
     return heel[0] - heel[1], hydrostatic
@@ -117,11 +121,14 @@ def test_cybership_metrics_are_the_distance_to_the_eight_and_its_tangent():
     d = _path_distance(ref, log)
     grid = np.linspace(0.0, ref.period, 2001)
     curve = ref.position(grid)
-    for i in range(0, len(points), 40):   # the exact distance to the curve, by minimising over time
+    for i in range(0, len(points), 40):  # the exact distance to the curve, by minimising over time
         j = int(np.argmin(np.hypot(*(curve - points[i]).T)))
-        res = minimize_scalar(lambda s: float(np.hypot(*(ref.position(s) - points[i]))),
-                              bounds=(grid[max(j - 1, 0)], grid[min(j + 1, 2000)]), method="bounded",
-                              options={"xatol": 1e-10})
+        res = minimize_scalar(
+            lambda s: float(np.hypot(*(ref.position(s) - points[i]))),
+            bounds=(grid[max(j - 1, 0)], grid[min(j + 1, 2000)]),
+            method="bounded",
+            options={"xatol": 1e-10},
+        )
         assert d[i] == pytest.approx(res.fun, abs=1e-6)
     # distance to the path never exceeds the distance to the moving reference point
     assert np.all(d <= log.position_error + 1e-12)
@@ -129,9 +136,9 @@ def test_cybership_metrics_are_the_distance_to_the_eight_and_its_tangent():
     err = np.remainder(ref.path_heading(log.t) - log.column("psi") + math.pi, 2 * math.pi) - math.pi
     assert track["max_heading_error"] == pytest.approx(np.max(np.abs(err)), rel=1e-12)
     assert {"rms_rate_surge", "rms_rate_yaw_moment", "saturated_surge", "saturated_yaw_moment"} <= set(track)
-    for j, name in enumerate(setup.plant.dynamics.actuators):   # rates of what the actuators delivered
+    for j, name in enumerate(setup.plant.dynamics.actuators):  # rates of what the actuators delivered
         applied = log.applied[:-1, j]
         assert np.all(np.abs(applied) <= setup.limits[j] * (1 + 1e-12))
         rate = np.diff(applied) / np.diff(log.t[:-1])
-        assert track[f"rms_rate_{name}"] == pytest.approx(math.sqrt(np.mean(rate ** 2)), rel=1e-12)
-    assert "mean_heel" not in track       # the planar CyberShip does not roll
+        assert track[f"rms_rate_{name}"] == pytest.approx(math.sqrt(np.mean(rate**2)), rel=1e-12)
+    assert "mean_heel" not in track  # the planar CyberShip does not roll

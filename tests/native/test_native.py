@@ -30,8 +30,9 @@ from mjship.scenario.scenario import load_scenario
 from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import parameter_set
 
-pytestmark = pytest.mark.skipif(not native.available(quiet=True),
-                                reason=f"native hydrodynamics unavailable: {native.why_unavailable()}")
+pytestmark = pytest.mark.skipif(
+    not native.available(quiet=True), reason=f"native hydrodynamics unavailable: {native.why_unavailable()}"
+)
 
 SCENE = model_path("cybership/scene.xml")
 
@@ -87,10 +88,15 @@ def test_python_path_writes_only_xfrc_applied_and_wrenches_agree():
 # The sea state's loads go body -> world wrench -> body on the native path: one rounding per step.
 # In this sea C2 saturates from ~30 s on (commands of tens of N before the limits) and the
 # directionally unstable hull amplifies those roundings (2e-10 rad by 60 s): 20 s is compared.
-@pytest.mark.parametrize("name, load, duration", [("paper-b-4.3-sinusoid", None, 60.0),
-                                                  ("paper-b-4.4-circle-5.5", "scenario", 60.0),
-                                                  ("eight", ConstantLoad([0.02, -0.01, 0.005], frame="world"), 60.0),
-                                                  ("cybership-eight-moderate-sea", "scenario", 20.0)])
+@pytest.mark.parametrize(
+    "name, load, duration",
+    [
+        ("paper-b-4.3-sinusoid", None, 60.0),
+        ("paper-b-4.4-circle-5.5", "scenario", 60.0),
+        ("eight", ConstantLoad([0.02, -0.01, 0.005], frame="world"), 60.0),
+        ("cybership-eight-moderate-sea", "scenario", 20.0),
+    ],
+)
 def test_native_euler_equals_the_python_path_element_by_element(name, load, duration):
     scenario = load_scenario(name).with_changes("scenario", duration=duration)
     logs = []
@@ -100,9 +106,19 @@ def test_native_euler_equals_the_python_path_element_by_element(name, load, dura
             setup.plant = Plant(SCENE, setup.plant.dynamics, timestep=0.005)
         assert setup.plant.native == (integrator == "euler")
         s = scenario.settings
-        logs.append(simulate(setup.plant, setup.controller, setup.reference, duration=s["duration"],
-                             control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0,
-                             load=setup.load if load == "scenario" else load, seed=s["seed"]))
+        logs.append(
+            simulate(
+                setup.plant,
+                setup.controller,
+                setup.reference,
+                duration=s["duration"],
+                control_period=s["control_period"],
+                q0=setup.q0,
+                nu0=setup.nu0,
+                load=setup.load if load == "scenario" else load,
+                seed=s["seed"],
+            )
+        )
     ref, nat = logs
     assert_allclose(nat.state[:2], ref.state[:2], rtol=0, atol=1e-15)  # one control period: round-off
     assert_allclose(nat.state, ref.state, rtol=0, atol=1e-10)
@@ -122,8 +138,15 @@ def _replay(plant: Plant, q0, nu0, forces, period: float) -> tuple[np.ndarray, n
             plant.vessel.apply_loads()
             mujoco.mj_step(m, d)
         mine.append(plant.measured_state())
-        sol = solve_ivp(dyn.rhs, (k * period, (k + 1) * period), z, method="DOP853", rtol=1e-13, atol=1e-14,
-                        args=(lambda t, f=force: f,))
+        sol = solve_ivp(
+            dyn.rhs,
+            (k * period, (k + 1) * period),
+            z,
+            method="DOP853",
+            rtol=1e-13,
+            atol=1e-14,
+            args=(lambda t, f=force: f,),
+        )
         z = sol.y[:, -1]
         exact.append(z)
     return np.asarray(mine), np.asarray(exact)
@@ -141,8 +164,16 @@ def sinusoid_log():
     setup = scenario.build()
     assert setup.plant.integrator == "rk4" and setup.plant.native
     s = scenario.settings
-    log = simulate(setup.plant, setup.controller, setup.reference, duration=s["duration"],
-                   control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0, load=setup.load)
+    log = simulate(
+        setup.plant,
+        setup.controller,
+        setup.reference,
+        duration=s["duration"],
+        control_period=s["control_period"],
+        q0=setup.q0,
+        nu0=setup.nu0,
+        load=setup.load,
+    )
     return log, setup
 
 
@@ -174,12 +205,13 @@ def test_convergence_order(sinusoid_log, integrator, order):
     for coarse, fine in zip(*results):
         ratio = coarse / fine
         print(f"{integrator}: errors at 20 ms / 10 ms {coarse:.3g} / {fine:.3g}, ratio {ratio:.2f}")
-        assert 2 ** order * 0.8 < ratio < 2 ** order * 1.2, (integrator, results, ratio)
+        assert 2**order * 0.8 < ratio < 2**order * 1.2, (integrator, results, ratio)
 
 
 def test_engine_batch_runs_the_plugin_as_single_simulations():
     """mujoco.batch.Batch (C plugins only) steps plugin hulls exactly as mj_step does one by one."""
     import mujoco.batch
+
     params = _params(d33q=0.3)
     plant = _plant(params, "rk4")
     rng = np.random.default_rng(5)
@@ -196,6 +228,7 @@ def test_engine_batch_runs_the_plugin_as_single_simulations():
 
 def test_vessels_without_a_native_model_keep_euler_and_refuse_rk4():
     from mjship.core.schema import ScenarioError
+
     scenario = load_scenario("container-turning-circle")
     setup = scenario.build()
     assert not setup.plant.native and setup.plant.integrator == "euler"
@@ -207,8 +240,9 @@ def test_vessels_without_a_native_model_keep_euler_and_refuse_rk4():
 def test_scenes_where_nothing_collides_run_without_collision_detection():
     plant = _plant(_params(), "rk4")
     assert plant.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT
-    assert Plant(SCENE, PlanarShip(_params()), timestep=0.005).model.opt.disableflags & \
-        mujoco.mjtDisableBit.mjDSBL_CONTACT
+    assert (
+        Plant(SCENE, PlanarShip(_params()), timestep=0.005).model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT
+    )
 
 
 def test_the_plugin_owns_the_hull_dofs_passive_force():
@@ -245,6 +279,7 @@ def test_non_finite_command_is_reported_on_the_float_path(bad):
         def __call__(self, t, state, reference):
             assert type(state) is list  # the native single-vessel loop hands plain floats
             return np.array(bad) if t >= 0.2 else np.zeros(2)
+
     plant = _plant(_params(), "rk4")
     with pytest.raises(SimulationError, match="non-finite command"):
         simulate(plant, Bad(), None, duration=1.0, control_period=0.1, q0=[0, 0, 0], nu0=[0, 0, 0])
@@ -254,9 +289,22 @@ def test_rk4_blow_up_is_exit_3_with_one_line(tmp_path, capsys):
     """RK4's stability bound in yaw is dt d33/m33 < 2.79 (2.4 per second here): a 2.5 s step diverges,
     inside one mj_step(nstep) call; the warning counter still reports it."""
     from mjship.cli import main
+
     out = tmp_path / "out"
-    code = main(["run", "open-loop-turn", "--out", str(out), "--set", "scenario.control_period=2.5",
-                 "--set", "scenario.timestep=2.5", "--set", "scenario.integrator=rk4"])
+    code = main(
+        [
+            "run",
+            "open-loop-turn",
+            "--out",
+            str(out),
+            "--set",
+            "scenario.control_period=2.5",
+            "--set",
+            "scenario.timestep=2.5",
+            "--set",
+            "scenario.integrator=rk4",
+        ]
+    )
     err = capsys.readouterr().err.strip()
     assert code == 3 and "diverged" in err and len(err.splitlines()) == 1
     assert not out.exists()

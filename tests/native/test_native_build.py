@@ -9,13 +9,16 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 
-PROBE = ("from mjship.scenario.scenario import load_scenario; setup = load_scenario('eight').build(); "
-         "print(setup.plant.native, setup.plant.integrator)")
+PROBE = (
+    "from mjship.scenario.scenario import load_scenario; setup = load_scenario('eight').build(); "
+    "print(setup.plant.native, setup.plant.integrator)"
+)
 
 
 def _run(code: str, **env) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
-                          env={**os.environ, **env}, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, env={**os.environ, **env}, timeout=300
+    )
 
 
 def test_first_use_builds_into_an_empty_cache_and_reuses_it(tmp_path):
@@ -38,11 +41,18 @@ def test_without_a_compiler_one_line_and_the_python_path(tmp_path):
 
 
 def test_rk4_asked_for_without_a_compiler_is_a_clear_input_error(tmp_path):
-    code = ("import sys; from mjship.cli import main; "
-            "sys.exit(main(['run', 'eight', '--out', sys.argv[1], '--set', 'scenario.integrator=rk4']))")
-    out = subprocess.run([sys.executable, "-c", code, str(tmp_path / "out")], cwd=ROOT, capture_output=True,
-                         text=True, timeout=300,
-                         env={**os.environ, "MJSHIP_NATIVE_CACHE": str(tmp_path), "CC": str(tmp_path / "no-cc")})
+    code = (
+        "import sys; from mjship.cli import main; "
+        "sys.exit(main(['run', 'eight', '--out', sys.argv[1], '--set', 'scenario.integrator=rk4']))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(tmp_path / "out")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**os.environ, "MJSHIP_NATIVE_CACHE": str(tmp_path), "CC": str(tmp_path / "no-cc")},
+    )
     assert out.returncode == 2, out.stderr
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and "[scenario].integrator" in lines[0] and "rk4" in lines[0]

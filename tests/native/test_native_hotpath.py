@@ -25,8 +25,9 @@ def test_sampled_reference_is_the_reference_bit_for_bit():
 def test_planar_state_is_the_body_frame_velocity():
     psi = 0.7
     xd, yd = 0.1 * np.cos(psi) - 0.02 * np.sin(psi), 0.1 * np.sin(psi) + 0.02 * np.cos(psi)
-    assert np.allclose(planar_state([1.0, 2.0, psi], [xd, yd, 0.03]), [1.0, 2.0, psi, 0.1, 0.02, 0.03],
-                       rtol=0, atol=1e-15)
+    assert np.allclose(
+        planar_state([1.0, 2.0, psi], [xd, yd, 0.03]), [1.0, 2.0, psi, 0.1, 0.02, 0.03], rtol=0, atol=1e-15
+    )
 
 
 def test_controller_float_path_equals_the_numpy_path():
@@ -36,15 +37,30 @@ def test_controller_float_path_equals_the_numpy_path():
     times = np.arange(300) * 0.1
     sampled = SampledReference(ref, times, 0.1)
     rng = np.random.default_rng(3)
-    near = np.column_stack([ref.position(times), ref.path_heading(times), ref.path_speed(times),
-                            np.zeros(300), ref.path_heading_rate(times)])
+    near = np.column_stack(
+        [
+            ref.position(times),
+            ref.path_heading(times),
+            ref.path_speed(times),
+            np.zeros(300),
+            ref.path_heading_rate(times),
+        ]
+    )
     # measurement noise that saturates the commands now and then (Ts = 0.1 s amplifies it)
     states = near + rng.normal(0, 1.0, (300, 6)) * [1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5]
     saturated = calls = 0
     for p, aw, order in ((0, False, 1), (1, False, 0), (2, False, 2), (2, True, 1), (1, True, 2)):
-        a, b = (LinearAlgebraController(params=parameter_set("paper_b"), period=0.1, roots=[0.9] * (p + 1),
-                                        anti_windup=aw, limits=(1.0, 1.0), taylor_order=order)
-                for _ in range(2))
+        a, b = (
+            LinearAlgebraController(
+                params=parameter_set("paper_b"),
+                period=0.1,
+                roots=[0.9] * (p + 1),
+                anti_windup=aw,
+                limits=(1.0, 1.0),
+                taylor_order=order,
+            )
+            for _ in range(2)
+        )
         for t, s in zip(times, states):
             slow = a(t, s, ref)
             fast = b(float(t), s.tolist(), sampled)

@@ -20,11 +20,13 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def schedule_run(thrust: float, duration: float = 20.0):
     """CyberShip from rest under a constant surge thrust [N] (0: it stays where it is)."""
-    scenario = Scenario({
-        "scenario": {"name": f"thrust-{thrust:g}", "duration": duration, "timestep": 0.01, "control_period": 0.1},
-        "vessel": {"model": "cybership"},
-        "controller": {"type": "schedule", "times": [0.0], "commands": [[thrust, 0.0]]},
-    })
+    scenario = Scenario(
+        {
+            "scenario": {"name": f"thrust-{thrust:g}", "duration": duration, "timestep": 0.01, "control_period": 0.1},
+            "vessel": {"model": "cybership"},
+            "controller": {"type": "schedule", "times": [0.0], "commands": [[thrust, 0.0]]},
+        }
+    )
     log, setup = scenario.run()
     return log, setup
 
@@ -32,6 +34,7 @@ def schedule_run(thrust: float, duration: float = 20.0):
 @pytest.fixture(scope="module")
 def moving():
     from mjship.render.scene import ShipRenderer
+
     log, setup = schedule_run(1.0)
     with ShipRenderer(setup.plant, log, width=320, height=240) as renderer:
         yield log, renderer
@@ -40,6 +43,7 @@ def moving():
 @pytest.fixture(scope="module")
 def still():
     from mjship.render.scene import ShipRenderer
+
     log, setup = schedule_run(0.0)
     with ShipRenderer(setup.plant, log, width=320, height=240) as renderer:
         yield log, renderer
@@ -78,8 +82,15 @@ def test_cross_track_against_closed_forms():
 def test_replay_interpolates_heading_across_the_wrap(moving):
     log, renderer = moving
     replay = renderer.replay
-    fake = type(log)(np.array([0.0, 1.0]), np.array([[0, 0, 3.1, 0, 0, 0], [0, 0, -3.1, 0, 0, 0]], float),
-                     np.full((2, 2), np.nan), np.zeros((2, 2)), np.zeros((2, 2)), log.state_names, log.actuator_names)
+    fake = type(log)(
+        np.array([0.0, 1.0]),
+        np.array([[0, 0, 3.1, 0, 0, 0], [0, 0, -3.1, 0, 0, 0]], float),
+        np.full((2, 2), np.nan),
+        np.zeros((2, 2)),
+        np.zeros((2, 2)),
+        log.state_names,
+        log.actuator_names,
+    )
     r = Replay(fake, renderer.model, replay.dynamics, replay.index)
     # halfway between 3.1 and -3.1 + 2 pi is pi, not 0
     assert math.isclose(math.cos(r.state(0.5)[2]), -1.0, abs_tol=1e-12)
@@ -93,6 +104,7 @@ def test_replay_interpolates_heading_across_the_wrap(moving):
 @pytest.mark.parametrize("camera", ["chase", "top"])
 def test_frames_have_the_requested_size(moving, camera):
     from mjship.render.scene import ShipRenderer
+
     log, renderer = moving
     frame = renderer.render(10.0, camera=camera)
     assert frame.shape == (240, 320, 3) and frame.dtype == np.uint8
@@ -105,6 +117,7 @@ def renderer_plant(renderer):
         model = renderer.model
         dynamics = renderer.replay.dynamics
         vessel = type("V", (), {"index": renderer.index})()
+
     return P
 
 
@@ -143,6 +156,7 @@ def test_video_decodes_with_the_promised_frames_and_duration(moving, tmp_path):
     import imageio_ffmpeg
 
     from mjship.render.video import VideoOptions, write_video
+
     log, renderer = moving
     options = VideoOptions(width=320, height=240, fps=10.0, speedup=4.0)
     info = write_video(renderer, tmp_path / "run.mp4", options=options, progress=False)
@@ -156,12 +170,13 @@ def test_video_decodes_with_the_promised_frames_and_duration(moving, tmp_path):
     assert meta["codec"].startswith("h264")
     # the decoded last frame is the rendered one, up to H.264 loss (PSNR > 28 dB)
     mse = np.mean((frames[-1].astype(float) - renderer.render(20.0).astype(float)) ** 2)
-    assert 10 * math.log10(255 ** 2 / mse) > 28
+    assert 10 * math.log10(255**2 / mse) > 28
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.mp4"]  # no temporary left
 
 
 def test_odd_sizes_are_refused():
     from mjship.render.video import VideoOptions
+
     with pytest.raises(ValueError, match="width must be an even"):
         VideoOptions(width=321)
 
@@ -169,29 +184,33 @@ def test_odd_sizes_are_refused():
 # ----------------------------------------------------------- no GL
 def _mjship(*args, env_gl: str, cwd: Path):
     env = dict(os.environ, MUJOCO_GL=env_gl, PYTHONPATH=str(ROOT))
-    return subprocess.run([sys.executable, "-m", "mjship", *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "mjship", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=120
+    )
 
 
 @pytest.mark.parametrize("gl", ["osmesa", "no-such-backend"])
 def test_missing_gl_gives_one_clear_line_and_no_output(gl, tmp_path):
     if gl == "osmesa" and backend._loadable("osmesa"):
         pytest.skip("libOSMesa is installed here")
-    out = _mjship("render", "open-loop-turn", "--out", "run.mp4", "--set", "scenario.duration=10.0",
-                  env_gl=gl, cwd=tmp_path)
+    out = _mjship(
+        "render", "open-loop-turn", "--out", "run.mp4", "--set", "scenario.duration=10.0", env_gl=gl, cwd=tmp_path
+    )
     assert out.returncode == 2, out.stderr
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("mjship: error: no OpenGL for rendering"), out.stderr
     assert "MUJOCO_GL" in lines[0] and "Traceback" not in out.stderr
-    out = _mjship("run", "open-loop-turn", "--out", "r", "--video", "--set", "scenario.duration=10.0",
-                  env_gl=gl, cwd=tmp_path)
+    out = _mjship(
+        "run", "open-loop-turn", "--out", "r", "--video", "--set", "scenario.duration=10.0", env_gl=gl, cwd=tmp_path
+    )
     assert out.returncode == 2 and "no OpenGL" in out.stderr
     assert list(tmp_path.iterdir()) == []  # nothing half-written
 
 
 def test_physics_still_runs_without_gl(tmp_path):
-    out = _mjship("run", "open-loop-turn", "--out", "r", "--set", "scenario.duration=10.0",
-                  env_gl="no-such-backend", cwd=tmp_path)
+    out = _mjship(
+        "run", "open-loop-turn", "--out", "r", "--set", "scenario.duration=10.0", env_gl="no-such-backend", cwd=tmp_path
+    )
     assert out.returncode == 0, out.stderr
     assert (tmp_path / "r" / "log.csv").exists()
 
@@ -210,6 +229,7 @@ def test_still_run_propellers_do_not_turn(still):
 
 def test_kelvin_arms_open_at_19_47_degrees():
     from mjship.render.geoms import kelvin_arms
+
     s = np.linspace(0, 5, 11)
     track = np.column_stack([-s, np.zeros_like(s)])  # sailed along +x, now at the origin
     port, starboard = kelvin_arms(track, np.zeros_like(s), s)
@@ -234,6 +254,7 @@ class _AheadOnTheXAxis:
 
 def test_los_points_replay_the_guidance(moving):
     from mjship.render.guidance import los_points, route_of
+
     log, renderer = moving
     controller = type("C", (), {"guidance": _AheadOnTheXAxis(2.0)})()
     points = los_points(controller, log, renderer.replay.dynamics)
@@ -245,8 +266,12 @@ def test_los_points_replay_the_guidance(moving):
 
 def test_container_rudder_turns_by_the_logged_angle():
     from mjship.render.scene import ShipRenderer
-    scenario = __import__("mjship.scenario.scenario", fromlist=["load_scenario"]).load_scenario(
-        "container-turning-circle").with_changes("scenario", duration=100.0)
+
+    scenario = (
+        __import__("mjship.scenario.scenario", fromlist=["load_scenario"])
+        .load_scenario("container-turning-circle")
+        .with_changes("scenario", duration=100.0)
+    )
     log, setup = scenario.run()
     with ShipRenderer(setup.plant, log, width=160, height=120) as r:
         t = 80.0
@@ -265,6 +290,7 @@ def test_container_rudder_turns_by_the_logged_angle():
 
 def mujoco_id(model, kind, name):
     import mujoco
+
     return mujoco.mj_name2id(model, getattr(mujoco.mjtObj, f"mjOBJ_{kind.upper()}"), name)
 
 
@@ -273,16 +299,51 @@ def test_cli_still_and_sheet_have_the_requested_size(tmp_path):
     from PIL import Image
 
     from mjship.cli.main import main
-    assert main(["render", "open-loop-turn", "--out", str(tmp_path / "s.png"), "--frame", "120",
-                 "--width", "320", "--height", "180", "--set", "scenario.duration=150.0"]) == 0
+
+    assert (
+        main(
+            [
+                "render",
+                "open-loop-turn",
+                "--out",
+                str(tmp_path / "s.png"),
+                "--frame",
+                "120",
+                "--width",
+                "320",
+                "--height",
+                "180",
+                "--set",
+                "scenario.duration=150.0",
+            ]
+        )
+        == 0
+    )
     assert Image.open(tmp_path / "s.png").size == (320, 180)
-    assert main(["render", "open-loop-turn", "--out", str(tmp_path / "sheet.png"), "--sheet",
-                 "--width", "330", "--height", "240", "--set", "scenario.duration=150.0"]) == 0
+    assert (
+        main(
+            [
+                "render",
+                "open-loop-turn",
+                "--out",
+                str(tmp_path / "sheet.png"),
+                "--sheet",
+                "--width",
+                "330",
+                "--height",
+                "240",
+                "--set",
+                "scenario.duration=150.0",
+            ]
+        )
+        == 0
+    )
     assert Image.open(tmp_path / "sheet.png").size == (3 * 110, 3 * 80)
 
 
 def test_cli_refuses_a_wrong_suffix_and_leaves_nothing(tmp_path, capsys):
     from mjship.cli.main import main
+
     assert main(["render", "open-loop-turn", "--out", str(tmp_path / "x.gif")]) == 2
     assert "a video is written as .mp4" in capsys.readouterr().err
     assert main(["render", "open-loop-turn", "--out", str(tmp_path / "x.png"), "--frame", "999"]) == 2
@@ -293,6 +354,7 @@ def test_run_with_video_adds_a_decodable_video(tmp_path):
     import imageio_ffmpeg
 
     from mjship.cli.main import main
+
     out = tmp_path / "r"
     assert main(["run", "open-loop-turn", "--out", str(out), "--video", "--set", "scenario.duration=2.0"]) == 0
     meta = next(imageio_ffmpeg.read_frames(str(out / "video.mp4")))

@@ -17,8 +17,7 @@ from mjship.scenario.scenario import Scenario
 def still_hull(waves: bool, duration: float = 10.0):
     """CyberShip with no thrust, in calm water or a Froude-scaled WMO moderate sea (no drift force)."""
     table = {
-        "scenario": {"name": "sea-still", "duration": duration, "timestep": 0.01, "control_period": 0.1,
-                     "seed": 7},
+        "scenario": {"name": "sea-still", "duration": duration, "timestep": 0.01, "control_period": 0.1, "seed": 7},
         "vessel": {"model": "cybership"},
         "controller": {"type": "schedule", "times": [0.0], "commands": [[0.0, 0.0]]},
     }
@@ -46,7 +45,7 @@ def vertices(model: mujoco.MjModel, data: mujoco.MjData, geom: int):
     h = model.geom_dataid[geom]
     nrow, ncol = model.hfield_nrow[h], model.hfield_ncol[h]
     rx, ry, top, _ = model.hfield_size[h]
-    values = model.hfield_data[model.hfield_adr[h]:model.hfield_adr[h] + nrow * ncol].reshape(nrow, ncol)
+    values = model.hfield_data[model.hfield_adr[h] : model.hfield_adr[h] + nrow * ncol].reshape(nrow, ncol)
     xl = np.linspace(-rx, rx, ncol)[None, :] + 0 * values
     yl = np.linspace(-ry, ry, nrow)[:, None] + 0 * values
     rot, pos = data.geom_xmat[geom].reshape(3, 3), data.geom_xpos[geom]
@@ -105,6 +104,7 @@ def test_rays_hit_the_surface_at_the_elevation(wavy):
 
 def test_wave_scale_exaggerates_the_heights_only(wavy):
     from mjship.render.scene import ShipRenderer
+
     log, setup, _ = wavy
     waves = sea.waves_of(setup.load)
     with ShipRenderer(setup.plant, log, width=64, height=48, stern_view=False, waves=waves, wave_scale=3.0) as r:
@@ -131,8 +131,9 @@ def water_pixels(r, t: float, camera: str = "chase") -> np.ndarray:
         seg = r.renderer.render()
     finally:
         r.renderer.disable_segmentation_rendering()
-    water = np.flatnonzero(np.isin(r.model.geom_type, [int(mujoco.mjtGeom.mjGEOM_PLANE),
-                                                       int(mujoco.mjtGeom.mjGEOM_HFIELD)]))
+    water = np.flatnonzero(
+        np.isin(r.model.geom_type, [int(mujoco.mjtGeom.mjGEOM_PLANE), int(mujoco.mjtGeom.mjGEOM_HFIELD)])
+    )
     mask = (seg[..., 1] == mujoco.mjtObj.mjOBJ_GEOM) & np.isin(seg[..., 0], water)
     hull = ndimage.binary_dilation(r.segmentation(t, camera=camera), iterations=10)
     return mask & ~hull
@@ -153,6 +154,7 @@ def test_wavy_water_moves_and_calm_water_stays(wavy, calm):
 def test_calm_render_is_the_plain_copy(calm):
     """Calm water: no height field, the plant's model as it was, and the very same pixels."""
     from mjship.render.scene import ShipRenderer
+
     log, setup, r = calm
     assert r.sea is None and sea.waves_of(setup.load) is None
     assert r.model.nhfield == setup.plant.model.nhfield and r.model.ngeom == setup.plant.model.ngeom

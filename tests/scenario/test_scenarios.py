@@ -38,6 +38,7 @@ def test_paper_b_disturbance_has_the_paper_mean():
     """Twu = 0.005 m11 rand etc., rand uniform on [0, 1]: mean 0.5 x amplitude."""
     from mjship.environment.loads import PaperBDisturbance
     from mjship.vessels.cybership.params import PAPER_B
+
     load = PaperBDisturbance(PAPER_B, hold=0.1)
     load.reset(np.random.default_rng(0), 2000.0)
     samples = np.array([load(0.1 * i, None, None) for i in range(20000)])
@@ -52,23 +53,26 @@ def _eight():
     return load_scenario("eight").data
 
 
-@pytest.mark.parametrize("section,change,message", [
-    ("scenario", {"durration": 10.0}, "unknown key 'durration'"),
-    ("scenario", {"timestep": 0.03}, "does not divide the control period"),
-    ("scenario", {"timestep": -0.005}, "timestep: must be positive"),
-    ("scenario", {"duration": math.nan}, "duration: must be finite"),
-    ("scenario", {"duration": 10.05}, "whole number of control periods"),
-    ("vessel", {"scale": -1.15}, "scale: must be positive"),
-    ("vessel", {"params": "titanic"}, "params: must be one of"),
-    ("vessel", {"model": "submarine"}, "unknown vessel 'submarine'"),
-    ("controller", {"roots": [1.2]}, "roots"),
-    ("controller", {"integrators": 2, "roots": [0.9, 0.8]}, "need 3 roots"),
-    ("controller", {"taylor_order": 3}, "taylor_order: must be one of"),
-    ("controller", {"type": "pid"}, "unknown type 'pid'"),
-    ("reference", {"radius": 5.0}, "unknown key 'radius'"),
-    ("initial", {"psi": 0.3}, "unknown key 'psi'"),
-    ("disturbance", {"type": "paper_b", "scael": 1}, "unknown key 'scael'"),
-])
+@pytest.mark.parametrize(
+    "section,change,message",
+    [
+        ("scenario", {"durration": 10.0}, "unknown key 'durration'"),
+        ("scenario", {"timestep": 0.03}, "does not divide the control period"),
+        ("scenario", {"timestep": -0.005}, "timestep: must be positive"),
+        ("scenario", {"duration": math.nan}, "duration: must be finite"),
+        ("scenario", {"duration": 10.05}, "whole number of control periods"),
+        ("vessel", {"scale": -1.15}, "scale: must be positive"),
+        ("vessel", {"params": "titanic"}, "params: must be one of"),
+        ("vessel", {"model": "submarine"}, "unknown vessel 'submarine'"),
+        ("controller", {"roots": [1.2]}, "roots"),
+        ("controller", {"integrators": 2, "roots": [0.9, 0.8]}, "need 3 roots"),
+        ("controller", {"taylor_order": 3}, "taylor_order: must be one of"),
+        ("controller", {"type": "pid"}, "unknown type 'pid'"),
+        ("reference", {"radius": 5.0}, "unknown key 'radius'"),
+        ("initial", {"psi": 0.3}, "unknown key 'psi'"),
+        ("disturbance", {"type": "paper_b", "scael": 1}, "unknown key 'scael'"),
+    ],
+)
 def test_bad_input_names_the_problem(section, change, message):
     data = _eight()
     data.setdefault(section, {}).update(change)

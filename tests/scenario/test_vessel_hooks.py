@@ -31,17 +31,20 @@ def test_nominal_plant_is_the_vessels_own_model_bit_for_bit():
 
 
 def test_nominal_plant_needs_a_planar_design_model():
-    scenario = scn.Scenario({
-        "scenario": {"name": "x", "duration": 1.0},
-        "vessel": {"model": "container"},
-        "controller": {"type": "linear_algebra", "nominal": "plant"},
-    })
+    scenario = scn.Scenario(
+        {
+            "scenario": {"name": "x", "duration": 1.0},
+            "vessel": {"model": "container"},
+            "controller": {"type": "linear_algebra", "nominal": "plant"},
+        }
+    )
     with pytest.raises(ScenarioError, match=r"\[controller\]\.nominal"):
         scenario.build()
 
 
 def test_command_and_command_limits_come_together():
     from mjship import vessels
+
     with pytest.raises(ValueError, match="command"):
         dataclasses.replace(vessels.get("cybership"), command=lambda c, s: c)
 
@@ -63,9 +66,11 @@ def test_scenario_build_wraps_the_controller_and_designs_it_on_the_command_limit
     bit for bit as the controller inside it."""
     from mjship import vessels
     from mjship.core.simulate import simulate
+
     actuators = _short().build().controller.limits
-    wrapped = dataclasses.replace(vessels.get("cybership"), command=_Wrapped,
-                                  command_limits=lambda section: [0.5, 0.25])
+    wrapped = dataclasses.replace(
+        vessels.get("cybership"), command=_Wrapped, command_limits=lambda section: [0.5, 0.25]
+    )
     monkeypatch.setitem(scn.VESSELS, "cybership", wrapped)
     scenario = _short().with_changes("controller", anti_windup=True)
     setup = scenario.build()
@@ -76,6 +81,9 @@ def test_scenario_build_wraps_the_controller_and_designs_it_on_the_command_limit
     logs = []
     for controller in (setup.controller, scenario.build().controller.inner):
         fresh = scenario.build()
-        logs.append(simulate(fresh.plant, controller, fresh.reference, duration=20.0, control_period=0.1,
-                             q0=fresh.q0, nu0=fresh.nu0))
+        logs.append(
+            simulate(
+                fresh.plant, controller, fresh.reference, duration=20.0, control_period=0.1, q0=fresh.q0, nu0=fresh.nu0
+            )
+        )
     assert np.array_equal(logs[0].state, logs[1].state)

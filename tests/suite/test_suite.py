@@ -22,13 +22,16 @@ _track = lambda t: t["position"] * (1 + t["heading"]) / 2 * (4 + t["small_contro
 _course = lambda t: t["heading"] * (1 + t["small_roll"]) / 2 * (4 + t["small_control"]) / 5  # noqa: E731
 #: Each task's reward from its terms, as its docstring states it.
 REWARD = {
-    ("cybership", "track_eight"): _track, ("cybership", "track_circle"): _track,
+    ("cybership", "track_eight"): _track,
+    ("cybership", "track_circle"): _track,
     ("cybership", "track_sine"): _track,
     ("cybership", "station_keep"): lambda t: _track(t) * (1 + t["small_velocity"]) / 2,
     ("otter", "track_eight"): lambda t: t["position"] * (1 + t["heading"]) / 2 * (4 + t["small_thrust"]) / 5,
-    ("container", "course_keep"): _course, ("container", "turn"): _course,
-    ("container", "track_route"): lambda t: (t["track"] * (1 + t["heading"]) / 2 * (1 + t["small_roll"]) / 2
-                                             * (4 + t["small_control"]) / 5),
+    ("container", "course_keep"): _course,
+    ("container", "turn"): _course,
+    ("container", "track_route"): lambda t: (
+        t["track"] * (1 + t["heading"]) / 2 * (1 + t["small_roll"]) / 2 * (4 + t["small_control"]) / 5
+    ),
 }
 
 
@@ -70,6 +73,7 @@ def test_unknown_domain_and_task_are_clear_errors():
 def test_factories_take_time_limit_and_random_positionally_as_in_dm_control():
     from mjship.vessels.container import suite as container
     from mjship.vessels.cybership import suite as cybership
+
     for factory in (cybership.track_eight, cybership.station_keep, container.turn, container.track_route):
         env = factory(10.0, 3)
         assert env.task.random.get_state()[1][0] == np.random.RandomState(3).get_state()[1][0]
@@ -148,9 +152,18 @@ def test_initial_state_is_randomized(domain, task):
 @pytest.mark.parametrize("domain,task", TASKS)
 def test_components_have_names_and_two_cameras(domain, task):
     model = _load(domain, task).physics.model
-    for kind, count in (("body", "nbody"), ("joint", "njnt"), ("geom", "ngeom"), ("site", "nsite"),
-                        ("camera", "ncam"), ("light", "nlight"), ("mesh", "nmesh"), ("material", "nmat"),
-                        ("actuator", "nu"), ("sensor", "nsensor")):
+    for kind, count in (
+        ("body", "nbody"),
+        ("joint", "njnt"),
+        ("geom", "ngeom"),
+        ("site", "nsite"),
+        ("camera", "ncam"),
+        ("light", "nlight"),
+        ("mesh", "nmesh"),
+        ("material", "nmat"),
+        ("actuator", "nu"),
+        ("sensor", "nsensor"),
+    ):
         for i in range(getattr(model, count)):
             assert model.id2name(i, kind), f"unnamed {kind} {i}"
     assert model.ncam >= 2
@@ -158,8 +171,7 @@ def test_components_have_names_and_two_cameras(domain, task):
 
 @pytest.mark.parametrize("domain,task", TASKS)
 def test_environment_kwargs_and_fresh_observation_arrays(domain, task):
-    env = suite.load(domain, task, task_kwargs={"time_limit": SHORT},
-                     environment_kwargs={"flat_observation": True})
+    env = suite.load(domain, task, task_kwargs={"time_limit": SHORT}, environment_kwargs={"flat_observation": True})
     assert set(env.observation_spec()) == {control.FLAT_OBSERVATION_KEY}
     env = _load(domain, task)
     first = env.reset().observation
@@ -196,7 +208,8 @@ def test_visualize_reward_colours_the_target(domain, task):
     reward = env.task.get_reward(env.physics)
     rgba = env.physics.named.model.mat_rgba["target"]
     from mjship.suite import base
-    blend = reward ** 4
+
+    blend = reward**4
     np.testing.assert_allclose(rgba, blend * base._NEAR + (1 - blend) * base._FAR)
 
 

@@ -46,8 +46,11 @@ def test_physics_matches_the_rudder_plant_exactly():
 
 
 def test_rudder_action_maps_onto_the_steering_limit_and_turns_clockwise():
-    env = suite.load("container", "course_keep", task_kwargs={"time_limit": 120.0, "random": 0,
-                                                              "steering": "mss", "yaw_rate_noise": 0.0})
+    env = suite.load(
+        "container",
+        "course_keep",
+        task_kwargs={"time_limit": 120.0, "random": 0, "steering": "mss", "yaw_rate_noise": 0.0},
+    )
     lo, hi = env.task.limits(env.physics)
     np.testing.assert_allclose([lo[0], hi[0]], [-10 * DEG, 10 * DEG])  # MSS: 10 deg
     env.reset()
@@ -69,6 +72,7 @@ def test_controller_policy_maps_physical_commands_onto_actions():
     def rudder(t, state, reference):
         seen.append((t, state, reference))
         return np.array([reference])
+
     for command, action in ((17.5 * DEG, 0.5), (-7 * DEG, -0.2), (50 * DEG, 1.0)):
         assert controller_policy(env, rudder, command)(ts) == pytest.approx([action], rel=1e-12)
     t, state, _ = seen[-1]
@@ -92,6 +96,7 @@ def test_a_four_component_load_reaches_every_substep():
         def __call__(self, t, q, nu):
             self.times.append(t)
             return (0.0, 0.0, 5e7, 0.0)  # [X, Y, K, N]: a heeling moment [N m]
+
     load = RollMoment()
     env = suite.load("container", "course_keep", task_kwargs={"time_limit": 30.0, "random": 1, "load": load})
     env.reset()
@@ -108,8 +113,9 @@ def test_a_four_component_load_reaches_every_substep():
 def test_route_goal_is_the_line_of_sight_point(guidance):
     """The goal on the first leg, by hand from the leg's geometry: lookahead ``psi = gamma - atan(e / 3 L)``
     with the point ``3 L`` down the leg from the ship's foot; enclosure the leg's point ``3 L`` from the ship."""
-    env = suite.load("container", "track_route", task_kwargs={"time_limit": 60.0, "random": 2, "offset": 300.0,
-                                                               "guidance": guidance})
+    env = suite.load(
+        "container", "track_route", task_kwargs={"time_limit": 60.0, "random": 2, "offset": 300.0, "guidance": guidance}
+    )
     ts, d = env.reset(), 3.0 * env.physics.length
     gamma = env.task.route.gamma[0]
     along = np.array([math.cos(gamma), math.sin(gamma)])
@@ -141,8 +147,9 @@ def _tytus(env):
     at the 1 s control step (0.51-0.67).
     """
     dynamics, physics = env.physics.vessel.dynamics, env.physics
-    chain = ship_chain(k=100.0, lam=0.1, rudder_sign=dynamics.yaw_sign, period=env.control_timestep(),
-                       state_names=dynamics.state_names)
+    chain = ship_chain(
+        k=100.0, lam=0.1, rudder_sign=dynamics.yaw_sign, period=env.control_timestep(), state_names=dynamics.state_names
+    )
     if getattr(env.task, "guidance", None) is None:  # a course task: the goal course, held
         return controller_policy(env, chain, HeadingJet((physics.target_heading(), 0.0)))
     guided = GuidedAutopilot(copy.copy(env.task.guidance), chain, state_names=dynamics.state_names)
@@ -159,15 +166,18 @@ def _rewards(env, make_policy):
     return np.array(out)
 
 
-@pytest.mark.parametrize("task,time_limit,solved,held,idle", [
-    # Tytus, measured over seeds 0-5: mean reward course_keep 0.87-1.0, turn 0.62-0.84 (about 0
-    # while it turns), track_route 0.79-0.82; from the first reward above 0.5 on: 0.970-1.0,
-    # 0.987-0.991, 0.79-0.82 (the route's turns cost heading and control); the last 10 steps
-    # 1.0 in every case.  Doing nothing: turn 0.0, track_route 0.17-0.26.
-    ("course_keep", 200.0, 0.85, 0.95, None),
-    ("turn", 300.0, 0.6, 0.95, 0.05),
-    ("track_route", 600.0, 0.75, 0.75, 0.35),
-])
+@pytest.mark.parametrize(
+    "task,time_limit,solved,held,idle",
+    [
+        # Tytus, measured over seeds 0-5: mean reward course_keep 0.87-1.0, turn 0.62-0.84 (about 0
+        # while it turns), track_route 0.79-0.82; from the first reward above 0.5 on: 0.970-1.0,
+        # 0.987-0.991, 0.79-0.82 (the route's turns cost heading and control); the last 10 steps
+        # 1.0 in every case.  Doing nothing: turn 0.0, track_route 0.17-0.26.
+        ("course_keep", 200.0, 0.85, 0.95, None),
+        ("turn", 300.0, 0.6, 0.95, 0.05),
+        ("track_route", 600.0, 0.75, 0.75, 0.35),
+    ],
+)
 def test_tytus_solves_the_container_tasks(task, time_limit, solved, held, idle):
     for seed in (0, 1):
         env = suite.load("container", task, task_kwargs={"time_limit": time_limit, "random": seed})

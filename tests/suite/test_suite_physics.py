@@ -61,8 +61,11 @@ def test_loads_are_recomputed_at_every_physics_substep():
 def test_physics_matches_mjship_closed_loop_exactly():
     """Same actions and load: the suite's Physics and mjship's Plant/Vessel loop agree to round-off."""
     force = [0.15, 0.1, 0.02]
-    env = suite.load("cybership", "track_eight",
-                     task_kwargs={"time_limit": 5.0, "random": 3, "load": ConstantLoad(force, frame="world")})
+    env = suite.load(
+        "cybership",
+        "track_eight",
+        task_kwargs={"time_limit": 5.0, "random": 3, "load": ConstantLoad(force, frame="world")},
+    )
     env.reset()
     q0, nu0 = env.physics.q(), env.physics.nu()
     plant = Plant(model_path("cybership/scene.xml"), PlanarShip(PAPER_B), timestep=env.physics.timestep())
@@ -84,8 +87,15 @@ def _ivp_state(q0, nu0, actions, force, period, horizon_steps):
     z = np.concatenate([q0, nu0])
     for i in range(horizon_steps):
         a = actions[i]
-        sol = solve_ivp(dyn.rhs, (i * period, (i + 1) * period), z, args=(lambda t: a, env_of_t),
-                        rtol=1e-11, atol=1e-12, method="DOP853")
+        sol = solve_ivp(
+            dyn.rhs,
+            (i * period, (i + 1) * period),
+            z,
+            args=(lambda t: a, env_of_t),
+            rtol=1e-11,
+            atol=1e-12,
+            method="DOP853",
+        )
         z = sol.y[:, -1]
     return z
 
@@ -96,8 +106,16 @@ def test_physics_converges_to_the_ode_solution_at_first_order():
     force = [0.1, -0.15, 0.03]
     errs = []
     for dt in (0.005, 0.0025):
-        env = suite.load("cybership", "track_eight", task_kwargs={
-            "time_limit": 10.0, "random": 5, "physics_timestep": dt, "load": ConstantLoad(force, frame="world")})
+        env = suite.load(
+            "cybership",
+            "track_eight",
+            task_kwargs={
+                "time_limit": 10.0,
+                "random": 5,
+                "physics_timestep": dt,
+                "load": ConstantLoad(force, frame="world"),
+            },
+        )
         env.reset()
         q0, nu0 = env.physics.q(), env.physics.nu()
         actions = _actions(100)
@@ -114,8 +132,14 @@ def test_station_keep_drift_and_hold_match_closed_forms():
     """Head force F on the bow: thrust F holds the pose; no thrust drifts it astern as
     ``s(t) = -(F/d11) (t - tau (1 - exp(-t/tau)))``, ``tau = m11/d11`` (v = r = 0 stay zero)."""
     F, psi_t = 0.2, 0.3
-    kwargs = {"time_limit": 20.0, "random": 0, "head_force": F, "target_heading": psi_t,
-              "position_noise": 0.0, "heading_noise": 0.0}
+    kwargs = {
+        "time_limit": 20.0,
+        "random": 0,
+        "head_force": F,
+        "target_heading": psi_t,
+        "position_noise": 0.0,
+        "heading_noise": 0.0,
+    }
     env = suite.load("cybership", "station_keep", task_kwargs=kwargs)
     env.reset()
     ts = None
@@ -123,7 +147,7 @@ def test_station_keep_drift_and_hold_match_closed_forms():
         ts = env.step([F, 0.0])  # ctrlrange [-1, 1] N: the action is the thrust in N
     assert env.physics.distance_to_target() < 1e-9 and np.abs(env.physics.nu()).max() < 1e-9
     # pose held; only the effort costs: small_control = mean(1 - 0.2^2, 1 - 0^2)
-    assert ts.reward == pytest.approx((4 + (1 - F ** 2 / 2)) / 5, rel=1e-9)
+    assert ts.reward == pytest.approx((4 + (1 - F**2 / 2)) / 5, rel=1e-9)
     env.reset()
     ts = None
     while ts is None or not ts.last():
@@ -137,12 +161,16 @@ def test_station_keep_drift_and_hold_match_closed_forms():
 def test_disturbance_plugs_in_and_is_seeded_by_the_episode():
     def run(seed):
         load = PaperBDisturbance(PAPER_B, hold=0.1)
-        env = suite.load("cybership", "track_sine", task_kwargs={"time_limit": 2.0, "random": seed, "load": load,
-                                                                  "position_noise": 0.0, "heading_noise": 0.0})
+        env = suite.load(
+            "cybership",
+            "track_sine",
+            task_kwargs={"time_limit": 2.0, "random": seed, "load": load, "position_noise": 0.0, "heading_noise": 0.0},
+        )
         env.reset()
         for _ in range(20):
             env.step([0.0, 0.0])
         return env.physics.state_vector(), load._table[:20].copy()
+
     (s0, t0), (s0b, t0b), (_s1, t1) = run(0), run(0), run(1)
     np.testing.assert_array_equal(s0, s0b)
     np.testing.assert_array_equal(t0, t0b)
@@ -162,14 +190,16 @@ def test_tracking_observations_are_body_frame_errors_to_the_reference():
     e = ref.path_heading(t) - psi
     np.testing.assert_allclose(obs["heading_error"], [math.sin(e), math.cos(e)], atol=1e-12)
     np.testing.assert_allclose(obs["velocity"], [u, v, r])
-    np.testing.assert_allclose(obs["reference_velocity"], [*(rot @ ref.velocity(t)), ref.path_heading_rate(t)],
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        obs["reference_velocity"], [*(rot @ ref.velocity(t)), ref.path_heading_rate(t)], rtol=1e-12
+    )
 
 
 def test_blow_up_raises_simulation_error():
     class Bad(EnvironmentLoad):
         def __call__(self, t, q, nu):
             return (float("nan"), 0.0, 0.0)
+
     env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 1.0, "load": Bad()})
     env.reset()
     with pytest.raises(SimulationError, match="non-finite"):
@@ -185,8 +215,9 @@ def test_mujoco_instability_warning_raises_simulation_error():
 
 
 def test_physics_copy_keeps_the_vessel_and_the_load():
-    env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 1.0, "random": 2,
-                                                               "load": ConstantLoad([0.1, 0.1, 0.0])})
+    env = suite.load(
+        "cybership", "track_eight", task_kwargs={"time_limit": 1.0, "random": 2, "load": ConstantLoad([0.1, 0.1, 0.0])}
+    )
     env.reset()
     twin = env.physics.copy()
     for p in (env.physics, twin):
@@ -233,20 +264,29 @@ def test_linear_algebra_controller_keeps_station_weathervaning(astern):
     ``0.1^((e - 0.1)^2) * (4 + 1 - F^2 / 2) / 5`` = 0.937.  (From the task's random starts it
     holds only about half the time: see :class:`mjship.vessels.cybership.suite.StationKeep`.)"""
     F, psi_t, ts_ = 0.2, -2.0, 0.1
-    env = suite.load("cybership", "station_keep", task_kwargs={
-        "time_limit": 100.0, "random": 0, "head_force": F, "target_heading": psi_t, "position_noise": 0.0,
-        "heading_noise": 0.0})
+    env = suite.load(
+        "cybership",
+        "station_keep",
+        task_kwargs={
+            "time_limit": 100.0,
+            "random": 0,
+            "head_force": F,
+            "target_heading": psi_t,
+            "position_noise": 0.0,
+            "heading_noise": 0.0,
+        },
+    )
     ts = env.reset()
     env.physics.vessel.set_state([-astern * math.cos(psi_t), -astern * math.sin(psi_t), psi_t], [0.0, 0.0, 0.0])
     ctl = LinearAlgebraController(params=PAPER_B, period=ts_, roots=[0.98], heading="atan")
     policy = controller_policy(env, ctl, StraightLine(start=(0.0, 0.0), heading=0.0, speed=0.0))
     while not ts.last():
         ts = env.step(policy(ts))
-    e = F * ts_ ** 2 / (PAPER_B.m11 * (1 - float(ctl.k)) ** 2)
+    e = F * ts_**2 / (PAPER_B.m11 * (1 - float(ctl.k)) ** 2)
     # the pose is ahead; starting on the target (psi_ez = atan2(0, 0) at first) leaves 2e-6 m of sway at 100 s
     np.testing.assert_allclose(env.physics.position_error(), [e, 0.0], atol=1e-5)
     assert abs(env.physics.heading_error()) < 1e-4 and env.physics.speed() < 1e-6
-    assert ts.reward == pytest.approx(0.1 ** ((e - 0.1) ** 2) * (5 - F ** 2 / 2) / 5, rel=1e-5)
+    assert ts.reward == pytest.approx(0.1 ** ((e - 0.1) ** 2) * (5 - F**2 / 2) / 5, rel=1e-5)
     assert ts.reward > 0.93
 
 
@@ -277,6 +317,7 @@ def test_render_headless(camera):
 # ------------------------------------------------------------ recording
 def test_rollout_logs_the_episode_as_an_mjship_log():
     from mjship.suite.record import rollout
+
     env = suite.load("cybership", "track_circle", task_kwargs={"time_limit": 5.0, "random": 0})
     plant, log = rollout(env, lambda ts: np.array([0.5, -0.25]))
     assert log.state.shape == (51, 6) and log.state_names == ("x", "y", "psi", "u", "v", "r")
@@ -294,6 +335,7 @@ def test_rollout_renders_with_mjship_render():
     if not _gl_available():
         pytest.skip("no OpenGL backend")
     from mjship.suite.record import rollout
+
     env = suite.load("cybership", "track_eight", task_kwargs={"time_limit": 4.0, "random": 0})
     plant, log = rollout(env, lambda ts: np.array([0.8, 0.3]))
     with scene.ShipRenderer(plant, log, width=160, height=120) as renderer:
@@ -321,8 +363,10 @@ def test_suite_matches_mjship_simulate_under_current_and_load():
     from mjship.core.simulate import simulate
     from mjship.environment import Current
     from mjship.environment.loads import SumOfLoads
+
     def load():
         return SumOfLoads([Current(speed=0.05, direction=1.0), ConstantLoad([0.05, 0.0, 0.01])])
+
     env = suite.load("cybership", "track_circle", task_kwargs={"time_limit": 10.0, "random": 2, "load": load()})
     env.reset()
     q0, nu0 = env.physics.q(), env.physics.nu()
@@ -332,17 +376,20 @@ def test_suite_matches_mjship_simulate_under_current_and_load():
         env.step(a)
         states.append(env.physics.state_vector())
     plant = Plant(model_path("cybership/scene.xml"), PlanarShip(PAPER_B), timestep=env.physics.timestep())
-    log = simulate(plant, _Replay(actions, 0.1), None, duration=10.0, control_period=0.1, q0=q0, nu0=nu0,
-                   load=load())
+    log = simulate(plant, _Replay(actions, 0.1), None, duration=10.0, control_period=0.1, q0=q0, nu0=nu0, load=load())
     np.testing.assert_allclose(np.array(states), log.state, rtol=0, atol=1e-9)
 
 
 def test_unpowered_cybership_drifts_with_the_current():
     """No thrust in a current: the hull's velocity over ground tends to the current's (Fossen ch. 10)."""
     from mjship.environment import Current
+
     speed, direction = 0.05, 2.0
-    env = suite.load("cybership", "station_keep", task_kwargs={
-        "time_limit": 400.0, "random": 0, "load": Current(speed=speed, direction=direction)})
+    env = suite.load(
+        "cybership",
+        "station_keep",
+        task_kwargs={"time_limit": 400.0, "random": 0, "load": Current(speed=speed, direction=direction)},
+    )
     ts = env.reset()
     while not ts.last():
         ts = env.step([0.0, 0.0])

@@ -28,8 +28,9 @@ def container_run(timestep: float, duration: float, *, steering="imo_35", rudder
     dyn = ContainerShip(steering=steering_machine(steering))
     plant = RudderPlant(dyn, timestep=timestep, shaft_rpm=N_RPM)
     ctl = RudderStep(rudder=rudder, at=EXECUTE, hold=[N_RPM], period=0.5)
-    log = simulate(plant, ctl, None, duration=duration, control_period=0.5, q0=np.zeros(4),
-                   nu0=[math.nan, 0, 0, 0, 0, N_RPM])
+    log = simulate(
+        plant, ctl, None, duration=duration, control_period=0.5, q0=np.zeros(4), nu0=[math.nan, 0, 0, 0, 0, N_RPM]
+    )
     return dyn, plant, log
 
 
@@ -38,8 +39,16 @@ def reference_solution(dyn, z0, command_pieces, t_eval):
     out, z = [], np.asarray(z0, float)
     for k, ((t0, t1), command) in enumerate(command_pieces):
         ts = t_eval[((t_eval >= t0) if k == 0 else (t_eval > t0)) & (t_eval <= t1)]
-        sol = solve_ivp(dyn.rhs, (t0, t1), z, method="DOP853", rtol=1e-10, atol=1e-10, dense_output=True,
-                        args=(lambda t, c=command: c,))
+        sol = solve_ivp(
+            dyn.rhs,
+            (t0, t1),
+            z,
+            method="DOP853",
+            rtol=1e-10,
+            atol=1e-10,
+            dense_output=True,
+            args=(lambda t, c=command: c,),
+        )
         assert sol.success
         out.append(sol.sol(ts).T)
         z = sol.y[:, -1]
@@ -62,8 +71,12 @@ def test_container_follows_solve_ivp_at_first_order_in_the_timestep():
         psi = np.abs(log.column("psi") - ref[:, 2]).max()
         phi = np.abs(log.column("phi") - ref[:, 3]).max()
         errors[h] = (pos, psi, phi)
-    print({h: (f"{p:.3g} m", f"{math.degrees(a):.3g} deg", f"{math.degrees(b):.3g} deg")
-           for h, (p, a, b) in errors.items()})
+    print(
+        {
+            h: (f"{p:.3g} m", f"{math.degrees(a):.3g} deg", f"{math.degrees(b):.3g} deg")
+            for h, (p, a, b) in errors.items()
+        }
+    )
     # The ship really turned (> 600 deg) and rolled.
     assert abs(ref[-1, 2]) > math.radians(300) and np.abs(ref[:, 3]).max() > math.radians(2)
     for k in range(3):
@@ -86,8 +99,7 @@ def test_one_mujoco_step_is_the_body_frame_euler_step_exactly():
     v.step()
     nu1 = nu0 + h * nu_dot
     np.testing.assert_allclose(v.nu, nu1, rtol=1e-10, atol=1e-13)
-    np.testing.assert_allclose(v.machinery, mach0 + h * np.array(dyn.machinery_rates(mach0, [0.15, 90.0])),
-                               rtol=1e-12)
+    np.testing.assert_allclose(v.machinery, mach0 + h * np.array(dyn.machinery_rates(mach0, [0.15, 90.0])), rtol=1e-12)
     phi1 = q0[3] + h * nu1[2]
     np.testing.assert_allclose(v.q[2:], [q0[2] + h * nu1[3] * math.cos(phi1), phi1], rtol=1e-12)
 
@@ -117,8 +129,11 @@ def test_steering_machine_ramp_and_limit_match_the_closed_form():
     s = dyn.steering
     t = log.t - EXECUTE
     t1 = (RUDDER - s.rate_max * s.time_constant) / s.rate_max
-    exact = np.where(t < 0, 0.0, np.where(t < t1, s.rate_max * t,
-                                          RUDDER - s.rate_max * s.time_constant * np.exp(-(t - t1) / s.time_constant)))
+    exact = np.where(
+        t < 0,
+        0.0,
+        np.where(t < t1, s.rate_max * t, RUDDER - s.rate_max * s.time_constant * np.exp(-(t - t1) / s.time_constant)),
+    )
     np.testing.assert_allclose(log.column("delta"), exact, atol=2 * s.rate_max * 0.01)
     assert log.column("delta").max() <= RUDDER + 1e-12
 
@@ -128,8 +143,7 @@ def test_shaft_spin_up_matches_the_logistic_closed_form():
     dyn = ContainerShip(steering=steering_machine("mss"))
     plant = RudderPlant(dyn, timestep=0.01)
     ctl = RudderStep(rudder=0.0, at=0.0, hold=[100.0], period=0.5)
-    log = simulate(plant, ctl, None, duration=60.0, control_period=0.5, q0=np.zeros(4),
-                   nu0=[7.0, 0, 0, 0, 0, 70.0])
+    log = simulate(plant, ctl, None, duration=60.0, control_period=0.5, q0=np.zeros(4), nu0=[7.0, 0, 0, 0, 0, 70.0])
     c = 60 * Shaft().tm_high
     exact = 100.0 / (1 + (100.0 / 70.0 - 1) * np.exp(-100.0 * log.t / c))
     np.testing.assert_allclose(log.column("n"), exact, rtol=2e-4)
@@ -152,8 +166,15 @@ def test_linear_plant_follows_the_matrix_exponential(system):
     for h in (0.1, 0.05):
         dyn = LinearShip(system, steering=steering_machine("ideal"))
         plant = RudderPlant(dyn, timestep=h)
-        log = simulate(plant, RudderStep(rudder=rudder, at=0.0, period=0.5), None, duration=duration,
-                       control_period=0.5, q0=np.zeros(4), nu0=[math.nan, 0, 0, 0])
+        log = simulate(
+            plant,
+            RudderStep(rudder=rudder, at=0.0, period=0.5),
+            None,
+            duration=duration,
+            control_period=0.5,
+            q0=np.zeros(4),
+            nu0=[math.nan, 0, 0, 0],
+        )
         step = expm(M * (log.t[1] - log.t[0]))  # exact over one sample
         x_exact = np.empty((len(log.t), 6))
         x_exact[0] = np.r_[np.zeros(5), rudder]
@@ -166,8 +187,9 @@ def test_linear_plant_follows_the_matrix_exponential(system):
         # u is constant in the model; MuJoCo's joint-space Euler step changes it at O(h) only.
         np.testing.assert_allclose(log.column("u"), dyn.speed, rtol=1e-3)
     z0 = np.r_[np.zeros(4), dyn.speed, 0, 0, 0, 0]
-    sol = solve_ivp(dyn.rhs, (0, duration), z0, method="DOP853", rtol=1e-11, atol=1e-9, t_eval=log.t,
-                    args=(lambda t: [rudder],))
+    sol = solve_ivp(
+        dyn.rhs, (0, duration), z0, method="DOP853", rtol=1e-11, atol=1e-9, t_eval=log.t, args=(lambda t: [rudder],)
+    )
     pos = np.hypot(*(log.state[:, :2] - sol.y[:2].T).T).max()
     print(system, "relative state errors", errors, "position error", pos)
     assert 1.8 < errors[0] / errors[1] < 2.2
@@ -183,8 +205,9 @@ def test_linear_frame_keeps_paper_a_rudder_to_yaw_rate_transfer_function():
     num_m, den_m = ss2tf(Am, bm[:, None], c_r, 0)
     np.testing.assert_allclose(num_m, num, atol=1e-14)
     np.testing.assert_allclose(den_m, den, atol=1e-14)
-    np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(Am)), np.sort_complex(np.linalg.eigvals(A)),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        np.sort_complex(np.linalg.eigvals(Am)), np.sort_complex(np.linalg.eigvals(A)), atol=1e-12
+    )
     assert bm[1] < 0  # b_r < 0 in both frames
 
 
@@ -224,6 +247,7 @@ def test_bad_parameters_raise_clear_errors():
         RudderPlant(ContainerShip(steering=steering_machine("mss", time_constant=0.01)), timestep=0.05)
     dyn = ContainerShip(steering=steering_machine("mss"))
     from mjship.core.vessel import SimulationError
+
     with pytest.raises(SimulationError, match="turning propeller"):
         dyn.qacc_from_state([0, 0, 0, 0], [7, 0, 0, 0], [0.0, 0.0])
 
@@ -240,8 +264,8 @@ def test_environmental_load_enters_as_a_prime_force():
     P = dyn.params
     m11, m22, m32, m42, m33, m44 = P.mass_matrix
     M = np.array([[m22, m32, m42], [m32, m33, 0], [m42, 0, m44]])
-    qf = P.rho * P.L ** 2 * 7.0 ** 2 / 2
-    vpr = np.linalg.solve(M, [-F / qf, 0, 0]) * 7.0 ** 2 / P.L  # prime -> SI, NED
+    qf = P.rho * P.L**2 * 7.0**2 / 2
+    vpr = np.linalg.solve(M, [-F / qf, 0, 0]) * 7.0**2 / P.L  # prime -> SI, NED
     np.testing.assert_allclose(full[1:], [-vpr[0], vpr[1] / P.L, -vpr[2] / P.L], rtol=1e-9)
     assert full[1] > 0  # a force to port accelerates the hull to port
     with pytest.raises(ValueError, match="components"):
@@ -257,7 +281,7 @@ def test_accelerations_solve_the_spec_mass_matrix_and_mirror_port_to_starboard()
     m11, m22, m32, m42, m33, m44 = P.mass_matrix
     vd, pd, rd = np.linalg.solve([[m22, m32, m42], [m32, m33, 0.0], [m42, 0.0, m44]], [Y, K, N])
     U2 = nu[0] ** 2 + nu[1] ** 2
-    want = [X / m11 * U2 / P.L, -vd * U2 / P.L, pd * U2 / P.L ** 2, -rd * U2 / P.L ** 2]  # NED -> mjship
+    want = [X / m11 * U2 / P.L, -vd * U2 / P.L, pd * U2 / P.L**2, -rd * U2 / P.L**2]  # NED -> mjship
     got = dyn.nu_dot([0, 0, 0.3, phi], nu, [delta, n])
     np.testing.assert_allclose(got, want, rtol=1e-12)
     mirrored = dyn.nu_dot([0, 0, -0.3, -phi], nu * [1, -1, -1, -1], [-delta, n])
@@ -268,8 +292,15 @@ def test_roll_decay_period_is_the_linearised_roll_mode():
     """Free roll decay from 5 deg on a straight run: period and damping of the linearised model's roll mode."""
     dyn = ContainerShip(steering=steering_machine("mss"))
     plant = RudderPlant(dyn, timestep=0.05, shaft_rpm=N_RPM)
-    log = simulate(plant, RudderStep(rudder=0.0, at=0.0, hold=[N_RPM], period=0.5), None, duration=300.0,
-                   control_period=0.5, q0=[0, 0, 0, math.radians(5.0)], nu0=[math.nan, 0, 0, 0, 0, N_RPM])
+    log = simulate(
+        plant,
+        RudderStep(rudder=0.0, at=0.0, hold=[N_RPM], period=0.5),
+        None,
+        duration=300.0,
+        control_period=0.5,
+        q0=[0, 0, 0, math.radians(5.0)],
+        nu0=[math.nan, 0, 0, 0, 0, N_RPM],
+    )
     phi, t = log.column("phi"), log.t
     up = np.nonzero((phi[:-1] < 0) & (phi[1:] >= 0))[0]
     crossings = t[up] - phi[up] * (t[up + 1] - t[up]) / (phi[up + 1] - phi[up])
@@ -289,7 +320,7 @@ def test_roll_decay_period_is_the_linearised_roll_mode():
     assert period == pytest.approx(2 * math.pi / abs(roll.imag), rel=0.01)
     # The uncoupled estimate 2 pi sqrt(m33 / (W' GM')) L / U is close: restoring is W' GM' phi.
     P = dyn.params
-    W = 2 * P.g * P.nabla / (P.L ** 2 * u0 ** 2)
+    W = 2 * P.g * P.nabla / (P.L**2 * u0**2)
     uncoupled = 2 * math.pi * math.sqrt(P.mass_matrix[4] / (W * P.GM / P.L)) * P.L / u0
     assert period == pytest.approx(uncoupled, rel=0.15)
 

@@ -30,8 +30,7 @@ def test_mjcf_rigid_body_is_the_parameter_set():
     assert model.body_mass[body] == pytest.approx(P.mass, rel=1e-12)
     np.testing.assert_allclose(model.body_ipos[body], P.cg, rtol=0, atol=1e-9)
     # MuJoCo stores the principal inertia; its eigenvalues are I_g's.
-    np.testing.assert_allclose(np.sort(model.body_inertia[body]), np.sort(np.linalg.eigvalsh(P.inertia_cg)),
-                               rtol=1e-8)
+    np.testing.assert_allclose(np.sort(model.body_inertia[body]), np.sort(np.linalg.eigvalsh(P.inertia_cg)), rtol=1e-8)
     data = mujoco.MjData(model)
     for psi in (0.0, 0.9, -2.4):
         data.qpos[:] = [1.0, -3.0, psi]
@@ -90,8 +89,15 @@ def _mujoco_run(thrust, duration, dt, q0, nu0, current=None):
 def _scipy_run(thrust, duration, q0, nu0, current=None):
     dyn = OtterDynamics()
     current_of_t = None if current is None else (lambda t, q: np.asarray(current, float))
-    sol = solve_ivp(dyn.rhs, (0.0, duration), np.concatenate([q0, nu0]), method="DOP853", rtol=1e-11,
-                    atol=1e-11, args=(lambda t: np.asarray(thrust, float), None, current_of_t))
+    sol = solve_ivp(
+        dyn.rhs,
+        (0.0, duration),
+        np.concatenate([q0, nu0]),
+        method="DOP853",
+        rtol=1e-11,
+        atol=1e-11,
+        args=(lambda t: np.asarray(thrust, float), None, current_of_t),
+    )
     assert sol.success
     return sol.y[:, -1]
 
@@ -186,6 +192,7 @@ def test_control_point_state_is_the_points_own_motion():
     R(psi) [u, v + lever r], so the wrapper hands the controller that point's true state;
     and at lever = M23/M22 the Otter's mass matrix seen there is diagonal."""
     from mjship.controllers.control_point import ControlPointController
+
     lever = P.decoupling_point
     wrapper = ControlPointController(lambda t, s, r: s, lever=lever)
     rng = np.random.default_rng(4)
@@ -239,18 +246,21 @@ def test_wind_on_the_otter_uses_its_own_hull_geometry():
     from mjship.environment.hull import RHO_AIR
     from mjship.scenario.scenario import Scenario
     from mjship.vessels.otter.hull import OTTER_HULL
+
     speed, cx = 8.0, 0.7
-    scenario = Scenario({
-        "scenario": {"name": "otter-wind", "duration": 60.0, "timestep": 0.01, "control_period": 0.1},
-        "vessel": {"model": "otter"},
-        "controller": {"type": "schedule", "times": [0.0], "commands": [[0.0, 0.0]]},
-        "disturbance": [{"type": "wind", "speed": speed, "direction_deg": 0.0, "cx": cx}],
-    })
+    scenario = Scenario(
+        {
+            "scenario": {"name": "otter-wind", "duration": 60.0, "timestep": 0.01, "control_period": 0.1},
+            "vessel": {"model": "otter"},
+            "controller": {"type": "schedule", "times": [0.0], "commands": [[0.0, 0.0]]},
+            "disturbance": [{"type": "wind", "speed": speed, "direction_deg": 0.0, "cx": cx}],
+        }
+    )
     log, setup = scenario.run()
     assert setup.load.coefficients.hull is OTTER_HULL
     k = 0.5 * RHO_AIR * OTTER_HULL.frontal_area * cx
     # d11 u = k ((U - u)^2 + u^2)  ->  2 k u^2 - (2 k U + d11) u + k U^2 = 0, the smaller root
-    a, b, c = 2 * k, -(2 * k * speed + P.d11), k * speed ** 2
+    a, b, c = 2 * k, -(2 * k * speed + P.d11), k * speed**2
     expected = (-b - math.sqrt(b * b - 4 * a * c)) / (2 * a)
     assert log.column("u")[-1] == pytest.approx(expected, rel=1e-6)
     np.testing.assert_allclose(log.column("v")[-1], 0.0, atol=1e-9)
@@ -260,8 +270,15 @@ def test_wind_on_the_otter_uses_its_own_hull_geometry():
 def _allocated_c2(period=0.1):
     from mjship.controllers import LinearAlgebraController
     from mjship.vessels.otter import command_limits, wrap_controller
-    inner = LinearAlgebraController(params=P.planar_nominal(P.decoupling_point), period=period, roots=[0.9, 0.9],
-                                    heading="atan2", anti_windup=True, limits=command_limits())
+
+    inner = LinearAlgebraController(
+        params=P.planar_nominal(P.decoupling_point),
+        period=period,
+        roots=[0.9, 0.9],
+        heading="atan2",
+        anti_windup=True,
+        limits=command_limits(),
+    )
     return wrap_controller(inner, {"decouple": True})
 
 
@@ -274,6 +291,7 @@ def test_suite_track_eight_is_the_simulators_closed_loop():
     from mjship import suite
     from mjship.core.simulate import simulate
     from mjship.suite.base import controller_policy
+
     env = suite.load("otter", "track_eight", task_kwargs={"random": 7})
     ts = env.reset()
     physics, reference = env.physics, env.task.reference
@@ -285,8 +303,15 @@ def test_suite_track_eight_is_the_simulators_closed_loop():
         ts = env.step(policy(ts))
         states.append(physics.state_vector())
         rewards_.append(ts.reward)
-    log = simulate(make_plant(timestep=physics.timestep()), _allocated_c2(), reference, duration=120.0,
-                   control_period=0.1, q0=q0, nu0=nu0)
+    log = simulate(
+        make_plant(timestep=physics.timestep()),
+        _allocated_c2(),
+        reference,
+        duration=120.0,
+        control_period=0.1,
+        q0=q0,
+        nu0=nu0,
+    )
     np.testing.assert_allclose(np.array(states), log.state, rtol=0, atol=1e-8)
     assert np.mean(rewards_[-600:]) > 0.9
 
@@ -297,8 +322,13 @@ def test_fused_float_path_equals_the_array_path():
     dyn = OtterDynamics()
     rng = np.random.default_rng(5)
     for _ in range(100):
-        q, nu, f, env, cur = (rng.normal(size=3), rng.normal(size=3), rng.uniform(-60, 110, 2),
-                              rng.normal(size=3) * 10, rng.normal(size=2) * 0.5)
+        q, nu, f, env, cur = (
+            rng.normal(size=3),
+            rng.normal(size=3),
+            rng.uniform(-60, 110, 2),
+            rng.normal(size=3) * 10,
+            rng.normal(size=2) * 0.5,
+        )
         qvel = dyn.qvel_from_nu(q, nu)
         for current in (None, cur):
             nu_c = None if current is None else dyn.current_in_body(q, current)
@@ -313,22 +343,39 @@ def test_dynamics_and_command_path_take_a_batch():
     from mjship.controllers import LinearAlgebraController
     from mjship.core.references import EightShape
     from mjship.vessels.otter import command_limits, wrap_controller
+
     dyn = OtterDynamics()
     rng = np.random.default_rng(6)
     n = 8
     q, nu, f = rng.normal(size=(n, 3)), rng.normal(size=(n, 3)), rng.uniform(-60, 110, (n, 2))
     batched = dyn.nu_dot(q, nu, dyn.tau_from_actuators(f, q, nu))
     for i in range(n):
-        np.testing.assert_allclose(batched[i], dyn.nu_dot(q[i], nu[i], dyn.tau_from_actuators(f[i], q[i], nu[i])),
-                                   rtol=1e-13, atol=1e-13)
+        np.testing.assert_allclose(
+            batched[i], dyn.nu_dot(q[i], nu[i], dyn.tau_from_actuators(f[i], q[i], nu[i])), rtol=1e-13, atol=1e-13
+        )
     roots = rng.uniform(0.85, 0.95, (2, n))
     ref = EightShape(a=16.0, b=8.0, period=120.0)
-    make = lambda r: wrap_controller(LinearAlgebraController(  # noqa: E731
-        params=P.planar_nominal(P.decoupling_point), period=0.1, roots=r, heading="atan2", anti_windup=True,
-        limits=command_limits()), {"decouple": True})
+    make = lambda r: wrap_controller(
+        LinearAlgebraController(  # noqa: E731
+            params=P.planar_nominal(P.decoupling_point),
+            period=0.1,
+            roots=r,
+            heading="atan2",
+            anti_windup=True,
+            limits=command_limits(),
+        ),
+        {"decouple": True},
+    )
     batch, singles = make(roots), [make(roots[:, i]) for i in range(n)]
-    states = np.column_stack([rng.normal(size=(n, 2)) * 2, rng.normal(size=n), rng.uniform(0, 1.5, n),
-                              rng.normal(size=n) * 0.1, rng.normal(size=n) * 0.2])
+    states = np.column_stack(
+        [
+            rng.normal(size=(n, 2)) * 2,
+            rng.normal(size=n),
+            rng.uniform(0, 1.5, n),
+            rng.normal(size=n) * 0.1,
+            rng.normal(size=n) * 0.2,
+        ]
+    )
     for t in (0.0, 0.1, 0.2):
         out = batch(t, states, ref)
         assert out.shape == (n, 2)
@@ -339,6 +386,7 @@ def test_dynamics_and_command_path_take_a_batch():
 # ----------------------------------------------------------------- scenario choices
 def test_otter_scenario_refuses_another_vessels_controller_model():
     from mjship.core.schema import ScenarioError
+
     scenario = load_scenario("otter-eight").with_changes("controller", nominal="paper_b")
     with pytest.raises(ScenarioError, match=r"\[controller\]\.nominal"):
         scenario.build()
@@ -359,6 +407,7 @@ def test_without_the_control_point_the_yaw_loop_limit_cycles():
 @pytest.mark.parametrize("field,value", [("hull_mass", -1.0), ("k_forward", 0.0), ("crossflow_cd", float("nan"))])
 def test_invalid_otter_parameters_raise_a_clear_error(field, value):
     import dataclasses
+
     with pytest.raises(ValueError, match=field):
         dataclasses.replace(P, **{field: value})
 
@@ -367,6 +416,7 @@ def test_batch_plant_force_is_mujocos_inverse_dynamics():
     """The closed-form joint forces of a hull with its CG off the yaw axis equal mj_inverse
     on the fleet (heading-dependent mass matrix and centripetal bias force included)."""
     from mjship.vessels.otter.batch import OtterBatchPlant
+
     plant = OtterBatchPlant(5, timestep=0.01)
     rng = np.random.default_rng(8)
     plant.qpos[:] = rng.normal(size=(5, 3)) * [3, 3, 2]
@@ -375,8 +425,7 @@ def test_batch_plant_force_is_mujocos_inverse_dynamics():
     mujoco.mj_forward(plant.model, plant.data)
     plant.data.qacc[:] = qacc.ravel()
     mujoco.mj_inverse(plant.model, plant.data)
-    np.testing.assert_allclose(plant.generalised_force(qacc).ravel(), plant.data.qfrc_inverse, rtol=1e-12,
-                               atol=1e-10)
+    np.testing.assert_allclose(plant.generalised_force(qacc).ravel(), plant.data.qfrc_inverse, rtol=1e-12, atol=1e-10)
 
 
 def test_batched_closed_loop_equals_single_runs():
@@ -389,16 +438,34 @@ def test_batched_closed_loop_equals_single_runs():
     from mjship.core.simulate import simulate
     from mjship.vessels.otter import command_limits, wrap_controller
     from mjship.vessels.otter.batch import OtterBatchPlant
+
     roots = np.array([[0.85, 0.9, 0.93], [0.85, 0.9, 0.93]])
     ref = EightShape(a=16.0, b=8.0, period=120.0)
-    make = lambda r: wrap_controller(LinearAlgebraController(  # noqa: E731
-        params=P.planar_nominal(P.decoupling_point), period=0.1, roots=r, heading="atan2", anti_windup=True,
-        limits=command_limits()), {"decouple": True})
+    make = lambda r: wrap_controller(
+        LinearAlgebraController(  # noqa: E731
+            params=P.planar_nominal(P.decoupling_point),
+            period=0.1,
+            roots=r,
+            heading="atan2",
+            anti_windup=True,
+            limits=command_limits(),
+        ),
+        {"decouple": True},
+    )
     q0, nu0 = [0.0, -2.0, math.pi / 4], [0.0, 0.0, 0.0]
-    batch = simulate_batch(OtterBatchPlant(3, timestep=0.01), make(roots), ref, duration=30.0, control_period=0.1,
-                           q0=q0, nu0=nu0, full=True)
+    batch = simulate_batch(
+        OtterBatchPlant(3, timestep=0.01),
+        make(roots),
+        ref,
+        duration=30.0,
+        control_period=0.1,
+        q0=q0,
+        nu0=nu0,
+        full=True,
+    )
     assert not batch.diverged.any()
     for i in range(3):
-        log = simulate(make_plant(timestep=0.01), make(roots[:, i]), ref, duration=30.0, control_period=0.1,
-                       q0=q0, nu0=nu0)
+        log = simulate(
+            make_plant(timestep=0.01), make(roots[:, i]), ref, duration=30.0, control_period=0.1, q0=q0, nu0=nu0
+        )
         np.testing.assert_allclose(batch.states[:, i], log.state, rtol=0, atol=1e-8)

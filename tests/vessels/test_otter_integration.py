@@ -17,12 +17,16 @@ P = otter_params()
 # ----------------------------------------------------------------- registry
 def test_the_otter_is_a_registry_unit():
     import mjship
+
     vessel = mjship.vessels.get("otter")
     assert "otter" in mjship.vessels.names()
     assert vessel.batchable and vessel.suite == "mjship.vessels.otter.suite"
     # the controller is designed with the generalised limits the two propellers can give
-    np.testing.assert_allclose(vessel.controller_limits({"decouple": True}, None),
-                               [2 * P.thrust_max, P.propeller_y * (P.thrust_max - P.thrust_min)], rtol=1e-15)
+    np.testing.assert_allclose(
+        vessel.controller_limits({"decouple": True}, None),
+        [2 * P.thrust_max, P.propeller_y * (P.thrust_max - P.thrust_min)],
+        rtol=1e-15,
+    )
 
 
 # ----------------------------------------------------------------- mjship run
@@ -48,8 +52,10 @@ def test_mjship_run_writes_the_summary_of_the_python_run(tmp_path):
 def _small_mc(**montecarlo):
     scenario = load_scenario("otter-mc-eight").with_changes("scenario", duration=20.0)
     from mjship.experiments.paper_b.montecarlo import Experiment
-    return Experiment.from_scenario(scenario.with_changes("montecarlo", **{"integrators": [1, 2], "chunk": 2,
-                                                                         **montecarlo}), samples=3)
+
+    return Experiment.from_scenario(
+        scenario.with_changes("montecarlo", **{"integrators": [1, 2], "chunk": 2, **montecarlo}), samples=3
+    )
 
 
 def test_a_monte_carlo_sample_on_the_otter_fleet_equals_its_scenario_run_alone(tmp_path):
@@ -58,6 +64,7 @@ def test_a_monte_carlo_sample_on_the_otter_fleet_equals_its_scenario_run_alone(t
     otter-mc-eight run alone (simulate, the single-hull plant) with that sample's roots."""
     from mjship.experiments.paper_b.mc_run import run_experiment
     from mjship.vessels.otter.batch import OtterBatchPlant
+
     experiment = _small_mc()
     setup = experiment.chunk_setup(experiment.chunks()[0])
     assert isinstance(setup["plant"], OtterBatchPlant)
@@ -77,6 +84,7 @@ def test_a_monte_carlo_sample_on_the_otter_fleet_equals_its_scenario_run_alone(t
 
 def test_monte_carlo_refuses_a_plant_scale_the_otter_does_not_have():
     from mjship.core.schema import ScenarioError
+
     with pytest.raises(ScenarioError, match=r"\[montecarlo\]\.plant_scale_range"):
         _small_mc(plant_scale_range=[0.9, 1.1])
 
@@ -84,10 +92,12 @@ def test_monte_carlo_refuses_a_plant_scale_the_otter_does_not_have():
 def test_a_sweep_sample_on_the_otter_equals_its_gain_run_alone():
     """The [sweep] Monte Carlo (any vessel): the otter's C2 gain k drawn, scored by eq. 29's cost."""
     from mjship.experiments.sweep import Sweep
+
     base = load_scenario("otter-eight").with_changes("scenario", duration=20.0)
     base = base.with_changes("controller", roots=None, k=0.9, gains=[0.03])
-    data = dict(base.data, sweep={"samples": 2, "chunk": 1, "score": "cost_eq29",
-                                  "ranges": {"controller.k": [0.85, 0.95]}})
+    data = dict(
+        base.data, sweep={"samples": 2, "chunk": 1, "score": "cost_eq29", "ranges": {"controller.k": [0.85, 0.95]}}
+    )
     rows = Sweep.from_scenario(Scenario(data), seed=3).run()
     assert len(rows) == 2 and rows[0]["controller.k"] != rows[1]["controller.k"]
     for row in rows:
@@ -102,12 +112,14 @@ def test_a_steady_current_along_the_hull_is_taken_up_with_the_surge_time_constan
     u(t) = 0.3 (1 - exp(-t d11 / m11)); MuJoCo's explicit Euler step makes that exactly
     0.3 (1 - (1 - h d11 / m11)^k) after k steps of h (measured: 3e-16)."""
     h, speed = 0.01, 0.3
-    scenario = Scenario({
-        "scenario": {"name": "otter-current", "duration": 30.0, "timestep": h, "control_period": 0.1},
-        "vessel": {"model": "otter"},
-        "controller": {"type": "schedule", "times": [0.0], "commands": [[0.0, 0.0]]},
-        "disturbance": [{"type": "current", "speed": speed, "direction_deg": 0.0}],
-    })
+    scenario = Scenario(
+        {
+            "scenario": {"name": "otter-current", "duration": 30.0, "timestep": h, "control_period": 0.1},
+            "vessel": {"model": "otter"},
+            "controller": {"type": "schedule", "times": [0.0], "commands": [[0.0, 0.0]]},
+            "disturbance": [{"type": "current", "speed": speed, "direction_deg": 0.0}],
+        }
+    )
     log, _ = scenario.run()
     m11, d11 = P.m_total[0, 0], P.d11
     steps = np.rint(log.t / h)
@@ -122,15 +134,19 @@ def test_rendered_otter_moves_as_the_top_camera_projection_says():
     """Under 40 N a propeller the Otter's pixels (segmentation of its geoms) move, seen from the
     top camera, by the pinhole projection of its logged displacement."""
     from mjship.render import backend
+
     problem = backend.select_backend()
     if problem:
         pytest.skip(problem)
     from mjship.render.scene import ShipRenderer
-    scenario = Scenario({
-        "scenario": {"name": "otter-ahead", "duration": 20.0, "timestep": 0.01, "control_period": 0.1},
-        "vessel": {"model": "otter"},
-        "controller": {"type": "schedule", "times": [0.0], "commands": [[40.0, 40.0]]},
-    })
+
+    scenario = Scenario(
+        {
+            "scenario": {"name": "otter-ahead", "duration": 20.0, "timestep": 0.01, "control_period": 0.1},
+            "vessel": {"model": "otter"},
+            "controller": {"type": "schedule", "times": [0.0], "commands": [[40.0, 40.0]]},
+        }
+    )
     log, setup = scenario.run()
     with ShipRenderer(setup.plant, log, width=320, height=240) as renderer:
         frame = renderer.render(10.0, camera="chase")

@@ -32,8 +32,15 @@ def _reference_solution(dynamics, q0, nu0, times, values, t_eval):
     out = np.empty((len(t_eval), 6))
     for a, b, v in zip(edges[:-1], edges[1:], values):
         force = np.clip(v, -1.0, 1.0)  # the MJCF ctrlrange
-        sol = solve_ivp(lambda t, zz: dynamics.rhs(t, zz, lambda _: force), (a, b), z,
-                        method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
+        sol = solve_ivp(
+            lambda t, zz: dynamics.rhs(t, zz, lambda _: force),
+            (a, b),
+            z,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-12,
+            dense_output=True,
+        )
         mask = (t_eval >= a) & (t_eval <= b)
         out[mask] = sol.sol(t_eval[mask]).T
         z = sol.y[:, -1]
@@ -45,8 +52,15 @@ def _errors(params, timestep):
     times, values = _open_loop_inputs()
     q0, nu0 = np.array([0.5, -0.3, 0.2]), np.array([0.05, 0.0, 0.0])
     plant = Plant(model_path("cybership/scene.xml"), dynamics, timestep=timestep)
-    log = simulate(plant, CommandSchedule(times, values, period=PERIOD), None,
-                   duration=DURATION, control_period=PERIOD, q0=q0, nu0=nu0)
+    log = simulate(
+        plant,
+        CommandSchedule(times, values, period=PERIOD),
+        None,
+        duration=DURATION,
+        control_period=PERIOD,
+        q0=q0,
+        nu0=nu0,
+    )
     ref = _reference_solution(dynamics, q0, nu0, times, values, log.t)
     position = np.hypot(*(log.state[:, :2] - ref[:, :2]).T).max()
     heading = np.abs(log.state[:, 2] - ref[:, 2]).max()

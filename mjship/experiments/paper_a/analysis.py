@@ -79,8 +79,11 @@ def eq20_check(A, b) -> dict:
     printed = Rational(EQ20_NUM, EQ20_DEN)
     printed_reduced = reduce(printed)
     return {
-        "full": full, "printed": printed, "printed_reduced": printed_reduced,
-        "full_poles": np.sort(np.roots(full.den)), "printed_poles": np.sort(np.roots(printed_reduced.den)),
+        "full": full,
+        "printed": printed,
+        "printed_reduced": printed_reduced,
+        "full_poles": np.sort(np.roots(full.den)),
+        "printed_poles": np.sort(np.roots(printed_reduced.den)),
         "integrator_lost": not np.any(np.isclose(np.roots(printed_reduced.den), 0.0, atol=1e-9)),
         "full_unstable_pole": float(np.max(np.roots(full.den).real)),
         "printed_unstable_pole": float(np.max(np.roots(printed_reduced.den).real)),
@@ -93,8 +96,8 @@ class StageCheck:
     """Theorem 2 on one stage: ``inf_{Re s >= 0} |1/k + s_i P_i(s)|`` (0 when it fails)."""
 
     name: str
-    transfer: Rational   # P_i = T_i / T_(i-1), from the previous stage output
-    sign: float          # sign of P_i's high-frequency gain
+    transfer: Rational  # P_i = T_i / T_(i-1), from the previous stage output
+    sign: float  # sign of P_i's high-frequency gain
     infimum: float
     holds: bool
 
@@ -116,11 +119,12 @@ class DesignCheck:
         return float(np.max(self.poles.real))
 
     def lines(self) -> list[str]:
-        out = [f"k = {self.k:g}: closed-loop poles " + ", ".join(_fmt(p) for p in self.poles),
-               f"loop {'stable' if self.stable else 'UNSTABLE'} (max Re = {self.max_real_pole:+.4g} 1/s)"]
+        out = [
+            f"k = {self.k:g}: closed-loop poles " + ", ".join(_fmt(p) for p in self.poles),
+            f"loop {'stable' if self.stable else 'UNSTABLE'} (max Re = {self.max_real_pole:+.4g} 1/s)",
+        ]
         for st in self.stages:
-            out.append(f"  stage {st.name}: inf |1/k + s P(s)| = {st.infimum:.4g} "
-                       f"({'holds' if st.holds else 'fails'})")
+            out.append(f"  stage {st.name}: inf |1/k + s P(s)| = {st.infimum:.4g} ({'holds' if st.holds else 'fails'})")
         return out
 
 
@@ -143,7 +147,7 @@ def theorem2_infimum(P: Rational, k: float, sign: float = 1.0) -> float:
         return 0.0
 
     def mag(logw):
-        return abs(1.0 / k + sign * P(1j * 10.0 ** logw))
+        return abs(1.0 / k + sign * P(1j * 10.0**logw))
 
     grid = np.linspace(-6, 6, 2401)
     vals = np.array([mag(w) for w in grid])
@@ -183,14 +187,29 @@ def design_check(A, b, controller, *, state_names=SHIP_STATES, warn: bool = True
         previous = t_i
     check = DesignCheck(controller.k, poles, stages)
     if warn and not check.stable:
-        warnings.warn(f"{getattr(controller, 'name', 'controller')}: closed loop unstable, pole at "
-                      f"{_fmt(poles[np.argmax(poles.real)])} 1/s", UnstableLoopWarning, stacklevel=2)
+        warnings.warn(
+            f"{getattr(controller, 'name', 'controller')}: closed loop unstable, pole at "
+            f"{_fmt(poles[np.argmax(poles.real)])} 1/s",
+            UnstableLoopWarning,
+            stacklevel=2,
+        )
     return check
 
 
 # ------------------------------------------------------------ simulation
-def simulate_linear(A, b, controller, reference, *, duration: float, period: float, x0=None,
-                    state_names=SHIP_STATES, rudder=None, substeps: int = 1):
+def simulate_linear(
+    A,
+    b,
+    controller,
+    reference,
+    *,
+    duration: float,
+    period: float,
+    x0=None,
+    state_names=SHIP_STATES,
+    rudder=None,
+    substeps: int = 1,
+):
     """Exact zero-order-hold simulation of ``controller`` on ``x_dot = A x + b delta``.
 
     The controller is called every ``period``; the plant advances exactly,

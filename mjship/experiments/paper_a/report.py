@@ -38,8 +38,9 @@ def _c(z) -> str:
 
 def _poly(p) -> str:
     n = len(p) - 1
-    return " ".join(f"{c:+.6g}" + (f" s^{n - i}" if n - i > 1 else (" s" if n - i == 1 else ""))
-                    for i, c in enumerate(p))
+    return " ".join(
+        f"{c:+.6g}" + (f" s^{n - i}" if n - i > 1 else (" s" if n - i == 1 else "")) for i, c in enumerate(p)
+    )
 
 
 def _heading_figure(path: Path, runs_: list, title: str, *, rudder_deg: bool = True) -> None:
@@ -48,7 +49,7 @@ def _heading_figure(path: Path, runs_: list, title: str, *, rudder_deg: bool = T
         ax[0].plot(run.t, run.psi, lw=1, label=f"psi {run.label}")
         ax[1].plot(run.t, run.p, lw=1, label=run.label)
         ax[2].plot(run.t, run.error, lw=1, label=run.label)
-        line, = ax[3].plot(run.t, np.degrees(run.demand), lw=0.8, label=f"demand {run.label}")
+        (line,) = ax[3].plot(run.t, np.degrees(run.demand), lw=0.8, label=f"demand {run.label}")
         ax[3].plot(run.t, np.degrees(run.rudder), lw=1.2, ls="--", color=line.get_color(), label=f"rudder {run.label}")
     rudder = max(float(np.max(np.abs(run.rudder))) for run in runs_)
     demand = max(float(np.max(np.abs(run.demand))) for run in runs_)
@@ -75,21 +76,33 @@ def _linear_section(out: Path, lines: list, summary: dict) -> None:
         ev = eigenvalues(A)
         rank, sv = controllability(A, b)
         tfs = transfer_functions(A, b, ("r", "p", "psi"))
-        lines += [f"**{name}** eigenvalues: " + ", ".join(_c(z) for z in ev) + f"; controllability rank {rank} "
-                  f"(smallest singular value {sv[-1]:.3g}).", ""]
+        lines += [
+            f"**{name}** eigenvalues: " + ", ".join(_c(z) for z in ev) + f"; controllability rank {rank} "
+            f"(smallest singular value {sv[-1]:.3g}).",
+            "",
+        ]
         for out_name, tf in tfs.items():
             z, p, _ = zpk(tf)
-            lines.append(f"- {out_name}/delta: num `{_poly(tf.num)}`, den `{_poly(tf.den)}`; "
-                         f"zeros {', '.join(_c(x) for x in z)}")
+            lines.append(
+                f"- {out_name}/delta: num `{_poly(tf.num)}`, den `{_poly(tf.den)}`; zeros {', '.join(_c(x) for x in z)}"
+            )
         lines.append("")
         summary[f"{name}_eigenvalues"] = [[z.real, z.imag] for z in ev]
     chk = eq20_check(*MODELS["A1"])
-    summary["eq20"] = {"full_unstable_pole": chk["full_unstable_pole"],
-                       "printed_unstable_pole": chk["printed_unstable_pole"], "integrator_lost": chk["integrator_lost"]}
-    lines += ["Eq. (20) as printed cancels its numerator's `s` against the denominator's: poles "
-              + ", ".join(_c(z) for z in chk["printed_poles"]) + f" (no integrator; unstable pole "
-              f"{chk['printed_unstable_pole']:.4f}) against the full-precision "
-              + ", ".join(_c(z) for z in chk["full_poles"]) + f" (unstable pole {chk['full_unstable_pole']:.6f}).", ""]
+    summary["eq20"] = {
+        "full_unstable_pole": chk["full_unstable_pole"],
+        "printed_unstable_pole": chk["printed_unstable_pole"],
+        "integrator_lost": chk["integrator_lost"],
+    }
+    lines += [
+        "Eq. (20) as printed cancels its numerator's `s` against the denominator's: poles "
+        + ", ".join(_c(z) for z in chk["printed_poles"])
+        + f" (no integrator; unstable pole "
+        f"{chk['printed_unstable_pole']:.4f}) against the full-precision "
+        + ", ".join(_c(z) for z in chk["full_poles"])
+        + f" (unstable pole {chk['full_unstable_pole']:.6f}).",
+        "",
+    ]
 
 
 def _design_section(lines: list, summary: dict) -> dict:
@@ -98,37 +111,52 @@ def _design_section(lines: list, summary: dict) -> dict:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UnstableLoopWarning)
         for model, (A, b) in MODELS.items():
-            for label, ctrl in (("chain delta->r->psi, lambda=1", runs.chain()),
-                                ("chain + roll rate (weight 1, HF sign)", runs.chain(roll_weight=1.0)),
-                                ("chain + roll rate (weight 0.1, HF sign)", runs.chain(roll_weight=0.1)),
-                                ("chain + roll rate (weight 0.1, opposite sign)", runs.chain(roll_weight=0.1, roll_sign=1.0)),
-                                ("paper five-state, canonical u..u''''", runs.five_state(model, physical=False)),
-                                ("paper five-state, physical [v r p phi psi]", runs.five_state(model, physical=True))):
+            for label, ctrl in (
+                ("chain delta->r->psi, lambda=1", runs.chain()),
+                ("chain + roll rate (weight 1, HF sign)", runs.chain(roll_weight=1.0)),
+                ("chain + roll rate (weight 0.1, HF sign)", runs.chain(roll_weight=0.1)),
+                ("chain + roll rate (weight 0.1, opposite sign)", runs.chain(roll_weight=0.1, roll_sign=1.0)),
+                ("paper five-state, canonical u..u''''", runs.five_state(model, physical=False)),
+                ("paper five-state, physical [v r p phi psi]", runs.five_state(model, physical=True)),
+            ):
                 chk = design_check(A, b, ctrl)
                 cases[(model, label)] = chk
-                lines.append(f"- **{model}, {label}**: {'stable' if chk.stable else '**UNSTABLE**'}, poles "
-                             + ", ".join(_c(z) for z in chk.poles) + "; Theorem 2: "
-                             + ", ".join(f"{s.name} {s.infimum:.3g} ({'ok' if s.holds else 'fails'})" for s in chk.stages))
+                lines.append(
+                    f"- **{model}, {label}**: {'stable' if chk.stable else '**UNSTABLE**'}, poles "
+                    + ", ".join(_c(z) for z in chk.poles)
+                    + "; Theorem 2: "
+                    + ", ".join(f"{s.name} {s.infimum:.3g} ({'ok' if s.holds else 'fails'})" for s in chk.stages)
+                )
                 summary.setdefault("design", {})[f"{model}: {label}"] = {
-                    "stable": chk.stable, "max_real_pole": chk.max_real_pole}
+                    "stable": chk.stable,
+                    "max_real_pole": chk.max_real_pole,
+                }
     lines.append("")
     return cases
 
 
 def build_report(out: Path, *, quick: bool = False) -> dict:
     out = Path(out)
-    lines = _SectionProgress(["# Paper A reproduced: Tytus high-gain feedback and enclosure LOS", "",
-             "Generated by `mjship report paper-a`. Heading errors are `psi_o - psi` [rad]; `late` = the "
-             "second half of a run. The linear runs use paper A's models at full precision.", ""])
+    lines = _SectionProgress(
+        [
+            "# Paper A reproduced: Tytus high-gain feedback and enclosure LOS",
+            "",
+            "Generated by `mjship report paper-a`. Heading errors are `psi_o - psi` [rad]; `late` = the "
+            "second half of a run. The linear runs use paper A's models at full precision.",
+            "",
+        ]
+    )
     if quick:
         lines += ["**Quick mode: shortened runs; the verdicts below need the full runs.**", ""]
     summary: dict = {"quick": quick, "claims": []}
     _linear_section(out, lines, summary)
     design = _design_section(lines, summary)
     from mjship.experiments.paper_a import report_runs as part2
+
     part2.closed_loop_sections(out, lines, summary, design, quick=quick, heading_figure=_heading_figure)
     lines.done()
     from mjship.core.runfolder import provenance
+
     summary["provenance"] = provenance()
     (out / "report.md").write_text("\n".join(lines) + "\n")
     write_json(summary, out / "summary.json")
@@ -142,10 +170,17 @@ class _SectionProgress(list):
         import sys
 
         from tqdm import tqdm
+
         super().__init__(lines)
-        self._bar = tqdm(total=None, desc="paper A report", unit="section", file=sys.stderr,
-                         mininterval=0.0 if sys.stderr.isatty() else 5.0, delay=0.0 if sys.stderr.isatty() else 5.0,
-                         bar_format="{desc}{n} sections begun, {elapsed} elapsed")
+        self._bar = tqdm(
+            total=None,
+            desc="paper A report",
+            unit="section",
+            file=sys.stderr,
+            mininterval=0.0 if sys.stderr.isatty() else 5.0,
+            delay=0.0 if sys.stderr.isatty() else 5.0,
+            bar_format="{desc}{n} sections begun, {elapsed} elapsed",
+        )
 
     def _seen(self, items) -> None:
         for item in items:

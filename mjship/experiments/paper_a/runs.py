@@ -20,8 +20,8 @@ from mjship.scenario.scenario import Scenario
 from mjship.vessels.container.params import STEERING_MACHINES
 from mjship.vessels.linear.models import MODELS
 
-FIG7 = cosine_heading()                # paper A Fig. 7: -0.1 cos t + 0.1 [rad]
-SCALED = cosine_heading(omega=0.05)    # the same, 20 times slower
+FIG7 = cosine_heading()  # paper A Fig. 7: -0.1 cos t + 0.1 [rad]
+SCALED = cosine_heading(omega=0.05)  # the same, 20 times slower
 
 #: The steering machines of the report's linear runs (paper A eq. (3): |delta| <= 35 deg,
 #: |delta_dot| <= 2.3 or 4.6 deg/s; MSS: 10 deg, 5 deg/s; 1 s time constant, the spec's),
@@ -70,11 +70,22 @@ def zoh_servo(name: str):
     def step(demand, delta, h):
         c = min(max(demand, -dmax), dmax)
         return delta + h * min(max((c - delta) / tc, -rmax), rmax)
+
     return step
 
 
-def linear_zoh(model: str, controller, reference: HarmonicSignal, *, servo: str, duration: float,
-               period: float, label: str, servo_step: float = 0.005, x0=None) -> HeadingRun:
+def linear_zoh(
+    model: str,
+    controller,
+    reference: HarmonicSignal,
+    *,
+    servo: str,
+    duration: float,
+    period: float,
+    label: str,
+    servo_step: float = 0.005,
+    x0=None,
+) -> HeadingRun:
     """Exact ZOH run on paper A's model (paper frame, state ``[v, r, p, phi, psi]``).
 
     The steering machine is stepped every ``servo_step`` [s] (at most) within a period.
@@ -82,16 +93,30 @@ def linear_zoh(model: str, controller, reference: HarmonicSignal, *, servo: str,
     A, b = MODELS[model]
     servo_fn = zoh_servo(servo)
     sub = 1 if servo_fn is None else max(1, int(round(period / servo_step)))
-    t, x, demand, rudder = simulate_linear(A, b, controller, reference, duration=duration, period=period,
-                                           rudder=servo_fn, substeps=sub, x0=x0)
+    t, x, demand, rudder = simulate_linear(
+        A, b, controller, reference, duration=duration, period=period, rudder=servo_fn, substeps=sub, x0=x0
+    )
     return HeadingRun(label, "exact ZOH (scipy)", t, x[:, 4], reference(t), x[:, 2], x[:, 3], demand, rudder)
 
 
-def scenario_run(vessel: dict, controller: dict, reference: dict, *, duration: float, period: float,
-                 timestep: float, initial: dict | None = None, label: str):
+def scenario_run(
+    vessel: dict,
+    controller: dict,
+    reference: dict,
+    *,
+    duration: float,
+    period: float,
+    timestep: float,
+    initial: dict | None = None,
+    label: str,
+):
     """Run a scenario built in code; returns ``(log, setup)``."""
-    data = {"scenario": {"name": label, "duration": duration, "timestep": timestep, "control_period": period},
-            "vessel": vessel, "controller": controller, "reference": reference}
+    data = {
+        "scenario": {"name": label, "duration": duration, "timestep": timestep, "control_period": period},
+        "vessel": vessel,
+        "controller": controller,
+        "reference": reference,
+    }
     if initial:
         data["initial"] = initial
     return Scenario(data, f"<report: {label}>").run()
@@ -101,9 +126,19 @@ def heading_from_log(log, reference, *, label: str, engine: str = "MuJoCo") -> H
     psi_o = reference(log.t) if isinstance(reference, HarmonicSignal) else np.full(len(log.t), np.nan)
     col = log.column
     names = log.state_names
-    return HeadingRun(label, engine, log.t, col("psi"), psi_o, col("p"), col("phi"), log.command[:, 0],
-                      col("delta") if "delta" in names else log.applied[:, 0],
-                      x=col("x"), y=col("y"))
+    return HeadingRun(
+        label,
+        engine,
+        log.t,
+        col("psi"),
+        psi_o,
+        col("p"),
+        col("phi"),
+        log.command[:, 0],
+        col("delta") if "delta" in names else log.applied[:, 0],
+        x=col("x"),
+        y=col("y"),
+    )
 
 
 def chain(k: float = 1000.0, period: float = 0.01, **kw):

@@ -20,15 +20,26 @@ def _range(value) -> bool:
 #: The ``[montecarlo]`` table.
 MC_FIELDS = {
     "integrators": Field("any", [0, 1, 2], _integrators, "must be a list of p in 0..6", doc="C1: 0, C2: 1, C3: 2"),
-    "anti_windup": Field("any", [False], _bools, "must be a list of true/false",
-                         doc="run every controller with each setting"),
+    "anti_windup": Field(
+        "any", [False], _bools, "must be a list of true/false", doc="run every controller with each setting"
+    ),
     "samples": Field("int", None, lambda v: v >= 1, "must be at least 1", doc="default: from eps, delta"),
     "eps": Field("float", 0.007, lambda v: 0 < v < 1, "must lie in (0, 1)", doc="accuracy (Tempo & Ishii)"),
     "delta": Field("float", 0.01, lambda v: 0 < v < 1, "must lie in (0, 1)", doc="1 - confidence"),
-    "roots_range": Field("floats", [0.5, 0.99], lambda v: len(v) == 2 and 0 < v[0] < v[1] < 1,
-                         "must be [a, b] with 0 < a < b < 1", doc="roots ~ U(a, b) (paper: 0.5, 0.99)"),
-    "plant_scale_range": Field("floats", None, _range, "must be [lo, hi] with 0 < lo < hi",
-                               doc="sample the plant scale ~ U(lo, hi) instead of [vessel].scale"),
+    "roots_range": Field(
+        "floats",
+        [0.5, 0.99],
+        lambda v: len(v) == 2 and 0 < v[0] < v[1] < 1,
+        "must be [a, b] with 0 < a < b < 1",
+        doc="roots ~ U(a, b) (paper: 0.5, 0.99)",
+    ),
+    "plant_scale_range": Field(
+        "floats",
+        None,
+        _range,
+        "must be [lo, hi] with 0 < lo < hi",
+        doc="sample the plant scale ~ U(lo, hi) instead of [vessel].scale",
+    ),
     "sample_disturbance_seeds": Field("bool", False, doc="each sample its own disturbance seed"),
     "divergence_error": positive("position error [m] that flags a sample as diverged", 20.0),
     "max_speed": positive("speed [m/s] that flags a sample as diverged", 2.0),

@@ -15,8 +15,7 @@ from matplotlib.collections import LineCollection  # noqa: E402
 def figure3(path: Path, results: list[dict], *, title: str = "") -> None:
     """One column per controller: trajectories of all trials (top), cost per trial (bottom)."""
     labels = list(dict.fromkeys(r["label"] for r in results))
-    fig, axes = plt.subplots(2, len(labels), figsize=(4.2 * len(labels), 7.5), squeeze=False,
-                             constrained_layout=True)
+    fig, axes = plt.subplots(2, len(labels), figsize=(4.2 * len(labels), 7.5), squeeze=False, constrained_layout=True)
     for col, label in enumerate(labels):
         rs = [r for r in results if r["label"] == label]
         traj = np.concatenate([r["trajectory"] for r in rs])
@@ -24,8 +23,7 @@ def figure3(path: Path, results: list[dict], *, title: str = "") -> None:
         sample = np.concatenate([r["sample"] for r in rs])
         diverged = np.concatenate([r["diverged"] for r in rs])
         ax = axes[0, col]
-        ax.add_collection(LineCollection(list(traj), colors="tab:blue", linewidths=0.4, alpha=0.15,
-                                         rasterized=True))
+        ax.add_collection(LineCollection(list(traj), colors="tab:blue", linewidths=0.4, alpha=0.15, rasterized=True))
         ref = rs[0]["reference"]
         ax.plot(ref[:, 0], ref[:, 1], "k--", lw=1.2, label="reference")
         finite = traj[np.isfinite(traj).all(axis=-1)]
@@ -34,8 +32,11 @@ def figure3(path: Path, results: list[dict], *, title: str = "") -> None:
             pad = 0.05 * (hi - lo).max()
             ax.set_xlim(lo[0] - pad, hi[0] + pad)
             ax.set_ylim(lo[1] - pad, hi[1] + pad)
-        ax.set(title=f"({'abcdefgh'[2 * col % 8]}) trajectories of {label}, {len(cost)} trials",
-               xlabel="x [m]", ylabel="y [m]")
+        ax.set(
+            title=f"({'abcdefgh'[2 * col % 8]}) trajectories of {label}, {len(cost)} trials",
+            xlabel="x [m]",
+            ylabel="y [m]",
+        )
         ax.set_aspect("equal", adjustable="box")
         ax.legend(loc="upper right", fontsize=8)
         ax = axes[1, col]
@@ -47,10 +48,22 @@ def figure3(path: Path, results: list[dict], *, title: str = "") -> None:
         if diverged.any():
             # A diverged trial has no cost: mark it in a strip above the axes (at its trial number),
             # never at a made-up cost value on the cost axis.
-            ax.plot(sample[diverged], np.full(diverged.sum(), 1.03), "|", transform=ax.get_xaxis_transform(),
-                    clip_on=False, color="tab:red", ms=8, label=f"diverged, no cost ({diverged.sum()}; strip above)")
-        ax.set(title=f"({'abcdefgh'[(2 * col + 1) % 8]}) trajectory cost of {label}", xlabel="trial",
-               ylabel="cost eq. 29 [m^2]", yscale="log")
+            ax.plot(
+                sample[diverged],
+                np.full(diverged.sum(), 1.03),
+                "|",
+                transform=ax.get_xaxis_transform(),
+                clip_on=False,
+                color="tab:red",
+                ms=8,
+                label=f"diverged, no cost ({diverged.sum()}; strip above)",
+            )
+        ax.set(
+            title=f"({'abcdefgh'[(2 * col + 1) % 8]}) trajectory cost of {label}",
+            xlabel="trial",
+            ylabel="cost eq. 29 [m^2]",
+            yscale="log",
+        )
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     if title:

@@ -93,22 +93,26 @@ class Experiment:
     seed: int
 
     @classmethod
-    def from_scenario(cls, scenario: scn.Scenario, *, samples: int | None = None,
-                      seed: int | None = None) -> "Experiment":
+    def from_scenario(
+        cls, scenario: scn.Scenario, *, samples: int | None = None, seed: int | None = None
+    ) -> "Experiment":
         options = take(scenario.data.get("montecarlo", {}), MC_FIELDS, "[montecarlo]")
         vessel_type, _ = scenario.vessel()
         if not vessel_type.batchable:
             batchable = [name for name in vessels.names() if vessels.get(name).batchable]
-            raise ScenarioError(f"[vessel].model: {vessel_type.name!r} has no batched plant "
-                                f"(batched: {', '.join(batchable)})")
+            raise ScenarioError(
+                f"[vessel].model: {vessel_type.name!r} has no batched plant (batched: {', '.join(batchable)})"
+            )
         controller = scenario.data["controller"]
         if controller.get("type") != "linear_algebra":
             raise ScenarioError("[controller].type: the Monte Carlo experiment needs 'linear_algebra'")
         if options["plant_scale_range"] is not None and "scale" not in vessel_type.fields:
             raise ScenarioError(f"[montecarlo].plant_scale_range: vessel {vessel_type.name!r} has no [vessel].scale")
         if options["plant_scale_range"] is not None and scenario.section("controller")["nominal"] == PLANT_NOMINAL:
-            raise ScenarioError('[montecarlo].plant_scale_range: with [controller].nominal = "plant" every '
-                                "sample would need its own controller model; name a parameter set")
+            raise ScenarioError(
+                '[montecarlo].plant_scale_range: with [controller].nominal = "plant" every '
+                "sample would need its own controller model; name a parameter set"
+            )
         n = samples if samples is not None else options["samples"]
         if n is None:
             n = sample_size(options["eps"], options["delta"])
@@ -127,13 +131,21 @@ class Experiment:
 
     def chunks(self) -> list[Chunk]:
         size = self.options["chunk"]
-        return [Chunk(self.scenario.data, v, start, min(start + size, self.samples), self.seed)
-                for v in self.variants for start in range(0, self.samples, size)]
+        return [
+            Chunk(self.scenario.data, v, start, min(start + size, self.samples), self.seed)
+            for v in self.variants
+            for start in range(0, self.samples, size)
+        ]
 
     def config(self) -> dict:
         """What a resumed run must share with the original (``run.json``)."""
-        return {"scenario": self.scenario.data, "source": self.scenario.source, "samples": self.samples,
-                "seed": self.seed, "variants": [v.label for v in self.variants]}
+        return {
+            "scenario": self.scenario.data,
+            "source": self.scenario.source,
+            "samples": self.samples,
+            "seed": self.seed,
+            "variants": [v.label for v in self.variants],
+        }
 
     # --- one sample's draws, and the batch they make --------------------
     def draws(self, variant: Variant, index: int) -> dict:
@@ -145,7 +157,7 @@ class Experiment:
         scale = vessel.get("scale", 1.0)
         if o["plant_scale_range"] is not None:
             scale = float(rng.uniform(*o["plant_scale_range"]))
-        dseed = int(rng.integers(2 ** 63)) if o["sample_disturbance_seeds"] else self.scenario.settings["seed"]
+        dseed = int(rng.integers(2**63)) if o["sample_disturbance_seeds"] else self.scenario.settings["seed"]
         return {"roots": roots, "scale": scale, "disturbance_seed": dseed}
 
     def single_scenario(self, variant: Variant, index: int) -> scn.Scenario:
@@ -153,8 +165,9 @@ class Experiment:
         d = self.draws(variant, index)
         data = copy.deepcopy(self.scenario.data)
         data.pop("montecarlo", None)
-        data["controller"].update(integrators=variant.p, anti_windup=variant.anti_windup,
-                                  roots=[float(r) for r in d["roots"]])
+        data["controller"].update(
+            integrators=variant.p, anti_windup=variant.anti_windup, roots=[float(r) for r in d["roots"]]
+        )
         data["controller"].pop("k", None)
         data["controller"].pop("gains", None)
         if "scale" in self.scenario.vessel()[0].fields:
@@ -174,17 +187,31 @@ class Experiment:
         roots = np.stack([d["roots"] for d in draws], axis=1)  # (p+1, n)
         nominal = nominal_model(cvalues, params[0])
         design = LinearAlgebraController(
-            params=nominal, period=s["control_period"], roots=roots, taylor_order=cvalues["taylor_order"],
-            heading=cvalues["heading"], integral_on=cvalues["integral_on"], anti_windup=variant.anti_windup,
-            limits=vessel_type.controller_limits(vessel, plant.limits))
+            params=nominal,
+            period=s["control_period"],
+            roots=roots,
+            taylor_order=cvalues["taylor_order"],
+            heading=cvalues["heading"],
+            integral_on=cvalues["integral_on"],
+            anti_windup=variant.anti_windup,
+            limits=vessel_type.controller_limits(vessel, plant.limits),
+        )
         controller = vessel_type.wrap_controller(design, vessel)
         reference = scenario.build_reference()
         if reference is None:
             raise ScenarioError("[reference]: the Monte Carlo experiment needs a reference to score")
         q0, nu0 = scenario.initial_state(reference)
         load = batch_load(scenario, params, [d["disturbance_seed"] for d in draws], s["control_period"])
-        return {"plant": plant, "controller": controller, "design": design, "reference": reference, "q0": q0,
-                "nu0": nu0, "load": load, "draws": draws}
+        return {
+            "plant": plant,
+            "controller": controller,
+            "design": design,
+            "reference": reference,
+            "q0": q0,
+            "nu0": nu0,
+            "load": load,
+            "draws": draws,
+        }
 
 
 def batch_load(scenario: scn.Scenario, params, seeds, period: float):
@@ -199,10 +226,15 @@ def batch_load(scenario: scn.Scenario, params, seeds, period: float):
             amplitude = np.stack([np.array(values["scale"], float) * [p.m11, p.m22, p.m33] for p in params])
             loads.append(PaperBDisturbance.batched(amplitude, hold=period, seeds=seeds))
         elif kind == "constant":
-            loads.append(ConstantLoad(np.broadcast_to(np.asarray(values["force"], float), (len(params), 3)),
-                                      frame=values["frame"]))
+            loads.append(
+                ConstantLoad(
+                    np.broadcast_to(np.asarray(values["force"], float), (len(params), 3)), frame=values["frame"]
+                )
+            )
         else:
-            raise ScenarioError(f"[disturbance].type: {kind!r} has no batched version (batched: none, paper_b, constant)")
+            raise ScenarioError(
+                f"[disturbance].type: {kind!r} has no batched version (batched: none, paper_b, constant)"
+            )
     if random_loads > 1:
         raise ScenarioError("[disturbance]: the batch supports at most one random (paper_b) load")
     return None if not loads else loads[0] if len(loads) == 1 else SumOfLoads(loads)
@@ -210,30 +242,54 @@ def batch_load(scenario: scn.Scenario, params, seeds, period: float):
 
 def run_chunk(chunk: Chunk) -> dict:
     """Simulate one chunk; returns its columns (and decimated trajectories). Runs in a worker."""
-    experiment = Experiment(scn.Scenario(chunk.data), take(chunk.data.get("montecarlo", {}), MC_FIELDS,
-                                                           "[montecarlo]"), chunk.stop, chunk.seed)
+    experiment = Experiment(
+        scn.Scenario(chunk.data),
+        take(chunk.data.get("montecarlo", {}), MC_FIELDS, "[montecarlo]"),
+        chunk.stop,
+        chunk.seed,
+    )
     setup = experiment.chunk_setup(chunk)
     s, o = experiment.scenario.settings, experiment.options
-    result = simulate_batch(setup["plant"], setup["controller"], setup["reference"], duration=s["duration"],
-                            control_period=s["control_period"], q0=setup["q0"], nu0=setup["nu0"],
-                            load=setup["load"], divergence_error=o["divergence_error"],
-                            max_speed=o["max_speed"], trajectory_every=o["trajectory_every"])
+    result = simulate_batch(
+        setup["plant"],
+        setup["controller"],
+        setup["reference"],
+        duration=s["duration"],
+        control_period=s["control_period"],
+        q0=setup["q0"],
+        nu0=setup["nu0"],
+        load=setup["load"],
+        divergence_error=o["divergence_error"],
+        max_speed=o["max_speed"],
+        trajectory_every=o["trajectory_every"],
+    )
     p, controller = chunk.variant.p, setup["design"]
     roots = np.stack([d["roots"] for d in setup["draws"]])
     gains = np.concatenate([controller.k[None, :], controller.integral_gains]).T  # (n, p+1), eq. 30-31
-    return {"name": chunk.name, "label": chunk.variant.label, "p": p, "anti_windup": chunk.variant.anti_windup,
-            "sample": np.arange(chunk.start, chunk.stop), "roots": roots, "gains": gains,
-            "scale": np.array([d["scale"] for d in setup["draws"]]),
-            "disturbance_seed": np.array([d["disturbance_seed"] for d in setup["draws"]], np.uint64),
-            "cost": result.cost, "max_error": result.max_error, "final_error": result.final_error,
-            "diverged": result.diverged, "reason": result.reason.astype(str), "diverged_at": result.diverged_at,
-            "trajectory": result.trajectory.astype(np.float32), "reference": result.reference[::o["trajectory_every"]]}
+    return {
+        "name": chunk.name,
+        "label": chunk.variant.label,
+        "p": p,
+        "anti_windup": chunk.variant.anti_windup,
+        "sample": np.arange(chunk.start, chunk.stop),
+        "roots": roots,
+        "gains": gains,
+        "scale": np.array([d["scale"] for d in setup["draws"]]),
+        "disturbance_seed": np.array([d["disturbance_seed"] for d in setup["draws"]], np.uint64),
+        "cost": result.cost,
+        "max_error": result.max_error,
+        "final_error": result.final_error,
+        "diverged": result.diverged,
+        "reason": result.reason.astype(str),
+        "diverged_at": result.diverged_at,
+        "trajectory": result.trajectory.astype(np.float32),
+        "reference": result.reference[:: o["trajectory_every"]],
+    }
 
 
 def default_executor(n_chunks: int) -> Executor:
     """Local processes, one per CPU (at most one per chunk); Ctrl-C goes to the parent only."""
-    return ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, n_chunks)),
-                               initializer=_ignore_sigint)
+    return ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, n_chunks)), initializer=_ignore_sigint)
 
 
 def _ignore_sigint() -> None:

@@ -36,6 +36,7 @@ from mjship.vessels.cybership.station_keeping import SETTLE_STATION, station_kee
 
 def _scenario(name: str, *, duration: float | None = None, drop=(), controller=None, observer=None):
     from mjship.scenario.scenario import Scenario, load_scenario, resolve_scenario
+
     data = copy.deepcopy(load_scenario(resolve_scenario(name)).data)
     for key in drop:
         data.pop(key, None)
@@ -50,6 +51,7 @@ def _scenario(name: str, *, duration: float | None = None, drop=(), controller=N
 
 def _run(label, sc, runs):
     from mjship.metrics.track import track_metrics
+
     print(f"  running {label} ...", flush=True)
     log, setup = sc.run()
     m = track_metrics(setup, log)
@@ -82,6 +84,7 @@ def _verdict(value, limit, sense="<"):
 # ------------------------------------------------------------------ sections
 def _gains(quick, runs, targets, lines, summary):
     from mjship.scenario.scenario import load_scenario, resolve_scenario
+
     dur = 600.0 if quick else None
     setup = load_scenario(resolve_scenario("paper-a-los-route")).with_changes("controller", k="auto").build()
     design = setup.controller.autopilot.design
@@ -90,22 +93,50 @@ def _gains(quick, runs, targets, lines, summary):
     log, st, after = _run("k=auto", _scenario("paper-a-los-route", duration=dur, controller={"k": "auto"}), runs)
     late = _late_rate_limited(log, st)
     late_before = _late_rate_limited(*runs["paper k=100"][:2])
-    lines += ["## 1. Limit-aware Tytus gains (paper A's route, calm water)", "",
-              "The design check (`k = \"auto\"`), on the container ship linearised at its 70 rpm approach speed:", "",
-              "```", *design.lines(), "```", "",
-              "| run | rudder at rate limit | ... in the last 300 s | rudder rate RMS [deg/s] | route distance RMS [m] |",
-              "|---|---|---|---|---|",
-              f"| enclosure LOS d = 800 m, k = 100 (paper A) | {100 * before['rate_limited_rudder']:.1f} % | "
-              f"{100 * late_before:.1f} % | {math.degrees(before['rms_rate_rudder']):.3g} | {before['rms_cross_track']:.3g} |",
-              f"| enclosure LOS d = 800 m, k = auto ({design.k:.3g}), lambda = {design.lam:.3g} | "
-              f"{100 * after['rate_limited_rudder']:.1f} % | {100 * late:.1f} % | "
-              f"{math.degrees(after['rms_rate_rudder']):.3g} | {after['rms_cross_track']:.3g} |", ""]
-    targets.append(("1", "rudder at its rate limit, container route, calm, k = auto", "< 5 %",
-                    after["rate_limited_rudder"], _verdict(after["rate_limited_rudder"], 0.05), "fraction"))
-    targets.append(("1", "no limit cycle: rudder at rate limit in the last 300 s (straight last leg)", "= 0",
-                    late, "met" if late == 0.0 else "MISSED", "fraction"))
-    summary["gains"] = {"before": _strip(before), "after": _strip(after), "late_rate_limited_before": late_before,
-                        "late_rate_limited_after": late}
+    lines += [
+        "## 1. Limit-aware Tytus gains (paper A's route, calm water)",
+        "",
+        'The design check (`k = "auto"`), on the container ship linearised at its 70 rpm approach speed:',
+        "",
+        "```",
+        *design.lines(),
+        "```",
+        "",
+        "| run | rudder at rate limit | ... in the last 300 s | rudder rate RMS [deg/s] | route distance RMS [m] |",
+        "|---|---|---|---|---|",
+        f"| enclosure LOS d = 800 m, k = 100 (paper A) | {100 * before['rate_limited_rudder']:.1f} % | "
+        f"{100 * late_before:.1f} % | {math.degrees(before['rms_rate_rudder']):.3g} | {before['rms_cross_track']:.3g} |",
+        f"| enclosure LOS d = 800 m, k = auto ({design.k:.3g}), lambda = {design.lam:.3g} | "
+        f"{100 * after['rate_limited_rudder']:.1f} % | {100 * late:.1f} % | "
+        f"{math.degrees(after['rms_rate_rudder']):.3g} | {after['rms_cross_track']:.3g} |",
+        "",
+    ]
+    targets.append(
+        (
+            "1",
+            "rudder at its rate limit, container route, calm, k = auto",
+            "< 5 %",
+            after["rate_limited_rudder"],
+            _verdict(after["rate_limited_rudder"], 0.05),
+            "fraction",
+        )
+    )
+    targets.append(
+        (
+            "1",
+            "no limit cycle: rudder at rate limit in the last 300 s (straight last leg)",
+            "= 0",
+            late,
+            "met" if late == 0.0 else "MISSED",
+            "fraction",
+        )
+    )
+    summary["gains"] = {
+        "before": _strip(before),
+        "after": _strip(after),
+        "late_rate_limited_before": late_before,
+        "late_rate_limited_after": late,
+    }
 
 
 def _strip(m):
@@ -113,13 +144,20 @@ def _strip(m):
 
 
 def _legs_table(label, m):
-    out = [f"**{label}**", "", "| leg | complete | entry [m] | overshoot [m] | settle time [s] | steady mean [m] | steady RMS [m] "
-           "| late mean [m] | steady window [s] |", "|---|---|---|---|---|---|---|---|---|"]
+    out = [
+        f"**{label}**",
+        "",
+        "| leg | complete | entry [m] | overshoot [m] | settle time [s] | steady mean [m] | steady RMS [m] "
+        "| late mean [m] | steady window [s] |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for leg in m.get("legs", []):
         ts = "never" if leg["settle_time"] is None else f"{leg['settle_time']:.0f}"
-        out.append(f"| {leg['leg']} | {'yes' if leg['complete'] else 'cut by the run end'} | {leg['entry_cross_track']:.0f} | {leg['overshoot']:.1f} | {ts} | "
-                   f"{leg['steady_mean']:.2f} | {leg['steady_rms']:.2f} | {leg['late_mean']:.2f} | "
-                   f"{leg['steady_duration']:.0f} |")
+        out.append(
+            f"| {leg['leg']} | {'yes' if leg['complete'] else 'cut by the run end'} | {leg['entry_cross_track']:.0f} | {leg['overshoot']:.1f} | {ts} | "
+            f"{leg['steady_mean']:.2f} | {leg['steady_rms']:.2f} | {leg['late_mean']:.2f} | "
+            f"{leg['steady_duration']:.0f} |"
+        )
     return out + [""]
 
 
@@ -127,52 +165,86 @@ def _ilos(quick, runs, targets, lines, summary):
     dur = 900.0 if quick else None
     _, _, calm = _run("ILOS + wheel-over + k=auto", _scenario("container-ilos-route", duration=dur), runs)
     _, _, ci = _run("cross current ILOS", _scenario("container-ilos-cross-current", duration=dur), runs)
-    _, _, cp = _run("cross current plain LOS", _scenario("container-ilos-cross-current", duration=dur,
-                                                          controller={"sigma": 0.0}), runs)
+    _, _, cp = _run(
+        "cross current plain LOS",
+        _scenario("container-ilos-cross-current", duration=dur, controller={"sigma": 0.0}),
+        runs,
+    )
     turns = _turns(calm)
     rms = _max(leg["steady_rms"] for leg in turns if leg["settled"])
     over = _max(leg["overshoot"] for leg in turns)
     unsettled = [leg["leg"] for leg in turns if not leg["settled"]]
-    lines += ["## 2. Integral LOS and wheel-over points (container route)", "",
-              "Per leg: the signed cross-track error to that leg from the switch to the next "
-              f"(settled: within {turns[0]['band'] if turns else 10:g} m for the rest of the leg; "
-              "`mjship.leg_metrics`).  Leg 0 is the approach from 300 m off, not a turn.", ""]
+    lines += [
+        "## 2. Integral LOS and wheel-over points (container route)",
+        "",
+        "Per leg: the signed cross-track error to that leg from the switch to the next "
+        f"(settled: within {turns[0]['band'] if turns else 10:g} m for the rest of the leg; "
+        "`mjship.leg_metrics`).  Leg 0 is the approach from 300 m off, not a turn.",
+        "",
+    ]
     lines += _legs_table("before: enclosure LOS d = 800 m, k = 100 (paper A)", runs["paper k=100"][2])
     lines += _legs_table("before: enclosure LOS d = 800 m, k = auto", runs["k=auto"][2])
-    lines += _legs_table("after: ILOS Delta = 400 m, sigma = U/4, wheel-over from the 35 deg turning circle, "
-                         "k = auto", calm)
+    lines += _legs_table(
+        "after: ILOS Delta = 400 m, sigma = U/4, wheel-over from the 35 deg turning circle, k = auto", calm
+    )
     ilos_leg, plain_leg = ci["legs"][0], cp["legs"][0]
     from mjship.controllers.ilos import plain_los_offset
+
     speed = float(np.mean(runs["cross current plain LOS"][0].column("u")))
-    lines += ["**0.3 m/s cross current, one straight leg** (`container-ilos-cross-current`): steady offset "
-              f"(late mean) ILOS {ilos_leg['late_mean']:.2f} m, plain LOS {plain_leg['late_mean']:.2f} m "
-              f"(closed form Delta tan(asin(Vc / U)) = {plain_los_offset(0.3, speed, lookahead=400.0):.2f} m "
-              f"at U = {speed:.2f} m/s).", ""]
-    targets.append(("2", "straight-leg cross-track RMS after the turns settle, calm", "< 5 m", rms,
-                    _verdict(rms, 5.0) if not unsettled else f"MISSED (legs {unsettled} never settle)", "m"))
+    lines += [
+        "**0.3 m/s cross current, one straight leg** (`container-ilos-cross-current`): steady offset "
+        f"(late mean) ILOS {ilos_leg['late_mean']:.2f} m, plain LOS {plain_leg['late_mean']:.2f} m "
+        f"(closed form Delta tan(asin(Vc / U)) = {plain_los_offset(0.3, speed, lookahead=400.0):.2f} m "
+        f"at U = {speed:.2f} m/s).",
+        "",
+    ]
+    targets.append(
+        (
+            "2",
+            "straight-leg cross-track RMS after the turns settle, calm",
+            "< 5 m",
+            rms,
+            _verdict(rms, 5.0) if not unsettled else f"MISSED (legs {unsettled} never settle)",
+            "m",
+        )
+    )
     targets.append(("2", "overshoot after each turn, calm", "< 50 m", over, _verdict(over, 50.0), "m"))
-    targets.append(("2", "steady cross-track offset in a 0.3 m/s cross current, ILOS", "< 2 m",
-                    abs(ilos_leg["late_mean"]), _verdict(abs(ilos_leg["late_mean"]), 2.0), "m"))
-    targets.append(("2", "(for comparison) the same with plain LOS", "reported", abs(plain_leg["late_mean"]),
-                    "reported", "m"))
+    targets.append(
+        (
+            "2",
+            "steady cross-track offset in a 0.3 m/s cross current, ILOS",
+            "< 2 m",
+            abs(ilos_leg["late_mean"]),
+            _verdict(abs(ilos_leg["late_mean"]), 2.0),
+            "m",
+        )
+    )
+    targets.append(
+        ("2", "(for comparison) the same with plain LOS", "reported", abs(plain_leg["late_mean"]), "reported", "m")
+    )
     summary["ilos"] = {"calm": _strip(calm), "cross_current_ilos": _strip(ci), "cross_current_plain": _strip(cp)}
 
 
 def _wave_motion(log, observer_kw):
     """RMS of the measured position minus the wave filter's low-frequency estimate [m] (the wave motion)."""
     from mjship.controllers.observer import WaveObserver
+
     ob = WaveObserver(log.state_names, **observer_kw)
     est = np.array([ob(s) for s in log.state])
-    d = np.hypot(log.column("x") - est[:, log.state_names.index("x")],
-                 log.column("y") - est[:, log.state_names.index("y")])
-    return float(np.sqrt(np.mean(d ** 2)))
+    d = np.hypot(
+        log.column("x") - est[:, log.state_names.index("x")], log.column("y") - est[:, log.state_names.index("y")]
+    )
+    return float(np.sqrt(np.mean(d**2)))
 
 
 def _filter(quick, runs, targets, lines, summary):
     dur = 900.0 if quick else None
     calm = runs["ILOS + wheel-over + k=auto"][2]
-    _, _, raw = _run("rough sea, raw measurement", _scenario("container-ilos-route-rough-sea", duration=dur,
-                                                               drop=("observer",)), runs)
+    _, _, raw = _run(
+        "rough sea, raw measurement",
+        _scenario("container-ilos-route-rough-sea", duration=dur, drop=("observer",)),
+        runs,
+    )
     _, _, filt = _run("rough sea, wave filter", _scenario("container-ilos-route-rough-sea", duration=dur), runs)
     before = None
     if not quick:
@@ -184,59 +256,146 @@ def _filter(quick, runs, targets, lines, summary):
     rows = [("calm (ILOS, k = auto)", calm), ("rough, raw measurement", raw), ("rough, wave filter", filt)]
     if before is not None:
         rows.insert(0, ("rough, paper A (enclosure, k = 100, raw)", before))
-    lines += ["## 3. Wave filter", "", "### Container route, WMO rough sea (`container-ilos-route-rough-sea`)", "",
-              "| run | rudder rate RMS [deg/s] | at rate limit | route distance RMS [m] | worst straight-leg RMS [m] |",
-              "|---|---|---|---|---|"]
+    lines += [
+        "## 3. Wave filter",
+        "",
+        "### Container route, WMO rough sea (`container-ilos-route-rough-sea`)",
+        "",
+        "| run | rudder rate RMS [deg/s] | at rate limit | route distance RMS [m] | worst straight-leg RMS [m] |",
+        "|---|---|---|---|---|",
+    ]
     for label, m in rows:
-        lines.append(f"| {label} | {math.degrees(m['rms_rate_rudder']):.3g} | {100 * m['rate_limited_rudder']:.1f} % | "
-                     f"{m['rms_cross_track']:.3g} | {_max(leg['steady_rms'] for leg in _turns(m)) or float('nan'):.3g} |")
+        lines.append(
+            f"| {label} | {math.degrees(m['rms_rate_rudder']):.3g} | {100 * m['rate_limited_rudder']:.1f} % | "
+            f"{m['rms_cross_track']:.3g} | {_max(leg['steady_rms'] for leg in _turns(m)) or float('nan'):.3g} |"
+        )
     lines.append("")
-    targets.append(("3", "container rough sea: rudder rate RMS / calm, wave filter", "<= 1.5", rate_ratio,
-                    _verdict(rate_ratio, 1.5, "<="), "ratio"))
-    targets.append(("3", "container rough sea: cross-track (route distance) RMS / calm, wave filter", "<= 1.2",
-                    xte_ratio, _verdict(xte_ratio, 1.2, "<="), "ratio"))
-    targets.append(("3", "(also) worst straight-leg RMS rough / calm, wave filter", "reported",
-                    None if not leg_calm else leg_filt / leg_calm, "reported", "ratio"))
+    targets.append(
+        (
+            "3",
+            "container rough sea: rudder rate RMS / calm, wave filter",
+            "<= 1.5",
+            rate_ratio,
+            _verdict(rate_ratio, 1.5, "<="),
+            "ratio",
+        )
+    )
+    targets.append(
+        (
+            "3",
+            "container rough sea: cross-track (route distance) RMS / calm, wave filter",
+            "<= 1.2",
+            xte_ratio,
+            _verdict(xte_ratio, 1.2, "<="),
+            "ratio",
+        )
+    )
+    targets.append(
+        (
+            "3",
+            "(also) worst straight-leg RMS rough / calm, wave filter",
+            "reported",
+            None if not leg_calm else leg_filt / leg_calm,
+            "reported",
+            "ratio",
+        )
+    )
     # CyberShip eight, moderate sea
     dur_b = 100.0 if quick else None
     obs = {"type": "wave_filter", "channels": ["u", "v", "r"]}
     out = {}
-    for label, o in (("eight, raw measurement", None), ("eight, wave filter (u, v, r)", obs),
-                     ("eight, wave filter (all channels)", {"type": "wave_filter"})):
+    for label, o in (
+        ("eight, raw measurement", None),
+        ("eight, wave filter (u, v, r)", obs),
+        ("eight, wave filter (all channels)", {"type": "wave_filter"}),
+    ):
         log, setup, m = _run(label, _scenario("cybership-eight-moderate-sea", duration=dur_b, observer=o), runs)
         sat = max(m["saturated_surge"], m["saturated_yaw_moment"])
         back = float(np.mean(log.column("u") < 0))
-        out[label] = {"saturated": sat, "astern_fraction": back, "rms_heading_error": m["rms_heading_error"],
-                      "rms_cross_track": m["rms_cross_track"]}
+        out[label] = {
+            "saturated": sat,
+            "astern_fraction": back,
+            "rms_heading_error": m["rms_heading_error"],
+            "rms_cross_track": m["rms_cross_track"],
+        }
     w0 = 2 * math.pi / 0.82
     wave = _wave_motion(runs["eight, raw measurement"][0], {"w0": w0, "period": 0.1})
-    lines += ["### CyberShip figure-eight, moderate sea (`cybership-eight-moderate-sea`, C2)", "",
-              f"Wave-induced motion (RMS of the measured position minus the filter's low-frequency estimate, raw run): "
-              f"{1000 * wave:.2g} mm.", "",
-              "| run | thrusters saturated (worst) | surging astern | heading error RMS [deg] | cross-track RMS [m] |",
-              "|---|---|---|---|---|"]
+    lines += [
+        "### CyberShip figure-eight, moderate sea (`cybership-eight-moderate-sea`, C2)",
+        "",
+        f"Wave-induced motion (RMS of the measured position minus the filter's low-frequency estimate, raw run): "
+        f"{1000 * wave:.2g} mm.",
+        "",
+        "| run | thrusters saturated (worst) | surging astern | heading error RMS [deg] | cross-track RMS [m] |",
+        "|---|---|---|---|---|",
+    ]
     for label, v in out.items():
-        lines.append(f"| {label} | {100 * v['saturated']:.0f} % | {100 * v['astern_fraction']:.0f} % | "
-                     f"{math.degrees(v['rms_heading_error']):.3g} | {v['rms_cross_track']:.3g} |")
-    lines += ["", "Paper B's C2 derives its heading demand from the displacement it needs in one control period "
-              "(about 5 mm on this reference), of the size of the wave motion above; our reading (not proven here) "
-              "is that this is what swings the heading.  Measured: filtering the positions too delays them enough "
-              "to break C2 even in calm water (with the filter tuned to 0.82 s, calm: 87-95 % saturated); "
-              "filtering only the velocities keeps calm water intact and changes little in the sea.  No filter "
-              "setting tried meets paper B's targets.", ""]
+        lines.append(
+            f"| {label} | {100 * v['saturated']:.0f} % | {100 * v['astern_fraction']:.0f} % | "
+            f"{math.degrees(v['rms_heading_error']):.3g} | {v['rms_cross_track']:.3g} |"
+        )
+    lines += [
+        "",
+        "Paper B's C2 derives its heading demand from the displacement it needs in one control period "
+        "(about 5 mm on this reference), of the size of the wave motion above; our reading (not proven here) "
+        "is that this is what swings the heading.  Measured: filtering the positions too delays them enough "
+        "to break C2 even in calm water (with the filter tuned to 0.82 s, calm: 87-95 % saturated); "
+        "filtering only the velocities keeps calm water intact and changes little in the sea.  No filter "
+        "setting tried meets paper B's targets.",
+        "",
+    ]
     best = out["eight, wave filter (u, v, r)"]
-    targets.append(("3", "CyberShip eight: thrusters saturated, wave filter", "< 20 %", best["saturated"],
-                    _verdict(best["saturated"], 0.2), "fraction"))
-    targets.append(("3", "CyberShip eight: surging astern (reversals), wave filter", "= 0", best["astern_fraction"],
-                    "met" if best["astern_fraction"] == 0 else "MISSED", "fraction"))
-    targets.append(("3", "CyberShip eight: heading error RMS, wave filter", "< 10 deg",
-                    math.degrees(best["rms_heading_error"]), _verdict(math.degrees(best["rms_heading_error"]), 10.0),
-                    "deg"))
-    targets.append(("3", "CyberShip eight: cross-track RMS / wave-induced motion, wave filter", "<= 2",
-                    best["rms_cross_track"] / wave, _verdict(best["rms_cross_track"] / wave, 2.0, "<="), "ratio"))
-    summary["wave_filter"] = {"container_route": {"calm": _strip(calm), "raw": _strip(raw), "filtered": _strip(filt),
-                                            "rate_ratio": rate_ratio, "cross_track_ratio": xte_ratio},
-                              "cybership_eight": out, "cybership_wave_motion": wave}
+    targets.append(
+        (
+            "3",
+            "CyberShip eight: thrusters saturated, wave filter",
+            "< 20 %",
+            best["saturated"],
+            _verdict(best["saturated"], 0.2),
+            "fraction",
+        )
+    )
+    targets.append(
+        (
+            "3",
+            "CyberShip eight: surging astern (reversals), wave filter",
+            "= 0",
+            best["astern_fraction"],
+            "met" if best["astern_fraction"] == 0 else "MISSED",
+            "fraction",
+        )
+    )
+    targets.append(
+        (
+            "3",
+            "CyberShip eight: heading error RMS, wave filter",
+            "< 10 deg",
+            math.degrees(best["rms_heading_error"]),
+            _verdict(math.degrees(best["rms_heading_error"]), 10.0),
+            "deg",
+        )
+    )
+    targets.append(
+        (
+            "3",
+            "CyberShip eight: cross-track RMS / wave-induced motion, wave filter",
+            "<= 2",
+            best["rms_cross_track"] / wave,
+            _verdict(best["rms_cross_track"] / wave, 2.0, "<="),
+            "ratio",
+        )
+    )
+    summary["wave_filter"] = {
+        "container_route": {
+            "calm": _strip(calm),
+            "raw": _strip(raw),
+            "filtered": _strip(filt),
+            "rate_ratio": rate_ratio,
+            "cross_track_ratio": xte_ratio,
+        },
+        "cybership_eight": out,
+        "cybership_wave_motion": wave,
+    }
 
 
 def _station(quick, runs, targets, lines, summary, out: Path):
@@ -255,20 +414,35 @@ def _station(quick, runs, targets, lines, summary, out: Path):
     ax[0].set_ylabel("station_keep reward [-]")
     fig.savefig(out / "station_keep.png", dpi=80)
     plt.close(fig)
-    lines += ["## 4. Station keeping (suite `station_keep`, CyberShip)", "",
-              f"Held = reward > 0.9 at every step after {SETTLE_STATION:g} s of the 100 s episode, seeds "
-              f"0-{len(hw) - 1}: weathervaning keeper {sum(hw)}/{len(hw)}, paper B's C1 {sum(hc)}/{len(hc)}.  "
-              "The CyberShip (surge thrust and yaw moment) and the Otter (two fixed propellers) have no sway "
-              "actuator: they hold a position only bow into the mean load.  A vessel with a tunnel thruster "
-              "would be dynamically positioned instead; mjship ships none.", "", "![station keeping](station_keep.png)", ""]
-    targets.append(("4", f"station_keep held from the task's random starts ({len(hw)} seeds)", ">= 95 %", fw,
-                    _verdict(fw, 0.95, ">="), "fraction"))
+    lines += [
+        "## 4. Station keeping (suite `station_keep`, CyberShip)",
+        "",
+        f"Held = reward > 0.9 at every step after {SETTLE_STATION:g} s of the 100 s episode, seeds "
+        f"0-{len(hw) - 1}: weathervaning keeper {sum(hw)}/{len(hw)}, paper B's C1 {sum(hc)}/{len(hc)}.  "
+        "The CyberShip (surge thrust and yaw moment) and the Otter (two fixed propellers) have no sway "
+        "actuator: they hold a position only bow into the mean load.  A vessel with a tunnel thruster "
+        "would be dynamically positioned instead; mjship ships none.",
+        "",
+        "![station keeping](station_keep.png)",
+        "",
+    ]
+    targets.append(
+        (
+            "4",
+            f"station_keep held from the task's random starts ({len(hw)} seeds)",
+            ">= 95 %",
+            fw,
+            _verdict(fw, 0.95, ">="),
+            "fraction",
+        )
+    )
     targets.append(("4", "(before) paper B's C1 on the same starts", "reported", fc, "reported", "fraction"))
     summary["station_keep"] = {"weathervane_held": hw, "c1_held": hc, "settle": SETTLE_STATION}
 
 
 def _figures(out: Path, runs):
     from mjship.metrics.legs import replay_legs
+
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), constrained_layout=True)
     for label, color in (("paper k=100", "C3"), ("k=auto", "C1"), ("ILOS + wheel-over + k=auto", "C0")):
         if label not in runs:
@@ -299,8 +473,11 @@ def _figures(out: Path, runs):
             log = runs[label][0]
             axes[0].plot(log.t, log.column("y"), color=color, lw=1, label=label)
     axes[0].set(title="0.3 m/s cross current", xlabel="time [s]", ylabel="cross-track y [m]")
-    for label, color in (("rough sea, raw measurement", "C3"), ("rough sea, wave filter", "C0"),
-                         ("ILOS + wheel-over + k=auto", "k")):
+    for label, color in (
+        ("rough sea, raw measurement", "C3"),
+        ("rough sea, wave filter", "C0"),
+        ("ILOS + wheel-over + k=auto", "k"),
+    ):
         if label in runs:
             log = runs[label][0]
             axes[1].plot(log.t, np.degrees(log.column("delta")), color=color, lw=0.5, label=label)
@@ -314,9 +491,13 @@ def _figures(out: Path, runs):
 
 def build_report(out: Path, *, quick: bool = False) -> dict:
     runs, targets, summary = {}, [], {"quick": quick}
-    lines = ["# Sea-keeping report (issue 14)", "",
-             "Every number below was computed for this report" + (" from SHORTENED runs (`--quick`): the verdicts "
-                                                                    "are not the targets'." if quick else "."), ""]
+    lines = [
+        "# Sea-keeping report (issue 14)",
+        "",
+        "Every number below was computed for this report"
+        + (" from SHORTENED runs (`--quick`): the verdicts are not the targets'." if quick else "."),
+        "",
+    ]
     body: list = []
     _gains(quick, runs, targets, body, summary)
     _ilos(quick, runs, targets, body, summary)
@@ -328,8 +509,10 @@ def build_report(out: Path, *, quick: bool = False) -> dict:
         shown = "-" if value is None else (f"{100 * value:.1f} %" if unit == "fraction" else f"{value:.3g} {unit}")
         lines.append(f"| {item} | {what} | {limit} | {shown} | {verdict} |")
     lines += ["", *body, "![per-leg cross-track](legs.png)", "", "![current and sea](current_and_sea.png)", ""]
-    summary["targets"] = [{"item": i, "target": w, "limit": lim, "measured": v, "unit": u, "verdict": ver}
-                          for i, w, lim, v, ver, u in targets]
+    summary["targets"] = [
+        {"item": i, "target": w, "limit": lim, "measured": v, "unit": u, "verdict": ver}
+        for i, w, lim, v, ver, u in targets
+    ]
     (out / "report.md").write_text("\n".join(lines) + "\n")
     write_json(summary, out / "summary.json")
     return summary

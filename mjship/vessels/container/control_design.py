@@ -45,9 +45,16 @@ def linear_design_model(dynamics, *, n_rpm: float | None = None, step: float = 1
     return A, b, u0
 
 
-def auto_chain_design(dynamics, *, period: float, bandwidth: float | None = None, distance: float | None = None,
-                      amplitude: float = math.radians(10.0), n_rpm: float | None = None,
-                      rudder_sign: float = -1.0) -> ChainDesign:
+def auto_chain_design(
+    dynamics,
+    *,
+    period: float,
+    bandwidth: float | None = None,
+    distance: float | None = None,
+    amplitude: float = math.radians(10.0),
+    n_rpm: float | None = None,
+    rudder_sign: float = -1.0,
+) -> ChainDesign:
     """The limit-aware chain design for ``dynamics``' steering machine.
 
     The reference bandwidth is ``bandwidth`` [rad/s] or, for LOS guidance, the
@@ -60,12 +67,22 @@ def auto_chain_design(dynamics, *, period: float, bandwidth: float | None = None
             raise ValueError("auto design needs the reference bandwidth or the guidance distance")
         bandwidth = u0 / distance
     tc = steering.time_constant if steering.time_constant > 0 else 0.1
-    return design_chain(A, b, delta_max=steering.delta_max, rate_max=steering.rate_max, time_constant=tc,
-                        period=period, bandwidth=bandwidth, amplitude=amplitude, rudder_sign=rudder_sign)
+    return design_chain(
+        A,
+        b,
+        delta_max=steering.delta_max,
+        rate_max=steering.rate_max,
+        time_constant=tc,
+        period=period,
+        bandwidth=bandwidth,
+        amplitude=amplitude,
+        rudder_sign=rudder_sign,
+    )
 
 
-def turning_trajectory(dynamics, *, rudder: float, n_rpm: float | None = None, duration: float = 900.0,
-                       samples: int = 9001):
+def turning_trajectory(
+    dynamics, *, rudder: float, n_rpm: float | None = None, duration: float = 900.0, samples: int = 9001
+):
     """A turning circle of ``dynamics`` from the steady straight run: ``(t, x, y, psi)`` (scipy).
 
     The rudder command ``rudder`` [rad] is given at ``t = 0`` through the ship's
@@ -81,8 +98,15 @@ def turning_trajectory(dynamics, *, rudder: float, n_rpm: float | None = None, d
     if nm > 1:
         z0[9] = n_rpm
     t = np.linspace(0.0, duration, samples)
-    sol = scipy.integrate.solve_ivp(lambda _t, z: dynamics.rhs(_t, z, lambda _s: command), (0.0, duration), z0,
-                                    t_eval=t, rtol=1e-8, atol=1e-8, max_step=1.0)
+    sol = scipy.integrate.solve_ivp(
+        lambda _t, z: dynamics.rhs(_t, z, lambda _s: command),
+        (0.0, duration),
+        z0,
+        t_eval=t,
+        rtol=1e-8,
+        atol=1e-8,
+        max_step=1.0,
+    )
     return sol.t, sol.y[0], sol.y[1], sol.y[2]
 
 

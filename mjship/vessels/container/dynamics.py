@@ -169,16 +169,15 @@ class ContainerShip(RudderShip):
         """Length between perpendiculars [m] (normalises the manoeuvre metrics)."""
         return self.params.L
 
-    def __init__(self, params: ContainerParams | None = None, *, steering: SteeringMachine,
-                 shaft: Shaft | None = None):
+    def __init__(self, params: ContainerParams | None = None, *, steering: SteeringMachine, shaft: Shaft | None = None):
         self.params = params if params is not None else ContainerParams()
         self.steering = steering
         self.shaft = shaft if shaft is not None else Shaft()
         p = self.params
         self._m = p.mass_matrix
         m11, m22, m32, m42, m33, m44 = self._m
-        self._det = m22 * m33 * m44 - m32 ** 2 * m44 - m42 ** 2 * m33
-        self._rudder_slope = p.fujii_a * p.Delta / (p.Delta + p.fujii_b) * p.AR / p.L ** 2
+        self._det = m22 * m33 * m44 - m32**2 * m44 - m42**2 * m33
+        self._rudder_slope = p.fujii_a * p.Delta / (p.Delta + p.fujii_b) * p.AR / p.L**2
 
     # -- kinematics ------------------------------------------------------------
     def nu_from_qvel(self, q, qvel):
@@ -195,9 +194,17 @@ class ContainerShip(RudderShip):
 
     def qacc_from_nu_dot(self, q, nu, nu_dot):
         q, nu, nu_dot = np.asarray(q, float), np.asarray(nu, float), np.asarray(nu_dot, float)
-        return np.stack(_container_qacc(np.cos(q[..., 2]), np.sin(q[..., 2]), np.cos(q[..., 3]),
-                                        np.sin(q[..., 3]), *(nu[..., i] for i in range(4)),
-                                        *(nu_dot[..., i] for i in range(4))), axis=-1)
+        return np.stack(
+            _container_qacc(
+                np.cos(q[..., 2]),
+                np.sin(q[..., 2]),
+                np.cos(q[..., 3]),
+                np.sin(q[..., 3]),
+                *(nu[..., i] for i in range(4)),
+                *(nu_dot[..., i] for i in range(4)),
+            ),
+            axis=-1,
+        )
 
     # -- current (branch envloads) ---------------------------------------------
     def current_in_body(self, q, current):
@@ -308,40 +315,89 @@ class ContainerShip(RudderShip):
         U = m.sqrt(u * u + v * v)
         if m is math and not (U > 0 and n_rpm > 0 and u > 0):
             from mjship.core.vessel import SimulationError
-            raise SimulationError(f"container ship model needs ahead speed and a turning propeller: "
-                                  f"u = {u:.4g} m/s, n = {n_rpm:.4g} rpm")
+
+            raise SimulationError(
+                f"container ship model needs ahead speed and a turning propeller: u = {u:.4g} m/s, n = {n_rpm:.4g} rpm"
+            )
         # Prime states in the model's NED frame (module docstring).
         up, vp, pp, rp = u / U, -v / U, p * L / U, -r * L / U
         n = n_rpm / 60.0  # rev/s
         # Rudder and propeller (spec, "Equations").
-        vR = P.gamma * vp + P.cRr * rp + P.cRrrr * rp ** 3 + P.cRrrv * rp * rp * vp
+        vR = P.gamma * vp + P.cRr * rp + P.cRrrr * rp**3 + P.cRrrv * rp * rp * vp
         uP = up * ((1 - P.wp) + P.tau * ((vp + P.xp * rp) ** 2 + P.cpv * vp + P.cpr * rp))
         J = uP * U / (n * P.D)
         KT = P.kt0 + P.kt1 * J
         uR = uP * P.epsilon * m.sqrt(1 + 8 * P.kk * KT / (math.pi * J * J))
         alphaR = delta + m.atan(vR / uR)
         FN = -self._rudder_slope * (uR * uR + vR * vR) * m.sin(alphaR)
-        T = 2 * P.D ** 4 / (U * U * L * L) * KT * n * abs(n)
+        T = 2 * P.D**4 / (U * U * L * L) * KT * n * abs(n)
         FNc = FN * m.cos(delta)
         W = P.rho * P.g * P.nabla / (P.rho * L * L * U * U / 2)
         vv, rr, ff = vp * vp, rp * rp, phi * phi
-        X = (P.Xuu * up * up + (1 - P.t) * T + P.Xvr * vp * rp + P.Xvv * vv + P.Xrr * rr
-             + P.Xphiphi * ff + P.cRX * FN * m.sin(delta) + (P.m + P.my) * vp * rp)
-        Y = (P.Yv * vp + P.Yr * rp + P.Yp * pp + P.Yphi * phi + P.Yvvv * vv * vp + P.Yrrr * rr * rp
-             + P.Yvvr * vv * rp + P.Yvrr * vp * rr + P.Yvvphi * vv * phi + P.Yvphiphi * vp * ff
-             + P.Yrrphi * rr * phi + P.Yrphiphi * rp * ff + (1 + P.aH) * FNc - (P.m + P.mx) * up * rp)
-        K = (P.Kv * vp + P.Kr * rp + P.Kp * pp + P.Kphi * phi + P.Kvvv * vv * vp + P.Krrr * rr * rp
-             + P.Kvvr * vv * rp + P.Kvrr * vp * rr + P.Kvvphi * vv * phi + P.Kvphiphi * vp * ff
-             + P.Krrphi * rr * phi + P.Krphiphi * rp * ff - (1 + P.aH) * P.zR * FNc
-             + P.mx * P.lx * up * rp - W * (P.GM / L) * phi)
-        N = (P.Nv * vp + P.Nr * rp + P.Np * pp + P.Nphi * phi + P.Nvvv * vv * vp + P.Nrrr * rr * rp
-             + P.Nvvr * vv * rp + P.Nvrr * vp * rr + P.Nvvphi * vv * phi + P.Nvphiphi * vp * ff
-             + P.Nrrphi * rr * phi + P.Nrphiphi * rp * ff + (P.xR + P.aH * P.xH) * FNc)
+        X = (
+            P.Xuu * up * up
+            + (1 - P.t) * T
+            + P.Xvr * vp * rp
+            + P.Xvv * vv
+            + P.Xrr * rr
+            + P.Xphiphi * ff
+            + P.cRX * FN * m.sin(delta)
+            + (P.m + P.my) * vp * rp
+        )
+        Y = (
+            P.Yv * vp
+            + P.Yr * rp
+            + P.Yp * pp
+            + P.Yphi * phi
+            + P.Yvvv * vv * vp
+            + P.Yrrr * rr * rp
+            + P.Yvvr * vv * rp
+            + P.Yvrr * vp * rr
+            + P.Yvvphi * vv * phi
+            + P.Yvphiphi * vp * ff
+            + P.Yrrphi * rr * phi
+            + P.Yrphiphi * rp * ff
+            + (1 + P.aH) * FNc
+            - (P.m + P.mx) * up * rp
+        )
+        K = (
+            P.Kv * vp
+            + P.Kr * rp
+            + P.Kp * pp
+            + P.Kphi * phi
+            + P.Kvvv * vv * vp
+            + P.Krrr * rr * rp
+            + P.Kvvr * vv * rp
+            + P.Kvrr * vp * rr
+            + P.Kvvphi * vv * phi
+            + P.Kvphiphi * vp * ff
+            + P.Krrphi * rr * phi
+            + P.Krphiphi * rp * ff
+            - (1 + P.aH) * P.zR * FNc
+            + P.mx * P.lx * up * rp
+            - W * (P.GM / L) * phi
+        )
+        N = (
+            P.Nv * vp
+            + P.Nr * rp
+            + P.Np * pp
+            + P.Nphi * phi
+            + P.Nvvv * vv * vp
+            + P.Nrrr * rr * rp
+            + P.Nvvr * vv * rp
+            + P.Nvrr * vp * rr
+            + P.Nvvphi * vv * phi
+            + P.Nvphiphi * vp * ff
+            + P.Nrrphi * rr * phi
+            + P.Nrphiphi * rp * ff
+            + (P.xR + P.aH * P.xH) * FNc
+        )
         return U, X, Y, K, N
 
     def steady_speed(self, n_rpm: float) -> float:
         """Ahead speed [m/s] of the straight, steady run at shaft speed ``n_rpm`` (``X = 0``)."""
         from scipy.optimize import brentq
+
         if not n_rpm > 0:
             raise ValueError(f"steady speed needs a positive shaft speed, got {n_rpm!r} rpm")
         surge = lambda u: self._loads(math, 0.0, u, 0.0, 0.0, 0.0, 0.0, n_rpm)[1]  # noqa: E731
@@ -449,8 +505,9 @@ class LinearShip(RudderShip):
     def qacc_from_nu_dot(self, q, nu, nu_dot):
         q, nu, nu_dot = np.asarray(q, float), np.asarray(nu, float), np.asarray(nu_dot, float)
         c, s = np.cos(q[..., 2]), np.sin(q[..., 2])
-        return np.stack(_linear_qacc(c, s, *(nu[..., i] for i in range(4)),
-                                     *(nu_dot[..., i] for i in range(4))), axis=-1)
+        return np.stack(
+            _linear_qacc(c, s, *(nu[..., i] for i in range(4)), *(nu_dot[..., i] for i in range(4))), axis=-1
+        )
 
     def nu_dot(self, q, nu, tau, tau_env=None):
         """``[0, v_dot, p_dot, r_dot]`` from ``A_mj x + b_mj delta``; ``tau = [delta]`` [rad].

@@ -12,7 +12,14 @@ _P = ContainerParams()
 #: A_LW = 2600 m^2 (freeboard ~7 m plus three tiers of containers over ~150 m and the
 #: deckhouse), centroid 8 m above the waterline, 5 m aft of midship, are estimates.
 CONTAINER = HullGeometry(
-    name="container", length=_P.L, beam=_P.B, volume=_P.nabla,
-    frontal_area=580.0, lateral_area=2600.0, wind_centroid_x=-5.0, wind_centroid_height=8.0,
+    name="container",
+    length=_P.L,
+    beam=_P.B,
+    volume=_P.nabla,
+    frontal_area=580.0,
+    lateral_area=2600.0,
+    wind_centroid_x=-5.0,
+    wind_centroid_height=8.0,
     metacentric_height=_P.GM,
-    source="Son & Nomoto 1982 (L, B, nabla, GM); wind areas and centroid: estimates")
+    source="Son & Nomoto 1982 (L, B, nabla, GM); wind areas and centroid: estimates",
+)

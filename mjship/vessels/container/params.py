@@ -186,8 +186,10 @@ class ContainerParams:
             if getattr(self, name) <= 0:
                 raise ValueError(f"container ship: parameter {name} must be positive, got {getattr(self, name)!r}")
         if not 0 <= self.t < 1 or not 0 <= self.wp < 1:
-            raise ValueError(f"container ship: thrust deduction t and wake wp must lie in [0, 1), "
-                             f"got t = {self.t!r}, wp = {self.wp!r}")
+            raise ValueError(
+                f"container ship: thrust deduction t and wake wp must lie in [0, 1), "
+                f"got t = {self.t!r}, wp = {self.wp!r}"
+            )
         if self.GM <= 0:
             raise ValueError(f"container ship: parameter GM must be positive (a stable hull), got {self.GM!r}")
 
@@ -195,13 +197,19 @@ class ContainerParams:
     @property
     def mass_matrix(self) -> tuple[float, float, float, float, float, float]:
         """``(m11, m22, m32, m42, m33, m44)`` of the prime mass matrix (spec "Data")."""
-        return (self.m + self.mx, self.m + self.my, -self.my * self.ly, self.my * self.alpha_y,
-                self.Ix + self.Jx, self.Iz + self.Jz)
+        return (
+            self.m + self.mx,
+            self.m + self.my,
+            -self.my * self.ly,
+            self.my * self.alpha_y,
+            self.Ix + self.Jx,
+            self.Iz + self.Jz,
+        )
 
     @property
     def mass(self) -> float:
         """Rigid-body mass ``m rho L^3 / 2`` [kg] (= rho nabla to 0.5 %)."""
-        return self.m * self.rho * self.L ** 3 / 2
+        return self.m * self.rho * self.L**3 / 2
 
     def scaled(self, factor: float) -> "ContainerParams":
         """Every hull and rudder derivative multiplied by ``factor`` (a model mismatch).
@@ -210,10 +218,10 @@ class ContainerParams:
         """
         if not math.isfinite(factor) or factor <= 0:
             raise ValueError(f"scale factor must be a positive finite number, got {factor!r}")
-        hydro = [f.name for f in dataclasses.fields(self) if f.name[0] in "XYKN" and f.name != "KM"
-                 and f.name != "KB"]
-        return dataclasses.replace(self, **{n: getattr(self, n) * factor for n in hydro},
-                                   source=f"{self.source}; hull derivatives x{factor:g}")
+        hydro = [f.name for f in dataclasses.fields(self) if f.name[0] in "XYKN" and f.name != "KM" and f.name != "KB"]
+        return dataclasses.replace(
+            self, **{n: getattr(self, n) * factor for n in hydro}, source=f"{self.source}; hull derivatives x{factor:g}"
+        )
 
 
 @dataclass(frozen=True)
@@ -250,14 +258,19 @@ class SteeringMachine:
             if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value):
                 raise ValueError(f"steering machine {self.name}: {field} must be a number, got {value!r}")
         if not self.delta_max > 0 or not self.rate_max > 0:
-            raise ValueError(f"steering machine {self.name}: delta_max and rate_max must be positive, "
-                             f"got {self.delta_max!r}, {self.rate_max!r}")
+            raise ValueError(
+                f"steering machine {self.name}: delta_max and rate_max must be positive, "
+                f"got {self.delta_max!r}, {self.rate_max!r}"
+            )
         if not 0 <= self.time_constant < math.inf:
-            raise ValueError(f"steering machine {self.name}: time_constant must be finite and >= 0, "
-                             f"got {self.time_constant!r}")
+            raise ValueError(
+                f"steering machine {self.name}: time_constant must be finite and >= 0, got {self.time_constant!r}"
+            )
         if self.time_constant == 0 and math.isfinite(self.rate_max):
-            raise ValueError(f"steering machine {self.name}: an ideal servo (time_constant = 0) "
-                             f"cannot have a finite rate limit ({self.rate_max!r} rad/s)")
+            raise ValueError(
+                f"steering machine {self.name}: an ideal servo (time_constant = 0) "
+                f"cannot have a finite rate limit ({self.rate_max!r} rad/s)"
+            )
 
     @property
     def ideal(self) -> bool:
@@ -324,13 +337,16 @@ def _deg(x: float) -> float:
 
 #: Steering machines: MSS container.m (10 deg, 5 deg/s) and paper A eq. (3)
 #: (35 deg and 2.3 or 4.6 deg/s; the 1 s time constant is the spec's).
-STEERING_MACHINES: dict[str, SteeringMachine] = {s.name: s for s in (
-    SteeringMachine("mss", _deg(10.0), _deg(5.0), 1.0, "MSS container.m"),
-    SteeringMachine("paper_a_2.3", _deg(35.0), _deg(2.3), 1.0, "paper A eq. (3), slow"),
-    SteeringMachine("paper_a_4.6", _deg(35.0), _deg(4.6), 1.0, "paper A eq. (3), fast"),
-    SteeringMachine("imo_35", _deg(35.0), _deg(5.0), 1.0, "35 deg, 5 deg/s: a typical IMO-trial servo"),
-    SteeringMachine("ideal", math.inf, math.inf, 0.0, "no limits (paper A Fig. 7)"),
-)}
+STEERING_MACHINES: dict[str, SteeringMachine] = {
+    s.name: s
+    for s in (
+        SteeringMachine("mss", _deg(10.0), _deg(5.0), 1.0, "MSS container.m"),
+        SteeringMachine("paper_a_2.3", _deg(35.0), _deg(2.3), 1.0, "paper A eq. (3), slow"),
+        SteeringMachine("paper_a_4.6", _deg(35.0), _deg(4.6), 1.0, "paper A eq. (3), fast"),
+        SteeringMachine("imo_35", _deg(35.0), _deg(5.0), 1.0, "35 deg, 5 deg/s: a typical IMO-trial servo"),
+        SteeringMachine("ideal", math.inf, math.inf, 0.0, "no limits (paper A Fig. 7)"),
+    )
+}
 
 
 def steering_machine(name: str, **changes) -> SteeringMachine:

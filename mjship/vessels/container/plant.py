@@ -82,10 +82,15 @@ class RudderVessel(Vessel):
         self.propeller_q, self.propeller_dof = _joint(model, prefix + "propeller")
         steering = dynamics.steering
         if not steering.ideal and model.opt.timestep > steering.time_constant:
-            raise ValueError(f"timestep {model.opt.timestep:g} s exceeds the steering machine's time "
-                             f"constant {steering.time_constant:g} s (forward Euler would be inaccurate)")
+            raise ValueError(
+                f"timestep {model.opt.timestep:g} s exceeds the steering machine's time "
+                f"constant {steering.time_constant:g} s (forward Euler would be inaccurate)"
+            )
         self._shaft = shaft
-        dofs = list(range(self.index.dof_slice.start, self.index.dof_slice.stop)) + [self.rudder_dof, self.propeller_dof]
+        dofs = list(range(self.index.dof_slice.start, self.index.dof_slice.stop)) + [
+            self.rudder_dof,
+            self.propeller_dof,
+        ]
         # The shipped model's six dofs are contiguous: a slice is cheaper than fancy indexing.
         contiguous = dofs == list(range(dofs[0], dofs[0] + len(dofs)))
         self._dofs = slice(dofs[0], dofs[0] + len(dofs)) if contiguous else np.array(dofs)
@@ -155,8 +160,9 @@ class RudderPlant(Plant):
     shaft_rpm : shaft speed [rpm] used where an initial state leaves ``n`` as NaN.
     """
 
-    def __init__(self, dynamics: RudderShip, *, timestep: float, scene: str | Path | None = None,
-                 shaft_rpm: float | None = None):
+    def __init__(
+        self, dynamics: RudderShip, *, timestep: float, scene: str | Path | None = None, shaft_rpm: float | None = None
+    ):
         self.scene = Path(scene or model_path("container/scene.xml"))  # the MJCF, for renderers
         self.model = mujoco.MjModel.from_xml_path(str(self.scene))
         self.model.opt.timestep = timestep
@@ -177,7 +183,7 @@ class RudderPlant(Plant):
         dyn = self.dynamics
         nu = np.asarray(nu, float).copy()
         full = np.full(4 + len(dyn.machinery_names), np.nan)
-        full[:len(nu)] = nu
+        full[: len(nu)] = nu
         if np.isnan(full[4]):
             full[4] = 0.0
         shaft = getattr(dyn, "shaft", None)

@@ -45,13 +45,13 @@ VERSION = 1
 #: The Gymnasium ids' vessel part (``mjship/ContainerShip-...-v0``, :mod:`mjship.gym`); no vector entry point.
 GYM_NAME = "ContainerShip"
 
-_CONTROL_TIMESTEP = 1.0      # s: autopilot period, 20 steps of the scene's 0.05 s
+_CONTROL_TIMESTEP = 1.0  # s: autopilot period, 20 steps of the scene's 0.05 s
 _DEG = math.pi / 180.0
 # Reward shaping (task design, not physics).
 _HEADING_BOUND, _HEADING_MARGIN = 0.5 * _DEG, 5.0 * _DEG  # autopilots hold about +-0.5 deg
 _ROLL_BOUND, _ROLL_MARGIN = 2.0 * _DEG, 10.0 * _DEG
-_TRACK_BOUND, _TRACK_MARGIN = 0.1, 1.0        # x the hull length: full within 0.1 L, 0.1 at 1.1 L
-_LOOKAHEAD, _SWITCH = 3.0, 2.0                 # x the hull length: LOS lookahead, leg switching distance
+_TRACK_BOUND, _TRACK_MARGIN = 0.1, 1.0  # x the hull length: full within 0.1 L, 0.1 at 1.1 L
+_LOOKAHEAD, _SWITCH = 3.0, 2.0  # x the hull length: LOS lookahead, leg switching distance
 
 
 class Physics(base.VesselPhysics):
@@ -70,16 +70,21 @@ class Physics(base.VesselPhysics):
         return float(self.vessel.machinery[1])
 
 
-def make_physics(*, params: ContainerParams | None = None, steering: str | SteeringMachine = "paper_a_4.6",
-                 physics_timestep: float | None = None) -> Physics:
+def make_physics(
+    *,
+    params: ContainerParams | None = None,
+    steering: str | SteeringMachine = "paper_a_4.6",
+    physics_timestep: float | None = None,
+) -> Physics:
     """The container scene with the suite's target marker and top camera, following the ship model."""
     if isinstance(steering, str):
         steering = steering_machine(steering)
     if steering.ideal or not math.isfinite(steering.delta_max):
         raise ValueError(f"steering machine {steering.name!r} has no rudder limit: normalised actions need one")
     spec = base.scene_spec(model_path("container/scene.xml"), hull="container")
-    return Physics.from_spec(spec, ContainerShip(params, steering=steering), timestep=physics_timestep,
-                             vessel_type=RudderVessel)
+    return Physics.from_spec(
+        spec, ContainerShip(params, steering=steering), timestep=physics_timestep, vessel_type=RudderVessel
+    )
 
 
 class _Steering(base.VesselTask):
@@ -111,12 +116,19 @@ class _Steering(base.VesselTask):
 
     def _common_terms(self, physics, heading_error):
         terms = collections.OrderedDict()
-        terms["heading"] = float(rewards.tolerance(abs(heading_error), bounds=(0.0, _HEADING_BOUND),
-                                                   margin=_HEADING_MARGIN))
-        terms["small_roll"] = float(rewards.tolerance(abs(physics.roll()), bounds=(0.0, _ROLL_BOUND),
-                                                      margin=_ROLL_MARGIN))
-        terms["small_control"] = float(np.mean(rewards.tolerance(
-            self.normalised_control(physics), margin=1.0, value_at_margin=0.0, sigmoid="quadratic")))
+        terms["heading"] = float(
+            rewards.tolerance(abs(heading_error), bounds=(0.0, _HEADING_BOUND), margin=_HEADING_MARGIN)
+        )
+        terms["small_roll"] = float(
+            rewards.tolerance(abs(physics.roll()), bounds=(0.0, _ROLL_BOUND), margin=_ROLL_MARGIN)
+        )
+        terms["small_control"] = float(
+            np.mean(
+                rewards.tolerance(
+                    self.normalised_control(physics), margin=1.0, value_at_margin=0.0, sigmoid="quadratic"
+                )
+            )
+        )
         return terms
 
 
@@ -144,8 +156,12 @@ class Course(_Steering):
         psi0 = self.random.uniform(-math.pi, math.pi)
         change = self.random.uniform(self.change_min, self.change_max) * self.random.choice([-1.0, 1.0])
         self._goal_heading = base.wrap_angle(psi0 + change)
-        self._start(physics, (0.0, 0.0), psi0 + self.random.uniform(-self.heading_noise, self.heading_noise),
-                    r=self.random.uniform(-self.yaw_rate_noise, self.yaw_rate_noise))
+        self._start(
+            physics,
+            (0.0, 0.0),
+            psi0 + self.random.uniform(-self.heading_noise, self.heading_noise),
+            r=self.random.uniform(-self.yaw_rate_noise, self.yaw_rate_noise),
+        )
 
     def _update_target(self, physics):
         physics.set_target(physics.position(), self._goal_heading)  # the goal course, under the ship
@@ -187,8 +203,17 @@ class TrackRoute(_Steering):
     the cross-track error (full within 0.1 L, 0.1 at 1.1 L) and ``heading`` on the LOS heading.
     """
 
-    def __init__(self, *, legs: int = 3, leg_length: float = 1500.0, turn_min: float = 30 * _DEG,
-                 turn_max: float = 60 * _DEG, offset: float = 50.0, guidance: str = "lookahead", **kwargs):
+    def __init__(
+        self,
+        *,
+        legs: int = 3,
+        leg_length: float = 1500.0,
+        turn_min: float = 30 * _DEG,
+        turn_max: float = 60 * _DEG,
+        offset: float = 50.0,
+        guidance: str = "lookahead",
+        **kwargs,
+    ):
         if not (isinstance(legs, int) and legs >= 1):
             raise ValueError(f"legs must be a positive integer, got {legs!r}")
         if not (math.isfinite(leg_length) and leg_length > 0):
@@ -221,8 +246,10 @@ class TrackRoute(_Steering):
 
     def _initialize(self, physics):
         gamma = self.random.uniform(-math.pi, math.pi)
-        turns = [self.random.uniform(self.turn_min, self.turn_max) * self.random.choice([-1.0, 1.0])
-                 for _ in range(self.legs - 1)]
+        turns = [
+            self.random.uniform(self.turn_min, self.turn_max) * self.random.choice([-1.0, 1.0])
+            for _ in range(self.legs - 1)
+        ]
         self.route = self._make_route(gamma, turns)
         self.guidance = self._make_guidance(self.route, physics.length)
         g0 = self.route.gamma[0]
@@ -247,30 +274,73 @@ class TrackRoute(_Steering):
 
     def _reward_terms(self, physics):
         terms = collections.OrderedDict()
-        terms["track"] = float(rewards.tolerance(abs(self.cross_track_error(physics)) / physics.length,
-                                                 bounds=(0.0, _TRACK_BOUND), margin=_TRACK_MARGIN))
+        terms["track"] = float(
+            rewards.tolerance(
+                abs(self.cross_track_error(physics)) / physics.length, bounds=(0.0, _TRACK_BOUND), margin=_TRACK_MARGIN
+            )
+        )
         terms.update(self._common_terms(physics, physics.heading_error()))
-        terms["reward"] = (terms["track"] * (1.0 + terms["heading"]) / 2.0 * (1.0 + terms["small_roll"]) / 2.0
-                           * (4.0 + terms["small_control"]) / 5.0)
+        terms["reward"] = (
+            terms["track"]
+            * (1.0 + terms["heading"])
+            / 2.0
+            * (1.0 + terms["small_roll"])
+            / 2.0
+            * (4.0 + terms["small_control"])
+            / 5.0
+        )
         return terms
 
 
 # ------------------------------------------------------------------ task factories
-def _environment(task_cls, task_args: dict, *, time_limit, random, params, steering, shaft_rpm, heading_noise,
-                 load, observe_reward_terms, control_timestep, physics_timestep, environment_kwargs):
+def _environment(
+    task_cls,
+    task_args: dict,
+    *,
+    time_limit,
+    random,
+    params,
+    steering,
+    shaft_rpm,
+    heading_noise,
+    load,
+    observe_reward_terms,
+    control_timestep,
+    physics_timestep,
+    environment_kwargs,
+):
     physics = make_physics(params=params, steering=steering, physics_timestep=physics_timestep)
-    task = task_cls(time_limit=time_limit, random=random, shaft_rpm=shaft_rpm, heading_noise=heading_noise,
-                    load=load, observe_reward_terms=observe_reward_terms, **task_args)
-    return base.environment(physics, task, time_limit=time_limit, control_timestep=control_timestep,
-                            environment_kwargs=environment_kwargs)
+    task = task_cls(
+        time_limit=time_limit,
+        random=random,
+        shaft_rpm=shaft_rpm,
+        heading_noise=heading_noise,
+        load=load,
+        observe_reward_terms=observe_reward_terms,
+        **task_args,
+    )
+    return base.environment(
+        physics, task, time_limit=time_limit, control_timestep=control_timestep, environment_kwargs=environment_kwargs
+    )
 
 
-def course(time_limit: float = 300.0, random=None, *, change_min: float = 0.0, change_max: float = 10 * _DEG,
-           yaw_rate_noise: float = 0.0,
-           params: ContainerParams | None = None, steering: str | SteeringMachine = "paper_a_4.6",
-           shaft_rpm: float = APPROACH_RPM, heading_noise: float = 0.0, load: EnvironmentLoad | None = None,
-           observe_reward_terms: bool = False, control_timestep: float = _CONTROL_TIMESTEP,
-           physics_timestep: float | None = None, environment_kwargs=None):
+def course(
+    time_limit: float = 300.0,
+    random=None,
+    *,
+    change_min: float = 0.0,
+    change_max: float = 10 * _DEG,
+    yaw_rate_noise: float = 0.0,
+    params: ContainerParams | None = None,
+    steering: str | SteeringMachine = "paper_a_4.6",
+    shaft_rpm: float = APPROACH_RPM,
+    heading_noise: float = 0.0,
+    load: EnvironmentLoad | None = None,
+    observe_reward_terms: bool = False,
+    control_timestep: float = _CONTROL_TIMESTEP,
+    physics_timestep: float | None = None,
+    environment_kwargs=None,
+):
     """A container-ship course task (see :class:`Course`).
 
     Parameters
@@ -284,38 +354,73 @@ def course(time_limit: float = 300.0, random=None, *, change_min: float = 0.0, c
     load : environmental load ``[X, Y, K, N]`` (any ``EnvironmentLoad``), every physics step.
     """
     args = dict(change_min=change_min, change_max=change_max, yaw_rate_noise=yaw_rate_noise)
-    return _environment(Course, args, time_limit=time_limit,
-                        random=random, params=params, steering=steering, shaft_rpm=shaft_rpm,
-                        heading_noise=heading_noise, load=load, observe_reward_terms=observe_reward_terms,
-                        control_timestep=control_timestep, physics_timestep=physics_timestep,
-                        environment_kwargs=environment_kwargs)
+    return _environment(
+        Course,
+        args,
+        time_limit=time_limit,
+        random=random,
+        params=params,
+        steering=steering,
+        shaft_rpm=shaft_rpm,
+        heading_noise=heading_noise,
+        load=load,
+        observe_reward_terms=observe_reward_terms,
+        control_timestep=control_timestep,
+        physics_timestep=physics_timestep,
+        environment_kwargs=environment_kwargs,
+    )
 
 
 _variant = functools.partial(base.task_variant, "Container ship")
 
 
-course_keep = SUITE.add("benchmarking")(_variant("course_keep", course, change_min=0.0, change_max=10 * _DEG,
-                                                 yaw_rate_noise=0.3 * _DEG))
+course_keep = SUITE.add("benchmarking")(
+    _variant("course_keep", course, change_min=0.0, change_max=10 * _DEG, yaw_rate_noise=0.3 * _DEG)
+)
 turn = SUITE.add("benchmarking")(_variant("turn", course, change_min=30 * _DEG, change_max=90 * _DEG))
 
 
 @SUITE.add("benchmarking", "tracking")
-def track_route(time_limit: float = 600.0, random=None, *, legs: int = 3, leg_length: float = 1500.0,
-                turn_min: float = 30 * _DEG, turn_max: float = 60 * _DEG, offset: float = 50.0,
-                guidance: str = "lookahead", params: ContainerParams | None = None,
-                steering: str | SteeringMachine = "paper_a_4.6",
-                shaft_rpm: float = APPROACH_RPM, heading_noise: float = 10 * _DEG,
-                load: EnvironmentLoad | None = None, observe_reward_terms: bool = False,
-                control_timestep: float = _CONTROL_TIMESTEP, physics_timestep: float | None = None,
-                environment_kwargs=None):
+def track_route(
+    time_limit: float = 600.0,
+    random=None,
+    *,
+    legs: int = 3,
+    leg_length: float = 1500.0,
+    turn_min: float = 30 * _DEG,
+    turn_max: float = 60 * _DEG,
+    offset: float = 50.0,
+    guidance: str = "lookahead",
+    params: ContainerParams | None = None,
+    steering: str | SteeringMachine = "paper_a_4.6",
+    shaft_rpm: float = APPROACH_RPM,
+    heading_noise: float = 10 * _DEG,
+    load: EnvironmentLoad | None = None,
+    observe_reward_terms: bool = False,
+    control_timestep: float = _CONTROL_TIMESTEP,
+    physics_timestep: float | None = None,
+    environment_kwargs=None,
+):
     """Container ship along a random waypoint route with LOS guidance (see :class:`TrackRoute`).
 
     ``offset`` [m] bounds the initial cross-track error; ``guidance`` is ``"lookahead"`` or
     ``"enclosure"`` (:data:`GUIDANCE`); the rest as in :func:`course`.
     """
-    args = dict(legs=legs, leg_length=leg_length, turn_min=turn_min, turn_max=turn_max, offset=offset,
-                guidance=guidance)
-    return _environment(TrackRoute, args, time_limit=time_limit, random=random, params=params, steering=steering,
-                        shaft_rpm=shaft_rpm, heading_noise=heading_noise, load=load,
-                        observe_reward_terms=observe_reward_terms, control_timestep=control_timestep,
-                        physics_timestep=physics_timestep, environment_kwargs=environment_kwargs)
+    args = dict(
+        legs=legs, leg_length=leg_length, turn_min=turn_min, turn_max=turn_max, offset=offset, guidance=guidance
+    )
+    return _environment(
+        TrackRoute,
+        args,
+        time_limit=time_limit,
+        random=random,
+        params=params,
+        steering=steering,
+        shaft_rpm=shaft_rpm,
+        heading_noise=heading_noise,
+        load=load,
+        observe_reward_terms=observe_reward_terms,
+        control_timestep=control_timestep,
+        physics_timestep=physics_timestep,
+        environment_kwargs=environment_kwargs,
+    )

@@ -37,12 +37,23 @@ from mjship.vessels.container.plant import RudderPlant
 
 STEERING_FIELDS = {
     "steering": Field("str", "mss", choices=tuple(STEERING_MACHINES), doc="steering machine preset"),
-    "rudder_max_deg": Field("float", None, lambda v: 0 < v <= 90, "must be in (0, 90] deg",
-                            doc="rudder angle limit [deg] (overrides the preset)"),
-    "rudder_rate_deg_s": Field("float", None, lambda v: v > 0, "must be positive [deg/s]",
-                               doc="rudder rate limit [deg/s] (overrides the preset)"),
-    "rudder_time_constant": Field("float", None, lambda v: v >= 0, "must not be negative [s]",
-                                  doc="servo time constant [s], 0 = ideal"),
+    "rudder_max_deg": Field(
+        "float",
+        None,
+        lambda v: 0 < v <= 90,
+        "must be in (0, 90] deg",
+        doc="rudder angle limit [deg] (overrides the preset)",
+    ),
+    "rudder_rate_deg_s": Field(
+        "float",
+        None,
+        lambda v: v > 0,
+        "must be positive [deg/s]",
+        doc="rudder rate limit [deg/s] (overrides the preset)",
+    ),
+    "rudder_time_constant": Field(
+        "float", None, lambda v: v >= 0, "must not be negative [s]", doc="servo time constant [s], 0 = ideal"
+    ),
 }
 
 
@@ -72,30 +83,53 @@ def rudder_ship_initial(values: dict, reference) -> tuple[np.ndarray, np.ndarray
     q0 = np.array([values["x"], values["y"], math.radians(values["psi_deg"]), math.radians(values["phi_deg"])])
     nan = math.nan
     u = values.get("u")
-    nu0 = [nan if u is None else u, values.get("v", 0.0), math.radians(values["p_deg_s"]),
-           math.radians(values["r_deg_s"]), math.radians(values["delta_deg"])]
+    nu0 = [
+        nan if u is None else u,
+        values.get("v", 0.0),
+        math.radians(values["p_deg_s"]),
+        math.radians(values["r_deg_s"]),
+        math.radians(values["delta_deg"]),
+    ]
     if "n_rpm" in values:
         nu0.append(nan if values["n_rpm"] is None else values["n_rpm"])
     return q0, np.array(nu0)
 
 
 COMMON_INITIAL = {
-    "x": Field("float", 0.0, doc="[m]"), "y": Field("float", 0.0, doc="[m]"),
-    "psi_deg": Field("float", 0.0, doc="heading [deg]"), "phi_deg": Field("float", 0.0, doc="roll [deg]"),
+    "x": Field("float", 0.0, doc="[m]"),
+    "y": Field("float", 0.0, doc="[m]"),
+    "psi_deg": Field("float", 0.0, doc="heading [deg]"),
+    "phi_deg": Field("float", 0.0, doc="roll [deg]"),
     "v": Field("float", 0.0, doc="sway [m/s]"),
-    "p_deg_s": Field("float", 0.0, doc="roll rate [deg/s]"), "r_deg_s": Field("float", 0.0, doc="yaw rate [deg/s]"),
+    "p_deg_s": Field("float", 0.0, doc="roll rate [deg/s]"),
+    "r_deg_s": Field("float", 0.0, doc="yaw rate [deg/s]"),
     "delta_deg": Field("float", 0.0, doc="rudder angle [deg]"),
 }
 
 
 VESSEL = VesselType(
-    fields={"model": Field("str"), **STEERING_FIELDS,
-            "n_rpm": Field("float", APPROACH_RPM, lambda v: 0 < v <= SHAFT_MAX_RPM,
-                           f"must be in (0, {SHAFT_MAX_RPM:g}] rpm (the shaft limit)", doc="approach shaft speed [rpm]"),
-            "scale": positive("multiply every hull derivative (model mismatch)", 1.0)},
-    initial_fields={**COMMON_INITIAL,
-                    "u": Field("float", None, lambda v: v > 0, "must be positive", doc="surge [m/s]; default steady"),
-                    "n_rpm": Field("float", None, lambda v: v > 0, "must be positive", doc="shaft speed [rpm]")},
-    build=_build_container, initial=rudder_ship_initial,
-    name="container", description="Son & Nomoto S175 container ship, 4 DOF with roll, rudder servo and shaft (paper A)",
-    hull=CONTAINER, wind_coefficients="blendermann", suite="mjship.vessels.container.suite")
+    fields={
+        "model": Field("str"),
+        **STEERING_FIELDS,
+        "n_rpm": Field(
+            "float",
+            APPROACH_RPM,
+            lambda v: 0 < v <= SHAFT_MAX_RPM,
+            f"must be in (0, {SHAFT_MAX_RPM:g}] rpm (the shaft limit)",
+            doc="approach shaft speed [rpm]",
+        ),
+        "scale": positive("multiply every hull derivative (model mismatch)", 1.0),
+    },
+    initial_fields={
+        **COMMON_INITIAL,
+        "u": Field("float", None, lambda v: v > 0, "must be positive", doc="surge [m/s]; default steady"),
+        "n_rpm": Field("float", None, lambda v: v > 0, "must be positive", doc="shaft speed [rpm]"),
+    },
+    build=_build_container,
+    initial=rudder_ship_initial,
+    name="container",
+    description="Son & Nomoto S175 container ship, 4 DOF with roll, rudder servo and shaft (paper A)",
+    hull=CONTAINER,
+    wind_coefficients="blendermann",
+    suite="mjship.vessels.container.suite",
+)

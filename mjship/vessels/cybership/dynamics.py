@@ -56,11 +56,14 @@ class PlanarShip(PlanarHull):
         nu, tau = np.asarray(nu, float), np.asarray(tau, float)
         env = (0.0, 0.0, 0.0) if tau_env is None else np.moveaxis(np.asarray(tau_env, float), -1, 0)
         if nu_c is None:
-            return np.stack(self._nu_dot(nu[..., 0], nu[..., 1], nu[..., 2], tau[..., 0], tau[..., 2],
-                                         *env), axis=-1)
+            return np.stack(self._nu_dot(nu[..., 0], nu[..., 1], nu[..., 2], tau[..., 0], tau[..., 2], *env), axis=-1)
         nu_c = np.asarray(nu_c, float)
-        return np.stack(self._nu_dot(nu[..., 0], nu[..., 1], nu[..., 2], tau[..., 0], tau[..., 2],
-                                     *env, nu_c[..., 0], nu_c[..., 1]), axis=-1)
+        return np.stack(
+            self._nu_dot(
+                nu[..., 0], nu[..., 1], nu[..., 2], tau[..., 0], tau[..., 2], *env, nu_c[..., 0], nu_c[..., 1]
+            ),
+            axis=-1,
+        )
 
     def _nu_dot(self, u, v, r, tu, tr, fu, fv, fr, uc=0.0, vc=0.0):
         """Paper B eq. 1 on ``nu_r = nu - nu_c``, plus ``nu_c_dot`` (floats or arrays alike)."""
@@ -84,7 +87,7 @@ class PlanarShip(PlanarHull):
             ud, vd, rd = self._nu_dot(u, v, r, float(force[0]), float(force[1]), *env)
         else:
             vx, vy = float(current[0]), float(current[1])
-            ud, vd, rd = self._nu_dot(u, v, r, float(force[0]), float(force[1]), *env,
-                                      c * vx + s * vy, -s * vx + c * vy)
+            ud, vd, rd = self._nu_dot(
+                u, v, r, float(force[0]), float(force[1]), *env, c * vx + s * vy, -s * vx + c * vy
+            )
         return planar_qacc(c, s, xd, yd, r, ud, vd, rd)
-

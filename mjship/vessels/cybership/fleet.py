@@ -176,8 +176,7 @@ class BatchPlant:
         actuators, contacts or warm-starts), so the copy continues exactly as
         the hulls would have in this fleet.
         """
-        plant = BatchPlant(self.params.take(indices), timestep=self.model.opt.timestep,
-                           limits=None)
+        plant = BatchPlant(self.params.take(indices), timestep=self.model.opt.timestep, limits=None)
         plant.ctrl_lo, plant.ctrl_hi, plant.limits = self.ctrl_lo, self.ctrl_hi, self.limits
         plant.qpos[:] = self.qpos[indices]
         plant.qvel[:] = self.qvel[indices]

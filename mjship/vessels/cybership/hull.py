@@ -21,6 +21,14 @@ def _mjcf_mass() -> float:
 #: MJCF geometry's above the waterline (hull side 1.19 m x ~0.07 m, deckhouse, bridge):
 #: estimates, not measurements.
 CYBERSHIP = HullGeometry(
-    name="cybership", length=1.19, beam=0.28, volume=_mjcf_mass() / RHO_WATER,
-    frontal_area=0.045, lateral_area=0.10, wind_centroid_x=0.05, wind_centroid_height=0.05, scale=70.0,
-    source="paper B sec. 4 (L, mass); models_xml/cybership (beam, wind areas: estimates)")
+    name="cybership",
+    length=1.19,
+    beam=0.28,
+    volume=_mjcf_mass() / RHO_WATER,
+    frontal_area=0.045,
+    lateral_area=0.10,
+    wind_centroid_x=0.05,
+    wind_centroid_height=0.05,
+    scale=70.0,
+    source="paper B sec. 4 (L, mass); models_xml/cybership (beam, wind areas: estimates)",
+)

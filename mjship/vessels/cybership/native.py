@@ -58,8 +58,9 @@ def plugin_config(dynamics: PlanarShip, *, prefix: str = "") -> dict[str, str]:
     return config
 
 
-def planar_hull_model(scene: str | Path | mujoco.MjSpec, dynamics: PlanarShip, *, body: str = "cybership",
-                      prefix: str = "") -> mujoco.MjModel:
+def planar_hull_model(
+    scene: str | Path | mujoco.MjSpec, dynamics: PlanarShip, *, body: str = "cybership", prefix: str = ""
+) -> mujoco.MjModel:
     """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body``.
 
     The native library must be loaded (:func:`mjship.native.available`).  The
@@ -102,14 +103,13 @@ class NativePlanarVessel(Vessel):
 
     native = True
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, dynamics: PlanarShip, *,
-                 prefix: str = ""):
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, dynamics: PlanarShip, *, prefix: str = ""):
         super().__init__(model, data, dynamics, prefix=prefix)
         instance = int(model.body_plugin[self.body])
         if instance < 0:
             raise ValueError(f"the hull body (id {self.body}) carries no {PLUGIN} plugin")
         adr = int(model.plugin_stateadr[instance])
-        self._current = data.plugin_state[adr:adr + 2]
+        self._current = data.plugin_state[adr : adr + 2]
         self._qpos, self._qvel = data.qpos[self.index.qpos_slice], data.qvel[self.index.dof_slice]
 
     def state_floats(self) -> list[float]:
@@ -147,8 +147,15 @@ class NativePlanarVessel(Vessel):
         d, dof = self.data if data is None else data, self.index.dof_slice
         mujoco.mj_forward(self.model, d)
         env = np.zeros(self.model.nv)
-        mujoco.mj_applyFT(self.model, d, d.xfrc_applied[self.body, :3].copy(),
-                          d.xfrc_applied[self.body, 3:].copy(), d.xipos[self.body].copy(), self.body, env)
+        mujoco.mj_applyFT(
+            self.model,
+            d,
+            d.xfrc_applied[self.body, :3].copy(),
+            d.xfrc_applied[self.body, 3:].copy(),
+            d.xipos[self.body].copy(),
+            self.body,
+            env,
+        )
         return self.wrench_from_qfrc(d.qfrc_passive[dof] + env[dof])
 
 

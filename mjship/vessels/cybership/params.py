@@ -79,8 +79,9 @@ class PlanarShipParams:
         if not math.isfinite(factor) or factor <= 0:
             raise ValueError(f"scale factor must be a positive finite number, got {factor!r}")
         changes = {f: getattr(self, f) * factor for f in self.hydro_fields}
-        return dataclasses.replace(self, name=f"{self.name}*{factor:g}", **changes,
-                                   source=f"{self.source}; all hydrodynamic terms x{factor:g}")
+        return dataclasses.replace(
+            self, name=f"{self.name}*{factor:g}", **changes, source=f"{self.source}; all hydrodynamic terms x{factor:g}"
+        )
 
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -91,13 +92,20 @@ class PlanarShipParams:
 #: 17.6 kg) and the limits |Tu| <= 1 N, |Tr| <= 1 N m are in
 #: models_xml/cybership/cybership.xml.
 PAPER_B = PlanarShipParams(
-    name="paper_b", m11=19.0, m22=35.2, m33=4.2, d11=4.0, d22=1.0, d33=10.0,
-    source="paper B, section 4 (CyberShip-type model ship, Lefeber et al. 2003 as printed)")
+    name="paper_b",
+    m11=19.0,
+    m22=35.2,
+    m33=4.2,
+    d11=4.0,
+    d22=1.0,
+    d33=10.0,
+    source="paper B, section 4 (CyberShip-type model ship, Lefeber et al. 2003 as printed)",
+)
 
 #: Lefeber, Pettersen & Nijmeijer (2003): same masses, d22 = 10 kg/s, d33 = 1 kg m^2/s.
 LEFEBER = dataclasses.replace(
-    PAPER_B, name="lefeber", d22=10.0, d33=1.0,
-    source="Lefeber, Pettersen, Nijmeijer, IEEE TCST 11(1), 2003")
+    PAPER_B, name="lefeber", d22=10.0, d33=1.0, source="Lefeber, Pettersen, Nijmeijer, IEEE TCST 11(1), 2003"
+)
 
 PARAMETER_SETS: dict[str, PlanarShipParams] = {p.name: p for p in (PAPER_B, LEFEBER)}
 

@@ -18,6 +18,7 @@ def station_keep_runs(seeds, controller: str, *, settle: float = SETTLE_STATION)
     from mjship.core.references import StraightLine
     from mjship.suite.base import controller_policy
     from mjship.vessels.cybership.params import parameter_set
+
     P = parameter_set("paper_b")
     rewards, held = [], []
     for seed in seeds:
@@ -25,9 +26,16 @@ def station_keep_runs(seeds, controller: str, *, settle: float = SETTLE_STATION)
         ts = env.reset()
         _, hi = env.task.limits(env.physics)
         if controller == "weathervane":
-            ctl = WeathervaningStationKeeper(period=0.1, m11=P.m11, m33=P.m33, d11=P.d11, d33=P.d33,
-                                             thrust_limit=float(hi[0]), moment_limit=float(hi[1]),
-                                             heading=env.task._psi_target)
+            ctl = WeathervaningStationKeeper(
+                period=0.1,
+                m11=P.m11,
+                m33=P.m33,
+                d11=P.d11,
+                d33=P.d33,
+                thrust_limit=float(hi[0]),
+                moment_limit=float(hi[1]),
+                heading=env.task._psi_target,
+            )
             policy = controller_policy(env, ctl)
         else:
             ctl = LinearAlgebraController(params=P, period=0.1, roots=[0.98], heading="atan")

@@ -47,16 +47,15 @@ GYM_NAME = "CyberShip"
 GYM_VECTOR_TASKS = {"track_eight": "eight", "track_circle": "circle", "track_sine": "sine"}
 
 _DEFAULT_TIME_LIMIT = 100.0  # s: 1000 control steps of Ts, as dm_control's 1000-step episodes
-_CONTROL_TIMESTEP = 0.1      # s: paper B section 4, sampling time Ts
+_CONTROL_TIMESTEP = 0.1  # s: paper B section 4, sampling time Ts
 
 # Reward shaping (task design, not physics), in metres against the hull length (models_xml/cybership).
-_POSITION_BOUND, _POSITION_MARGIN = 0.1, 1.0    # full reward within 0.1 m, 0.1 at 1.1 m
+_POSITION_BOUND, _POSITION_MARGIN = 0.1, 1.0  # full reward within 0.1 m, 0.1 at 1.1 m
 _HEADING_BOUND, _HEADING_MARGIN = 0.25, math.pi / 2  # [rad]
-_SPEED_MARGIN = 0.1                             # [m/s] station keeping: 0.1 reward at 0.1 m/s
+_SPEED_MARGIN = 0.1  # [m/s] station keeping: 0.1 reward at 0.1 m/s
 
 
-def make_physics(params: str | PlanarShipParams = "paper_b", *,
-                 physics_timestep: float | None = None) -> "Physics":
+def make_physics(params: str | PlanarShipParams = "paper_b", *, physics_timestep: float | None = None) -> "Physics":
     """The CyberShip scene with the suite's target marker and cameras, following ``params``."""
     if isinstance(params, str):
         params = parameter_set(params)
@@ -122,10 +121,12 @@ def _pose_observation(physics) -> collections.OrderedDict:
 def _pose_terms(physics) -> collections.OrderedDict:
     """The ``position`` and ``heading`` reward terms every CyberShip task shares."""
     terms = collections.OrderedDict()
-    terms["position"] = scalar.tolerance(physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND),
-                                         margin=_POSITION_MARGIN)
-    terms["heading"] = scalar.tolerance(abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND),
-                                        margin=_HEADING_MARGIN)
+    terms["position"] = scalar.tolerance(
+        physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND), margin=_POSITION_MARGIN
+    )
+    terms["heading"] = scalar.tolerance(
+        abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND), margin=_HEADING_MARGIN
+    )
     return terms
 
 
@@ -159,7 +160,7 @@ class Track(base.VesselTask):
         self.position_noise, self.heading_noise = float(position_noise), float(heading_noise)
         self.reference: references.Reference = self._base_reference
         self._ref_velocity = np.zeros(2)  # reference velocity [m/s] and path turn rate [rad/s] at
-        self._ref_turn_rate = 0.0         # the last target update (one evaluation per step)
+        self._ref_turn_rate = 0.0  # the last target update (one evaluation per step)
         super().__init__(actuators=PlanarShip.actuators, **kwargs)
 
     def _initialize(self, physics):
@@ -181,8 +182,9 @@ class Track(base.VesselTask):
 
     def _observe(self, physics):
         obs = _pose_observation(physics)
-        obs["reference_velocity"] = np.append(base.body_frame(self._ref_velocity, physics.heading()),
-                                              self._ref_turn_rate)
+        obs["reference_velocity"] = np.append(
+            base.body_frame(self._ref_velocity, physics.heading()), self._ref_turn_rate
+        )
         return obs
 
     def _reward_terms(self, physics):
@@ -217,11 +219,21 @@ class StationKeep(base.VesselTask):
     only be held weathervaning.
     """
 
-    def __init__(self, *, head_force: float = 0.2, target_heading: float | None = None,
-                 position_noise: float = 1.0, heading_noise: float = 0.5, load: EnvironmentLoad | None = None,
-                 **kwargs):
-        for name, value in (("head_force", head_force), ("position_noise", position_noise),
-                            ("heading_noise", heading_noise)):
+    def __init__(
+        self,
+        *,
+        head_force: float = 0.2,
+        target_heading: float | None = None,
+        position_noise: float = 1.0,
+        heading_noise: float = 0.5,
+        load: EnvironmentLoad | None = None,
+        **kwargs,
+    ):
+        for name, value in (
+            ("head_force", head_force),
+            ("position_noise", position_noise),
+            ("heading_noise", heading_noise),
+        ):
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be non-negative and finite, got {value!r}")
         if target_heading is not None and not math.isfinite(target_heading):
@@ -236,8 +248,9 @@ class StationKeep(base.VesselTask):
         psi_t = self.random.uniform(-math.pi, math.pi) if self.target_heading is None else self.target_heading
         self._psi_target = float(psi_t)
         if self._user_load is None:
-            self.load = ConstantLoad([-self.head_force * math.cos(psi_t), -self.head_force * math.sin(psi_t), 0.0],
-                                     frame="world")
+            self.load = ConstantLoad(
+                [-self.head_force * math.cos(psi_t), -self.head_force * math.sin(psi_t), 0.0], frame="world"
+            )
         radius = self.position_noise * math.sqrt(self.random.uniform())
         angle = self.random.uniform(-math.pi, math.pi)
         psi = psi_t + self.random.uniform(-self.heading_noise, self.heading_noise)
@@ -254,25 +267,43 @@ class StationKeep(base.VesselTask):
         terms = _pose_terms(physics)
         terms["small_velocity"] = scalar.tolerance(physics.speed(), margin=_SPEED_MARGIN)
         terms["small_control"] = _small_control(self.normalised_control(physics))
-        terms["reward"] = (terms["position"] * (1.0 + terms["heading"]) / 2.0 * (1.0 + terms["small_velocity"]) / 2.0
-                           * (4.0 + terms["small_control"]) / 5.0)
+        terms["reward"] = (
+            terms["position"]
+            * (1.0 + terms["heading"])
+            / 2.0
+            * (1.0 + terms["small_velocity"])
+            / 2.0
+            * (4.0 + terms["small_control"])
+            / 5.0
+        )
         return terms
 
 
 # ------------------------------------------------------------------ task factories
-def _environment(task_cls, task_args: dict, *, time_limit, random, params, physics_timestep,
-                 control_timestep, environment_kwargs):
+def _environment(
+    task_cls, task_args: dict, *, time_limit, random, params, physics_timestep, control_timestep, environment_kwargs
+):
     physics = make_physics(params, physics_timestep=physics_timestep)
     task = task_cls(time_limit=time_limit, random=random, **task_args)
-    return base.environment(physics, task, time_limit=time_limit, control_timestep=control_timestep,
-                            environment_kwargs=environment_kwargs)
+    return base.environment(
+        physics, task, time_limit=time_limit, control_timestep=control_timestep, environment_kwargs=environment_kwargs
+    )
 
 
-def track(time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *, reference: str,
-          params: str | PlanarShipParams = "paper_b", load: EnvironmentLoad | None = None,
-          position_noise: float = 0.3, heading_noise: float = 0.3, observe_reward_terms: bool = False,
-          control_timestep: float = _CONTROL_TIMESTEP, physics_timestep: float | None = None,
-          environment_kwargs=None):
+def track(
+    time_limit: float = _DEFAULT_TIME_LIMIT,
+    random=None,
+    *,
+    reference: str,
+    params: str | PlanarShipParams = "paper_b",
+    load: EnvironmentLoad | None = None,
+    position_noise: float = 0.3,
+    heading_noise: float = 0.3,
+    observe_reward_terms: bool = False,
+    control_timestep: float = _CONTROL_TIMESTEP,
+    physics_timestep: float | None = None,
+    environment_kwargs=None,
+):
     """A CyberShip tracking task on ``reference`` (``"eight"``, ``"circle"`` or ``"sine"``).
 
     Parameters
@@ -287,11 +318,23 @@ def track(time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *, reference: st
     control_timestep : agent period [s]; physics_timestep : MuJoCo step [s] (scene's if None).
     environment_kwargs : passed to ``control.Environment``.
     """
-    args = dict(reference=reference, load=load, position_noise=position_noise, heading_noise=heading_noise,
-                observe_reward_terms=observe_reward_terms)
-    return _environment(Track, args, time_limit=time_limit, random=random, params=params,
-                        physics_timestep=physics_timestep, control_timestep=control_timestep,
-                        environment_kwargs=environment_kwargs)
+    args = dict(
+        reference=reference,
+        load=load,
+        position_noise=position_noise,
+        heading_noise=heading_noise,
+        observe_reward_terms=observe_reward_terms,
+    )
+    return _environment(
+        Track,
+        args,
+        time_limit=time_limit,
+        random=random,
+        params=params,
+        physics_timestep=physics_timestep,
+        control_timestep=control_timestep,
+        environment_kwargs=environment_kwargs,
+    )
 
 
 _variant = functools.partial(base.task_variant, "CyberShip")
@@ -303,19 +346,41 @@ track_sine = SUITE.add("benchmarking", "tracking")(_variant("track_sine", track,
 
 
 @SUITE.add("benchmarking")
-def station_keep(time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *,
-                 params: str | PlanarShipParams = "paper_b", load: EnvironmentLoad | None = None,
-                 head_force: float = 0.2, target_heading: float | None = None, position_noise: float = 1.0,
-                 heading_noise: float = 0.5, observe_reward_terms: bool = False,
-                 control_timestep: float = _CONTROL_TIMESTEP, physics_timestep: float | None = None,
-                 environment_kwargs=None):
+def station_keep(
+    time_limit: float = _DEFAULT_TIME_LIMIT,
+    random=None,
+    *,
+    params: str | PlanarShipParams = "paper_b",
+    load: EnvironmentLoad | None = None,
+    head_force: float = 0.2,
+    target_heading: float | None = None,
+    position_noise: float = 1.0,
+    heading_noise: float = 0.5,
+    observe_reward_terms: bool = False,
+    control_timestep: float = _CONTROL_TIMESTEP,
+    physics_timestep: float | None = None,
+    environment_kwargs=None,
+):
     """CyberShip station keeping: hold a pose against a head load (see :class:`StationKeep`).
 
     ``head_force`` [N] is the default load's magnitude; ``load`` replaces it; the rest as in
     :func:`track`.
     """
-    args = dict(load=load, head_force=head_force, target_heading=target_heading, position_noise=position_noise,
-                heading_noise=heading_noise, observe_reward_terms=observe_reward_terms)
-    return _environment(StationKeep, args, time_limit=time_limit, random=random, params=params,
-                        physics_timestep=physics_timestep, control_timestep=control_timestep,
-                        environment_kwargs=environment_kwargs)
+    args = dict(
+        load=load,
+        head_force=head_force,
+        target_heading=target_heading,
+        position_noise=position_noise,
+        heading_noise=heading_noise,
+        observe_reward_terms=observe_reward_terms,
+    )
+    return _environment(
+        StationKeep,
+        args,
+        time_limit=time_limit,
+        random=random,
+        params=params,
+        physics_timestep=physics_timestep,
+        control_timestep=control_timestep,
+        environment_kwargs=environment_kwargs,
+    )

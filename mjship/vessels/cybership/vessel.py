@@ -19,17 +19,25 @@ def _build_cybership(section: dict, timestep: float):
 def _fleet(section: dict, scales, timestep: float):
     """The Monte Carlo batch: one hull per plant scale in ``scales``; returns ``(plant, params)``."""
     from mjship.vessels.cybership.fleet import BatchPlant
+
     params = [parameter_set(section["params"], scale=scale) for scale in scales]
     return BatchPlant(params, timestep=timestep), params
 
 
 VESSEL = VesselType(
-    fields={"model": Field("str"),
-            "params": Field("str", "paper_b", choices=tuple(PARAMETER_SETS)),
-            "scale": positive("multiply every hydrodynamic coefficient (paper B 4.3: 1.15)", 1.0)},
-    initial_fields=PLANAR_INITIAL, build=_build_cybership, initial=planar_initial,
-    name="cybership", description="CyberShip II 1:70 supply-ship model, 3 DOF, surge force and yaw moment (paper B)",
-    hull=CYBERSHIP, wind_coefficients="projected_area", suite="mjship.vessels.cybership.suite", fleet=_fleet,
-    native="mjship.vessels.cybership.native")
-
-
+    fields={
+        "model": Field("str"),
+        "params": Field("str", "paper_b", choices=tuple(PARAMETER_SETS)),
+        "scale": positive("multiply every hydrodynamic coefficient (paper B 4.3: 1.15)", 1.0),
+    },
+    initial_fields=PLANAR_INITIAL,
+    build=_build_cybership,
+    initial=planar_initial,
+    name="cybership",
+    description="CyberShip II 1:70 supply-ship model, 3 DOF, surge force and yaw moment (paper B)",
+    hull=CYBERSHIP,
+    wind_coefficients="projected_area",
+    suite="mjship.vessels.cybership.suite",
+    fleet=_fleet,
+    native="mjship.vessels.cybership.native",
+)

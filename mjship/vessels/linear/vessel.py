@@ -19,8 +19,15 @@ def _build_linear(section: dict, timestep: float):
 
 
 VESSEL = VesselType(
-    fields={"model": Field("str"), **STEERING_FIELDS,
-            "system": Field("str", "A1", choices=("A1", "A2"), doc="paper A eq. (1) or (2)"),
-            "speed": positive("forward speed [m/s] (paper A: 12.5)", LinearShip.PAPER_A_SPEED)},
-    initial_fields=dict(COMMON_INITIAL), build=_build_linear, initial=rudder_ship_initial,
-    name="linear", description="paper A's linear steering models A1/A2 at constant speed, with the rudder servo")
+    fields={
+        "model": Field("str"),
+        **STEERING_FIELDS,
+        "system": Field("str", "A1", choices=("A1", "A2"), doc="paper A eq. (1) or (2)"),
+        "speed": positive("forward speed [m/s] (paper A: 12.5)", LinearShip.PAPER_A_SPEED),
+    },
+    initial_fields=dict(COMMON_INITIAL),
+    build=_build_linear,
+    initial=rudder_ship_initial,
+    name="linear",
+    description="paper A's linear steering models A1/A2 at constant speed, with the rudder servo",
+)

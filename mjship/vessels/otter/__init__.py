@@ -9,14 +9,26 @@ MJCF is ``models_xml/otter/``.
 from mjship.vessels.otter.dynamics import OtterDynamics
 from mjship.vessels.otter.params import MJCF, SCENE, OtterParams, otter_params
 from mjship.vessels.otter.vessel import (
-                                         FIELDS,
-                                         build_plant,
-                                         command_limits,
-                                         control_point,
-                                         controller_model,
-                                         make_plant,
-                                         wrap_controller,
+    FIELDS,
+    build_plant,
+    command_limits,
+    control_point,
+    controller_model,
+    make_plant,
+    wrap_controller,
 )
 
-__all__ = ["FIELDS", "control_point", "OtterDynamics", "OtterParams", "otter_params", "MJCF", "SCENE", "build_plant",
-           "command_limits", "controller_model", "make_plant", "wrap_controller"]
+__all__ = [
+    "FIELDS",
+    "control_point",
+    "OtterDynamics",
+    "OtterParams",
+    "otter_params",
+    "MJCF",
+    "SCENE",
+    "build_plant",
+    "command_limits",
+    "controller_model",
+    "make_plant",
+    "wrap_controller",
+]

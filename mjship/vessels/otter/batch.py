@@ -60,8 +60,9 @@ class OtterBatchPlant:
 
     def take(self, indices) -> "OtterBatchPlant":
         """A smaller fleet of hulls ``indices`` in their current state."""
-        plant = OtterBatchPlant(len(np.atleast_1d(indices)), timestep=self.model.opt.timestep,
-                                params=self.dynamics.params)
+        plant = OtterBatchPlant(
+            len(np.atleast_1d(indices)), timestep=self.model.opt.timestep, params=self.dynamics.params
+        )
         plant.qpos[:] = self.qpos[indices]
         plant.qvel[:] = self.qvel[indices]
         plant.data.time = self.data.time
@@ -91,8 +92,9 @@ class OtterBatchPlant:
         nu = dyn.nu_from_qvel(q, qvel)
         nu_dot = dyn.nu_dot(q, nu, dyn.tau_from_actuators(force, q, nu), tau_env)
         c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
-        return np.stack(planar_qacc(c, s, qvel[:, 0], qvel[:, 1], qvel[:, 2],
-                                     nu_dot[:, 0], nu_dot[:, 1], nu_dot[:, 2]), axis=-1)
+        return np.stack(
+            planar_qacc(c, s, qvel[:, 0], qvel[:, 1], qvel[:, 2], nu_dot[:, 0], nu_dot[:, 1], nu_dot[:, 2]), axis=-1
+        )
 
     def generalised_force(self, qacc: np.ndarray) -> np.ndarray:
         """The joint forces ``(n, 3)`` that give every hull ``qacc`` (see the module doc)."""

@@ -75,7 +75,7 @@ class OtterDynamics(PlanarHull):
     def crossflow(self, v_r, r):
         """Cross-flow drag ``(Y, N)`` [N, N m] for relative sway ``v_r`` and yaw rate ``r`` (any shape)."""
         v_r, r = np.asarray(v_r, float), np.asarray(r, float)
-        w = v_r[..., None] + self.strip_x * r[..., None]   # (..., n) sectional cross-flow velocity
+        w = v_r[..., None] + self.strip_x * r[..., None]  # (..., n) sectional cross-flow velocity
         drag = -self._cf * np.abs(w) * w
         return drag.sum(axis=-1), (drag * self.strip_x).sum(axis=-1)
 
@@ -86,11 +86,17 @@ class OtterDynamics(PlanarHull):
         ur, vr = u - uc, v - vc
         m, xg, yg = self.mass, self.xg, self.yg
         y_cf, n_cf = self.crossflow(vr, r)
-        force = np.stack([
-            m * r * (vr + xg * r) + self.a22 * vr * r - self.d[0] * ur,
-            -m * r * (ur - yg * r) - self.a11 * ur * r - self.d[1] * vr + y_cf,
-            -m * r * (xg * ur + yg * vr) - self.d[2] * r - self.d33q * np.abs(r) * r + n_cf,
-        ], axis=-1) + tau
+        force = (
+            np.stack(
+                [
+                    m * r * (vr + xg * r) + self.a22 * vr * r - self.d[0] * ur,
+                    -m * r * (ur - yg * r) - self.a11 * ur * r - self.d[1] * vr + y_cf,
+                    -m * r * (xg * ur + yg * vr) - self.d[2] * r - self.d33q * np.abs(r) * r + n_cf,
+                ],
+                axis=-1,
+            )
+            + tau
+        )
         if tau_env is not None:
             force = force + np.asarray(tau_env, float)
         nu_r_dot = force @ self.m_inv.T
@@ -121,8 +127,13 @@ class OtterDynamics(PlanarHull):
         m, xg, yg = self.mass, self.xg, self.yg
         f0 = m * r * (vr + xg * r) + self.a22 * vr * r - self.d[0] * ur + tp + ts
         f1 = -m * r * (ur - yg * r) - self.a11 * ur * r - self.d[1] * vr + y_cf
-        f2 = -m * r * (xg * ur + yg * vr) - self.d[2] * r - self.d33q * abs(r) * r + n_cf \
+        f2 = (
+            -m * r * (xg * ur + yg * vr)
+            - self.d[2] * r
+            - self.d33q * abs(r) * r
+            + n_cf
             + self.params.propeller_y * (ts - tp)
+        )
         if tau_env is not None:
             f0, f1, f2 = f0 + float(tau_env[0]), f1 + float(tau_env[1]), f2 + float(tau_env[2])
         (a, b, e), (g, h, i), (j, k, m33i) = self._m_inv_rows

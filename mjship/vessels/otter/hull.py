@@ -22,6 +22,14 @@ _P = otter_params()
 #: Lateral area: pontoon side 2.0 m x 0.145 m, deck 1.4 m x 0.04 m, payload 0.5 m x
 #: 0.16 m, mast -> ~0.44 m^2, centroid ~0.15 m above the waterline, ~0.05 m forward.
 OTTER_HULL = HullGeometry(
-    name="otter", length=_P.length, beam=_P.beam, volume=_P.mass / RHO,
-    frontal_area=0.24, lateral_area=0.44, wind_centroid_x=0.05, wind_centroid_height=0.15, scale=1.0,
-    source="Fossen otter.py (L, B, mass); models_xml/otter (wind areas, centroid: estimates)")
+    name="otter",
+    length=_P.length,
+    beam=_P.beam,
+    volume=_P.mass / RHO,
+    frontal_area=0.24,
+    lateral_area=0.44,
+    wind_centroid_x=0.05,
+    wind_centroid_height=0.15,
+    scale=1.0,
+    source="Fossen otter.py (L, B, mass); models_xml/otter (wind areas, centroid: estimates)",
+)

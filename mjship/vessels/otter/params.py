@@ -123,11 +123,28 @@ class OtterParams:
     crossflow_strips: int = 20
     source: str = "Fossen 2021 / PythonVehicleSimulator vehicles/otter.py"
 
-    _POSITIVE = ("length", "beam", "hull_mass", "k_forward", "k_reverse", "propeller_y", "max_speed",
-                 "yaw_time_constant", "pontoon_beam", "pontoon_block_coefficient", "bollard_pull_forward",
-                 "bollard_pull_reverse")
-    _NONNEGATIVE = ("payload_mass", "added_mass_surge", "added_mass_sway", "added_inertia_yaw_ratio",
-                    "yaw_quadratic_factor", "crossflow_cd")
+    _POSITIVE = (
+        "length",
+        "beam",
+        "hull_mass",
+        "k_forward",
+        "k_reverse",
+        "propeller_y",
+        "max_speed",
+        "yaw_time_constant",
+        "pontoon_beam",
+        "pontoon_block_coefficient",
+        "bollard_pull_forward",
+        "bollard_pull_reverse",
+    )
+    _NONNEGATIVE = (
+        "payload_mass",
+        "added_mass_surge",
+        "added_mass_sway",
+        "added_inertia_yaw_ratio",
+        "yaw_quadratic_factor",
+        "crossflow_cd",
+    )
 
     def __post_init__(self) -> None:
         for name in self._POSITIVE + self._NONNEGATIVE:
@@ -135,8 +152,10 @@ class OtterParams:
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f"otter: parameter {name} must be a finite number, got {value!r}")
             if value < 0 or (value == 0 and name in self._POSITIVE):
-                raise ValueError(f"otter: parameter {name} must be {'positive' if name in self._POSITIVE else 'non-negative'}, "
-                                 f"got {value!r}")
+                raise ValueError(
+                    f"otter: parameter {name} must be {'positive' if name in self._POSITIVE else 'non-negative'}, "
+                    f"got {value!r}"
+                )
         if not (isinstance(self.crossflow_strips, int) and self.crossflow_strips >= 1):
             raise ValueError(f"otter: crossflow_strips must be a positive integer, got {self.crossflow_strips!r}")
 
@@ -149,7 +168,9 @@ class OtterParams:
     @property
     def cg(self) -> np.ndarray:
         """Centre of gravity of hull and payload from CO, mjship axes [m], shape (3,)."""
-        return (self.hull_mass * np.array(self.hull_cg) + self.payload_mass * np.array(self.payload_position)) / self.mass
+        return (
+            self.hull_mass * np.array(self.hull_cg) + self.payload_mass * np.array(self.payload_position)
+        ) / self.mass
 
     @property
     def inertia_cg(self) -> np.ndarray:
@@ -160,13 +181,18 @@ class OtterParams:
         the inertia about the CG (M_RB = H(r_g)^T diag(m I, I_g) H(r_g)), which gives
         its total yaw inertia 41.4 kg m^2.  We follow it so that the model is Fossen's.
         """
+
         def skew2(a):  # S(a)^2 = a a^T - |a|^2 I
             a = np.asarray(a, float)
             return np.outer(a, a) - a @ a * np.eye(3)
+
         r44, r55, r66 = self.radii_of_gyration
         radii = np.array([r44 * self.beam, r55 * self.length, r66 * self.length])
-        return (self.hull_mass * np.diag(radii ** 2) - self.hull_mass * skew2(self.cg)
-                - self.payload_mass * skew2(self.payload_position))
+        return (
+            self.hull_mass * np.diag(radii**2)
+            - self.hull_mass * skew2(self.cg)
+            - self.payload_mass * skew2(self.payload_position)
+        )
 
     @property
     def m_rb(self) -> np.ndarray:
@@ -176,14 +202,15 @@ class OtterParams:
         (Fossen 2021, eq. 6.16 reduced to 3 DOF).
         """
         m, (xg, yg, _) = self.mass, self.cg
-        iz = self.inertia_cg[2, 2] + m * (xg ** 2 + yg ** 2)
+        iz = self.inertia_cg[2, 2] + m * (xg**2 + yg**2)
         return np.array([[m, 0.0, -m * yg], [0.0, m, m * xg], [-m * yg, m * xg, iz]])
 
     @property
     def m_a(self) -> np.ndarray:
         """Added mass matrix diag(-X_udot, -Y_vdot, -N_rdot), (3, 3)."""
-        return np.diag([self.added_mass_surge, self.added_mass_sway,
-                        self.added_inertia_yaw_ratio * self.inertia_cg[2, 2]])
+        return np.diag(
+            [self.added_mass_surge, self.added_mass_sway, self.added_inertia_yaw_ratio * self.inertia_cg[2, 2]]
+        )
 
     @property
     def m_total(self) -> np.ndarray:
@@ -257,13 +284,21 @@ class OtterParams:
         M' is diagonal); a :class:`mjship.vessels.cybership.params.PlanarShipParams`.
         """
         from mjship.vessels.cybership.params import PlanarShipParams
+
         h = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, -point], [0.0, 0.0, 1.0]])
         m = h.T @ self.m_total @ h
         d = h.T @ np.diag([self.d11, self.d22, self.d33]) @ h
         return PlanarShipParams(
-            name="otter", m11=float(m[0, 0]), m22=float(m[1, 1]), m33=float(m[2, 2]),
-            d11=float(d[0, 0]), d22=float(d[1, 1]), d33=float(d[2, 2]), d33q=self.d33q,
-            source=f"Otter USV (Fossen 2021, otter.py): diagonal of M and D at {point:.4g} m ahead of CO")
+            name="otter",
+            m11=float(m[0, 0]),
+            m22=float(m[1, 1]),
+            m33=float(m[2, 2]),
+            d11=float(d[0, 0]),
+            d22=float(d[1, 1]),
+            d33=float(d[2, 2]),
+            d33q=self.d33q,
+            source=f"Otter USV (Fossen 2021, otter.py): diagonal of M and D at {point:.4g} m ahead of CO",
+        )
 
 
 @functools.cache

@@ -45,12 +45,11 @@ GYM_NAME = "Otter"
 VERSION = 1
 
 _DEFAULT_TIME_LIMIT = 120.0  # s: one lap of the eight
-_CONTROL_TIMESTEP = 0.1      # s: as the otter-eight scenario
+_CONTROL_TIMESTEP = 0.1  # s: as the otter-eight scenario
 
 # Reward shaping (task design, not physics), against the hull length L = 2 m.
-_POSITION_BOUND, _POSITION_MARGIN = 0.2, 2.0    # full reward within 0.1 L, 0.1 at 1.1 L beyond
+_POSITION_BOUND, _POSITION_MARGIN = 0.2, 2.0  # full reward within 0.1 L, 0.1 at 1.1 L beyond
 _HEADING_BOUND, _HEADING_MARGIN = 0.25, math.pi / 2  # [rad]
-
 
 
 def _scenario_eight() -> references.EightShape:
@@ -140,28 +139,41 @@ class Track(base.VesselTask):
         obs["position_error"] = physics.position_error()
         obs["heading_error"] = np.array([math.sin(e_psi), math.cos(e_psi)])
         obs["velocity"] = physics.body_velocity()
-        obs["reference_velocity"] = np.append(base.body_frame(self._ref_velocity, physics.heading()),
-                                              self._ref_turn_rate)
+        obs["reference_velocity"] = np.append(
+            base.body_frame(self._ref_velocity, physics.heading()), self._ref_turn_rate
+        )
         return obs
 
     def _reward_terms(self, physics):
         _, _, hi = self._actuation(physics)
         terms = collections.OrderedDict()
-        terms["position"] = float(rewards.tolerance(physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND),
-                                                    margin=_POSITION_MARGIN))
-        terms["heading"] = float(rewards.tolerance(abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND),
-                                                   margin=_HEADING_MARGIN))
-        terms["small_thrust"] = float(np.mean(rewards.tolerance(physics.thrust() / hi, margin=1.0,
-                                                                value_at_margin=0.0, sigmoid="quadratic")))
+        terms["position"] = float(
+            rewards.tolerance(physics.distance_to_target(), bounds=(0.0, _POSITION_BOUND), margin=_POSITION_MARGIN)
+        )
+        terms["heading"] = float(
+            rewards.tolerance(abs(physics.heading_error()), bounds=(0.0, _HEADING_BOUND), margin=_HEADING_MARGIN)
+        )
+        terms["small_thrust"] = float(
+            np.mean(rewards.tolerance(physics.thrust() / hi, margin=1.0, value_at_margin=0.0, sigmoid="quadratic"))
+        )
         terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_thrust"]) / 5.0
         return terms
 
 
 @SUITE.add("benchmarking", "tracking")
-def track_eight(time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *, params: OtterParams | None = None,
-                load: EnvironmentLoad | None = None, position_noise: float = 1.0, heading_noise: float = 0.3,
-                observe_reward_terms: bool = False, control_timestep: float = _CONTROL_TIMESTEP,
-                physics_timestep: float | None = None, environment_kwargs=None):
+def track_eight(
+    time_limit: float = _DEFAULT_TIME_LIMIT,
+    random=None,
+    *,
+    params: OtterParams | None = None,
+    load: EnvironmentLoad | None = None,
+    position_noise: float = 1.0,
+    heading_noise: float = 0.3,
+    observe_reward_terms: bool = False,
+    control_timestep: float = _CONTROL_TIMESTEP,
+    physics_timestep: float | None = None,
+    environment_kwargs=None,
+):
     """Otter track eight: follow the 32 m x 16 m figure-eight (see :class:`Track`).
 
     Parameters
@@ -176,7 +188,14 @@ def track_eight(time_limit: float = _DEFAULT_TIME_LIMIT, random=None, *, params:
     environment_kwargs : passed to ``control.Environment``.
     """
     physics = make_physics(params, physics_timestep=physics_timestep)
-    task = Track(time_limit=time_limit, random=random, load=load, position_noise=position_noise,
-                 heading_noise=heading_noise, observe_reward_terms=observe_reward_terms)
-    return base.environment(physics, task, time_limit=time_limit, control_timestep=control_timestep,
-                            environment_kwargs=environment_kwargs)
+    task = Track(
+        time_limit=time_limit,
+        random=random,
+        load=load,
+        position_noise=position_noise,
+        heading_noise=heading_noise,
+        observe_reward_terms=observe_reward_terms,
+    )
+    return base.environment(
+        physics, task, time_limit=time_limit, control_timestep=control_timestep, environment_kwargs=environment_kwargs
+    )

@@ -29,8 +29,11 @@ def make_plant(params: OtterParams | None = None, *, timestep: float) -> Plant:
 #: Keys of the scenario's ``[vessel]`` table for the Otter.
 FIELDS = {
     "model": Field("str"),
-    "decouple": Field("bool", True, doc="controllers track the point l = M23/M22 ahead of CO, where "
-                      "the mass matrix is diagonal (false: CO itself)"),
+    "decouple": Field(
+        "bool",
+        True,
+        doc="controllers track the point l = M23/M22 ahead of CO, where the mass matrix is diagonal (false: CO itself)",
+    ),
 }
 
 
@@ -53,8 +56,9 @@ def controller_model(params: OtterParams | None = None, *, point: float = 0.0):
 def command_limits(params: OtterParams | None = None) -> np.ndarray:
     """Largest generalised demands ``[|Tu|, |Tr|]`` [N, N m] the two propellers can give."""
     p = params or otter_params()
-    return np.array([2.0 * p.thrust_max,
-                     attainable_yaw_moment(lever=p.propeller_y, t_min=p.thrust_min, t_max=p.thrust_max)])
+    return np.array(
+        [2.0 * p.thrust_max, attainable_yaw_moment(lever=p.propeller_y, t_min=p.thrust_min, t_max=p.thrust_max)]
+    )
 
 
 def wrap_controller(controller, section: dict | None = None, params: OtterParams | None = None):
@@ -64,8 +68,10 @@ def wrap_controller(controller, section: dict | None = None, params: OtterParams
     point = control_point(section or {}, p)
     model = getattr(controller, "params", None)
     if model is not None and getattr(model, "name", "otter") != "otter":
-        raise ScenarioError(f"[controller].nominal: the Otter's controller would invert the model "
-                            f"{model.name!r}; use nominal = \"plant\" (the Otter's own)")
+        raise ScenarioError(
+            f"[controller].nominal: the Otter's controller would invert the model "
+            f'{model.name!r}; use nominal = "plant" (the Otter\'s own)'
+        )
     if point:
         controller = ControlPointController(controller, lever=point)
     return AllocatedController(controller, lever=p.propeller_y, t_min=p.thrust_min, t_max=p.thrust_max)
@@ -74,13 +80,23 @@ def wrap_controller(controller, section: dict | None = None, params: OtterParams
 def _fleet(section: dict, scales, timestep: float):
     """The Monte Carlo batch: ``len(scales)`` Otters (the Otter has no ``[vessel].scale``: all 1)."""
     from mjship.vessels.otter.batch import OtterBatchPlant
+
     params = otter_params()
     nominal = params.planar_nominal(control_point(section, params))
     return OtterBatchPlant(len(scales), timestep=timestep, params=params), [nominal] * len(scales)
 
 
 VESSEL = VesselType(
-    fields=FIELDS, initial_fields=PLANAR_INITIAL, build=build_plant, initial=planar_initial,
-    name="otter", description="Fossen's Otter USV, 2 m catamaran, 3 DOF, two fixed propellers (differential thrust)",
-    hull=OTTER_HULL, wind_coefficients="projected_area", suite="mjship.vessels.otter.suite", fleet=_fleet,
-    command=wrap_controller, command_limits=lambda section: command_limits())
+    fields=FIELDS,
+    initial_fields=PLANAR_INITIAL,
+    build=build_plant,
+    initial=planar_initial,
+    name="otter",
+    description="Fossen's Otter USV, 2 m catamaran, 3 DOF, two fixed propellers (differential thrust)",
+    hull=OTTER_HULL,
+    wind_coefficients="projected_area",
+    suite="mjship.vessels.otter.suite",
+    fleet=_fleet,
+    command=wrap_controller,
+    command_limits=lambda section: command_limits(),
+)
