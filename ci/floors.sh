@@ -24,6 +24,7 @@ python -m venv "$work/venv"
 "$work/venv/bin/python" -m pip check
 cp -r tests "$work/tests"
 cp -r examples "$work/examples"
+cp README.md "$work/README.md"  # tests/test_readme_snippets.py reads it
 cat > "$work/pytest.ini" <<'INI'
 [pytest]
 pythonpath = .

@@ -31,6 +31,18 @@
 
 #include <mujoco/mujoco.h>
 
+// MuJoCo 4 gave actuators their own ctrl and moment-row addresses and the plugin-library
+// constructor a name; MuJoCo 3.x indexes both by the actuator and takes no name.
+#if mjVERSION_HEADER >= 4000000
+#define ACTUATOR_CTRL(m, a) ((m)->actuator_ctrladr[a])
+#define ACTUATOR_ROW(m, a) ((m)->actuator_outadr[a])
+#define PLUGIN_LIB_INIT mjPLUGIN_LIB_INIT(mjship_planar_hull)
+#else
+#define ACTUATOR_CTRL(m, a) (a)
+#define ACTUATOR_ROW(m, a) (a)
+#define PLUGIN_LIB_INIT mjPLUGIN_LIB_INIT
+#endif
+
 #define NATTR 10
 static const char* kAttributes[NATTR] = {"m11", "m22", "m33", "d11", "d22", "d33",
                                          "d11q", "d22q", "d33q", "actuators"};
@@ -79,10 +91,13 @@ static int find_actuators(const mjModel* m, int instance, int act[2]) {
       return -1;
     }
     // Only stateless, fixed-gain, unbiased, undelayed actuators: their force is formed here.
-    if (m->actuator_dyntype[a] != mjDYN_NONE || m->actuator_gaintype[a] != mjGAIN_FIXED ||
-        m->actuator_biastype[a] != mjBIAS_NONE || m->actuator_ctrlnum[a] != 1 ||
-        m->actuator_outnum[a] != 1 || m->actuator_delay[a] != 0 ||
-        m->actuator_damping[a] != 0 || m->actuator_armature[a] != 0) {
+    int plain = m->actuator_dyntype[a] == mjDYN_NONE && m->actuator_gaintype[a] == mjGAIN_FIXED &&
+                m->actuator_biastype[a] == mjBIAS_NONE;
+#if mjVERSION_HEADER >= 4000000  // MuJoCo 4's actuators can also carry these (3.x has none of them)
+    plain = plain && m->actuator_ctrlnum[a] == 1 && m->actuator_outnum[a] == 1 &&
+            m->actuator_delay[a] == 0 && m->actuator_damping[a] == 0 && m->actuator_armature[a] == 0;
+#endif
+    if (!plain) {
       mju_warning("mjship.planar_hull: actuator '%s' must be a plain fixed-gain motor", names[k]);
       return -1;
     }
@@ -151,7 +166,7 @@ static void hull_reset(const mjModel* m, mjtNum* plugin_state, void* plugin_data
 
 // Force of a plain motor: gain * ctrl, ctrl and force clamped as mj_fwdActuation does.
 static mjtNum motor_force(const mjModel* m, const mjData* d, int a) {
-  mjtNum ctrl = d->ctrl[m->actuator_ctrladr[a]];
+  mjtNum ctrl = d->ctrl[ACTUATOR_CTRL(m, a)];
   if (m->actuator_ctrllimited[a] && !(m->opt.disableflags & mjDSBL_CLAMPCTRL)) {
     ctrl = mju_clip(ctrl, m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);
   }
@@ -199,7 +214,7 @@ static void hull_compute(const mjModel* m, mjData* d, int instance, int capabili
   mj_mulM(m, d, mqacc, vec);
   mj_rne(m, d, 0, bias);
   for (int k = 0; k < 2; k++) {
-    int o = m->actuator_outadr[h->act[k]];
+    int o = ACTUATOR_ROW(m, h->act[k]);
     int adr = d->moment_rowadr[o];
     for (int j = 0; j < d->moment_rownnz[o]; j++) {
       known[d->moment_colind[adr + j]] += d->actuator_moment[adr + j] * force[k];
@@ -218,7 +233,7 @@ static void hull_compute(const mjModel* m, mjData* d, int instance, int capabili
   mj_freeStack(d);
 }
 
-mjPLUGIN_LIB_INIT(mjship_planar_hull) {
+PLUGIN_LIB_INIT {
   mjpPlugin plugin;
   mjp_defaultPlugin(&plugin);
   plugin.name = "mjship.planar_hull";

@@ -36,7 +36,10 @@ def test_mjcf_rigid_body_is_the_parameter_set():
         data.qpos[:] = [1.0, -3.0, psi]
         mujoco.mj_forward(model, data)
         mass = np.zeros((3, 3))
-        mujoco.mj_fullM(model, data, mass)
+        try:
+            mujoco.mj_fullM(model, data, mass)  # MuJoCo 4
+        except TypeError:
+            mujoco.mj_fullM(model, mass, data.qM)  # MuJoCo 3.x
         c, s = math.cos(psi), math.sin(psi)
         rot = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
         np.testing.assert_allclose(mass, rot @ P.m_rb @ rot.T, rtol=1e-9, atol=1e-9)
