@@ -210,7 +210,7 @@ def test_convergence_order(sinusoid_log, integrator, order):
 
 def test_engine_batch_runs_the_plugin_as_single_simulations():
     """mujoco.batch.Batch (C plugins only) steps plugin hulls exactly as mj_step does one by one."""
-    import mujoco.batch
+    pytest.importorskip("mujoco.batch", reason="mujoco.batch is new in MuJoCo 4")
 
     params = _params(d33q=0.3)
     plant = _plant(params, "rk4")
