@@ -31,63 +31,28 @@ the fleet a hull's trajectory does not depend on the others, bit for bit.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import functools
-import xml.etree.ElementTree as ET
 
 import mujoco
 import numpy as np
 
+from mjship.core.fleet import PlanarFleet
+from mjship.core.fleet import fleet_model as _fleet_model
 from mjship.core.planar import planar_qacc
 from mjship.core.simulate import model_path
 from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import PlanarShipParams
 
 HULL_FILE = "cybership/cybership.xml"
-_PARAM_FIELDS = ("m11", "m22", "m33", "d11", "d22", "d33", "d11q", "d22q", "d33q")
-
-
-def hull_spec(source: str = HULL_FILE) -> mujoco.MjSpec:
-    """The hull of ``source`` with only its inertial, joints and sites."""
-    spec = mujoco.MjSpec.from_file(str(model_path(source)))
-    for group in (spec.geoms, spec.meshes, spec.keys, spec.actuators, spec.materials):
-        for element in list(group):
-            spec.delete(element)
-    return spec
-
-
-@functools.lru_cache(maxsize=8)
-def fleet_xml(n: int, source: str = HULL_FILE) -> str:
-    """MJCF text of ``n`` copies of the stripped hull, names prefixed ``v{i}/``.
-
-    Built from the hull's own MJCF (``MjSpec.to_xml``) by replicating its body:
-    compiling N attached specs is O(N^2) in MjSpec (11 s for 1000), this is 0.1 s.
-    """
-    if n < 1:
-        raise ValueError(f"a fleet needs at least one hull, got {n}")
-    root = ET.fromstring(hull_spec(source).to_xml())
-    world = root.find("worldbody")
-    bodies = list(world.findall("body"))
-    if len(bodies) != 1:
-        raise ValueError(f"{source}: expected one hull body, found {len(bodies)}")
-    world.remove(bodies[0])
-    for i in range(n):
-        body = copy.deepcopy(bodies[0])
-        for element in body.iter():
-            if "name" in element.attrib:
-                element.attrib["name"] = f"v{i}/{element.attrib['name']}"
-        world.append(body)
-    return ET.tostring(root, encoding="unicode")
 
 
 def fleet_model(n: int, *, timestep: float, source: str = HULL_FILE) -> mujoco.MjModel:
-    """One MjModel with ``n`` independent hulls (no contacts, no constraints)."""
-    model = mujoco.MjModel.from_xml_string(fleet_xml(n, source))
-    model.opt.timestep = timestep
-    model.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER  # as the single-hull scene
-    model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
-    return model
+    """:func:`mjship.core.fleet.fleet_model` of the CyberShip hull (``source``)."""
+    return _fleet_model(n, timestep=timestep, source=source)
+
+
+_PARAM_FIELDS = ("m11", "m22", "m33", "d11", "d22", "d33", "d11q", "d22q", "d33q")
 
 
 def check_mass_matrix(model: mujoco.MjModel, data: mujoco.MjData, n: int) -> np.ndarray:
@@ -138,7 +103,7 @@ class BatchParams:
         return len(self.m11)
 
 
-class BatchPlant:
+class BatchPlant(PlanarFleet):
     """N hulls of one fleet MjModel, each obeying paper B eq. 1 with its own coefficients.
 
     Parameters
@@ -178,24 +143,7 @@ class BatchPlant:
         """
         plant = BatchPlant(self.params.take(indices), timestep=self.model.opt.timestep, limits=None)
         plant.ctrl_lo, plant.ctrl_hi, plant.limits = self.ctrl_lo, self.ctrl_hi, self.limits
-        plant.qpos[:] = self.qpos[indices]
-        plant.qvel[:] = self.qvel[indices]
-        plant.data.time = self.data.time
-        mujoco.mj_forward(plant.model, plant.data)
-        return plant
-
-    def reset(self, q0, nu0) -> None:
-        """Every hull at ``q0`` with body velocity ``nu0`` (each ``(3,)`` or ``(n, 3)``)."""
-        mujoco.mj_resetData(self.model, self.data)
-        q0 = np.broadcast_to(np.asarray(q0, float), (self.n, 3))
-        self.qpos[:] = q0
-        self.qvel[:] = self.dynamics.qvel_from_nu(q0, np.broadcast_to(np.asarray(nu0, float), (self.n, 3)))
-        mujoco.mj_forward(self.model, self.data)
-
-    def measured_state(self) -> np.ndarray:
-        """``[x, y, psi, u, v, r]`` of every hull, shape ``(n, 6)``."""
-        q = self.qpos
-        return np.concatenate([q, self.dynamics.nu_from_qvel(q, self.qvel)], axis=1)
+        return self._continue_in(plant, indices)
 
     def model_qacc(self, force: np.ndarray, tau_env=None) -> np.ndarray:
         """``qacc*`` of every hull, ``(n, 3)``, for actuator forces ``force`` ``(n, 2)``.

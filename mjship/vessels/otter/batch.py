@@ -21,13 +21,13 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from mjship.core.fleet import PlanarFleet, fleet_model
 from mjship.core.planar import planar_qacc
-from mjship.vessels.cybership.fleet import fleet_model
 from mjship.vessels.otter.dynamics import OtterDynamics
 from mjship.vessels.otter.params import MJCF, OtterParams
 
 
-class OtterBatchPlant:
+class OtterBatchPlant(PlanarFleet):
     """N Otters of one fleet MjModel, each obeying :class:`OtterDynamics` (the same data).
 
     Parameters
@@ -63,24 +63,7 @@ class OtterBatchPlant:
         plant = OtterBatchPlant(
             len(np.atleast_1d(indices)), timestep=self.model.opt.timestep, params=self.dynamics.params
         )
-        plant.qpos[:] = self.qpos[indices]
-        plant.qvel[:] = self.qvel[indices]
-        plant.data.time = self.data.time
-        mujoco.mj_forward(plant.model, plant.data)
-        return plant
-
-    def reset(self, q0, nu0) -> None:
-        """Every hull at ``q0`` with body velocity ``nu0`` (each ``(3,)`` or ``(n, 3)``)."""
-        mujoco.mj_resetData(self.model, self.data)
-        q0 = np.broadcast_to(np.asarray(q0, float), (self.n, 3))
-        self.qpos[:] = q0
-        self.qvel[:] = self.dynamics.qvel_from_nu(q0, np.broadcast_to(np.asarray(nu0, float), (self.n, 3)))
-        mujoco.mj_forward(self.model, self.data)
-
-    def measured_state(self) -> np.ndarray:
-        """``[x, y, psi, u, v, r]`` of every hull, shape ``(n, 6)``."""
-        q = self.qpos
-        return np.concatenate([q, self.dynamics.nu_from_qvel(q, self.qvel)], axis=1)
+        return self._continue_in(plant, indices)
 
     def actuator_force(self, command: np.ndarray) -> np.ndarray:
         """Thrust commands ``(n, 2)`` clamped to the propellers' limits, as MuJoCo applies them."""
