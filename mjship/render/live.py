@@ -117,22 +117,9 @@ def view(scenario, *, speed: float = 1.0, close_at_end: bool = False, out=sys.st
         speed=speed,
         control_period=s["control_period"],
     )
-    from mjship.core.simulate import simulate
-
     closed = False
     try:
-        simulate(
-            plant,
-            setup.controller,
-            setup.reference,
-            duration=s["duration"],
-            control_period=s["control_period"],
-            q0=setup.q0,
-            nu0=setup.nu0,
-            load=setup.load,
-            seed=s["seed"],
-            progress=live,
-        )
+        scenario.simulate(setup, progress=live)
         while not close_at_end and handle.is_running():  # the run is over: the window stays until closed
             time.sleep(0.05)
     except ViewerClosed:

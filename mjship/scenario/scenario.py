@@ -282,8 +282,12 @@ class Scenario:
     def run(self, *, progress=None) -> tuple[Log, Setup]:
         """Build and simulate; returns the log and the setup it ran."""
         setup = self.build()
+        return self.simulate(setup, progress=progress), setup
+
+    def simulate(self, setup: Setup, *, progress=None) -> Log:
+        """Simulate ``setup`` (built from this scenario) for the scenario's duration and timing."""
         s = self.settings
-        log = simulate(
+        return simulate(
             setup.plant,
             setup.controller,
             setup.reference,
@@ -295,7 +299,6 @@ class Scenario:
             seed=s["seed"],
             progress=progress,
         )
-        return log, setup
 
 
 def load_scenario(path: str | Path) -> Scenario:
