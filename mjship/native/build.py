@@ -31,7 +31,8 @@ from pathlib import Path
 
 import mujoco
 
-SOURCES = ("planar_hull.c",)
+#: Every C file shipped in this package is one plugin; all are compiled into one library.
+SOURCES = tuple(sorted(p.name for p in Path(__file__).resolve().parent.glob("*.c")))
 _HERE = Path(__file__).resolve().parent
 _state: dict = {}
 

@@ -1,0 +1,51 @@
+"""Attach a native hull plugin to a body of a scene (the XML route; MjSpec's plugin attributes are
+not usable from Python in MuJoCo 4.0.1: setting a body's plugin config crashes)."""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import mujoco
+
+
+def model_with_plugin(
+    scene: str | Path | mujoco.MjSpec, *, body: str, plugin: str, config: dict[str, str]
+) -> mujoco.MjModel:
+    """Compile ``scene`` (an MJCF file or an MjSpec) with ``plugin`` on ``body``, configured by ``config``.
+
+    The native library must be loaded (:func:`mjship.native.available`).  The MJCF is
+    flattened by MuJoCo (includes resolved), the plugin declared in ``<extension>`` and
+    instantiated as the body's first child.  MuJoCo writes numbers to 6 significant digits,
+    which would round an inertia given as ``fullinertia`` (the Otter's, 1e-5 kg m^2 off): the
+    body's inertial is rewritten from the scene's compiled model at full precision, so the
+    hull's rigid body (and the load the plugin makes up, ``Vessel.wrench``) is the scene's.
+    """
+    spec = scene if isinstance(scene, mujoco.MjSpec) else mujoco.MjSpec.from_file(str(scene))
+    root = ET.fromstring(spec.to_xml())
+    hull = next((b for b in root.iter("body") if b.get("name") == body), None)
+    if hull is None:
+        raise ValueError(f"scene {scene} has no body {body!r}")
+    inertial = hull.find("inertial")
+    if inertial is not None:
+        compiled = spec.copy().compile() if hasattr(spec, "copy") else spec.compile()
+        b = mujoco.mj_name2id(compiled, mujoco.mjtObj.mjOBJ_BODY, body)
+        inertial.attrib.clear()
+        for key, values in (
+            ("pos", compiled.body_ipos[b]),
+            ("quat", compiled.body_iquat[b]),
+            ("mass", [compiled.body_mass[b]]),
+            ("diaginertia", compiled.body_inertia[b]),
+        ):
+            inertial.set(key, " ".join(repr(float(v)) for v in values))
+    extension = root.find("extension")
+    if extension is None:
+        extension = ET.Element("extension")
+        root.insert(0, extension)
+    if not any(p.get("plugin") == plugin for p in extension.iter("plugin")):
+        ET.SubElement(extension, "plugin", plugin=plugin)
+    element = ET.Element("plugin", plugin=plugin)
+    for key, value in config.items():
+        ET.SubElement(element, "config", key=key, value=value)
+    hull.insert(0, element)
+    return mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
