@@ -106,15 +106,24 @@ def test_a_sweep_sample_on_the_otter_equals_its_gain_run_alone():
 
 
 # ----------------------------------------------------------------- environment loads
-def test_a_steady_current_along_the_hull_is_taken_up_with_the_surge_time_constant():
+@pytest.mark.parametrize("integrator", ["euler", "rk4"])
+def test_a_steady_current_along_the_hull_is_taken_up_with_the_surge_time_constant(integrator):
     """No thrust, a steady current of 0.3 m/s along the Otter's heading: the relative surge
     u_r = u - 0.3 obeys m11 u_r' = -d11 u_r (sway, yaw and cross-flow stay 0), so from rest
     u(t) = 0.3 (1 - exp(-t d11 / m11)); MuJoCo's explicit Euler step makes that exactly
-    0.3 (1 - (1 - h d11 / m11)^k) after k steps of h (measured: 3e-16)."""
+    0.3 (1 - (1 - h d11 / m11)^k) after k steps of h (measured: 3e-16), and its RK4 step (the
+    Otter's default, native hydrodynamics) 0.3 (1 - R(h d11 / m11)^k) with R(z) = 1 - z + z^2/2
+    - z^3/6 + z^4/24, RK4's amplification factor for a linear decay."""
     h, speed = 0.01, 0.3
     scenario = Scenario(
         {
-            "scenario": {"name": "otter-current", "duration": 30.0, "timestep": h, "control_period": 0.1},
+            "scenario": {
+                "name": "otter-current",
+                "duration": 30.0,
+                "timestep": h,
+                "control_period": 0.1,
+                "integrator": integrator,
+            },
             "vessel": {"model": "otter"},
             "controller": {"type": "schedule", "times": [0.0], "commands": [[0.0, 0.0]]},
             "disturbance": [{"type": "current", "speed": speed, "direction_deg": 0.0}],
@@ -123,7 +132,9 @@ def test_a_steady_current_along_the_hull_is_taken_up_with_the_surge_time_constan
     log, _ = scenario.run()
     m11, d11 = P.m_total[0, 0], P.d11
     steps = np.rint(log.t / h)
-    np.testing.assert_allclose(log.column("u"), speed * (1 - (1 - h * d11 / m11) ** steps), rtol=0, atol=1e-12)
+    z = h * d11 / m11
+    factor = 1 - z if integrator == "euler" else 1 - z + z**2 / 2 - z**3 / 6 + z**4 / 24
+    np.testing.assert_allclose(log.column("u"), speed * (1 - factor**steps), rtol=0, atol=1e-12)
     np.testing.assert_allclose(log.column("u"), speed * (1 - np.exp(-log.t * d11 / m11)), rtol=0, atol=1e-3)
     assert np.all(log.column("v") == 0.0) and np.all(log.column("r") == 0.0)
     assert log.column("u")[-1] == pytest.approx(speed, abs=1e-9)  # moving with the water
