@@ -13,7 +13,10 @@ Prints, best of ``--repeats`` (the machine is shared: the best run is the least 
 * ``env.step`` of the suite's ``cybership/track_eight`` and dm_control's ``cartpole/swingup``;
 * a fleet of 1000 CyberShips with the plugin on ``mujoco.batch.Batch`` (one and two threads),
   against today's fleet (1000 hulls in one MjModel, loads in numpy: ``mjship.vessels.cybership.fleet``);
-* error against ``solve_ivp`` and cost per integrator and step (paper B 4.3, 120 s).
+* error against ``solve_ivp`` and cost per integrator and step (paper B 4.3, 120 s);
+* the Otter (``mjship.otter_hull``): bare ``mj_step`` of its scene, ``simulate`` of ``otter-eight``
+  per physics step (Python reference path, native Euler, native RK4) and its error against
+  ``solve_ivp`` and cost per integrator and step (120 s).  ``--only otter`` runs this part alone.
 """
 
 from __future__ import annotations
@@ -65,15 +68,15 @@ def bare_steps(model, n: int):
     return lambda: mujoco.mj_step(model, data, n)
 
 
-def closed_loop(integrator: str, seconds: float):
-    """``simulate`` on ``eight`` with ``integrator`` ("python": the reference path), and its step count."""
-    scenario = load_scenario("eight").with_changes("scenario", duration=seconds)
+def closed_loop(integrator: str, seconds: float, name: str = "eight"):
+    """``simulate`` on scenario ``name`` with ``integrator`` ("python": the reference path), and its step count."""
+    scenario = load_scenario(name).with_changes("scenario", duration=seconds)
     s = scenario.settings
     setup = scenario.with_changes("scenario", integrator="euler" if integrator == "python" else integrator).build()
     if integrator == "python":
-        from mjship.core.simulate import Plant, model_path
+        from mjship.core.simulate import Plant
 
-        setup.plant = Plant(model_path("cybership/scene.xml"), setup.plant.dynamics, timestep=s["timestep"])
+        setup.plant = Plant(setup.plant.scene, setup.plant.dynamics, timestep=s["timestep"])
 
     def run():
         simulate(
@@ -132,8 +135,14 @@ def env_steps(domain: str, task: str, n: int = 500):
     return run
 
 
-def accuracy_vs_cost(repeats: int, seconds: float = 120.0) -> list[tuple[str, float, float, float]]:
-    """Error against solve_ivp and cost, per integrator and step, on paper B 4.3's first ``seconds``.
+CYBERSHIP_STEPS = (("euler", 0.005), ("euler", 0.001), ("rk4", 0.1), ("rk4", 0.05), ("rk4", 0.02), ("rk4", 0.005))
+OTTER_STEPS = (("euler", 0.01), ("euler", 0.002), ("rk4", 0.02), ("rk4", 0.01), ("rk4", 0.005))
+
+
+def accuracy_vs_cost(
+    repeats: int, seconds: float = 120.0, name: str = "paper-b-4.3-sinusoid", cases=CYBERSHIP_STEPS
+) -> list[tuple[str, float, float, float]]:
+    """Error against solve_ivp and cost, per integrator and step, on scenario ``name``'s first ``seconds``.
 
     The logged actuator forces of the default run are replayed open loop (held per control
     period) through the native plant and through ``solve_ivp`` (DOP853, rtol 1e-13).
@@ -141,7 +150,7 @@ def accuracy_vs_cost(repeats: int, seconds: float = 120.0) -> list[tuple[str, fl
     """
     from scipy.integrate import solve_ivp
 
-    scenario = load_scenario("paper-b-4.3-sinusoid").with_changes("scenario", duration=seconds)
+    scenario = load_scenario(name).with_changes("scenario", duration=seconds)
     s = scenario.settings
     setup = scenario.build()
     log = simulate(
@@ -168,14 +177,7 @@ def accuracy_vs_cost(repeats: int, seconds: float = 120.0) -> list[tuple[str, fl
         exact.append(z)
     exact = np.asarray(exact)
     out = []
-    for integrator, dt in (
-        ("euler", 0.005),
-        ("euler", 0.001),
-        ("rk4", 0.1),
-        ("rk4", 0.05),
-        ("rk4", 0.02),
-        ("rk4", 0.005),
-    ):
+    for integrator, dt in cases:
         plant = scenario.with_changes("scenario", integrator=integrator, timestep=dt).build().plant
         m, d, n_sub = plant.model, plant.data, round(period / dt)
         states = np.empty_like(exact)
@@ -207,6 +209,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=40.0, help="simulated seconds per closed-loop timing")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--only", choices=("all", "otter"), default="all", help="otter: the Otter's figures alone")
     args = parser.parse_args()
     if not native.available():
         sys.exit("native hydrodynamics unavailable: nothing to compare")
@@ -215,6 +218,9 @@ def main() -> None:
         f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, python "
         f"{platform.python_version()}, mujoco {mujoco.__version__}; load average at start {load1:.2f}"
     )
+    if args.only == "otter":
+        otter(args)
+        return
     from mjship.core.simulate import model_path
     from mjship.vessels.cybership.dynamics import PlanarShip
     from mjship.vessels.cybership.native import planar_hull_model
@@ -284,6 +290,35 @@ def main() -> None:
         "(open-loop replay) |\n|---|---|---|---|"
     )
     for label, pos, psi, cost in accuracy_vs_cost(args.repeats):
+        print(f"| {label} | {pos:.2e} | {psi:.2e} | {cost:.0f} |")
+    otter(args)
+
+
+def otter(args) -> None:
+    """The Otter's figures: closed loop per physics step against its bare scene, accuracy against cost."""
+    from mjship.core.simulate import model_path
+    from mjship.vessels.otter.params import SCENE
+
+    plain = mujoco.MjModel.from_xml_path(str(model_path(SCENE)))
+    n = 20000
+    steps = Timings()
+    steps.add("Otter: bare mj_step, scene as loaded (contacts on)", bare_steps(plain, n), n)
+    for name in ("python", "euler", "rk4"):
+        label = {"python": "Python reference path, Euler", "euler": "native, Euler", "rk4": "native, RK4"}[name]
+        steps.add(
+            f"Otter: simulate otter-eight (C2 + allocation + log), {label}",
+            *closed_loop(name, args.seconds, "otter-eight"),
+        )
+    rows = steps.run(args.repeats)
+    bare = rows["Otter: bare mj_step, scene as loaded (contacts on)"]
+    print("\n| what | us per physics step | steps/s | x bare mj_step of the Otter scene |\n|---|---|---|---|")
+    for name, sec in rows.items():
+        print(f"| {name} | {sec * 1e6:.2f} | {1 / sec:,.0f} | {sec / bare:.2f} |")
+    print(
+        "\n| Otter (otter-eight), integrator, step | position error over 120 s [m] | heading error [rad] | "
+        "us per simulated s (open-loop replay) |\n|---|---|---|---|"
+    )
+    for label, pos, psi, cost in accuracy_vs_cost(args.repeats, name="otter-eight", cases=OTTER_STEPS):
         print(f"| {label} | {pos:.2e} | {psi:.2e} | {cost:.0f} |")
     print(f"\n# load average at end {os.getloadavg()[0]:.2f}")
 
