@@ -89,7 +89,11 @@ def test_a_wrench_written_to_xfrc_applied_acts_at_the_centre_of_mass():
     lever = d.xipos[vessel.body] - d.xpos[vessel.body]
     assert abs(lever[0]) > 0.05  # the COM really is off CO
     c, s = math.cos(0.7), math.sin(0.7)
-    body_load = [c * wrench[0] + s * wrench[1], -s * wrench[0] + c * wrench[1], wrench[5] + np.cross(lever, wrench[:3])[2]]
+    body_load = [
+        c * wrench[0] + s * wrench[1],
+        -s * wrench[0] + c * wrench[1],
+        wrench[5] + np.cross(lever, wrench[:3])[2],
+    ]
     assert_allclose(d.qacc, dyn.qacc_from_state(d.qpos, d.qvel, [30.0, 50.0], body_load), rtol=0, atol=1e-13)
 
 
@@ -244,10 +248,10 @@ def test_same_seed_same_run_bit_for_bit_on_the_native_path():
 
 def test_bad_plugin_config_is_refused_at_compile_time():
     """A config the plugin cannot use fails the compile (MuJoCo names the plugin), never a silent model."""
+    from mjship.core.simulate import model_path
     from mjship.native.mjcf import model_with_plugin
     from mjship.vessels.otter.native import PLUGIN, plugin_config
     from mjship.vessels.otter.params import SCENE
-    from mjship.core.simulate import model_path
 
     config = plugin_config(OtterDynamics())
     for key, value in (("minv", "1 2 3"), ("d33", "-1"), ("strips", "a b"), ("actuators", "thrust_port nope")):
