@@ -38,7 +38,7 @@ def cmd_mc(args) -> int:
     except Interrupted as stop:
         print(
             f"mjship: interrupted: {stop.done} of {stop.total} chunks saved in {args.out}/ "
-            f"(samples.csv has them); continue with --resume",
+            f"(samples.partial.csv has their rows); continue with --resume",
             file=sys.stderr,
         )
         return 130
@@ -66,7 +66,7 @@ def _on_dask(args, experiment) -> int:
     except Interrupted as stop:
         print(
             f"mjship: interrupted: {stop.done} of {stop.total} chunks saved in {args.out}/ "
-            f"(samples.csv has them); continue with --resume",
+            f"(samples.partial.csv has their rows); continue with --resume",
             file=sys.stderr,
         )
         return 130

@@ -129,8 +129,10 @@ def test_resume_after_an_interruption_equals_an_uninterrupted_run(tmp_path):
     with pytest.raises(Interrupted) as stop:
         run_experiment(small(), tmp_path / "part", executor=InterruptingExecutor(3), progress=False)
     assert 0 < stop.value.done < stop.value.total == 6
-    partial = (tmp_path / "part" / "samples.csv").read_text().splitlines()
+    # an interrupted run leaves its rows in samples.partial.csv, never a samples.csv that looks complete
+    partial = (tmp_path / "part" / "samples.partial.csv").read_text().splitlines()
     assert 1 < len(partial) < 1 + 14 and not (tmp_path / "part" / "summary.json").exists()
+    assert not any((tmp_path / "part" / name).exists() for name in ("samples.csv", "table1.md", "fig3.png"))
     with pytest.raises(ScenarioError, match="--resume"):
         run_experiment(small(), tmp_path / "part", progress=False)  # not without --resume
     with pytest.raises(ScenarioError, match="different experiment"):

@@ -43,7 +43,13 @@ MC_FIELDS = {
     "sample_disturbance_seeds": Field("bool", False, doc="each sample its own disturbance seed"),
     "divergence_error": positive("position error [m] that flags a sample as diverged", 20.0),
     "max_speed": positive("speed [m/s] that flags a sample as diverged", 2.0),
-    "chunk": Field("int", 500, lambda v: v >= 1, "must be at least 1", doc="samples per batch"),
+    "chunk": Field(
+        "int",
+        None,
+        lambda v: v >= 1,
+        "must be at least 1",
+        doc="samples per batch (default: at most 500, and at least 4 chunks per worker)",
+    ),
     "trajectory_every": Field("int", 10, lambda v: v >= 1, "must be at least 1", doc="control periods"),
 }
 

@@ -3,12 +3,16 @@
 Output folder::
 
     run.json        the experiment (scenario, samples, seed, variants): --resume checks it
-    chunks/*.npz    one file per finished chunk, written atomically as it finishes
+    chunks/*.npz    one file per finished chunk, written atomically as it finishes: every
+                    sample's draws and scores, and the few trajectories fig3 draws (small)
+    samples.partial.csv  the rows of the chunks done so far, written as they finish (a run
+                    stopped by Ctrl-C or SIGTERM leaves this, never a samples.csv)
     samples.csv     every sample: roots, gains, plant scale, disturbance seed, cost,
                     max/final error, diverged flag, reason and time
     summary.json    per controller: best sample, diverged count, empirical maximum cost
                     with its (eps, delta) guarantee
-    fig3.png        paper B Fig. 3: overlaid trajectories and cost per trial
+    fig3.png        paper B Fig. 3: the best, the worst and evenly spaced trials' trajectories
+                    (the title says how many of how many), and the cost of every trial
     table1.md       paper B Table 1 with the paper's figures beside ours
 
 Using a cluster: pass any :class:`concurrent.futures.Executor`, e.g. with Dask
@@ -22,6 +26,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import sys
 from concurrent.futures import Executor, as_completed
 from pathlib import Path
@@ -35,6 +40,7 @@ from mjship.experiments.paper_b.montecarlo import (
     Experiment,
     achieved_eps,
     default_executor,
+    executor_workers,
     load_chunk,
     run_chunk,
     save_chunk,
@@ -53,8 +59,13 @@ class Interrupted(KeyboardInterrupt):
         self.done, self.total = done, total
 
 
-def prepare_folder(out: Path, experiment: Experiment, *, resume: bool) -> None:
-    """Create ``out`` with ``run.json``, or check it matches when resuming."""
+def prepare_folder(out: Path, experiment: Experiment, *, resume: bool, executor: Executor | None = None) -> int:
+    """Create ``out`` with ``run.json``, or check it matches when resuming; return the chunk size.
+
+    ``run.json`` records the chunk size used (the default one depends on the
+    executor's workers: :func:`~mjship.experiments.paper_b.montecarlo.default_chunk`),
+    so that a resumed run cuts the same chunks whatever runs it.
+    """
     from mjship.core.jsonout import dumps
     from mjship.core.outdir import check_out_folder
 
@@ -67,16 +78,20 @@ def prepare_folder(out: Path, experiment: Experiment, *, resume: bool) -> None:
             saved = json.loads(run_file.read_text())
         except (OSError, ValueError) as err:
             raise ScenarioError(f"--resume: {out}/run.json cannot be read ({err})") from None
+        chunk = saved.pop("chunk", 500) if isinstance(saved, dict) else 500  # 500: before run.json said
         if saved != config:
             raise ScenarioError(
                 f"--resume: {out}/run.json is a different experiment: {first_difference(saved, config)}"
             )
-        return
+        return experiment.options["chunk"] or chunk
     if out.is_dir() and any(out.iterdir()) and str(out).strip() not in (".", ".."):
         raise ScenarioError(f"--out: {out} exists and is not empty (use --resume to continue it)")
     check_out_folder(out)
     out.mkdir(parents=True, exist_ok=True)
-    write_json(config, run_file)
+    workers = None if executor is None else executor_workers(executor)
+    chunk = experiment.chunk_size(workers)
+    write_json({**config, "chunk": chunk}, run_file)
+    return chunk
 
 
 def _setting_name(path: tuple) -> str:
@@ -115,14 +130,20 @@ def run_experiment(
 ) -> dict:
     """Run (or finish) the experiment into ``out``; return the summary.
 
-    Each chunk is saved as soon as it finishes.  On KeyboardInterrupt the
-    pending chunks are cancelled, ``samples.csv`` gets what is done, and
-    :class:`Interrupted` is raised; ``resume=True`` later runs only the rest.
+    Each chunk is saved as soon as it finishes, and its rows go into
+    ``samples.partial.csv`` as soon as every chunk before it (in the file's
+    order) is there.  Only the chunks' scores (and the few trajectories ``fig3``
+    draws) stay in memory.  The finished outputs (``samples.csv``,
+    ``summary.json``, ``table1.md``, ``fig3.png``) appear only at the end, each
+    written under a temporary name and renamed.  On KeyboardInterrupt (or the
+    CLI's SIGTERM) the pending chunks are cancelled, ``samples.partial.csv`` gets
+    every chunk done, and :class:`Interrupted` is raised; ``resume=True`` later
+    runs only the rest.
     """
     out = Path(out)
-    prepare_folder(out, experiment, resume=resume)
+    saved_chunk = prepare_folder(out, experiment, resume=resume, executor=executor)
     folder = out / "chunks"
-    chunks = experiment.chunks()
+    chunks = experiment.chunks(saved_chunk)
     todo = [c for c in chunks if not (folder / f"{c.name}.npz").exists()]
     own = executor is None and len(todo) > 0
     if own:
@@ -135,12 +156,18 @@ def run_experiment(
         file=sys.stderr,
         initial=sum(c.stop - c.start for c in chunks if c not in todo),
     )
-    futures = {}
+    stream = SampleStream(out, experiment, chunks)
+    futures: dict = {}
     try:
-        futures = {executor.submit(run_chunk, c): c for c in todo}
+        stream.mark_done([c.name for c in chunks if c not in todo])
+        # In the file's order, so that its rows can be written while the later chunks run.
+        futures = {executor.submit(run_chunk, c): c for c in sorted(todo, key=lambda c: c.name)}
         for future in as_completed(futures):
-            chunk = futures[future]
-            save_chunk(folder, future.result())
+            chunk = futures.pop(future)  # drop the future (and its result) once handled
+            result = future.result()
+            save_chunk(folder, result)
+            stream.mark_done([chunk.name], result)
+            del result
             bar.update(chunk.stop - chunk.start)
     except KeyboardInterrupt:
         for future in futures:
@@ -148,34 +175,154 @@ def run_experiment(
         if own:
             stop_workers(executor)
         bar.close()
-        done = len(list(folder.glob("*.npz"))) if folder.exists() else 0
-        write_samples(out, [load_chunk(p) for p in sorted(folder.glob("*.npz"))] if done else [])
+        done = stream.interrupted()
         raise Interrupted(done, len(chunks)) from None
     finally:
         bar.close()
+        stream.close()
     if own:
         executor.shutdown()
-    results = [load_chunk(folder / f"{c.name}.npz") for c in chunks]
-    write_samples(out, results)
+    results = [stream.scores[c.name] for c in chunks]
     summary = summarize(experiment, results)
     from mjship.core import runfolder
     from mjship.scenario.resolved import resolved
 
     summary["resolved_scenario"] = resolved(experiment.scenario)
     summary["provenance"] = runfolder.provenance()
-    write_json(summary, out / "summary.json")
-    write_table1(out / "table1.md", summary)
+    summary["chunks"] = {"size": chunks[0].stop - chunks[0].start, "count": len(chunks)}
     from mjship.experiments.paper_b.mc_plots import figure3
 
-    figure3(out / "fig3.png", results, title=experiment.scenario.name)
+    # Everything under a temporary name first; summary.json, the sign of a finished run, last.
+    figure3(out / ".fig3.tmp.png", stream.figure_data(results), title=experiment.scenario.name)
+    write_table1(out / ".table1.md.tmp", summary)
+    write_json(summary, out / ".summary.json.tmp")
+    os.replace(stream.path, out / "samples.csv")
+    os.replace(out / ".fig3.tmp.png", out / "fig3.png")
+    os.replace(out / ".table1.md.tmp", out / "table1.md")
+    os.replace(out / ".summary.json.tmp", out / "summary.json")
     return summary
 
 
 # ----------------------------------------------------------------- outputs
-def sample_rows(results: list[dict]):
-    """Header and rows of ``samples.csv`` (roots r1.., gains k, K1.., padded to the largest p)."""
-    width = max(r["roots"].shape[1] for r in results) if results else 1
-    header = (
+#: Where ``samples.csv``'s rows go while the run is going (renamed ``samples.csv`` when it is complete).
+PARTIAL_SAMPLES = "samples.partial.csv"
+
+#: A chunk's columns that stay in memory until the end (for the summary and fig3's cost panel).
+SCORE_KEYS = ("name", "label", "p", "anti_windup", "sample", "roots", "gains", "cost", "max_error", "diverged", "scale")
+
+
+class SampleStream:
+    """``samples.partial.csv``, written chunk by chunk in the order of the chunks' names.
+
+    A chunk that finishes before those ahead of it waits on disk (its chunk
+    file), not in memory.  The rows are the same bytes, in the same order,
+    whatever the chunking or the executor (``samples.csv`` is sorted by
+    controller, then sample).
+    """
+
+    def __init__(self, out: Path, experiment: Experiment, chunks):
+        self.folder = out / "chunks"
+        self.path = out / PARTIAL_SAMPLES
+        self.order = sorted(c.name for c in chunks)
+        self.width = max(v.p for v in experiment.variants) + 1
+        self.stride = chunks[0].stride
+        self.done: set[str] = set()
+        self.next = 0
+        self.scores: dict[str, dict] = {}
+        self.shown: dict[str, dict] = {}  # per controller: fig3's trajectories (every stride-th, best, worst)
+        self.fh = open(self.path, "w", newline="")
+        self.writer = csv.writer(self.fh)
+        self.writer.writerow(csv_header(self.width))
+
+    def mark_done(self, names, result: dict | None = None) -> None:
+        """Chunks ``names`` are saved; write every chunk now at the head of the queue."""
+        self.done.update(names)
+        while self.next < len(self.order) and self.order[self.next] in self.done:
+            name = self.order[self.next]
+            r = result if result is not None and result["name"] == name else load_chunk(self.folder / f"{name}.npz")
+            self.writer.writerows(chunk_rows(r, self.width))
+            self.scores[name] = {k: r[k] for k in SCORE_KEYS}
+            self._keep_trajectories(r)
+            self.next += 1
+        self.fh.flush()
+
+    def _keep_trajectories(self, r: dict) -> None:
+        """Fold one chunk (taken in sample order) into its controller's fig3 selection."""
+        s = self.shown.setdefault(
+            r["label"], {"even": [], "best": None, "worst": None, "reference": r["reference"], "stride": self.stride}
+        )
+        rows = {int(k): i for i, k in enumerate(r["kept"])}
+        for k, i in rows.items():
+            if k % self.stride == 0:
+                s["even"].append((k, r["trajectory"][i]))
+        ok = np.flatnonzero(~r["diverged"])
+        if len(ok):
+            best, worst = ok[np.argmin(r["cost"][ok])], ok[np.argmax(r["cost"][ok])]
+            if s["best"] is None or r["cost"][best] < s["best"][1]:
+                s["best"] = (
+                    int(r["sample"][best]),
+                    float(r["cost"][best]),
+                    r["trajectory"][rows[int(r["sample"][best])]],
+                )
+            if s["worst"] is None or r["cost"][worst] > s["worst"][1]:
+                s["worst"] = (
+                    int(r["sample"][worst]),
+                    float(r["cost"][worst]),
+                    r["trajectory"][rows[int(r["sample"][worst])]],
+                )
+
+    def figure_data(self, results: list[dict]) -> list[dict]:
+        """Per controller: every sample's cost, and the shown trajectories with their sample numbers."""
+        out = []
+        for label in dict.fromkeys(r["label"] for r in results):
+            rs = [r for r in results if r["label"] == label]
+            s = self.shown[label]
+            picked = dict(s["even"])
+            roles = {k: "even" for k in picked}
+            for role in ("worst", "best"):
+                if s[role] is not None:
+                    picked[s[role][0]] = s[role][2]
+                    roles[s[role][0]] = role
+            kept = sorted(picked)
+            width = len(s["reference"])
+            out.append(
+                {
+                    "label": label,
+                    "sample": np.concatenate([r["sample"] for r in rs]),
+                    "cost": np.concatenate([r["cost"] for r in rs]),
+                    "diverged": np.concatenate([r["diverged"] for r in rs]),
+                    "kept": np.array(kept, dtype=np.int64),
+                    "role": [roles[k] for k in kept],
+                    "trajectory": np.array([picked[k] for k in kept]).reshape(len(kept), -1, 2)
+                    if kept
+                    else np.zeros((0, width, 2)),
+                    "stride": s["stride"],
+                    "reference": s["reference"],
+                }
+            )
+        return out
+
+    def interrupted(self) -> int:
+        """Rewrite ``samples.partial.csv`` with every chunk saved so far (in order); returns their count."""
+        self.close()
+        names = sorted(p.stem for p in self.folder.glob("*.npz")) if self.folder.exists() else []
+        tmp = self.path.with_name(f".{PARTIAL_SAMPLES}.tmp")
+        with open(tmp, "w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(csv_header(self.width))
+            for name in names:
+                writer.writerows(chunk_rows(load_chunk(self.folder / f"{name}.npz"), self.width))
+        os.replace(tmp, self.path)
+        return len(names)
+
+    def close(self) -> None:
+        if not self.fh.closed:
+            self.fh.close()
+
+
+def csv_header(width: int) -> list[str]:
+    """``samples.csv``'s columns: roots r1.., gains k, K1.. padded to ``width`` (the largest p + 1)."""
+    return (
         ["controller", "p", "anti_windup", "sample"]
         + [f"r{j + 1}" for j in range(width)]
         + ["k"]
@@ -191,39 +338,38 @@ def sample_rows(results: list[dict]):
             "diverged_at",
         ]
     )
+
+
+def chunk_rows(r: dict, width: int) -> list[list]:
+    """One chunk's rows of ``samples.csv``."""
+    pad = width - r["roots"].shape[1]
     rows = []
-    for r in results:
-        pad = width - r["roots"].shape[1]
-        for i in range(len(r["sample"])):
-            roots = [repr(float(v)) for v in r["roots"][i]] + [""] * pad
-            gains = [repr(float(v)) for v in r["gains"][i]] + [""] * pad
-            rows.append(
-                [r["label"], int(r["p"]), bool(r["anti_windup"]), int(r["sample"][i])]
-                + roots
-                + [gains[0]]
-                + gains[1:]
-                + [
-                    repr(float(r["scale"][i])),
-                    int(r["disturbance_seed"][i]),
-                    repr(float(r["cost"][i])),
-                    repr(float(r["max_error"][i])),
-                    repr(float(r["final_error"][i])),
-                    int(bool(r["diverged"][i])),
-                    str(r["reason"][i]),
-                    repr(float(r["diverged_at"][i])),
-                ]
-            )
-    return header, rows
+    for i in range(len(r["sample"])):
+        roots = [repr(float(v)) for v in r["roots"][i]] + [""] * pad
+        gains = [repr(float(v)) for v in r["gains"][i]] + [""] * pad
+        rows.append(
+            [r["label"], int(r["p"]), bool(r["anti_windup"]), int(r["sample"][i])]
+            + roots
+            + [gains[0]]
+            + gains[1:]
+            + [
+                repr(float(r["scale"][i])),
+                int(r["disturbance_seed"][i]),
+                repr(float(r["cost"][i])),
+                repr(float(r["max_error"][i])),
+                repr(float(r["final_error"][i])),
+                int(bool(r["diverged"][i])),
+                str(r["reason"][i]),
+                repr(float(r["diverged_at"][i])),
+            ]
+        )
+    return rows
 
 
-def write_samples(out: Path, results: list[dict]) -> None:
-    header, rows = sample_rows(sorted(results, key=lambda r: r["name"]))
-    tmp = out / ".samples.csv.tmp"
-    with open(tmp, "w", newline="") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(header)
-        writer.writerows(rows)
-    tmp.replace(out / "samples.csv")
+def sample_rows(results: list[dict]):
+    """Header and rows of ``samples.csv`` for ``results`` (padded to the largest p among them)."""
+    width = max(r["roots"].shape[1] for r in results) if results else 1
+    return csv_header(width), [row for r in results for row in chunk_rows(r, width)]
 
 
 def summarize(experiment: Experiment, results: list[dict]) -> dict:

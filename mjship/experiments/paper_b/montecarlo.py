@@ -14,6 +14,12 @@ every sample shares.  Samples run in chunks on any
 :class:`concurrent.futures.Executor`; each finished chunk is saved at once
 under ``OUT/chunks/``, so Ctrl-C keeps what is done and ``resume=True`` runs
 only what is missing.
+
+A chunk file holds what the outputs need, not the run: every sample's draws,
+gains and scores (~0.2 KB a sample) and the decimated trajectories of a
+bounded, deterministic subset (:func:`kept_samples`: every ``stride``-th sample,
+and the chunk's best and worst converged one), from which ``fig3`` draws the
+experiment's best, worst and evenly spaced trials.
 """
 
 from __future__ import annotations
@@ -77,6 +83,7 @@ class Chunk:
     start: int
     stop: int
     seed: int
+    stride: int = 1  # keep the trajectory of every stride-th sample (and the chunk's best and worst)
 
     @property
     def name(self) -> str:
@@ -129,10 +136,18 @@ class Experiment:
     def variants(self) -> list[Variant]:
         return [Variant(p, aw) for aw in self.options["anti_windup"] for p in self.options["integrators"]]
 
-    def chunks(self) -> list[Chunk]:
-        size = self.options["chunk"]
+    def chunk_size(self, workers: int | None = None) -> int:
+        """``[montecarlo].chunk`` where set, else :func:`default_chunk` for ``workers`` (None: this machine's CPUs)."""
+        if self.options["chunk"] is not None:
+            return self.options["chunk"]
+        return default_chunk(self.samples, len(self.variants), workers or os.cpu_count() or 1)
+
+    def chunks(self, size: int | None = None) -> list[Chunk]:
+        """The units of work, ``size`` samples each (None: :meth:`chunk_size`), in the order of ``variants``."""
+        size = self.chunk_size() if size is None else size
+        stride = fig3_stride(self.samples)
         return [
-            Chunk(self.scenario.data, v, start, min(start + size, self.samples), self.seed)
+            Chunk(self.scenario.data, v, start, min(start + size, self.samples), self.seed, stride)
             for v in self.variants
             for start in range(0, self.samples, size)
         ]
@@ -240,8 +255,72 @@ def batch_load(scenario: scn.Scenario, params, seeds, period: float):
     return None if not loads else loads[0] if len(loads) == 1 else SumOfLoads(loads)
 
 
+#: Largest default chunk [samples]: bounds a worker's memory (the batch keeps every sample's error
+#: at every control period: 8 bytes x samples x periods, 16 MB for 500 x 4000).
+MAX_CHUNK = 500
+
+#: Chunks per worker the default chunk size gives at least: every worker of a cluster has work, and
+#: the last chunks to finish are short.  Not more: a chunk's batch costs ~2.3 s of fixed per-step
+#: overhead (paper-b-mc-eight, 20000 steps) besides ~12 ms a sample, so 4 chunks per worker made
+#: paper B's experiment 1.3x slower on 2 cores than 2 (benchmarks/README.md, bench_mc).
+CHUNKS_PER_WORKER = 2
+
+#: About how many evenly spaced trials per controller ``fig3`` draws (besides the best and the worst).
+FIG3_EVEN = 40
+
+
+def default_chunk(samples: int, variants: int, workers: int, *, cap: int = MAX_CHUNK) -> int:
+    """Samples per chunk: at most ``cap``, and small enough for at least ``CHUNKS_PER_WORKER x workers``
+    chunks in all (a multiple of ``workers`` where the samples allow, so that no worker idles at the end).
+    """
+    if samples < 1 or variants < 1 or workers < 1:
+        raise ValueError(f"default_chunk: samples, variants and workers must be >= 1, got {samples, variants, workers}")
+    per_variant = -(-CHUNKS_PER_WORKER * workers // variants)
+    while (per_variant * variants) % workers and per_variant < samples:
+        per_variant += 1
+    size = -(-samples // per_variant)
+    if -(-samples // size) < per_variant:  # rounding up left too few chunks: round down instead
+        size = max(1, samples // per_variant)
+    return max(1, min(cap, size))
+
+
+def fig3_stride(samples: int) -> int:
+    """Every how many samples a trajectory is kept for ``fig3``: about :data:`FIG3_EVEN` per controller."""
+    return max(1, -(-samples // FIG3_EVEN))
+
+
+def kept_samples(sample: np.ndarray, cost: np.ndarray, diverged: np.ndarray, stride: int) -> np.ndarray:
+    """Positions (into ``sample``) of the trajectories a chunk keeps for ``fig3``.
+
+    Every sample whose number is a multiple of ``stride``, and the least- and
+    largest-cost converged samples (first on ties): the experiment's best and
+    worst are then among the chunks' kept ones, whatever the chunking.
+    """
+    keep = set(np.flatnonzero(sample % stride == 0).tolist())
+    ok = np.flatnonzero(~diverged)
+    if len(ok):
+        keep.add(int(ok[np.argmin(cost[ok])]))
+        keep.add(int(ok[np.argmax(cost[ok])]))
+    return np.array(sorted(keep), dtype=np.int64)
+
+
+def executor_workers(executor) -> int | None:
+    """How many chunks ``executor`` runs at once, where it says: a local pool's ``max_workers``,
+    a Dask executor's total threads; else None."""
+    count = getattr(executor, "_max_workers", None)
+    if isinstance(count, int) and count > 0:
+        return count
+    client = getattr(executor, "_client", None)  # distributed.client.ClientExecutor
+    if client is not None:
+        try:
+            return max(1, sum(client.nthreads().values()))
+        except Exception:  # noqa: BLE001  (a cluster that cannot say: fall back to the default)
+            return None
+    return None
+
+
 def run_chunk(chunk: Chunk) -> dict:
-    """Simulate one chunk; returns its columns (and decimated trajectories). Runs in a worker."""
+    """Simulate one chunk; returns its columns and the kept trajectories (:func:`kept_samples`). Runs in a worker."""
     experiment = Experiment(
         scn.Scenario(chunk.data),
         take(chunk.data.get("montecarlo", {}), MC_FIELDS, "[montecarlo]"),
@@ -266,23 +345,27 @@ def run_chunk(chunk: Chunk) -> dict:
     p, controller = chunk.variant.p, setup["design"]
     roots = np.stack([d["roots"] for d in setup["draws"]])
     gains = np.concatenate([controller.k[None, :], controller.integral_gains]).T  # (n, p+1), eq. 30-31
+    sample = np.arange(chunk.start, chunk.stop)
+    cost, diverged = result.cost, result.diverged
+    kept = kept_samples(sample, cost, diverged, chunk.stride)
     return {
         "name": chunk.name,
         "label": chunk.variant.label,
         "p": p,
         "anti_windup": chunk.variant.anti_windup,
-        "sample": np.arange(chunk.start, chunk.stop),
+        "sample": sample,
         "roots": roots,
         "gains": gains,
         "scale": np.array([d["scale"] for d in setup["draws"]]),
         "disturbance_seed": np.array([d["disturbance_seed"] for d in setup["draws"]], np.uint64),
-        "cost": result.cost,
+        "cost": cost,
         "max_error": result.max_error,
         "final_error": result.final_error,
-        "diverged": result.diverged,
+        "diverged": diverged,
         "reason": result.reason.astype(str),
         "diverged_at": result.diverged_at,
-        "trajectory": result.trajectory.astype(np.float32),
+        "kept": sample[kept],
+        "trajectory": result.trajectory[kept].astype(np.float32),
         "reference": result.reference[:: o["trajectory_every"]],
     }
 
