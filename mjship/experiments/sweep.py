@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from concurrent.futures import Executor
 
 import numpy as np
@@ -33,6 +34,9 @@ from mjship.core.schema import ScenarioError, take
 from mjship.core.vessel import SimulationError
 from mjship.experiments.sweep_fields import SWEEP_FIELDS, check_sweep
 from mjship.scenario.scenario import Scenario
+
+#: Largest default unit of work [samples] (a sweep's samples run one after the other: no batch to fill).
+MAX_SWEEP_CHUNK = 8
 
 
 @dataclasses.dataclass(frozen=True)
@@ -84,8 +88,14 @@ class Sweep:
             scenario = scenario.with_changes(section, **{name: value})
         return scenario
 
-    def chunks(self) -> list[SweepChunk]:
+    def chunks(self, workers: int | None = None) -> list[SweepChunk]:
+        """The units of work: ``[sweep].chunk`` samples each, or by default at most :data:`MAX_SWEEP_CHUNK`
+        and at least two per worker (``workers``: None for this machine's CPUs)."""
         size = self.options["chunk"]
+        if size is None:
+            from mjship.experiments.paper_b.montecarlo import default_chunk
+
+            size = default_chunk(self.samples, 1, workers or os.cpu_count() or 1, cap=MAX_SWEEP_CHUNK)
         return [
             SweepChunk(self.scenario.data, start, min(start + size, self.samples), self.seed)
             for start in range(0, self.samples, size)
@@ -93,7 +103,9 @@ class Sweep:
 
     def run(self, executor: Executor | None = None) -> list[dict]:
         """Every sample's row (``sample``, the drawn values, ``score``, ``diverged``), in sample order."""
-        chunks = self.chunks()
+        from mjship.experiments.paper_b.montecarlo import executor_workers
+
+        chunks = self.chunks(None if executor is None else executor_workers(executor))
         parts = list(map(run_sweep_chunk, chunks)) if executor is None else list(executor.map(run_sweep_chunk, chunks))
         return [row for part in parts for row in part]
 

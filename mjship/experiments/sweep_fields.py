@@ -27,7 +27,13 @@ def _ranges(value) -> bool:
 SWEEP_FIELDS = {
     "samples": Field("int", 16, lambda v: v >= 1, "must be at least 1"),
     "score": Field("str", doc="dotted summary.json key scored, e.g. heading.rms_heading_error"),
-    "chunk": Field("int", 8, lambda v: v >= 1, "must be at least 1", doc="samples per unit of work"),
+    "chunk": Field(
+        "int",
+        None,
+        lambda v: v >= 1,
+        "must be at least 1",
+        doc="samples per unit of work (default: at most 8, and at least 2 units per worker)",
+    ),
     "ranges": Field(
         "any", None, _ranges, 'must map "section.key" to [lo, hi] with lo < hi', doc="parameters drawn uniformly"
     ),

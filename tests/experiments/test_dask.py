@@ -77,3 +77,20 @@ def test_a_sweep_on_the_scheduler_writes_the_local_bytes(tmp_path, cluster, caps
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--scheduler 'tcp://127.0.0.1:9': cannot connect" in err[0]
     assert not (tmp_path / "bad").exists()
+
+
+def test_default_chunk_follows_the_clusters_workers(cluster):
+    """A Dask executor says how many workers (threads) it has: the default chunks give each of them work."""
+    from mjship.experiments.paper_b.montecarlo import CHUNKS_PER_WORKER, default_chunk, executor_workers
+
+    with distributed.Client(cluster) as client:
+        executor = client.get_executor()
+        assert executor_workers(executor) == 1
+        cluster.scale(2)
+        client.wait_for_workers(2, timeout=60)
+        assert executor_workers(executor) == 2
+        cluster.scale(1)
+    experiment = small(montecarlo={"chunk": None, "samples": 9})
+    size = default_chunk(9, 2, 2)
+    assert 2 * -(-9 // size) >= CHUNKS_PER_WORKER * 2
+    assert len(experiment.chunks(size)) == 2 * -(-9 // size)

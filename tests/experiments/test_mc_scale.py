@@ -189,3 +189,42 @@ def test_a_hundred_thousand_samples_run_in_bounded_memory(tmp_path):
     assert per_sample < 1000, per_sample  # bytes a sample held in the parent (the scores: ~100)
     lines = (tmp_path / "mc100000" / "samples.csv").read_text().count("\n")
     assert lines == 1 + 100_000
+
+
+def test_sigterm_leaves_no_output_that_looks_complete(tmp_path):
+    """``mjship mc`` killed with SIGTERM mid-run: exit 130, the done chunks' rows in samples.partial.csv
+    (a prefix of what the full run writes), no samples.csv, summary.json, table1.md or fig3.png."""
+    import signal
+    import time
+
+    from tests.experiments.test_montecarlo import SMALL, _toml
+
+    path = tmp_path / "mc.toml"
+    path.write_text(
+        "".join(
+            f"[{section}]\n" + "".join(f"{k} = {_toml(v)}\n" for k, v in table.items())
+            for section, table in SMALL.items()
+        )
+    )
+    out = tmp_path / "out"
+    argv = [sys.executable, "-m", "mjship.cli.main", "mc", str(path), "--samples", "12", "--chunk", "1"]
+    proc = subprocess.Popen(argv + ["--out", str(out), "--quiet", "--workers", "1"], stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(list((out / "chunks").glob("*.npz"))) < 3:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "samples.partial.csv" in err and "--resume" in err
+    for name in ("samples.csv", "summary.json", "table1.md", "fig3.png"):
+        assert not (out / name).exists(), name
+    assert not list(out.glob(".*tmp*"))
+    partial = (out / "samples.partial.csv").read_text()
+    done = len(list((out / "chunks").glob("*.npz")))
+    assert partial.count("\n") == 1 + done
+    assert subprocess.run(argv + ["--out", str(out), "--quiet", "--resume"], capture_output=True).returncode == 0
+    assert not (out / "samples.partial.csv").exists()
+    whole = (out / "samples.csv").read_text()
+    assert whole.count("\n") == 1 + 2 * 12
+    rows = set(whole.splitlines())
+    assert set(partial.splitlines()) <= rows  # the interrupted run's rows are the final ones

@@ -61,3 +61,18 @@ def test_mjship_mc_runs_a_sweep(tmp_path):
     assert summary["resolved_scenario"]["scenario"]["duration"] == 10.0
     assert summary["resolved_scenario"]["sweep"]["ranges"] == summary["ranges"]
     assert summary["provenance"]["mjship"] == mjship.__version__
+
+
+def test_the_default_chunk_gives_every_worker_work():
+    from concurrent.futures import ThreadPoolExecutor
+
+    sweep = Sweep.from_scenario(_short(duration=2.0, chunk=None), samples=12, seed=2)  # the file sets 4
+    assert sweep.options["chunk"] is None
+    for workers in (1, 2, 3, 6):
+        chunks = sweep.chunks(workers)
+        assert len(chunks) >= 2 * workers and max(c.stop - c.start for c in chunks) <= 8
+        assert [i for c in chunks for i in range(c.start, c.stop)] == list(range(12))
+    assert [c.stop - c.start for c in sweep.chunks(1)] == [6, 6]  # two units for one worker, even
+    rows = sweep.run(ThreadPoolExecutor(3))
+    assert [r["sample"] for r in rows] == list(range(12))
+    assert rows == Sweep.from_scenario(_short(duration=2.0, chunk=12), samples=12, seed=2).run()

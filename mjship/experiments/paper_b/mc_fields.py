@@ -48,7 +48,7 @@ MC_FIELDS = {
         None,
         lambda v: v >= 1,
         "must be at least 1",
-        doc="samples per batch (default: at most 500, and at least 4 chunks per worker)",
+        doc="samples per batch (default: at most 500, and at least 2 chunks per worker)",
     ),
     "trajectory_every": Field("int", 10, lambda v: v >= 1, "must be at least 1", doc="control periods"),
 }

@@ -61,11 +61,8 @@ def figure3(path: Path, results: list[dict], *, title: str = "") -> None:
             )
         else:
             shown = f"{len(traj)} of {len(cost)} trials shown"
-        ax.set(
-            title=f"({'abcdefgh'[2 * col % 8]}) trajectories of {label}: {shown}",
-            xlabel="x [m]",
-            ylabel="y [m]",
-        )
+        ax.set(xlabel="x [m]", ylabel="y [m]")
+        ax.set_title(f"({'abcdefgh'[2 * col % 8]}) trajectories of {label}: {shown}", fontsize=10)
         ax.set_aspect("equal", adjustable="box")
         ax.legend(loc="upper right", fontsize=8)
         ax = axes[1, col]
