@@ -6,6 +6,7 @@ import subprocess
 import sys
 import textwrap
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -173,7 +174,7 @@ def _peak_rss(tmp_path, samples):
         capture_output=True,
         text=True,
         check=True,
-        cwd=str(__import__("pathlib").Path(__file__).resolve().parents[2]),
+        cwd=str(Path(__file__).resolve().parents[2]),  # the repository root: `tests` importable
     )
     return json.loads(run.stdout.strip().splitlines()[-1])
 
