@@ -92,6 +92,7 @@ class IntegralLOS(LookaheadLOS):
         if not self.band > 0:
             raise ValueError(f"band must be positive, got {band}")
         self.integral = 0.0
+        self._switch_floats = self.switch_distances.tolist()
 
     def reset(self) -> None:
         super().reset()
@@ -120,3 +121,21 @@ class IntegralLOS(LookaheadLOS):
             self.integral = min(max(self.integral + self.period * yi_dot, -bound), bound)
         target = self.route.waypoints[self.leg] + (s + delta) * self.route.tangent[self.leg]
         return GuidanceOutput(psi_o, rate, e, self.leg, tuple(target))
+
+    def guide_floats(self, x: float, y: float, vx: float, vy: float) -> tuple:
+        """:meth:`LookaheadLOS.guide_floats` for ILOS (the integral advances as in :meth:`__call__`)."""
+        leg = self.leg
+        _, e, (_, _, tx, ty, _, gamma) = self._advance_floats(x, y)
+        if self.leg != leg:
+            self.integral = 0.0
+        e_dot = -vx * ty + vy * tx
+        delta, sigma = self.lookahead, self.sigma
+        z = e + sigma * self.integral
+        den = z * z + delta * delta
+        yi_dot = delta * e / den if sigma > 0 and abs(e) <= self.band else 0.0
+        psi_o = gamma - math.atan(z / delta)
+        rate = -delta / den * (e_dot + sigma * yi_dot)
+        if sigma > 0:
+            bound = self.windup * delta / sigma
+            self.integral = min(max(self.integral + self.period * yi_dot, -bound), bound)
+        return psi_o, rate, e, self.leg, False

@@ -136,6 +136,7 @@ class LinearAlgebraController:
             (prm.m11 - prm.m22) / prm.m33,
             prm.d33 / prm.m33,
         )
+        self._table_of, self._table = None, {}  # the float path's reference and its position table
         self._integrators = None  # {channel: [U1..Up]}
         self._history = {"psi": [], "u": [], "r": []}
         self._saturated = 0.0
@@ -255,23 +256,30 @@ class LinearAlgebraController:
         self._saturated = float(saturated) if scalar else saturated.astype(float)
         return command
 
-    def _call_floats(self, t: float, state: list, reference) -> np.ndarray:
-        """:meth:`__call__` for one vessel on Python floats (``integral_on="position"``).
+    def _call_floats(self, t: float, state: list, reference) -> list[float]:
+        """:meth:`__call__` for one vessel on Python floats (``integral_on="position"``): ``[Tu, Tr]``.
 
         The same operations in the same order as the general path (so the same
         commands, bit for bit: ``tests/native/test_native_hotpath.py``), without numpy,
-        dictionaries or helper calls: the single-vessel loop's hot path.
+        dictionaries or helper calls: the single-vessel loop's hot path.  A reference
+        with a ``position_table`` (a dict from the control instants ``t`` and ``t + Ts``
+        to ``(x, y)`` tuples, :class:`mjship.native.hotpath.SampledReference`) is read
+        from it; any other time goes to ``reference.position``.
         """
         x, y, psi, u, v, r = state
         ts, p = self.period, self.p
-        (xr, yr), (xr1, yr1) = _point(reference, t), _point(reference, t + ts)
+        if reference is not self._table_of:  # the reference's table, looked up once per reference
+            self._table_of, self._table = reference, getattr(reference, "position_table", None) or {}
+        table, t1 = self._table, t + ts
+        xr, yr = table.get(t) or _point(reference, t)
+        xr1, yr1 = table.get(t1) or _point(reference, t1)
         k, gains, limits = self._scalar_consts
         if self._integrators is None:
             self._integrators = {c: [0.0] * p for c in self.channels}
-        gate = 1.0 - self._saturated if self.anti_windup else 1.0
         ex, ey = xr - x, yr - y
         int_x = int_y = 0.0
         if p:
+            gate = 1.0 - self._saturated if self.anti_windup else 1.0
             sx, sy = self._integrators["x"], self._integrators["y"]
             src_x, src_y, step, int_x, int_y = ex, ey, gate * ts, 0, 0  # sum() starts from int 0 too
             for j in range(p):
@@ -281,35 +289,37 @@ class LinearAlgebraController:
                 int_y += gains[j] * src_y
         dx = xr1 - k * ex + int_x - x
         dy = yr1 - k * ey + int_y - y
-        sin_psi, cos_psi = math.sin(psi), math.cos(psi)
-        a = dy / ts - v * cos_psi
-        b = dx / ts + v * sin_psi
+        a = dy / ts - v * math.cos(psi)
+        b = dx / ts + v * math.sin(psi)
         period = self._period_heading
         angle = math.atan2(a, b)
         psi_ez = angle + period * math.floor((psi - angle) / period + 0.5)  # eq. 6, branch nearest psi
         u_ez = a * math.sin(psi_ez) + b * math.cos(psi_ez)  # eq. 7
         e_psi = psi_ez - psi
-        r_ez = (self._taylor("psi", psi_ez) - k * e_psi + 0.0 - psi) / ts  # eq. 8
-        e_u, e_r = u_ez - u, r_ez - r
-        u_next = self._taylor("u", u_ez) - k * e_u + 0.0
-        r_next = self._taylor("r", r_ez) - k * e_r + 0.0
+        # the Taylor extrapolations (_extrapolate), written out: histories newest first
+        history, keep = self._history, self.taylor_order + 1
+        h = history["psi"]
+        h.insert(0, psi_ez)
+        del h[keep:]
+        n = len(h)
+        ext = 1.0 * h[0] if n == 1 else (2.0 * h[0] + -1.0 * h[1] if n == 2 else 3.0 * h[0] + -3.0 * h[1] + 1.0 * h[2])
+        r_ez = (ext - k * e_psi + 0.0 - psi) / ts  # eq. 8
+        h = history["u"]
+        h.insert(0, u_ez)
+        del h[keep:]
+        ext = 1.0 * h[0] if n == 1 else (2.0 * h[0] + -1.0 * h[1] if n == 2 else 3.0 * h[0] + -3.0 * h[1] + 1.0 * h[2])
+        u_next = ext - k * (u_ez - u) + 0.0
+        h = history["r"]
+        h.insert(0, r_ez)
+        del h[keep:]
+        ext = 1.0 * h[0] if n == 1 else (2.0 * h[0] + -1.0 * h[1] if n == 2 else 3.0 * h[0] + -3.0 * h[1] + 1.0 * h[2])
+        r_next = ext - k * (r_ez - r) + 0.0
         m11, m22_m11, d11_m11, m33, m11_m22_m33, d33_m33 = self._law_consts
         tu = m11 * ((u_next - u) / ts - m22_m11 * v * r + d11_m11 * u)
         tr = m33 * ((r_next - r) / ts - m11_m22_m33 * u * v + d33_m33 * r)
         self.sacrificed = (psi_ez, u_ez, r_ez)
         self._saturated = float(abs(tu) > limits[0] or abs(tr) > limits[1])
-        return np.array([tu, tr])
-
-    def _taylor(self, name: str, value: float) -> float:
-        """:meth:`_extrapolate` on floats, written out."""
-        h = self._history[name]
-        h.insert(0, value)
-        del h[self.taylor_order + 1 :]
-        if len(h) == 1:
-            return 1.0 * h[0]
-        if len(h) == 2:
-            return 2.0 * h[0] + -1.0 * h[1]
-        return 3.0 * h[0] + -3.0 * h[1] + 1.0 * h[2]
+        return [tu, tr]
 
 
 def _point(reference, t: float):

@@ -54,6 +54,8 @@ class Route:
         self.waypoints, self.length = w, length
         self.tangent = seg / length[:, None]
         self.gamma = np.arctan2(seg[:, 1], seg[:, 0])
+        # plain floats per leg for the single-vessel hot path: (x0, y0, tx, ty, length, gamma)
+        self.leg_floats = list(zip(*(a.tolist() for a in (w[:-1, 0], w[:-1, 1], *self.tangent.T, length, self.gamma))))
 
     @property
     def legs(self) -> int:
@@ -96,6 +98,7 @@ class _LegGuidance:
             raise ValueError("switch_distance must be non-negative")
         self.route, self.switch_distance = route, float(switch_distance)
         self.leg = 0
+        self._switch_floats: list | None = None  # per-leg switching distances, where a law has them
 
     def reset(self) -> None:
         self.leg = 0
@@ -107,6 +110,21 @@ class _LegGuidance:
             self.leg += 1
             s, e = r.leg_frame(self.leg, position)
         return s, e
+
+    def _advance_floats(self, x: float, y: float) -> tuple[float, float, tuple]:
+        """:meth:`_advance` on floats: ``(s, e, leg_floats[leg])``."""
+        legs = self.route.leg_floats
+        last, leg = len(legs) - 1, self.leg
+        x0, y0, tx, ty, length, _ = frame = legs[leg]
+        dx, dy = x - x0, y - y0
+        s, e = dx * tx + dy * ty, -dx * ty + dy * tx
+        per_leg = self._switch_floats
+        while leg < last and s >= length - (self.switch_distance if per_leg is None else per_leg[leg]):
+            leg = self.leg = leg + 1
+            x0, y0, tx, ty, length, _ = frame = legs[leg]
+            dx, dy = x - x0, y - y0
+            s, e = dx * tx + dy * ty, -dx * ty + dy * tx
+        return s, e, frame
 
     def _cross_rate(self, leg: int, velocity) -> tuple[float, float]:
         """``(ds/dt, de/dt)`` on ``leg`` for the world velocity ``[x_dot, y_dot]``."""
@@ -131,6 +149,14 @@ class LookaheadLOS(_LegGuidance):
         rate = -delta / (delta**2 + e**2) * e_dot
         target = self.route.waypoints[self.leg] + (s + delta) * self.route.tangent[self.leg]
         return GuidanceOutput(psi_o, rate, e, self.leg, tuple(target))
+
+    def guide_floats(self, x: float, y: float, vx: float, vy: float) -> tuple:
+        """``(psi_o, psi_o_rate, cross_track, leg, fallback)`` for position and world velocity
+        on Python floats: :meth:`__call__` less the target point (the hot path)."""
+        _, e, (_, _, tx, ty, _, gamma) = self._advance_floats(x, y)
+        e_dot = -vx * ty + vy * tx
+        delta = self.lookahead
+        return gamma - math.atan(e / delta), -delta / (delta**2 + e**2) * e_dot, e, self.leg, False
 
 
 class EnclosureLOS(_LegGuidance):
@@ -192,6 +218,40 @@ class EnclosureLOS(_LegGuidance):
         rate = float(rel[0] * rel_dot[1] - rel[1] * rel_dot[0]) / float(rel @ rel)
         return GuidanceOutput(psi_o, rate, e, leg, tuple(target))
 
+    def guide_floats(self, x: float, y: float, vx: float, vy: float) -> tuple:
+        """:meth:`LookaheadLOS.guide_floats` for this law (numpy's ``rel @ rel`` may fuse: equal to round-off)."""
+        s, e, (x0, y0, tx, ty, _, gamma) = self._advance_floats(x, y)
+        legs, d, leg = self.route.leg_floats, self.radius, self.leg
+        last, found = len(legs) - 1, None
+        for j in range(leg, last + 1):  # intersection(), on floats
+            x0, y0, tx, ty, length, _ = legs[j]
+            dx, dy = x - x0, y - y0
+            s_j, e_j = dx * tx + dy * ty, -dx * ty + dy * tx
+            if abs(e_j) <= d:
+                half = math.sqrt(d * d - e_j * e_j)
+                end = length if j < last else math.inf
+                roots = [lam for lam in (s_j + half, s_j - half) if 0.0 <= lam <= end]
+                if roots:
+                    found = (j, max(roots), s_j, e_j, tx, ty)
+            if j == last or math.hypot(legs[j + 1][0] - x, legs[j + 1][1] - y) >= d:
+                break
+        if found is None:
+            if self.outside == "error":
+                raise GuidanceError(
+                    f"the ship is {abs(e):.4g} m from leg {leg}, farther than the enclosure "
+                    f"radius d = {self.radius:g} m: no intersection with the path"
+                )
+            return gamma - math.copysign(math.pi / 2, e), 0.0, e, leg, True
+        j, lam, s_j, e_j, tx, ty = found
+        x0, y0 = legs[j][0], legs[j][1]
+        rel_x, rel_y = (x0 + lam * tx) - x, (y0 + lam * ty) - y
+        s_dot, e_dot = vx * tx + vy * ty, -vx * ty + vy * tx
+        ahead = lam - s_j
+        lam_dot = s_dot - e_j * e_dot / ahead if abs(ahead) > 1e-9 * d else 0.0
+        rd_x, rd_y = lam_dot * tx - vx, lam_dot * ty - vy
+        rate = (rel_x * rd_y - rel_y * rd_x) / (rel_x * rel_x + rel_y * rel_y)
+        return math.atan2(rel_y, rel_x), rate, e, leg, False
+
 
 class GuidedAutopilot:
     """Guidance -> ``psi_o`` -> heading autopilot, as one controller.
@@ -230,6 +290,9 @@ class GuidedAutopilot:
         self._i = [index(s) for s in ("x", "y", "psi", "u", "v")]
         self._phi = index("phi", required=False)
         self.guidance, self.autopilot = guidance, autopilot
+        # the plain-float path: the guidance's float law, the autopilot's jet call where it has one
+        self._guide = getattr(guidance, "guide_floats", None) or self._guide_numpy
+        self._jet_call = getattr(autopilot, "call_floats", None) if hasattr(autopilot, "jet_mode") else None
         self.period = autopilot.period
         self.name = name or f"{type(guidance).__name__}+{getattr(autopilot, 'name', 'autopilot')}"
         self.history: list[tuple] = []
@@ -239,7 +302,12 @@ class GuidedAutopilot:
         self.autopilot.reset()
         self.history = []
 
+    #: simulate may hand this controller its measured state as a list of floats
+    float_state = True
+
     def __call__(self, t: float, state, reference=None) -> np.ndarray:
+        if type(state) is list:
+            return self.call_floats(t, state)
         state = np.asarray(state, float)
         x, y, psi, u, v = (float(state[i]) for i in self._i)
         cos_phi = math.cos(state[self._phi]) if self._phi is not None else 1.0
@@ -248,3 +316,19 @@ class GuidedAutopilot:
         out = self.guidance((x, y), velocity)
         self.history.append((t, out.cross_track, out.leg, out.fallback))
         return self.autopilot(t, state, HeadingJet((out.psi_o, out.psi_o_rate)))
+
+    def call_floats(self, t: float, state: list) -> list:
+        """:meth:`__call__` for a state given as a list of floats; the command as a list."""
+        ix, iy, ipsi, iu, iv = self._i
+        x, y, psi, u, v = state[ix], state[iy], state[ipsi], state[iu], state[iv]
+        cos_phi = math.cos(state[self._phi]) if self._phi is not None else 1.0
+        c, s = math.cos(psi), math.sin(psi)
+        psi_o, rate, e, leg, fallback = self._guide(x, y, u * c - v * s * cos_phi, u * s + v * c * cos_phi)
+        self.history.append((t, e, leg, fallback))
+        if self._jet_call is not None:
+            return self._jet_call(t, state, None, (psi_o, rate))
+        return self.autopilot(t, state, HeadingJet((psi_o, rate)))
+
+    def _guide_numpy(self, x: float, y: float, vx: float, vy: float) -> tuple:
+        out = self.guidance((x, y), (vx, vy))
+        return out.psi_o, out.psi_o_rate, out.cross_track, out.leg, out.fallback

@@ -134,6 +134,31 @@ class HarmonicSignal:
         out[0] += self.offset
         return out
 
+    def jet_floats(self, t: float, order: int) -> list[float]:
+        """:meth:`jet` on Python floats (the single-vessel hot path), equal to round-off.
+
+        ``Re(c (i w)^m e^(i w t)) = Re(c (i w)^m) cos(w t) - Im(c (i w)^m) sin(w t)``, the
+        coefficients ``c (i w)^m`` formed once, by numpy, as :meth:`jet` forms them.
+        """
+        cache = self.__dict__.get("_jet_cache")
+        if cache is None or cache[0] is not self.phasors or cache[1] is not self.omegas or cache[2] != order:
+            coef = self.phasors * (1j * self.omegas) ** np.arange(order + 1)[:, None]
+            terms = [(w, [(c.real, c.imag) for c in col]) for w, col in zip(self.omegas.tolist(), coef.T.tolist())]
+            cache = self._jet_cache = (self.phasors, self.omegas, order, terms)
+        out = [0.0] * (order + 1)
+        for j, (w, coefs) in enumerate(cache[3]):
+            wt = w * t
+            c, s = math.cos(wt), math.sin(wt)
+            for m, (re, im) in enumerate(coefs):
+                value = re * c - im * s
+                out[m] = value if j == 0 else out[m] + value
+        out[0] += self.offset
+        return out
+
+    def value_floats(self, t: float) -> float:
+        """``y(t)`` for one time on Python floats (:meth:`__call__`'s value to round-off)."""
+        return self.jet_floats(t, 0)[0]
+
     def __call__(self, t):
         t = np.asarray(t, float)
         return self.offset + np.real(np.exp(1j * np.multiply.outer(t, self.omegas)) @ self.phasors)
@@ -290,6 +315,15 @@ class TytusController:
                 c = np.asarray(lp.reference.num) / lp.reference.den[0]
                 self.jet_matrix[i, : len(c)] = c[::-1]
         self._images: tuple | None = None
+        # plain-float copies for the single-vessel call (numpy on scalars costs microseconds):
+        # per loop (state index or None, measure row, jet index or None, jet row, s_i w_i, angle)
+        self._float_loops = [
+            (*_pick(row), *_pick(jet_row), gain, angle)
+            for row, jet_row, gain, angle in zip(
+                self.measure.tolist(), self.jet_matrix.tolist(), self.gains.tolist(), self.angle.tolist()
+            )
+        ]
+        self._extra_floats = self.extra_command.tolist()
 
     def reset(self) -> None:
         """The controller is static; only the cached reference images are dropped."""
@@ -314,6 +348,8 @@ class TytusController:
         return np.array([0.0 if im is None else float(im(t)) for im in self._images[1]])
 
     def __call__(self, t: float, state, reference) -> np.ndarray:
+        if type(state) is list:
+            return self.call_floats(t, state, reference)
         state = np.asarray(state, float)
         x = state @ self.measure.T  # (..., n_loops)
         e = self.reference_outputs(t, reference) - x
@@ -321,6 +357,67 @@ class TytusController:
         u = self.k * (e @ self.gains)
         extra = np.broadcast_to(self.extra_command, u.shape + self.extra_command.shape)
         return np.concatenate([np.asarray(u)[..., None], extra], axis=-1)
+
+    #: simulate may hand this controller its measured state as a list of floats
+    float_state = True
+
+    def call_floats(self, t: float, state: list, reference, jet=None) -> list[float]:
+        """:meth:`__call__` for one vessel on Python floats: the command as a list.
+
+        ``state`` is a list of floats; ``jet``, when given, is ``[y_o, y_o', ...]`` in
+        place of the reference's (a guidance law's output).  The same operations as
+        the numpy path, in the same order, save that numpy forms the loop sum
+        ``e @ (s w)`` and the reference's complex products with fused multiply-adds
+        where the CPU has them: equal to round-off (``tests/controllers/test_fast_paths.py``).
+        """
+        if self.jet_mode:
+            if jet is None:
+                if type(reference) is HeadingJet:
+                    jet = reference.values
+                elif isinstance(reference, HarmonicSignal):
+                    jet = reference.jet_floats(t, self.order)
+                else:
+                    jet = reference.jet(t, self.order).tolist()
+            if len(jet) <= self.order:
+                raise ValueError(f"this reference has {len(jet) - 1} derivatives, {self.order} were needed")
+            chi = None
+        else:
+            chi = self._image_floats(t, reference)
+        total = 0.0
+        for i, (j, row, m, jet_row, gain, angle) in enumerate(self._float_loops):
+            x = state[j] if j is not None else _dot(row, state)
+            if chi is not None:
+                x_o = chi[i]
+            else:
+                x_o = jet[m] if m is not None else _dot(jet_row, jet)
+            e = x_o - x
+            if angle:
+                e = (e + math.pi) % _TWO_PI - math.pi
+            total += e * gain  # from 0.0, as BLAS's dot (0.0 + -0.0 is 0.0)
+        return [self.k * total, *self._extra_floats]
+
+    def _image_floats(self, t: float, reference) -> list[float]:
+        """``chi_o(t)`` of the rational-operator loops on floats (:meth:`reference_outputs`)."""
+        if self._images is None or self._images[0] is not reference:
+            self.reference_outputs(0.0, reference)  # checks the reference, caches its images
+        return [0.0 if im is None else im.value_floats(t) for im in self._images[1]]
+
+
+_TWO_PI = 2 * math.pi
+
+
+def _pick(row: list) -> tuple:
+    """``(j, None)`` for a row that picks entry ``j`` (a single 1), else ``(None, [(j, c) ...])``."""
+    live = [(j, c) for j, c in enumerate(row) if c != 0.0]
+    return (live[0][0], None) if len(live) == 1 and live[0][1] == 1.0 else (None, live)
+
+
+def _dot(row, values) -> float:
+    """``c @ values`` for the sparse row ``[(j, c) ...]`` (0 for an empty one)."""
+    total = 0.0
+    for j, c in row:
+        total += c * values[j]
+    return total
 
 
 def measure_vector(

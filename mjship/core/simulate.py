@@ -154,6 +154,8 @@ def simulate(
     # plain floats for state, reference and command where the vessel offers its state as floats
     # (a native hull: mjship.native.hotpath); the reference is then tabulated at the control instants
     state_floats = getattr(vessel, "state_floats", None)
+    if state_floats is None and getattr(controller, "float_state", False):  # a controller with a float path
+        state_floats = lambda: plant.measured_state().tolist()  # noqa: E731
     plain = state_floats is not None
     measure = state_floats if state_floats is not None else plant.measured_state
     if plain and isinstance(reference, Reference):
@@ -163,11 +165,12 @@ def simulate(
         state = measure()
         states[i] = state
         command = controller(t, state, reference)
-        command = (
-            command.tolist()
-            if plain and type(command) is np.ndarray and command.shape == (nu_act,)
-            else np.asarray(command, float)
-        )
+        if not (plain and type(command) is list):  # a float path's command is a list already
+            command = (
+                command.tolist()
+                if plain and type(command) is np.ndarray and command.shape == (nu_act,)
+                else np.asarray(command, float)
+            )
         finite = math.isfinite(sum(command)) if plain else bool(np.all(np.isfinite(command)))
         if not finite:  # (a sum is NaN when any term is NaN or when +inf meets -inf)
             raise SimulationError(f"controller returned a non-finite command {command} at t = {t:.6g} s")

@@ -3,7 +3,8 @@
 * :class:`SampledReference` answers a controller's ``position(t)`` at the control
   instants from a table computed once, vectorised, as a tuple of floats — the
   same values, bit for bit, as ``reference.position(t)``; other times and every
-  other method go to the wrapped reference.
+  other method go to the wrapped reference.  Its ``position_table`` (``{t: (x, y)}``)
+  is what a controller's float path reads.
 * :func:`planar_state` is the measured ``[x, y, psi, u, v, r]`` of a planar hull as
   a list of floats.
 """
@@ -25,6 +26,8 @@ class SampledReference:
         self._next = (np.asarray(times, float) + period).tolist()  # as the controller forms t + Ts
         self._now_xy = [tuple(p) for p in np.asarray(reference.position(np.asarray(self._times)), float).tolist()]
         self._next_xy = [tuple(p) for p in np.asarray(reference.position(np.asarray(self._next)), float).tolist()]
+        #: ``{t: (x, y)}`` at every tabulated time (a controller's float path reads it directly)
+        self.position_table = {**dict(zip(self._next, self._next_xy)), **dict(zip(self._times, self._now_xy))}
 
     def position(self, t):
         if isinstance(t, float):
