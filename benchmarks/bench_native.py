@@ -1,6 +1,6 @@
 """Native (in-engine) hydrodynamics: closed-loop speed as ratios to a bare mj_step, in one run.
 
-    python benchmarks/bench_native.py [--seconds 40] [--repeats 3]
+    python benchmarks/bench_native.py [--seconds 40] [--repeats 3] [--calls-only]
 
 Prints, best of ``--repeats`` (the machine is shared: the best run is the least disturbed):
 
@@ -9,7 +9,9 @@ Prints, best of ``--repeats`` (the machine is shared: the best run is the least 
 * ``mj_step`` of the scene with the ``mjship.planar_hull`` plugin, Euler and RK4;
 * ``simulate`` of the ``eight`` scenario (controller C2 and log included) per physics
   step: Python reference path (Euler), native Euler, native RK4;
-* controller calls C1/C2/C3 (paper B) and the Tytus chain (paper A), microseconds;
+* controller calls C1/C2/C3 (paper B) and the Tytus chain (paper A: alone, and behind the
+  enclosure LOS and ILOS guidance of the container scenarios), numpy and plain floats, microseconds
+  (``--calls-only``: these alone);
 * ``env.step`` of the suite's ``cybership/track_eight`` and dm_control's ``cartpole/swingup``;
 * a fleet of 1000 CyberShips with the plugin on ``mujoco.batch.Batch`` (one and two threads),
   against today's fleet (1000 hulls in one MjModel, loads in numpy: ``mjship.vessels.cybership.fleet``);
@@ -90,23 +92,40 @@ def closed_loop(integrator: str, seconds: float):
     return run, round(s["duration"] / s["timestep"])
 
 
-def controller_calls(timings: Timings, n: int = 4000) -> None:
-    """Controller calls: numpy state and reference as before, and the plain-float loop's."""
+def controller_calls(timings: Timings, n: int = 1000) -> None:
+    """Controller calls: numpy state and reference as before, and the plain-float loop's.
+
+    Short rounds (``n`` float calls, ``n / 4`` numpy calls), run many times: on a shared
+    machine the best of many short rounds is the least disturbed."""
     from mjship.native.hotpath import SampledReference, planar_state
 
     times = (np.arange(n) * 0.1).tolist()
+    slow = times[: n // 4]
     for p in (0, 1, 2):
         setup = load_scenario("eight").with_changes("controller", integrators=p, roots=[0.9] * (p + 1)).build()
         state, c, ref = setup.plant.measured_state(), setup.controller, setup.reference
         sampled = SampledReference(ref, np.asarray(times), 0.1)
         floats = planar_state(state[:3].tolist(), setup.plant.data.qvel[:3].tolist())
-        timings.add(f"C{p + 1}, numpy state and reference", lambda c=c, s=state, r=ref: [c(t, s, r) for t in times], n)
+        timings.add(
+            f"C{p + 1}, numpy state and reference", lambda c=c, s=state, r=ref: [c(t, s, r) for t in slow], n // 4
+        )
         timings.add(
             f"C{p + 1}, plain floats (simulate's loop)", lambda c=c, s=floats, r=sampled: [c(t, s, r) for t in times], n
         )
-    setup = load_scenario("paper-a-fig7").build()
-    state, c, ref = setup.plant.measured_state(), setup.controller, setup.reference
-    timings.add("Tytus chain (paper A), numpy", lambda: [c(t, state, ref) for t in times[:1000]], 1000)
+    # paper A: the Tytus chain on its harmonic heading reference, and behind the guidance laws of the
+    # container scenarios (enclosure LOS, ILOS); numpy state as before, and the list simulate's loop hands it
+    for scenario, label in (
+        ("paper-a-fig7", "Tytus chain (paper A)"),
+        ("paper-a-los-route", "enclosure LOS + Tytus chain (paper-a-los-route)"),
+        ("container-ilos-route", "ILOS + Tytus chain (container-ilos-route)"),
+    ):
+        setup = load_scenario(scenario).build()
+        state, c, ref = setup.plant.measured_state(), setup.controller, setup.reference
+        floats = state.tolist()
+        timings.add(f"{label}, numpy", lambda c=c, s=state, r=ref: [c(t, s, r) for t in slow], n // 4)
+        timings.add(
+            f"{label}, plain floats (simulate's loop)", lambda c=c, s=floats, r=ref: [c(t, s, r) for t in times], n
+        )
 
 
 def env_steps(domain: str, task: str, n: int = 500):
@@ -207,6 +226,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=40.0, help="simulated seconds per closed-loop timing")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--calls-only", action="store_true", help="time the controller calls only")
     args = parser.parse_args()
     if not native.available():
         sys.exit("native hydrodynamics unavailable: nothing to compare")
@@ -220,6 +240,14 @@ def main() -> None:
     from mjship.vessels.cybership.native import planar_hull_model
     from mjship.vessels.cybership.params import parameter_set
 
+    if args.calls_only:
+        calls = Timings()
+        controller_calls(calls)
+        print("\n| controller | us per call |\n|---|---|")
+        for name, sec in calls.run(10 * args.repeats).items():
+            print(f"| {name} | {sec * 1e6:.2f} |")
+        print(f"\n# load average at end {os.getloadavg()[0]:.2f}")
+        return
     scene = model_path("cybership/scene.xml")
     plain = mujoco.MjModel.from_xml_path(str(scene))
     no_contact = mujoco.MjModel.from_xml_path(str(scene))
@@ -270,8 +298,8 @@ def main() -> None:
         print(f"| {name} | {sec * 1e6:.2f} | {1 / sec:,.0f} | {sec / bare:.2f} |")
     controller_calls(calls)
     print("\n| controller | us per call |\n|---|---|")
-    for name, sec in calls.run(args.repeats).items():
-        print(f"| {name} | {sec * 1e6:.1f} |")
+    for name, sec in calls.run(10 * args.repeats).items():
+        print(f"| {name} | {sec * 1e6:.2f} |")
     envs.add("mjship cybership/track_eight (0.1 s, 20 substeps)", env_steps("cybership", "track_eight"), 500)
     envs.add("dm_control cartpole/swingup", env_steps("cartpole", "swingup"), 500)
     env_rows = envs.run(args.repeats)

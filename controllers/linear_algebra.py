@@ -136,9 +136,12 @@ class LinearAlgebraController:
             (prm.m11 - prm.m22) / prm.m33,
             prm.d33 / prm.m33,
         )
+        self._floats = self._scalar_consts is not None and self.integral_on == "position"  # a float path
+        self._fast = (self.period, self.p, self._period_heading, self.taylor_order + 1, self.anti_windup)
         self._table_of, self._table = None, {}  # the float path's reference and its position table
         self._integrators = None  # {channel: [U1..Up]}
         self._history = {"psi": [], "u": [], "r": []}
+        self._hists = (self._history["psi"], self._history["u"], self._history["r"])  # the float path's
         self._saturated = 0.0
         self.sacrificed = None  # (psi_ez, u_ez, r_ez) of the last call, for diagnosis
 
@@ -190,7 +193,7 @@ class LinearAlgebraController:
     # -- the law -------------------------------------------------------------
     def __call__(self, t: float, state, reference) -> np.ndarray:
         """Commands ``[Tu, Tr]`` (shape ``(2,)`` or ``(n, 2)``) for ``state = [x, y, psi, u, v, r]``."""
-        if type(state) is list and self._scalar_consts is not None and self.integral_on == "position":
+        if type(state) is list and self._floats:
             return self._call_floats(t, state, reference)
         if type(state) is not list:
             state = np.asarray(state, float)
@@ -267,7 +270,7 @@ class LinearAlgebraController:
         from it; any other time goes to ``reference.position``.
         """
         x, y, psi, u, v, r = state
-        ts, p = self.period, self.p
+        ts, p, period, keep, anti_windup = self._fast
         if reference is not self._table_of:  # the reference's table, looked up once per reference
             self._table_of, self._table = reference, getattr(reference, "position_table", None) or {}
         table, t1 = self._table, t + ts
@@ -279,7 +282,7 @@ class LinearAlgebraController:
         ex, ey = xr - x, yr - y
         int_x = int_y = 0.0
         if p:
-            gate = 1.0 - self._saturated if self.anti_windup else 1.0
+            gate = 1.0 - self._saturated if anti_windup else 1.0
             sx, sy = self._integrators["x"], self._integrators["y"]
             src_x, src_y, step, int_x, int_y = ex, ey, gate * ts, 0, 0  # sum() starts from int 0 too
             for j in range(p):
@@ -291,35 +294,44 @@ class LinearAlgebraController:
         dy = yr1 - k * ey + int_y - y
         a = dy / ts - v * math.cos(psi)
         b = dx / ts + v * math.sin(psi)
-        period = self._period_heading
         angle = math.atan2(a, b)
         psi_ez = angle + period * math.floor((psi - angle) / period + 0.5)  # eq. 6, branch nearest psi
         u_ez = a * math.sin(psi_ez) + b * math.cos(psi_ez)  # eq. 7
         e_psi = psi_ez - psi
-        # the Taylor extrapolations (_extrapolate), written out: histories newest first
-        history, keep = self._history, self.taylor_order + 1
-        h = history["psi"]
-        h.insert(0, psi_ez)
-        del h[keep:]
-        n = len(h)
-        ext = 1.0 * h[0] if n == 1 else (2.0 * h[0] + -1.0 * h[1] if n == 2 else 3.0 * h[0] + -3.0 * h[1] + 1.0 * h[2])
-        r_ez = (ext - k * e_psi + 0.0 - psi) / ts  # eq. 8
-        h = history["u"]
-        h.insert(0, u_ez)
-        del h[keep:]
-        ext = 1.0 * h[0] if n == 1 else (2.0 * h[0] + -1.0 * h[1] if n == 2 else 3.0 * h[0] + -3.0 * h[1] + 1.0 * h[2])
-        u_next = ext - k * (u_ez - u) + 0.0
-        h = history["r"]
-        h.insert(0, r_ez)
-        del h[keep:]
-        ext = 1.0 * h[0] if n == 1 else (2.0 * h[0] + -1.0 * h[1] if n == 2 else 3.0 * h[0] + -3.0 * h[1] + 1.0 * h[2])
-        r_next = ext - k * (r_ez - r) + 0.0
+        # the Taylor extrapolations (_extrapolate), written out: histories newest first, shifted in place
+        hp, hu, hr = self._hists
+        if len(hp) == keep == 2:  # the default order 1, past its first call
+            h = hp[0]
+            hp[1], hp[0] = h, psi_ez
+            r_ez = (2.0 * psi_ez + -1.0 * h - k * e_psi + 0.0 - psi) / ts  # eq. 8
+            h = hu[0]
+            hu[1], hu[0] = h, u_ez
+            u_next = 2.0 * u_ez + -1.0 * h - k * (u_ez - u) + 0.0
+            h = hr[0]
+            hr[1], hr[0] = h, r_ez
+            r_next = 2.0 * r_ez + -1.0 * h - k * (r_ez - r) + 0.0
+        else:
+            r_ez = (_taylor(hp, psi_ez, keep) - k * e_psi + 0.0 - psi) / ts  # eq. 8
+            u_next = _taylor(hu, u_ez, keep) - k * (u_ez - u) + 0.0
+            r_next = _taylor(hr, r_ez, keep) - k * (r_ez - r) + 0.0
         m11, m22_m11, d11_m11, m33, m11_m22_m33, d33_m33 = self._law_consts
         tu = m11 * ((u_next - u) / ts - m22_m11 * v * r + d11_m11 * u)
         tr = m33 * ((r_next - r) / ts - m11_m22_m33 * u * v + d33_m33 * r)
         self.sacrificed = (psi_ez, u_ez, r_ez)
         self._saturated = float(abs(tu) > limits[0] or abs(tr) > limits[1])
         return [tu, tr]
+
+
+def _taylor(h: list, value: float, keep: int) -> float:
+    """:meth:`LinearAlgebraController._extrapolate` on floats: ``h`` the history, ``keep`` its length."""
+    if len(h) == keep:
+        h.pop()
+    h.insert(0, value)
+    if len(h) == 1:
+        return 1.0 * h[0]
+    if len(h) == 2:
+        return 2.0 * h[0] + -1.0 * h[1]
+    return 3.0 * h[0] + -3.0 * h[1] + 1.0 * h[2]
 
 
 def _point(reference, t: float):

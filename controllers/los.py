@@ -220,21 +220,28 @@ class EnclosureLOS(_LegGuidance):
 
     def guide_floats(self, x: float, y: float, vx: float, vy: float) -> tuple:
         """:meth:`LookaheadLOS.guide_floats` for this law (numpy's ``rel @ rel`` may fuse: equal to round-off)."""
-        s, e, (x0, y0, tx, ty, _, gamma) = self._advance_floats(x, y)
+        s, e, (_, _, tx, ty, length, gamma) = self._advance_floats(x, y)
         legs, d, leg = self.route.leg_floats, self.radius, self.leg
         last, found = len(legs) - 1, None
-        for j in range(leg, last + 1):  # intersection(), on floats
-            x0, y0, tx, ty, length, _ = legs[j]
-            dx, dy = x - x0, y - y0
-            s_j, e_j = dx * tx + dy * ty, -dx * ty + dy * tx
+        j, s_j, e_j = leg, s, e
+        while True:  # intersection(), on floats: from the current leg while the route stays inside the circle
             if abs(e_j) <= d:
                 half = math.sqrt(d * d - e_j * e_j)
                 end = length if j < last else math.inf
-                roots = [lam for lam in (s_j + half, s_j - half) if 0.0 <= lam <= end]
-                if roots:
-                    found = (j, max(roots), s_j, e_j, tx, ty)
-            if j == last or math.hypot(legs[j + 1][0] - x, legs[j + 1][1] - y) >= d:
+                lam = s_j + half  # the larger root first: max() of those on the leg
+                if not 0.0 <= lam <= end:
+                    lam = s_j - half
+                if 0.0 <= lam <= end:
+                    found = (j, lam, s_j, e_j, tx, ty)
+            if j == last:
                 break
+            x0, y0 = legs[j + 1][0], legs[j + 1][1]
+            if math.hypot(x0 - x, y0 - y) >= d:
+                break  # the route leaves the circle on this leg
+            j += 1
+            x0, y0, tx, ty, length, _ = legs[j]
+            dx, dy = x - x0, y - y0
+            s_j, e_j = dx * tx + dy * ty, -dx * ty + dy * tx
         if found is None:
             if self.outside == "error":
                 raise GuidanceError(
@@ -292,7 +299,7 @@ class GuidedAutopilot:
         self.guidance, self.autopilot = guidance, autopilot
         # the plain-float path: the guidance's float law, the autopilot's jet call where it has one
         self._guide = getattr(guidance, "guide_floats", None) or self._guide_numpy
-        self._jet_call = getattr(autopilot, "call_floats", None) if hasattr(autopilot, "jet_mode") else None
+        self._jet_call = getattr(autopilot, "call_floats", None) if getattr(autopilot, "jet_mode", False) else None
         self.period = autopilot.period
         self.name = name or f"{type(guidance).__name__}+{getattr(autopilot, 'name', 'autopilot')}"
         self.history: list[tuple] = []
@@ -306,8 +313,16 @@ class GuidedAutopilot:
     float_state = True
 
     def __call__(self, t: float, state, reference=None) -> np.ndarray:
-        if type(state) is list:
-            return self.call_floats(t, state)
+        if type(state) is list:  # the single-vessel hot path: floats through, the command a list
+            ix, iy, ipsi, iu, iv = self._i
+            x, y, psi, u, v = state[ix], state[iy], state[ipsi], state[iu], state[iv]
+            cos_phi = math.cos(state[self._phi]) if self._phi is not None else 1.0
+            c, s = math.cos(psi), math.sin(psi)
+            psi_o, rate, e, leg, fallback = self._guide(x, y, u * c - v * s * cos_phi, u * s + v * c * cos_phi)
+            self.history.append((t, e, leg, fallback))
+            if self._jet_call is not None:
+                return self._jet_call(t, state, None, (psi_o, rate))
+            return self.autopilot(t, state, HeadingJet((psi_o, rate)))
         state = np.asarray(state, float)
         x, y, psi, u, v = (float(state[i]) for i in self._i)
         cos_phi = math.cos(state[self._phi]) if self._phi is not None else 1.0
@@ -316,18 +331,6 @@ class GuidedAutopilot:
         out = self.guidance((x, y), velocity)
         self.history.append((t, out.cross_track, out.leg, out.fallback))
         return self.autopilot(t, state, HeadingJet((out.psi_o, out.psi_o_rate)))
-
-    def call_floats(self, t: float, state: list) -> list:
-        """:meth:`__call__` for a state given as a list of floats; the command as a list."""
-        ix, iy, ipsi, iu, iv = self._i
-        x, y, psi, u, v = state[ix], state[iy], state[ipsi], state[iu], state[iv]
-        cos_phi = math.cos(state[self._phi]) if self._phi is not None else 1.0
-        c, s = math.cos(psi), math.sin(psi)
-        psi_o, rate, e, leg, fallback = self._guide(x, y, u * c - v * s * cos_phi, u * s + v * c * cos_phi)
-        self.history.append((t, e, leg, fallback))
-        if self._jet_call is not None:
-            return self._jet_call(t, state, None, (psi_o, rate))
-        return self.autopilot(t, state, HeadingJet((psi_o, rate)))
 
     def _guide_numpy(self, x: float, y: float, vx: float, vy: float) -> tuple:
         out = self.guidance((x, y), (vx, vy))

@@ -324,6 +324,8 @@ class TytusController:
             )
         ]
         self._extra_floats = self.extra_command.tolist()
+        one_hot = all(j is not None and (m is not None or not jr) for j, _, m, jr, _, _ in self._float_loops)
+        self._picks = [(j, m, g, a) for j, _, m, _, g, a in self._float_loops] if one_hot and self.jet_mode else None
 
     def reset(self) -> None:
         """The controller is static; only the cached reference images are dropped."""
@@ -370,30 +372,41 @@ class TytusController:
         ``e @ (s w)`` and the reference's complex products with fused multiply-adds
         where the CPU has them: equal to round-off (``tests/controllers/test_fast_paths.py``).
         """
-        if self.jet_mode:
-            if jet is None:
-                if type(reference) is HeadingJet:
-                    jet = reference.values
-                elif isinstance(reference, HarmonicSignal):
-                    jet = reference.jet_floats(t, self.order)
-                else:
-                    jet = reference.jet(t, self.order).tolist()
-            if len(jet) <= self.order:
-                raise ValueError(f"this reference has {len(jet) - 1} derivatives, {self.order} were needed")
-            chi = None
-        else:
-            chi = self._image_floats(t, reference)
-        total = 0.0
-        for i, (j, row, m, jet_row, gain, angle) in enumerate(self._float_loops):
-            x = state[j] if j is not None else _dot(row, state)
-            if chi is not None:
-                x_o = chi[i]
+        if jet is None:
+            if not self.jet_mode:
+                return self._images_call(t, state, reference)
+            if type(reference) is HeadingJet:
+                jet = reference.values
+            elif isinstance(reference, HarmonicSignal):
+                jet = reference.jet_floats(t, self.order)
             else:
-                x_o = jet[m] if m is not None else _dot(jet_row, jet)
-            e = x_o - x
+                jet = reference.jet(t, self.order).tolist()
+        if len(jet) <= self.order:
+            raise ValueError(f"this reference has {len(jet) - 1} derivatives, {self.order} were needed")
+        total, pi = 0.0, math.pi
+        picks = self._picks
+        if picks is not None:  # every loop one measured state and one reference derivative (or none)
+            for j, m, gain, angle in picks:
+                e = (jet[m] if m is not None else 0.0) - state[j]
+                if angle:
+                    e = (e + pi) % _TWO_PI - pi
+                total += e * gain  # from 0.0, as BLAS's dot (0.0 + -0.0 is 0.0)
+            return [self.k * total, *self._extra_floats]
+        for j, row, m, jet_row, gain, angle in self._float_loops:
+            e = (jet[m] if m is not None else _dot(jet_row, jet)) - (state[j] if j is not None else _dot(row, state))
+            if angle:
+                e = (e + pi) % _TWO_PI - pi
+            total += e * gain
+        return [self.k * total, *self._extra_floats]
+
+    def _images_call(self, t: float, state: list, reference) -> list[float]:
+        """:meth:`call_floats` for loops with rational reference operators (images of a harmonic reference)."""
+        total = 0.0
+        for (j, row, _, _, gain, angle), x_o in zip(self._float_loops, self._image_floats(t, reference)):
+            e = x_o - (state[j] if j is not None else _dot(row, state))
             if angle:
                 e = (e + math.pi) % _TWO_PI - math.pi
-            total += e * gain  # from 0.0, as BLAS's dot (0.0 + -0.0 is 0.0)
+            total += e * gain
         return [self.k * total, *self._extra_floats]
 
     def _image_floats(self, t: float, reference) -> list[float]:
