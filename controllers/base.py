@@ -10,6 +10,12 @@ A controller is constructed once from its parameters, then
 
 States and commands may carry a leading batch dimension: ``state`` of shape
 ``(6,)`` or ``(n, 6)`` gives a command of shape ``(2,)`` or ``(n, 2)``.
+
+One vessel's state may also come as a Python ``list`` of floats: a controller with a
+plain-float path (C1/C2/C3, the Tytus chain, LOS/ILOS guidance + autopilot; numpy on
+scalars costs microseconds a call) then answers with a ``list``, equal to its numpy
+path's command to round-off.  ``float_state = True`` on a controller tells the
+simulator to hand it such lists (:func:`mjship.core.simulate.simulate`).
 """
 
 from __future__ import annotations
