@@ -31,7 +31,7 @@ from pathlib import Path
 
 import mujoco
 
-SOURCES = ("planar_hull.c",)
+SOURCES = ("planar_hull.c", "container_hull.c")
 _HERE = Path(__file__).resolve().parent
 _state: dict = {}
 

@@ -132,4 +132,5 @@ VESSEL = VesselType(
     hull=CONTAINER,
     wind_coefficients="blendermann",
     suite="mjship.vessels.container.suite",
+    native="mjship.vessels.container.native",
 )

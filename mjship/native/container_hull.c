@@ -1,0 +1,462 @@
+// mjship.container_hull: the Son & Nomoto (1982) container ship (surge, sway, roll, yaw) as a
+// MuJoCo passive plugin, with its steering machine and propeller shaft.
+//
+// The plugin is attached to the hull body (joints: slide x, slide y, hinge yaw (z), hinge roll (x),
+// in this order) and configured (MJCF <config> / MjSpec config) with
+//   every coefficient of mjship.vessels.container.params.ContainerParams the model uses, by name
+//     (kParams below; SI main dimensions, prime hydrodynamic data);
+//   delta_max [rad], rate_max [rad/s], time_constant [s]   the steering machine (0 s: ideal servo)
+//   n_max [rpm], tm_high [s rev/s], tm_low [s], n_switch [rev/s]   the propeller shaft
+//   machinery   names of the rudder and propeller hinge joints (children of the hull)
+//   actuators   names of the rudder-command and shaft-command actuators
+//
+// The machinery (rudder angle delta, shaft speed n) is held over each physics step, as on the
+// Python reference path (mjship.vessels.container.plant.RudderVessel): during the step the rudder
+// hinge has zero velocity and the plugin gives both machinery dofs zero acceleration, so the rudder
+// angle (qpos) and the shaft speed (propeller qvel) read at every integrator stage are the values at
+// the start of the step.  After the step (the plugin's `advance`, once per mj_step) they are moved by
+// one forward-Euler step of the servo and shaft models at the held command:
+//   delta_{k+1} = delta_k + h delta_dot(delta_k, delta_c),  n_{k+1} = n_k + h n_dot(n_k, n_c)
+// (an ideal servo puts the rudder at the saturated command), exactly the Python path's sequence.
+//
+// At every evaluation of the passive forces (every stage of MuJoCo's integrator) it
+//   1. forms nu = [u, v, p, r] from qpos/qvel (the spec's kinematics, mjship's z-up frame);
+//   2. reads the environment wrench the user wrote to xfrc_applied of the hull body (world frame,
+//      at the centre of mass) as the body-frame load [X, Y, K, N] (F = R [X, Y, 0], M = R [K, 0, N],
+//      R = Rz(psi) Rx(phi) the hull body's rotation), and the world-frame current [Vx, Vy] [m/s]
+//      from its two plugin-state slots;
+//   3. evaluates the model's nu_dot (mjship.vessels.container.dynamics.ContainerShip._nu_dot, same
+//      formulas) and the joint accelerations qacc*: with MuJoCo's Euler integrator those of
+//      RudderShip.step_qacc (the semi-implicit step is then the body-frame Euler step, as on the
+//      Python path), with RK4 (or any other integrator) the exact d/dt of qvel = J(q) nu;
+//   4. sets the passive force of the hull and machinery dofs to M qacc* + c(q, qvel)
+//      - qfrc_actuator - qfrc_applied - J' xfrc_applied, so that MuJoCo's forward dynamics returns
+//      qacc = qacc* (to round-off); qacc* is 0 on the machinery dofs.  The actuators' force (the
+//      rudder's position servo, the shaft's velocity servo of the MJCF) is formed here with MuJoCo's
+//      formula (gain ctrl + bias, ctrl and force clamped) because mj_fwdActuation runs after
+//      mj_passive; c is recomputed with mj_rne as mj_fwdVelocity computes qfrc_bias after mj_passive.
+// A model state outside the model's range (u <= 0, n <= 0) gives a NaN force, which MuJoCo reports
+// as mjWARN_BADQACC (mjship raises SimulationError on it).
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <mujoco/mujoco.h>
+
+// MuJoCo 4 gave actuators their own ctrl and moment-row addresses and the plugin-library
+// constructor a name; MuJoCo 3.x indexes both by the actuator and takes no name.
+#if mjVERSION_HEADER >= 4000000
+#define ACTUATOR_CTRL(m, a) ((m)->actuator_ctrladr[a])
+#define ACTUATOR_ROW(m, a) ((m)->actuator_outadr[a])
+#define PLUGIN_LIB_INIT mjPLUGIN_LIB_INIT(mjship_container_hull)
+#else
+#define ACTUATOR_CTRL(m, a) (a)
+#define ACTUATOR_ROW(m, a) (a)
+#define PLUGIN_LIB_INIT mjPLUGIN_LIB_INIT
+#endif
+
+// The numeric parameters, in the order of the P_ enum.
+#define PARAMS(X)                                                                                \
+  X(L) X(rho) X(g) X(nabla) X(GM) X(m) X(mx) X(my) X(Ix) X(Iz) X(Jx) X(Jz) X(alpha_y) X(lx)       \
+  X(ly) X(Xuu) X(Xvr) X(Xrr) X(Xphiphi) X(Xvv) X(Kv) X(Kr) X(Kp) X(Kphi) X(Kvvv) X(Krrr)         \
+  X(Kvvr) X(Kvrr) X(Kvvphi) X(Kvphiphi) X(Krrphi) X(Krphiphi) X(Yv) X(Yr) X(Yp) X(Yphi) X(Yvvv)  \
+  X(Yrrr) X(Yvvr) X(Yvrr) X(Yvvphi) X(Yvphiphi) X(Yrrphi) X(Yrphiphi) X(Nv) X(Nr) X(Np) X(Nphi)  \
+  X(Nvvv) X(Nrrr) X(Nvvr) X(Nvrr) X(Nvvphi) X(Nvphiphi) X(Nrrphi) X(Nrphiphi) X(AR) X(Delta)     \
+  X(D) X(t) X(kk) X(epsilon) X(xR) X(wp) X(tau) X(xp) X(cpv) X(cpr) X(gamma) X(cRr) X(cRrrr)    \
+  X(cRrrv) X(cRX) X(aH) X(zR) X(xH) X(fujii_a) X(fujii_b) X(kt0) X(kt1) X(delta_max)            \
+  X(rate_max) X(time_constant) X(n_max) X(tm_high) X(tm_low) X(n_switch)
+
+#define ENUM_ENTRY(name) P_##name,
+#define NAME_ENTRY(name) #name,
+enum { PARAMS(ENUM_ENTRY) NPARAM };
+#define NATTR (NPARAM + 2)
+static const char* kAttributes[NATTR] = {PARAMS(NAME_ENTRY) "machinery", "actuators"};
+
+#define RPM_PER_RAD_S (60.0 / (2.0 * mjPI))
+
+typedef struct {
+  mjtNum P[NPARAM];
+  mjtNum m11, m22, m32, m42, m33, m44, det, rudder_slope;
+  int body;        // hull body id
+  int qadr[4];     // qpos addresses of x, y, yaw, roll
+  int dadr[4];     // dof addresses of x, y, yaw, roll
+  int rudder_q, rudder_dof, prop_dof;
+  int act[2];      // actuator ids: rudder command, shaft command
+  int stateadr;    // plugin_state address: current [Vx, Vy]
+} Ship;
+
+static int read_number(const mjModel* m, int instance, const char* key, mjtNum* out) {
+  const char* text = mj_getPluginConfig(m, instance, key);
+  if (!text || !text[0]) {
+    mju_warning("mjship.container_hull: config '%s' is required", key);
+    return -1;
+  }
+  char* end = NULL;
+  double value = strtod(text, &end);
+  if (end == text || isnan(value)) {
+    mju_warning("mjship.container_hull: config '%s' must be a number, got '%s'", key, text);
+    return -1;
+  }
+  *out = value;
+  return 0;
+}
+
+static int read_names(const mjModel* m, int instance, const char* key, char names[2][256]) {
+  const char* text = mj_getPluginConfig(m, instance, key);
+  if (!text || sscanf(text, "%255s %255s", names[0], names[1]) != 2) {
+    mju_warning("mjship.container_hull: config '%s' must name two objects", key);
+    return -1;
+  }
+  return 0;
+}
+
+// Rudder and shaft actuators: no activation, fixed gain, affine or no bias (MuJoCo's position and
+// velocity actuators); their force is formed in actuator_force().
+static int find_actuators(const mjModel* m, int instance, int act[2]) {
+  char names[2][256];
+  if (read_names(m, instance, "actuators", names)) return -1;
+  for (int k = 0; k < 2; k++) {
+    int a = mj_name2id(m, mjOBJ_ACTUATOR, names[k]);
+    if (a < 0) {
+      mju_warning("mjship.container_hull: no actuator '%s'", names[k]);
+      return -1;
+    }
+    int plain = m->actuator_dyntype[a] == mjDYN_NONE && m->actuator_gaintype[a] == mjGAIN_FIXED &&
+                (m->actuator_biastype[a] == mjBIAS_NONE || m->actuator_biastype[a] == mjBIAS_AFFINE);
+#if mjVERSION_HEADER >= 4000000  // MuJoCo 4's actuators can also carry these (3.x has none of them)
+    plain = plain && m->actuator_ctrlnum[a] == 1 && m->actuator_outnum[a] == 1 &&
+            m->actuator_delay[a] == 0 && m->actuator_damping[a] == 0 && m->actuator_armature[a] == 0;
+#endif
+    if (!plain) {
+      mju_warning("mjship.container_hull: actuator '%s' must be a plain fixed-gain servo", names[k]);
+      return -1;
+    }
+    act[k] = a;
+  }
+  return 0;
+}
+
+static int ship_init(const mjModel* m, mjData* d, int instance) {
+  Ship* s = (Ship*)calloc(1, sizeof(Ship));
+  if (!s) return -1;
+  for (int k = 0; k < NPARAM; k++) {
+    if (read_number(m, instance, kAttributes[k], s->P + k)) goto fail;
+  }
+  const mjtNum* P = s->P;
+  static const int positive[] = {P_L, P_rho, P_g, P_nabla, P_m, P_Ix, P_Iz, P_AR, P_Delta, P_D,
+                                 P_epsilon, P_kk, P_delta_max, P_rate_max, P_n_max, P_tm_high,
+                                 P_tm_low, P_n_switch};
+  for (size_t k = 0; k < sizeof(positive) / sizeof(positive[0]); k++) {
+    if (!(P[positive[k]] > 0)) {
+      mju_warning("mjship.container_hull: config '%s' must be positive", kAttributes[positive[k]]);
+      goto fail;
+    }
+  }
+  if (!(P[P_time_constant] >= 0 && isfinite(P[P_time_constant]))) {
+    mju_warning("mjship.container_hull: config 'time_constant' must be finite and >= 0");
+    goto fail;
+  }
+  s->m11 = P[P_m] + P[P_mx];
+  s->m22 = P[P_m] + P[P_my];
+  s->m32 = -P[P_my] * P[P_ly];
+  s->m42 = P[P_my] * P[P_alpha_y];
+  s->m33 = P[P_Ix] + P[P_Jx];
+  s->m44 = P[P_Iz] + P[P_Jz];
+  s->det = s->m22 * s->m33 * s->m44 - s->m32 * s->m32 * s->m44 - s->m42 * s->m42 * s->m33;
+  s->rudder_slope =
+      P[P_fujii_a] * P[P_Delta] / (P[P_Delta] + P[P_fujii_b]) * P[P_AR] / (P[P_L] * P[P_L]);
+
+  s->body = -1;
+  for (int b = 0; b < m->nbody; b++) {
+    if (m->body_plugin[b] == instance) s->body = b;
+  }
+  if (s->body < 0 || m->body_jntnum[s->body] != 4) {
+    mju_warning("mjship.container_hull: attach the plugin to a body with joints x, y, yaw, roll");
+    goto fail;
+  }
+  static const int types[4] = {mjJNT_SLIDE, mjJNT_SLIDE, mjJNT_HINGE, mjJNT_HINGE};
+  static const int axes[4] = {0, 1, 2, 0};
+  for (int k = 0; k < 4; k++) {
+    int j = m->body_jntadr[s->body] + k;
+    const mjtNum* axis = m->jnt_axis + 3 * j;
+    if (m->jnt_type[j] != types[k] || axis[axes[k]] != 1 || axis[0] + axis[1] + axis[2] != 1) {
+      mju_warning("mjship.container_hull: joints must be slide x, slide y, hinge z, hinge x");
+      goto fail;
+    }
+    s->qadr[k] = m->jnt_qposadr[j];
+    s->dadr[k] = m->jnt_dofadr[j];
+  }
+  char names[2][256];
+  if (read_names(m, instance, "machinery", names)) goto fail;
+  for (int k = 0; k < 2; k++) {
+    int j = mj_name2id(m, mjOBJ_JOINT, names[k]);
+    if (j < 0 || m->jnt_type[j] != mjJNT_HINGE) {
+      mju_warning("mjship.container_hull: no hinge joint '%s'", names[k]);
+      goto fail;
+    }
+    if (k == 0) {
+      s->rudder_q = m->jnt_qposadr[j];
+      s->rudder_dof = m->jnt_dofadr[j];
+    } else {
+      s->prop_dof = m->jnt_dofadr[j];
+    }
+  }
+  if (find_actuators(m, instance, s->act)) goto fail;
+  s->stateadr = m->plugin_stateadr[instance];
+  d->plugin_data[instance] = (uintptr_t)s;
+  return 0;
+fail:
+  free(s);
+  return -1;
+}
+
+static void ship_destroy(mjData* d, int instance) {
+  free((Ship*)d->plugin_data[instance]);
+  d->plugin_data[instance] = 0;
+}
+
+static void ship_copy(mjData* dest, const mjModel* m, const mjData* src, int instance) {
+  Ship* s = (Ship*)malloc(sizeof(Ship));
+  memcpy(s, (const Ship*)src->plugin_data[instance], sizeof(Ship));
+  dest->plugin_data[instance] = (uintptr_t)s;
+}
+
+static int ship_nstate(const mjModel* m, int instance) { return 2; }
+
+static void ship_reset(const mjModel* m, mjtNum* plugin_state, void* plugin_data, int instance) {
+  plugin_state[0] = plugin_state[1] = 0;  // no current
+}
+
+static mjtNum clip(mjtNum x, mjtNum lo, mjtNum hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+// The actuator's command: ctrl clamped to ctrlrange (mjship.core.vessel.Vessel.actuator_force).
+static mjtNum command(const mjModel* m, const mjData* d, int a) {
+  mjtNum ctrl = d->ctrl[ACTUATOR_CTRL(m, a)];
+  if (m->actuator_ctrllimited[a]) {
+    ctrl = clip(ctrl, m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);
+  }
+  return ctrl;
+}
+
+// The force MuJoCo's actuator applies (gain ctrl + b0 + b1 length + b2 velocity, as mj_fwdActuation).
+static mjtNum actuator_force(const mjModel* m, const mjData* d, int a) {
+  mjtNum ctrl = d->ctrl[ACTUATOR_CTRL(m, a)];
+  if (m->actuator_ctrllimited[a] && !(m->opt.disableflags & mjDSBL_CLAMPCTRL)) {
+    ctrl = clip(ctrl, m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);
+  }
+  mjtNum force = m->actuator_gainprm[mjNGAIN * a] * ctrl;
+  if (m->actuator_biastype[a] == mjBIAS_AFFINE) {
+    int o = ACTUATOR_ROW(m, a), adr = d->moment_rowadr[o];
+    mjtNum velocity = 0;
+    for (int j = 0; j < d->moment_rownnz[o]; j++) {
+      velocity += d->actuator_moment[adr + j] * d->qvel[d->moment_colind[adr + j]];
+    }
+    const mjtNum* b = m->actuator_biasprm + mjNBIAS * a;
+    force += b[0] + b[1] * d->actuator_length[o] + b[2] * velocity;
+  }
+  if (m->actuator_forcelimited[a]) {
+    force = clip(force, m->actuator_forcerange[2 * a], m->actuator_forcerange[2 * a + 1]);
+  }
+  return force;
+}
+
+// The machinery the hull sees: the rudder hinge angle (an ideal servo: the saturated command) and
+// the shaft speed [rpm] from the propeller hinge rate.
+static void machinery(const mjModel* m, const mjData* d, const Ship* s, mjtNum* delta, mjtNum* n) {
+  const mjtNum* P = s->P;
+  if (P[P_time_constant] == 0) {
+    *delta = clip(command(m, d, s->act[0]), -P[P_delta_max], P[P_delta_max]);
+  } else {
+    *delta = d->qpos[s->rudder_q];
+  }
+  *n = d->qvel[s->prop_dof] * RPM_PER_RAD_S;
+}
+
+// ContainerShip._nu_dot: [u, v, p, r]_dot (SI, mjship frame) on the relative velocity; 0 if the
+// state is outside the model (u <= 0, n <= 0), 1 otherwise.
+static int nu_dot(const Ship* s, mjtNum phi, mjtNum u, mjtNum v, mjtNum p, mjtNum r, mjtNum delta,
+                  mjtNum n_rpm, const mjtNum env[4], mjtNum out[4]) {
+  const mjtNum* P = s->P;
+  const mjtNum L = P[P_L];
+  const mjtNum U = sqrt(u * u + v * v);
+  if (!(U > 0 && n_rpm > 0 && u > 0)) return 0;
+  // Prime states in the model's NED frame.
+  const mjtNum up = u / U, vp = -v / U, pp = p * L / U, rp = -r * L / U;
+  const mjtNum n = n_rpm / 60.0;  // rev/s
+  // Rudder and propeller.
+  const mjtNum vR = P[P_gamma] * vp + P[P_cRr] * rp + P[P_cRrrr] * rp * rp * rp +
+                    P[P_cRrrv] * rp * rp * vp;
+  const mjtNum a1 = vp + P[P_xp] * rp;
+  const mjtNum uP = up * ((1 - P[P_wp]) + P[P_tau] * (a1 * a1 + P[P_cpv] * vp + P[P_cpr] * rp));
+  const mjtNum J = uP * U / (n * P[P_D]);
+  const mjtNum KT = P[P_kt0] + P[P_kt1] * J;
+  const mjtNum uR = uP * P[P_epsilon] * sqrt(1 + 8 * P[P_kk] * KT / (mjPI * J * J));
+  const mjtNum alphaR = delta + atan(vR / uR);
+  const mjtNum FN = -s->rudder_slope * (uR * uR + vR * vR) * sin(alphaR);
+  const mjtNum D4 = P[P_D] * P[P_D] * P[P_D] * P[P_D];
+  const mjtNum T = 2 * D4 / (U * U * L * L) * KT * n * fabs(n);
+  const mjtNum FNc = FN * cos(delta);
+  const mjtNum qf = P[P_rho] * L * L * U * U / 2;
+  const mjtNum W = P[P_rho] * P[P_g] * P[P_nabla] / qf;
+  const mjtNum vv = vp * vp, rr = rp * rp, ff = phi * phi;
+  mjtNum X = P[P_Xuu] * up * up + (1 - P[P_t]) * T + P[P_Xvr] * vp * rp + P[P_Xvv] * vv +
+             P[P_Xrr] * rr + P[P_Xphiphi] * ff + P[P_cRX] * FN * sin(delta) +
+             (P[P_m] + P[P_my]) * vp * rp;
+  mjtNum Y = P[P_Yv] * vp + P[P_Yr] * rp + P[P_Yp] * pp + P[P_Yphi] * phi + P[P_Yvvv] * vv * vp +
+             P[P_Yrrr] * rr * rp + P[P_Yvvr] * vv * rp + P[P_Yvrr] * vp * rr +
+             P[P_Yvvphi] * vv * phi + P[P_Yvphiphi] * vp * ff + P[P_Yrrphi] * rr * phi +
+             P[P_Yrphiphi] * rp * ff + (1 + P[P_aH]) * FNc - (P[P_m] + P[P_mx]) * up * rp;
+  mjtNum K = P[P_Kv] * vp + P[P_Kr] * rp + P[P_Kp] * pp + P[P_Kphi] * phi + P[P_Kvvv] * vv * vp +
+             P[P_Krrr] * rr * rp + P[P_Kvvr] * vv * rp + P[P_Kvrr] * vp * rr +
+             P[P_Kvvphi] * vv * phi + P[P_Kvphiphi] * vp * ff + P[P_Krrphi] * rr * phi +
+             P[P_Krphiphi] * rp * ff - (1 + P[P_aH]) * P[P_zR] * FNc +
+             P[P_mx] * P[P_lx] * up * rp - W * (P[P_GM] / L) * phi;
+  mjtNum N = P[P_Nv] * vp + P[P_Nr] * rp + P[P_Np] * pp + P[P_Nphi] * phi + P[P_Nvvv] * vv * vp +
+             P[P_Nrrr] * rr * rp + P[P_Nvvr] * vv * rp + P[P_Nvrr] * vp * rr +
+             P[P_Nvvphi] * vv * phi + P[P_Nvphiphi] * vp * ff + P[P_Nrrphi] * rr * phi +
+             P[P_Nrphiphi] * rp * ff + (P[P_xR] + P[P_aH] * P[P_xH]) * FNc;
+  // Environmental load, SI in mjship's frame -> prime NED.
+  X += env[0] / qf;
+  Y -= env[1] / qf;
+  K += env[2] / (qf * L);
+  N -= env[3] / (qf * L);
+  const mjtNum m22 = s->m22, m32 = s->m32, m42 = s->m42, m33 = s->m33, m44 = s->m44, det = s->det;
+  const mjtNum vd = -(-m33 * m44 * Y + m32 * m44 * K + m42 * m33 * N) / det;
+  const mjtNum pd = (-m32 * m44 * Y + K * (m22 * m44 - m42 * m42) + m32 * m42 * N) / det;
+  const mjtNum rd = (-m42 * m33 * Y + m32 * m42 * K + N * (m22 * m33 - m32 * m32)) / det;
+  const mjtNum a = U * U / L;
+  // Back to SI in mjship's frame.
+  out[0] = X * a / s->m11;
+  out[1] = -vd * a;
+  out[2] = pd * a / L;
+  out[3] = -rd * a / L;
+  return 1;
+}
+
+static void ship_compute(const mjModel* m, mjData* d, int instance, int capability_bit) {
+  if (!(capability_bit & mjPLUGIN_PASSIVE)) return;
+  const Ship* s = (const Ship*)d->plugin_data[instance];
+  const int nv = m->nv;
+  const mjtNum psi = d->qpos[s->qadr[2]], phi = d->qpos[s->qadr[3]];
+  const mjtNum qv[4] = {d->qvel[s->dadr[0]], d->qvel[s->dadr[1]], d->qvel[s->dadr[2]],
+                        d->qvel[s->dadr[3]]};
+  const mjtNum c = cos(psi), sn = sin(psi), cphi = cos(phi), sphi = sin(phi);
+  // ContainerShip.nu_from_qvel
+  const mjtNum u = c * qv[0] + sn * qv[1], v = (-sn * qv[0] + c * qv[1]) / cphi, p = qv[3],
+               r = qv[2] / cphi;
+
+  // Environment wrench (world frame, at the COM) -> body-frame [X, Y, K, N] with R = Rz Rx.
+  const mjtNum* w = d->xfrc_applied + 6 * s->body;
+  const mjtNum env[4] = {
+      c * w[0] + sn * w[1],
+      -sn * cphi * w[0] + c * cphi * w[1] + sphi * w[2],
+      c * w[3] + sn * w[4],
+      sn * sphi * w[3] - c * sphi * w[4] + cphi * w[5],
+  };
+  // Current: nu_c = [u_c, v_c, 0, 0] and its rate along the motion (ContainerShip class doc).
+  const mjtNum* cur = d->plugin_state + s->stateadr;
+  const mjtNum uc = c * cur[0] + sn * cur[1], vc = (-sn * cur[0] + c * cur[1]) / cphi;
+
+  mjtNum delta, n_rpm, nd[4];
+  machinery(m, d, s, &delta, &n_rpm);
+  int ok = nu_dot(s, phi, u - uc, v - vc, p, r, delta, n_rpm, env, nd);
+  nd[0] += r * cphi * cphi * vc;
+  nd[1] += -r * uc + p * tan(phi) * vc;
+
+  mjtNum qacc[4];
+  if (m->opt.integrator == mjINT_EULER) {
+    // RudderShip.step_qacc: the semi-implicit Euler step is the body-frame Euler step.
+    const mjtNum h = m->opt.timestep;
+    const mjtNum u1 = u + h * nd[0], v1 = v + h * nd[1], p1 = p + h * nd[2], r1 = r + h * nd[3];
+    const mjtNum phi1 = phi + h * p1;
+    const mjtNum cphi1 = cos(phi1);
+    const mjtNum psi1 = psi + h * r1 * cphi1;
+    const mjtNum c1 = cos(psi1), s1 = sin(psi1);
+    const mjtNum q1[4] = {u1 * c1 - v1 * s1 * cphi1, u1 * s1 + v1 * c1 * cphi1, r1 * cphi1, p1};
+    for (int k = 0; k < 4; k++) qacc[k] = (q1[k] - qv[k]) / h;
+  } else {
+    // d/dt J(eta) nu (dynamics._container_qacc).
+    const mjtNum psid = r * cphi, phid = p;
+    qacc[0] = nd[0] * c - u * sn * psid - nd[1] * sn * cphi -
+              v * (c * psid * cphi - sn * sphi * phid);
+    qacc[1] = nd[0] * sn + u * c * psid + nd[1] * c * cphi -
+              v * (sn * psid * cphi + c * sphi * phid);
+    qacc[2] = nd[3] * cphi - r * sphi * phid;
+    qacc[3] = nd[2];
+  }
+
+  int dofs[6] = {s->dadr[0], s->dadr[1], s->dadr[2], s->dadr[3], s->rudder_dof, s->prop_dof};
+  if (!ok) {
+    for (int k = 0; k < 6; k++) d->qfrc_passive[dofs[k]] = NAN;
+    return;
+  }
+  mj_markStack(d);
+  mjtNum* vec = mj_stackAllocNum(d, nv);
+  mjtNum* mqacc = mj_stackAllocNum(d, nv);
+  mjtNum* bias = mj_stackAllocNum(d, nv);
+  mjtNum* known = mj_stackAllocNum(d, nv);  // qfrc_actuator + J' xfrc_applied
+  mju_zero(vec, nv);
+  mju_zero(known, nv);
+  for (int k = 0; k < 4; k++) vec[s->dadr[k]] = qacc[k];  // 0 on the machinery dofs
+  mj_mulM(m, d, mqacc, vec);
+  mj_rne(m, d, 0, bias);
+  for (int a = 0; a < m->nu; a++) {
+    mjtNum force = actuator_force(m, d, a);
+    int o = ACTUATOR_ROW(m, a);
+    int adr = d->moment_rowadr[o];
+    for (int j = 0; j < d->moment_rownnz[o]; j++) {
+      known[d->moment_colind[adr + j]] += d->actuator_moment[adr + j] * force;
+    }
+  }
+  for (int b = 1; b < m->nbody; b++) {
+    const mjtNum* x = d->xfrc_applied + 6 * b;
+    if (x[0] || x[1] || x[2] || x[3] || x[4] || x[5]) {
+      mj_applyFT(m, d, x, x + 3, d->xipos + 3 * b, b, known);
+    }
+  }
+  for (int k = 0; k < 6; k++) {
+    int i = dofs[k];
+    d->qfrc_passive[i] = mqacc[i] + bias[i] - known[i] - d->qfrc_applied[i];
+  }
+  mj_freeStack(d);
+}
+
+// Once per mj_step, after the integration: the machinery's forward-Euler step at the held command
+// (RudderVessel.apply_loads): SteeringMachine.rate and Shaft.rate.
+static void ship_advance(const mjModel* m, mjData* d, int instance) {
+  const Ship* s = (const Ship*)d->plugin_data[instance];
+  const mjtNum* P = s->P;
+  const mjtNum h = m->opt.timestep;
+  mjtNum delta, n;
+  machinery(m, d, s, &delta, &n);
+  if (P[P_time_constant] != 0) {
+    const mjtNum target = clip(command(m, d, s->act[0]), -P[P_delta_max], P[P_delta_max]);
+    const mjtNum rate = clip((target - delta) / P[P_time_constant], -P[P_rate_max], P[P_rate_max]);
+    delta = delta + h * rate;
+  }
+  d->qpos[s->rudder_q] = delta;
+  d->qvel[s->rudder_dof] = 0;
+  const mjtNum nc = clip(command(m, d, s->act[1]), -P[P_n_max], P[P_n_max]);
+  const mjtNum n_rps = n / 60.0;
+  const mjtNum tm = n_rps > P[P_n_switch] ? P[P_tm_high] / n_rps : P[P_tm_low];
+  d->qvel[s->prop_dof] += h * ((nc - n) / tm) / RPM_PER_RAD_S;
+}
+
+PLUGIN_LIB_INIT {
+  mjpPlugin plugin;
+  mjp_defaultPlugin(&plugin);
+  plugin.name = "mjship.container_hull";
+  plugin.capabilityflags |= mjPLUGIN_PASSIVE;
+  plugin.nattribute = NATTR;
+  plugin.attributes = kAttributes;
+  plugin.nstate = ship_nstate;
+  plugin.init = ship_init;
+  plugin.destroy = ship_destroy;
+  plugin.copy = ship_copy;
+  plugin.reset = ship_reset;
+  plugin.compute = ship_compute;
+  plugin.advance = ship_advance;
+  mjp_registerPlugin(&plugin);
+}
