@@ -10,21 +10,27 @@
 //   machinery   names of the rudder and propeller hinge joints (children of the hull)
 //   actuators   names of the rudder-command and shaft-command actuators
 //
-// The machinery (rudder angle delta, shaft speed n) is held over each physics step, as on the
-// Python reference path (mjship.vessels.container.plant.RudderVessel): during the step the rudder
-// hinge has zero velocity and the plugin gives both machinery dofs zero acceleration, so the rudder
-// angle (qpos) and the shaft speed (propeller qvel) read at every integrator stage are the values at
-// the start of the step.  After the step (the plugin's `advance`, once per mj_step) they are moved by
-// one forward-Euler step of the servo and shaft models at the held command:
-//   delta_{k+1} = delta_k + h delta_dot(delta_k, delta_c),  n_{k+1} = n_k + h n_dot(n_k, n_c)
-// (an ideal servo puts the rudder at the saturated command), exactly the Python path's sequence.
+// The machinery (rudder angle delta, shaft speed n).  During a step the rudder hinge has zero
+// velocity and the plugin gives both machinery dofs zero acceleration, so the rudder angle (qpos)
+// and the shaft speed (propeller qvel) the joints hold are the values at the start of the step,
+// under a command (ctrl) held over the step.  From them the plugin forms the machinery the hull
+// sees, and after the step (its `advance`, once per mj_step) writes the end-of-step values:
+//   * Euler: held over the step, then one forward-Euler step of the servo and shaft models,
+//       delta_{k+1} = delta_k + h delta_dot(delta_k, delta_c),  n_{k+1} = n_k + h n_dot(n_k, n_c),
+//     exactly the Python reference path's sequence (mjship.vessels.container.plant.RudderVessel);
+//   * RK4 (and any other integrator): at each stage, the exact solution of the servo ODE (ramp at
+//     the rate limit, then exponential approach) and of the shaft ODE (logistic above the switch
+//     speed, exponential below) at the stage time tau = data.time - t_k (MuJoCo sets data.time at
+//     each stage; t_k is kept in plugin_state[2] by `advance`), so the whole model -- hull, servo
+//     and shaft -- is integrated to fourth order.
+// An ideal servo puts the rudder at the saturated command on both.
 //
 // At every evaluation of the passive forces (every stage of MuJoCo's integrator) it
 //   1. forms nu = [u, v, p, r] from qpos/qvel (the spec's kinematics, mjship's z-up frame);
 //   2. reads the environment wrench the user wrote to xfrc_applied of the hull body (world frame,
 //      at the centre of mass) as the body-frame load [X, Y, K, N] (F = R [X, Y, 0], M = R [K, 0, N],
 //      R = Rz(psi) Rx(phi) the hull body's rotation), and the world-frame current [Vx, Vy] [m/s]
-//      from its two plugin-state slots;
+//      from plugin-state slots 0 and 1;
 //   3. evaluates the model's nu_dot (mjship.vessels.container.dynamics.ContainerShip._nu_dot, same
 //      formulas) and the joint accelerations qacc*: with MuJoCo's Euler integrator those of
 //      RudderShip.step_qacc (the semi-implicit step is then the body-frame Euler step, as on the
@@ -84,7 +90,7 @@ typedef struct {
   int dadr[4];     // dof addresses of x, y, yaw, roll
   int rudder_q, rudder_dof, prop_dof;
   int act[2];      // actuator ids: rudder command, shaft command
-  int stateadr;    // plugin_state address: current [Vx, Vy]
+  int stateadr;    // plugin_state address: current [Vx, Vy], start time of the step [s]
 } Ship;
 
 static int read_number(const mjModel* m, int instance, const char* key, mjtNum* out) {
@@ -223,10 +229,11 @@ static void ship_copy(mjData* dest, const mjModel* m, const mjData* src, int ins
   dest->plugin_data[instance] = (uintptr_t)s;
 }
 
-static int ship_nstate(const mjModel* m, int instance) { return 2; }
+static int ship_nstate(const mjModel* m, int instance) { return 3; }
 
 static void ship_reset(const mjModel* m, mjtNum* plugin_state, void* plugin_data, int instance) {
   plugin_state[0] = plugin_state[1] = 0;  // no current
+  plugin_state[2] = 0;                     // the step starts at t = 0
 }
 
 static mjtNum clip(mjtNum x, mjtNum lo, mjtNum hi) { return x < lo ? lo : (x > hi ? hi : x); }
@@ -335,6 +342,9 @@ static int nu_dot(const Ship* s, mjtNum phi, mjtNum u, mjtNum v, mjtNum p, mjtNu
   return 1;
 }
 
+static void machinery_at(const mjModel* m, const mjData* d, const Ship* s, mjtNum tau,
+                         mjtNum* delta, mjtNum* n);
+
 static void ship_compute(const mjModel* m, mjData* d, int instance, int capability_bit) {
   if (!(capability_bit & mjPLUGIN_PASSIVE)) return;
   const Ship* s = (const Ship*)d->plugin_data[instance];
@@ -359,8 +369,15 @@ static void ship_compute(const mjModel* m, mjData* d, int instance, int capabili
   const mjtNum* cur = d->plugin_state + s->stateadr;
   const mjtNum uc = c * cur[0] + sn * cur[1], vc = (-sn * cur[0] + c * cur[1]) / cphi;
 
+  // The machinery at this stage: held over the step (Euler), or the servo's and shaft's exact
+  // solution at the stage time (RK4 and the others: MuJoCo sets data.time at each stage).
   mjtNum delta, n_rpm, nd[4];
-  machinery(m, d, s, &delta, &n_rpm);
+  if (m->opt.integrator == mjINT_EULER) {
+    machinery(m, d, s, &delta, &n_rpm);
+  } else {
+    const mjtNum tau = clip(d->time - cur[2], 0, m->opt.timestep);
+    machinery_at(m, d, s, tau, &delta, &n_rpm);
+  }
   int ok = nu_dot(s, phi, u - uc, v - vc, p, r, delta, n_rpm, env, nd);
   nd[0] += r * cphi * cphi * vc;
   nd[1] += -r * uc + p * tan(phi) * vc;
@@ -423,25 +440,89 @@ static void ship_compute(const mjModel* m, mjData* d, int instance, int capabili
   mj_freeStack(d);
 }
 
-// Once per mj_step, after the integration: the machinery's forward-Euler step at the held command
-// (RudderVessel.apply_loads): SteeringMachine.rate and Shaft.rate.
+// The servo's exact solution at tau >= 0 [s] from delta0 under a held target (SteeringMachine's ODE
+// delta_dot = clamp((target - delta) / T, -rate_max, rate_max)): a ramp at the rate limit while
+// |target - delta| > rate_max T, then the exponential approach.
+static mjtNum servo_exact(const mjtNum* P, mjtNum delta0, mjtNum target, mjtNum tau) {
+  const mjtNum T = P[P_time_constant], R = P[P_rate_max], e = target - delta0;
+  if (e == 0 || tau <= 0) return delta0;
+  const mjtNum sign = e > 0 ? 1 : -1;
+  if (fabs(e) > R * T) {
+    const mjtNum t1 = (fabs(e) - R * T) / R;  // end of the ramp
+    if (tau <= t1) return delta0 + sign * R * tau;
+    return target - sign * R * T * exp(-(tau - t1) / T);
+  }
+  return target - e * exp(-tau / T);
+}
+
+// The shaft's exact solution at tau >= 0 [s] from n0 [rpm] under a held command nc (Shaft's ODE
+// n_dot = (nc - n) / Tm): above the switch speed Tm = tm_high / (n / 60), the logistic
+// n_dot = a n (nc - n) with a = 1 / (60 tm_high); at or below it Tm = tm_low, an exponential.
+// Under a held command n moves monotonically towards nc, so it crosses the switch at most once.
+static mjtNum shaft_exact(const mjtNum* P, mjtNum n0, mjtNum nc, mjtNum tau) {
+  const mjtNum ns = 60 * P[P_n_switch], a = 1 / (60 * P[P_tm_high]), Tl = P[P_tm_low];
+  mjtNum n = n0;
+  int high = n > ns;
+  for (int segment = 0; segment < 2 && tau > 0; segment++) {
+    if (high) {
+      if (nc < ns) {  // falls to the switch speed at t_cross
+        const mjtNum t_cross =
+            nc == 0 ? (n / ns - 1) / (a * n) : -log(n * (nc / ns - 1) / (nc - n)) / (a * nc);
+        if (tau > t_cross) {
+          n = ns;
+          tau -= t_cross;
+          high = 0;
+          continue;
+        }
+      }
+      return nc == 0 ? n / (1 + a * n * tau) : nc * n / (n + (nc - n) * exp(-a * nc * tau));
+    }
+    if (nc > ns) {  // rises to the switch speed at t_cross
+      const mjtNum t_cross = -Tl * log((nc - ns) / (nc - n));
+      if (tau > t_cross) {
+        n = ns;
+        tau -= t_cross;
+        high = 1;
+        continue;
+      }
+    }
+    return nc - (nc - n) * exp(-tau / Tl);
+  }
+  return n;
+}
+
+// The machinery at tau [s] into the step, from the values the joints hold over the step.
+static void machinery_at(const mjModel* m, const mjData* d, const Ship* s, mjtNum tau,
+                         mjtNum* delta, mjtNum* n) {
+  const mjtNum* P = s->P;
+  machinery(m, d, s, delta, n);
+  const mjtNum target = clip(command(m, d, s->act[0]), -P[P_delta_max], P[P_delta_max]);
+  const mjtNum nc = clip(command(m, d, s->act[1]), -P[P_n_max], P[P_n_max]);
+  if (m->opt.integrator == mjINT_EULER) {  // forward Euler, as the Python path
+    if (tau > 0) {
+      if (P[P_time_constant] != 0) {
+        *delta += tau * clip((target - *delta) / P[P_time_constant], -P[P_rate_max], P[P_rate_max]);
+      }
+      const mjtNum n_rps = *n / 60.0;
+      const mjtNum tm = n_rps > P[P_n_switch] ? P[P_tm_high] / n_rps : P[P_tm_low];
+      *n += tau * (nc - *n) / tm;
+    }
+    return;
+  }
+  if (P[P_time_constant] != 0) *delta = servo_exact(P, *delta, target, tau);
+  *n = shaft_exact(P, *n, nc, tau);
+}
+
+// Once per mj_step, after the integration: the machinery at the end of the step, written to the
+// rudder hinge angle and the propeller hinge rate; plugin_state[2] = the time the next step starts.
 static void ship_advance(const mjModel* m, mjData* d, int instance) {
   const Ship* s = (const Ship*)d->plugin_data[instance];
-  const mjtNum* P = s->P;
-  const mjtNum h = m->opt.timestep;
   mjtNum delta, n;
-  machinery(m, d, s, &delta, &n);
-  if (P[P_time_constant] != 0) {
-    const mjtNum target = clip(command(m, d, s->act[0]), -P[P_delta_max], P[P_delta_max]);
-    const mjtNum rate = clip((target - delta) / P[P_time_constant], -P[P_rate_max], P[P_rate_max]);
-    delta = delta + h * rate;
-  }
+  machinery_at(m, d, s, m->opt.timestep, &delta, &n);
   d->qpos[s->rudder_q] = delta;
   d->qvel[s->rudder_dof] = 0;
-  const mjtNum nc = clip(command(m, d, s->act[1]), -P[P_n_max], P[P_n_max]);
-  const mjtNum n_rps = n / 60.0;
-  const mjtNum tm = n_rps > P[P_n_switch] ? P[P_tm_high] / n_rps : P[P_tm_low];
-  d->qvel[s->prop_dof] += h * ((nc - n) / tm) / RPM_PER_RAD_S;
+  d->qvel[s->prop_dof] = n / RPM_PER_RAD_S;
+  d->plugin_state[s->stateadr + 2] = d->time;
 }
 
 PLUGIN_LIB_INIT {

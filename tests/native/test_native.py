@@ -229,7 +229,7 @@ def test_engine_batch_runs_the_plugin_as_single_simulations():
 def test_vessels_without_a_native_model_keep_euler_and_refuse_rk4():
     from mjship.core.schema import ScenarioError
 
-    scenario = load_scenario("container-turning-circle")
+    scenario = load_scenario("paper-a-fig7")  # paper A's linear plant: no native model
     setup = scenario.build()
     assert not setup.plant.native and setup.plant.integrator == "euler"
     assert setup.plant.model.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER

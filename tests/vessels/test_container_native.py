@@ -4,12 +4,11 @@
   (:class:`~mjship.vessels.container.plant.RudderVessel`) element by element on
   a turn, a zig-zag and with current, wind and waves (the same semi-implicit
   step and machinery sequence, to round-off).
-* The machinery (rudder angle, shaft speed) is held over each physics step on
-  both paths (:mod:`mjship.vessels.container.native`): the fourth-order
-  reference is a DOP853 ``solve_ivp`` of the hull equations with the logged
-  machinery history held per step.  RK4's error against it falls ~16-fold
-  when the step halves (fourth order) and is < 5 cm over a 600 s turn at the
-  default step (issue 11).
+* With RK4 every stage sees the servo's and shaft's exact solution at its time
+  (:mod:`mjship.vessels.container.native`); against a DOP853 ``solve_ivp`` of
+  the whole model (hull, servo and shaft ODEs, commands held) the error falls
+  ~16-fold when the step halves (fourth order) and is < 5 cm over a 600 s turn
+  at the default step (issue 11); the machinery equals its ODE's solution.
 """
 
 from __future__ import annotations
@@ -130,52 +129,49 @@ def test_native_euler_equals_the_python_path_element_by_element(name, duration):
     assert_allclose(nat.command, ref.command, rtol=0, atol=1e-9)
 
 
-def _run_held(dyn, integrator: str, h: float, duration: float, *, execute: float, delta0: float = 0.0):
-    """Open-loop turn: rudder command 35 deg from ``execute`` [s], shaft 70 rpm.
+def _run(dyn, integrator: str, h: float, duration: float, *, execute: float, delta0=0.0, n0=N_RPM, nc=N_RPM):
+    """Open loop: rudder command 35 deg from ``execute`` [s], shaft command ``nc`` [rpm] throughout.
 
-    Returns the (n + 1, 8) states ``[q, nu]`` at every step and the (n, 2) machinery
-    ``[delta, n]`` [rad, rpm] the hull saw over each step.
+    Returns the (n + 1, 10) states ``[q, nu, delta, n]`` at every step.
     """
     plant = _plant(dyn, integrator, h)
-    plant.reset(np.zeros(4), [math.nan, 0, 0, 0, delta0, N_RPM])
+    plant.reset(np.zeros(4), [math.nan, 0, 0, 0, delta0, n0])
     v, m, d = plant.vessel, plant.model, plant.data
     n = round(duration / h)
-    mach, states = np.empty((n, 2)), np.empty((n + 1, 8))
-    states[0] = np.r_[v.q, v.nu]
+    states = np.empty((n + 1, 10))
+    states[0] = plant.measured_state()
     for k in range(n):
-        d.ctrl[:] = [RUDDER if k * h >= execute - 1e-9 else 0.0, N_RPM]
-        mach[k] = v.machinery
+        d.ctrl[:] = [RUDDER if k * h >= execute - 1e-9 else 0.0, nc]
         if integrator == "python":
             v.apply_loads()
         mujoco.mj_step(m, d)
-        states[k + 1] = np.r_[v.q, v.nu]
-    return states, mach
+        states[k + 1] = plant.measured_state()
+    return states
 
 
-def _reference(dyn, z0, mach, h):
-    """DOP853 of the hull equations (Python model functions) with the machinery held per step;
-    steps with the same machinery are one solve."""
-
-    def rhs(t, z, machinery):
-        q, nu = z[:4], z[4:]
-        return np.concatenate([dyn.qvel_from_nu(q, nu), dyn.nu_dot(q, nu, machinery)])
-
-    out = np.empty((len(mach) + 1, 8))
-    out[0] = z = np.asarray(z0, float)
-    k = 0
-    while k < len(mach):
-        j = k
-        while j + 1 < len(mach) and np.array_equal(mach[j + 1], mach[k]):
-            j += 1
-        ts = h * np.arange(k, j + 2)
+def _reference(dyn, z0, h, duration, *, execute: float, nc=N_RPM):
+    """DOP853 of the whole model -- hull, servo and shaft ODEs (ContainerShip.rhs, Python) -- with
+    the commands held, restarted at the rudder command's switch; (n + 1, 10) at the step ends."""
+    ts = h * np.arange(round(duration / h) + 1)
+    pieces = [((0.0, execute), [0.0, nc]), ((execute, duration), [RUDDER, nc])] if execute > 0 else []
+    pieces = pieces or [((0.0, duration), [RUDDER, nc])]
+    out, z = [], np.asarray(z0, float)
+    for k, ((t0, t1), command) in enumerate(pieces):
+        sel = ts[((ts >= t0 - 1e-9) if k == 0 else (ts > t0 + 1e-9)) & (ts <= t1 + 1e-9)]
         sol = solve_ivp(
-            rhs, (ts[0], ts[-1]), z, method="DOP853", rtol=1e-12, atol=1e-10, t_eval=ts, args=(mach[k],)
+            dyn.rhs,
+            (t0, t1),
+            z,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-10,
+            dense_output=True,
+            args=(lambda t, c=command: c,),
         )
         assert sol.success
-        out[k + 1 : j + 2] = sol.y[:, 1:].T
+        out.append(sol.sol(sel).T)
         z = sol.y[:, -1]
-        k = j + 1
-    return out
+    return np.vstack(out)
 
 
 def _errors(states, ref):
@@ -183,34 +179,61 @@ def _errors(states, ref):
 
 
 def test_rk4_meets_the_accuracy_target_over_a_600_s_turn():
-    """Issue 11: within 5 cm of the fourth-order reference over a 600 s turn at the default 0.05 s
-    (35 deg rudder at 50 s, 5 deg/s servo); Euler at the same step is tens of cm off."""
+    """Issue 11: within 5 cm of a fourth-order reference over a 600 s turn at the default 0.05 s
+    (steady approach at 70 rpm, 35 deg rudder commanded at 50 s, 5 deg/s servo).  The reference
+    integrates the servo and shaft ODEs too: RK4's stages see their exact solution.  Euler at the
+    same step is tens of cm off (0.39 m measured)."""
     dyn = ContainerShip(steering=steering_machine("imo_35"))
     errors = {}
     for integrator in ("rk4", "euler"):
-        states, mach = _run_held(dyn, integrator, 0.05, 600.0, execute=50.0)
-        ref = _reference(dyn, states[0], mach, 0.05)
+        states = _run(dyn, integrator, 0.05, 600.0, execute=50.0)
+        ref = _reference(dyn, states[0], 0.05, 600.0, execute=50.0)
         errors[integrator] = _errors(states, ref)
+        if integrator == "rk4":  # the machinery itself: the servo's ramp and approach, exactly
+            assert np.abs(states[:, 8] - ref[:, 8]).max() < 1e-8  # 2e-9 rad at the ramp's end: the reference
     print({k: (f"{p:.3g} m", f"{a:.3g} rad") for k, (p, a) in errors.items()})
     assert abs(ref[-1, 2]) > math.radians(300) and np.abs(ref[:, 3]).max() > math.radians(2)  # it turned, rolled
     pos, psi = errors["rk4"]
-    assert pos < 0.05 and psi < 1e-5, errors
-    assert errors["euler"][0] > 0.1  # the first-order path it replaces (0.64 m measured)
+    assert pos < 0.05 and psi < 1e-5, errors  # the target
+    assert pos < 1e-5, errors  # fourth order leaves far less (2.6e-8 m measured)
+    assert errors["euler"][0] > 0.1
 
 
-def test_rk4_convergence_order():
-    """A steady 35 deg turn from a straight run (machinery constant): halving the step divides
-    RK4's error by ~16."""
+@pytest.mark.parametrize(
+    "n0, nc",
+    [(N_RPM, N_RPM), (N_RPM, 110.0)],  # machinery constant; the shaft speeding up (the logistic law)
+    ids=["steady-rudder", "shaft-up"],
+)
+def test_rk4_convergence_order(n0, nc):
+    """A 35 deg turn from a straight run, rudder at 35 deg from the start: halving the step divides
+    RK4's error against the reference by ~16."""
     dyn = ContainerShip(steering=steering_machine("imo_35"))
     errs = []
     for h in (0.5, 0.25, 0.125):
-        states, mach = _run_held(dyn, "rk4", h, 300.0, execute=0.0, delta0=RUDDER)
-        assert len(np.unique(mach, axis=0)) == 1
-        errs.append(_errors(states, _reference(dyn, states[0], mach, h)))
+        states = _run(dyn, "rk4", h, 300.0, execute=0.0, delta0=RUDDER, n0=n0, nc=nc)
+        errs.append(_errors(states, _reference(dyn, states[0], h, 300.0, execute=0.0, nc=nc)))
     print(errs)
     for coarse, fine in zip(errs, errs[1:]):
         assert 16 * 0.8 < coarse[0] / fine[0] < 16 * 1.2, errs  # position
     assert 16 * 0.8 < errs[0][1] / errs[1][1] < 16 * 1.2, errs  # heading (then round-off)
+
+
+@pytest.mark.parametrize("n0, nc", [(70.0, 0.0), (12.0, 90.0)], ids=["shaft-stop", "shaft-start"])
+def test_rk4_machinery_is_the_exact_solution_of_the_servo_and_shaft(n0, nc):
+    """Across the shaft's switch speed (18 rpm, where its time constant changes law) and the servo's
+    rate limit: the logged machinery equals DOP853 of SteeringMachine.rate and Shaft.rate."""
+    dyn = ContainerShip(steering=steering_machine("paper_a_2.3"))
+    h, duration = 0.05, 60.0
+    states = _run(dyn, "rk4", h, duration, execute=5.0, n0=n0, nc=nc)
+    ts = h * np.arange(len(states))
+
+    def rhs(t, z):
+        return [dyn.steering.rate(z[0], RUDDER if t >= 5.0 else 0.0), dyn.shaft.rate(z[1], nc)]
+
+    sol = solve_ivp(rhs, (0, duration), [0.0, n0], method="DOP853", rtol=1e-12, atol=1e-12, t_eval=ts)
+    assert (states[0, 9] - 18) * (states[-1, 9] - 18) < 0  # crossed the switch speed
+    assert_allclose(states[:, 8], sol.y[0], rtol=0, atol=1e-9)
+    assert_allclose(states[:, 9], sol.y[1], rtol=0, atol=1e-7)
 
 
 def test_ideal_servo_and_model_range_on_the_native_path():

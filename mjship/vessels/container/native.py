@@ -12,21 +12,28 @@ and its shaft; :class:`NativeRudderVessel` is the vessel of such a model.
 MuJoCo then evaluates Son & Nomoto's model at every stage of its integrator
 (``RK4`` included).
 
-The machinery: held over each physics step
-------------------------------------------
+The machinery: rudder servo and shaft
+-------------------------------------
 The rudder angle ``delta`` and the shaft speed ``n`` are states of the
-steering machine and the shaft, driven by the commands.  As on the Python
-reference path (:class:`~mjship.vessels.container.plant.RudderVessel`) they are
-held over each physics step and then advanced by one forward-Euler step of
-their models at the held command (in the plugin's ``advance``, once per
-``mj_step``); the hull sees ``delta_k, n_k`` at every RK4 stage of step ``k``.
-So the native path integrates the rigid-body states to fourth order under the
-*same* machinery history as the Python path: under Euler the two are the same
-computation (equal to round-off, ``tests/vessels/test_container_native.py``),
-and the fourth-order reference for RK4 is a ``solve_ivp`` of the hull
-equations with that machinery history held per step.  (The machinery's own
-forward-Euler step is first order in the step; the servo's 1 s time constant
-and the shaft's ~80 s one keep that term small, see benchmarks/README.md.)
+steering machine and the shaft, driven by the commands held over a step.  The
+rudder hinge angle and the propeller hinge rate hold their values at the start
+of the step while MuJoCo integrates it (the plugin gives those dofs no
+acceleration), and the plugin's ``advance`` writes the end-of-step values:
+
+* **Euler** -- held over the step, then one forward-Euler step of the servo and
+  shaft models: the Python reference path's sequence
+  (:class:`~mjship.vessels.container.plant.RudderVessel`), so the two paths are
+  the same computation, equal to round-off;
+* **RK4** -- each stage sees the exact solution of the servo ODE (ramp at the
+  rate limit, then exponential approach) and of the shaft ODE (logistic above the
+  switch speed, exponential below) at the stage's time, so hull, servo and shaft
+  together are integrated to fourth order: against ``solve_ivp`` of
+  :meth:`~mjship.vessels.container.dynamics.RudderShip.rhs` (commands held) the
+  error over a 600 s turn at 0.05 s is ~3e-8 m, against Euler's 0.39 m
+  (``tests/vessels/test_container_native.py``, benchmarks/README.md).  The stage
+  time is ``data.time`` less the step's start, which ``advance`` keeps in
+  ``plugin_state[2]``: reset the data (``mj_resetData``) rather than moving
+  ``data.time`` by more than round-off between steps.
 
 Channels between Python and the plugin
 --------------------------------------
@@ -36,8 +43,7 @@ Channels between Python and the plugin
   world-frame wrench at the hull's centre of mass to ``xfrc_applied`` of the
   hull body, ``F = R [X, Y, 0]``, ``M = R [K, 0, N]`` with ``R = Rz(psi) Rx(phi)``
   (:func:`world_wrench`); the plugin reads it back as ``[X, Y, K, N]``;
-* ocean current: the world-frame ``[Vx, Vy]`` [m/s] in the plugin's two
-  ``plugin_state`` slots.
+* ocean current: the world-frame ``[Vx, Vy]`` [m/s] in ``plugin_state`` slots 0 and 1.
 """
 
 from __future__ import annotations

@@ -167,7 +167,7 @@ class RudderPlant(Plant):
         self.model = mujoco.MjModel.from_xml_path(str(self.scene))
         self.model.opt.timestep = timestep
         disable_idle_contacts(self.model)  # nothing in the scene collides
-        self.native, self.integrator = False, "euler"  # no native model: the Python path
+        self.native, self.integrator = False, "euler"  # the Python path until use_integrator (mjship.native.plant)
         self.data = mujoco.MjData(self.model)
         self.dynamics = dynamics
         self.vessel = RudderVessel(self.model, self.data, dynamics)

@@ -1,0 +1,156 @@
+"""The container ship's native hydrodynamics: accuracy (Euler vs RK4) and cost against the Python path.
+
+Run: python benchmarks/bench_container_native.py
+
+Accuracy: an open-loop 600 s turn (steady approach at 70 rpm, 35 deg starboard rudder
+commanded at 50 s, the ``imo_35`` servo) against two DOP853 references (rtol 1e-12):
+
+* *held machinery* -- the hull equations with the rudder angle and shaft speed the run's
+  hull saw held over each physics step (the fourth-order reference of issue 11: both paths
+  hold the machinery over a step and advance it by forward Euler, see
+  ``mjship/vessels/container/native.py``);
+* *continuous machinery* -- the hull, servo and shaft ODEs together with the commands held
+  (``ContainerShip.rhs``): this adds the machinery's own first-order step.
+
+Cost: ``simulate`` of the same 600 s turn (controller and log included), best of 3, on the
+Python reference path, native Euler and native RK4, and a bare ``mj_step`` of the container
+scene without hydrodynamics; ratios are within this run.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+
+import mujoco
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from mjship.controllers.manoeuvre import RudderStep
+from mjship.core.simulate import model_path, simulate
+from mjship.vessels.container.dynamics import ContainerShip
+from mjship.vessels.container.params import steering_machine
+from mjship.vessels.container.plant import RudderPlant
+
+N_RPM, RUDDER, EXECUTE, DURATION = 70.0, math.radians(35.0), 50.0, 600.0
+
+
+def plant_for(path: str, h: float) -> RudderPlant:
+    plant = RudderPlant(ContainerShip(steering=steering_machine("imo_35")), timestep=h, shaft_rpm=N_RPM)
+    if path != "python":
+        plant.use_integrator(path)
+    return plant
+
+
+def run_held(path: str, h: float):
+    """(n + 1, 8) states at every step and the (n, 2) machinery the hull saw over each step."""
+    plant = plant_for(path, h)
+    plant.reset(np.zeros(4), [math.nan, 0, 0, 0, 0.0, N_RPM])
+    v, m, d = plant.vessel, plant.model, plant.data
+    n = round(DURATION / h)
+    mach, states = np.empty((n, 2)), np.empty((n + 1, 8))
+    states[0] = np.r_[v.q, v.nu]
+    for k in range(n):
+        d.ctrl[:] = [RUDDER if k * h >= EXECUTE - 1e-9 else 0.0, N_RPM]
+        mach[k] = v.machinery
+        if path == "python":
+            v.apply_loads()
+        mujoco.mj_step(m, d)
+        states[k + 1] = np.r_[v.q, v.nu]
+    return plant.dynamics, states, mach
+
+
+def held_reference(dyn, z0, mach, h):
+    def rhs(t, z, machinery):
+        return np.concatenate([dyn.qvel_from_nu(z[:4], z[4:]), dyn.nu_dot(z[:4], z[4:], machinery)])
+
+    out = np.empty((len(mach) + 1, 8))
+    out[0] = z = np.asarray(z0, float)
+    k = 0
+    while k < len(mach):
+        j = k
+        while j + 1 < len(mach) and np.array_equal(mach[j + 1], mach[k]):
+            j += 1
+        ts = h * np.arange(k, j + 2)
+        sol = solve_ivp(rhs, (ts[0], ts[-1]), z, method="DOP853", rtol=1e-12, atol=1e-10, t_eval=ts, args=(mach[k],))
+        out[k + 1 : j + 2], z, k = sol.y[:, 1:].T, sol.y[:, -1], j + 1
+    return out
+
+
+def continuous_reference(dyn, z0, h):
+    ts = h * np.arange(round(DURATION / h) + 1)
+    z = np.r_[z0, 0.0, N_RPM]
+    out = []
+    for k, ((t0, t1), command) in enumerate((((0.0, EXECUTE), [0.0, N_RPM]), ((EXECUTE, DURATION), [RUDDER, N_RPM]))):
+        sel = ts[((ts >= t0) if k == 0 else (ts > t0)) & (ts <= t1 + 1e-9)]
+        sol = solve_ivp(
+            dyn.rhs,
+            (t0, t1),
+            z,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-10,
+            dense_output=True,
+            args=(lambda t, c=command: c,),
+        )
+        out.append(sol.sol(sel).T[:, :8])
+        z = sol.y[:, -1]
+    return np.vstack(out)
+
+
+def errors(states, ref):
+    return np.hypot(*(states[:, :2] - ref[:, :2]).T).max(), np.abs(states[:, 2] - ref[:, 2]).max()
+
+
+def accuracy():
+    print(f"Accuracy, open-loop {DURATION:g} s turn (35 deg at {EXECUTE:g} s), max over the run:")
+    print("  step   path    held machinery: position, heading   continuous machinery: position, heading")
+    for h in (0.1, 0.05, 0.025):
+        for path in ("rk4", "euler"):
+            dyn, states, mach = run_held(path, h)
+            p1, a1 = errors(states, held_reference(dyn, states[0], mach, h))
+            p2, a2 = errors(states, continuous_reference(dyn, states[0], h))
+            print(f"  {h:5.3f}  {path:6s}  {p1:10.3g} m {a1:10.3g} rad        {p2:10.3g} m {a2:10.3g} rad")
+
+
+def cost(repeat: int = 3):
+    h, period = 0.05, 0.5
+    ctl = RudderStep(rudder=RUDDER, at=EXECUTE, hold=[N_RPM], period=period)
+    best = {}
+    for _ in range(repeat):
+        for path in ("python", "euler", "rk4"):
+            plant = plant_for(path, h)
+            t0 = time.perf_counter()
+            simulate(
+                plant, ctl, None, duration=DURATION, control_period=period, q0=np.zeros(4), nu0=[math.nan, 0, 0, 0]
+            )
+            best[path] = min(best.get(path, math.inf), time.perf_counter() - t0)
+        model = mujoco.MjModel.from_xml_path(str(model_path("container/scene.xml")))
+        model.opt.timestep = h
+        data = mujoco.MjData(model)
+        n = round(DURATION / h)
+        t0 = time.perf_counter()
+        mujoco.mj_step(model, data, n)
+        best["bare"] = min(best.get("bare", math.inf), time.perf_counter() - t0)
+    n = round(DURATION / h)
+    print(f"Cost, simulate() of the {DURATION:g} s turn at {h:g} s ({n} steps), best of {repeat}:")
+    for path, label in (
+        ("python", "Python path (Euler)"),
+        ("euler", "native Euler"),
+        ("rk4", "native RK4"),
+        ("bare", "bare mj_step, no hydrodynamics"),
+    ):
+        us = best[path] / n * 1e6
+        print(
+            f"  {label:32s} {us:7.2f} us/step  {best[path] / best['python']:6.3f} x Python path"
+            f"  {best[path] / best['bare']:7.2f} x bare"
+        )
+    print(f"  RK4 / native Euler: {best['rk4'] / best['euler']:.2f}")
+
+
+if __name__ == "__main__":
+    print(f"load average {os.getloadavg()[0]:.2f}, MuJoCo {mujoco.__version__}")
+    accuracy()
+    cost()
+    print(f"load average {os.getloadavg()[0]:.2f}")
