@@ -3,14 +3,11 @@
 Run: python benchmarks/bench_container_native.py
 
 Accuracy: an open-loop 600 s turn (steady approach at 70 rpm, 35 deg starboard rudder
-commanded at 50 s, the ``imo_35`` servo) against two DOP853 references (rtol 1e-12):
-
-* *held machinery* -- the hull equations with the rudder angle and shaft speed the run's
-  hull saw held over each physics step (the fourth-order reference of issue 11: both paths
-  hold the machinery over a step and advance it by forward Euler, see
-  ``mjship/vessels/container/native.py``);
-* *continuous machinery* -- the hull, servo and shaft ODEs together with the commands held
-  (``ContainerShip.rhs``): this adds the machinery's own first-order step.
+commanded at 50 s, the ``imo_35`` servo) against DOP853 (rtol 1e-12) of the whole model --
+hull, servo and shaft ODEs with the commands held (``ContainerShip.rhs``, the Python
+equations).  On RK4 the plugin's stages see the servo's and shaft's exact solution
+(``mjship/vessels/container/native.py``); on Euler both paths hold the machinery over a
+step and advance it by forward Euler.
 
 Cost: ``simulate`` of the same 600 s turn (controller and log included), best of 3, on the
 Python reference path, native Euler and native RK4, and a bare ``mj_step`` of the container
@@ -29,6 +26,7 @@ from scipy.integrate import solve_ivp
 
 from mjship.controllers.manoeuvre import RudderStep
 from mjship.core.simulate import model_path, simulate
+from mjship.native.plant import disable_idle_contacts
 from mjship.vessels.container.dynamics import ContainerShip
 from mjship.vessels.container.params import steering_machine
 from mjship.vessels.container.plant import RudderPlant
@@ -43,39 +41,21 @@ def plant_for(path: str, h: float) -> RudderPlant:
     return plant
 
 
-def run_held(path: str, h: float):
-    """(n + 1, 8) states at every step and the (n, 2) machinery the hull saw over each step."""
+def run(path: str, h: float):
+    """(n + 1, 8) states ``[q, nu]`` at every step."""
     plant = plant_for(path, h)
     plant.reset(np.zeros(4), [math.nan, 0, 0, 0, 0.0, N_RPM])
     v, m, d = plant.vessel, plant.model, plant.data
     n = round(DURATION / h)
-    mach, states = np.empty((n, 2)), np.empty((n + 1, 8))
+    states = np.empty((n + 1, 8))
     states[0] = np.r_[v.q, v.nu]
     for k in range(n):
         d.ctrl[:] = [RUDDER if k * h >= EXECUTE - 1e-9 else 0.0, N_RPM]
-        mach[k] = v.machinery
         if path == "python":
             v.apply_loads()
         mujoco.mj_step(m, d)
         states[k + 1] = np.r_[v.q, v.nu]
-    return plant.dynamics, states, mach
-
-
-def held_reference(dyn, z0, mach, h):
-    def rhs(t, z, machinery):
-        return np.concatenate([dyn.qvel_from_nu(z[:4], z[4:]), dyn.nu_dot(z[:4], z[4:], machinery)])
-
-    out = np.empty((len(mach) + 1, 8))
-    out[0] = z = np.asarray(z0, float)
-    k = 0
-    while k < len(mach):
-        j = k
-        while j + 1 < len(mach) and np.array_equal(mach[j + 1], mach[k]):
-            j += 1
-        ts = h * np.arange(k, j + 2)
-        sol = solve_ivp(rhs, (ts[0], ts[-1]), z, method="DOP853", rtol=1e-12, atol=1e-10, t_eval=ts, args=(mach[k],))
-        out[k + 1 : j + 2], z, k = sol.y[:, 1:].T, sol.y[:, -1], j + 1
-    return out
+    return plant.dynamics, states
 
 
 def continuous_reference(dyn, z0, h):
@@ -105,13 +85,12 @@ def errors(states, ref):
 
 def accuracy():
     print(f"Accuracy, open-loop {DURATION:g} s turn (35 deg at {EXECUTE:g} s), max over the run:")
-    print("  step   path    held machinery: position, heading   continuous machinery: position, heading")
+    print("  step [s]  path    position [m]  heading [rad]")
     for h in (0.1, 0.05, 0.025):
         for path in ("rk4", "euler"):
-            dyn, states, mach = run_held(path, h)
-            p1, a1 = errors(states, held_reference(dyn, states[0], mach, h))
-            p2, a2 = errors(states, continuous_reference(dyn, states[0], h))
-            print(f"  {h:5.3f}  {path:6s}  {p1:10.3g} m {a1:10.3g} rad        {p2:10.3g} m {a2:10.3g} rad")
+            dyn, states = run(path, h)
+            pos, psi = errors(states, continuous_reference(dyn, states[0], h))
+            print(f"  {h:8.3f}  {path:6s}  {pos:12.3g}  {psi:13.3g}")
 
 
 def cost(repeat: int = 3):
@@ -128,6 +107,7 @@ def cost(repeat: int = 3):
             best[path] = min(best.get(path, math.inf), time.perf_counter() - t0)
         model = mujoco.MjModel.from_xml_path(str(model_path("container/scene.xml")))
         model.opt.timestep = h
+        disable_idle_contacts(model)  # as the plants do: nothing collides
         data = mujoco.MjData(model)
         n = round(DURATION / h)
         t0 = time.perf_counter()
