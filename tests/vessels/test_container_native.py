@@ -257,3 +257,10 @@ def test_ideal_servo_and_model_range_on_the_native_path():
     mujoco.mj_step(plant.model, plant.data)
     with pytest.raises(SimulationError, match="diverged"):
         check_warnings(plant.data)
+
+
+def test_same_seed_same_run_bit_for_bit_on_the_native_path():
+    scenario = load_scenario("container-course-rough-sea").with_changes("scenario", duration=100.0)
+    (a, setup), (b, _) = scenario.run(), scenario.run()
+    assert setup.plant.native and setup.plant.integrator == "rk4"
+    assert np.array_equal(a.state, b.state) and np.array_equal(a.command, b.command)
