@@ -4,7 +4,7 @@
 // The plugin is attached to the hull body (joints: slide x, slide y, hinge yaw (z), hinge roll (x),
 // in this order) and configured (MJCF <config> / MjSpec config) with
 //   every coefficient of mjship.vessels.container.params.ContainerParams the model uses, by name
-//     (kParams below; SI main dimensions, prime hydrodynamic data);
+//     (the PARAMS list below; SI main dimensions, prime hydrodynamic data);
 //   delta_max [rad], rate_max [rad/s], time_constant [s]   the steering machine (0 s: ideal servo)
 //   n_max [rpm], tm_high [s rev/s], tm_low [s], n_switch [rev/s]   the propeller shaft
 //   machinery   names of the rudder and propeller hinge joints (children of the hull)
