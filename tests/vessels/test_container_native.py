@@ -264,3 +264,43 @@ def test_same_seed_same_run_bit_for_bit_on_the_native_path():
     (a, setup), (b, _) = scenario.run(), scenario.run()
     assert setup.plant.native and setup.plant.integrator == "rk4"
     assert np.array_equal(a.state, b.state) and np.array_equal(a.command, b.command)
+
+
+def test_python_path_load_is_the_xfrc_applied_wrench_and_the_native_wrench_differs_by_the_machinery_reaction():
+    """The Python reference path puts the hull's load in ``xfrc_applied`` (world wrench at the COM; the hull
+    dofs' ``qfrc_applied`` stay zero) and MuJoCo's forward dynamics then returns the model's joint
+    accelerations.  ``vessel.wrench()`` of the native path is the same wrench less the inertial reaction
+    of the rudder's and propeller's joint accelerations on the hull, ``M[hull, machinery] qacc_machinery``,
+    which only the Python path feeds through the hull (the plugin holds the machinery in its state):
+    equal to round-off, and exactly equal when the machinery is at rest (command = state)."""
+    dyn = ContainerShip(ContainerParams(), steering=steering_machine("paper_a_4.6"))
+    py, nat = _plant(dyn, "python", 0.05), _plant(dyn, "euler", 0.05)
+    v, m, d = py.vessel, py.model, py.data
+    hull = np.arange(v.index.dof_slice.start, v.index.dof_slice.stop)
+    machinery = [v.rudder_dof, v.propeller_dof]
+    rng = np.random.default_rng(11)
+    for moving in (True, False, True, False, True):
+        q = np.r_[rng.uniform(-500, 500, 2), rng.uniform(-3, 3), rng.uniform(-0.2, 0.2)]
+        nu = np.r_[rng.uniform(3, 9), rng.uniform(-1, 1), rng.uniform(-0.01, 0.01), rng.uniform(-0.01, 0.01)]
+        mach = [rng.uniform(-0.6, 0.6), rng.uniform(40, 120)]
+        env = rng.uniform(-1, 1, 4) * [1e5, 3e5, 1e6, 3e7]
+        ctrl = rng.uniform(-1, 1, 2) * [0.6, 120] if moving else mach
+        for plant in (py, nat):
+            plant.reset(q, np.r_[nu, mach])
+            plant.data.ctrl[:] = ctrl
+        v.apply_loads(env)
+        nat.vessel.apply_loads(env)
+        assert not d.qfrc_applied[hull].any() and np.abs(d.xfrc_applied[v.body]).max() > 1e4
+        wanted = d.qacc.copy()
+        wrench_py, wrench_native = v.wrench(), nat.vessel.wrench()
+        mujoco.mj_forward(m, d)  # the engine's own dynamics under that wrench
+        assert_allclose(d.qacc, wanted, rtol=1e-9, atol=1e-9 * np.abs(wanted).max())
+        qacc_machinery, reaction = np.zeros(m.nv), np.zeros(m.nv)
+        qacc_machinery[machinery] = wanted[machinery]
+        mujoco.mj_mulM(m, d, reaction, qacc_machinery)
+        scale = np.abs(wrench_py).max()
+        assert_allclose(wrench_py - wrench_native, v.wrench_from_qfrc(reaction[hull]), atol=1e-12 * scale)
+        if not moving:
+            assert_allclose(wrench_native, wrench_py, atol=1e-12 * scale)
+        else:
+            assert np.abs(reaction[hull]).max() > 0  # the case tested above is not the trivial one

@@ -20,9 +20,12 @@ machinery model's:
   shaft: its propeller turns at a fixed speed, for show.
 
 All joint accelerations are set together before one ``mj_inverse``, so the
-generalised forces ``qfrc_applied = qfrc_inverse - qfrc_actuator`` reproduce
-every one of them (the MuJoCo masses of rudder and propeller are compensated
-like the hull's).  The machinery states are appended to the measured state:
+generalised forces ``qfrc = qfrc_inverse - qfrc_actuator`` reproduce every one
+of them (the MuJoCo masses of rudder and propeller are compensated like the
+hull's).  The hull's part is written as the world-frame wrench at the hull's
+centre of mass in ``xfrc_applied`` (:meth:`~mjship.core.vessel.Vessel.wrench_from_qfrc`,
+``J' w = qfrc`` on the hull dofs); the rudder and propeller hinges, children of
+the hull that such a wrench does not reach, keep theirs in ``qfrc_applied``.  The machinery states are appended to the measured state:
 ``[x, y, psi, phi, u, v, p, r, delta(, n)]``.
 """
 
@@ -87,13 +90,6 @@ class RudderVessel(Vessel):
                 f"constant {steering.time_constant:g} s (forward Euler would be inaccurate)"
             )
         self._shaft = shaft
-        dofs = list(range(self.index.dof_slice.start, self.index.dof_slice.stop)) + [
-            self.rudder_dof,
-            self.propeller_dof,
-        ]
-        # The shipped model's six dofs are contiguous: a slice is cheaper than fancy indexing.
-        contiguous = dofs == list(range(dofs[0], dofs[0] + len(dofs)))
-        self._dofs = slice(dofs[0], dofs[0] + len(dofs)) if contiguous else np.array(dofs)
 
     # -- state ---------------------------------------------------------------
     @property
@@ -143,10 +139,14 @@ class RudderVessel(Vessel):
         d.qacc[ix.dof_slice] = qacc
         d.qacc[self.rudder_dof] = rudder_acc
         d.qacc[self.propeller_dof] = prop_acc
-        mujoco.mj_inverse(m, d)
+        mujoco.mj_inverse(m, d)  # qfrc_inverse does not depend on xfrc_applied
         mujoco.mj_fwdActuation(m, d)
-        dofs = self._dofs
-        d.qfrc_applied[dofs] = d.qfrc_inverse[dofs] - d.qfrc_actuator[dofs]
+        hull, rudder, prop = ix.dof_slice, self.rudder_dof, self.propeller_dof
+        # The hull's load as the world wrench at its centre of mass (the design's channel); the
+        # machinery joints, children of the hull, get none of it and keep their own joint forces.
+        d.xfrc_applied[self.body] = self.wrench_from_qfrc(d.qfrc_inverse[hull] - d.qfrc_actuator[hull])
+        d.qfrc_applied[rudder] = d.qfrc_inverse[rudder] - d.qfrc_actuator[rudder]
+        d.qfrc_applied[prop] = d.qfrc_inverse[prop] - d.qfrc_actuator[prop]
 
 
 class RudderPlant(Plant):
