@@ -29,6 +29,12 @@ Two engines advance the hulls, tested against each other element by element:
   It differs from the MuJoCo engine by MuJoCo's rounding of ``(M qacc*) / M``; it is about
   5-10 times faster (benchmarks/bench_vector.py).
 
+The MuJoCo engine on several cores: ``shards=K`` splits the fleet into K contiguous groups of
+hulls, each its own fleet MjModel/MjData, and ``threads=T`` steps them on a pool of T threads
+(each thread runs its shards' whole control period: the numpy loads and ``mj_step``, which
+releases the GIL).  A hull's step reads only its own rows, so the result is the same bit for
+bit for any K and T (tests/gym/test_gym_vector.py); the default is one shard per core.
+
 Calm water only (no environmental load); the station-keeping task and the container ship
 are single-environment only.
 """
@@ -36,13 +42,16 @@ are single-environment only.
 from __future__ import annotations
 
 import collections
+import concurrent.futures
 import dataclasses
 import math
+import os
 
 import dm_env
 import numpy as np
 from dm_control.utils import rewards
 
+from mjship.core.fleet import shard_slices
 from mjship.core.loop import control_steps, substeps
 from mjship.vessels.cybership import suite as cybership
 from mjship.vessels.cybership.fleet import BatchPlant
@@ -91,6 +100,9 @@ class TrackFleet:
     params : parameter-set name or ``PlanarShipParams`` (every hull the same).
     position_noise, heading_noise : initial offset bounds [m], [rad], as the single task.
     engine : ``"mujoco"`` or ``"numpy"`` (see the module docstring).
+    threads : threads stepping the MuJoCo engine's shards (default: the cores this process may
+        use); shards : fleet models the hulls are split into (default: ``threads``).  Neither
+        changes a result; the numpy engine ignores both.
     """
 
     def __init__(
@@ -105,12 +117,17 @@ class TrackFleet:
         position_noise: float = 0.3,
         heading_noise: float = 0.3,
         engine: str = "mujoco",
+        threads: int | None = None,
+        shards: int | None = None,
     ):
         if engine not in ("mujoco", "numpy"):
             raise ValueError(f"engine must be 'mujoco' or 'numpy', got {engine!r}")
         self.engine = engine
         if not (isinstance(n, (int, np.integer)) and n >= 1):
             raise ValueError(f"n must be a positive integer, got {n!r}")
+        for name, value in (("threads", threads), ("shards", shards)):
+            if value is not None and not (isinstance(value, (int, np.integer)) and value >= 1):
+                raise ValueError(f"{name} must be a positive integer, got {value!r}")
         if reference not in cybership.REFERENCES:
             raise ValueError(f"unknown reference {reference!r} (known: {', '.join(cybership.REFERENCES)})")
         if isinstance(params, str):
@@ -121,7 +138,22 @@ class TrackFleet:
         self.control_timestep, self.time_limit = float(control_timestep), float(time_limit)
         self.reference, self.period = cybership.REFERENCES[reference]()
         self.position_noise, self.heading_noise = float(position_noise), float(heading_noise)
-        self.plant = BatchPlant([params] * self.n, timestep=physics_timestep)
+        self.plant = BatchPlant([params] * self.n, timestep=physics_timestep)  # the fleet's state
+        threads = available_cores() if threads is None else int(threads)
+        shards = min(self.n, threads if shards is None else int(shards))
+        if engine == "mujoco" and shards > 1:  # the plant holds the state between control steps
+            self._shards = [
+                (part, BatchPlant([params] * (part.stop - part.start), timestep=physics_timestep))
+                for part in shard_slices(self.n, shards)
+            ]
+        else:
+            self._shards = [(slice(None), self.plant)]
+        self.threads = min(threads, len(self._shards))
+        self._pool = (
+            concurrent.futures.ThreadPoolExecutor(self.threads, thread_name_prefix="mjship-fleet")
+            if self.threads > 1
+            else None
+        )
         self.lo, self.hi = self.plant.ctrl_lo, self.plant.ctrl_hi
         self._dt = float(physics_timestep)
         self.randoms = [np.random.RandomState() for _ in range(self.n)]
@@ -199,8 +231,37 @@ class TrackFleet:
             self.obs[failed] = self._previous_obs[failed]
         return reward, failed, self.steps >= self.step_limit
 
+    def close(self) -> None:
+        """Stop the thread pool (a later :meth:`step` steps the shards one after another)."""
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+
     def _advance_mujoco(self, force, failed) -> None:
-        plant = self.plant
+        """``n_sub`` MuJoCo steps of every shard (on the pool when there is one)."""
+        if len(self._shards) == 1:
+            self._advance_plant(self.plant, force, failed)
+            return
+        fleet = self.plant
+
+        def advance(job) -> None:
+            part, plant = job
+            plant.qpos[:] = fleet.qpos[part]
+            plant.qvel[:] = fleet.qvel[part]
+            self._advance_plant(plant, force[part], failed[part])  # failed[part]: a view, set in place
+            fleet.qpos[part] = plant.qpos
+            fleet.qvel[part] = plant.qvel
+
+        if self._pool is None:
+            for job in self._shards:
+                advance(job)
+        else:
+            for _ in self._pool.map(advance, self._shards):
+                pass  # re-raises a shard's exception here
+        fleet.data.time = self._shards[0][1].data.time
+
+    def _advance_plant(self, plant: BatchPlant, force, failed) -> None:
+        """``n_sub`` MuJoCo steps of ``plant`` under ``force``; ``failed`` (its rows) updated in place."""
         for _ in range(self.n_sub):
             qacc = plant.model_qacc(force)
             if not np.abs(qacc).max() < MAX_QACC:  # also catches NaN
@@ -372,4 +433,12 @@ class BatchEnvironment:
         )
 
 
-__all__ = ["BatchEnvironment", "BatchTimeStep", "TrackFleet", "OBSERVATION"]
+def available_cores() -> int:
+    """The CPU cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+__all__ = ["BatchEnvironment", "BatchTimeStep", "TrackFleet", "OBSERVATION", "available_cores"]

@@ -38,7 +38,9 @@ class TrackVectorEnv(VectorEnv):
     num_envs : fleet size.
     reference : ``"eight"``, ``"circle"`` or ``"sine"``.
     **fleet_kwargs : ``time_limit`` [s], ``control_timestep`` [s], ``physics_timestep`` [s],
-        ``params``, ``position_noise`` [m], ``heading_noise`` [rad] (:class:`~mjship.gym.fleet.TrackFleet`).
+        ``params``, ``position_noise`` [m], ``heading_noise`` [rad], ``engine``, ``threads`` and
+        ``shards`` (the MuJoCo engine on several cores; no result depends on them)
+        (:class:`~mjship.gym.fleet.TrackFleet`).
     """
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
@@ -79,3 +81,6 @@ class TrackVectorEnv(VectorEnv):
         truncated = timed_out & ~restart & ~terminated
         self._restart = terminated | truncated
         return fleet.obs.copy(), reward, terminated, truncated, {}
+
+    def close_extras(self, **kwargs):
+        self.fleet.close()

@@ -37,6 +37,31 @@ def test_fleet_has_n_independent_hulls_with_the_hulls_inertia():
     np.testing.assert_array_equal(lo, single.actuator_ctrlrange[:, 0])
 
 
+def test_the_lean_fleet_steps_bit_for_bit_as_the_full_engine():
+    """The engine stages the CyberShip's fleet model skips (mjship.core.fleet.LEAN_DISABLED)
+    contribute nothing to these hulls: every step equals the full pipeline's, bit for bit."""
+    from mjship.core.fleet import fleet_model as full_fleet_model
+    from mjship.core.fleet import lean_disableflags
+    from mjship.vessels.cybership.fleet import HULL_FILE
+
+    n = 20
+    lean, full = fleet_model(n, timestep=0.01), full_fleet_model(n, timestep=0.01, source=HULL_FILE)
+    assert full.opt.disableflags & lean_disableflags() != lean_disableflags()
+    assert lean.opt.disableflags == full.opt.disableflags | lean_disableflags()
+    data = [mujoco.MjData(lean), mujoco.MjData(full)]
+    rng = np.random.default_rng(5)
+    q0, v0 = rng.uniform(-5, 5, 3 * n), rng.uniform(-1, 1, 3 * n)
+    for d in data:
+        d.qpos[:], d.qvel[:] = q0, v0
+    for _ in range(100):
+        force = rng.uniform(-20, 20, 3 * n)
+        for model, d in zip((lean, full), data):
+            d.qfrc_applied[:] = force
+            mujoco.mj_step(model, d)
+        for field in ("qpos", "qvel", "qacc"):
+            assert np.array_equal(getattr(data[0], field), getattr(data[1], field)), field
+
+
 def test_numpy_generalised_force_equals_mj_inverse_on_the_whole_fleet():
     n = 50
     rng = np.random.default_rng(1)

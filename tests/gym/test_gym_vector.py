@@ -32,11 +32,11 @@ def _single_runs(seeds, actions, reference="circle"):
     return out
 
 
-@pytest.mark.parametrize("engine", ["mujoco", "numpy"])
+@pytest.mark.parametrize("engine, shards", [("mujoco", 1), ("mujoco", 2), ("numpy", 1)])
 @pytest.mark.parametrize("reference", ["circle", "eight"])
-def test_each_sub_env_is_the_single_env(engine, reference):
+def test_each_sub_env_is_the_single_env(engine, shards, reference):
     actions = np.random.default_rng(3).uniform(-1.2, 1.2, (45, N, 2))  # some beyond the limits: clipped
-    vec = TrackVectorEnv(N, reference=reference, time_limit=TIME_LIMIT, engine=engine)
+    vec = TrackVectorEnv(N, reference=reference, time_limit=TIME_LIMIT, engine=engine, shards=shards, threads=shards)
     obs, _ = vec.reset(seed=11)
     rows, rewards, truncs = [obs], [], []
     for a in actions:
@@ -50,6 +50,34 @@ def test_each_sub_env_is_the_single_env(engine, reference):
     for i, (ref_obs, ref_rew) in enumerate(_single_runs(11 + np.arange(N), actions, reference)):
         np.testing.assert_allclose(rows[:, i], ref_obs, rtol=0, atol=1e-12)
         np.testing.assert_allclose(rewards[:, i], ref_rew, rtol=0, atol=1e-12)
+
+
+def _trajectory(n, steps, broken=None, **kwargs):
+    """Observations, rewards, terminated and truncated flags of ``steps`` random steps, stacked."""
+    vec = TrackVectorEnv(n, reference="eight", time_limit=TIME_LIMIT, **kwargs)
+    obs, _ = vec.reset(seed=21)
+    out = [[obs], [], [], []]
+    actions = np.random.default_rng(8).uniform(-1.2, 1.2, (steps, n, 2))
+    for k, a in enumerate(actions):
+        if k == 7 and broken is not None:
+            vec.fleet.plant.qvel[broken] = np.nan  # a blow-up in one shard, mid-episode
+        for rows, value in zip(out, vec.step(a)):
+            rows.append(value)
+    vec.close()
+    return [np.array(rows) for rows in out]
+
+
+@pytest.mark.parametrize("threads, shards", [(1, 2), (2, 2), (2, 3), (2, 7)])
+def test_shards_and_threads_change_nothing_bit_for_bit(threads, shards):
+    """The MuJoCo engine split over shards, stepped on threads, equals one fleet model exactly,
+    through autoresets (45 steps: two episodes) and a failed hull in the last shard."""
+    one = _trajectory(7, 45, broken=6, threads=1, shards=1)
+    split = _trajectory(7, 45, broken=6, threads=threads, shards=shards)
+    assert one[2][7].tolist() == [False] * 6 + [True]  # the blow-up terminated hull 6 alone
+    for a, b in zip(one, split):
+        assert np.array_equal(a, b)
+    with pytest.raises(ValueError, match="threads"):
+        TrackVectorEnv(2, threads=0)
 
 
 def test_engines_agree_to_round_off_over_a_long_run():

@@ -48,8 +48,9 @@ HULL_FILE = "cybership/cybership.xml"
 
 
 def fleet_model(n: int, *, timestep: float, source: str = HULL_FILE) -> mujoco.MjModel:
-    """:func:`mjship.core.fleet.fleet_model` of the CyberShip hull (``source``)."""
-    return _fleet_model(n, timestep=timestep, source=source)
+    """:func:`mjship.core.fleet.fleet_model` of the CyberShip hull (``source``), lean: the engine
+    stages the bare hull has nothing for are off (:data:`mjship.core.fleet.LEAN_DISABLED`)."""
+    return _fleet_model(n, timestep=timestep, source=source, lean=True)
 
 
 _PARAM_FIELDS = ("m11", "m22", "m33", "d11", "d22", "d33", "d11q", "d22q", "d33q")
