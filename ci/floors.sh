@@ -40,10 +40,6 @@ print("floors:", {p: md.version(p) for p in ("mujoco", "dm-control", "numpy", "s
 PY
 # test_smoke_layout and test_architecture check the source tree's layout itself (they read
 # mjship/ next to tests/): not tests of the installed wheel.
-# Known on the floors, reported, not hidden: MuJoCo 3.3.6-3.4.0 (at least) ray-cast the
-# rendered sea's height field differently from MuJoCo 4, so test_rays_hit_the_surface_at_the_elevation
-# (a check of the sea-surface picture through mj_ray) fails there; everything else passes.
 "$work/venv/bin/python" -m pytest -q -p no:cacheprovider -m "not slow" --ignore=tests/test_smoke_layout.py \
-    --ignore=tests/test_architecture.py \
-    --deselect tests/render/test_render_sea.py::test_rays_hit_the_surface_at_the_elevation
+    --ignore=tests/test_architecture.py
 echo "floors: passed in $(( $(date +%s) - start )) s"

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from scipy import ndimage
 
+from mjship.environment.spectra import GRAVITY
 from mjship.render import sea
 from mjship.render.video import VideoOptions, make_renderer
 from mjship.scenario.scenario import Scenario
@@ -77,29 +78,67 @@ def test_surface_heights_are_the_wave_elevation(wavy, camera):
 
 
 def test_rays_hit_the_surface_at_the_elevation(wavy):
-    """MuJoCo's own ray cast against the uploaded field lands on zeta(x, y, t) at the vertices."""
+    """MuJoCo's own ray cast against the uploaded field lands on the field's surface, and that
+    surface is zeta(x, y, t) to within the field's own (linear) interpolation error.
+
+    Each ray goes down inside a triangle: a fraction ``a`` of a grid step along the waves and a
+    quarter step across the crests from vertex (i, j).  Not through a vertex line: those are the
+    triangles' shared edges, where MuJoCo's ray-triangle test decides by rounding which triangle
+    is hit, and on some rays neither is (the ray falls through to the field's base box, at
+    -bound: MuJoCo 3.3.6-3.4.0 at one of the vertex points this test used to cast through,
+    4.0 at other edge points).  Rows i and i + 1 (untapered) hold the same heights, so between
+    them the surface is linear along the waves whichever diagonal splits a cell:
+    ``z = (1 - a) z[i, j] + a z[i, j + 1]`` (heights as MuJoCo stores them, float32).  Linear
+    interpolation between exact nodes (test above) errs by at most ``a (1 - a) ds^2 / 2`` times
+    ``max |zeta''|`` over the cell, ``zeta'' = -sum a_n k_n^2 cos(theta_n)`` along the waves (deep
+    water: ``k = omega^2 / g``); that maximum is bounded by the largest value on 513 points across
+    the cell plus half their spacing times ``max |zeta'''| <= sum a_n k_n^3``.
+    """
     log, setup, r = wavy
     waves = sea.waves_of(setup.load)
     t = 4.1
     r.render(t, camera="chase")
-    x, y, _ = vertices(r.model, r.data, r.sea.geom)
+    x, y, z = vertices(r.model, r.data, r.sea.geom)
     hull = r.data.xpos[r.hull_body, :2]
+    h = waves.components
+    k = h.omega**2 / GRAVITY  # [rad/m]
+    axis = np.array([math.cos(waves.direction), math.sin(waves.direction)])
+
+    def zeta(s, derivative=0):
+        """The derivative-th derivative of zeta along the waves at distances s [m], time t."""
+        theta = np.multiply.outer(s, -k) + (h.omega * t + h.phase)
+        return (np.cos(theta + derivative * math.pi / 2) * k**derivative) @ h.amplitude
+
+    probe = np.random.default_rng(1).uniform(-5.0, 5.0, (2, 4))
+    np.testing.assert_allclose(zeta(axis @ probe), waves.elevation(probe[0], probe[1], t), rtol=0, atol=1e-12)
+    ds = math.hypot(x[0, 1] - x[0, 0], y[0, 1] - y[0, 0])  # grid step along the waves [m]
+    third = float(np.sum(h.amplitude * k**3))  # >= |zeta'''| [1/m^2]
     rng = np.random.default_rng(0)
     rows = rng.integers(1, x.shape[0] - 2, 25)  # rows i and i + 1 untapered
     cols = rng.integers(int(0.2 * x.shape[1]), int(0.8 * x.shape[1]), 25)
+    fractions = rng.uniform(0.35, 0.95, 25)  # off the cell's diagonal (a = 1/4) and its edges
     geomid = np.zeros(1, np.int32)
-    hits = 0
-    for i, j in zip(rows, cols):
+    hits, ratios = 0, []
+    for i, j, a in zip(rows, cols, fractions):
         if math.hypot(x[i, j] - hull[0], y[i, j] - hull[1]) < r.length:
             continue  # the hull would be hit first
-        # a quarter step across the crests (where the surface is constant), off the triangles' edges
-        shift = 0.25 * np.array([x[i + 1, j] - x[i, j], y[i + 1, j] - y[i, j]])
-        start = np.array([x[i, j] + shift[0], y[i, j] + shift[1], 10.0])
-        dist = mujoco.mj_ray(r.model, r.data, start, np.array([0.0, 0.0, -1.0]), None, 1, -1, geomid)
+        p = np.array([x[i, j], y[i, j]])
+        p += a * np.array([x[i, j + 1] - x[i, j], y[i, j + 1] - y[i, j]])  # along the waves
+        p += 0.25 * np.array([x[i + 1, j] - x[i, j], y[i + 1, j] - y[i, j]])  # across the crests
+        start, down = np.array([p[0], p[1], 10.0]), np.array([0.0, 0.0, -1.0])
+        dist = mujoco.mj_ray(r.model, r.data, start, down, None, 1, -1, geomid)
         assert geomid[0] == r.sea.geom
-        assert 10.0 - dist == pytest.approx(float(waves.elevation(x[i, j], y[i, j], t)), abs=1e-6)
+        hit = 10.0 - dist
+        assert hit == pytest.approx((1.0 - a) * z[i, j] + a * z[i, j + 1], abs=1e-9)  # on the field
+        s0 = float(axis @ (x[i, j], y[i, j]))
+        curvature = np.abs(zeta(s0 + np.linspace(0.0, ds, 513), 2)).max() + ds / 512 / 2 * third
+        bound = a * (1.0 - a) * ds**2 / 2.0 * curvature
+        error = abs(hit - float(waves.elevation(p[0], p[1], t)))
+        assert error <= bound + 1e-7  # + float32 heights
+        ratios.append(error / bound)
         hits += 1
     assert hits >= 15
+    assert max(ratios) > 0.2  # the bound is not vacuous: some rays come close to it
 
 
 def test_wave_scale_exaggerates_the_heights_only(wavy):
