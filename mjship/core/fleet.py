@@ -1,7 +1,7 @@
 """What every fleet of planar hulls shares: the one-MjModel fleet and the fleet's state.
 
 :func:`fleet_model` builds one MjModel holding N copies of a vessel's hull MJCF (only the
-inertial, the joints and the sites kept; names prefixed ``v{i}/``), and :class:`PlanarFleet`
+inertial, the joints and, unless ``lean``, the sites kept; names prefixed ``v{i}/``), and :class:`PlanarFleet`
 gives a batched plant over such a model (``qpos``/``qvel`` as ``(n, 3)`` views,
 ``dynamics`` a :class:`~mjship.core.planar.PlanarHull`) its reset, measured state and the
 state copy of ``take``.  The vessels' batched plants (their loads and their coupling) live
@@ -21,17 +21,20 @@ from mjship.core.planar import PlanarHull
 from mjship.core.simulate import model_path
 
 
-def hull_spec(source: str) -> mujoco.MjSpec:
-    """The hull of ``source`` with only its inertial, joints and sites."""
+def hull_spec(source: str, *, sites: bool = True) -> mujoco.MjSpec:
+    """The hull of ``source`` with only its inertial, joints and (if ``sites``) sites."""
     spec = mujoco.MjSpec.from_file(str(model_path(source)))
-    for group in (spec.geoms, spec.meshes, spec.keys, spec.actuators, spec.materials):
+    groups = [spec.geoms, spec.meshes, spec.keys, spec.actuators, spec.materials]
+    if not sites:
+        groups.append(spec.sites)
+    for group in groups:
         for element in list(group):
             spec.delete(element)
     return spec
 
 
 @functools.lru_cache(maxsize=8)
-def fleet_xml(n: int, source: str) -> str:
+def fleet_xml(n: int, source: str, sites: bool = True) -> str:
     """MJCF text of ``n`` copies of the stripped hull, names prefixed ``v{i}/``.
 
     Built from the hull's own MJCF (``MjSpec.to_xml``) by replicating its body:
@@ -39,7 +42,7 @@ def fleet_xml(n: int, source: str) -> str:
     """
     if n < 1:
         raise ValueError(f"a fleet needs at least one hull, got {n}")
-    root = ET.fromstring(hull_spec(source).to_xml())
+    root = ET.fromstring(hull_spec(source, sites=sites).to_xml())
     world = root.find("worldbody")
     if world is None:
         raise ValueError(f"{source}: no worldbody")
@@ -59,9 +62,10 @@ def fleet_xml(n: int, source: str) -> str:
 #: Engine stages a fleet of bare planar hulls has nothing for (no geoms, actuators, sensors,
 #: equalities, limits, friction loss, springs or dampers; gravity is along z, normal to
 #: every joint, so its generalised force is exactly zero): :func:`fleet_model` with
-#: ``lean=True`` disables them.  Skipping a stage that contributes nothing leaves every
-#: step bit for bit the same (tests/gym/test_gym_vector.py); it saves ~15% of ``mj_step``.
-#: Names missing from an older MuJoCo are skipped (``mjDSBL_ISLAND`` is new in 3.3.x).
+#: ``lean=True`` disables them (and leaves out the hulls' sites, which nothing in a fleet reads).
+#: Skipping what contributes nothing leaves every step bit for bit the same
+#: (tests/core/test_batch.py); it saves ~15-20% of ``mj_step`` (benchmarks/bench_vector.py).
+#: A name this MuJoCo does not know is skipped (all are known to 3.3.6 and 4.0).
 LEAN_DISABLED = (
     "mjDSBL_CONTACT",
     "mjDSBL_CONSTRAINT",
@@ -70,7 +74,6 @@ LEAN_DISABLED = (
     "mjDSBL_LIMIT",
     "mjDSBL_SPRING",
     "mjDSBL_DAMPER",
-    "mjDSBL_PASSIVE",
     "mjDSBL_GRAVITY",
     "mjDSBL_ACTUATION",
     "mjDSBL_CLAMPCTRL",
@@ -95,10 +98,11 @@ def lean_disableflags() -> int:
 def fleet_model(n: int, *, timestep: float, source: str, lean: bool = False) -> mujoco.MjModel:
     """One MjModel with ``n`` independent hulls (no contacts, no constraints).
 
-    ``lean``: also disable the engine stages of :data:`LEAN_DISABLED`.  Only for hulls whose
-    joints have no limits, springs, dampers, friction loss or armature (checked: ``ValueError``).
+    ``lean``: also disable the engine stages of :data:`LEAN_DISABLED` and leave out the sites.
+    Only for hulls whose joints have no limits, springs, dampers, friction loss or armature
+    (checked: ``ValueError``).
     """
-    model = mujoco.MjModel.from_xml_string(fleet_xml(n, source))
+    model = mujoco.MjModel.from_xml_string(fleet_xml(n, source, sites=not lean))
     model.opt.timestep = timestep
     model.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER  # as the single-hull scene
     model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)

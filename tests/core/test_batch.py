@@ -48,6 +48,7 @@ def test_the_lean_fleet_steps_bit_for_bit_as_the_full_engine():
     lean, full = fleet_model(n, timestep=0.01), full_fleet_model(n, timestep=0.01, source=HULL_FILE)
     assert full.opt.disableflags & lean_disableflags() != lean_disableflags()
     assert lean.opt.disableflags == full.opt.disableflags | lean_disableflags()
+    assert (lean.nsite, full.nsite) == (0, n) and (lean.nbody, lean.nv) == (full.nbody, full.nv)
     data = [mujoco.MjData(lean), mujoco.MjData(full)]
     rng = np.random.default_rng(5)
     q0, v0 = rng.uniform(-5, 5, 3 * n), rng.uniform(-1, 1, 3 * n)

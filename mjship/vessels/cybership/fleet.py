@@ -5,8 +5,9 @@ The fleet model
 :func:`fleet_model` builds one MjModel holding N copies of the CyberShip hull
 (read from ``models_xml/cybership/cybership.xml``), each on its own slide-x,
 slide-y and yaw-hinge joints, named ``v{i}/x`` etc.  Only what the physics needs
-is kept: the inertial, the joints and the ``cg`` site; visual geoms, meshes,
-keyframes and the two site actuators are dropped.  The site actuators are what
+is kept: the inertial and the joints; visual geoms, meshes, keyframes, the ``cg``
+site and the two site actuators are dropped, and the engine stages these bare
+hulls have nothing for are off (:data:`mjship.core.fleet.LEAN_DISABLED`).  The site actuators are what
 make a many-hull model slow (``mj_transmission`` forms a dense Jacobian per
 actuator, O(nu * nv): 8 ms a step for 1000 hulls instead of ~0.1 ms), so in
 the fleet the actuator forces enter through the hydrodynamic model instead.
@@ -48,8 +49,8 @@ HULL_FILE = "cybership/cybership.xml"
 
 
 def fleet_model(n: int, *, timestep: float, source: str = HULL_FILE) -> mujoco.MjModel:
-    """:func:`mjship.core.fleet.fleet_model` of the CyberShip hull (``source``), lean: the engine
-    stages the bare hull has nothing for are off (:data:`mjship.core.fleet.LEAN_DISABLED`)."""
+    """:func:`mjship.core.fleet.fleet_model` of the CyberShip hull (``source``), lean (no sites,
+    the engine stages the bare hull has nothing for off: :data:`mjship.core.fleet.LEAN_DISABLED`)."""
     return _fleet_model(n, timestep=timestep, source=source, lean=True)
 
 
