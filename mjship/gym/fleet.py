@@ -149,11 +149,7 @@ class TrackFleet:
         else:
             self._shards = [(slice(None), self.plant)]
         self.threads = min(threads, len(self._shards))
-        self._pool = (
-            concurrent.futures.ThreadPoolExecutor(self.threads, thread_name_prefix="mjship-fleet")
-            if self.threads > 1
-            else None
-        )
+        self._pool = self._new_pool()
         self.lo, self.hi = self.plant.ctrl_lo, self.plant.ctrl_hi
         self._dt = float(physics_timestep)
         self.randoms = [np.random.RandomState() for _ in range(self.n)]
@@ -230,6 +226,11 @@ class TrackFleet:
             reward[failed] = 0.0
             self.obs[failed] = self._previous_obs[failed]
         return reward, failed, self.steps >= self.step_limit
+
+    def _new_pool(self) -> concurrent.futures.ThreadPoolExecutor | None:
+        if self.threads < 2:
+            return None
+        return concurrent.futures.ThreadPoolExecutor(self.threads, thread_name_prefix="mjship-fleet")
 
     def close(self) -> None:
         """Stop the thread pool (a later :meth:`step` steps the shards one after another)."""
