@@ -210,18 +210,15 @@ class TrackFleet:
         self.ctrl = self.lo + 0.5 * (a + 1.0) * (self.hi - self.lo)
         plant = self.plant
         force = plant.actuator_force(self.ctrl)
-        failed = np.zeros(self.n, bool)
-        if self.engine == "numpy":
-            self._advance_numpy(force)
-        else:
-            self._advance_mujoco(force, failed)
+        failed, reward = np.zeros(self.n, bool), np.empty(self.n)
         self.substep += self.n_sub
         self.steps += 1
-        every = slice(None)  # basic indexing: views, not copies
-        self._update_target(every)
-        self._observe(every)
+        if self.engine == "numpy":
+            self._advance_numpy(force)
+            self._finish(slice(None), reward)
+        else:
+            self._advance_mujoco(force, failed, reward)
         failed |= ~np.all(np.isfinite(self.obs), axis=1)
-        reward = self.reward()
         if failed.any():
             reward[failed] = 0.0
             self.obs[failed] = self._previous_obs[failed]
@@ -238,10 +235,19 @@ class TrackFleet:
             self._pool.shutdown()
             self._pool = None
 
-    def _advance_mujoco(self, force, failed) -> None:
-        """``n_sub`` MuJoCo steps of every shard (on the pool when there is one)."""
+    def _finish(self, part: slice, reward: np.ndarray) -> None:
+        """After the physics of hulls ``part``: their target, observation and ``reward[part]``."""
+        self._update_target(part)
+        self._observe(part)
+        reward[part] = self.reward_terms(part)["reward"]
+
+    def _advance_mujoco(self, force, failed, reward=None) -> None:
+        """``n_sub`` MuJoCo steps of every shard (on the pool when there is one), then, given
+        ``reward``, :meth:`_finish` of each shard's hulls (in the same thread)."""
         if len(self._shards) == 1:
             self._advance_plant(self.plant, force, failed)
+            if reward is not None:
+                self._finish(slice(None), reward)
             return
         fleet = self.plant
 
@@ -252,6 +258,8 @@ class TrackFleet:
             self._advance_plant(plant, force[part], failed[part])  # failed[part]: a view, set in place
             fleet.qpos[part] = plant.qpos
             fleet.qvel[part] = plant.qvel
+            if reward is not None:  # every step of a hull reads and writes its own rows only
+                self._finish(part, reward)
 
         if self._pool is None:
             for job in self._shards:
@@ -350,13 +358,13 @@ class TrackFleet:
         obs[idx, 7], obs[idx, 8] = c * rv[:, 0] + s * rv[:, 1], -s * rv[:, 0] + c * rv[:, 1]
         obs[idx, 9] = self._turn_rate[idx]
 
-    def reward_terms(self) -> collections.OrderedDict:
-        """The single task's reward terms, each ``(n,)`` in [0, 1]."""
-        q = self.plant.qpos
-        d = self._target - q[:, :2]
+    def reward_terms(self, idx=slice(None)) -> collections.OrderedDict:
+        """The single task's reward terms of hulls ``idx`` (default: all), each ``(n,)`` in [0, 1]."""
+        q, obs = self.plant.qpos[idx], self.obs[idx]
+        d = self._target[idx] - q[:, :2]
         distance = np.hypot(d[:, 0], d[:, 1])
-        e_psi = np.abs(np.arctan2(self.obs[:, 2], self.obs[:, 3]))
-        norm = np.clip(2.0 * (self.ctrl - self.lo) / (self.hi - self.lo) - 1.0, -1.0, 1.0)
+        e_psi = np.abs(np.arctan2(obs[:, 2], obs[:, 3]))
+        norm = np.clip(2.0 * (self.ctrl[idx] - self.lo) / (self.hi - self.lo) - 1.0, -1.0, 1.0)
         terms = collections.OrderedDict()
         terms["position"] = rewards.tolerance(
             distance, bounds=(0.0, cybership._POSITION_BOUND), margin=cybership._POSITION_MARGIN
