@@ -29,6 +29,7 @@ Pure numpy: nothing here imports mujoco or mjship.
 
 from __future__ import annotations
 
+import copy
 import math
 from typing import Mapping, Sequence
 
@@ -133,13 +134,29 @@ class WaveFilter:
         self.x = None if y0 is None else np.array([0.0, 0.0, float(y0), float(rate0)])
 
     def update(self, y: float) -> np.ndarray:
-        """Measurement update with ``y``, then the time update; returns the a posteriori ``[xi1, xi2, eta, nu]``."""
+        """Measurement update with ``y``, then the time update; returns the a posteriori ``[xi1, xi2, eta, nu]``.
+
+        ``y`` may be an array ``(n,)`` (a batch of vessels, one filter each): the state is then ``(4, n)``.
+        """
+        if isinstance(y, np.ndarray) and y.ndim:
+            return self._update_batch(y)
         if self.x is None:
             self.reset(y)
         innov = float(y) - float(self.C @ self.x)
         if self.angle:
             innov = math.remainder(innov, 2 * math.pi)
         post = self.x + self.K * innov
+        self.x = self.Phi @ post
+        return post
+
+    def _update_batch(self, y: np.ndarray) -> np.ndarray:
+        if self.x is None:
+            self.x = np.zeros((4,) + y.shape)
+            self.x[2] = y
+        innov = y - self.C @ self.x
+        if self.angle:
+            innov = innov - 2 * math.pi * np.round(innov / (2 * math.pi))
+        post = self.x + np.multiply.outer(self.K, innov)
         self.x = self.Phi @ post
         return post
 
@@ -231,10 +248,35 @@ class WaveObserver:
         """The latest a posteriori wave component ``xi_2`` of every channel."""
         return {s: (None if f.x is None else float(f.x[1])) for s, f in self.filters.items()}
 
+    def take(self, indices) -> "WaveObserver":
+        """The observers of batch elements ``indices`` (their filter states), for a batch run that drops samples."""
+        out = copy.copy(self)
+        out.filters = {}
+        for s, f in self.filters.items():
+            g = copy.copy(f)
+            if f.x is not None:
+                if f.x.ndim != 2:
+                    raise ValueError("take() needs a batch of observers (states of shape (4, n))")
+                g.x = f.x[:, np.asarray(indices)]
+            out.filters[s] = g
+        return out
+
     def __call__(self, state) -> np.ndarray:
-        """The low-frequency estimate of ``state`` (same layout), after one update with it."""
+        """The low-frequency estimate of ``state`` (same layout), after one update with it.
+
+        ``state`` may be a batch ``(n, len(state_names))``: one filter per vessel and channel.
+        """
         state = np.asarray(state, float)
         est = state.copy()
+        if state.ndim == 2:
+            for s, f in self.filters.items():
+                measured = state[:, self.index[s]]
+                value = f.update(measured)[2]
+                if s in self.ANGLES:
+                    d = value - measured
+                    value = measured + d - 2 * math.pi * np.round(d / (2 * math.pi))
+                est[:, self.index[s]] = value
+            return est
         for s, f in self.filters.items():
             measured = float(state[self.index[s]])
             value = f.update(measured)[2]
@@ -257,10 +299,337 @@ class ObservedController:
         self.observer.reset()
         self.controller.reset()
 
+    def take(self, indices) -> "ObservedController":
+        """The batch elements ``indices`` of both the observer and the controller (a batch run drops samples)."""
+        take = getattr(self.observer, "take", None)
+        if take is None:
+            raise AttributeError("this observer cannot be split into batch elements")
+        return ObservedController(take(indices), self.controller.take(indices), name=self.name)
+
     def __call__(self, t: float, state, reference=None):
-        return self.controller(t, self.observer(state), reference)
+        out = self.controller(t, self.observer(state), reference)
+        command = getattr(self.observer, "command", None)
+        if command is not None:  # a model-based observer: its model is driven by the command just given
+            command(out)
+        return out
 
     def __getattr__(self, name):
         if name in ("observer", "controller"):
             raise AttributeError(name)
         return getattr(self.controller, name)
+
+
+def encounter_frequency(w0: float, speed_along: float, *, gravity: float = 9.80665, floor: float = 0.2) -> float:
+    """Deep-water encounter frequency ``w0 - w0^2 U_along / g`` [rad/s] of waves of frequency ``w0``.
+
+    ``speed_along`` is the ship's velocity component along the direction the waves
+    travel towards (``u cos(beta - psi) + v sin(beta - psi)``, ``beta`` the wave
+    direction, ``psi`` the heading): positive in a following sea (the waves are met
+    less often), negative in a head sea.  In a following sea the encounter frequency
+    can reach zero (the ship rides a crest); it is kept at or above ``floor * w0`` (and
+    the result is ``|.|`` past the turning point) so the wave model stays oscillatory.
+    """
+    we = abs(w0 - w0 * w0 * speed_along / gravity)
+    return max(we, floor * w0)
+
+
+class EncounterWaveObserver(WaveObserver):
+    """A :class:`WaveObserver` whose wave model follows the encounter frequency.
+
+    The filters are retuned when the encounter frequency (:func:`encounter_frequency`
+    at the low-frequency estimate's speed and heading, waves travelling towards
+    ``direction`` [rad]) has moved by more than ``step`` (relative) since the last
+    tuning; each filter keeps its state (the states mean the same at every frequency),
+    and the steady-state gains are cached per tuned frequency (on a grid of relative
+    spacing ``step``).  ``lf_bandwidth`` is fixed (default: a quarter of the peak
+    frequency ``w0``).
+    """
+
+    def __init__(self, state_names, *, w0: float, direction: float, step: float = 0.02, gravity: float = 9.80665, **kw):
+        if kw.get("lf_bandwidth") is None:
+            kw["lf_bandwidth"] = w0 / 4.0
+        super().__init__(state_names, w0=w0, **kw)
+        names, aliases = tuple(state_names), dict(kw.get("aliases") or {})
+        self._at = {s: names.index(aliases.get(s, s)) for s in ("psi", "u", "v") if aliases.get(s, s) in names}
+        if not (math.isfinite(step) and 0 < step < 0.5):
+            raise ValueError(f"step must lie in (0, 0.5), got {step}")
+        self.w_peak, self.direction, self.step, self.gravity = float(w0), float(direction), float(step), gravity
+        self._kw = dict(kw)
+        self._cache: dict = {}
+        self.w_encounter = float(w0)
+        self._has_velocity = all(s in self._at for s in ("u", "v"))
+        if not self._has_velocity and not all(s in self.filters for s in ("x", "y")):
+            raise ValueError("the encounter frequency needs the measured u, v or the filtered x, y")
+
+    def reset(self) -> None:
+        super().reset()
+        self._retune(self.w_peak)
+
+    def _retune(self, w: float) -> None:
+        grid = round(math.log(w / self.w_peak) / math.log1p(self.step))
+        if grid not in self._cache:
+            wg = self.w_peak * (1.0 + self.step) ** grid
+            lf = self._kw["lf_bandwidth"]
+            ratio = self._kw.get("wave_ratio", 1.0)
+            zeta = self._kw.get("zeta") or 0.1
+            gains = {}
+            for s in self.filters:
+                f = WaveFilter(
+                    w0=wg, zeta=zeta, period=self.period, sigma_w=ratio * wg, sigma_b=lf * lf, sigma_y=1.0, angle=s in self.ANGLES
+                )
+                gains[s] = (f.Phi, f.K)
+            self._cache[grid] = (wg, gains)
+        wg, gains = self._cache[grid]
+        for s, f in self.filters.items():
+            f.Phi, f.K = gains[s]
+        self.w_encounter = wg
+
+    def __call__(self, state) -> np.ndarray:
+        est = super().__call__(state)
+        psi = est[self._at["psi"]]
+        if self._has_velocity:
+            u, v = est[self._at["u"]], est[self._at["v"]]
+        else:  # the low-frequency velocity from the position filters' rates, into the body frame
+            dx, dy = self.filters["x"].x[3], self.filters["y"].x[3]
+            u, v = dx * math.cos(psi) + dy * math.sin(psi), -dx * math.sin(psi) + dy * math.cos(psi)
+        chi = self.direction - psi
+        along = u * math.cos(chi) + v * math.sin(chi)
+        w = encounter_frequency(self.w_peak, along, gravity=self.gravity)
+        if abs(math.log(w / self.w_encounter)) > self.step:
+            self._retune(w)
+        return est
+
+
+class ModelObserver:
+    """Extended Kalman filter on the vessel's own manoeuvring model, a wave model and a bias.
+
+    State (15): per degree of freedom ``x, y, psi`` the wave states ``xi_1, xi_2``
+    (Fossen's 2nd-order model of the module doc at the encounter frequency), the
+    low-frequency pose ``eta = [x, y, psi]``, velocity ``nu = [u, v, r]`` and a
+    slowly varying world-frame bias acceleration ``b = [b_x, b_y, b_psi]`` (mean wave
+    drift, wind, current: what the model does not know)::
+
+        eta'  = R(psi) nu
+        M nu' = tau - C(nu) nu - D(nu) nu + M [R(psi)^T b_xy, b_psi]      (paper B eq. 1 form)
+        b'    = -b / T_b + w_b
+        y     = eta + xi_2 + v                                          (x, y, psi measured)
+
+    ``M = diag(m11, m22, m33)``, ``C(nu) nu = [-m22 v r, m11 u r, (m22 - m11) u v]``,
+    ``D(nu) = diag(d11 + d11q |u|, ...)``.  The known command ``tau`` (:meth:`command`,
+    called with the force the controller asked for, after the estimate) drives the model, so
+    the low-frequency estimate does not lag the low-frequency motion when the model is
+    right: the velocity is the model's, corrected only through the position innovations.
+    The wave frequency is the encounter frequency of the peak ``w0`` at the estimate's
+    speed and heading (waves travelling towards ``direction``; ``None``: ``w0`` itself).
+
+    Parameters (noise intensities: continuous white noise, per sqrt(s))
+    ----------
+    state_names : the measured state's entries (``x, y, psi`` needed; ``u, v, r`` replaced if present).
+    params : object with ``m11, m22, m33, d11, d22, d33`` (and optional ``d11q, d22q, d33q``).
+    period : update period [s].
+    w0 : wave peak frequency [rad/s]; zeta : wave model damping.
+    wave_motion : RMS of the wave-frequency position [m]; wave_heading : of the heading [rad].
+    position_noise [m], heading_noise [rad] : measurement noise std.
+    accel_noise : model error on the body accelerations [m/s^2/sqrt(s)] (yaw: per metre of ``length``).
+    bias_noise : bias random walk [m/s^2/sqrt(s)]; bias_time : T_b [s].
+    tau_from_command : callable, the command -> ``[X, Y, N]`` (default ``[c0, 0, c1]``).
+    length : a length [m] that turns yaw into metres for the default yaw noises.
+    substeps : RK4 steps per period for the mean.
+    """
+
+    def __init__(
+        self,
+        state_names: Sequence[str],
+        *,
+        params,
+        period: float,
+        w0: float,
+        zeta: float = 0.1,
+        direction: float | None = None,
+        wave_motion: float,
+        wave_heading: float,
+        position_noise: float,
+        heading_noise: float,
+        accel_noise: float,
+        bias_noise: float,
+        bias_time: float = 1000.0,
+        length: float = 1.0,
+        tau_from_command=None,
+        gravity: float = 9.80665,
+        substeps: int = 4,
+    ):
+        names = tuple(state_names)
+        for s in ("x", "y", "psi"):
+            if s not in names:
+                raise ValueError(f"the model observer needs state {s!r}, not among {names}")
+        for name, value in (
+            ("period", period),
+            ("w0", w0),
+            ("wave_motion", wave_motion),
+            ("wave_heading", wave_heading),
+            ("position_noise", position_noise),
+            ("heading_noise", heading_noise),
+            ("accel_noise", accel_noise),
+            ("bias_noise", bias_noise),
+            ("bias_time", bias_time),
+            ("length", length),
+        ):
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be positive and finite, got {value}")
+        if not 0 < zeta < 1:
+            raise ValueError(f"zeta must lie in (0, 1), got {zeta}")
+        self.index = {s: names.index(s) for s in ("x", "y", "psi", "u", "v", "r") if s in names}
+        p = params
+        self.m = np.array([p.m11, p.m22, p.m33], float)
+        self.d = np.array([p.d11, p.d22, p.d33], float)
+        self.dq = np.array([getattr(p, "d11q", 0.0), getattr(p, "d22q", 0.0), getattr(p, "d33q", 0.0)], float)
+        self.period, self.w_peak, self.zeta = float(period), float(w0), float(zeta)
+        self.direction, self.gravity, self.substeps = direction, float(gravity), int(substeps)
+        self.bias_time = float(bias_time)
+        self.tau_from_command = tau_from_command or (lambda c: np.array([c[0], 0.0, c[1]], float))
+        wave_rms = np.array([wave_motion, wave_motion, wave_heading])
+        self._wave_rms = wave_rms
+        a_yaw = accel_noise / length
+        b_yaw = bias_noise / length
+        # white-noise intensities: wave (3), acceleration (3), bias (3)
+        self._q_accel = np.array([accel_noise, accel_noise, a_yaw]) ** 2
+        self._q_bias = np.array([bias_noise, bias_noise, b_yaw]) ** 2
+        self.R = np.diag([position_noise**2, position_noise**2, heading_noise**2])
+        H = np.zeros((3, 15))
+        for i in range(3):
+            H[i, 2 * i + 1] = 1.0
+            H[i, 6 + i] = 1.0
+        self.H = H
+        self.reset()
+
+    # -- model ----------------------------------------------------------------------------
+    def _f(self, X, tau, we):
+        """Continuous ``X'`` of the state (module-level model), ``tau`` body-frame ``[X, Y, N]``."""
+        out = np.empty(15)
+        w2, zw = we * we, 2.0 * self.zeta * we
+        for i in range(3):
+            x1, x2 = X[2 * i], X[2 * i + 1]
+            out[2 * i], out[2 * i + 1] = x2, -w2 * x1 - zw * x2
+        psi, u, v, r = X[8], X[9], X[10], X[11]
+        c, s = math.cos(psi), math.sin(psi)
+        out[6], out[7], out[8] = c * u - s * v, s * u + c * v, r
+        m11, m22, m33 = self.m
+        d11, d22, d33 = self.d + self.dq * np.abs(X[9:12])
+        bx, by, bp = X[12], X[13], X[14]
+        out[9] = (tau[0] + m22 * v * r - d11 * u) / m11 + (c * bx + s * by)
+        out[10] = (tau[1] - m11 * u * r - d22 * v) / m22 + (-s * bx + c * by)
+        out[11] = (tau[2] + (m11 - m22) * u * v - d33 * r) / m33 + bp
+        out[12:15] = -X[12:15] / self.bias_time
+        return out
+
+    def jacobian(self, X, we):
+        """``d X' / d X`` at ``X`` (analytic; the command enters additively)."""
+        F = np.zeros((15, 15))
+        w2, zw = we * we, 2.0 * self.zeta * we
+        for i in range(3):
+            F[2 * i, 2 * i + 1] = 1.0
+            F[2 * i + 1, 2 * i], F[2 * i + 1, 2 * i + 1] = -w2, -zw
+        psi, u, v, r = X[8], X[9], X[10], X[11]
+        c, s = math.cos(psi), math.sin(psi)
+        bx, by = X[12], X[13]
+        F[6, 8], F[6, 9], F[6, 10] = -s * u - c * v, c, -s
+        F[7, 8], F[7, 9], F[7, 10] = c * u - s * v, s, c
+        F[8, 11] = 1.0
+        m11, m22, m33 = self.m
+        dd = self.d + 2.0 * self.dq * np.abs(X[9:12])  # d/dw (d w + dq |w| w)
+        F[9, 8], F[9, 12], F[9, 13] = -s * bx + c * by, c, s
+        F[9, 9], F[9, 10], F[9, 11] = -dd[0] / m11, m22 * r / m11, m22 * v / m11
+        F[10, 8], F[10, 12], F[10, 13] = -c * bx - s * by, -s, c
+        F[10, 9], F[10, 10], F[10, 11] = -m11 * r / m22, -dd[1] / m22, -m11 * u / m22
+        F[11, 9], F[11, 10], F[11, 11], F[11, 14] = (m11 - m22) * v / m33, (m11 - m22) * u / m33, -dd[2] / m33, 1.0
+        for i in range(12, 15):
+            F[i, i] = -1.0 / self.bias_time
+        return F
+
+    def encounter(self, X) -> float:
+        if self.direction is None:
+            return self.w_peak
+        chi = self.direction - X[8]
+        along = X[9] * math.cos(chi) + X[10] * math.sin(chi)
+        return encounter_frequency(self.w_peak, along, gravity=self.gravity)
+
+    def _qc(self, we):
+        sigma_w = self._wave_rms * math.sqrt(4.0 * self.zeta * we)  # Var(xi_2) = sigma_w^2 / (4 zeta we)
+        Q = np.zeros(15)
+        Q[[1, 3, 5]] = sigma_w**2
+        Q[9:12] = self._q_accel
+        Q[12:15] = self._q_bias
+        return np.diag(Q)
+
+    # -- filter ---------------------------------------------------------------------------
+    def reset(self) -> None:
+        self.X: np.ndarray | None = None
+        self.P: np.ndarray | None = None
+        self.w_encounter = self.w_peak
+        self._posterior = None
+
+    def _start(self, state):
+        X = np.zeros(15)
+        X[6:9] = [state[self.index[s]] for s in ("x", "y", "psi")]
+        for j, s in enumerate(("u", "v", "r")):
+            if s in self.index:
+                X[9 + j] = state[self.index[s]]
+        P = np.zeros((15, 15))
+        for i in range(3):
+            P[2 * i, 2 * i] = (self._wave_rms[i] / self.w_peak) ** 2
+            P[2 * i + 1, 2 * i + 1] = self._wave_rms[i] ** 2
+        P[6:9, 6:9] = self.R + np.diag(self._wave_rms**2)
+        P[9:12, 9:12] = np.diag((self._wave_rms * self.w_peak) ** 2)
+        P[12:15, 12:15] = np.diag(self._q_bias * self.bias_time / 2.0)  # the bias's stationary variance
+        self.X, self.P = X, P
+
+    def __call__(self, state) -> np.ndarray:
+        """Measurement update with ``state``; returns it with ``x, y, psi, u, v, r`` replaced by the estimate."""
+        state = np.asarray(state, float)
+        if self.X is None:
+            self._start(state)
+        y = np.array([state[self.index[s]] for s in ("x", "y", "psi")])
+        innov = y - self.H @ self.X
+        innov[2] = math.remainder(innov[2], 2 * math.pi)
+        PHt = self.P @ self.H.T
+        S = self.H @ PHt + self.R
+        K = np.linalg.solve(S, PHt.T).T
+        self.X = self.X + K @ innov
+        IKH = np.eye(15) - K @ self.H
+        self.P = IKH @ self.P @ IKH.T + K @ self.R @ K.T  # Joseph form
+        est = state.copy()
+        est[self.index["x"]], est[self.index["y"]] = self.X[6], self.X[7]
+        measured = float(state[self.index["psi"]])
+        est[self.index["psi"]] = measured + math.remainder(self.X[8] - measured, 2 * math.pi)
+        for j, s in enumerate(("u", "v", "r")):
+            if s in self.index:
+                est[self.index[s]] = self.X[9 + j]
+        self._pending = True
+        return est
+
+    def command(self, command) -> None:
+        """Time update over one period with the command the controller gave after the last estimate."""
+        if self.X is None:
+            return
+        tau = np.asarray(self.tau_from_command(np.asarray(command, float)), float)
+        we = self.encounter(self.X)
+        self.w_encounter = we
+        F = self.jacobian(self.X, we)
+        h = self.period / self.substeps
+        X = self.X
+        for _ in range(self.substeps):
+            k1 = self._f(X, tau, we)
+            k2 = self._f(X + 0.5 * h * k1, tau, we)
+            k3 = self._f(X + 0.5 * h * k2, tau, we)
+            k4 = self._f(X + h * k3, tau, we)
+            X = X + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        self.X = X
+        Phi, Qd = discretise(F, np.eye(15), self._qc(we), self.period)
+        self.P = Phi @ self.P @ Phi.T + Qd
+        self.P = 0.5 * (self.P + self.P.T)
+
+    def wave_motion(self) -> dict:
+        """The latest wave components ``xi_2`` of ``x, y, psi``."""
+        if self.X is None:
+            return {"x": None, "y": None, "psi": None}
+        return {"x": float(self.X[1]), "y": float(self.X[3]), "psi": float(self.X[5])}

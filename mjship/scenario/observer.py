@@ -5,10 +5,25 @@
     [observer]
     type = "wave_filter"     # controllers.observer.WaveObserver (Kalman filter + 2nd-order wave model)
     peak_period = 9.0        # [s]; default: the Tp of the scenario's [[disturbance]] waves
+    frequency = "encounter"  # tune to the encounter frequency at the estimated speed and heading ("peak": to 2 pi / Tp)
+    wave_direction_deg = 90  # [deg] the waves travel towards (default: the scenario's waves')
     zeta = 0.1               # wave model damping
     lf_bandwidth = 1.5       # [rad/s] the low-frequency motion is followed up to here (default w0 / 4)
     wave_ratio = 1.0         # wave noise / measurement noise, per w0
     channels = ["x", "y", "psi", "u", "v", "r"]   # the states filtered (default: those measured)
+
+``type = "model"`` is :class:`~mjship.controllers.observer.ModelObserver`: an extended
+Kalman filter whose low-frequency part is the controller's own planar model
+(``[controller].nominal``, else the vessel's design model) driven by the command,
+plus the wave model at the encounter frequency and a slowly varying bias; it reads
+``peak_period``, ``frequency``, ``wave_direction_deg``, ``zeta`` and::
+
+    wave_motion = 0.007      # [m] RMS wave-frequency position (default Hs / 4 of the waves)
+    wave_heading_deg = 0.6   # [deg] RMS wave-frequency heading (default wave_motion / (L / 2), in degrees)
+    position_noise = 0.0007  # [m] measurement noise std (default wave_motion / 10)
+    heading_noise_deg = 0.06 # [deg] (default wave_heading_deg / 10)
+    accel_noise = 0.005      # [m/s^2/sqrt(s)] model error (default 0.01 wave_motion w0^2)
+    bias_noise = 0.002       # [m/s^2/sqrt(s)] bias random walk (default 0.004 wave_motion w0^2)
 
 Without a ``peak_period`` and without waves in the scenario the section is an
 error (there is nothing to tune the filter to).
@@ -22,11 +37,27 @@ from __future__ import annotations
 
 import math
 
-from mjship.controllers.observer import ObservedController, WaveObserver
+import numpy as np
+
+from mjship.controllers.observer import EncounterWaveObserver, ModelObserver, ObservedController, WaveObserver
 from mjship.core.schema import Field, ScenarioError, positive, take
 
 FIELDS = {
-    "type": Field("str", "wave_filter", choices=("wave_filter",)),
+    "type": Field("str", "wave_filter", choices=("wave_filter", "model")),
+    "frequency": Field("str", "encounter", choices=("encounter", "peak")),
+    "wave_direction_deg": Field(
+        "float",
+        None,
+        lambda v: math.isfinite(v),
+        "must be finite",
+        doc="[deg] the direction the waves travel towards (default: the scenario's waves')",
+    ),
+    "wave_motion": Field("float", None, lambda v: v > 0, "must be positive", doc="[m] RMS wave-frequency position"),
+    "wave_heading_deg": Field("float", None, lambda v: v > 0, "must be positive", doc="[deg] RMS wave heading"),
+    "position_noise": Field("float", None, lambda v: v > 0, "must be positive", doc="[m] position noise std"),
+    "heading_noise_deg": Field("float", None, lambda v: v > 0, "must be positive", doc="[deg] heading noise std"),
+    "accel_noise": Field("float", None, lambda v: v > 0, "must be positive", doc="[m/s^2/sqrt(s)] model error"),
+    "bias_noise": Field("float", None, lambda v: v > 0, "must be positive", doc="[m/s^2/sqrt(s)] bias walk"),
     "peak_period": Field(
         "float",
         None,
@@ -57,31 +88,131 @@ def check(table) -> None:
     take(table, FIELDS, "[observer]")
 
 
-def _peak_period(values: dict, loads) -> float:
-    if values["peak_period"] is not None:
-        return values["peak_period"]
-    tps = []
-    stack = list(loads)
+def _waves(loads) -> list:
+    out, stack = [], list(loads)
     while stack:
         load = stack.pop()
         stack.extend(getattr(load, "loads", []) or [])
         if getattr(load, "tp", None) is not None:
-            tps.append(float(load.tp))
-    if not tps:
+            out.append(load)
+    return out
+
+
+def _peak_period(values: dict, loads) -> float:
+    if values["peak_period"] is not None:
+        return values["peak_period"]
+    waves = _waves(loads)
+    if not waves:
         raise ScenarioError("[observer].peak_period: missing (the scenario has no waves to tune the filter to)")
-    return tps[0]
+    return float(waves[0].tp)
+
+
+def _direction(values: dict, loads) -> float | None:
+    """The wave direction [rad] for the encounter frequency (``None``: tune to the peak)."""
+    if values["frequency"] == "peak":
+        return None
+    if values["wave_direction_deg"] is not None:
+        return math.radians(values["wave_direction_deg"])
+    waves = _waves(loads)
+    if not waves:
+        raise ScenarioError(
+            '[observer].wave_direction_deg: missing (no waves in the scenario; give it or frequency = "peak")'
+        )
+    return float(waves[0].direction)
+
+
+def _model_observer(values, ctx, loads, w0, direction):
+    params = ctx.get("nominal") or ctx.get("plant_params")
+    if params is None or not all(hasattr(params, n) for n in ("m11", "m22", "m33", "d11", "d22", "d33")):
+        raise ScenarioError('[observer].type: "model" needs a planar design model (m11 ... d33); this vessel has none')
+    waves = _waves(loads)
+    wave = values["wave_motion"]
+    if wave is None:
+        if not waves:
+            raise ScenarioError("[observer].wave_motion: missing (no waves in the scenario to take Hs / 4 from)")
+        wave = float(waves[0].hs) / 4.0
+    heading = values["wave_heading_deg"]
+    if heading is None:
+        if not waves:
+            raise ScenarioError("[observer].wave_heading_deg: missing (no waves in the scenario to size it from)")
+        heading = math.degrees(wave / (waves[0].hull.length / 2.0))
+    length = waves[0].hull.length / 2.0 if waves else 1.0
+    accel = 0.01 * wave * w0 * w0 if values["accel_noise"] is None else values["accel_noise"]
+    bias = 0.004 * wave * w0 * w0 if values["bias_noise"] is None else values["bias_noise"]
+    plant = ctx["plant"]
+    lo, hi = np.asarray(plant.vessel.index.ctrl_lo, float), np.asarray(plant.vessel.index.ctrl_hi, float)
+    dyn = plant.dynamics
+    zero = np.zeros(3)
+
+    def tau_from_command(command):  # the force the hull gets: the command clipped to the actuators' range
+        return dyn.tau_from_actuators(np.clip(command, lo, hi), zero, zero)
+
+    return ModelObserver(
+        dyn.state_names,
+        params=params,
+        period=ctx["period"],
+        w0=w0,
+        zeta=values["zeta"],
+        direction=direction,
+        wave_motion=wave,
+        wave_heading=math.radians(heading),
+        position_noise=wave / 10.0 if values["position_noise"] is None else values["position_noise"],
+        heading_noise=math.radians(heading / 10.0 if values["heading_noise_deg"] is None else values["heading_noise_deg"]),
+        accel_noise=accel,
+        bias_noise=bias,
+        length=length,
+        tau_from_command=tau_from_command,
+    )
 
 
 def wrap(table, controller, ctx, loads):
-    """The built ``controller`` fed the wave filter's estimate (``loads``: the scenario's, for the waves' Tp)."""
+    """The built ``controller`` fed the observer's estimate (``loads``: the scenario's, for the waves)."""
     values = take(table, FIELDS, "[observer]")
     tp = _peak_period(values, loads)
+    direction = _direction(values, loads)
+    w0 = 2 * math.pi / tp
+    try:
+        if values["type"] == "model":
+            observer = _model_observer(values, ctx, loads, w0, direction)
+        else:
+            kw = dict(
+                w0=w0,
+                zeta=values["zeta"],
+                period=ctx["period"],
+                lf_bandwidth=values["lf_bandwidth"],
+                wave_ratio=values["wave_ratio"],
+                channels=values["channels"],
+            )
+            state_names = ctx["plant"].dynamics.state_names
+            observer = (
+                WaveObserver(state_names, **kw)
+                if direction is None
+                else EncounterWaveObserver(state_names, direction=direction, **kw)
+            )
+    except ValueError as err:
+        raise ScenarioError(f"[observer]: {err}") from None
+    return ObservedController(observer, controller)
+
+
+def wrap_batch(table, controller, *, state_names, period: float):
+    """:func:`wrap` for a batch of vessels (the Monte Carlo's fleet: states ``(n, ...)``, no batched waves).
+
+    Only the peak-tuned wave filter has a batched version: it needs ``peak_period`` (the batch's
+    loads hold no waves) and ``frequency = "peak"``.
+    """
+    values = take(table, FIELDS, "[observer]")
+    if values["type"] != "wave_filter":
+        raise ScenarioError(f'[observer].type: {values["type"]!r} has no batched version (batched: "wave_filter")')
+    if values["frequency"] != "peak":
+        raise ScenarioError('[observer].frequency: a batch run tunes the filter to the peak only; write "peak"')
+    if values["peak_period"] is None:
+        raise ScenarioError("[observer].peak_period: missing (a batch run has no waves to tune the filter to)")
     try:
         observer = WaveObserver(
-            ctx["plant"].dynamics.state_names,
-            w0=2 * math.pi / tp,
+            state_names,
+            w0=2 * math.pi / values["peak_period"],
             zeta=values["zeta"],
-            period=ctx["period"],
+            period=period,
             lf_bandwidth=values["lf_bandwidth"],
             wave_ratio=values["wave_ratio"],
             channels=values["channels"],

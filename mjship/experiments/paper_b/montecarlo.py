@@ -197,6 +197,15 @@ class Experiment:
             limits=vessel_type.controller_limits(vessel, plant.limits),
         )
         controller = vessel_type.wrap_controller(design, vessel)
+        if "observer" in scenario.data:  # [observer]: the wave filter between the fleet's measured states and the controllers
+            from mjship.scenario.observer import wrap_batch
+
+            controller = wrap_batch(
+                scenario.data["observer"],
+                controller,
+                state_names=plant.dynamics.state_names,
+                period=s["control_period"],
+            )
         reference = scenario.build_reference()
         if reference is None:
             raise ScenarioError("[reference]: the Monte Carlo experiment needs a reference to score")
