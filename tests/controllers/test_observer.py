@@ -1,5 +1,6 @@
 """The wave filter (controllers.observer) and the [observer] scenario section."""
 
+import copy
 import math
 
 import numpy as np
@@ -126,3 +127,162 @@ def test_rough_sea_filter_halves_the_rudder_rate():
         log, setup = s.run()
         rates.append(track_metrics(setup, log)["rms_rate_rudder"])
     assert rates[0] < 0.6 * rates[1]
+
+
+# ---------------------------------------------------------------- encounter frequency
+def test_encounter_frequency_is_the_frequency_the_moving_hull_feels():
+    """One harmonic of the simulated sea on a hull moving at U: the load's frequency (FFT of the wave
+    force along the hull's track) is ``w - w^2 U cos(beta - psi) / g`` (head, beam, following)."""
+    from mjship.controllers.observer import encounter_frequency
+    from mjship.environment.waves import Waves
+    from mjship.vessels.cybership.hull import CYBERSHIP
+
+    w, speed, dt = 0.7, 7.0, 0.05
+    t = np.arange(0.0, 2000.0, dt)
+    for chi_deg in (180.0, 90.0, 45.0, 0.0):
+        chi = math.radians(chi_deg)
+        waves = Waves(hs=1.0, tp=9.0, direction=chi, hull=CYBERSHIP, band=(w, w * (1 + 1e-9)), n_components=1)
+        waves.reset(np.random.default_rng(1), 2000.0)
+        force = np.array([waves.wrench(ti, speed * ti, 0.0, 0.0)[0 if chi_deg != 90.0 else 1] for ti in t])
+        spectrum = np.abs(np.fft.rfft(force * np.hanning(len(t))))
+        felt = 2 * math.pi * np.fft.rfftfreq(len(t), dt)[np.argmax(spectrum)]
+        expected = abs(w - w * w * speed * math.cos(chi) / 9.80665)
+        assert felt == pytest.approx(expected, abs=2 * math.pi / 2000.0)
+        assert encounter_frequency(w, speed * math.cos(chi)) == pytest.approx(max(expected, 0.2 * w), rel=1e-12)
+    assert encounter_frequency(w, 7.0) == pytest.approx(w - w * w * 7.0 / 9.80665)  # following: lower
+    assert encounter_frequency(w, -7.0) > w  # head sea: higher
+
+
+def test_encounter_observer_retunes_to_a_fresh_filter_at_that_frequency():
+    from mjship.controllers.observer import EncounterWaveObserver, encounter_frequency
+
+    names = ("x", "y", "psi", "u", "v", "r")
+    ob = EncounterWaveObserver(names, w0=W0, period=0.1, direction=math.pi / 2, lf_bandwidth=0.08, zeta=0.3)
+    ob.reset()
+    state = np.array([0.0, 0.0, math.pi / 2, 7.0, 0.0, 0.0])  # heading with the waves: a following sea
+    for k in range(300):
+        state[1] = 7.0 * 0.1 * k
+        ob(state)
+    we = encounter_frequency(W0, 7.0)
+    assert ob.w_encounter == pytest.approx(we, rel=0.021)  # on the 2 % grid
+    fresh = WaveFilter(w0=ob.w_encounter, zeta=0.3, period=0.1, sigma_w=ob.w_encounter, sigma_b=0.08**2, sigma_y=1.0)
+    assert np.allclose(ob.filters["r"].K, fresh.K, rtol=1e-9) and np.allclose(ob.filters["r"].Phi, fresh.Phi)
+    # at the encounter frequency it lets through less than half of what the filter tuned to the peak does
+    peak = WaveFilter(w0=W0, zeta=0.3, period=0.1, sigma_w=W0, sigma_b=0.08**2, sigma_y=1.0)
+    assert abs(fresh.frequency_response([we])[0]) < 0.5 * abs(peak.frequency_response([we])[0])
+
+
+# ---------------------------------------------------------------- the model-based observer
+def _model_observer(**kw):
+    from mjship.controllers.observer import ModelObserver
+    from mjship.vessels.cybership.params import parameter_set
+
+    args = dict(
+        params=parameter_set("lefeber"),
+        period=0.1,
+        w0=2 * math.pi / 0.82,
+        direction=math.pi / 4,
+        zeta=0.3,
+        wave_motion=0.001,
+        wave_heading=math.radians(0.15),
+        position_noise=0.002,
+        heading_noise=math.radians(2.0),
+        accel_noise=1e-5,
+        bias_noise=1e-5,
+    )
+    args.update(kw)
+    return ModelObserver(("x", "y", "psi", "u", "v", "r"), **args)
+
+
+def test_model_observer_jacobian_matches_finite_differences():
+    ob = _model_observer()
+    from mjship.vessels.cybership.params import parameter_set
+
+    ob.dq = np.array([0.3, 0.5, 0.2])  # quadratic damping too
+    rng = np.random.default_rng(4)
+    X = rng.normal(size=15) * 0.3
+    tau, we = np.array([0.4, 0.0, -0.2]), 7.5
+    F = ob.jacobian(X, we)
+    h = 1e-6
+    num = np.column_stack([(ob._f(X + h * e, tau, we) - ob._f(X - h * e, tau, we)) / (2 * h) for e in np.eye(15)])
+    assert np.allclose(F, num, atol=1e-7)
+    assert parameter_set("lefeber").m11 == ob.m[0]
+
+
+def _eight(observer=None, *, duration, disturbance=None, controller=None):
+    from mjship.scenario.scenario import Scenario, load_scenario, resolve_scenario
+
+    data = copy.deepcopy(load_scenario(resolve_scenario("cybership-eight-moderate-sea")).data)
+    data["scenario"]["duration"] = duration
+    if disturbance is not None:
+        data["disturbance"] = disturbance
+    if observer is not None:
+        data["observer"] = observer
+    if controller is not None:
+        data["controller"] = controller
+    return Scenario(data, "eight")
+
+
+MODEL = {
+    "type": "model",
+    "peak_period": 0.82,
+    "wave_direction_deg": 45.0,
+    "zeta": 0.3,
+    "wave_motion": 0.001,
+    "wave_heading_deg": 0.15,
+    "position_noise": 0.002,
+    "heading_noise_deg": 2.0,
+    "accel_noise": 1e-5,
+    "bias_noise": 1e-5,
+}
+
+
+def test_model_observer_is_exact_in_calm_water_so_c2_is_unchanged():
+    """Its model is the plant's and it is driven by the command: no lag, no error, C2 runs as without it."""
+    calm = [{"type": "none"}]
+    log, setup = _eight(MODEL, duration=30.0, disturbance=calm).run()
+    plain, _ = _eight(None, duration=30.0, disturbance=calm).run()
+    assert type(setup.controller.observer).__name__ == "ModelObserver"
+    assert np.allclose(log.state, plain.state, rtol=0, atol=1e-9)
+    assert np.allclose(log.command, plain.command, rtol=0, atol=1e-6)
+
+
+def test_model_observer_recovers_the_low_frequency_motion_of_a_sea_run():
+    """CyberShip, an open-loop command schedule (C2's calm-water commands), moderate beam-quartering sea
+    without drift: the observer's velocities stay within a tenth of the wave motion of the calm-water
+    run (the known low-frequency motion); the velocity-only wave filter does worse."""
+    from mjship.controllers.observer import ObservedController
+    from mjship.controllers.open_loop import CommandSchedule
+
+    calm_sc = _eight(None, duration=40.0, disturbance=[{"type": "none"}])
+    calm, _ = calm_sc.run()
+    sea = [{"type": "waves", "sea_state": "moderate", "direction_deg": 45.0, "drift_coefficient": 0.0}]
+    schedule = CommandSchedule(calm.t[:-1], calm.command[:-1], period=0.1)
+    errors = {}
+    for label, obs in (("model", MODEL), ("filter", {"type": "wave_filter", "channels": ["u", "v", "r"]})):
+        sc = _eight(obs, duration=40.0, disturbance=sea)
+        setup = sc.build()
+        seen = []
+        observer = setup.controller.observer
+
+        class Recorder:
+            def __call__(self, state):
+                est = observer(state)
+                seen.append(est.copy())
+                return est
+
+            def __getattr__(self, name):
+                return getattr(observer, name)
+
+        setup.controller = ObservedController(Recorder(), schedule)
+        log = sc.simulate(setup)
+        est = np.array(seen)
+        late = log.t[: len(est)] > 10.0
+        for i in (3, 4, 5):  # u, v, r
+            raw = np.sqrt(np.mean((log.state[: len(est)][late, i] - calm.state[: len(est)][late, i]) ** 2))
+            err = np.sqrt(np.mean((est[late, i] - calm.state[: len(est)][late, i]) ** 2))
+            errors[label, i] = (err, raw)
+    for i in (3, 4, 5):
+        err, raw = errors["model", i]
+        assert err < 0.1 * raw, (i, err, raw)
+        assert err < errors["filter", i][0], (i, errors)

@@ -225,6 +225,22 @@ def _ilos(quick, runs, targets, lines, summary):
     summary["ilos"] = {"calm": _strip(calm), "cross_current_ilos": _strip(ci), "cross_current_plain": _strip(cp)}
 
 
+#: The model-based observer the report runs on paper B's eight (``[observer] type = "model"``): the
+#: controller's own model driven by its command, the wave model at the encounter frequency, a slow bias.
+#: Noise levels: the hull's wave-frequency motion (about 1 mm, 0.15 deg here), measurement noise well
+#: above it so the model, not the measurement, carries the estimate between the slow corrections.
+MODEL_OBSERVER = {
+    "type": "model",
+    "zeta": 0.3,
+    "wave_motion": 0.001,
+    "wave_heading_deg": 0.15,
+    "position_noise": 0.002,
+    "heading_noise_deg": 2.0,
+    "accel_noise": 1e-5,
+    "bias_noise": 1e-5,
+}
+
+
 def _wave_motion(log, observer_kw):
     """RMS of the measured position minus the wave filter's low-frequency estimate [m] (the wave motion)."""
     from mjship.controllers.observer import WaveObserver
@@ -237,6 +253,45 @@ def _wave_motion(log, observer_kw):
     return float(np.sqrt(np.mean(d**2)))
 
 
+def _hull_wave_motion(log):
+    """RMS of the position minus its zero-phase low-pass (4th-order Butterworth at a quarter of the
+    wave peak frequency, run forwards and backwards: no lag) [m]: the wave-frequency motion itself."""
+    from scipy.signal import butter, filtfilt
+
+    dt = float(np.median(np.diff(log.t)))
+    cut = 0.25 * 2 * math.pi / 0.82
+    b, a = butter(4, cut * dt / math.pi)
+    x, y = log.column("x"), log.column("y")
+    d = np.hypot(x - filtfilt(b, a, x), y - filtfilt(b, a, y))
+    return float(np.sqrt(np.mean(d**2)))
+
+
+def _crab_floor(setup, log, current):
+    """RMS heading error [rad] a hull without a sway actuator needs to follow the eight in a steady
+    current (world ``current`` [m/s]): in steady motion its sway relative to the water is ~0, so its
+    heading is the direction of the ground velocity minus the current, not the path tangent."""
+    from mjship.core.frames import wrap_angle_upper as wrap
+
+    ref = setup.reference
+    t = log.t
+    h = 1e-3
+    vel = (np.asarray(ref.position(t + h), float) - np.asarray(ref.position(t - h), float)) / (2 * h)
+    rel = vel - np.asarray(current, float)
+    need = np.arctan2(rel[:, 1], rel[:, 0])
+    err = wrap(np.asarray(ref.path_heading(t), float) - need)
+    return float(np.sqrt(np.mean(err**2)))
+
+
+def _c2_noise_gain(controller):
+    """Paper B's C2 (Taylor order 1): the yaw-moment RMS [N m] per rad of white noise on its heading
+    demand psi_ez, and the surge-force RMS [N] per m/s of white noise on u_ez (closed form of the law:
+    r_ez and Tr each apply ((2 - k) - z^-1) / Ts to their input)."""
+    k, ts, prm = float(controller.k), controller.period, controller.params
+    one = math.hypot(2.0 - k, 1.0) / ts
+    two = math.sqrt((2.0 - k) ** 4 + (2.0 * (2.0 - k)) ** 2 + 1.0) / ts**2
+    return prm.m33 * two, prm.m11 * one, k
+
+
 def _filter(quick, runs, targets, lines, summary):
     dur = 900.0 if quick else None
     calm = runs["ILOS + wheel-over + k=auto"][2]
@@ -246,20 +301,48 @@ def _filter(quick, runs, targets, lines, summary):
         runs,
     )
     _, _, filt = _run("rough sea, wave filter", _scenario("container-ilos-route-rough-sea", duration=dur), runs)
-    before = None
+    before = peak = None
     if not quick:
         _, _, before = _run("rough sea, paper A (k = 100)", _scenario("container-los-route-rough-sea"), runs)
+        _, _, peak = _run(
+            "rough sea, wave filter at the peak frequency",
+            _scenario(
+                "container-ilos-route-rough-sea",
+                observer={"type": "wave_filter", "lf_bandwidth": 0.08, "frequency": "peak"},
+            ),
+            runs,
+        )
     rate_ratio = filt["rms_rate_rudder"] / calm["rms_rate_rudder"]
     xte_ratio = filt["rms_cross_track"] / calm["rms_cross_track"]
     leg_calm = _max(leg["steady_rms"] for leg in _turns(calm))
     leg_filt = _max(leg["steady_rms"] for leg in _turns(filt))
-    rows = [("calm (ILOS, k = auto)", calm), ("rough, raw measurement", raw), ("rough, wave filter", filt)]
+    rows = [("calm (ILOS, k = auto)", calm), ("rough, raw measurement", raw)]
+    if peak is not None:
+        rows.append(("rough, wave filter at the peak frequency, zeta = 0.1 (before)", peak))
+    rows.append(("rough, wave filter at the encounter frequency, zeta = 0.3 (shipped)", filt))
     if before is not None:
         rows.insert(0, ("rough, paper A (enclosure, k = 100, raw)", before))
+    from mjship.controllers.observer import encounter_frequency
+    from mjship.environment.seastate import sea_state
+
+    w0 = 2 * math.pi / sea_state("rough").tp
+    route = runs["rough sea, raw measurement"][1].controller.guidance.route
+    speed = float(np.mean(runs["rough sea, raw measurement"][0].column("u")))
+    enc = []
+    for j in range(len(route.waypoints) - 1):
+        heading = math.atan2(*route.tangent[j][::-1])
+        enc.append(encounter_frequency(w0, speed * math.cos(math.radians(90.0) - heading)))
     lines += [
         "## 3. Wave filter",
         "",
         "### Container route, WMO rough sea (`container-ilos-route-rough-sea`)",
+        "",
+        f"The sea's peak frequency is {w0:.3f} rad/s; at the mean speed {speed:.2f} m/s the ship meets it at "
+        + ", ".join(f"{w:.2f}" for w in enc)
+        + " rad/s on legs 0.."
+        + f"{len(enc) - 1} (waves towards +y; `w_e = w - w^2 U cos(beta - psi) / g`).  The shipped filter "
+        "retunes its steady-state gains to the encounter frequency of its own low-frequency speed and heading "
+        "(`frequency = \"encounter\"`, the default); its notch is widened (`zeta = 0.3`).",
         "",
         "| run | rudder rate RMS [deg/s] | at rate limit | route distance RMS [m] | worst straight-leg RMS [m] |",
         "|---|---|---|---|---|",
@@ -269,7 +352,7 @@ def _filter(quick, runs, targets, lines, summary):
             f"| {label} | {math.degrees(m['rms_rate_rudder']):.3g} | {100 * m['rate_limited_rudder']:.1f} % | "
             f"{m['rms_cross_track']:.3g} | {_max(leg['steady_rms'] for leg in _turns(m)) or float('nan'):.3g} |"
         )
-    lines.append("")
+    lines += ["", "One sea realisation (the scenario's seed 5).", ""]
     targets.append(
         (
             "3",
@@ -302,14 +385,20 @@ def _filter(quick, runs, targets, lines, summary):
     )
     # CyberShip eight, moderate sea
     dur_b = 100.0 if quick else None
-    obs = {"type": "wave_filter", "channels": ["u", "v", "r"]}
     out = {}
-    for label, o in (
-        ("eight, raw measurement", None),
-        ("eight, wave filter (u, v, r)", obs),
-        ("eight, wave filter (all channels)", {"type": "wave_filter"}),
+    logs = {}
+    for label, o, drop in (
+        ("calm water (no disturbance)", None, ("disturbance",)),
+        ("current + wind, no waves", "no waves", ()),
+        ("sea, raw measurement", None, ()),
+        ("sea, wave filter (u, v, r) (before)", {"type": "wave_filter", "channels": ["u", "v", "r"]}, ()),
+        ("sea, model-based observer", MODEL_OBSERVER, ()),
     ):
-        log, setup, m = _run(label, _scenario("cybership-eight-moderate-sea", duration=dur_b, observer=o), runs)
+        sc = _scenario("cybership-eight-moderate-sea", duration=dur_b, observer=None if o == "no waves" else o, drop=drop)
+        if o == "no waves":
+            sc.data["disturbance"] = [d for d in sc.data["disturbance"] if d["type"] != "waves"]
+        log, setup, m = _run(label, sc, runs)
+        logs[label] = (log, setup)
         sat = max(m["saturated_surge"], m["saturated_yaw_moment"])
         back = float(np.mean(log.column("u") < 0))
         out[label] = {
@@ -318,13 +407,21 @@ def _filter(quick, runs, targets, lines, summary):
             "rms_heading_error": m["rms_heading_error"],
             "rms_cross_track": m["rms_cross_track"],
         }
-    w0 = 2 * math.pi / 0.82
-    wave = _wave_motion(runs["eight, raw measurement"][0], {"w0": w0, "period": 0.1})
+    wave = _wave_motion(runs["sea, raw measurement"][0], {"w0": 2 * math.pi / 0.82, "period": 0.1})
+    hull_wave = _hull_wave_motion(runs["sea, model-based observer"][0])
+    log_b, setup_b = logs["sea, model-based observer"]
+    cur = next(d for d in _scenario("cybership-eight-moderate-sea").data["disturbance"] if d["type"] == "current")
+    vc = cur["speed"] * np.array([math.cos(math.radians(cur["direction_deg"])), math.sin(math.radians(cur["direction_deg"]))])
+    crab = _crab_floor(setup_b, log_b, vc)
+    gain_tr, gain_tu, k = _c2_noise_gain(setup_b.controller.controller)
     lines += [
         "### CyberShip figure-eight, moderate sea (`cybership-eight-moderate-sea`, C2)",
         "",
-        f"Wave-induced motion (RMS of the measured position minus the filter's low-frequency estimate, raw run): "
-        f"{1000 * wave:.2g} mm.",
+        "The model-based observer (`[observer] type = \"model\"`, `controllers.observer.ModelObserver`) is an "
+        "extended Kalman filter on the controller's own model (paper B eq. 1, `nominal = \"lefeber\"`) driven "
+        "by the command C2 just gave (clipped to the thrusters' range), Fossen's wave model on x, y, psi at the "
+        "encounter frequency and a slowly varying world-frame bias (drift, wind, current).  In calm water it "
+        "returns the measured state exactly (its model is the plant's), so C2 is unchanged there.",
         "",
         "| run | thrusters saturated (worst) | surging astern | heading error RMS [deg] | cross-track RMS [m] |",
         "|---|---|---|---|---|",
@@ -336,19 +433,35 @@ def _filter(quick, runs, targets, lines, summary):
         )
     lines += [
         "",
-        "Paper B's C2 derives its heading demand from the displacement it needs in one control period "
-        "(about 5 mm on this reference), of the size of the wave motion above; our reading (not proven here) "
-        "is that this is what swings the heading.  Measured: filtering the positions too delays them enough "
-        "to break C2 even in calm water (with the filter tuned to 0.82 s, calm: 87-95 % saturated); "
-        "filtering only the velocities keeps calm water intact and changes little in the sea.  No filter "
-        "setting tried meets paper B's targets.",
+        f"Wave-induced motion: {1000 * wave:.2g} mm (the measured position minus the peak-tuned filter's estimate in "
+        f"the raw run, which C2's own thrust reversals inflate; the target's yardstick, as before) and "
+        f"{1000 * hull_wave:.2g} mm (the hull's wave-frequency motion under the model-based observer: the position "
+        "minus its zero-phase low-pass at a quarter of the peak frequency).",
+        "",
+        "What is reachable:",
+        "",
+        f"- **Heading error.** The path tangent is not the heading a hull without a sway actuator can hold in a "
+        f"current: in steady motion it moves along the water, so it must point along the ground velocity minus "
+        f"the {cur['speed']:g} m/s current.  That crab angle alone is {math.degrees(crab):.3g} deg RMS over this eight "
+        f"(kinematics, no waves), and the run with current and wind but no waves shows "
+        f"{math.degrees(out['current + wind, no waves']['rms_heading_error']):.3g} deg: the < 10 deg target is "
+        "out of reach against the path tangent in this current, whatever the filter.",
+        f"- **Noise gain of C2.** C2 (k = {k:.3g}, Ts = 0.1 s, Taylor order 1) differences its heading demand "
+        f"twice: white noise on psi_ez reaches the yaw moment with {gain_tr:.0f} N m per rad "
+        f"({gain_tr * math.radians(1.0):.1f} N m per deg; the thrusters give 1 N m), noise on u_ez the surge force "
+        f"with {gain_tu:.0f} N per m/s.  psi_ez is the direction of a ~0.07 m/s vector built from the position error "
+        "times (1 - k) / Ts and the sway velocity, so 0.1 mm of position or 0.2 mm/s of sway velocity left in the "
+        "estimate at the wave frequency already costs about 0.2 deg of heading demand, i.e. the full yaw moment. "
+        "The hull's own wave motion is about 1 mm and 1 cm/s: an observer must take out more than 99 % of it at "
+        "every sample, without lag, to keep C2 off its limits; the model-based observer gets most of the way (see "
+        "the table), the velocity-only filter does not.",
         "",
     ]
-    best = out["eight, wave filter (u, v, r)"]
+    best = out["sea, model-based observer"]
     targets.append(
         (
             "3",
-            "CyberShip eight: thrusters saturated, wave filter",
+            "CyberShip eight: thrusters saturated, model-based observer",
             "< 20 %",
             best["saturated"],
             _verdict(best["saturated"], 0.2),
@@ -358,7 +471,7 @@ def _filter(quick, runs, targets, lines, summary):
     targets.append(
         (
             "3",
-            "CyberShip eight: surging astern (reversals), wave filter",
+            "CyberShip eight: surging astern (reversals), model-based observer",
             "= 0",
             best["astern_fraction"],
             "met" if best["astern_fraction"] == 0 else "MISSED",
@@ -368,20 +481,31 @@ def _filter(quick, runs, targets, lines, summary):
     targets.append(
         (
             "3",
-            "CyberShip eight: heading error RMS, wave filter",
+            "CyberShip eight: heading error RMS, model-based observer",
             "< 10 deg",
             math.degrees(best["rms_heading_error"]),
-            _verdict(math.degrees(best["rms_heading_error"]), 10.0),
+            _verdict(math.degrees(best["rms_heading_error"]), 10.0)
+            + (f" (crab-angle floor in this current {math.degrees(crab):.3g} deg)" if math.degrees(crab) >= 10 else ""),
             "deg",
         )
     )
     targets.append(
         (
             "3",
-            "CyberShip eight: cross-track RMS / wave-induced motion, wave filter",
+            "CyberShip eight: cross-track RMS / wave-induced motion, model-based observer",
             "<= 2",
             best["rms_cross_track"] / wave,
             _verdict(best["rms_cross_track"] / wave, 2.0, "<="),
+            "ratio",
+        )
+    )
+    targets.append(
+        (
+            "3",
+            "(also) the same against the hull's own wave motion",
+            "reported",
+            best["rms_cross_track"] / hull_wave,
+            "reported",
             "ratio",
         )
     )
@@ -390,11 +514,18 @@ def _filter(quick, runs, targets, lines, summary):
             "calm": _strip(calm),
             "raw": _strip(raw),
             "filtered": _strip(filt),
+            "peak_filtered": None if peak is None else _strip(peak),
+            "encounter_frequencies": enc,
             "rate_ratio": rate_ratio,
             "cross_track_ratio": xte_ratio,
         },
         "cybership_eight": out,
         "cybership_wave_motion": wave,
+        "cybership_hull_wave_motion": hull_wave,
+        "cybership_crab_angle_floor": crab,
+        "c2_yaw_noise_gain": gain_tr,
+        "c2_surge_noise_gain": gain_tu,
+        "model_observer": MODEL_OBSERVER,
     }
 
 
