@@ -375,7 +375,13 @@ class EncounterWaveObserver(WaveObserver):
             gains = {}
             for s in self.filters:
                 f = WaveFilter(
-                    w0=wg, zeta=zeta, period=self.period, sigma_w=ratio * wg, sigma_b=lf * lf, sigma_y=1.0, angle=s in self.ANGLES
+                    w0=wg,
+                    zeta=zeta,
+                    period=self.period,
+                    sigma_w=ratio * wg,
+                    sigma_b=lf * lf,
+                    sigma_y=1.0,
+                    angle=s in self.ANGLES,
                 )
                 gains[s] = (f.Phi, f.K)
             self._cache[grid] = (wg, gains)

@@ -18,12 +18,17 @@ Kalman filter whose low-frequency part is the controller's own planar model
 plus the wave model at the encounter frequency and a slowly varying bias; it reads
 ``peak_period``, ``frequency``, ``wave_direction_deg``, ``zeta`` and::
 
-    wave_motion = 0.007      # [m] RMS wave-frequency position (default Hs / 4 of the waves)
-    wave_heading_deg = 0.6   # [deg] RMS wave-frequency heading (default wave_motion / (L / 2), in degrees)
-    position_noise = 0.0007  # [m] measurement noise std (default wave_motion / 10)
-    heading_noise_deg = 0.06 # [deg] (default wave_heading_deg / 10)
-    accel_noise = 0.005      # [m/s^2/sqrt(s)] model error (default 0.01 wave_motion w0^2)
-    bias_noise = 0.002       # [m/s^2/sqrt(s)] bias random walk (default 0.004 wave_motion w0^2)
+    wave_motion = 0.001      # [m] RMS wave-frequency position of the hull (default Hs / 4 of the waves)
+    wave_heading_deg = 0.15  # [deg] RMS wave-frequency heading (default wave_motion / (L / 2), in degrees)
+    position_noise = 0.002   # [m] measurement noise std (default 2 wave_motion)
+    heading_noise_deg = 2.0  # [deg] (default 13.3 wave_heading_deg)
+    accel_noise = 1e-5       # [m/s^2/sqrt(s)] model error (default 1.7e-4 wave_motion w0^2)
+    bias_noise = 1e-5        # [m/s^2/sqrt(s)] bias random walk (default 1.7e-4 wave_motion w0^2)
+
+The defaults keep the ratios of the values above, tuned on paper B's C2 on the CyberShip
+eight in the moderate sea (``mjship report sea-keeping``): measurement noise well above
+the wave motion, so the model carries the estimate between slow corrections (C2
+amplifies any wave motion left in its input; see the report).
 
 Without a ``peak_period`` and without waves in the scenario the section is an
 error (there is nothing to tune the filter to).
@@ -137,8 +142,8 @@ def _model_observer(values, ctx, loads, w0, direction):
             raise ScenarioError("[observer].wave_heading_deg: missing (no waves in the scenario to size it from)")
         heading = math.degrees(wave / (waves[0].hull.length / 2.0))
     length = waves[0].hull.length / 2.0 if waves else 1.0
-    accel = 0.01 * wave * w0 * w0 if values["accel_noise"] is None else values["accel_noise"]
-    bias = 0.004 * wave * w0 * w0 if values["bias_noise"] is None else values["bias_noise"]
+    accel = 1.7e-4 * wave * w0 * w0 if values["accel_noise"] is None else values["accel_noise"]
+    bias = 1.7e-4 * wave * w0 * w0 if values["bias_noise"] is None else values["bias_noise"]
     plant = ctx["plant"]
     lo, hi = np.asarray(plant.vessel.index.ctrl_lo, float), np.asarray(plant.vessel.index.ctrl_hi, float)
     dyn = plant.dynamics
@@ -156,8 +161,10 @@ def _model_observer(values, ctx, loads, w0, direction):
         direction=direction,
         wave_motion=wave,
         wave_heading=math.radians(heading),
-        position_noise=wave / 10.0 if values["position_noise"] is None else values["position_noise"],
-        heading_noise=math.radians(heading / 10.0 if values["heading_noise_deg"] is None else values["heading_noise_deg"]),
+        position_noise=2.0 * wave if values["position_noise"] is None else values["position_noise"],
+        heading_noise=math.radians(
+            heading * 13.3 if values["heading_noise_deg"] is None else values["heading_noise_deg"]
+        ),
         accel_noise=accel,
         bias_noise=bias,
         length=length,

@@ -286,3 +286,28 @@ def test_model_observer_recovers_the_low_frequency_motion_of_a_sea_run():
         err, raw = errors["model", i]
         assert err < 0.1 * raw, (i, err, raw)
         assert err < errors["filter", i][0], (i, errors)
+
+
+def test_model_observer_section_defaults_and_refusals():
+    """``type = "model"`` takes its wave model from the scenario's waves (Tp, direction, Hs / 4) and
+    refuses a vessel without a planar design model, naming the key."""
+    from mjship.environment.seastate import sea_state
+    from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario, resolve_scenario
+
+    setup = _eight({"type": "model"}, duration=1.0).build()
+    ob = setup.controller.observer
+    waves = next(load for load in setup.load.loads if hasattr(load, "tp"))
+    assert type(ob).__name__ == "ModelObserver"
+    assert ob.direction == pytest.approx(math.radians(45.0))
+    assert ob.w_peak == pytest.approx(2 * math.pi / waves.tp)
+    assert waves.hs == pytest.approx(sea_state("moderate").hs / 70.0)  # Froude-scaled to the 1:70 model
+    assert ob._wave_rms[0] == pytest.approx(waves.hs / 4.0)
+    data = copy.deepcopy(load_scenario(resolve_scenario("container-ilos-route-rough-sea")).data)
+    data["observer"] = {"type": "model"}
+    with pytest.raises(ScenarioError, match=r"\[observer\].type"):
+        Scenario(data, "x").build()
+    data = copy.deepcopy(load_scenario(resolve_scenario("container-ilos-route-rough-sea")).data)
+    data.pop("disturbance")
+    data["observer"] = {"type": "wave_filter", "peak_period": 9.0}
+    with pytest.raises(ScenarioError, match=r"\[observer\].wave_direction_deg"):
+        Scenario(data, "x").build()

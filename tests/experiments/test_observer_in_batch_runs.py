@@ -47,7 +47,9 @@ def test_batch_wave_filter_equals_one_filter_per_vessel():
         for i, ob in enumerate(singles):
             assert np.allclose(est[i], ob(states[k, i]), rtol=0, atol=1e-12)
     kept = batch.take([1, 3])  # a batch run that drops samples keeps the survivors' filter states
-    assert np.allclose(kept(states[-1, [1, 3]] + 0.01), [singles[1](states[-1, 1] + 0.01), singles[3](states[-1, 3] + 0.01)])
+    assert np.allclose(
+        kept(states[-1, [1, 3]] + 0.01), [singles[1](states[-1, 1] + 0.01), singles[3](states[-1, 3] + 0.01)]
+    )
 
 
 def test_montecarlo_sample_with_observer_equals_its_scenario_run_alone(tmp_path):

@@ -32,7 +32,11 @@ def test_observer_section_resolved_with_its_defaults():
     sc = load_scenario(resolve_scenario("container-ilos-route-rough-sea"))
     resolved = sc.resolved()["observer"]
     assert resolved["type"] == "wave_filter"
-    assert resolved["zeta"] == 0.1 and resolved["wave_ratio"] == 1.0  # the FIELDS defaults, filled in
+    from mjship.scenario import observer
+
+    assert resolved["zeta"] == 0.3  # the file's (a wider notch for the encounter frequency)
+    assert observer.FIELDS["zeta"].default == 0.1
+    assert resolved["wave_ratio"] == 1.0 and resolved["frequency"] == "encounter"  # the FIELDS defaults, filled in
     setup = sc.build()
     assert isinstance(setup.controller, ObservedController)
     # no peak_period in the file: the filter is tuned to the peak period of its waves (WMO "rough")

@@ -197,7 +197,8 @@ class Experiment:
             limits=vessel_type.controller_limits(vessel, plant.limits),
         )
         controller = vessel_type.wrap_controller(design, vessel)
-        if "observer" in scenario.data:  # [observer]: the wave filter between the fleet's measured states and the controllers
+        # [observer]: the wave filter between the fleet's measured states and the controllers
+        if "observer" in scenario.data:
             from mjship.scenario.observer import wrap_batch
 
             controller = wrap_batch(

@@ -342,7 +342,7 @@ def _filter(quick, runs, targets, lines, summary):
         + " rad/s on legs 0.."
         + f"{len(enc) - 1} (waves towards +y; `w_e = w - w^2 U cos(beta - psi) / g`).  The shipped filter "
         "retunes its steady-state gains to the encounter frequency of its own low-frequency speed and heading "
-        "(`frequency = \"encounter\"`, the default); its notch is widened (`zeta = 0.3`).",
+        '(`frequency = "encounter"`, the default); its notch is widened (`zeta = 0.3`).',
         "",
         "| run | rudder rate RMS [deg/s] | at rate limit | route distance RMS [m] | worst straight-leg RMS [m] |",
         "|---|---|---|---|---|",
@@ -394,7 +394,9 @@ def _filter(quick, runs, targets, lines, summary):
         ("sea, wave filter (u, v, r) (before)", {"type": "wave_filter", "channels": ["u", "v", "r"]}, ()),
         ("sea, model-based observer", MODEL_OBSERVER, ()),
     ):
-        sc = _scenario("cybership-eight-moderate-sea", duration=dur_b, observer=None if o == "no waves" else o, drop=drop)
+        sc = _scenario(
+            "cybership-eight-moderate-sea", duration=dur_b, observer=None if o == "no waves" else o, drop=drop
+        )
         if o == "no waves":
             sc.data["disturbance"] = [d for d in sc.data["disturbance"] if d["type"] != "waves"]
         log, setup, m = _run(label, sc, runs)
@@ -411,14 +413,16 @@ def _filter(quick, runs, targets, lines, summary):
     hull_wave = _hull_wave_motion(runs["sea, model-based observer"][0])
     log_b, setup_b = logs["sea, model-based observer"]
     cur = next(d for d in _scenario("cybership-eight-moderate-sea").data["disturbance"] if d["type"] == "current")
-    vc = cur["speed"] * np.array([math.cos(math.radians(cur["direction_deg"])), math.sin(math.radians(cur["direction_deg"]))])
+    vc = cur["speed"] * np.array(
+        [math.cos(math.radians(cur["direction_deg"])), math.sin(math.radians(cur["direction_deg"]))]
+    )
     crab = _crab_floor(setup_b, log_b, vc)
     gain_tr, gain_tu, k = _c2_noise_gain(setup_b.controller.controller)
     lines += [
         "### CyberShip figure-eight, moderate sea (`cybership-eight-moderate-sea`, C2)",
         "",
-        "The model-based observer (`[observer] type = \"model\"`, `controllers.observer.ModelObserver`) is an "
-        "extended Kalman filter on the controller's own model (paper B eq. 1, `nominal = \"lefeber\"`) driven "
+        'The model-based observer (`[observer] type = "model"`, `controllers.observer.ModelObserver`) is an '
+        'extended Kalman filter on the controller\'s own model (paper B eq. 1, `nominal = "lefeber"`) driven '
         "by the command C2 just gave (clipped to the thrusters' range), Fossen's wave model on x, y, psi at the "
         "encounter frequency and a slowly varying world-frame bias (drift, wind, current).  In calm water it "
         "returns the measured state exactly (its model is the plant's), so C2 is unchanged there.",
