@@ -253,17 +253,16 @@ def _wave_motion(log, observer_kw):
     return float(np.sqrt(np.mean(d**2)))
 
 
-def _hull_wave_motion(log):
-    """RMS of the position minus its zero-phase low-pass (4th-order Butterworth at a quarter of the
-    wave peak frequency, run forwards and backwards: no lag) [m]: the wave-frequency motion itself."""
+def _hull_wave_motion(log, columns=("x", "y")):
+    """RMS of the (position or velocity) vector minus its zero-phase low-pass (4th-order Butterworth at a
+    quarter of the wave peak frequency, run forwards and backwards: no lag): the wave-frequency motion."""
     from scipy.signal import butter, filtfilt
 
     dt = float(np.median(np.diff(log.t)))
     cut = 0.25 * 2 * math.pi / 0.82
     b, a = butter(4, cut * dt / math.pi)
-    x, y = log.column("x"), log.column("y")
-    d = np.hypot(x - filtfilt(b, a, x), y - filtfilt(b, a, y))
-    return float(np.sqrt(np.mean(d**2)))
+    d2 = sum((log.column(c) - filtfilt(b, a, log.column(c))) ** 2 for c in columns)
+    return float(np.sqrt(np.mean(d2)))
 
 
 def _crab_floor(setup, log, current):
@@ -435,30 +434,45 @@ def _filter(quick, runs, targets, lines, summary):
             f"| {label} | {100 * v['saturated']:.0f} % | {100 * v['astern_fraction']:.0f} % | "
             f"{math.degrees(v['rms_heading_error']):.3g} | {v['rms_cross_track']:.3g} |"
         )
+    t_ref = log_b.t
+    h = 1e-3
+    ref_vel = (
+        np.asarray(setup_b.reference.position(t_ref + h)) - np.asarray(setup_b.reference.position(t_ref - h))
+    ) / (2 * h)
+    path_speed = float(np.sqrt(np.mean(np.sum(ref_vel**2, axis=1))))
+    hull_wave_v = _hull_wave_motion(log_b, ("u", "v"))
+    no_waves = math.degrees(out["current + wind, no waves"]["rms_heading_error"])
+    demand = 1.0 / gain_tr  # [rad] white heading-demand noise that gives 1 N m RMS of yaw moment
+    pos_eq, vel_eq = demand * path_speed / ((1.0 - k) / 0.1), demand * path_speed
     lines += [
         "",
         f"Wave-induced motion: {1000 * wave:.2g} mm (the measured position minus the peak-tuned filter's estimate in "
         f"the raw run, which C2's own thrust reversals inflate; the target's yardstick, as before) and "
-        f"{1000 * hull_wave:.2g} mm (the hull's wave-frequency motion under the model-based observer: the position "
-        "minus its zero-phase low-pass at a quarter of the peak frequency).",
+        f"{1000 * hull_wave:.2g} mm, {1000 * hull_wave_v:.2g} mm/s (the hull's wave-frequency position and velocity "
+        "under the model-based observer: the signal minus its zero-phase low-pass at a quarter of the peak frequency).",
         "",
         "What is reachable:",
         "",
-        f"- **Heading error.** The path tangent is not the heading a hull without a sway actuator can hold in a "
-        f"current: in steady motion it moves along the water, so it must point along the ground velocity minus "
-        f"the {cur['speed']:g} m/s current.  That crab angle alone is {math.degrees(crab):.3g} deg RMS over this eight "
-        f"(kinematics, no waves), and the run with current and wind but no waves shows "
-        f"{math.degrees(out['current + wind, no waves']['rms_heading_error']):.3g} deg: the < 10 deg target is "
-        "out of reach against the path tangent in this current, whatever the filter.",
+        f"- **Heading error.** The path tangent is not the heading a hull without a sway actuator holds in a "
+        f"current: in steady motion it moves along the water, so it points along the ground velocity minus the "
+        f"{cur['speed']:g} m/s current.  That crab angle alone is {math.degrees(crab):.3g} deg RMS over this eight "
+        f"(kinematics); C2 with the current and the wind but no waves shows {no_waves:.3g} deg"
+        + (
+            ": the < 10 deg target is out of reach for C2 in these loads against the path tangent, whatever the filter."
+            if no_waves >= 10.0
+            else "."
+        ),
         f"- **Noise gain of C2.** C2 (k = {k:.3g}, Ts = 0.1 s, Taylor order 1) differences its heading demand "
         f"twice: white noise on psi_ez reaches the yaw moment with {gain_tr:.0f} N m per rad "
         f"({gain_tr * math.radians(1.0):.1f} N m per deg; the thrusters give 1 N m), noise on u_ez the surge force "
-        f"with {gain_tu:.0f} N per m/s.  psi_ez is the direction of a ~0.07 m/s vector built from the position error "
-        "times (1 - k) / Ts and the sway velocity, so 0.1 mm of position or 0.2 mm/s of sway velocity left in the "
-        "estimate at the wave frequency already costs about 0.2 deg of heading demand, i.e. the full yaw moment. "
-        "The hull's own wave motion is about 1 mm and 1 cm/s: an observer must take out more than 99 % of it at "
-        "every sample, without lag, to keep C2 off its limits; the model-based observer gets most of the way (see "
-        "the table), the velocity-only filter does not.",
+        f"with {gain_tu:.0f} N per m/s.  psi_ez is the direction of the needed ground velocity (about "
+        f"{path_speed:.3g} m/s here), built from the position error times (1 - k) / Ts and the sway velocity: "
+        f"{1000 * pos_eq:.2g} mm of white position noise or {1000 * vel_eq:.2g} mm/s of sway-velocity noise in "
+        "the controller's input give 1 N m RMS of yaw moment.  Against the hull's own wave motion above, an "
+        f"observer has to take out about {100 * (1 - pos_eq / hull_wave):.1f} % of the wave position and "
+        f"{100 * (1 - vel_eq / hull_wave_v):.1f} % of the wave velocity at every sample, without lag, to keep C2 "
+        "off its limits most of the time; the model-based observer does most of that (its estimate is the model's "
+        "response to the known command, corrected slowly), the velocity-only filter does not.",
         "",
     ]
     best = out["sea, model-based observer"]
@@ -526,6 +540,7 @@ def _filter(quick, runs, targets, lines, summary):
         "cybership_eight": out,
         "cybership_wave_motion": wave,
         "cybership_hull_wave_motion": hull_wave,
+        "cybership_hull_wave_velocity": hull_wave_v,
         "cybership_crab_angle_floor": crab,
         "c2_yaw_noise_gain": gain_tr,
         "c2_surge_noise_gain": gain_tu,
