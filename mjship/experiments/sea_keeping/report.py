@@ -390,7 +390,11 @@ def _filter(quick, runs, targets, lines, summary):
         ("calm water (no disturbance)", None, ("disturbance",)),
         ("current + wind, no waves", "no waves", ()),
         ("sea, raw measurement", None, ()),
-        ("sea, wave filter (u, v, r) (before)", {"type": "wave_filter", "channels": ["u", "v", "r"]}, ()),
+        (
+            "sea, wave filter (u, v, r) at the peak frequency (before)",
+            {"type": "wave_filter", "channels": ["u", "v", "r"], "frequency": "peak"},
+            (),
+        ),
         ("sea, model-based observer", MODEL_OBSERVER, ()),
     ):
         sc = _scenario(
