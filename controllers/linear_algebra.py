@@ -161,6 +161,7 @@ class LinearAlgebraController:
         if self._integrators is not None:
             out._integrators = {c: [pick(u) for u in states] for c, states in self._integrators.items()}
         out._history = {name: [pick(w) for w in values] for name, values in self._history.items()}
+        out._hists = (out._history["psi"], out._history["u"], out._history["r"])  # its own, not this one's
         out._saturated = pick(self._saturated)
         return out
 

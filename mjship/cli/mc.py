@@ -41,7 +41,7 @@ def cmd_mc(args) -> int:
             f"(samples.partial.csv has their rows); continue with --resume",
             file=sys.stderr,
         )
-        return 130
+        return 143 if stop.signal == "SIGTERM" else 130
     finally:
         if executor is not None:
             executor.shutdown(cancel_futures=True)
@@ -69,7 +69,7 @@ def _on_dask(args, experiment) -> int:
             f"(samples.partial.csv has their rows); continue with --resume",
             file=sys.stderr,
         )
-        return 130
+        return 143 if stop.signal == "SIGTERM" else 130
     return _report(args, summary)
 
 

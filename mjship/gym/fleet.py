@@ -441,6 +441,16 @@ class BatchEnvironment:
             (k, specs.Array((self.fleet.n, size), np.float64, name=k)) for k, size in OBSERVATION.items()
         )
 
+    def close(self) -> None:
+        """Stop the fleet's thread pool (dm_env's ``close``; also on leaving a ``with`` block)."""
+        self.fleet.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
 
 def available_cores() -> int:
     """The CPU cores this process may run on."""

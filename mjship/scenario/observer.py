@@ -89,8 +89,25 @@ FIELDS = {
 }
 
 
+#: Keys that only one observer type reads (a key for the other type is refused, not ignored).
+MODEL_ONLY = ("wave_motion", "wave_heading_deg", "position_noise", "heading_noise_deg", "accel_noise", "bias_noise")
+FILTER_ONLY = ("lf_bandwidth", "wave_ratio", "channels")
+
+
+def _values(table) -> dict:
+    """The section's values, refusing a key the chosen type (or frequency) does not read."""
+    values = take(table, FIELDS, "[observer]")
+    unread = FILTER_ONLY if values["type"] == "model" else MODEL_ONLY
+    for key in unread:
+        if key in table:
+            raise ScenarioError(f'[observer].{key}: not read by type = "{values["type"]}"')
+    if values["frequency"] == "peak" and "wave_direction_deg" in table:
+        raise ScenarioError('[observer].wave_direction_deg: not read with frequency = "peak"')
+    return values
+
+
 def check(table) -> None:
-    take(table, FIELDS, "[observer]")
+    _values(table)
 
 
 def _waves(loads) -> list:
@@ -174,7 +191,7 @@ def _model_observer(values, ctx, loads, w0, direction):
 
 def wrap(table, controller, ctx, loads):
     """The built ``controller`` fed the observer's estimate (``loads``: the scenario's, for the waves)."""
-    values = take(table, FIELDS, "[observer]")
+    values = _values(table)
     tp = _peak_period(values, loads)
     direction = _direction(values, loads)
     w0 = 2 * math.pi / tp
@@ -196,6 +213,8 @@ def wrap(table, controller, ctx, loads):
                 if direction is None
                 else EncounterWaveObserver(state_names, direction=direction, **kw)
             )
+    except ScenarioError:
+        raise
     except ValueError as err:
         raise ScenarioError(f"[observer]: {err}") from None
     return ObservedController(observer, controller)
@@ -214,6 +233,7 @@ def wrap_batch(table, controller, *, state_names, period: float):
         raise ScenarioError('[observer].frequency: a batch run tunes the filter to the peak only; write "peak"')
     if values["peak_period"] is None:
         raise ScenarioError("[observer].peak_period: missing (a batch run has no waves to tune the filter to)")
+    _values(table)  # and no key the batched filter would ignore
     try:
         observer = WaveObserver(
             state_names,

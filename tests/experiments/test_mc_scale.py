@@ -193,7 +193,7 @@ def test_a_hundred_thousand_samples_run_in_bounded_memory(tmp_path):
 
 
 def test_sigterm_leaves_no_output_that_looks_complete(tmp_path):
-    """``mjship mc`` killed with SIGTERM mid-run: exit 130, the done chunks' rows in samples.partial.csv
+    """``mjship mc`` killed with SIGTERM mid-run: exit 143 (128 + SIGTERM, as every mjship command), the done chunks' rows in samples.partial.csv
     (a prefix of what the full run writes), no samples.csv, summary.json, table1.md or fig3.png."""
     import signal
     import time
@@ -215,7 +215,7 @@ def test_sigterm_leaves_no_output_that_looks_complete(tmp_path):
         time.sleep(0.05)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err
+    assert proc.returncode == 143, err
     assert "samples.partial.csv" in err and "--resume" in err
     for name in ("samples.csv", "summary.json", "table1.md", "fig3.png"):
         assert not (out / name).exists(), name
@@ -229,3 +229,79 @@ def test_sigterm_leaves_no_output_that_looks_complete(tmp_path):
     assert whole.count("\n") == 1 + 2 * 12
     rows = set(whole.splitlines())
     assert set(partial.splitlines()) <= rows  # the interrupted run's rows are the final ones
+
+
+class _TempWritingExecutor(ThreadPoolExecutor):
+    """Like test_montecarlo's InterruptingExecutor, but the interrupting job first leaves a chunk's
+    half-written temporary file (what save_chunk writes before its rename) in chunks/."""
+
+    def __init__(self, folder: Path, stop_at: int):
+        super().__init__(1)
+        self.folder, self.count, self.stop_at = folder, 0, stop_at
+
+    def submit(self, fn, *args):
+        self.count += 1
+        if self.count == self.stop_at:
+            return super().submit(self._half_saved_then_interrupt)
+        return super().submit(fn, *args)
+
+    def _half_saved_then_interrupt(self):
+        self.folder.mkdir(parents=True, exist_ok=True)
+        (self.folder / ".C3-000000.tmp.npz").write_bytes(b"PK\x03\x04 half a zip")
+        raise KeyboardInterrupt
+
+
+def test_an_interruption_while_a_chunk_is_being_saved_counts_only_saved_chunks(tmp_path):
+    """The half-written temporary file is neither read nor counted; a resume removes it and
+    finishes with the same samples.csv as an uninterrupted run."""
+    run_experiment(small(), tmp_path / "whole", executor=ThreadPoolExecutor(2), progress=False)
+    part = tmp_path / "part"
+    with pytest.raises(Interrupted) as stop:
+        run_experiment(small(), part, executor=_TempWritingExecutor(part / "chunks", 3), progress=False)
+    saved = sorted(p.name for p in (part / "chunks").glob("[!.]*.npz"))
+    assert stop.value.done == len(saved) == 2 < stop.value.total
+    rows = (part / "samples.partial.csv").read_text().splitlines()
+    whole = (tmp_path / "whole" / "samples.csv").read_text().splitlines()
+    assert rows == whole[: len(rows)] and len(rows) < len(whole)  # a prefix, each saved chunk once
+    run_experiment(small(), part, executor=ThreadPoolExecutor(2), resume=True, progress=False)
+    assert not list((part / "chunks").glob(".*"))
+    assert (part / "samples.csv").read_bytes() == (tmp_path / "whole" / "samples.csv").read_bytes()
+
+
+def test_an_interruption_while_finishing_leaves_nothing_that_looks_complete(tmp_path, monkeypatch):
+    """Ctrl-C inside the last stage (fig3, table1, summary.json): no temporary file stays, no
+    samples.csv/fig3.png/table1.md without summary.json; --resume then writes the same outputs."""
+    run_experiment(small(), tmp_path / "whole", executor=ThreadPoolExecutor(2), progress=False)
+    real = mc_run.write_table1
+
+    def interrupted_table(path, summary):
+        real(path, summary)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(mc_run, "write_table1", interrupted_table)
+    part = tmp_path / "part"
+    with pytest.raises(Interrupted) as stop:
+        run_experiment(small(), part, executor=ThreadPoolExecutor(2), progress=False)
+    assert stop.value.done == stop.value.total == 6
+    left = sorted(p.name for p in part.iterdir())
+    assert left == ["chunks", "run.json", "samples.partial.csv"], left
+    monkeypatch.setattr(mc_run, "write_table1", real)
+    run_experiment(small(), part, executor=ThreadPoolExecutor(2), resume=True, progress=False)
+    for name in ("samples.csv", "table1.md"):
+        assert (part / name).read_bytes() == (tmp_path / "whole" / name).read_bytes()
+
+
+def test_chunk_files_written_before_the_kept_key_still_load(tmp_path):
+    """A chunk saved by mjship before the output stage kept only fig3's trajectories holds every
+    sample's trajectory and no "kept": it loads with kept = every sample (so --resume works)."""
+    from mjship.experiments.paper_b.montecarlo import save_chunk
+
+    run_experiment(small(), tmp_path / "run", executor=ThreadPoolExecutor(2), progress=False)
+    path = sorted((tmp_path / "run" / "chunks").glob("*.npz"))[0]
+    r = load_chunk(path)
+    n = len(r["sample"])
+    old = {k: v for k, v in r.items() if k not in ("kept", "trajectory")}
+    old["trajectory"] = np.zeros((n, 3, 2))
+    save_chunk(tmp_path / "old", old)
+    back = load_chunk(tmp_path / "old" / path.name)
+    assert list(back["kept"]) == list(r["sample"]) and back["trajectory"].shape[0] == n

@@ -67,7 +67,7 @@ def test_montecarlo_sample_with_observer_equals_its_scenario_run_alone(tmp_path)
 @pytest.mark.parametrize(
     "change, key",
     [
-        ({"type": "model"}, r"\[observer\].type"),
+        ({"type": "model", "channels": None}, r"\[observer\].type"),  # (channels: a wave filter's key)
         ({"frequency": "encounter"}, r"\[observer\].frequency"),
         ({"peak_period": None}, r"\[observer\].peak_period"),
     ],

@@ -137,3 +137,19 @@ def test_dm_env_batch_api():
         assert np.array_equal(np.concatenate(list(ts.observation.values()), axis=1), obs)
     assert kinds == [1] * 19 + [2, 0, 1]  # MID ... LAST at the limit, then FIRST of the next episode
     assert env.action_spec().shape == (N, 2)
+
+
+def test_batch_environment_close_stops_the_thread_pool_and_steps_on_the_same():
+    """``close()`` (or leaving ``with``) shuts the fleet's pool; a closed batch still steps its shards,
+    one after another, bit for bit as the pooled one does."""
+    actions = np.random.default_rng(2).uniform(-1, 1, (6, 5, 2))
+    runs = []
+    for close_first in (False, True):
+        with BatchEnvironment(5, seed=3, reference="circle", threads=2, shards=2) as env:
+            env.reset()
+            if close_first:
+                env.close()
+                assert env.fleet._pool is None
+            runs.append([env.step(a).observation["position_error"].copy() for a in actions])
+        assert env.fleet._pool is None
+    np.testing.assert_array_equal(np.array(runs[0]), np.array(runs[1]))

@@ -74,3 +74,37 @@ def test_auto_design_in_the_run_summary():
     assert summary["tytus_design"]["k"] == pytest.approx(expected.k)
     assert summary["tytus_design"]["lam"] == pytest.approx(expected.lam)
     assert setup.controller.autopilot.k == pytest.approx(expected.k)
+
+
+@pytest.mark.parametrize(
+    "table, key",
+    [
+        ({"type": "wave_filter", "wave_motion": 0.001}, "wave_motion"),  # a model observer's key
+        ({"type": "wave_filter", "position_noise": 0.002}, "position_noise"),
+        ({"type": "model", "channels": ["x", "y"]}, "channels"),  # a wave filter's key
+        ({"type": "model", "lf_bandwidth": 0.1}, "lf_bandwidth"),
+        ({"frequency": "peak", "wave_direction_deg": 45.0}, "wave_direction_deg"),  # read only at encounter
+    ],
+)
+def test_observer_keys_the_chosen_type_does_not_read_are_refused_by_name(table, key):
+    """A key the observer would ignore is one line naming it (exit 2 at the CLI), not silently dropped."""
+    from mjship.core.schema import ScenarioError
+    from mjship.scenario import observer
+
+    with pytest.raises(ScenarioError, match=rf"^\[observer\]\.{key}: not read (by|with) ") as err:
+        observer.check(table)
+    assert "\n" not in str(err.value)
+
+
+def test_observer_errors_are_not_wrapped_twice():
+    """A model observer on a vessel without a planar design model: the message names the key once."""
+    import copy
+
+    from mjship.core.schema import ScenarioError
+    from mjship.scenario.scenario import Scenario, load_scenario, resolve_scenario
+
+    data = copy.deepcopy(load_scenario(resolve_scenario("container-ilos-route-rough-sea")).data)
+    data["observer"] = {"type": "model"}
+    with pytest.raises(ScenarioError) as err:
+        Scenario(data, "x").build()
+    assert str(err.value).startswith('[observer].type: "model" needs a planar design model'), str(err.value)

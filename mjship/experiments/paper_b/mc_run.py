@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from mjship.core.outdir import Terminated
 from mjship.core.output import write_json
 from mjship.core.schema import ScenarioError
 from mjship.experiments.paper_b.montecarlo import (
@@ -52,11 +53,11 @@ PAPER_TABLE1 = {"C2": (9.419, (0.883, 0.027)), "C3": (8.161, (0.8827, 0.0269, 0.
 
 
 class Interrupted(KeyboardInterrupt):
-    """The run was stopped; ``done`` chunks are saved."""
+    """The run was stopped; ``done`` chunks are saved.  ``signal`` is ``"SIGTERM"`` or ``"SIGINT"``."""
 
-    def __init__(self, done: int, total: int):
+    def __init__(self, done: int, total: int, signal: str = "SIGINT"):
         super().__init__(f"{done} of {total} chunks done")
-        self.done, self.total = done, total
+        self.done, self.total, self.signal = done, total, signal
 
 
 def prepare_folder(out: Path, experiment: Experiment, *, resume: bool, executor: Executor | None = None) -> int:
@@ -143,6 +144,8 @@ def run_experiment(
     out = Path(out)
     saved_chunk = prepare_folder(out, experiment, resume=resume, executor=executor)
     folder = out / "chunks"
+    for stale in folder.glob(".*.tmp.npz") if folder.is_dir() else ():
+        stale.unlink()  # a chunk being saved when an earlier run was killed (save_chunk's temporary)
     chunks = experiment.chunks(saved_chunk)
     todo = [c for c in chunks if not (folder / f"{c.name}.npz").exists()]
     own = executor is None and len(todo) > 0
@@ -169,14 +172,14 @@ def run_experiment(
             stream.mark_done([chunk.name], result)
             del result
             bar.update(chunk.stop - chunk.start)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as stop:
         for future in futures:
             future.cancel()
         if own:
             stop_workers(executor)
         bar.close()
         done = stream.interrupted()
-        raise Interrupted(done, len(chunks)) from None
+        raise Interrupted(done, len(chunks), "SIGTERM" if isinstance(stop, Terminated) else "SIGINT") from None
     finally:
         bar.close()
         stream.close()
@@ -193,13 +196,30 @@ def run_experiment(
     from mjship.experiments.paper_b.mc_plots import figure3
 
     # Everything under a temporary name first; summary.json, the sign of a finished run, last.
-    figure3(out / ".fig3.tmp.png", stream.figure_data(results), title=experiment.scenario.name)
-    write_table1(out / ".table1.md.tmp", summary)
-    write_json(summary, out / ".summary.json.tmp")
-    os.replace(stream.path, out / "samples.csv")
-    os.replace(out / ".fig3.tmp.png", out / "fig3.png")
-    os.replace(out / ".table1.md.tmp", out / "table1.md")
-    os.replace(out / ".summary.json.tmp", out / "summary.json")
+    temporary = [out / ".fig3.tmp.png", out / ".table1.md.tmp", out / ".summary.json.tmp"]
+    try:
+        figure3(temporary[0], stream.figure_data(results), title=experiment.scenario.name)
+        write_table1(temporary[1], summary)
+        write_json(summary, temporary[2])
+        os.replace(stream.path, out / "samples.csv")
+        os.replace(temporary[0], out / "fig3.png")
+        os.replace(temporary[1], out / "table1.md")
+        os.replace(temporary[2], out / "summary.json")
+    except BaseException as stop:
+        # Stopped (or failed) while finishing: no temporary file stays and nothing looks complete;
+        # every chunk is saved, so --resume redoes only this stage.
+        for path in temporary:
+            path.unlink(missing_ok=True)
+        if not (out / "summary.json").exists():
+            for name in ("fig3.png", "table1.md"):
+                (out / name).unlink(missing_ok=True)
+            if (out / "samples.csv").exists():
+                os.replace(out / "samples.csv", stream.path)
+        if isinstance(stop, KeyboardInterrupt):
+            raise Interrupted(
+                len(chunks), len(chunks), "SIGTERM" if isinstance(stop, Terminated) else "SIGINT"
+            ) from None
+        raise
     return summary
 
 
@@ -305,7 +325,8 @@ class SampleStream:
     def interrupted(self) -> int:
         """Rewrite ``samples.partial.csv`` with every chunk saved so far (in order); returns their count."""
         self.close()
-        names = sorted(p.stem for p in self.folder.glob("*.npz")) if self.folder.exists() else []
+        # The chunks of this run only (not a chunk's hidden temporary file, nor anything else there).
+        names = [n for n in self.order if (self.folder / f"{n}.npz").exists()]
         tmp = self.path.with_name(f".{PARTIAL_SAMPLES}.tmp")
         with open(tmp, "w", newline="") as fh:
             writer = csv.writer(fh)

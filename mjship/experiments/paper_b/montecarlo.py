@@ -413,4 +413,6 @@ def load_chunk(path: Path) -> dict:
     with np.load(path, allow_pickle=False) as f:
         out = {k: f[k] for k in f.files if k != "meta"}
         out.update(json.loads(str(f["meta"])))
+    if "kept" not in out and "trajectory" in out:  # written before chunks kept only fig3's trajectories
+        out["kept"] = out["sample"]
     return out
