@@ -4,7 +4,8 @@ The C sources ship with the package.  On first use they are compiled with the
 system C compiler (``$CC``, default ``cc``) against the headers of the installed
 ``mujoco`` wheel and linked to its ``libmujoco``, into a per-user cache
 (``$MJSHIP_NATIVE_CACHE``, else ``$XDG_CACHE_HOME/mjship``, else
-``~/.cache/mjship``) under a name keyed by a hash of the source, the MuJoCo
+``~/.cache/mjship``) under a name keyed by a hash of the sources (the ``.c`` files and the
+headers they include, ``*.h``), the MuJoCo
 version and the compiler command; the library is written to a temporary file
 and renamed into place, so concurrent first uses never see a half-written file.
 
@@ -33,6 +34,8 @@ import mujoco
 
 #: Every C file shipped in this package is one plugin; all are compiled into one library.
 SOURCES = tuple(sorted(p.name for p in Path(__file__).resolve().parent.glob("*.c")))
+#: The headers the plugins share (``hull_common.h``): not compiled on their own, but hashed with the sources.
+HEADERS = tuple(sorted(p.name for p in Path(__file__).resolve().parent.glob("*.h")))
 _HERE = Path(__file__).resolve().parent
 _state: dict = {}
 
@@ -76,7 +79,8 @@ def library_path() -> Path:
     include, lib = _mujoco_paths()
     sources = [_HERE / name for name in SOURCES]
     digest = hashlib.sha256()
-    for src in sources:
+    for src in [*sources, *(_HERE / name for name in HEADERS)]:
+        digest.update(src.name.encode())
         digest.update(src.read_bytes())
     digest.update(mujoco.__version__.encode())
     digest.update(" ".join(_command(sources, include, lib, Path("out"))).encode())

@@ -44,24 +44,9 @@
 // A model state outside the model's range (u <= 0, n <= 0) gives a NaN force, which MuJoCo reports
 // as mjWARN_BADQACC (mjship raises SimulationError on it).
 
-#include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
+#include "hull_common.h"
 
-#include <mujoco/mujoco.h>
-
-// MuJoCo 4 gave actuators their own ctrl and moment-row addresses and the plugin-library
-// constructor a name; MuJoCo 3.x indexes both by the actuator and takes no name.
-#if mjVERSION_HEADER >= 4000000
-#define ACTUATOR_CTRL(m, a) ((m)->actuator_ctrladr[a])
-#define ACTUATOR_ROW(m, a) ((m)->actuator_outadr[a])
-#define PLUGIN_LIB_INIT mjPLUGIN_LIB_INIT(mjship_container_hull)
-#else
-#define ACTUATOR_CTRL(m, a) (a)
-#define ACTUATOR_ROW(m, a) (a)
-#define PLUGIN_LIB_INIT mjPLUGIN_LIB_INIT
-#endif
+#define NAME "mjship.container_hull"
 
 // The numeric parameters, in the order of the P_ enum.
 #define PARAMS(X)                                                                                \
@@ -93,62 +78,11 @@ typedef struct {
   int stateadr;    // plugin_state address: current [Vx, Vy], start time of the step [s]
 } Ship;
 
-static int read_number(const mjModel* m, int instance, const char* key, mjtNum* out) {
-  const char* text = mj_getPluginConfig(m, instance, key);
-  if (!text || !text[0]) {
-    mju_warning("mjship.container_hull: config '%s' is required", key);
-    return -1;
-  }
-  char* end = NULL;
-  double value = strtod(text, &end);
-  if (end == text || isnan(value)) {
-    mju_warning("mjship.container_hull: config '%s' must be a number, got '%s'", key, text);
-    return -1;
-  }
-  *out = value;
-  return 0;
-}
-
-static int read_names(const mjModel* m, int instance, const char* key, char names[2][256]) {
-  const char* text = mj_getPluginConfig(m, instance, key);
-  if (!text || sscanf(text, "%255s %255s", names[0], names[1]) != 2) {
-    mju_warning("mjship.container_hull: config '%s' must name two objects", key);
-    return -1;
-  }
-  return 0;
-}
-
-// Rudder and shaft actuators: no activation, fixed gain, affine or no bias (MuJoCo's position and
-// velocity actuators); their force is formed in actuator_force().
-static int find_actuators(const mjModel* m, int instance, int act[2]) {
-  char names[2][256];
-  if (read_names(m, instance, "actuators", names)) return -1;
-  for (int k = 0; k < 2; k++) {
-    int a = mj_name2id(m, mjOBJ_ACTUATOR, names[k]);
-    if (a < 0) {
-      mju_warning("mjship.container_hull: no actuator '%s'", names[k]);
-      return -1;
-    }
-    int plain = m->actuator_dyntype[a] == mjDYN_NONE && m->actuator_gaintype[a] == mjGAIN_FIXED &&
-                (m->actuator_biastype[a] == mjBIAS_NONE || m->actuator_biastype[a] == mjBIAS_AFFINE);
-#if mjVERSION_HEADER >= 4000000  // MuJoCo 4's actuators can also carry these (3.x has none of them)
-    plain = plain && m->actuator_ctrlnum[a] == 1 && m->actuator_outnum[a] == 1 &&
-            m->actuator_delay[a] == 0 && m->actuator_damping[a] == 0 && m->actuator_armature[a] == 0;
-#endif
-    if (!plain) {
-      mju_warning("mjship.container_hull: actuator '%s' must be a plain fixed-gain servo", names[k]);
-      return -1;
-    }
-    act[k] = a;
-  }
-  return 0;
-}
-
 static int ship_init(const mjModel* m, mjData* d, int instance) {
   Ship* s = (Ship*)calloc(1, sizeof(Ship));
   if (!s) return -1;
   for (int k = 0; k < NPARAM; k++) {
-    if (read_number(m, instance, kAttributes[k], s->P + k)) goto fail;
+    if (hull_read_number(m, instance, NAME, kAttributes[k], 1, HULL_ANY_NUMBER, s->P + k)) goto fail;
   }
   const mjtNum* P = s->P;
   static const int positive[] = {P_L, P_rho, P_g, P_nabla, P_m, P_Ix, P_Iz, P_AR, P_Delta, P_D,
@@ -156,12 +90,12 @@ static int ship_init(const mjModel* m, mjData* d, int instance) {
                                  P_tm_low, P_n_switch};
   for (size_t k = 0; k < sizeof(positive) / sizeof(positive[0]); k++) {
     if (!(P[positive[k]] > 0)) {
-      mju_warning("mjship.container_hull: config '%s' must be positive", kAttributes[positive[k]]);
+      mju_warning(NAME ": config '%s' must be positive", kAttributes[positive[k]]);
       goto fail;
     }
   }
   if (!(P[P_time_constant] >= 0 && isfinite(P[P_time_constant]))) {
-    mju_warning("mjship.container_hull: config 'time_constant' must be finite and >= 0");
+    mju_warning(NAME ": config 'time_constant' must be finite and >= 0");
     goto fail;
   }
   s->m11 = P[P_m] + P[P_mx];
@@ -174,32 +108,17 @@ static int ship_init(const mjModel* m, mjData* d, int instance) {
   s->rudder_slope =
       P[P_fujii_a] * P[P_Delta] / (P[P_Delta] + P[P_fujii_b]) * P[P_AR] / (P[P_L] * P[P_L]);
 
-  s->body = -1;
-  for (int b = 0; b < m->nbody; b++) {
-    if (m->body_plugin[b] == instance) s->body = b;
-  }
-  if (s->body < 0 || m->body_jntnum[s->body] != 4) {
-    mju_warning("mjship.container_hull: attach the plugin to a body with joints x, y, yaw, roll");
-    goto fail;
-  }
   static const int types[4] = {mjJNT_SLIDE, mjJNT_SLIDE, mjJNT_HINGE, mjJNT_HINGE};
   static const int axes[4] = {0, 1, 2, 0};
-  for (int k = 0; k < 4; k++) {
-    int j = m->body_jntadr[s->body] + k;
-    const mjtNum* axis = m->jnt_axis + 3 * j;
-    if (m->jnt_type[j] != types[k] || axis[axes[k]] != 1 || axis[0] + axis[1] + axis[2] != 1) {
-      mju_warning("mjship.container_hull: joints must be slide x, slide y, hinge z, hinge x");
-      goto fail;
-    }
-    s->qadr[k] = m->jnt_qposadr[j];
-    s->dadr[k] = m->jnt_dofadr[j];
-  }
+  s->body = hull_find_body(m, instance, NAME, 4, types, axes, "x, y, yaw, roll",
+                           "slide x, slide y, hinge z, hinge x", s->qadr, s->dadr);
+  if (s->body < 0) goto fail;
   char names[2][256];
-  if (read_names(m, instance, "machinery", names)) goto fail;
+  if (hull_read_names(m, instance, NAME, "machinery", "two objects", names)) goto fail;
   for (int k = 0; k < 2; k++) {
     int j = mj_name2id(m, mjOBJ_JOINT, names[k]);
     if (j < 0 || m->jnt_type[j] != mjJNT_HINGE) {
-      mju_warning("mjship.container_hull: no hinge joint '%s'", names[k]);
+      mju_warning(NAME ": no hinge joint '%s'", names[k]);
       goto fail;
     }
     if (k == 0) {
@@ -209,7 +128,8 @@ static int ship_init(const mjModel* m, mjData* d, int instance) {
       s->prop_dof = m->jnt_dofadr[j];
     }
   }
-  if (find_actuators(m, instance, s->act)) goto fail;
+  // Rudder and shaft actuators: MuJoCo's position and velocity servos (affine bias).
+  if (hull_find_actuators(m, instance, NAME, "two objects", 1, s->act)) goto fail;
   s->stateadr = m->plugin_stateadr[instance];
   d->plugin_data[instance] = (uintptr_t)s;
   return 0;
@@ -218,20 +138,20 @@ fail:
   return -1;
 }
 
-static void ship_destroy(mjData* d, int instance) {
-  free((Ship*)d->plugin_data[instance]);
-  d->plugin_data[instance] = 0;
-}
+static void ship_destroy(mjData* d, int instance) { hull_destroy_data(d, instance); }
 
 static void ship_copy(mjData* dest, const mjModel* m, const mjData* src, int instance) {
-  Ship* s = (Ship*)malloc(sizeof(Ship));
-  memcpy(s, (const Ship*)src->plugin_data[instance], sizeof(Ship));
-  dest->plugin_data[instance] = (uintptr_t)s;
+  (void)m;
+  hull_copy_data(dest, src, instance, sizeof(Ship));
 }
 
-static int ship_nstate(const mjModel* m, int instance) { return 3; }
+static int ship_nstate(const mjModel* m, int instance) {
+  (void)m, (void)instance;
+  return 3;
+}
 
 static void ship_reset(const mjModel* m, mjtNum* plugin_state, void* plugin_data, int instance) {
+  (void)m, (void)plugin_data, (void)instance;
   plugin_state[0] = plugin_state[1] = 0;  // no current
   plugin_state[2] = 0;                     // the step starts at t = 0
 }
@@ -245,28 +165,6 @@ static mjtNum command(const mjModel* m, const mjData* d, int a) {
     ctrl = clip(ctrl, m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);
   }
   return ctrl;
-}
-
-// The force MuJoCo's actuator applies (gain ctrl + b0 + b1 length + b2 velocity, as mj_fwdActuation).
-static mjtNum actuator_force(const mjModel* m, const mjData* d, int a) {
-  mjtNum ctrl = d->ctrl[ACTUATOR_CTRL(m, a)];
-  if (m->actuator_ctrllimited[a] && !(m->opt.disableflags & mjDSBL_CLAMPCTRL)) {
-    ctrl = clip(ctrl, m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);
-  }
-  mjtNum force = m->actuator_gainprm[mjNGAIN * a] * ctrl;
-  if (m->actuator_biastype[a] == mjBIAS_AFFINE) {
-    int o = ACTUATOR_ROW(m, a), adr = d->moment_rowadr[o];
-    mjtNum velocity = 0;
-    for (int j = 0; j < d->moment_rownnz[o]; j++) {
-      velocity += d->actuator_moment[adr + j] * d->qvel[d->moment_colind[adr + j]];
-    }
-    const mjtNum* b = m->actuator_biasprm + mjNBIAS * a;
-    force += b[0] + b[1] * d->actuator_length[o] + b[2] * velocity;
-  }
-  if (m->actuator_forcelimited[a]) {
-    force = clip(force, m->actuator_forcerange[2 * a], m->actuator_forcerange[2 * a + 1]);
-  }
-  return force;
 }
 
 // The machinery the hull sees: the rudder hinge angle (an ideal servo: the saturated command) and
@@ -348,7 +246,6 @@ static void machinery_at(const mjModel* m, const mjData* d, const Ship* s, mjtNu
 static void ship_compute(const mjModel* m, mjData* d, int instance, int capability_bit) {
   if (!(capability_bit & mjPLUGIN_PASSIVE)) return;
   const Ship* s = (const Ship*)d->plugin_data[instance];
-  const int nv = m->nv;
   const mjtNum psi = d->qpos[s->qadr[2]], phi = d->qpos[s->qadr[3]];
   const mjtNum qv[4] = {d->qvel[s->dadr[0]], d->qvel[s->dadr[1]], d->qvel[s->dadr[2]],
                         d->qvel[s->dadr[3]]};
@@ -371,7 +268,7 @@ static void ship_compute(const mjModel* m, mjData* d, int instance, int capabili
 
   // The machinery at this stage: held over the step (Euler), or the servo's and shaft's exact
   // solution at the stage time (RK4 and the others: MuJoCo sets data.time at each stage).
-  mjtNum delta, n_rpm, nd[4];
+  mjtNum delta, n_rpm, nd[4] = {0, 0, 0, 0};  // nu_dot fills it if the state is in range
   if (m->opt.integrator == mjINT_EULER) {
     machinery(m, d, s, &delta, &n_rpm);
   } else {
@@ -409,35 +306,9 @@ static void ship_compute(const mjModel* m, mjData* d, int instance, int capabili
     for (int k = 0; k < 6; k++) d->qfrc_passive[dofs[k]] = NAN;
     return;
   }
-  mj_markStack(d);
-  mjtNum* vec = mj_stackAllocNum(d, nv);
-  mjtNum* mqacc = mj_stackAllocNum(d, nv);
-  mjtNum* bias = mj_stackAllocNum(d, nv);
-  mjtNum* known = mj_stackAllocNum(d, nv);  // qfrc_actuator + J' xfrc_applied
-  mju_zero(vec, nv);
-  mju_zero(known, nv);
-  for (int k = 0; k < 4; k++) vec[s->dadr[k]] = qacc[k];  // 0 on the machinery dofs
-  mj_mulM(m, d, mqacc, vec);
-  mj_rne(m, d, 0, bias);
-  for (int a = 0; a < m->nu; a++) {
-    mjtNum force = actuator_force(m, d, a);
-    int o = ACTUATOR_ROW(m, a);
-    int adr = d->moment_rowadr[o];
-    for (int j = 0; j < d->moment_rownnz[o]; j++) {
-      known[d->moment_colind[adr + j]] += d->actuator_moment[adr + j] * force;
-    }
-  }
-  for (int b = 1; b < m->nbody; b++) {
-    const mjtNum* x = d->xfrc_applied + 6 * b;
-    if (x[0] || x[1] || x[2] || x[3] || x[4] || x[5]) {
-      mj_applyFT(m, d, x, x + 3, d->xipos + 3 * b, b, known);
-    }
-  }
-  for (int k = 0; k < 6; k++) {
-    int i = dofs[k];
-    d->qfrc_passive[i] = mqacc[i] + bias[i] - known[i] - d->qfrc_applied[i];
-  }
-  mj_freeStack(d);
+  // Every actuator's force (the rudder's and shaft's servos) goes into qfrc_actuator.
+  const mjtNum qacc6[6] = {qacc[0], qacc[1], qacc[2], qacc[3], 0, 0};  // 0 on the machinery dofs
+  hull_set_passive(m, d, 6, dofs, qacc6, 0, NULL, NULL);
 }
 
 // The servo's exact solution at tau >= 0 [s] from delta0 under a held target (SteeringMachine's ODE
@@ -525,10 +396,10 @@ static void ship_advance(const mjModel* m, mjData* d, int instance) {
   d->plugin_state[s->stateadr + 2] = d->time;
 }
 
-PLUGIN_LIB_INIT {
+PLUGIN_LIB_INIT(mjship_container_hull) {
   mjpPlugin plugin;
   mjp_defaultPlugin(&plugin);
-  plugin.name = "mjship.container_hull";
+  plugin.name = NAME;
   plugin.capabilityflags |= mjPLUGIN_PASSIVE;
   plugin.nattribute = NATTR;
   plugin.attributes = kAttributes;

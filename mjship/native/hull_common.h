@@ -1,0 +1,238 @@
+// What mjship's hull plugins (planar_hull.c, otter_hull.c, container_hull.c) share: the MuJoCo
+// version guards, reading the plugin's config, finding its hull body, joints and actuators,
+// MuJoCo's actuator force formula, and the passive force that makes MuJoCo's forward dynamics
+// return the model's acceleration.  Every helper that can fail takes the plugin's name, which
+// starts its warning ("mjship.planar_hull: ...").  Header only (static inline): build.py compiles
+// every .c of this folder into one library and hashes this header with the sources.
+
+#ifndef MJSHIP_HULL_COMMON_H
+#define MJSHIP_HULL_COMMON_H
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <mujoco/mujoco.h>
+
+// MuJoCo 4 gave actuators their own ctrl and moment-row addresses and the plugin-library
+// constructor a name; MuJoCo 3.x indexes both by the actuator and takes no name.
+#if mjVERSION_HEADER >= 4000000
+#define ACTUATOR_CTRL(m, a) ((m)->actuator_ctrladr[a])
+#define ACTUATOR_ROW(m, a) ((m)->actuator_outadr[a])
+#define PLUGIN_LIB_INIT(id) mjPLUGIN_LIB_INIT(id)
+#else
+#define ACTUATOR_CTRL(m, a) (a)
+#define ACTUATOR_ROW(m, a) (a)
+#define PLUGIN_LIB_INIT(id) mjPLUGIN_LIB_INIT
+#endif
+
+// How hull_read_number checks a value.
+enum { HULL_ANY_NUMBER = 0, HULL_NONNEGATIVE = 1 };
+
+// Config `key` as one number into out.  Absent or empty: 0 if not required, else a warning.  With
+// HULL_NONNEGATIVE the number must be finite and >= 0, else only not NaN.  0, or -1 (warned).
+static inline int hull_read_number(const mjModel* m, int instance, const char* plugin, const char* key,
+                                   int required, int check, mjtNum* out) {
+  const char* text = mj_getPluginConfig(m, instance, key);
+  if (!text || !text[0]) {
+    if (required) {
+      mju_warning("%s: config '%s' is required", plugin, key);
+      return -1;
+    }
+    *out = 0;
+    return 0;
+  }
+  char* end = NULL;
+  double value = strtod(text, &end);
+  if (check == HULL_NONNEGATIVE) {
+    if (end == text || !isfinite(value) || value < 0) {
+      mju_warning("%s: config '%s' must be a finite non-negative number, got '%s'", plugin, key, text);
+      return -1;
+    }
+  } else if (end == text || isnan(value)) {
+    mju_warning("%s: config '%s' must be a number, got '%s'", plugin, key, text);
+    return -1;
+  }
+  *out = value;
+  return 0;
+}
+
+// Up to `most` finite numbers (separated by blanks or commas) from required config `key` into
+// out; the count, or -1 (warned).
+static inline int hull_read_numbers(const mjModel* m, int instance, const char* plugin, const char* key,
+                                    mjtNum* out, int most) {
+  const char* text = mj_getPluginConfig(m, instance, key);
+  if (!text || !text[0]) {
+    mju_warning("%s: config '%s' is required", plugin, key);
+    return -1;
+  }
+  int n = 0;
+  const char* p = text;
+  for (;;) {
+    while (*p == ' ' || *p == '\t' || *p == '\n' || *p == ',') p++;
+    if (!*p) break;
+    char* end = NULL;
+    double value = strtod(p, &end);
+    if (end == p || !isfinite(value) || n == most) {
+      mju_warning("%s: config '%s' must be at most %d finite numbers, got '%s'", plugin, key, most,
+                  text);
+      return -1;
+    }
+    out[n++] = value;
+    p = end;
+  }
+  return n;
+}
+
+// The two names of config `key` into names; 0, or -1 with "config 'key' must name <what>".
+static inline int hull_read_names(const mjModel* m, int instance, const char* plugin, const char* key,
+                                  const char* what, char names[2][256]) {
+  const char* text = mj_getPluginConfig(m, instance, key);
+  if (!text || sscanf(text, "%255s %255s", names[0], names[1]) != 2) {
+    mju_warning("%s: config '%s' must name %s", plugin, key, what);
+    return -1;
+  }
+  return 0;
+}
+
+// The two actuators named by config 'actuators' (`what` says which, for the warning) into act.
+// Only stateless, fixed-gain, undelayed actuators, their bias none (a "motor") or, with
+// allow_affine, affine (a "servo": MuJoCo's position and velocity actuators): their force is
+// formed by hull_actuator_force.  0, or -1 (warned).
+static inline int hull_find_actuators(const mjModel* m, int instance, const char* plugin,
+                                      const char* what, int allow_affine, int act[2]) {
+  char names[2][256];
+  if (hull_read_names(m, instance, plugin, "actuators", what, names)) return -1;
+  for (int k = 0; k < 2; k++) {
+    int a = mj_name2id(m, mjOBJ_ACTUATOR, names[k]);
+    if (a < 0) {
+      mju_warning("%s: no actuator '%s'", plugin, names[k]);
+      return -1;
+    }
+    int plain = m->actuator_dyntype[a] == mjDYN_NONE && m->actuator_gaintype[a] == mjGAIN_FIXED &&
+                (m->actuator_biastype[a] == mjBIAS_NONE ||
+                 (allow_affine && m->actuator_biastype[a] == mjBIAS_AFFINE));
+#if mjVERSION_HEADER >= 4000000  // MuJoCo 4's actuators can also carry these (3.x has none of them)
+    plain = plain && m->actuator_ctrlnum[a] == 1 && m->actuator_outnum[a] == 1 &&
+            m->actuator_delay[a] == 0 && m->actuator_damping[a] == 0 && m->actuator_armature[a] == 0;
+#endif
+    if (!plain) {
+      mju_warning("%s: actuator '%s' must be a plain fixed-gain %s", plugin, names[k],
+                  allow_affine ? "servo" : "motor");
+      return -1;
+    }
+    act[k] = a;
+  }
+  return 0;
+}
+
+// The body that carries plugin `instance`, its first njnt joints of the given types and unit axes
+// (axes[k]: the axis' nonzero component), their qpos and dof addresses into qadr and dadr.
+// `joints` names the joints for the warnings ("x, y, yaw"), `kinds` their types and axes.
+// The body id, or -1 (warned).
+static inline int hull_find_body(const mjModel* m, int instance, const char* plugin, int njnt,
+                                 const int* types, const int* axes, const char* joints,
+                                 const char* kinds, int* qadr, int* dadr) {
+  int body = -1;
+  for (int b = 0; b < m->nbody; b++) {
+    if (m->body_plugin[b] == instance) body = b;
+  }
+  if (body < 0 || m->body_jntnum[body] != njnt) {
+    mju_warning("%s: attach the plugin to a body with joints %s", plugin, joints);
+    return -1;
+  }
+  for (int k = 0; k < njnt; k++) {
+    int j = m->body_jntadr[body] + k;
+    const mjtNum* axis = m->jnt_axis + 3 * j;
+    if (m->jnt_type[j] != types[k] || axis[axes[k]] != 1 || axis[0] + axis[1] + axis[2] != 1) {
+      mju_warning("%s: joints must be %s", plugin, kinds);
+      return -1;
+    }
+    qadr[k] = m->jnt_qposadr[j];
+    dadr[k] = m->jnt_dofadr[j];
+  }
+  return body;
+}
+
+// The force MuJoCo's actuator a applies, as mj_fwdActuation forms it: gain * ctrl (ctrl clamped),
+// plus b0 + b1 length + b2 velocity for an affine bias, the force clamped.
+static inline mjtNum hull_actuator_force(const mjModel* m, const mjData* d, int a) {
+  mjtNum ctrl = d->ctrl[ACTUATOR_CTRL(m, a)];
+  if (m->actuator_ctrllimited[a] && !(m->opt.disableflags & mjDSBL_CLAMPCTRL)) {
+    ctrl = mju_clip(ctrl, m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);
+  }
+  mjtNum force = m->actuator_gainprm[mjNGAIN * a] * ctrl;
+  if (m->actuator_biastype[a] == mjBIAS_AFFINE) {
+    int o = ACTUATOR_ROW(m, a), adr = d->moment_rowadr[o];
+    mjtNum velocity = 0;
+    for (int j = 0; j < d->moment_rownnz[o]; j++) {
+      velocity += d->actuator_moment[adr + j] * d->qvel[d->moment_colind[adr + j]];
+    }
+    const mjtNum* b = m->actuator_biasprm + mjNBIAS * a;
+    force += b[0] + b[1] * d->actuator_length[o] + b[2] * velocity;
+  }
+  if (m->actuator_forcelimited[a]) {
+    force = mju_clip(force, m->actuator_forcerange[2 * a], m->actuator_forcerange[2 * a + 1]);
+  }
+  return force;
+}
+
+// The plugin's data: allocated by init, freed by destroy, copied by copy.
+static inline void hull_destroy_data(mjData* d, int instance) {
+  free((void*)d->plugin_data[instance]);
+  d->plugin_data[instance] = 0;
+}
+
+static inline void hull_copy_data(mjData* dest, const mjData* src, int instance, size_t size) {
+  void* h = malloc(size);
+  memcpy(h, (const void*)src->plugin_data[instance], size);
+  dest->plugin_data[instance] = (uintptr_t)h;
+}
+
+// The passive force on dofs[0..ndof) that makes MuJoCo's forward dynamics
+//   M qacc = qfrc_passive + qfrc_actuator + qfrc_applied + J' xfrc_applied - c
+// return qacc[k] on dofs[k] (to round-off): M qacc* + c(q, qvel) - qfrc_actuator - qfrc_applied
+// - J' xfrc_applied.  M and the transmission are ready (mj_fwdPosition); c is recomputed with
+// mj_rne because mj_fwdVelocity computes qfrc_bias after mj_passive, and qfrc_actuator is formed
+// here (mj_fwdActuation runs after mj_passive): from force[k] of the nact actuators act[k], or,
+// with act NULL, from hull_actuator_force of every actuator of the model.  Assigned, not added:
+// passive plugins run after MuJoCo's own spring/damper/fluid terms, so the total on these dofs is
+// the model's, whatever else the MJCF declares.
+static inline void hull_set_passive(const mjModel* m, mjData* d, int ndof, const int* dofs,
+                                    const mjtNum* qacc, int nact, const int* act, const mjtNum* force) {
+  const int nv = m->nv;
+  mj_markStack(d);
+  mjtNum* vec = mj_stackAllocNum(d, nv);
+  mjtNum* mqacc = mj_stackAllocNum(d, nv);
+  mjtNum* bias = mj_stackAllocNum(d, nv);
+  mjtNum* known = mj_stackAllocNum(d, nv);  // qfrc_actuator + J' xfrc_applied
+  mju_zero(vec, nv);
+  mju_zero(known, nv);
+  for (int k = 0; k < ndof; k++) vec[dofs[k]] = qacc[k];
+  mj_mulM(m, d, mqacc, vec);
+  mj_rne(m, d, 0, bias);
+  if (!act) nact = m->nu;
+  for (int k = 0; k < nact; k++) {
+    int a = act ? act[k] : k;
+    mjtNum f = act ? force[k] : hull_actuator_force(m, d, a);
+    int o = ACTUATOR_ROW(m, a);
+    int adr = d->moment_rowadr[o];
+    for (int j = 0; j < d->moment_rownnz[o]; j++) {
+      known[d->moment_colind[adr + j]] += d->actuator_moment[adr + j] * f;
+    }
+  }
+  for (int b = 1; b < m->nbody; b++) {
+    const mjtNum* x = d->xfrc_applied + 6 * b;
+    if (x[0] || x[1] || x[2] || x[3] || x[4] || x[5]) {
+      mj_applyFT(m, d, x, x + 3, d->xipos + 3 * b, b, known);
+    }
+  }
+  for (int k = 0; k < ndof; k++) {
+    int i = dofs[k];
+    d->qfrc_passive[i] = mqacc[i] + bias[i] - known[i] - d->qfrc_applied[i];
+  }
+  mj_freeStack(d);
+}
+
+#endif  // MJSHIP_HULL_COMMON_H
