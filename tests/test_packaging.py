@@ -54,3 +54,30 @@ def test_controllers_install_as_a_subpackage_only():
 
     assert tytus.__name__ == "mjship.controllers.tytus"
     assert not any(name == "controllers" or name.startswith("controllers.") for name in sys.modules)
+
+
+def test_the_native_plugins_headers_are_package_data():
+    """Every file a plugin's C source includes with quotes ships with it (the build compiles the installed copy)."""
+    import fnmatch
+    import re
+    import tomllib
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    patterns = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"][
+        "mjship.native"
+    ]
+    native = resources.files("mjship.native")
+    included = {
+        name
+        for source in (root / "mjship" / "native").glob("*.c")
+        for name in re.findall(r'^#include "([^"]+)"', source.read_text(), flags=re.M)
+    }
+    assert "hull_common.h" in included
+    for name in included:
+        assert any(fnmatch.fnmatch(name, p) for p in patterns), name
+        assert native.joinpath(name).is_file()
+    dists = [d for d in md.distributions() if d.metadata["Name"] == "mjship" and str(d._path).endswith(".dist-info")]
+    files = {f.as_posix() for d in dists for f in (d.files or [])}
+    if any(f.startswith("mjship/") and f.endswith(".py") for f in files):  # an installed wheel's RECORD
+        assert {f"mjship/native/{name}" for name in included} <= files

@@ -57,3 +57,26 @@ def test_rk4_asked_for_without_a_compiler_is_a_clear_input_error(tmp_path):
     lines = out.stderr.strip().splitlines()
     assert len(lines) == 1 and "[scenario].integrator" in lines[0] and "rk4" in lines[0]
     assert not (tmp_path / "out").exists()
+
+
+def test_editing_the_shared_header_rebuilds(tmp_path, monkeypatch):
+    """The library's cache key covers the headers the plugins include, not only the .c files."""
+    from mjship.native import build
+
+    src = tmp_path / "src"
+    src.mkdir()
+    for name in (*build.SOURCES, *build.HEADERS):
+        (src / name).write_bytes((build._HERE / name).read_bytes())
+    assert "hull_common.h" in build.HEADERS
+    cc = tmp_path / "fake-cc"  # writes the -o file: the key, not the compiler, is under test
+    cc.write_text('#!/bin/sh\nwhile [ "$1" != "-o" ]; do shift; done\necho built > "$2"\n')
+    cc.chmod(0o755)
+    monkeypatch.setattr(build, "_HERE", src)
+    monkeypatch.setenv("MJSHIP_NATIVE_CACHE", str(tmp_path / "cache"))
+    monkeypatch.setenv("CC", str(cc))
+    first = build.library_path()
+    assert build.library_path() == first
+    header = src / "hull_common.h"
+    header.write_text(header.read_text() + "\n// edited\n")
+    second = build.library_path()
+    assert second != first and first.exists() and second.exists()
