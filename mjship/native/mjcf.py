@@ -10,7 +10,12 @@ import mujoco
 
 
 def model_with_plugin(
-    scene: str | Path | mujoco.MjSpec, *, body: str, plugin: str, config: dict[str, str]
+    scene: str | Path | mujoco.MjSpec,
+    *,
+    body: str,
+    plugin: str,
+    config: dict[str, str],
+    exact_inertial: bool = True,
 ) -> mujoco.MjModel:
     """Compile ``scene`` (an MJCF file or an MjSpec) with ``plugin`` on ``body``, configured by ``config``.
 
@@ -20,6 +25,8 @@ def model_with_plugin(
     which would round an inertia given as ``fullinertia`` (the Otter's, 1e-5 kg m^2 off): the
     body's inertial is rewritten from the scene's compiled model at full precision, so the
     hull's rigid body (and the load the plugin makes up, ``Vessel.wrench``) is the scene's.
+    ``exact_inertial=False`` leaves the flattened inertial as MuJoCo wrote it (the CyberShip's and
+    the container ship's hulls, whose compiled models predate the rewrite).
     """
     spec = scene if isinstance(scene, mujoco.MjSpec) else mujoco.MjSpec.from_file(str(scene))
     root = ET.fromstring(spec.to_xml())
@@ -27,7 +34,7 @@ def model_with_plugin(
     if hull is None:
         raise ValueError(f"scene {scene} has no body {body!r}")
     inertial = hull.find("inertial")
-    if inertial is not None:
+    if inertial is not None and exact_inertial:
         compiled = spec.copy().compile() if hasattr(spec, "copy") else spec.compile()
         b = mujoco.mj_name2id(compiled, mujoco.mjtObj.mjOBJ_BODY, body)
         inertial.attrib.clear()

@@ -50,14 +50,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import mujoco
-import numpy as np
 
 from mjship.core.dynamics import VesselDynamics
-from mjship.core.vessel import SimulationError
+from mjship.native.mjcf import model_with_plugin
+from mjship.native.vessel import NativeHullVessel
 from mjship.vessels.container.dynamics import ContainerShip
 from mjship.vessels.container.params import ContainerParams
 from mjship.vessels.container.plant import RudderVessel
@@ -91,29 +90,11 @@ def plugin_config(dynamics: ContainerShip, *, prefix: str = "") -> dict[str, str
 def container_hull_model(
     scene: str | Path | mujoco.MjSpec, dynamics: ContainerShip, *, body: str = "container", prefix: str = ""
 ) -> mujoco.MjModel:
-    """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body``.
-
-    The native library must be loaded (:func:`mjship.native.available`).  As for
-    the CyberShip (:func:`mjship.vessels.cybership.native.planar_hull_model`) the
-    flattened MJCF is edited, since MjSpec's plugin config is not usable from
-    Python in MuJoCo 4.0.1.
-    """
-    spec = scene if isinstance(scene, mujoco.MjSpec) else mujoco.MjSpec.from_file(str(scene))
-    root = ET.fromstring(spec.to_xml())
-    hull = next((b for b in root.iter("body") if b.get("name") == prefix + body), None)
-    if hull is None:
-        raise ValueError(f"scene {scene} has no body {prefix + body!r}")
-    extension = root.find("extension")
-    if extension is None:
-        extension = ET.Element("extension")
-        root.insert(0, extension)
-    if not any(p.get("plugin") == PLUGIN for p in extension.iter("plugin")):
-        ET.SubElement(extension, "plugin", plugin=PLUGIN)
-    element = ET.Element("plugin", plugin=PLUGIN)
-    for key, value in plugin_config(dynamics, prefix=prefix).items():
-        ET.SubElement(element, "config", key=key, value=value)
-    hull.insert(0, element)
-    return mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
+    """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body``
+    (the native library must be loaded: :func:`mjship.native.available`), by
+    :func:`mjship.native.mjcf.model_with_plugin` as for the CyberShip."""
+    config = plugin_config(dynamics, prefix=prefix)
+    return model_with_plugin(scene, body=prefix + body, plugin=PLUGIN, config=config, exact_inertial=False)
 
 
 def world_wrench(q, tau_env) -> list[float]:
@@ -130,64 +111,21 @@ def world_wrench(q, tau_env) -> list[float]:
     return [c * x - s * cp * y, s * x + c * cp * y, sp * y, c * k + s * sp * n, s * k - c * sp * n, cp * n]
 
 
-class NativeRudderVessel(RudderVessel):
+class NativeRudderVessel(NativeHullVessel, RudderVessel):
     """A container ship whose hydrodynamics and machinery the ``mjship.container_hull`` plugin computes.
 
     Only the environment (load and current) is written from Python; in calm
-    water a control period is one ``mj_step(..., nstep)``.
+    water a control period is one ``mj_step(..., nstep)``.  The channels and
+    :meth:`wrench` are :class:`~mjship.native.vessel.NativeHullVessel`'s.
     """
 
-    native = True
-
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, dynamics: ContainerShip, *, prefix: str = ""):
-        super().__init__(model, data, dynamics, prefix=prefix)
-        instance = int(model.body_plugin[self.body])
-        if instance < 0:
-            raise ValueError(f"the hull body (id {self.body}) carries no {PLUGIN} plugin")
-        adr = int(model.plugin_stateadr[instance])
-        self._current = data.plugin_state[adr : adr + 2]
+    plugin = PLUGIN
+    world_wrench = staticmethod(world_wrench)
 
     def set_state(self, q, nu) -> None:
         super().set_state(q, nu)
         if self.dynamics.steering.ideal:  # the plugin holds the rudder at the saturated command
             self.data.qvel[self.rudder_dof] = 0.0
-
-    def apply_loads(self, tau_env=None, current=None) -> None:
-        """Write the environment: ``tau_env`` (body frame) as a world wrench at the COM in
-        ``xfrc_applied``, and the world-frame current."""
-        d = self.data
-        w = d.xfrc_applied[self.body]
-        if tau_env is None:
-            w[:] = 0.0
-        else:
-            wrench = world_wrench(d.qpos[self.index.qpos_slice], tau_env)
-            if not math.isfinite(sum(wrench)):
-                raise SimulationError(f"non-finite environment load {list(tau_env)} at t = {d.time:.6g} s")
-            w[:] = wrench
-        if current is None:
-            self._current[:] = 0.0
-        else:
-            if not math.isfinite(sum(current)):
-                raise SimulationError(f"non-finite current {list(current)} at t = {d.time:.6g} s")
-            self._current[:] = current
-
-    def wrench(self, data: mujoco.MjData | None = None) -> np.ndarray:
-        """The load the model puts on the hull (hydrodynamics and environment), (6,): the plugin's
-        passive force on the hull dofs plus ``J' xfrc_applied``, as a world wrench at the COM
-        (:meth:`~mjship.core.vessel.Vessel.wrench_from_qfrc`).  Runs ``mj_forward`` first."""
-        d, dof = self.data if data is None else data, self.index.dof_slice
-        mujoco.mj_forward(self.model, d)
-        env = np.zeros(self.model.nv)
-        mujoco.mj_applyFT(
-            self.model,
-            d,
-            d.xfrc_applied[self.body, :3].copy(),
-            d.xfrc_applied[self.body, 3:].copy(),
-            d.xipos[self.body].copy(),
-            self.body,
-            env,
-        )
-        return self.wrench_from_qfrc(d.qfrc_passive[dof] + env[dof])
 
 
 #: What :mod:`mjship.native` asks of a vessel's native hull.

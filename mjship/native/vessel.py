@@ -1,0 +1,79 @@
+"""What the vessels of the native hull plugins share: the Python side of the plugin's channels.
+
+A hull plugin (``mjship/native/*_hull.c``) reads the environment load as a world-frame wrench at
+the hull's centre of mass in ``xfrc_applied`` of the hull body, and the world-frame ocean
+current ``[Vx, Vy]`` [m/s] from its first two ``plugin_state`` slots.  :class:`NativeHullVessel`
+writes both (:meth:`~NativeHullVessel.apply_loads`) and gives the load the model puts on the hull
+(:meth:`~NativeHullVessel.wrench`); a vessel says how its body-frame load becomes that wrench
+(:attr:`~NativeHullVessel.world_wrench`) and which plugin it carries (:attr:`~NativeHullVessel.plugin`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import mujoco
+import numpy as np
+
+from mjship.core.vessel import SimulationError, Vessel
+
+
+class NativeHullVessel(Vessel):
+    """A vessel whose hull body carries a native hull plugin (only the environment is written from Python)."""
+
+    native = True
+    #: The plugin's name (``mjship.planar_hull``), for the error when the hull carries none.
+    plugin: str = ""
+    #: ``world_wrench(q, tau_env)``: the body-frame load as the world wrench at the COM, (6,).
+    world_wrench: Callable[..., list[float]]
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, dynamics, *, prefix: str = ""):
+        super().__init__(model, data, dynamics, prefix=prefix)
+        instance = int(model.body_plugin[self.body])
+        if instance < 0:
+            raise ValueError(f"the hull body (id {self.body}) carries no {self.plugin} plugin")
+        adr = int(model.plugin_stateadr[instance])
+        self._current = data.plugin_state[adr : adr + 2]
+
+    def apply_loads(self, tau_env=None, current=None) -> None:
+        """Write the environment: ``tau_env`` (body frame) as a world wrench at the COM in
+        ``xfrc_applied``, and the world-frame current."""
+        d = self.data
+        w = d.xfrc_applied[self.body]
+        if tau_env is None:
+            w[:] = 0.0
+        else:
+            wrench = self.world_wrench(d.qpos[self.index.qpos_slice], tau_env)
+            if not math.isfinite(sum(wrench)):
+                raise SimulationError(f"non-finite environment load {list(tau_env)} at t = {d.time:.6g} s")
+            w[:] = wrench
+        if current is None:
+            self._current[:] = 0.0
+        else:
+            if not math.isfinite(sum(current)):
+                raise SimulationError(f"non-finite current {list(current)} at t = {d.time:.6g} s")
+            self._current[:] = current
+
+    def wrench(self, data: mujoco.MjData | None = None) -> np.ndarray:
+        """The load the model puts on the hull (hydrodynamics and environment), (6,).
+
+        The world-frame wrench at the COM that the Python reference path writes
+        to ``xfrc_applied``: the plugin's passive force on the hull dofs plus
+        ``J' xfrc_applied`` (the environment), turned into a wrench by
+        :meth:`~mjship.core.vessel.Vessel.wrench_from_qfrc`.  Runs ``mj_forward``
+        first (it changes no state), so it is the load at the current state.
+        """
+        d, dof = self.data if data is None else data, self.index.dof_slice
+        mujoco.mj_forward(self.model, d)
+        env = np.zeros(self.model.nv)
+        mujoco.mj_applyFT(
+            self.model,
+            d,
+            d.xfrc_applied[self.body, :3].copy(),
+            d.xfrc_applied[self.body, 3:].copy(),
+            d.xipos[self.body].copy(),
+            self.body,
+            env,
+        )
+        return self.wrench_from_qfrc(d.qfrc_passive[dof] + env[dof])
