@@ -138,23 +138,8 @@ fail:
   return -1;
 }
 
-static void ship_destroy(mjData* d, int instance) { hull_destroy_data(d, instance); }
-
-static void ship_copy(mjData* dest, const mjModel* m, const mjData* src, int instance) {
-  (void)m;
-  hull_copy_data(dest, src, instance, sizeof(Ship));
-}
-
-static int ship_nstate(const mjModel* m, int instance) {
-  (void)m, (void)instance;
-  return 3;
-}
-
-static void ship_reset(const mjModel* m, mjtNum* plugin_state, void* plugin_data, int instance) {
-  (void)m, (void)plugin_data, (void)instance;
-  plugin_state[0] = plugin_state[1] = 0;  // no current
-  plugin_state[2] = 0;                     // the step starts at t = 0
-}
+// destroy, copy; 3 state slots: the current [Vx, Vy] (none at reset), the step's start time (0)
+HULL_DATA_CALLBACKS(ship, Ship, 3)
 
 static mjtNum clip(mjtNum x, mjtNum lo, mjtNum hi) { return x < lo ? lo : (x > hi ? hi : x); }
 

@@ -190,6 +190,25 @@ static inline void hull_copy_data(mjData* dest, const mjData* src, int instance,
   dest->plugin_data[instance] = (uintptr_t)h;
 }
 
+// The callbacks prefix_destroy, prefix_copy, prefix_nstate and prefix_reset of a plugin whose
+// init allocates a `type` as its data and whose NSTATE plugin-state slots (the first two: the
+// current [Vx, Vy]) all reset to 0.
+#define HULL_DATA_CALLBACKS(prefix, type, NSTATE)                                                  \
+  static void prefix##_destroy(mjData* d, int instance) { hull_destroy_data(d, instance); }        \
+  static void prefix##_copy(mjData* dest, const mjModel* m, const mjData* src, int instance) {     \
+    (void)m;                                                                                       \
+    hull_copy_data(dest, src, instance, sizeof(type));                                             \
+  }                                                                                                \
+  static int prefix##_nstate(const mjModel* m, int instance) {                                     \
+    (void)m, (void)instance;                                                                       \
+    return NSTATE;                                                                                 \
+  }                                                                                                \
+  static void prefix##_reset(const mjModel* m, mjtNum* plugin_state, void* plugin_data,            \
+                             int instance) {                                                       \
+    (void)m, (void)plugin_data, (void)instance;                                                    \
+    for (int k = 0; k < NSTATE; k++) plugin_state[k] = 0;                                          \
+  }
+
 // The passive force on dofs[0..ndof) that makes MuJoCo's forward dynamics
 //   M qacc = qfrc_passive + qfrc_actuator + qfrc_applied + J' xfrc_applied - c
 // return qacc[k] on dofs[k] (to round-off): M qacc* + c(q, qvel) - qfrc_actuator - qfrc_applied

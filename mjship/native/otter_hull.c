@@ -93,22 +93,8 @@ fail:
   return -1;
 }
 
-static void otter_destroy(mjData* d, int instance) { hull_destroy_data(d, instance); }
-
-static void otter_copy(mjData* dest, const mjModel* m, const mjData* src, int instance) {
-  (void)m;
-  hull_copy_data(dest, src, instance, sizeof(Otter));
-}
-
-static int otter_nstate(const mjModel* m, int instance) {
-  (void)m, (void)instance;
-  return 2;
-}
-
-static void otter_reset(const mjModel* m, mjtNum* plugin_state, void* plugin_data, int instance) {
-  (void)m, (void)plugin_data, (void)instance;
-  plugin_state[0] = plugin_state[1] = 0;  // no current
-}
+// destroy, copy; 2 state slots: the current [Vx, Vy], none at reset
+HULL_DATA_CALLBACKS(otter, Otter, 2)
 
 static void otter_compute(const mjModel* m, mjData* d, int instance, int capability_bit) {
   if (!(capability_bit & mjPLUGIN_PASSIVE)) return;
