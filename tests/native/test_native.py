@@ -163,18 +163,7 @@ def sinusoid_log():
     scenario = load_scenario("paper-b-4.3-sinusoid").with_changes("scenario", duration=120.0)
     setup = scenario.build()
     assert setup.plant.integrator == "rk4" and setup.plant.native
-    s = scenario.settings
-    log = simulate(
-        setup.plant,
-        setup.controller,
-        setup.reference,
-        duration=s["duration"],
-        control_period=s["control_period"],
-        q0=setup.q0,
-        nu0=setup.nu0,
-        load=setup.load,
-    )
-    return log, setup
+    return scenario.simulate(setup), setup  # the scenario's own run (its seed, 0, is simulate's default)
 
 
 def _errors(err):

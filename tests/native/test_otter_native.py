@@ -23,7 +23,7 @@ from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
 from mjship import native
-from mjship.core.simulate import Plant, simulate
+from mjship.core.simulate import Plant
 from mjship.scenario.scenario import Scenario, load_scenario
 from mjship.vessels.otter import make_plant
 from mjship.vessels.otter.dynamics import OtterDynamics
@@ -133,20 +133,7 @@ def test_native_euler_equals_the_python_path_element_by_element(disturbance):
         assert setup.plant.native and (disturbance is None) == (setup.load is None)
         if path == "python":  # the reference implementation (mjship.core.vessel)
             setup.plant = _plant("python")
-        s = scenario.settings
-        logs.append(
-            simulate(
-                setup.plant,
-                setup.controller,
-                setup.reference,
-                duration=s["duration"],
-                control_period=s["control_period"],
-                q0=setup.q0,
-                nu0=setup.nu0,
-                load=setup.load,
-                seed=s["seed"],
-            )
-        )
+        logs.append(scenario.simulate(setup))
     ref, nat = logs
     assert_allclose(nat.state[:2], ref.state[:2], rtol=0, atol=1e-13)  # one control period: round-off
     assert_allclose(nat.state, ref.state, rtol=0, atol=1e-10)

@@ -22,7 +22,6 @@ from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
 from mjship import native
-from mjship.core.simulate import simulate
 from mjship.scenario.scenario import load_scenario
 from mjship.vessels.container.dynamics import ContainerShip
 from mjship.vessels.container.native import world_wrench
@@ -95,18 +94,7 @@ def _scenario_log(name: str, duration: float, integrator: str):
         p = setup.plant
         setup.plant = RudderPlant(p.dynamics, timestep=p.model.opt.timestep, shaft_rpm=p.shaft_rpm)
     assert setup.plant.native == (integrator == "euler")
-    s = scenario.settings
-    return simulate(
-        setup.plant,
-        setup.controller,
-        setup.reference,
-        duration=s["duration"],
-        control_period=s["control_period"],
-        q0=setup.q0,
-        nu0=setup.nu0,
-        load=setup.load,
-        seed=s["seed"],
-    )
+    return scenario.simulate(setup)
 
 
 @pytest.mark.parametrize(
