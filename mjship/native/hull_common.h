@@ -45,6 +45,10 @@ static inline int hull_read_number(const mjModel* m, int instance, const char* p
   }
   char* end = NULL;
   double value = strtod(text, &end);
+  if (end != text) {
+    while (*end == ' ' || *end == '\t' || *end == '\n') end++;
+    if (*end) end = (char*)text;  // trailing text: not a number
+  }
   if (check == HULL_NONNEGATIVE) {
     if (end == text || !isfinite(value) || value < 0) {
       mju_warning("%s: config '%s' must be a finite non-negative number, got '%s'", plugin, key, text);
@@ -186,6 +190,7 @@ static inline void hull_destroy_data(mjData* d, int instance) {
 
 static inline void hull_copy_data(mjData* dest, const mjData* src, int instance, size_t size) {
   void* h = malloc(size);
+  if (!h) mju_error("mjship: out of memory copying a hull plugin's data");
   memcpy(h, (const void*)src->plugin_data[instance], size);
   dest->plugin_data[instance] = (uintptr_t)h;
 }

@@ -241,6 +241,12 @@ def test_bad_plugin_config_is_refused_at_compile_time():
     from mjship.vessels.otter.params import SCENE
 
     config = plugin_config(OtterDynamics())
-    for key, value in (("minv", "1 2 3"), ("d33", "-1"), ("strips", "a b"), ("actuators", "thrust_port nope")):
+    for key, value in (
+        ("minv", "1 2 3"),
+        ("d33", "-1"),
+        ("d33", "2.5 kg"),  # trailing text: not a number (strtod alone would read 2.5)
+        ("strips", "a b"),
+        ("actuators", "thrust_port nope"),
+    ):
         with pytest.raises(ValueError):
             model_with_plugin(model_path(SCENE), body="otter", plugin=PLUGIN, config={**config, key: value})
