@@ -9,6 +9,7 @@ import scipy.integrate
 import scipy.linalg
 
 from mjship.controllers.observer import WaveFilter, WaveObserver, discretise, expm, wave_model
+from mjship.experiments.sea_keeping.report import MODEL_OBSERVER
 
 W0 = 2 * math.pi / 9.0
 
@@ -223,18 +224,8 @@ def _eight(observer=None, *, duration, disturbance=None, controller=None):
     return Scenario(data, "eight")
 
 
-MODEL = {
-    "type": "model",
-    "peak_period": 0.82,
-    "wave_direction_deg": 45.0,
-    "zeta": 0.3,
-    "wave_motion": 0.001,
-    "wave_heading_deg": 0.15,
-    "position_noise": 0.002,
-    "heading_noise_deg": 2.0,
-    "accel_noise": 1e-5,
-    "bias_noise": 1e-5,
-}
+#: The sea-keeping report's tuned model observer, with the moderate sea's peak period and direction.
+MODEL = {**MODEL_OBSERVER, "peak_period": 0.82, "wave_direction_deg": 45.0}
 
 
 def test_model_observer_is_exact_in_calm_water_so_c2_is_unchanged():
