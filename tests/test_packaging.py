@@ -63,20 +63,21 @@ def test_the_native_plugins_headers_are_package_data():
     import tomllib
     from pathlib import Path
 
-    root = Path(__file__).resolve().parent.parent
-    patterns = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"][
-        "mjship.native"
-    ]
-    native = resources.files("mjship.native")
+    native = resources.files("mjship.native")  # the installed (or checked-out) package's own sources
     included = {
         name
-        for source in (root / "mjship" / "native").glob("*.c")
+        for source in native.iterdir()
+        if source.name.endswith(".c")
         for name in re.findall(r'^#include "([^"]+)"', source.read_text(), flags=re.M)
     }
     assert "hull_common.h" in included
     for name in included:
-        assert any(fnmatch.fnmatch(name, p) for p in patterns), name
         assert native.joinpath(name).is_file()
+    pyproject = Path(__file__).resolve().parent.parent / "pyproject.toml"
+    if pyproject.is_file():  # in the source tree (the floors run copies tests/ outside it)
+        patterns = tomllib.loads(pyproject.read_text())["tool"]["setuptools"]["package-data"]["mjship.native"]
+        for name in included:
+            assert any(fnmatch.fnmatch(name, p) for p in patterns), name
     dists = [d for d in md.distributions() if d.metadata["Name"] == "mjship" and str(d._path).endswith(".dist-info")]
     files = {f.as_posix() for d in dists for f in (d.files or [])}
     if any(f.startswith("mjship/") and f.endswith(".py") for f in files):  # an installed wheel's RECORD
