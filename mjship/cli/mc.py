@@ -36,16 +36,21 @@ def cmd_mc(args) -> int:
             experiment, Path(args.out), executor=executor, resume=args.resume, progress=not args.quiet
         )
     except Interrupted as stop:
-        print(
-            f"mjship: interrupted: {stop.done} of {stop.total} chunks saved in {args.out}/ "
-            f"(samples.partial.csv has their rows); continue with --resume",
-            file=sys.stderr,
-        )
-        return 143 if stop.signal == "SIGTERM" else 130
+        return _interrupted(args, stop)
     finally:
         if executor is not None:
             executor.shutdown(cancel_futures=True)
     return _report(args, summary)
+
+
+def _interrupted(args, stop) -> int:
+    """The line and exit status of a run stopped by Ctrl-C (130) or SIGTERM (143), its chunks saved."""
+    print(
+        f"mjship: interrupted: {stop.done} of {stop.total} chunks saved in {args.out}/ "
+        f"(samples.partial.csv has their rows); continue with --resume",
+        file=sys.stderr,
+    )
+    return 143 if stop.signal == "SIGTERM" else 130
 
 
 def _on_dask(args, experiment) -> int:
@@ -64,12 +69,7 @@ def _on_dask(args, experiment) -> int:
     except DaskUnavailable as err:
         raise UsageError(str(err)) from None
     except Interrupted as stop:
-        print(
-            f"mjship: interrupted: {stop.done} of {stop.total} chunks saved in {args.out}/ "
-            f"(samples.partial.csv has their rows); continue with --resume",
-            file=sys.stderr,
-        )
-        return 143 if stop.signal == "SIGTERM" else 130
+        return _interrupted(args, stop)
     return _report(args, summary)
 
 
