@@ -189,6 +189,18 @@ def _model_observer(values, ctx, loads, w0, direction):
     )
 
 
+def _filter_kwargs(values: dict, w0: float, period: float) -> dict:
+    """A wave filter's settings from the section's ``values`` (single vessel and batch alike)."""
+    return dict(
+        w0=w0,
+        zeta=values["zeta"],
+        period=period,
+        lf_bandwidth=values["lf_bandwidth"],
+        wave_ratio=values["wave_ratio"],
+        channels=values["channels"],
+    )
+
+
 def wrap(table, controller, ctx, loads):
     """The built ``controller`` fed the observer's estimate (``loads``: the scenario's, for the waves)."""
     values = _values(table)
@@ -199,14 +211,7 @@ def wrap(table, controller, ctx, loads):
         if values["type"] == "model":
             observer = _model_observer(values, ctx, loads, w0, direction)
         else:
-            kw = dict(
-                w0=w0,
-                zeta=values["zeta"],
-                period=ctx["period"],
-                lf_bandwidth=values["lf_bandwidth"],
-                wave_ratio=values["wave_ratio"],
-                channels=values["channels"],
-            )
+            kw = _filter_kwargs(values, w0, ctx["period"])
             state_names = ctx["plant"].dynamics.state_names
             observer = (
                 WaveObserver(state_names, **kw)
@@ -235,15 +240,7 @@ def wrap_batch(table, controller, *, state_names, period: float):
         raise ScenarioError("[observer].peak_period: missing (a batch run has no waves to tune the filter to)")
     _values(table)  # and no key the batched filter would ignore
     try:
-        observer = WaveObserver(
-            state_names,
-            w0=2 * math.pi / values["peak_period"],
-            zeta=values["zeta"],
-            period=period,
-            lf_bandwidth=values["lf_bandwidth"],
-            wave_ratio=values["wave_ratio"],
-            channels=values["channels"],
-        )
+        observer = WaveObserver(state_names, **_filter_kwargs(values, 2 * math.pi / values["peak_period"], period))
     except ValueError as err:
         raise ScenarioError(f"[observer]: {err}") from None
     return ObservedController(observer, controller)
