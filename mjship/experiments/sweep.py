@@ -64,12 +64,11 @@ class Sweep:
             raise ScenarioError("missing section [sweep]")
         check_sweep(scenario.data["sweep"])
         options = take(scenario.data["sweep"], SWEEP_FIELDS, "[sweep]")
-        n = options["samples"] if samples is None else samples
-        if not isinstance(n, int) or n < 1:
-            raise ScenarioError(f"samples: must be a positive integer, got {n!r}")
-        seed = scenario.settings["seed"] if seed is None else seed
-        if not isinstance(seed, int) or seed < 0:
-            raise ScenarioError(f"seed: must be a non-negative integer, got {seed!r}")
+        from mjship.experiments.paper_b.montecarlo import checked_samples_and_seed
+
+        n, seed = checked_samples_and_seed(
+            options["samples"] if samples is None else samples, scenario.settings["seed"] if seed is None else seed
+        )
         sweep = cls(scenario, options, n, seed)
         sweep.sample_scenario(0).build()  # fail early: every drawn key must be one the scenario accepts
         return sweep

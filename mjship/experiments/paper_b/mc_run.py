@@ -43,6 +43,7 @@ from mjship.experiments.paper_b.montecarlo import (
     default_executor,
     executor_workers,
     load_chunk,
+    remove_half_saved,
     run_chunk,
     save_chunk,
     stop_workers,
@@ -144,8 +145,7 @@ def run_experiment(
     out = Path(out)
     saved_chunk = prepare_folder(out, experiment, resume=resume, executor=executor)
     folder = out / "chunks"
-    for stale in folder.glob(".*.tmp.npz") if folder.is_dir() else ():
-        stale.unlink()  # a chunk being saved when an earlier run was killed (save_chunk's temporary)
+    remove_half_saved(folder)  # an earlier run killed while saving a chunk
     chunks = experiment.chunks(saved_chunk)
     todo = [c for c in chunks if not (folder / f"{c.name}.npz").exists()]
     own = executor is None and len(todo) > 0
@@ -178,6 +178,7 @@ def run_experiment(
         if own:
             stop_workers(executor)
         bar.close()
+        remove_half_saved(folder)  # stopped inside save_chunk: its temporary is no chunk
         done = stream.interrupted()
         raise Interrupted(done, len(chunks), "SIGTERM" if isinstance(stop, Terminated) else "SIGINT") from None
     finally:

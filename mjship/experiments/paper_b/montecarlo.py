@@ -56,6 +56,15 @@ def sample_size(eps: float, delta: float) -> int:
     return math.ceil(math.log(1.0 / delta) / math.log(1.0 / (1.0 - eps)) - 1e-12)
 
 
+def checked_samples_and_seed(n, seed) -> tuple[int, int]:
+    """``(samples, seed)`` of a Monte Carlo run or sweep, refused in one line unless whole numbers >= 1 / >= 0."""
+    if not isinstance(n, int) or n < 1:
+        raise ScenarioError(f"samples: must be a positive integer, got {n!r}")
+    if not isinstance(seed, int) or seed < 0:
+        raise ScenarioError(f"seed: must be a non-negative integer, got {seed!r}")
+    return n, seed
+
+
 def achieved_eps(n: int, delta: float) -> float:
     """The accuracy ``eps = 1 - delta^(1/n)`` that ``n`` samples guarantee at confidence ``1 - delta``."""
     return 1.0 - delta ** (1.0 / n)
@@ -123,11 +132,7 @@ class Experiment:
         n = samples if samples is not None else options["samples"]
         if n is None:
             n = sample_size(options["eps"], options["delta"])
-        if not isinstance(n, int) or n < 1:
-            raise ScenarioError(f"samples: must be a positive integer, got {n!r}")
-        seed = scenario.settings["seed"] if seed is None else seed
-        if not isinstance(seed, int) or seed < 0:
-            raise ScenarioError(f"seed: must be a non-negative integer, got {seed!r}")
+        n, seed = checked_samples_and_seed(n, scenario.settings["seed"] if seed is None else seed)
         experiment = cls(scenario, options, n, seed)
         experiment.chunk_setup(Chunk(scenario.data, experiment.variants[0], 0, 1, seed))  # fail early
         return experiment
@@ -402,11 +407,21 @@ def stop_workers(executor: Executor) -> None:
 def save_chunk(folder: Path, result: dict) -> None:
     """Write a finished chunk atomically (a half-written file never counts as done)."""
     folder.mkdir(parents=True, exist_ok=True)
-    tmp = folder / f".{result['name']}.tmp.npz"
+    tmp = folder / f".{result['name']}{_HALF_SAVED}"
     meta = {k: result[k] for k in ("name", "label", "p", "anti_windup")}
     arrays = {k: v for k, v in result.items() if k not in meta}
     np.savez(tmp, meta=json.dumps(meta), **arrays)
     os.replace(tmp, folder / f"{result['name']}.npz")
+
+
+#: The suffix of the hidden temporary :func:`save_chunk` writes before renaming it.
+_HALF_SAVED = ".tmp.npz"
+
+
+def remove_half_saved(folder: Path) -> None:
+    """Delete :func:`save_chunk`'s temporaries left in ``folder`` by a run stopped while saving."""
+    for path in folder.glob(f".*{_HALF_SAVED}") if folder.is_dir() else ():
+        path.unlink(missing_ok=True)
 
 
 def load_chunk(path: Path) -> dict:
