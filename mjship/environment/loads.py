@@ -44,6 +44,12 @@ class EnvironmentLoad(abc.ABC):
         """World-frame current velocity ``[Vx, Vy]`` [m/s], or ``None`` (no current)."""
         return None
 
+    def low_frequency(self) -> EnvironmentLoad:
+        """The part of this load a low-frequency (manoeuvring) model sees: the load less its
+        wave-frequency oscillation (Fossen's separation of low- and wave-frequency motion).  Default:
+        the whole load; :class:`~mjship.environment.waves.Waves` keeps only its mean drift."""
+        return self
+
     @abc.abstractmethod
     def __call__(self, t: float, q, nu):
         """Body-frame load ``[X, Y, N]`` at time ``t`` for the hull state ``(q, nu)``."""
@@ -190,6 +196,9 @@ class SumOfLoads(EnvironmentLoad):
 
     def __call__(self, t, q, nu):
         return add_up(load(t, q, nu) for load in self.loads)
+
+    def low_frequency(self) -> SumOfLoads:
+        return SumOfLoads([load.low_frequency() for load in self.loads])
 
     def take(self, indices) -> SumOfLoads:
         """The batched loads of hulls ``indices`` only."""

@@ -194,16 +194,42 @@ class Waves(EnvironmentLoad):
         big_n = float((rga * (beam * beam * sx * h_y - length * length * sy * h_x)) @ cos_t)
         big_k = self.frame.heel_sign() * hull.metacentric_height * big_y if self.frame.has_roll else 0.0
         if self.drift_coefficient:
-            drift = (
-                self.drift_coefficient
-                * self.rho
-                * spectra.GRAVITY
-                * self._m0
-                * (hull.length * abs(s) + hull.beam * abs(c))
-            )
-            big_x, big_y = big_x + drift * c, big_y + drift * s
+            drift_x, drift_y = self._drift(c, s)
+            big_x, big_y = big_x + drift_x, big_y + drift_y
         return big_x, big_y, big_k, big_n
+
+    def _drift(self, c: float, s: float) -> tuple[float, float]:
+        """Mean drift ``(X, Y)`` [N] for ``cos, sin`` of the wave direction relative to the bow."""
+        hull = self.hull
+        drift = (
+            self.drift_coefficient * self.rho * spectra.GRAVITY * self._m0 * (hull.length * abs(s) + hull.beam * abs(c))
+        )
+        return drift * c, drift * s
+
+    def drift_wrench(self, psi: float) -> tuple[float, float, float, float]:
+        """The mean (second-order) part of :meth:`wrench` alone: body-frame ``(X, Y, 0, 0)`` [N] at heading
+        ``psi`` (the slowly varying load a low-frequency model sees; zero without ``drift_coefficient``)."""
+        self._require()
+        if self.hs == 0.0 or not self.drift_coefficient:
+            return 0.0, 0.0, 0.0, 0.0
+        chi = self.direction - psi
+        return (*self._drift(math.cos(chi), math.sin(chi)), 0.0, 0.0)
 
     def __call__(self, t, q, nu):
         x, y, psi = self.frame.pose(q)
         return self.frame.select(*self.wrench(t, x, y, psi))
+
+    def low_frequency(self) -> EnvironmentLoad:
+        """This sea's mean drift alone (:meth:`drift_wrench`), as a load (the first-order wave force
+        moves the hull at wave frequency about its low-frequency motion and is left out)."""
+        return _MeanDrift(self)
+
+
+class _MeanDrift(EnvironmentLoad):
+    """The mean drift of a :class:`Waves` (its :meth:`~Waves.drift_wrench`), as a load."""
+
+    def __init__(self, waves: Waves):
+        self.waves = waves
+
+    def __call__(self, t, q, nu):
+        return self.waves.frame.select(*self.waves.drift_wrench(self.waves.frame.pose(q)[2]))

@@ -193,6 +193,13 @@ def test_mean_drift_force():
     )
     # The first-order part averages out: its record mean is within 3 % of the drift force's size.
     assert abs(fo[:, 1].mean()) < 0.03 * drift
+    # The low-frequency part of the sea is this drift alone, as a load in the planar frame.
+    closed = (drift * math.cos(chi), drift * math.sin(chi))
+    np.testing.assert_allclose(waves.drift_wrench(-chi)[:2], closed, rtol=1e-12)
+    assert waves.drift_wrench(-chi)[2:] == (0.0, 0.0)
+    lf = waves.low_frequency()
+    np.testing.assert_allclose(lf(123.4, (5.0, -7.0, -chi), (1.0, 0.0, 0.0)), [*closed, 0.0], rtol=1e-12)
+    assert first_order.drift_wrench(-chi) == (0.0, 0.0, 0.0, 0.0)
 
 
 def test_calm_sea_gives_no_load_and_a_flat_surface():
