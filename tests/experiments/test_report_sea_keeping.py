@@ -43,7 +43,15 @@ def test_quick_report(tmp_path):
     ilos = summary["ilos"]["cross_current_ilos"]["legs"][0]["late_mean"]
     row = next(r for r in summary["targets"] if "ILOS" in r["target"] and "cross current" in r["target"])
     assert row["measured"] == pytest.approx(abs(ilos)) and math.isfinite(row["measured"])
-    for name in ("report.md", "legs.png", "current_and_sea.png", "station_keep.png"):
+    # the heading rows hold the observer run's numbers: to the tangent, and to the path-following heading
+    eight = summary["wave_filter"]["cybership_eight"]["sea, model-based observer"]
+    rows = {r["target"]: r for r in summary["targets"]}
+    tangent = rows["CyberShip eight: heading error RMS, model-based observer"]
+    assert tangent["measured"] == pytest.approx(math.degrees(eight["rms_heading_error"]))
+    reading = next(r for t, r in rows.items() if t.startswith("(also) heading RMS against the heading"))
+    assert reading["measured"] == pytest.approx(math.degrees(eight["rms_heading_to_floor"]))
+    assert summary["wave_filter"]["cybership_heading_floor"] == eight["rms_heading_floor"]
+    for name in ("report.md", "legs.png", "current_and_sea.png", "station_keep.png", "heading_floor.png"):
         assert (out / name).stat().st_size > 0
     assert main(["report", "sea-keeping", "--out", str(out), "--quick"]) == 2  # not replaced without --force
     assert main(["report", "sea-keeping", "--out", str(out), "--quick", "--force"]) == 0  # its own report is replaced

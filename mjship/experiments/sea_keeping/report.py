@@ -254,14 +254,15 @@ def _wave_motion(log, observer_kw):
 
 
 def _hull_wave_motion(log, columns=("x", "y")):
-    """RMS of the (position or velocity) vector minus its zero-phase low-pass (4th-order Butterworth at a
+    """RMS of the (position, velocity or unwrapped heading) vector minus its zero-phase low-pass (4th-order Butterworth at a
     quarter of the wave peak frequency, run forwards and backwards: no lag): the wave-frequency motion."""
     from scipy.signal import butter, filtfilt
 
     dt = float(np.median(np.diff(log.t)))
     cut = 0.25 * 2 * math.pi / 0.82
     b, a = butter(4, cut * dt / math.pi)
-    d2 = sum((log.column(c) - filtfilt(b, a, log.column(c))) ** 2 for c in columns)
+    signals = [np.unwrap(log.column(c)) if c == "psi" else log.column(c) for c in columns]
+    d2 = sum((x - filtfilt(b, a, x)) ** 2 for x in signals)
     return float(np.sqrt(np.mean(d2)))
 
 
@@ -279,6 +280,25 @@ def _crab_floor(setup, log, current):
     need = np.arctan2(rel[:, 1], rel[:, 0])
     err = wrap(np.asarray(ref.path_heading(t), float) - need)
     return float(np.sqrt(np.mean(err**2)))
+
+
+def _heading_floor(log, setup, runs, label):
+    """The heading a hull that follows the eight exactly must hold in this run's (low-frequency)
+    loads (:func:`mjship.metrics.crab.path_following_heading`, from the run's first heading), the
+    RMS [rad] of its angle to the path tangent (the floor of any heading error measured there) and of
+    the run's heading to it (what the controller and the waves add)."""
+    from mjship.core.frames import wrap_angle_upper as wrap
+    from mjship.metrics.crab import path_following_heading
+
+    need = path_following_heading(
+        setup.plant.dynamics.params, setup.reference, log.t, load=setup.load, psi0=float(log.column("psi")[0])
+    )
+    tangent = np.asarray(setup.reference.path_heading(log.t), float)
+    runs[f"heading floor: {label}"] = (log.t, tangent, need, log.column("psi"))
+    return {
+        "rms_heading_floor": float(np.sqrt(np.mean(wrap(tangent - need) ** 2))),
+        "rms_heading_to_floor": float(np.sqrt(np.mean(wrap(log.column("psi") - need) ** 2))),
+    }
 
 
 def _c2_noise_gain(controller):
@@ -411,6 +431,7 @@ def _filter(quick, runs, targets, lines, summary):
             "astern_fraction": back,
             "rms_heading_error": m["rms_heading_error"],
             "rms_cross_track": m["rms_cross_track"],
+            **_heading_floor(log, setup, runs, label),
         }
     wave = _wave_motion(runs["sea, raw measurement"][0], {"w0": 2 * math.pi / 0.82, "period": 0.1})
     hull_wave = _hull_wave_motion(runs["sea, model-based observer"][0])
@@ -430,14 +451,28 @@ def _filter(quick, runs, targets, lines, summary):
         "encounter frequency and a slowly varying world-frame bias (drift, wind, current).  In calm water it "
         "returns the measured state exactly (its model is the plant's), so C2 is unchanged there.",
         "",
-        "| run | thrusters saturated (worst) | surging astern | heading error RMS [deg] | cross-track RMS [m] |",
-        "|---|---|---|---|---|",
+        "Heading error is measured against the path tangent (the target's reading) and against the heading "
+        "a hull that follows the path exactly must hold in the run's loads (next paragraph); the floor column "
+        "is the angle between those two, which no controller that stays on the path can beat.",
+        "",
+        "| run | thrusters saturated (worst) | surging astern | heading error RMS, to the tangent [deg] | "
+        "to the path-following heading [deg] | floor: path-following heading to the tangent [deg] | "
+        "cross-track RMS [m] |",
+        "|---|---|---|---|---|---|---|",
     ]
     for label, v in out.items():
         lines.append(
             f"| {label} | {100 * v['saturated']:.0f} % | {100 * v['astern_fraction']:.0f} % | "
-            f"{math.degrees(v['rms_heading_error']):.3g} | {v['rms_cross_track']:.3g} |"
+            f"{math.degrees(v['rms_heading_error']):.3g} | {math.degrees(v['rms_heading_to_floor']):.3g} | "
+            f"{math.degrees(v['rms_heading_floor']):.3g} | {v['rms_cross_track']:.3g} |"
         )
+    best = out["sea, model-based observer"]
+    floor_sea = best["rms_heading_floor"]
+    floor_calm_loads = out["current + wind, no waves"]["rms_heading_floor"]
+    floor_calm = out["calm water (no disturbance)"]["rms_heading_floor"]
+    prm_b = setup_b.plant.dynamics.params
+    floor_tau = (prm_b.m22 - prm_b.m11) / prm_b.d22
+    hull_wave_psi = _hull_wave_motion(log_b, ("psi",))
     t_ref = log_b.t
     h = 1e-3
     ref_vel = (
@@ -457,15 +492,22 @@ def _filter(quick, runs, targets, lines, summary):
         "",
         "What is reachable:",
         "",
-        f"- **Heading error.** The path tangent is not the heading a hull without a sway actuator holds in a "
-        f"current: in steady motion it moves along the water, so it points along the ground velocity minus the "
-        f"{cur['speed']:g} m/s current.  That crab angle alone is {math.degrees(crab):.3g} deg RMS over this eight "
-        f"(kinematics); C2 with the current and the wind but no waves shows {no_waves:.3g} deg"
-        + (
-            ": the < 10 deg target is out of reach for C2 in these loads against the path tangent, whatever the filter."
-            if no_waves >= 10.0
-            else "."
-        ),
+        f"- **Heading error.** The path tangent is not the heading a hull without a sway actuator holds on "
+        f"this path.  Its sway is not actuated, so once it follows the path its heading obeys the sway row "
+        f"alone, `(m11 - m22) u_r r = Y - d22 v_r - m22 a_perp` (`mjship.metrics.crab`), which draws it to one "
+        f"heading within (m22 - m11) / d22 = {floor_tau:.2g} s whatever the controller does with its yaw moment.  "
+        f"Integrated on the exact eight with this run's low-frequency loads (current, gusty wind, the waves' "
+        f"mean drift), that heading is {math.degrees(floor_sea):.3g} deg RMS off the tangent in the sea and "
+        f"{math.degrees(floor_calm_loads):.3g} deg with the current and wind alone (calm water: "
+        f"{math.degrees(floor_calm):.3g} deg, the drift angle of the turns).  The {cur['speed']:g} m/s current's "
+        f"crab angle alone is {math.degrees(crab):.3g} deg (kinematics).  C2 holds it: its heading is "
+        f"{math.degrees(best['rms_heading_to_floor']):.3g} deg RMS from it in the sea "
+        f"({math.degrees(out['current + wind, no waves']['rms_heading_to_floor']):.3g} deg without waves; the "
+        f"hull's own wave-frequency yaw is {math.degrees(hull_wave_psi):.2g} deg).  So the target, read against "
+        f"the tangent, asks for less than the physics allows any controller that meets the cross-track target "
+        f"on this hull: it is below the floor"
+        + (", and missed." if floor_sea >= math.radians(10.0) else ".")
+        + f"  ({no_waves:.3g} deg to the tangent without waves: already above 10.)",
         f"- **Noise gain of C2.** C2 (k = {k:.3g}, Ts = 0.1 s, Taylor order 1) differences its heading demand "
         f"twice: white noise on psi_ez reaches the yaw moment with {gain_tr:.0f} N m per rad "
         f"({gain_tr * math.radians(1.0):.1f} N m per deg; the thrusters give 1 N m), noise on u_ez the surge force "
@@ -479,7 +521,6 @@ def _filter(quick, runs, targets, lines, summary):
         "response to the known command, corrected slowly), the velocity-only filter does not.",
         "",
     ]
-    best = out["sea, model-based observer"]
     targets.append(
         (
             "3",
@@ -507,7 +548,22 @@ def _filter(quick, runs, targets, lines, summary):
             "< 10 deg",
             math.degrees(best["rms_heading_error"]),
             _verdict(math.degrees(best["rms_heading_error"]), 10.0)
-            + (f" (crab-angle floor in this current {math.degrees(crab):.3g} deg)" if math.degrees(crab) >= 10 else ""),
+            + (
+                f" (below the floor: following the path in these loads needs {math.degrees(floor_sea):.3g} deg)"
+                if floor_sea >= math.radians(10.0)
+                else ""
+            ),
+            "deg",
+        )
+    )
+    targets.append(
+        (
+            "3",
+            "(also) heading RMS against the heading that following the path in these loads needs "
+            "(the reachable reading of the heading target), model-based observer",
+            "< 10 deg",
+            math.degrees(best["rms_heading_to_floor"]),
+            _verdict(math.degrees(best["rms_heading_to_floor"]), 10.0),
             "deg",
         )
     )
@@ -546,6 +602,9 @@ def _filter(quick, runs, targets, lines, summary):
         "cybership_hull_wave_motion": hull_wave,
         "cybership_hull_wave_velocity": hull_wave_v,
         "cybership_crab_angle_floor": crab,
+        "cybership_heading_floor": floor_sea,
+        "cybership_heading_floor_time_constant": floor_tau,
+        "cybership_hull_wave_yaw": hull_wave_psi,
         "c2_yaw_noise_gain": gain_tr,
         "c2_surge_noise_gain": gain_tu,
         "model_observer": MODEL_OBSERVER,
@@ -592,6 +651,10 @@ def _station(quick, runs, targets, lines, summary, out: Path):
     )
     targets.append(("4", "(before) paper B's C1 on the same starts", "reported", fc, "reported", "fraction"))
     summary["station_keep"] = {"weathervane_held": hw, "c1_held": hc, "settle": SETTLE_STATION}
+
+
+#: The CyberShip runs whose headings ``heading_floor.png`` draws.
+_FLOOR_FIGURE = ("current + wind, no waves", "sea, model-based observer")
 
 
 def _figures(out: Path, runs):
@@ -641,6 +704,26 @@ def _figures(out: Path, runs):
         ax.legend(fontsize=7)
     fig.savefig(out / "current_and_sea.png", dpi=80)
     plt.close(fig)
+    floors = [(label, runs[f"heading floor: {label}"]) for label in _FLOOR_FIGURE if f"heading floor: {label}" in runs]
+    if floors:
+        fig, axes = plt.subplots(
+            1, len(floors), figsize=(5.5 * len(floors), 3.8), constrained_layout=True, squeeze=False
+        )
+        for ax, (label, (t, tangent, need, psi)) in zip(axes[0], floors):
+            unwrap_to = np.unwrap(tangent)
+            for value, name, style in (
+                (tangent, "path tangent", "k:"),
+                (need, "following the path needs", "C0-"),
+                (psi, "C2 (run)", "C3-"),
+            ):
+                shown = unwrap_to + (value - tangent + math.pi) % (2 * math.pi) - math.pi
+                ax.plot(t, np.degrees(shown), style, lw=0.9, label=name)
+            ax.set(title=label, xlabel="time [s]", ylabel="heading [deg]")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+        fig.suptitle("CyberShip eight: the heading a sway-free hull needs on the path, and C2's")
+        fig.savefig(out / "heading_floor.png", dpi=80)
+        plt.close(fig)
 
 
 def build_report(out: Path, *, quick: bool = False) -> dict:
@@ -662,7 +745,16 @@ def build_report(out: Path, *, quick: bool = False) -> dict:
     for item, what, limit, value, verdict, unit in targets:
         shown = "-" if value is None else (f"{100 * value:.1f} %" if unit == "fraction" else f"{value:.3g} {unit}")
         lines.append(f"| {item} | {what} | {limit} | {shown} | {verdict} |")
-    lines += ["", *body, "![per-leg cross-track](legs.png)", "", "![current and sea](current_and_sea.png)", ""]
+    lines += [
+        "",
+        *body,
+        "![per-leg cross-track](legs.png)",
+        "",
+        "![current and sea](current_and_sea.png)",
+        "",
+        "![heading floor](heading_floor.png)",
+        "",
+    ]
     summary["targets"] = [
         {"item": i, "target": w, "limit": lim, "measured": v, "unit": u, "verdict": ver}
         for i, w, lim, v, ver, u in targets
