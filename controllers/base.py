@@ -61,3 +61,23 @@ class ModelParams(Protocol):
     d11: float
     d22: float
     d33: float
+
+
+def check_positive(**values: float) -> None:
+    """Raise ``ValueError`` naming the first of ``values`` that is not a positive finite number."""
+    for key, value in values.items():
+        if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
+            raise ValueError(f"{key} must be positive and finite, got {value!r}")
+
+
+#: The planar pose and body velocities a station keeper reads.
+POSE_STATES = ("x", "y", "psi", "u", "v", "r")
+
+
+def state_indices(state_names, what: str, needed=POSE_STATES) -> list[int]:
+    """Where ``needed`` sit in ``state_names`` (``ValueError`` saying ``what`` needs them)."""
+    names = tuple(state_names)
+    try:
+        return [names.index(s) for s in needed]
+    except ValueError:
+        raise ValueError(f"{what} needs states {', '.join(needed)}; got {names}") from None

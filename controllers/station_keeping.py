@@ -37,6 +37,8 @@ from typing import Sequence
 
 import numpy as np
 
+from .base import check_positive, state_indices
+
 
 def _wrap(a: float) -> float:
     return math.remainder(a, 2 * math.pi)
@@ -80,22 +82,16 @@ class WeathervaningStationKeeper:
         state_names: Sequence[str] = ("x", "y", "psi", "u", "v", "r"),
         name: str = "weathervane",
     ):
-        for key, value in (
-            ("period", period),
-            ("m11", m11),
-            ("m33", m33),
-            ("thrust_limit", thrust_limit),
-            ("moment_limit", moment_limit),
-            ("bandwidth", bandwidth),
-            ("heading_bandwidth", heading_bandwidth),
-        ):
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{key} must be positive and finite, got {value!r}")
-        names = tuple(state_names)
-        try:
-            self._i = [names.index(s) for s in ("x", "y", "psi", "u", "v", "r")]
-        except ValueError:
-            raise ValueError(f"station keeping needs states x, y, psi, u, v, r; got {names}") from None
+        check_positive(
+            period=period,
+            m11=m11,
+            m33=m33,
+            thrust_limit=thrust_limit,
+            moment_limit=moment_limit,
+            bandwidth=bandwidth,
+            heading_bandwidth=heading_bandwidth,
+        )
+        self._i = state_indices(state_names, "station keeping")
         self.target = np.asarray(target, float)
         self.heading = None if heading is None else float(heading)
         self.period, self.name = float(period), name

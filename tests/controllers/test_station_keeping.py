@@ -53,34 +53,9 @@ def test_integral_estimates_the_load_on_a_point_mass():
 
 
 def _held(seeds, settle=60.0):
-    from mjship import suite
-    from mjship.suite.base import controller_policy
-    from mjship.vessels.cybership.params import parameter_set
+    from mjship.vessels.cybership.station_keeping import station_keep_runs
 
-    P = parameter_set("paper_b")
-    held = []
-    for seed in seeds:
-        env = suite.load("cybership", "station_keep", task_kwargs={"random": seed})
-        ts = env.reset()
-        _, hi = env.task.limits(env.physics)
-        ctl = WeathervaningStationKeeper(
-            period=0.1,
-            m11=P.m11,
-            m33=P.m33,
-            d11=P.d11,
-            d33=P.d33,
-            thrust_limit=float(hi[0]),
-            moment_limit=float(hi[1]),
-            heading=env.task._psi_target,
-        )
-        policy = controller_policy(env, ctl)
-        late = []
-        while not ts.last():
-            ts = env.step(policy(ts))
-            if env.physics.time() > settle + 1e-9:
-                late.append(ts.reward)
-        held.append(min(late) > 0.9)
-    return held
+    return station_keep_runs(seeds, "weathervane", settle=settle)[2]
 
 
 def test_station_keep_held_from_a_few_random_starts():

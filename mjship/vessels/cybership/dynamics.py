@@ -91,3 +91,41 @@ class PlanarShip(PlanarHull):
                 u, v, r, float(force[0]), float(force[1]), *env, c * vx + s * vy, -s * vx + c * vy
             )
         return planar_qacc(c, s, xd, yd, r, ud, vd, rd)
+
+
+#: The bow tunnel thruster of ``models_xml/cybership/scene_dp.xml`` (an assumption, not paper B's ship):
+#: its lever forward of the centre of gravity [m] and its force limit [N].
+BOW_THRUSTER = {"lever": 0.45, "limit": 0.5}
+
+
+class PlanarShipDP(PlanarShip):
+    """:class:`PlanarShip` with a bow tunnel thruster: inputs ``(Tu, Tr, F)``.
+
+    The thruster's sway force ``F`` [N] acts ``lever`` [m] forward of the centre of gravity, so
+    ``tau = [Tu, F, Tr + lever F]``: the hull is fully actuated (dynamic positioning), within the
+    thruster's limit.  Everything else is paper B's eq. 1 (the sway row gains ``+ F``).
+    """
+
+    actuators = ("surge", "yaw_moment", "bow_thruster")
+
+    def __init__(self, params: PlanarShipParams, *, lever: float = BOW_THRUSTER["lever"]):
+        super().__init__(params)
+        if not math.isfinite(lever):
+            raise ValueError(f"bow thruster lever must be finite, got {lever!r} m")
+        self.lever = float(lever)
+
+    def tau_from_actuators(self, force, q, nu):
+        force = np.asarray(force, float)
+        return np.stack([force[..., 0], force[..., 2], force[..., 1] + self.lever * force[..., 2]], axis=-1)
+
+    def nu_dot(self, q, nu, tau, tau_env=None, nu_c=None):
+        # the sway force enters like an environmental sway load: add it to tau_env's Y
+        tau = np.asarray(tau, float)
+        env = np.zeros_like(tau) if tau_env is None else np.array(tau_env, float)
+        env[..., 1] = env[..., 1] + tau[..., 1]
+        return super().nu_dot(q, nu, tau, env, nu_c)
+
+    def qacc_from_state(self, q, qvel, force, tau_env=None, current=None):
+        tu, tr, f = float(force[0]), float(force[1]), float(force[2])
+        x, y, n = (0.0, 0.0, 0.0) if tau_env is None else (float(tau_env[0]), float(tau_env[1]), float(tau_env[2]))
+        return super().qacc_from_state(q, qvel, (tu, tr + self.lever * f), (x, y + f, n), current)

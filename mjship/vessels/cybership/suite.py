@@ -33,7 +33,7 @@ from mjship.core import references
 from mjship.core.simulate import model_path
 from mjship.environment.loads import ConstantLoad, EnvironmentLoad
 from mjship.suite import base, scalar
-from mjship.vessels.cybership.dynamics import PlanarShip
+from mjship.vessels.cybership.dynamics import PlanarShip, PlanarShipDP
 from mjship.vessels.cybership.params import PlanarShipParams, parameter_set
 
 SUITE = containers.TaggedTasks()
@@ -55,14 +55,20 @@ _HEADING_BOUND, _HEADING_MARGIN = 0.25, math.pi / 2  # [rad]
 _SPEED_MARGIN = 0.1  # [m/s] station keeping: 0.1 reward at 0.1 m/s
 
 
-def make_physics(params: str | PlanarShipParams = "paper_b", *, physics_timestep: float | None = None) -> "Physics":
-    """The CyberShip scene with the suite's target marker and cameras, following ``params``."""
+def make_physics(
+    params: str | PlanarShipParams = "paper_b", *, physics_timestep: float | None = None, bow_thruster: bool = False
+) -> "Physics":
+    """The CyberShip scene with the suite's target marker and cameras, following ``params``.
+
+    ``bow_thruster``: the DP-capable configuration (``models_xml/cybership/scene_dp.xml``, a tunnel
+    thruster at the bow, :class:`~mjship.vessels.cybership.dynamics.PlanarShipDP`)."""
     if isinstance(params, str):
         params = parameter_set(params)
     if not isinstance(params, PlanarShipParams):
         raise TypeError(f"params must be a parameter-set name or PlanarShipParams, got {type(params).__name__}")
-    spec = base.scene_spec(model_path("cybership/scene.xml"), hull="cybership")
-    return Physics.from_spec(spec, PlanarShip(params), timestep=physics_timestep)
+    scene, dynamics = ("scene_dp.xml", PlanarShipDP(params)) if bow_thruster else ("scene.xml", PlanarShip(params))
+    spec = base.scene_spec(model_path(f"cybership/{scene}"), hull="cybership")
+    return Physics.from_spec(spec, dynamics, timestep=physics_timestep)
 
 
 class Physics(base.VesselPhysics):
@@ -201,8 +207,10 @@ class StationKeep(base.VesselTask):
     ``target_heading`` [rad]).  Unless a ``load`` is given, the hull is pushed by a constant
     world-frame force of ``head_force`` [N] from dead ahead of the target pose, the load a
     head current puts on a hull holding that pose (the CyberShip has no sway actuator, so a
-    pose can only be held with the load on the bow).  Any
+    pose can only be held with the load on the bow), or from ``load_angle`` [rad] off the bow
+    (positive to port; ``None``: drawn uniformly each episode).  Any
     :class:`~mjship.environment.loads.EnvironmentLoad` (current, wind, waves) may replace it.
+    ``bow_thruster`` selects the DP-capable hull with a bow tunnel thruster (a third action).
     The ship starts at rest within ``position_noise`` [m] of the target, its heading within
     ``heading_noise`` [rad].
 
@@ -214,9 +222,11 @@ class StationKeep(base.VesselTask):
     reward 0.937, from starts on the load line (tests/test_suite_physics.py).  From this task's
     random starts it does so in 10 of 20 seeds (0-19): the rest start with the target astern or
     abeam, back down or turn across the load and drift off (mean reward 0.05-0.21).  C2 (integral
-    action; five root sets, with and without anti-windup) holds in at most 2 of 6.  No controller in
-    ``controllers/`` solves the task from every start: the hull is underactuated and a pose can
-    only be held weathervaning.
+    action; five root sets, with and without anti-windup) holds in at most 2 of 6.  The hull is
+    underactuated and a pose can only be held weathervaning: ``controllers/station_keeping.py``
+    does so from all 40 starts of seeds 0-39.  With ``bow_thruster`` (the hull of
+    ``scene_dp.xml``) ``controllers/dynamic_positioning.py`` holds the pose with the load from any
+    side (``load_angle=None``).
     """
 
     def __init__(
@@ -227,6 +237,8 @@ class StationKeep(base.VesselTask):
         position_noise: float = 1.0,
         heading_noise: float = 0.5,
         load: EnvironmentLoad | None = None,
+        load_angle: float | None = 0.0,
+        bow_thruster: bool = False,
         **kwargs,
     ):
         for name, value in (
@@ -236,20 +248,28 @@ class StationKeep(base.VesselTask):
         ):
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be non-negative and finite, got {value!r}")
-        if target_heading is not None and not math.isfinite(target_heading):
-            raise ValueError(f"target_heading must be finite, got {target_heading!r}")
+        for name, angle in (("target_heading", target_heading), ("load_angle", load_angle)):
+            if angle is not None and not math.isfinite(angle):
+                raise ValueError(f"{name} must be finite, got {angle!r}")
         self.head_force, self.target_heading = float(head_force), target_heading
         self.position_noise, self.heading_noise = float(position_noise), float(heading_noise)
+        self.load_angle = None if load_angle is None else float(load_angle)
         self._user_load = load
         self._psi_target = 0.0
-        super().__init__(actuators=PlanarShip.actuators, load=load, **kwargs)
+        self._load_from = 0.0
+        actuators = (PlanarShipDP if bow_thruster else PlanarShip).actuators
+        super().__init__(actuators=actuators, load=load, **kwargs)
 
     def _initialize(self, physics):
         psi_t = self.random.uniform(-math.pi, math.pi) if self.target_heading is None else self.target_heading
         self._psi_target = float(psi_t)
         if self._user_load is None:
+            # the direction the load comes from (world frame): dead ahead of the target pose, or load_angle off it
+            off = self.random.uniform(-math.pi, math.pi) if self.load_angle is None else self.load_angle
+            self._load_from = float(psi_t + off)
             self.load = ConstantLoad(
-                [-self.head_force * math.cos(psi_t), -self.head_force * math.sin(psi_t), 0.0], frame="world"
+                [-self.head_force * math.cos(self._load_from), -self.head_force * math.sin(self._load_from), 0.0],
+                frame="world",
             )
         radius = self.position_noise * math.sqrt(self.random.uniform())
         angle = self.random.uniform(-math.pi, math.pi)
@@ -283,7 +303,7 @@ class StationKeep(base.VesselTask):
 def _environment(
     task_cls, task_args: dict, *, time_limit, random, params, physics_timestep, control_timestep, environment_kwargs
 ):
-    physics = make_physics(params, physics_timestep=physics_timestep)
+    physics = make_physics(params, physics_timestep=physics_timestep, bow_thruster=task_args.get("bow_thruster", False))
     task = task_cls(time_limit=time_limit, random=random, **task_args)
     return base.environment(
         physics, task, time_limit=time_limit, control_timestep=control_timestep, environment_kwargs=environment_kwargs
@@ -356,6 +376,8 @@ def station_keep(
     target_heading: float | None = None,
     position_noise: float = 1.0,
     heading_noise: float = 0.5,
+    load_angle: float | None = 0.0,
+    bow_thruster: bool = False,
     observe_reward_terms: bool = False,
     control_timestep: float = _CONTROL_TIMESTEP,
     physics_timestep: float | None = None,
@@ -363,11 +385,14 @@ def station_keep(
 ):
     """CyberShip station keeping: hold a pose against a head load (see :class:`StationKeep`).
 
-    ``head_force`` [N] is the default load's magnitude; ``load`` replaces it; the rest as in
-    :func:`track`.
+    ``head_force`` [N] is the default load's magnitude and ``load_angle`` [rad] its direction off
+    the target's bow (``None``: random); ``load`` replaces it; ``bow_thruster`` gives the hull a bow
+    tunnel thruster (three actions: surge, yaw moment, bow thruster); the rest as in :func:`track`.
     """
     args = dict(
         load=load,
+        load_angle=load_angle,
+        bow_thruster=bow_thruster,
         head_force=head_force,
         target_heading=target_heading,
         position_noise=position_noise,
