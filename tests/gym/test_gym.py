@@ -163,3 +163,10 @@ def test_reward_terms_in_info():
     terms = info["reward_terms"]
     assert terms["reward"] == reward
     assert reward == pytest.approx(terms["position"] * (1 + terms["heading"]) / 2 * (4 + terms["small_control"]) / 5)
+
+
+def test_check_env_dp_station_keeping():
+    """The DP-capable hull through Gymnasium: three actions (surge, yaw moment, bow thruster)."""
+    env = gym.make("mjship/CyberShip-StationKeep-v0", time_limit=2.0, bow_thruster=True, load_angle=None)
+    assert env.action_space.shape == (3,)
+    check_env(env.unwrapped, skip_render_check=True)
