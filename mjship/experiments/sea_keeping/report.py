@@ -10,7 +10,9 @@ Every run is done on the spot, before and after each addition:
 3. the wave filter (:mod:`mjship.controllers.observer`) in the rough sea on the container route and in
    the moderate sea on paper B's CyberShip eight;
 4. weathervaning station keeping (:mod:`mjship.controllers.station_keeping`,
-   :mod:`mjship.vessels.cybership.station_keeping`) on the suite's ``station_keep`` task over 40 seeds, against paper B's C1.
+   :mod:`mjship.vessels.cybership.station_keeping`) on the suite's ``station_keep`` task over 40 seeds, against paper B's C1,
+   and dynamic positioning (:mod:`mjship.controllers.dynamic_positioning`) of the CyberShip with a bow
+   tunnel thruster, the load from any side.
 
 Writes ``DIR/report.md``, ``DIR/summary.json`` (strict JSON) and figures.  ``--quick``
 shortens every run (for tests); its verdicts are not the targets' (the report says so).
@@ -31,7 +33,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from mjship.core.jsonout import write_json  # noqa: E402
-from mjship.vessels.cybership.station_keeping import SETTLE_STATION, station_keep_runs  # noqa: E402
+from mjship.vessels.cybership.dynamics import BOW_THRUSTER  # noqa: E402
+from mjship.vessels.cybership.station_keeping import DP_TASK, SETTLE_STATION, station_keep_runs  # noqa: E402
 
 
 def _scenario(name: str, *, duration: float | None = None, drop=(), controller=None, observer=None):
@@ -311,6 +314,38 @@ def _c2_noise_gain(controller):
     return prm.m33 * two, prm.m11 * one, k
 
 
+#: Sea realisations (scenario seeds) over which the full report repeats the container's rough-sea run.
+SEA_SEEDS = tuple(range(1, 11))
+
+
+def _rough_sea_seed(seed: int) -> tuple[float, float]:
+    """Rudder rate RMS [rad/s] and route distance RMS [m] of the shipped rough-sea route at ``seed``."""
+    from mjship.metrics.track import track_metrics
+
+    sc = _scenario("container-ilos-route-rough-sea")
+    sc.data["scenario"]["seed"] = int(seed)
+    log, setup = sc.run()
+    m = track_metrics(setup, log)
+    return m["rms_rate_rudder"], m["rms_cross_track"]
+
+
+def _rough_sea_spread(calm) -> list[dict]:
+    """The rough-sea ratios to calm water over :data:`SEA_SEEDS`, the runs spread over the cores."""
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+
+    from mjship.core.outdir import default_sigterm
+
+    print(f"  running the rough sea at seeds {SEA_SEEDS[0]}..{SEA_SEEDS[-1]} ...", flush=True)
+    workers = max(1, min(os.cpu_count() or 1, len(SEA_SEEDS)))
+    with ProcessPoolExecutor(max_workers=workers, initializer=default_sigterm) as pool:
+        done = list(pool.map(_rough_sea_seed, SEA_SEEDS))
+    return [
+        {"seed": seed, "rate_ratio": rate / calm["rms_rate_rudder"], "cross_track_ratio": xte / calm["rms_cross_track"]}
+        for seed, (rate, xte) in zip(SEA_SEEDS, done)
+    ]
+
+
 def _filter(quick, runs, targets, lines, summary):
     dur = 900.0 if quick else None
     calm = runs["ILOS + wheel-over + k=auto"][2]
@@ -333,6 +368,7 @@ def _filter(quick, runs, targets, lines, summary):
         )
     rate_ratio = filt["rms_rate_rudder"] / calm["rms_rate_rudder"]
     xte_ratio = filt["rms_cross_track"] / calm["rms_cross_track"]
+    spread = [] if quick else _rough_sea_spread(calm)
     leg_calm = _max(leg["steady_rms"] for leg in _turns(calm))
     leg_filt = _max(leg["steady_rms"] for leg in _turns(filt))
     rows = [("calm (ILOS, k = auto)", calm), ("rough, raw measurement", raw)]
@@ -372,6 +408,22 @@ def _filter(quick, runs, targets, lines, summary):
             f"{m['rms_cross_track']:.3g} | {_max(leg['steady_rms'] for leg in _turns(m)) or float('nan'):.3g} |"
         )
     lines += ["", "One sea realisation (the scenario's seed 5).", ""]
+    if spread:
+        worst_rate = max(row["rate_ratio"] for row in spread)
+        worst_xte = max(row["cross_track_ratio"] for row in spread)
+        over = [row["seed"] for row in spread if row["rate_ratio"] > 1.5]
+        lines += [
+            f"The same run over {len(spread)} sea realisations (seeds {SEA_SEEDS[0]}-{SEA_SEEDS[-1]}, the shipped "
+            "filter): rudder rate / calm "
+            + ", ".join(f"{row['rate_ratio']:.3g}" for row in spread)
+            + f" (mean {np.mean([row['rate_ratio'] for row in spread]):.3g}, worst {worst_rate:.3g}"
+            + (f"; above 1.5 at seeds {', '.join(map(str, over))}" if over else "")
+            + "); cross-track / calm "
+            + ", ".join(f"{row['cross_track_ratio']:.3g}" for row in spread)
+            + f" (worst {worst_xte:.3g})."
+            + ("  The target holds for the shipped sea, not for every sea." if over and rate_ratio <= 1.5 else ""),
+            "",
+        ]
     targets.append(
         (
             "3",
@@ -392,6 +444,17 @@ def _filter(quick, runs, targets, lines, summary):
             "ratio",
         )
     )
+    if spread:
+        targets.append(
+            (
+                "3",
+                f"(also) rudder rate RMS / calm, worst of {len(spread)} sea realisations, wave filter",
+                "reported",
+                max(row["rate_ratio"] for row in spread),
+                "reported",
+                "ratio",
+            )
+        )
     targets.append(
         (
             "3",
@@ -596,6 +659,7 @@ def _filter(quick, runs, targets, lines, summary):
             "encounter_frequencies": enc,
             "rate_ratio": rate_ratio,
             "cross_track_ratio": xte_ratio,
+            "sea_realisations": spread,
         },
         "cybership_eight": out,
         "cybership_wave_motion": wave,
@@ -616,9 +680,15 @@ def _station(quick, runs, targets, lines, summary, out: Path):
     print("  running station_keep ...", flush=True)
     t, rw, hw = station_keep_runs(seeds, "weathervane")
     _, rc, hc = station_keep_runs(seeds, "C1")
-    fw, fc = float(np.mean(hw)), float(np.mean(hc))
-    fig, ax = plt.subplots(1, 2, figsize=(10, 3.5), sharey=True, constrained_layout=True)
-    for a, rs, title in ((ax[0], rc, "paper B C1 (stationary reference)"), (ax[1], rw, "weathervaning keeper")):
+    _, rd, hd = station_keep_runs(seeds, "dp", task_kwargs=DP_TASK)
+    _, rwd, hwd = station_keep_runs(seeds, "weathervane", task_kwargs=DP_TASK)
+    fw, fc, fd, fwd = (float(np.mean(h)) for h in (hw, hc, hd, hwd))
+    fig, ax = plt.subplots(1, 3, figsize=(14, 3.5), sharey=True, constrained_layout=True)
+    for a, rs, title in (
+        (ax[0], rc, "paper B C1 (stationary reference)"),
+        (ax[1], rw, "weathervaning keeper"),
+        (ax[2], rd, "DP, bow thruster, load from any side"),
+    ):
         for r in rs:
             a.plot(t, r, lw=0.6)
         a.axhline(0.9, color="k", ls=":")
@@ -633,8 +703,16 @@ def _station(quick, runs, targets, lines, summary, out: Path):
         f"Held = reward > 0.9 at every step after {SETTLE_STATION:g} s of the 100 s episode, seeds "
         f"0-{len(hw) - 1}: weathervaning keeper {sum(hw)}/{len(hw)}, paper B's C1 {sum(hc)}/{len(hc)}.  "
         "The CyberShip (surge thrust and yaw moment) and the Otter (two fixed propellers) have no sway "
-        "actuator: they hold a position only bow into the mean load.  A vessel with a tunnel thruster "
-        "would be dynamically positioned instead; mjship ships none.",
+        "actuator: they hold a position only bow into the mean load, which this task puts dead ahead of "
+        "the target pose.",
+        "",
+        f"**DP-capable configuration** (`station_keep(bow_thruster=True, load_angle=None)`): the CyberShip "
+        f"with a bow tunnel thruster ({BOW_THRUSTER['limit']:g} N, {BOW_THRUSTER['lever']:g} m forward of "
+        "the centre of gravity: an assumption, not paper B's ship; `models_xml/cybership/scene_dp.xml`) and "
+        "the same 0.2 N load from a random side each episode.  Dynamic positioning "
+        "(`controllers/dynamic_positioning.py`: PID per axis on the body-frame pose error, the bow thruster "
+        f"taking the sway demand) holds the pose from {sum(hd)}/{len(hd)} starts; the weathervaning keeper, "
+        f"which must keep the bow near the target heading, from {sum(hwd)}/{len(hwd)}.",
         "",
         "![station keeping](station_keep.png)",
         "",
@@ -650,7 +728,35 @@ def _station(quick, runs, targets, lines, summary, out: Path):
         )
     )
     targets.append(("4", "(before) paper B's C1 on the same starts", "reported", fc, "reported", "fraction"))
-    summary["station_keep"] = {"weathervane_held": hw, "c1_held": hc, "settle": SETTLE_STATION}
+    targets.append(
+        (
+            "4",
+            f"DP configuration (bow tunnel thruster), load from any side: station_keep held ({len(hd)} seeds)",
+            ">= 95 %",
+            fd,
+            _verdict(fd, 0.95, ">="),
+            "fraction",
+        )
+    )
+    targets.append(
+        (
+            "4",
+            "(for comparison) the weathervaning keeper on those starts and loads",
+            "reported",
+            fwd,
+            "reported",
+            "fraction",
+        )
+    )
+    summary["station_keep"] = {
+        "weathervane_held": hw,
+        "c1_held": hc,
+        "dp_held": hd,
+        "weathervane_any_side_held": hwd,
+        "dp_task": DP_TASK,
+        "bow_thruster": BOW_THRUSTER,
+        "settle": SETTLE_STATION,
+    }
 
 
 #: The CyberShip runs whose headings ``heading_floor.png`` draws.
