@@ -27,7 +27,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .base import check_positive, state_indices
+from .base import POSE_STATES, check_positive, state_indices
 
 
 def _wrap(a: float) -> float:
@@ -74,7 +74,7 @@ class DynamicPositioning:
         bandwidth: float = 0.2,
         heading_bandwidth: float = 0.6,
         integral_band: float = 0.3,
-        state_names: Sequence[str] = ("x", "y", "psi", "u", "v", "r"),
+        state_names: Sequence[str] = POSE_STATES,
         name: str = "dp",
     ):
         check_positive(

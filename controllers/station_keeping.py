@@ -37,7 +37,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .base import check_positive, state_indices
+from .base import POSE_STATES, check_positive, state_indices
 
 
 def _wrap(a: float) -> float:
@@ -79,7 +79,7 @@ class WeathervaningStationKeeper:
         heading_bandwidth: float = 1.0,
         max_deviation: float = math.radians(60.0),
         integral_band: float = 0.3,
-        state_names: Sequence[str] = ("x", "y", "psi", "u", "v", "r"),
+        state_names: Sequence[str] = POSE_STATES,
         name: str = "weathervane",
     ):
         check_positive(
