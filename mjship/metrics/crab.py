@@ -107,8 +107,8 @@ def path_following_heading(
         raise ValueError("t must be a non-empty increasing 1-D array of times [s]")
     if not params.m22 > params.m11:
         raise ValueError(f"{params.name}: m22 = {params.m22} kg is not above m11 = {params.m11} kg")
-    if load is not None:
-        load = load.low_frequency()
+    if load is not None and hasattr(load, "low_frequency"):
+        load = load.low_frequency()  # a plain callable load is taken whole
     if psi0 is None:
         psi0 = float(water_course(reference, t[:1], load)[0])
 
