@@ -83,4 +83,6 @@ class TrackVectorEnv(VectorEnv):
         return fleet.obs.copy(), reward, terminated, truncated, {}
 
     def close_extras(self, **kwargs):
-        self.fleet.close()
+        fleet = getattr(self, "fleet", None)  # absent when the constructor refused its arguments
+        if fleet is not None:
+            fleet.close()
