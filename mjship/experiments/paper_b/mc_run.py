@@ -60,6 +60,11 @@ class Interrupted(KeyboardInterrupt):
         super().__init__(f"{done} of {total} chunks done")
         self.done, self.total, self.signal = done, total, signal
 
+    @classmethod
+    def by(cls, stop: KeyboardInterrupt, done: int, total: int) -> Interrupted:
+        """The run stopped by ``stop`` (a :class:`~mjship.core.outdir.Terminated` is SIGTERM)."""
+        return cls(done, total, "SIGTERM" if isinstance(stop, Terminated) else "SIGINT")
+
 
 def prepare_folder(out: Path, experiment: Experiment, *, resume: bool, executor: Executor | None = None) -> int:
     """Create ``out`` with ``run.json``, or check it matches when resuming; return the chunk size.
@@ -180,7 +185,7 @@ def run_experiment(
         bar.close()
         remove_half_saved(folder)  # stopped inside save_chunk: its temporary is no chunk
         done = stream.interrupted()
-        raise Interrupted(done, len(chunks), "SIGTERM" if isinstance(stop, Terminated) else "SIGINT") from None
+        raise Interrupted.by(stop, done, len(chunks)) from None
     finally:
         bar.close()
         stream.close()
@@ -217,9 +222,7 @@ def run_experiment(
             if (out / "samples.csv").exists():
                 os.replace(out / "samples.csv", stream.path)
         if isinstance(stop, KeyboardInterrupt):
-            raise Interrupted(
-                len(chunks), len(chunks), "SIGTERM" if isinstance(stop, Terminated) else "SIGINT"
-            ) from None
+            raise Interrupted.by(stop, len(chunks), len(chunks)) from None
         raise
     return summary
 
