@@ -269,33 +269,43 @@ def _hull_wave_motion(log, columns=("x", "y")):
     return float(np.sqrt(np.mean(d2)))
 
 
-def _crab_floor(setup, log, current):
-    """RMS heading error [rad] a hull without a sway actuator needs to follow the eight in a steady
-    current (world ``current`` [m/s]): in steady motion its sway relative to the water is ~0, so its
-    heading is the direction of the ground velocity minus the current, not the path tangent."""
+def _crab_floor(setup, log):
+    """RMS heading error [rad] a hull without a sway actuator needs to follow the eight in the run's
+    steady current: in steady motion its sway relative to the water is ~0, so its heading is the
+    direction of the ground velocity minus the current (:func:`mjship.metrics.crab.water_course`),
+    not the path tangent."""
     from mjship.core.frames import wrap_angle_upper as wrap
+    from mjship.metrics.crab import water_course
 
-    ref = setup.reference
-    t = log.t
-    h = 1e-3
-    vel = (np.asarray(ref.position(t + h), float) - np.asarray(ref.position(t - h), float)) / (2 * h)
-    rel = vel - np.asarray(current, float)
-    need = np.arctan2(rel[:, 1], rel[:, 0])
-    err = wrap(np.asarray(ref.path_heading(t), float) - need)
+    need = water_course(setup.reference, log.t, setup.load)
+    err = wrap(np.asarray(setup.reference.path_heading(log.t), float) - need)
     return float(np.sqrt(np.mean(err**2)))
 
 
-def _heading_floor(log, setup, runs, label):
+def _loads_key(sc) -> str:
+    """What fixes a run's environmental loads: its disturbances, seed and duration."""
+    import json
+
+    data = sc.data
+    return json.dumps([data.get("disturbance"), data["scenario"]["seed"], data["scenario"]["duration"]], sort_keys=True)
+
+
+def _heading_floor(log, setup, runs, label, key, cache):
     """The heading a hull that follows the eight exactly must hold in this run's (low-frequency)
     loads (:func:`mjship.metrics.crab.path_following_heading`, from the run's first heading), the
     RMS [rad] of its angle to the path tangent (the floor of any heading error measured there) and of
-    the run's heading to it (what the controller and the waves add)."""
+    the run's heading to it (what the controller and the waves add).  Runs with the same ``key``
+    (their disturbances, seed and duration) share one integration through ``cache``: the observer
+    draws nothing, so their loads are the same."""
     from mjship.core.frames import wrap_angle_upper as wrap
     from mjship.metrics.crab import path_following_heading
 
-    need = path_following_heading(
-        setup.plant.dynamics.params, setup.reference, log.t, load=setup.load, psi0=float(log.column("psi")[0])
-    )
+    psi0 = float(log.column("psi")[0])
+    if (key, psi0) not in cache:
+        cache[key, psi0] = path_following_heading(
+            setup.plant.dynamics.params, setup.reference, log.t, load=setup.load, psi0=psi0
+        )
+    need = cache[key, psi0]
     tangent = np.asarray(setup.reference.path_heading(log.t), float)
     runs[f"heading floor: {label}"] = (log.t, tangent, need, log.column("psi"))
     return {
@@ -469,6 +479,7 @@ def _filter(quick, runs, targets, lines, summary):
     dur_b = 100.0 if quick else None
     out = {}
     logs = {}
+    floors: dict = {}
     for label, o, drop in (
         ("calm water (no disturbance)", None, ("disturbance",)),
         ("current + wind, no waves", "no waves", ()),
@@ -494,16 +505,13 @@ def _filter(quick, runs, targets, lines, summary):
             "astern_fraction": back,
             "rms_heading_error": m["rms_heading_error"],
             "rms_cross_track": m["rms_cross_track"],
-            **_heading_floor(log, setup, runs, label),
+            **_heading_floor(log, setup, runs, label, _loads_key(sc), floors),
         }
     wave = _wave_motion(runs["sea, raw measurement"][0], {"w0": 2 * math.pi / 0.82, "period": 0.1})
     hull_wave = _hull_wave_motion(runs["sea, model-based observer"][0])
     log_b, setup_b = logs["sea, model-based observer"]
     cur = next(d for d in _scenario("cybership-eight-moderate-sea").data["disturbance"] if d["type"] == "current")
-    vc = cur["speed"] * np.array(
-        [math.cos(math.radians(cur["direction_deg"])), math.sin(math.radians(cur["direction_deg"]))]
-    )
-    crab = _crab_floor(setup_b, log_b, vc)
+    crab = _crab_floor(setup_b, log_b)
     gain_tr, gain_tu, k = _c2_noise_gain(setup_b.controller.controller)
     lines += [
         "### CyberShip figure-eight, moderate sea (`cybership-eight-moderate-sea`, C2)",
@@ -536,12 +544,7 @@ def _filter(quick, runs, targets, lines, summary):
     prm_b = setup_b.plant.dynamics.params
     floor_tau = (prm_b.m22 - prm_b.m11) / prm_b.d22
     hull_wave_psi = _hull_wave_motion(log_b, ("psi",))
-    t_ref = log_b.t
-    h = 1e-3
-    ref_vel = (
-        np.asarray(setup_b.reference.position(t_ref + h)) - np.asarray(setup_b.reference.position(t_ref - h))
-    ) / (2 * h)
-    path_speed = float(np.sqrt(np.mean(np.sum(ref_vel**2, axis=1))))
+    path_speed = float(np.sqrt(np.mean(np.asarray(setup_b.reference.path_speed(log_b.t)) ** 2)))
     hull_wave_v = _hull_wave_motion(log_b, ("u", "v"))
     no_waves = math.degrees(out["current + wind, no waves"]["rms_heading_error"])
     demand = 1.0 / gain_tr  # [rad] white heading-demand noise that gives 1 N m RMS of yaw moment
