@@ -77,10 +77,20 @@ def test_design_check_passes_the_chain_with_the_quoted_poles():
 def test_design_check_flags_the_equal_weight_five_state_loops(A, b):
     with pytest.warns(UnstableLoopWarning):
         canon = design_check(A, b, paper_five_state(A, b, k=1e4, period=0.01))
-    # k -> inf: four poles -> roots of 1 + s + ... + s^4, two of them at 0.309 +- 0.951j
+    # In the canonical coordinates w = delta / a(s) the loop is u = -k (w + w' + ... + w^(4)), so
+    # the closed loop's characteristic polynomial is, in closed form, a(s) + k (1 + s + ... + s^4).
+    # Its coefficients are ~1e4 and its roots well separated: np.roots gets them to ~1e-12, and the
+    # Markov-parameter route of design_check carries |K| ~ 4e9 through cancellations to ~1e4 (a
+    # relative 1e-16 * 4e9 / 1e4 = 4e-11 per coefficient, 3e-9 measured): 1e-7 bounds both.
+    exact = np.roots(np.polyadd(np.poly(A), 1e4 * np.ones(5)))
+    assert_allclose(_sorted(canon.poles), _sorted(exact), rtol=1e-10, atol=1e-7)
+    # k -> inf: four poles -> roots of q = 1 + s + ... + s^4, two of them at 0.309 +- 0.951j. At
+    # finite k they sit |a(s)| / (k |q'(s)|) away, to first order: 3.1e-5 at k = 1e4 for both models.
     roots = np.roots([1, 1, 1, 1, 1])
     finite = canon.poles[np.abs(canon.poles) < 10]
-    assert_allclose(_sorted(finite), _sorted(roots), atol=2e-3)
+    first_order = np.abs(np.polyval(np.poly(A), roots)) / (1e4 * np.abs(np.polyval(np.polyder(np.ones(5)), roots)))
+    assert first_order.max() < 1e-4
+    assert_allclose(_sorted(finite), _sorted(roots), atol=2 * first_order.max())
     assert not canon.stable and any(not st.holds for st in canon.stages)
     with pytest.warns(UnstableLoopWarning):
         phys = design_check(A, b, paper_five_state(A, b, k=1000.0, period=0.01, physical=True))

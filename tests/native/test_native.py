@@ -122,7 +122,16 @@ def test_native_euler_equals_the_python_path_element_by_element(name, load, dura
     ref, nat = logs
     assert_allclose(nat.state[:2], ref.state[:2], rtol=0, atol=1e-15)  # one control period: round-off
     assert_allclose(nat.state, ref.state, rtol=0, atol=1e-10)
-    assert_allclose(nat.command, ref.command, rtol=0, atol=1e-10)
+    # The commands differ only through the states: paper B's law takes a position error to a speed
+    # command ((1 + k) / Ts), that to the next speed ((1 + k)) and that to a force (m / Ts), so a state
+    # difference reaches the command at most m (1 + k)^2 / Ts^2 times larger (6.7e3 N/m on these
+    # runs), plus the command's own rounding. A fixed atol is no bound: C2's 21 N in the sea
+    # differed by 1.05e-10 N on one numpy and less on another.
+    ctrl = setup.controller
+    gain = max(ctrl.params.m11, ctrl.params.m33) * (1 + float(np.max(ctrl.k))) ** 2 / ctrl.period**2
+    eps = np.finfo(float).eps
+    bound = gain * np.abs(nat.state - ref.state).max() + 4 * eps * np.abs(ref.command).max()
+    assert np.abs(nat.command - ref.command).max() <= bound
 
 
 def _replay(plant: Plant, q0, nu0, forces, period: float) -> tuple[np.ndarray, np.ndarray]:

@@ -39,6 +39,29 @@ def eigenvalues(A) -> np.ndarray:
     return ev[np.lexsort((ev.imag, ev.real))]
 
 
+def closed_loop_poles(A, b, K) -> np.ndarray:
+    """Poles [1/s] of ``x_dot = (A - b K) x``, sorted by real part, shape ``(n,)``.
+
+    The roots of ``det(sI - A + b K) = a(s) + K adj(sI - A) b``, with ``a(s) = det(sI - A)``
+    and the numerator from the Markov parameters ``K A^i b`` (the same identity
+    ``n_(i+1) = sum_j a_j K A^(i-j) b`` as the transfer functions'), not ``eig(A - b K)``.
+    At paper A's high gains (``|K|`` up to 4e9 on the five-state loops) ``eig`` is
+    ill-conditioned: Bauer-Fike bounds its error by ``cond(V) eps |b K|`` (cond(V) ~ 1e5 here:
+    up to 1e-1), and it moved a pole by 2.9e-3 between LAPACK builds, where this route
+    stays within 1e-8 of the closed form ``a(s) + k (1 + s + ... + s^4)`` of the canonical loop.
+    """
+    A, b, K = np.asarray(A, float), np.asarray(b, float), np.asarray(K, float)
+    n = len(b)
+    a = np.poly(A)
+    markov, v = [], b
+    for _ in range(n):
+        markov.append(float(K @ v))
+        v = A @ v
+    num = [sum(a[j] * markov[i - j] for j in range(i + 1)) for i in range(n)]
+    ev = np.roots(a + np.concatenate([[0.0], num]))
+    return ev[np.lexsort((ev.imag, ev.real))]
+
+
 def transfer_functions(A, b, outputs=SHIP_STATES) -> dict[str, Rational]:
     """``x_i(s) / delta(s)`` for every state named in ``outputs``, at full precision.
 
@@ -172,7 +195,7 @@ def design_check(A, b, controller, *, state_names=SHIP_STATES, warn: bool = True
     """
     A, b = np.asarray(A, float), np.asarray(b, float)
     K = controller.feedback_row(state_names)
-    poles = eigenvalues(A - np.outer(b, K))
+    poles = closed_loop_poles(A, b, K)
     stages, previous = [], Rational((1.0,), (1.0,))
     for loop in controller.loops:
         if loop.reference.is_zero:
