@@ -214,28 +214,11 @@ static inline void hull_copy_data(mjData* dest, const mjData* src, int instance,
     for (int k = 0; k < NSTATE; k++) plugin_state[k] = 0;                                          \
   }
 
-// The passive force on dofs[0..ndof) that makes MuJoCo's forward dynamics
-//   M qacc = qfrc_passive + qfrc_actuator + qfrc_applied + J' xfrc_applied - c
-// return qacc[k] on dofs[k] (to round-off): M qacc* + c(q, qvel) - qfrc_actuator - qfrc_applied
-// - J' xfrc_applied.  M and the transmission are ready (mj_fwdPosition); c is recomputed with
-// mj_rne because mj_fwdVelocity computes qfrc_bias after mj_passive, and qfrc_actuator is formed
-// here (mj_fwdActuation runs after mj_passive): from force[k] of the nact actuators act[k], or,
-// with act NULL, from hull_actuator_force of every actuator of the model.  Assigned, not added:
-// passive plugins run after MuJoCo's own spring/damper/fluid terms, so the total on these dofs is
-// the model's, whatever else the MJCF declares.
-static inline void hull_set_passive(const mjModel* m, mjData* d, int ndof, const int* dofs,
-                                    const mjtNum* qacc, int nact, const int* act, const mjtNum* force) {
-  const int nv = m->nv;
-  mj_markStack(d);
-  mjtNum* vec = mj_stackAllocNum(d, nv);
-  mjtNum* mqacc = mj_stackAllocNum(d, nv);
-  mjtNum* bias = mj_stackAllocNum(d, nv);
-  mjtNum* known = mj_stackAllocNum(d, nv);  // qfrc_actuator + J' xfrc_applied
-  mju_zero(vec, nv);
-  mju_zero(known, nv);
-  for (int k = 0; k < ndof; k++) vec[dofs[k]] = qacc[k];
-  mj_mulM(m, d, mqacc, vec);
-  mj_rne(m, d, 0, bias);
+// known += qfrc_actuator + J' xfrc_applied (nv numbers) as MuJoCo will form them, from force[k] of
+// the nact actuators act[k], or, with act NULL, from hull_actuator_force of every actuator of the
+// model: mj_fwdActuation runs after mj_passive, so qfrc_actuator is not there yet.
+static inline void hull_add_known_force(const mjModel* m, mjData* d, int nact, const int* act,
+                                        const mjtNum* force, mjtNum* known) {
   if (!act) nact = m->nu;
   for (int k = 0; k < nact; k++) {
     int a = act ? act[k] : k;
@@ -252,10 +235,48 @@ static inline void hull_set_passive(const mjModel* m, mjData* d, int ndof, const
       mj_applyFT(m, d, x, x + 3, d->xipos + 3 * b, b, known);
     }
   }
+}
+
+// known = qfrc_actuator + J' xfrc_applied of every actuator and body (nv numbers, zeroed first).
+static inline void hull_known_force(const mjModel* m, mjData* d, mjtNum* known) {
+  mju_zero(known, m->nv);
+  hull_add_known_force(m, d, 0, NULL, NULL, known);
+}
+
+// The passive force on dofs[0..ndof) that makes MuJoCo's forward dynamics
+//   M qacc = qfrc_passive + qfrc_actuator + qfrc_applied + J' xfrc_applied - c
+// return qacc[k] on dofs[k] (to round-off): M qacc* + c(q, qvel) - known - qfrc_applied, with
+// known = qfrc_actuator + J' xfrc_applied (hull_known_force).  M and the transmission are ready
+// (mj_fwdPosition); c is recomputed with mj_rne because mj_fwdVelocity computes qfrc_bias after
+// mj_passive.  Assigned, not added: passive plugins run after MuJoCo's own spring/damper/fluid
+// terms, so the total on these dofs is the model's, whatever else the MJCF declares.
+static inline void hull_set_passive_known(const mjModel* m, mjData* d, int ndof, const int* dofs,
+                                          const mjtNum* qacc, const mjtNum* known) {
+  const int nv = m->nv;
+  mj_markStack(d);
+  mjtNum* vec = mj_stackAllocNum(d, nv);
+  mjtNum* mqacc = mj_stackAllocNum(d, nv);
+  mjtNum* bias = mj_stackAllocNum(d, nv);
+  mju_zero(vec, nv);
+  for (int k = 0; k < ndof; k++) vec[dofs[k]] = qacc[k];
+  mj_mulM(m, d, mqacc, vec);
+  mj_rne(m, d, 0, bias);
   for (int k = 0; k < ndof; k++) {
     int i = dofs[k];
     d->qfrc_passive[i] = mqacc[i] + bias[i] - known[i] - d->qfrc_applied[i];
   }
+  mj_freeStack(d);
+}
+
+// hull_set_passive_known with known formed from the nact actuators act[k] and their force[k] (or,
+// with act NULL, every actuator of the model) and xfrc_applied.
+static inline void hull_set_passive(const mjModel* m, mjData* d, int ndof, const int* dofs,
+                                    const mjtNum* qacc, int nact, const int* act, const mjtNum* force) {
+  mj_markStack(d);
+  mjtNum* known = mj_stackAllocNum(d, m->nv);
+  mju_zero(known, m->nv);
+  hull_add_known_force(m, d, nact, act, force, known);
+  hull_set_passive_known(m, d, ndof, dofs, qacc, known);
   mj_freeStack(d);
 }
 
