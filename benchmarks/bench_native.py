@@ -6,7 +6,7 @@ Prints, best of ``--repeats`` (the machine is shared: the best run is the least 
 
 * bare ``mj_step`` of the CyberShip scene without hydrodynamics, as MuJoCo loads it
   (contacts on) and with contacts off (what mjship's plants use: nothing collides);
-* ``mj_step`` of the scene with the ``mjship.planar_hull`` plugin, Euler and RK4;
+* ``mj_step`` of the scene with the ``mjship.hull`` plugin (configured as the CyberShip), Euler and RK4;
 * ``simulate`` of the ``eight`` scenario (controller C2 and log included) per physics
   step: Python reference path (Euler), native Euler, native RK4;
 * controller calls C1/C2/C3 (paper B) and the Tytus chain (paper A: alone, and behind the
@@ -16,7 +16,7 @@ Prints, best of ``--repeats`` (the machine is shared: the best run is the least 
 * a fleet of 1000 CyberShips with the plugin on ``mujoco.batch.Batch`` (one and two threads),
   against today's fleet (1000 hulls in one MjModel, loads in numpy: ``mjship.vessels.cybership.fleet``);
 * error against ``solve_ivp`` and cost per integrator and step (paper B 4.3, 120 s);
-* the Otter (``mjship.otter_hull``): bare ``mj_step`` of its scene, ``simulate`` of ``otter-eight``
+* the Otter (``mjship.hull`` configured as the Otter): bare ``mj_step`` of its scene, ``simulate`` of ``otter-eight``
   per physics step (Python reference path, native Euler, native RK4) and its error against
   ``solve_ivp`` and cost per integrator and step (120 s).  ``--only otter`` runs this part alone.
 """

@@ -24,9 +24,9 @@
 //       = tau + tau_cf(nu_r),                      nu_dot = nu_r_dot - [w x R' V_c; 0]
 //   C_RB(nu) nu = [m (w x v + w x (w x r_g)); m r_g x (w x v) + w x (I_o w)]
 //   C_A(nu) nu  = [w x a1; v x a1 + w x a2],  [a1; a2] = M_A nu   (Kirchhoff; Munk moment kept)
-// tau is every load MuJoCo applies to the hull's dofs: the actuators (through their own
-// transmission, MuJoCo's force formula), xfrc_applied (the environment: world frame, at the COM)
-// and qfrc_applied, expressed in the body frame about CO.  The plugin solves the model for qacc*
+// tau is every load MuJoCo applies to the hull's dofs: the actuators on the hull (through their own
+// transmission, MuJoCo's force formula), xfrc_applied of the hull's bodies (the environment: world
+// frame, at the COM) and qfrc_applied, expressed in the body frame about CO.  The plugin solves the model for qacc*
 // and sets the hull dofs' passive force so that MuJoCo's forward dynamics returns qacc = qacc*
 // (to round-off) at every stage of its integrator (RK4 included).  The same model in numpy, the
 // readable specification: mjship.core.hull.
@@ -36,6 +36,7 @@
 #define NAME "mjship.hull"
 #define MAXSTRIPS 256
 #define NATTR 7
+#define MAXLOADS 64
 static const char* kAttributes[NATTR] = {"added_mass",  "damping",     "damping_quadratic",  "restoring",
                                          "crossflow_x", "crossflow_k", "coriolis_added_drop"};
 
@@ -53,6 +54,8 @@ typedef struct {
   int ndrop;
   int drop[72];
   int stateadr;      // plugin_state address: current [Vx, Vy]
+  int nact, act[MAXLOADS];    // the actuators that act on the hull (its body or a body below it)
+  int nsub, sub[MAXLOADS];    // the hull body and the bodies below it (their xfrc_applied acts on it)
 } Hull;
 
 // A 6x6 matrix from config `key`: 36 numbers, or 6 (the diagonal), or absent (zero).  0 or -1.
@@ -108,6 +111,38 @@ static int find_joints(const mjModel* m, Hull* h) {
   h->ndof = 3;
   static const int planar[3] = {0, 1, 5};
   for (int k = 0; k < 3; k++) h->dof[k] = planar[k], h->qadr[k] = qadr[k], h->dadr[k] = dadr[k];
+  return 0;
+}
+
+// The bodies of the hull's subtree and the actuators acting on them (a joint or site transmission
+// there; any other transmission is taken too, its moment row says where it acts).  0 or -1.
+static int find_loads(const mjModel* m, Hull* h) {
+  for (int b = 0; b < m->nbody; b++) {
+    int a = b;
+    while (a > 0 && a != h->body) a = m->body_parentid[a];
+    if (a != h->body) continue;
+    if (h->nsub == MAXLOADS) {
+      mju_warning(NAME ": at most %d bodies in a hull's subtree", MAXLOADS);
+      return -1;
+    }
+    h->sub[h->nsub++] = b;
+  }
+  for (int k = 0; k < m->nu; k++) {
+    int id = m->actuator_trnid[2 * k], on = -1;
+    if (m->actuator_trntype[k] == mjTRN_JOINT || m->actuator_trntype[k] == mjTRN_JOINTINPARENT) {
+      on = m->jnt_bodyid[id];
+    } else if (m->actuator_trntype[k] == mjTRN_SITE) {
+      on = m->site_bodyid[id];
+    }
+    int mine = on < 0;
+    for (int j = 0; j < h->nsub && !mine; j++) mine = h->sub[j] == on;
+    if (!mine) continue;
+    if (h->nact == MAXLOADS) {
+      mju_warning(NAME ": at most %d actuators on a hull", MAXLOADS);
+      return -1;
+    }
+    h->act[h->nact++] = k;
+  }
   return 0;
 }
 
@@ -187,6 +222,7 @@ static int hull_init(const mjModel* m, mjData* d, int instance) {
     }
     h->ndrop = n / 2;
   }
+  if (find_loads(m, h)) goto fail;
   mjtNum mrb[36];
   rigid_body(m, h, mrb);
   const int n = h->ndof;
@@ -250,7 +286,14 @@ static void hull_compute(const mjModel* m, mjData* d, int instance, int capabili
   // tau: the loads MuJoCo applies on the hull dofs (actuators, xfrc_applied, qfrc_applied), body frame
   mj_markStack(d);
   mjtNum* known = mj_stackAllocNum(d, m->nv);
-  hull_known_force(m, d, known);
+  mju_zero(known, m->nv);
+  for (int k = 0; k < h->nact; k++) hull_add_actuator_force(m, d, h->act[k], hull_actuator_force(m, d, h->act[k]), known);
+  for (int k = 0; k < h->nsub; k++) {
+    const mjtNum* x = d->xfrc_applied + 6 * h->sub[k];
+    if (x[0] || x[1] || x[2] || x[3] || x[4] || x[5]) {
+      mj_applyFT(m, d, x, x + 3, d->xipos + 3 * h->sub[k], h->sub[k], known);
+    }
+  }
   mjtNum f[6], tau[6] = {0};
   for (int k = 0; k < n; k++) f[k] = known[h->dadr[k]] + d->qfrc_applied[h->dadr[k]];
   if (n == 3) {

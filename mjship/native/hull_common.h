@@ -1,8 +1,8 @@
-// What mjship's hull plugins (planar_hull.c, otter_hull.c, container_hull.c) share: the MuJoCo
+// What mjship's hull plugins (hull.c, the generic model; container_hull.c) share: the MuJoCo
 // version guards, reading the plugin's config, finding its hull body, joints and actuators,
 // MuJoCo's actuator force formula, and the passive force that makes MuJoCo's forward dynamics
 // return the model's acceleration.  Every helper that can fail takes the plugin's name, which
-// starts its warning ("mjship.planar_hull: ...").  Header only (static inline): build.py compiles
+// starts its warning ("mjship.hull: ...").  Header only (static inline): build.py compiles
 // every .c of this folder into one library and hashes this header with the sources.
 
 #ifndef MJSHIP_HULL_COMMON_H
@@ -214,6 +214,16 @@ static inline void hull_copy_data(mjData* dest, const mjData* src, int instance,
     for (int k = 0; k < NSTATE; k++) plugin_state[k] = 0;                                          \
   }
 
+// known += the generalized force of actuator a applying force f (its moment row times f).
+static inline void hull_add_actuator_force(const mjModel* m, const mjData* d, int a, mjtNum f, mjtNum* known) {
+  (void)m;  // ACTUATOR_ROW reads it on MuJoCo 4 only
+  int o = ACTUATOR_ROW(m, a);
+  int adr = d->moment_rowadr[o];
+  for (int j = 0; j < d->moment_rownnz[o]; j++) {
+    known[d->moment_colind[adr + j]] += d->actuator_moment[adr + j] * f;
+  }
+}
+
 // known += qfrc_actuator + J' xfrc_applied (nv numbers) as MuJoCo will form them, from force[k] of
 // the nact actuators act[k], or, with act NULL, from hull_actuator_force of every actuator of the
 // model: mj_fwdActuation runs after mj_passive, so qfrc_actuator is not there yet.
@@ -222,12 +232,7 @@ static inline void hull_add_known_force(const mjModel* m, mjData* d, int nact, c
   if (!act) nact = m->nu;
   for (int k = 0; k < nact; k++) {
     int a = act ? act[k] : k;
-    mjtNum f = act ? force[k] : hull_actuator_force(m, d, a);
-    int o = ACTUATOR_ROW(m, a);
-    int adr = d->moment_rowadr[o];
-    for (int j = 0; j < d->moment_rownnz[o]; j++) {
-      known[d->moment_colind[adr + j]] += d->actuator_moment[adr + j] * f;
-    }
+    hull_add_actuator_force(m, d, a, act ? force[k] : hull_actuator_force(m, d, a), known);
   }
   for (int b = 1; b < m->nbody; b++) {
     const mjtNum* x = d->xfrc_applied + 6 * b;
@@ -237,16 +242,10 @@ static inline void hull_add_known_force(const mjModel* m, mjData* d, int nact, c
   }
 }
 
-// known = qfrc_actuator + J' xfrc_applied of every actuator and body (nv numbers, zeroed first).
-static inline void hull_known_force(const mjModel* m, mjData* d, mjtNum* known) {
-  mju_zero(known, m->nv);
-  hull_add_known_force(m, d, 0, NULL, NULL, known);
-}
-
 // The passive force on dofs[0..ndof) that makes MuJoCo's forward dynamics
 //   M qacc = qfrc_passive + qfrc_actuator + qfrc_applied + J' xfrc_applied - c
 // return qacc[k] on dofs[k] (to round-off): M qacc* + c(q, qvel) - known - qfrc_applied, with
-// known = qfrc_actuator + J' xfrc_applied (hull_known_force).  M and the transmission are ready
+// known = qfrc_actuator + J' xfrc_applied (hull_add_known_force).  M and the transmission are ready
 // (mj_fwdPosition); c is recomputed with mj_rne because mj_fwdVelocity computes qfrc_bias after
 // mj_passive.  Assigned, not added: passive plugins run after MuJoCo's own spring/damper/fluid
 // terms, so the total on these dofs is the model's, whatever else the MJCF declares.

@@ -4,6 +4,7 @@ not usable from Python in MuJoCo 4.0.1: setting a body's plugin config crashes).
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import mujoco
@@ -14,10 +15,13 @@ def model_with_plugin(
     *,
     body: str,
     plugin: str,
-    config: dict[str, str],
+    config: Mapping[str, str] | Callable[[mujoco.MjModel, int], Mapping[str, str]],
     exact_inertial: bool = True,
 ) -> mujoco.MjModel:
     """Compile ``scene`` (an MJCF file or an MjSpec) with ``plugin`` on ``body``, configured by ``config``.
+
+    ``config`` is the config itself or ``config(compiled, body_id)``, formed from the scene compiled
+    without the plugin (a config that depends on the body's rigid body: ``mjship.hull``'s added mass).
 
     The native library must be loaded (:func:`mjship.native.available`).  The MJCF is
     flattened by MuJoCo (includes resolved), the plugin declared in ``<extension>`` and
@@ -34,8 +38,14 @@ def model_with_plugin(
     if hull is None:
         raise ValueError(f"scene {scene} has no body {body!r}")
     inertial = hull.find("inertial")
-    if inertial is not None and exact_inertial:
+    compiled = None
+    if (inertial is not None and exact_inertial) or callable(config):
         compiled = spec.copy().compile() if hasattr(spec, "copy") else spec.compile()
+    if callable(config):
+        assert compiled is not None
+        config = config(compiled, mujoco.mj_name2id(compiled, mujoco.mjtObj.mjOBJ_BODY, body))
+    if inertial is not None and exact_inertial:
+        assert compiled is not None
         b = mujoco.mj_name2id(compiled, mujoco.mjtObj.mjOBJ_BODY, body)
         inertial.attrib.clear()
         for key, values in (

@@ -23,7 +23,7 @@ class NativeHullVessel(Vessel):
     """A vessel whose hull body carries a native hull plugin (only the environment is written from Python)."""
 
     native = True
-    #: The plugin's name (``mjship.planar_hull``), for the error when the hull carries none.
+    #: The plugin's name (``mjship.hull``), for the error when the hull carries none.
     plugin: str = ""
     #: ``world_wrench(q, tau_env)``: the body-frame load as the world wrench at the COM, (6,).
     world_wrench: Callable[..., list[float]]

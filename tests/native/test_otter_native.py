@@ -1,4 +1,4 @@
-"""The Otter's native (in-engine) hydrodynamics, ``mjship.otter_hull``, against the Python
+"""The Otter's native (in-engine) hydrodynamics, ``mjship.hull`` configured as the Otter, against the Python
 reference path and an independent ODE solve.
 
 * The plugin's MuJoCo acceleration equals :meth:`OtterDynamics.qacc_from_state` (the
@@ -242,11 +242,15 @@ def test_bad_plugin_config_is_refused_at_compile_time():
 
     config = plugin_config(OtterDynamics())
     for key, value in (
-        ("minv", "1 2 3"),
-        ("d33", "-1"),
-        ("d33", "2.5 kg"),  # trailing text: not a number (strtod alone would read 2.5)
-        ("strips", "a b"),
-        ("actuators", "thrust_port nope"),
+        ("added_mass", "1 2 3"),  # neither 6 nor 36 numbers
+        ("added_mass", "-1000 0 0 0 0 0"),  # M_RB + M_A not positive definite on surge
+        ("damping", "2.5 kg 0 0 0 0"),  # trailing text: not a number (strtod alone would read 2.5)
+        ("damping_quadratic", "1 2"),
+        ("crossflow_x", "a b"),
+        ("crossflow_k", "1 2"),  # neither one number nor one per strip (20)
+        ("coriolis_added_drop", "5"),  # not a pair
+        ("coriolis_added_drop", "6 0"),  # no index 6
+        ("minv", "1 0 0 0 1 0 0 0 1"),  # the old otter_hull's key: no such attribute
     ):
         with pytest.raises(ValueError):
             model_with_plugin(model_path(SCENE), body="otter", plugin=PLUGIN, config={**config, key: value})

@@ -1,4 +1,4 @@
-"""The CyberShip's hydrodynamics inside MuJoCo: the ``mjship.planar_hull`` plugin.
+"""The CyberShip's hydrodynamics inside MuJoCo: the generic ``mjship.hull`` plugin, configured as paper B's model.
 
 This module is the CyberShip's native hull (``VesselType.native`` in
 :mod:`mjship.vessels.cybership.vessel`): :func:`supports`, :func:`model` and
@@ -6,7 +6,10 @@ This module is the CyberShip's native hull (``VesselType.native`` in
 source and its build live in :mod:`mjship.native`.
 
 :func:`planar_hull_model` compiles a scene with the plugin attached to the hull
-body, configured from a :class:`~mjship.vessels.cybership.params.PlanarShipParams`;
+body, configured from a :class:`~mjship.vessels.cybership.params.PlanarShipParams`: paper B's
+totals ``m11, m22, m33`` less the MJCF body's rigid mass and yaw inertia are the added mass (its
+Kirchhoff Coriolis term plus the rigid body's give paper B's ``C(nu) nu``, the Munk moment
+``(m22 - m11) u v`` included), the ``dii`` the linear and the ``diiq`` the quadratic damping;
 :class:`NativePlanarVessel` is the :class:`~mjship.core.vessel.Vessel` of such a
 model.  MuJoCo then evaluates paper B's model at every stage of its integrator
 (``RK4`` included), with nothing to do in Python between steps.
@@ -34,15 +37,18 @@ import math
 from pathlib import Path
 
 import mujoco
+import numpy as np
 
 from mjship.core.dynamics import VesselDynamics
+from mjship.core.hull import PLUGIN as HULL_PLUGIN
+from mjship.core.hull import HullModel, hull_config
 from mjship.native.hotpath import planar_state
 from mjship.native.mjcf import model_with_plugin
 from mjship.native.vessel import NativeHullVessel
 from mjship.vessels.cybership.dynamics import PlanarShip
 
-PLUGIN = "mjship.planar_hull"
-_PARAMS = ("m11", "m22", "m33", "d11", "d22", "d33", "d11q", "d22q", "d33q")
+PLUGIN = HULL_PLUGIN
+_PLANAR = [0, 1, 5]  # surge, sway, yaw in the plugin's 6-DOF indices
 
 
 def supports(dynamics: VesselDynamics) -> bool:
@@ -50,11 +56,20 @@ def supports(dynamics: VesselDynamics) -> bool:
     return type(dynamics) is PlanarShip
 
 
-def plugin_config(dynamics: PlanarShip, *, prefix: str = "") -> dict[str, str]:
-    """The plugin's MJCF config: the model's coefficients and its actuator names."""
-    config = {key: repr(float(getattr(dynamics.params, key))) for key in _PARAMS}
-    config["actuators"] = " ".join(prefix + name for name in dynamics.actuators)
-    return config
+def plugin_config(dynamics: PlanarShip, rigid: HullModel) -> dict[str, str]:
+    """The ``mjship.hull`` config of paper B's model on the rigid body ``rigid`` (the MJCF body's).
+
+    Added mass = ``diag(m11, m22, m33)`` less the rigid body's planar mass matrix about CO.
+    """
+    p = dynamics.params
+    total = np.diag([p.m11, p.m22, p.m33])
+    added = np.zeros((6, 6))
+    added[np.ix_(_PLANAR, _PLANAR)] = total - rigid.rigid_mass[np.ix_(_PLANAR, _PLANAR)]
+    return hull_config(
+        added_mass=np.diag(added) if not np.any(added - np.diag(np.diag(added))) else added,
+        damping=[p.d11, p.d22, 0.0, 0.0, 0.0, p.d33],
+        damping_quadratic=[p.d11q, p.d22q, 0.0, 0.0, 0.0, p.d33q],
+    )
 
 
 def planar_hull_model(
@@ -63,8 +78,11 @@ def planar_hull_model(
     """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body``
     (the native library must be loaded: :func:`mjship.native.available`), by
     :func:`mjship.native.mjcf.model_with_plugin`."""
-    config = plugin_config(dynamics, prefix=prefix)
-    return model_with_plugin(scene, body=prefix + body, plugin=PLUGIN, config=config, exact_inertial=False)
+
+    def config(compiled: mujoco.MjModel, b: int) -> dict[str, str]:
+        return plugin_config(dynamics, HullModel.from_config(compiled, b, {}))
+
+    return model_with_plugin(scene, body=prefix + body, plugin=PLUGIN, config=config)
 
 
 def world_wrench(q, tau_env) -> list[float]:
@@ -75,7 +93,7 @@ def world_wrench(q, tau_env) -> list[float]:
 
 
 class NativePlanarVessel(NativeHullVessel):
-    """A hull whose hydrodynamics the ``mjship.planar_hull`` plugin computes.
+    """A hull whose hydrodynamics the ``mjship.hull`` plugin computes.
 
     Only the environment (load and current) is written from Python, and only
     when there is one: in calm water a control period is one

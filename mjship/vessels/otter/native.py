@@ -1,18 +1,18 @@
-"""The Otter's hydrodynamics inside MuJoCo: the ``mjship.otter_hull`` plugin.
+"""The Otter's hydrodynamics inside MuJoCo: the generic ``mjship.hull`` plugin, configured as the Otter.
 
 This module is the Otter's native hull (``VesselType.native`` in
 :mod:`mjship.vessels.otter.vessel`): :func:`supports`, :func:`model` and
 :data:`vessel_type` are what :mod:`mjship.native` asks of it; the plugin's C
-source (``mjship/native/otter_hull.c``) and its build live in :mod:`mjship.native`.
+source (``mjship/native/hull.c``) and its build live in :mod:`mjship.native`.
 
-The plugin evaluates :class:`~mjship.vessels.otter.dynamics.OtterDynamics` (the
-same formulas as its ``qacc_from_state``) at every stage of MuJoCo's integrator,
-configured from the dynamics' own numbers: the rows of ``M^-1``, the rigid mass and
-centre of gravity, the added masses of the Coriolis term, the damping, the cross-flow
-strips and the propellers' lever.
+The plugin evaluates the model of :class:`~mjship.vessels.otter.dynamics.OtterDynamics` at every
+stage of MuJoCo's integrator: the rigid body is the MJCF body's (mass, centre of gravity off CO,
+inertia), the config the dynamics' own numbers: the added mass ``diag(-X_udot, -Y_vdot, -N_rdot)``
+(with otter.py's Munk yaw moment dropped: ``C_A`` entries (5, 0) and (5, 1)), the linear and
+quadratic damping and the cross-flow strips.  The thrust acts through the actuators' own sites.
 
-Channels between Python and the plugin (as for the CyberShip's ``mjship.planar_hull``)
----------------------------------------------------------------------------------------
+Channels between Python and the plugin (as for the CyberShip)
+-------------------------------------------------------------
 * control: the two thrust actuators' ``ctrl``;
 * environment load (wind, waves): a world-frame wrench at the hull's centre of mass in
   ``xfrc_applied`` of the hull body.  The Otter's COM is off its body origin CO (where
@@ -34,14 +34,19 @@ import math
 from pathlib import Path
 
 import mujoco
+import numpy as np
 
 from mjship.core.dynamics import VesselDynamics
+from mjship.core.hull import PLUGIN as HULL_PLUGIN
+from mjship.core.hull import hull_config
 from mjship.core.vessel import SimulationError
 from mjship.native.mjcf import model_with_plugin
 from mjship.vessels.cybership.native import NativePlanarVessel
 from mjship.vessels.otter.dynamics import OtterDynamics
 
-PLUGIN = "mjship.otter_hull"
+PLUGIN = HULL_PLUGIN
+#: otter.py's C_A with the Munk yaw moment dropped (its CA[5][0] = CA[5][1] = 0).
+MUNK_DROPPED = ((5, 0), (5, 1))
 
 
 def supports(dynamics: VesselDynamics) -> bool:
@@ -49,29 +54,17 @@ def supports(dynamics: VesselDynamics) -> bool:
     return type(dynamics) is OtterDynamics
 
 
-def _numbers(values) -> str:
-    return " ".join(repr(float(v)) for v in values)
-
-
-def plugin_config(dynamics: OtterDynamics, *, prefix: str = "") -> dict[str, str]:
-    """The plugin's MJCF config: the dynamics' numbers (exact decimal round trips) and actuator names."""
-    p = dynamics.params
-    return {
-        "minv": _numbers(dynamics.m_inv.ravel()),
-        "mass": repr(float(dynamics.mass)),
-        "xg": repr(dynamics.xg),
-        "yg": repr(dynamics.yg),
-        "a11": repr(dynamics.a11),
-        "a22": repr(dynamics.a22),
-        "d11": repr(float(dynamics.d[0])),
-        "d22": repr(float(dynamics.d[1])),
-        "d33": repr(float(dynamics.d[2])),
-        "d33q": repr(float(dynamics.d33q)),
-        "cf": repr(float(dynamics._cf)),
-        "arm": repr(float(p.propeller_y)),
-        "strips": _numbers(dynamics.strip_x),
-        "actuators": " ".join(prefix + name for name in dynamics.actuators),
-    }
+def plugin_config(dynamics: OtterDynamics) -> dict[str, str]:
+    """The ``mjship.hull`` config of the Otter's model (exact decimal round trips)."""
+    a = np.diag(dynamics.params.m_a)
+    return hull_config(
+        added_mass=[a[0], a[1], 0.0, 0.0, 0.0, a[2]],
+        damping=[float(dynamics.d[0]), float(dynamics.d[1]), 0.0, 0.0, 0.0, float(dynamics.d[2])],
+        damping_quadratic=[0.0, 0.0, 0.0, 0.0, 0.0, float(dynamics.d33q)],
+        crossflow_x=dynamics.strip_x,
+        crossflow_k=[dynamics._cf],
+        coriolis_added_drop=MUNK_DROPPED,
+    )
 
 
 def otter_hull_model(
@@ -79,11 +72,11 @@ def otter_hull_model(
 ) -> mujoco.MjModel:
     """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body``
     (the native library must be loaded: :func:`mjship.native.available`)."""
-    return model_with_plugin(scene, body=prefix + body, plugin=PLUGIN, config=plugin_config(dynamics, prefix=prefix))
+    return model_with_plugin(scene, body=prefix + body, plugin=PLUGIN, config=plugin_config(dynamics))
 
 
 class NativeOtterVessel(NativePlanarVessel):
-    """An Otter whose hydrodynamics the ``mjship.otter_hull`` plugin computes.
+    """An Otter whose hydrodynamics the ``mjship.hull`` plugin computes.
 
     As :class:`~mjship.vessels.cybership.native.NativePlanarVessel` (plain-float state,
     ``wrench``, the current channel); only the environment load's wrench accounts for the
