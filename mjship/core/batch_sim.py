@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from mjship.core.engine_fleet import EngineFleet
 from mjship.core.loop import Clock, run_periods
 from mjship.core.vessel import SimulationError, check_warnings
 from mjship.environment.loads import EnvironmentLoad
@@ -77,7 +78,7 @@ class BatchResult:
 
 
 def simulate_batch(
-    plant: BatchPlant,
+    plant: BatchPlant | EngineFleet,
     controller,
     reference,
     *,
@@ -191,6 +192,11 @@ def simulate_batch(
         tau_env = None
         if load is not None:
             tau_env = load(data.time, plant.qpos, None) if load.needs_state else load(data.time, None, None)
+        if isinstance(plant, EngineFleet):  # MuJoCo steps each hull's own model (a load: step by step)
+            env = np.zeros((len(rows), 3)) if tau_env is None else np.where(active[:, None], tau_env, 0.0)
+            flag(plant.substep(env), 1, period_start)
+            data.time = float(data.time + plant.model.opt.timestep)
+            return
         qacc = plant.model_qacc(force, tau_env)
         if not np.abs(qacc).max() <= MAX_QACC:  # rare: find the culprits (NaN fails <=)
             flag(~np.all(np.abs(qacc) <= MAX_QACC, axis=1), 1, period_start)
@@ -203,8 +209,17 @@ def simulate_batch(
         check_warnings(data, time=data.time)  # cannot fire unless the guards above are wrong
         data.time = t_next
 
+    advance = None
+    if load is None and isinstance(plant, EngineFleet):  # calm water: a period is one rollout
+
+        def advance(n: int) -> None:
+            assert isinstance(plant, EngineFleet)
+            flag(plant.advance(n), 1, period_start)
+
     with np.errstate(invalid="ignore", over="ignore"):
-        done = run_periods(clock, sample=sample, substep=substep, end_period=end_period, progress=progress)
+        done = run_periods(
+            clock, sample=sample, substep=substep, end_period=end_period, progress=progress, advance=advance
+        )
         if done == n_control:
             final = observe(n_control, t_log[-1])
             if n_control % trajectory_every == 0:

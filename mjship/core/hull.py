@@ -140,15 +140,16 @@ class HullModel:
     def from_config(cls, model: mujoco.MjModel, body: int, config: Mapping[str, str]) -> HullModel:
         """The hull of ``body`` of a compiled model (its inertial and joints) with ``config``."""
         n, j0 = int(model.body_jntnum[body]), int(model.body_jntadr[body])
+        dofs: tuple[int, ...]
         if n == 1 and model.jnt_type[j0] == mujoco.mjtJoint.mjJNT_FREE:
             dofs = FREE_DOFS
         elif n == 3:
             dofs = PLANAR_DOFS
         else:
             raise ValueError(f"{PLUGIN}: the hull needs joints slide x, slide y, hinge z or one free joint")
-        rot = np.empty(9)
-        mujoco.mju_quat2Mat(rot, model.body_iquat[body])
-        rot = rot.reshape(3, 3)
+        flat = np.empty(9)
+        mujoco.mju_quat2Mat(flat, model.body_iquat[body])
+        rot = flat.reshape(3, 3)
         mass, rg = float(model.body_mass[body]), np.array(model.body_ipos[body], float)
         ig = rot @ np.diag(model.body_inertia[body]) @ rot.T
         inertia = ig - mass * skew(rg) @ skew(rg)
@@ -236,7 +237,14 @@ class HullModel:
 
 def rotation(phi: float, theta: float, psi: float) -> np.ndarray:
     """Body-to-world rotation ``R = Rz(psi) Ry(theta) Rx(phi)`` (zyx Euler angles)."""
-    cf, sf, ct, st, cp, sp = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi)
+    cf, sf, ct, st, cp, sp = (
+        math.cos(phi),
+        math.sin(phi),
+        math.cos(theta),
+        math.sin(theta),
+        math.cos(psi),
+        math.sin(psi),
+    )
     return np.array(
         [
             [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],

@@ -31,9 +31,10 @@ class VesselType:
     hull : its geometry for the environment loads (wind, waves); ``None``: a load must name one.
     wind_coefficients : the wind coefficient set that fits its hull (``"projected_area"``, ``"blendermann"``).
     suite : module of its dm_control suite domain (``SUITE``), or ``None``.
-    fleet : ``fleet(section, scales, timestep) -> (batched plant, per-sample params)``, the batched
-        plant of the Monte Carlo experiment, or ``None`` where the vessel has none.  A vessel whose
-        ``fields`` have no ``scale`` gets ``scales`` all 1.
+    fleet : ``fleet(section, scales, timestep, integrator=...) -> (batched plant, per-sample params)``,
+        the batched plant of the Monte Carlo experiment (its single-run plants on the engine at the
+        scenario's ``integrator``: :class:`~mjship.core.engine_fleet.EngineFleet`), or ``None`` where
+        the vessel has none.  A vessel whose ``fields`` have no ``scale`` gets ``scales`` all 1.
     command : ``command(controller, section) -> controller`` for a vessel whose actuators are not the
         generalised ``[Tu, Tr]`` a tracking controller gives (a thrust allocation, say): it wraps a
         controller of ``[Tu, Tr]`` (single ``(6,)`` or batched ``(n, 6)`` states) into one of the

@@ -26,7 +26,11 @@ RESTORING = np.zeros((6, 6))
 RESTORING[2, 2], RESTORING[3, 3], RESTORING[4, 4], RESTORING[2, 4], RESTORING[4, 2] = 4000.0, 300.0, 900.0, 40.0, 40.0
 STRIPS = np.linspace(-0.95, 0.95, 20)
 DROP = ((5, 0), (5, 1))
-THRUSTERS = {"port": ((-1.0, 0.4, -0.15), (1, 0, 0)), "stbd": ((-1.0, -0.4, -0.15), (1, 0, 0)), "bow": ((0.8, 0, 0), (0, 1, 0))}
+THRUSTERS = {
+    "port": ((-1.0, 0.4, -0.15), (1, 0, 0)),
+    "stbd": ((-1.0, -0.4, -0.15), (1, 0, 0)),
+    "bow": ((0.8, 0, 0), (0, 1, 0)),
+}
 
 
 def _xml(free: bool, config: dict[str, str]) -> str:

@@ -4,6 +4,7 @@
 import json
 import math
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -59,15 +60,18 @@ def _small_mc(**montecarlo):
 
 
 def test_a_monte_carlo_sample_on_the_otter_fleet_equals_its_scenario_run_alone(tmp_path):
-    """`mjship mc` on the Otter runs the batch on OtterBatchPlant (closed-form inverse dynamics for
-    its off-axis CG) through the allocation: each sample's cost and largest error equal
+    """`mjship mc` on the Otter runs the batch on the engine (EngineFleet: the single run's plant,
+    RK4 with the hull plugin) through the allocation: each sample's cost and largest error equal
     otter-mc-eight run alone (simulate, the single-hull plant) with that sample's roots."""
+    from mjship.core.engine_fleet import EngineFleet
     from mjship.experiments.paper_b.mc_run import run_experiment
-    from mjship.vessels.otter.batch import OtterBatchPlant
 
     experiment = _small_mc()
     setup = experiment.chunk_setup(experiment.chunks()[0])
-    assert isinstance(setup["plant"], OtterBatchPlant)
+    assert (
+        isinstance(setup["plant"], EngineFleet)
+        and setup["plant"].model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
+    )
     run_experiment(experiment, tmp_path / "mc", progress=False)
     rows = (tmp_path / "mc" / "samples.csv").read_text().splitlines()
     header = rows[0].split(",")

@@ -28,6 +28,7 @@ import copy
 import dataclasses
 import json
 import math
+import multiprocessing
 import os
 import signal
 from concurrent.futures import Executor, ProcessPoolExecutor
@@ -193,7 +194,6 @@ class Experiment:
         if "scale" in self.scenario.vessel()[0].fields:
             data["vessel"]["scale"] = d["scale"]
         data["scenario"]["seed"] = d["disturbance_seed"]
-        data["scenario"]["integrator"] = "euler"  # the batch fleet steps with MuJoCo's Euler
         return scn.Scenario(data, self.scenario.source)
 
     def chunk_setup(self, chunk: Chunk) -> dict:
@@ -202,7 +202,9 @@ class Experiment:
         s = scenario.settings
         vessel_type, vessel = scenario.vessel()
         draws = [self.draws(variant, i) for i in range(chunk.start, chunk.stop)]
-        plant, params = vessel_type.fleet(vessel, [d["scale"] for d in draws], s["timestep"])
+        plant, params = vessel_type.fleet(
+            vessel, [d["scale"] for d in draws], s["timestep"], integrator=s["integrator"]
+        )
         cvalues = scenario.section("controller")
         roots = np.stack([d["roots"] for d in draws], axis=1)  # (p+1, n)
         nominal = nominal_model(cvalues, params[0])
@@ -335,7 +337,15 @@ def executor_workers(executor) -> int | None:
 
 
 def run_chunk(chunk: Chunk) -> dict:
-    """Simulate one chunk; returns its columns and the kept trajectories (:func:`kept_samples`). Runs in a worker."""
+    """Simulate one chunk; returns its columns and the kept trajectories (:func:`kept_samples`). Runs in a worker.
+
+    In a worker process (not the caller's own) MuJoCo steps without the bindings' timer callback
+    (:func:`mjship.core.engine_fleet.lean_timer`: ``data.timer`` is not kept there).
+    """
+    if multiprocessing.parent_process() is not None:
+        from mjship.core.engine_fleet import lean_timer
+
+        lean_timer()
     experiment = Experiment(
         scn.Scenario(chunk.data),
         take(chunk.data.get("montecarlo", {}), MC_FIELDS, "[montecarlo]"),

@@ -16,12 +16,16 @@ def _build_cybership(section: dict, timestep: float):
     return Plant(model_path("cybership/scene.xml"), PlanarShip(params), timestep=timestep), params
 
 
-def _fleet(section: dict, scales, timestep: float):
-    """The Monte Carlo batch: one hull per plant scale in ``scales``; returns ``(plant, params)``."""
-    from mjship.vessels.cybership.fleet import BatchPlant
+def _fleet(section: dict, scales, timestep: float, integrator: str = "auto"):
+    """The Monte Carlo batch: one hull per plant scale in ``scales``, each the single run's plant on
+    the engine (:class:`~mjship.core.engine_fleet.EngineFleet`, ``integrator``); returns ``(fleet, params)``."""
+    from mjship.core.engine_fleet import fleet_of_plants
 
     params = [parameter_set(section["params"], scale=scale) for scale in scales]
-    return BatchPlant(params, timestep=timestep), params
+    fleet = fleet_of_plants(
+        lambda scale: _build_cybership({**section, "scale": scale}, timestep)[0], scales, integrator=integrator
+    )
+    return fleet, params
 
 
 VESSEL = VesselType(

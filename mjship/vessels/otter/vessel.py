@@ -77,13 +77,15 @@ def wrap_controller(controller, section: dict | None = None, params: OtterParams
     return AllocatedController(controller, lever=p.propeller_y, t_min=p.thrust_min, t_max=p.thrust_max)
 
 
-def _fleet(section: dict, scales, timestep: float):
-    """The Monte Carlo batch: ``len(scales)`` Otters (the Otter has no ``[vessel].scale``: all 1)."""
-    from mjship.vessels.otter.batch import OtterBatchPlant
+def _fleet(section: dict, scales, timestep: float, integrator: str = "auto"):
+    """The Monte Carlo batch: ``len(scales)`` Otters (the Otter has no ``[vessel].scale``: all 1), each
+    the single run's plant on the engine (:class:`~mjship.core.engine_fleet.EngineFleet`, ``integrator``)."""
+    from mjship.core.engine_fleet import fleet_of_plants
 
     params = otter_params()
     nominal = params.planar_nominal(control_point(section, params))
-    return OtterBatchPlant(len(scales), timestep=timestep, params=params), [nominal] * len(scales)
+    fleet = fleet_of_plants(lambda scale: make_plant(params, timestep=timestep), scales, integrator=integrator)
+    return fleet, [nominal] * len(scales)
 
 
 VESSEL = VesselType(

@@ -1,0 +1,208 @@
+"""A fleet on the engine: N copies of a vessel's own single-run plant, stepped by MuJoCo.
+
+:class:`EngineFleet` holds one compiled model per distinct plant (the vessel's scene with its
+native hull plugin, at the scenario's integrator: RK4 by default) and the state of N hulls as
+rows of MuJoCo's full physics state (``mj_getState``); :mod:`mujoco.rollout` advances them on
+threads, each hull in its own ``MjData``.  So every hull follows exactly the equations, the
+integrator and the step of its single run (:func:`mjship.core.simulate.simulate` on that plant):
+a Monte Carlo sample equals its single run to round-off, and memory grows linearly in N (one
+state row a hull; a model per distinct plant, not per hull).
+
+The environment load (a body-frame ``[X, Y, N]`` about the body origin per hull, as the numpy
+fleets take it) is written before every physics step as the world wrench at the hull's centre of
+mass in ``xfrc_applied`` (what the single run's vessel writes); in calm water a control period is
+one ``rollout`` of ``substeps`` steps.  A hull MuJoCo would reset (a bad acceleration: its
+``MjData`` restarts at time 0) or whose state is not finite is reported to the loop, which
+freezes it.
+
+Only planar hulls (slide x, slide y, hinge z) for now: the state is ``[x, y, psi, u, v, r]``.
+"""
+
+from __future__ import annotations
+
+import os
+
+import mujoco
+import mujoco.rollout
+import numpy as np
+
+#: The physics state a hull's row holds: time, qpos, qvel, act, plugin state (the current), ...
+STATE = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
+CTRL = int(mujoco.mjtState.mjSTATE_CTRL)
+CTRL_XFRC = CTRL | int(mujoco.mjtState.mjSTATE_XFRC_APPLIED)
+
+
+def _offset(model: mujoco.MjModel, spec: int, part: int) -> int:
+    """Where component ``part`` starts in a state vector of ``spec`` (components in bit order)."""
+    spec, part = int(spec), int(part)
+    start, bit = 0, 1
+    while bit < part:
+        if spec & bit:
+            start += mujoco.mj_stateSize(model, bit)
+        bit <<= 1
+    return start
+
+
+def lean_timer() -> None:
+    """Step without the Python bindings' timer callback (``mjcb_time``) in this process.
+
+    The bindings install a C timer that MuJoCo calls around every pipeline stage: on a small hull
+    it is 40-60 % of a step.  ``mj_resetCallbacks`` (MuJoCo's API) sets it back to NULL; what is
+    lost is ``data.timer`` (MuJoCo's profiler reads zero).  Only where no other global callback
+    is set from Python (it resets those too): mjship's Monte Carlo workers.
+    """
+    getters = ("control", "passive", "act_bias", "act_dyn", "act_gain", "contactfilter", "sensor")
+    if all(getattr(mujoco, f"get_mjcb_{name}")() is None for name in getters):
+        mujoco.mj_resetCallbacks()
+
+
+class EngineFleet:
+    """``n`` planar hulls, hull ``i`` on ``models[i]`` (a list of compiled single-hull models of one
+    size: the same object where the plants are the same), all starting at the models' own state.
+
+    ``dynamics`` is the planar hull model of the plants (for the body-velocity transforms);
+    ``nthread`` the rollout threads (default: the CPUs).
+    """
+
+    engine = True
+
+    def __init__(self, models, dynamics, *, nthread: int | None = None, _rollout=None):
+        self.models = list(models)
+        self.n = len(self.models)
+        if self.n < 1:
+            raise ValueError("a fleet needs at least one hull")
+        self.model = m = self.models[0]
+        if any(int(x.nq) != m.nq or int(x.nv) != m.nv or int(x.nu) != m.nu for x in self.models):
+            raise ValueError("every hull of an engine fleet needs a model of the same size")
+        if m.nq != 3 or m.nv != 3:
+            raise ValueError("the engine fleet takes planar hulls (slide x, slide y, hinge z) only")
+        self.dynamics = dynamics
+        self.nthread = nthread or max(1, min(self.n, os.cpu_count() or 1))
+        self._rollout = _rollout or mujoco.rollout.Rollout(nthread=self.nthread)
+        # hulls on the same model object share its rollout (one group: rows None means all)
+        by_model: dict[int, list[int]] = {}
+        for i, x in enumerate(self.models):
+            by_model.setdefault(id(x), []).append(i)
+        groups = list(by_model.values())
+        self._groups = [
+            (
+                [self.models[i] for i in rows],
+                None if len(groups) == 1 else np.array(rows),
+                [mujoco.MjData(self.models[rows[0]]) for _ in range(self.nthread)],
+            )
+            for rows in groups
+        ]
+        self.data = mujoco.MjData(m)  # the fleet's clock (simulate_batch reads and sets its time)
+        size = mujoco.mj_stateSize(m, STATE)
+        self.state = np.zeros((self.n, size))
+        row = np.empty(size)
+        mujoco.mj_getState(m, self.data, row, STATE)
+        self.state[:] = row
+        q, v = _offset(m, STATE, mujoco.mjtState.mjSTATE_QPOS), _offset(m, STATE, mujoco.mjtState.mjSTATE_QVEL)
+        self._time = self.state[:, 0]
+        self.qpos, self.qvel = self.state[:, q : q + 3], self.state[:, v : v + 3]
+        lo = np.where(m.actuator_ctrllimited.astype(bool), m.actuator_ctrlrange[:, 0], -np.inf)
+        hi = np.where(m.actuator_ctrllimited.astype(bool), m.actuator_ctrlrange[:, 1], np.inf)
+        self.ctrl_lo, self.ctrl_hi = lo, hi
+        self.limits = np.maximum(np.abs(lo), np.abs(hi))
+        body = [int(x.body_plugin.argmax()) if (x.body_plugin >= 0).any() else 1 for x in self.models]
+        self._body = body[0]
+        self._rg = np.array([x.body_ipos[b, :2] for x, b in zip(self.models, body)])  # (n, 2) COM from CO
+        self._xfrc = _offset(m, CTRL_XFRC, mujoco.mjtState.mjSTATE_XFRC_APPLIED)
+        self._control = np.zeros((self.n, 1, self._xfrc + 6 * m.nbody))
+        self.force = np.zeros((self.n, m.nu))
+
+    def reset(self, q0, nu0) -> None:
+        """Every hull at ``q0`` with body velocity ``nu0`` (each ``(3,)`` or ``(n, 3)``), time 0."""
+        q0 = np.broadcast_to(np.asarray(q0, float), (self.n, 3))
+        self._time[:] = 0.0
+        self.data.time = 0.0
+        self.qpos[:] = q0
+        self.qvel[:] = self.dynamics.qvel_from_nu(q0, np.broadcast_to(np.asarray(nu0, float), (self.n, 3)))
+
+    def measured_state(self) -> np.ndarray:
+        """``[x, y, psi, u, v, r]`` of every hull, shape ``(n, 6)``."""
+        q = self.qpos
+        return np.concatenate([q, self.dynamics.nu_from_qvel(q, self.qvel)], axis=1)
+
+    def actuator_force(self, command: np.ndarray) -> np.ndarray:
+        """The held commands ``(n, nu)`` as MuJoCo applies them (clamped to ``ctrlrange``); they are
+        the actuators' ``ctrl`` of the next steps."""
+        self.force = np.minimum(np.maximum(command, self.ctrl_lo), self.ctrl_hi)
+        return self.force
+
+    def take(self, indices) -> EngineFleet:
+        """The hulls ``indices`` in their current state (a smaller fleet sharing the models and threads)."""
+        fleet = EngineFleet(
+            [self.models[i] for i in indices], self.dynamics, nthread=self.nthread, _rollout=self._rollout
+        )
+        fleet.state[:] = self.state[indices]
+        fleet.data.time = self.data.time
+        fleet.force = self.force[indices]
+        return fleet
+
+    def _run(self, nstep: int, control: np.ndarray, spec: int) -> np.ndarray:
+        """Roll every hull ``nstep`` steps with ``control`` held; returns the hulls MuJoCo reset
+        or that went non-finite (their rows are left as they were)."""
+        out = np.empty((self.n, nstep, self.state.shape[1]))
+        expected = self._time + nstep * self.model.opt.timestep
+        for models, rows, datas in self._groups:  # rollout takes models of one data layout at a time
+            if rows is None:
+                state, ctrl, result = self.state, control, out
+            else:
+                state, ctrl = np.ascontiguousarray(self.state[rows]), np.ascontiguousarray(control[rows])
+                result = np.empty((len(rows), nstep, self.state.shape[1]))
+            self._rollout.rollout(
+                models, datas, state, ctrl, control_spec=spec, nstep=nstep, state=result, skip_checks=True
+            )
+            if rows is not None:
+                out[rows] = result
+        last = out[:, -1]
+        bad = ~np.all(np.isfinite(last), axis=1) | ~np.isclose(last[:, 0], expected, rtol=0, atol=1e-9)
+        self.state[~bad] = last[~bad]
+        self._time[bad] = expected[bad]
+        return bad
+
+    def advance(self, nstep: int) -> np.ndarray:
+        """``nstep`` physics steps in calm water with the held forces; returns the hulls gone bad."""
+        return self._run(nstep, np.repeat(self.force[:, None, :], nstep, axis=1), CTRL)
+
+    def substep(self, tau_env: np.ndarray) -> np.ndarray:
+        """One physics step under body-frame loads ``tau_env`` ``(n, 3)`` about CO (written as the world
+        wrench at each hull's centre of mass, as the single run's vessel writes it); returns the
+        hulls gone bad."""
+        psi = self.qpos[:, 2]
+        c, s = np.cos(psi), np.sin(psi)
+        x, y, n = tau_env[:, 0], tau_env[:, 1], tau_env[:, 2]
+        ctrl = self._control
+        ctrl[:, 0, : self.model.nu] = self.force
+        w = ctrl[:, 0, self._xfrc + 6 * self._body : self._xfrc + 6 * self._body + 6]
+        w[:, 0], w[:, 1], w[:, 5] = c * x - s * y, s * x + c * y, n - (self._rg[:, 0] * y - self._rg[:, 1] * x)
+        return self._run(1, ctrl, CTRL_XFRC)
+
+
+def plant_models(plants) -> list[mujoco.MjModel]:
+    """The compiled models of single-run plants (one per distinct plant object), contacts off, for
+    :class:`EngineFleet`: each plant's own ``model``, the same object for the same plant."""
+    out = []
+    for plant in plants:
+        if not getattr(plant, "native", False):
+            raise ValueError(f"{type(plant.dynamics).__name__} has no native model: the engine fleet needs one")
+        out.append(plant.model)
+    return out
+
+
+def fleet_of_plants(make_plant, scales, *, integrator: str, nthread: int | None = None) -> EngineFleet:
+    """An :class:`EngineFleet` of one hull per entry of ``scales``: ``make_plant(scale)`` builds the
+    single-run plant (once per distinct scale), set to ``integrator`` as a scenario sets it."""
+    plants: dict = {}
+    for scale in scales:
+        if scale not in plants:
+            plant = make_plant(scale)
+            plant.use_integrator(integrator)
+            plants[scale] = plant
+    first = plants[scales[0]]
+    return EngineFleet(plant_models(plants[s] for s in scales), first.dynamics, nthread=nthread)
+
+
+__all__ = ["EngineFleet", "fleet_of_plants", "lean_timer", "plant_models", "STATE"]
