@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from mjship.core.schema import Field, positive, take
+import json
+
+from mjship.core.schema import Field, ScenarioError, positive, take
 
 
 def _integrators(value) -> bool:
@@ -54,5 +56,23 @@ MC_FIELDS = {
 }
 
 
+def take_montecarlo(table) -> dict:
+    """The ``[montecarlo]`` table checked (:data:`MC_FIELDS`), with its defaults; each controller listed once.
+
+    ``integrators = [1, 1]`` (or ``anti_windup = [false, false]``) would run the same controller twice
+    into one table: refused, naming the key.
+    """
+    options = take(table, MC_FIELDS, "[montecarlo]")
+    for key in ("integrators", "anti_windup"):
+        value = options[key]
+        twice = [v for i, v in enumerate(value) if v in value[:i]]
+        if twice:
+            raise ScenarioError(
+                f"[montecarlo].{key}: {json.dumps(twice[0])} is listed twice (each controller runs once), "
+                f"got {json.dumps(value)}"
+            )
+    return options
+
+
 def check_montecarlo(table) -> None:
-    take(table, MC_FIELDS, "[montecarlo]")
+    take_montecarlo(table)

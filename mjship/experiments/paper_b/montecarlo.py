@@ -38,9 +38,9 @@ import numpy as np
 from mjship import vessels
 from mjship.controllers import LinearAlgebraController
 from mjship.core.batch_sim import simulate_batch
-from mjship.core.schema import ScenarioError, take
+from mjship.core.schema import ScenarioError
 from mjship.environment.loads import ConstantLoad, PaperBDisturbance, SumOfLoads
-from mjship.experiments.paper_b.mc_fields import MC_FIELDS, check_montecarlo  # noqa: F401  (re-exported)
+from mjship.experiments.paper_b.mc_fields import MC_FIELDS, check_montecarlo, take_montecarlo  # noqa: F401
 from mjship.scenario import scenario as scn
 from mjship.scenario.builders import PLANT_NOMINAL, nominal_model
 
@@ -112,7 +112,7 @@ class Experiment:
     def from_scenario(
         cls, scenario: scn.Scenario, *, samples: int | None = None, seed: int | None = None
     ) -> "Experiment":
-        options = take(scenario.data.get("montecarlo", {}), MC_FIELDS, "[montecarlo]")
+        options = take_montecarlo(scenario.data.get("montecarlo", {}))
         vessel_type, _ = scenario.vessel()
         if not vessel_type.batchable:
             batchable = [name for name in vessels.names() if vessels.get(name).batchable]
@@ -338,7 +338,7 @@ def run_chunk(chunk: Chunk) -> dict:
     """Simulate one chunk; returns its columns and the kept trajectories (:func:`kept_samples`). Runs in a worker."""
     experiment = Experiment(
         scn.Scenario(chunk.data),
-        take(chunk.data.get("montecarlo", {}), MC_FIELDS, "[montecarlo]"),
+        take_montecarlo(chunk.data.get("montecarlo", {})),
         chunk.stop,
         chunk.seed,
     )
