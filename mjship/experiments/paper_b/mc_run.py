@@ -4,7 +4,11 @@ Output folder::
 
     run.json        the experiment (scenario, samples, seed, variants): --resume checks it
     chunks/*.npz    one file per finished chunk, written atomically as it finishes: every
-                    sample's draws and scores, and the few trajectories fig3 draws (small)
+                    sample's draws and scores, and the few trajectories fig3 draws (small),
+                    and which chunk of which experiment it is: --resume checks every one
+                    before it runs anything and refuses (exit 2, naming the file; nothing is
+                    changed) one that is unreadable or not its chunk; delete that file and
+                    --resume recomputes it (:func:`~mjship.experiments.paper_b.montecarlo.check_chunk`)
     samples.partial.csv  the rows of the chunks done so far, written as they finish (a run
                     stopped by Ctrl-C or SIGTERM leaves this, never a samples.csv)
     samples.csv     every sample: roots, gains, plant scale, disturbance seed, cost,
@@ -38,13 +42,16 @@ from mjship.core.outdir import Terminated
 from mjship.core.output import write_json
 from mjship.core.schema import ScenarioError
 from mjship.experiments.paper_b.montecarlo import (
+    Chunk,
+    ChunkError,
     Experiment,
     achieved_eps,
+    check_chunk,
     default_executor,
     executor_workers,
-    load_chunk,
     remove_half_saved,
     run_chunk,
+    run_id,
     save_chunk,
     stop_workers,
 )
@@ -73,10 +80,9 @@ def prepare_folder(out: Path, experiment: Experiment, *, resume: bool, executor:
     executor's workers: :func:`~mjship.experiments.paper_b.montecarlo.default_chunk`),
     so that a resumed run cuts the same chunks whatever runs it.
     """
-    from mjship.core.jsonout import dumps
     from mjship.core.outdir import check_out_folder
 
-    config = json.loads(dumps(experiment.config()))
+    config = run_config(experiment)
     run_file = out / "run.json"
     if resume:
         if not run_file.exists():
@@ -99,6 +105,33 @@ def prepare_folder(out: Path, experiment: Experiment, *, resume: bool, executor:
     chunk = experiment.chunk_size(workers)
     write_json({**config, "chunk": chunk}, run_file)
     return chunk
+
+
+def run_config(experiment: Experiment) -> dict:
+    """``run.json``'s contents but the chunk size: the experiment as plain JSON."""
+    from mjship.core.jsonout import dumps
+
+    return json.loads(dumps(experiment.config()))
+
+
+def check_saved_chunks(folder: Path, chunks: list[Chunk]) -> None:
+    """Every chunk file already in ``folder`` is readable and is its chunk of this run (:func:`check_chunk`),
+    else :class:`ChunkError`: the first bad file, and how many more there are.  Reads only."""
+    bad: list[tuple[Path, str]] = []
+    for chunk in chunks:
+        path = folder / f"{chunk.name}.npz"
+        if path.exists():
+            try:
+                check_chunk(path, chunk)
+            except ChunkError as err:
+                bad.append((path, str(err)))
+    if bad:
+        others = [path.name for path, _ in bad[1:]]
+        more = ""
+        if others:
+            names = ", ".join(others[:3]) + (", ..." if len(others) > 3 else "")
+            more = f" ({len(others)} more chunk file{'s are' if len(others) > 1 else ' is'} not usable either: {names})"
+        raise ChunkError(f"--resume: {bad[0][1]}{more}")
 
 
 def _setting_name(path: tuple) -> str:
@@ -150,8 +183,12 @@ def run_experiment(
     out = Path(out)
     saved_chunk = prepare_folder(out, experiment, resume=resume, executor=executor)
     folder = out / "chunks"
+    # Each chunk file records the experiment (run.json's hash), its place and its samples: a resumed run
+    # refuses any that is not its own, or unreadable, before it changes anything.
+    chunks = experiment.chunks(saved_chunk, run=run_id({**run_config(experiment), "chunk": saved_chunk}))
+    if resume:
+        check_saved_chunks(folder, chunks)
     remove_half_saved(folder)  # an earlier run killed while saving a chunk
-    chunks = experiment.chunks(saved_chunk)
     todo = [c for c in chunks if not (folder / f"{c.name}.npz").exists()]
     own = executor is None and len(todo) > 0
     if own:
@@ -173,7 +210,7 @@ def run_experiment(
         for future in as_completed(futures):
             chunk = futures.pop(future)  # drop the future (and its result) once handled
             result = future.result()
-            save_chunk(folder, result)
+            save_chunk(folder, result, chunk.identity())
             stream.mark_done([chunk.name], result)
             del result
             bar.update(chunk.stop - chunk.start)
@@ -248,6 +285,7 @@ class SampleStream:
         self.folder = out / "chunks"
         self.path = out / PARTIAL_SAMPLES
         self.order = sorted(c.name for c in chunks)
+        self.chunks = {c.name: c for c in chunks}
         self.width = max(v.p for v in experiment.variants) + 1
         self.stride = chunks[0].stride
         self.done: set[str] = set()
@@ -263,12 +301,15 @@ class SampleStream:
         self.done.update(names)
         while self.next < len(self.order) and self.order[self.next] in self.done:
             name = self.order[self.next]
-            r = result if result is not None and result["name"] == name else load_chunk(self.folder / f"{name}.npz")
+            r = result if result is not None and result["name"] == name else self._load(name)
             self.writer.writerows(chunk_rows(r, self.width))
             self.scores[name] = {k: r[k] for k in SCORE_KEYS}
             self._keep_trajectories(r)
             self.next += 1
         self.fh.flush()
+
+    def _load(self, name: str) -> dict:
+        return check_chunk(self.folder / f"{name}.npz", self.chunks[name])
 
     def _keep_trajectories(self, r: dict) -> None:
         """Fold one chunk (taken in sample order) into its controller's fig3 selection."""
@@ -336,7 +377,7 @@ class SampleStream:
             writer = csv.writer(fh)
             writer.writerow(csv_header(self.width))
             for name in names:
-                writer.writerows(chunk_rows(load_chunk(self.folder / f"{name}.npz"), self.width))
+                writer.writerows(chunk_rows(self._load(name), self.width))
         os.replace(tmp, self.path)
         return len(names)
 

@@ -19,17 +19,28 @@ A chunk file holds what the outputs need, not the run: every sample's draws,
 gains and scores (~0.2 KB a sample) and the decimated trajectories of a
 bounded, deterministic subset (:func:`kept_samples`: every ``stride``-th sample,
 and the chunk's best and worst converged one), from which ``fig3`` draws the
-experiment's best, worst and evenly spaced trials.
+experiment's best, worst and evenly spaced trials.  It also records which chunk
+it is (:meth:`Chunk.identity`): the experiment's id (:func:`run_id`, a hash of
+``run.json``), the chunk's index, name, controller and sample range.  A resumed
+run checks every chunk file there before it runs anything (:func:`check_chunk`)
+and refuses, naming the file, one that is not this run's chunk (another chunk's
+file copied over it, another experiment's), one written by an older mjship
+without that record, and one that cannot be read (truncated, empty, not a
+``.npz``, a ``.npz`` of something else, pickled objects: never unpickled).  It
+refuses rather than recomputes so that nothing of the user's is overwritten:
+deleting the file named lets ``--resume`` recompute that chunk.
 """
 
 from __future__ import annotations
 
 import copy
 import dataclasses
+import hashlib
 import json
 import math
 import os
 import signal
+import zipfile
 from concurrent.futures import Executor, ProcessPoolExecutor
 from pathlib import Path
 
@@ -93,10 +104,29 @@ class Chunk:
     stop: int
     seed: int
     stride: int = 1  # keep the trajectory of every stride-th sample (and the chunk's best and worst)
+    index: int = 0  # its place in Experiment.chunks()
+    run: str = ""  # the experiment's id (:func:`run_id` of run.json)
 
     @property
     def name(self) -> str:
         return f"{self.variant.label}-{self.start:06d}"
+
+    def identity(self) -> dict:
+        """What its chunk file records so that ``--resume`` can tell it is this run's chunk (:func:`check_chunk`)."""
+        return {
+            "format": CHUNK_FORMAT,
+            "run": self.run,
+            "index": self.index,
+            "name": self.name,
+            "label": self.variant.label,
+            "p": self.variant.p,
+            "anti_windup": self.variant.anti_windup,
+            "start": self.start,
+            "stop": self.stop,
+        }
+
+    def describe(self) -> str:
+        return f"{self.name} ({self.variant.label}, samples {self.start}..{self.stop - 1})"
 
 
 @dataclasses.dataclass
@@ -147,14 +177,15 @@ class Experiment:
             return self.options["chunk"]
         return default_chunk(self.samples, len(self.variants), workers or os.cpu_count() or 1)
 
-    def chunks(self, size: int | None = None) -> list[Chunk]:
-        """The units of work, ``size`` samples each (None: :meth:`chunk_size`), in the order of ``variants``."""
+    def chunks(self, size: int | None = None, run: str = "") -> list[Chunk]:
+        """The units of work, ``size`` samples each (None: :meth:`chunk_size`), in the order of ``variants``;
+        ``run`` is the experiment's id their files record (:func:`run_id`)."""
         size = self.chunk_size() if size is None else size
         stride = fig3_stride(self.samples)
+        starts = [(v, start) for v in self.variants for start in range(0, self.samples, size)]
         return [
-            Chunk(self.scenario.data, v, start, min(start + size, self.samples), self.seed, stride)
-            for v in self.variants
-            for start in range(0, self.samples, size)
+            Chunk(self.scenario.data, v, start, min(start + size, self.samples), self.seed, stride, i, run)
+            for i, (v, start) in enumerate(starts)
         ]
 
     def config(self) -> dict:
@@ -404,11 +435,46 @@ def stop_workers(executor: Executor) -> None:
 
 
 # -------------------------------------------------------------- chunk files
-def save_chunk(folder: Path, result: dict) -> None:
-    """Write a finished chunk atomically (a half-written file never counts as done)."""
+#: The chunk files' format: 2 since each records its identity (:meth:`Chunk.identity`); 1 (no ``format``) before.
+CHUNK_FORMAT = 2
+
+#: What a chunk file's ``meta`` records besides the arrays.
+_META_KEYS = ("format", "run", "index", "name", "label", "p", "anti_windup", "start", "stop")
+
+#: The arrays of a chunk file with one row per sample.
+_PER_SAMPLE = (
+    "sample",
+    "roots",
+    "gains",
+    "scale",
+    "disturbance_seed",
+    "cost",
+    "max_error",
+    "final_error",
+    "diverged",
+    "reason",
+    "diverged_at",
+)
+
+
+class ChunkError(ScenarioError):
+    """A chunk file that ``--resume`` cannot use (unreadable, or not this run's chunk); the message names it."""
+
+
+def run_id(run: dict) -> str:
+    """The experiment's id: a hash of ``run.json``'s contents (the resolved experiment and the chunk size)."""
+    text = json.dumps(run, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def save_chunk(folder: Path, result: dict, identity: dict | None = None) -> None:
+    """Write a finished chunk atomically (a half-written file never counts as done).
+
+    ``identity`` (:meth:`Chunk.identity`) goes into the file's ``meta`` with the chunk's name and controller.
+    """
     folder.mkdir(parents=True, exist_ok=True)
     tmp = folder / f".{result['name']}{_HALF_SAVED}"
-    meta = {k: result[k] for k in ("name", "label", "p", "anti_windup")}
+    meta = {k: result[k] for k in _META_KEYS if k in result} | (identity or {})
     arrays = {k: v for k, v in result.items() if k not in meta}
     np.savez(tmp, meta=json.dumps(meta), **arrays)
     os.replace(tmp, folder / f"{result['name']}.npz")
@@ -425,9 +491,102 @@ def remove_half_saved(folder: Path) -> None:
 
 
 def load_chunk(path: Path) -> dict:
-    with np.load(path, allow_pickle=False) as f:
-        out = {k: f[k] for k in f.files if k != "meta"}
-        out.update(json.loads(str(f["meta"])))
+    """A chunk file's arrays and ``meta``; :class:`ChunkError` (one line, naming ``path``) if it cannot be read.
+
+    Never unpickles: a file holding Python objects is refused.
+    """
+    try:
+        size = path.stat().st_size
+    except OSError as err:
+        raise _unreadable(path, err.strerror or str(err)) from None
+    if size == 0:
+        raise _unreadable(path, "an empty file")
+    try:
+        f = np.load(path, allow_pickle=False)
+        if not isinstance(f, np.lib.npyio.NpzFile):
+            raise _unreadable(path, "a single .npy array, not a chunk's .npz archive")
+        with f:
+            if "meta" not in f.files:
+                raise _unreadable(path, "a .npz archive of something else: no chunk meta")
+            out = {k: f[k] for k in f.files if k != "meta"}
+            meta = json.loads(str(f["meta"]))
+    except ChunkError:
+        raise
+    except zipfile.BadZipFile as err:
+        raise _unreadable(path, f"truncated or corrupt .npz archive: {_one_line(err)}") from None
+    except EOFError:
+        raise _unreadable(path, "truncated") from None
+    except ValueError as err:
+        if "Object arrays" in str(err):  # numpy refuses an object array without allow_pickle
+            raise _unreadable(path, "it holds pickled Python objects, which are never loaded") from None
+        if "pickled" in str(err):  # neither .npz nor .npy: numpy would read it as a pickle
+            raise _unreadable(path, "not a .npz archive") from None
+        raise _unreadable(path, _one_line(err)) from None
+    except OSError as err:
+        raise _unreadable(path, err.strerror or str(err)) from None
+    except Exception as err:  # noqa: BLE001  (anything else a damaged file raises: one line, never a traceback)
+        raise _unreadable(path, f"{type(err).__name__}: {_one_line(err)}") from None
+    if not isinstance(meta, dict):
+        raise _unreadable(path, "a .npz archive of something else: its meta is not a chunk's")
+    out.update(meta)
     if "kept" not in out and "trajectory" in out:  # written before chunks kept only fig3's trajectories
-        out["kept"] = out["sample"]
+        out["kept"] = out.get("sample")
     return out
+
+
+def check_chunk(path: Path, chunk: Chunk) -> dict:
+    """Load ``path`` and check that it is ``chunk``'s file: its identity and its arrays' shapes.
+
+    A file of another chunk of this run, of another experiment, of an older mjship (no identity),
+    or one that cannot be read raises :class:`ChunkError` naming ``path`` and what to do.
+    """
+    r = load_chunk(path)
+    try:
+        _check_identity_and_shapes(path, r, chunk)
+    except ChunkError:
+        raise
+    except (TypeError, ValueError, AttributeError, IndexError, KeyError) as err:  # a meta or array of another kind
+        raise _unreadable(path, f"a damaged chunk: {type(err).__name__}: {_one_line(err)}") from None
+    return r
+
+
+def _check_identity_and_shapes(path: Path, r: dict, chunk: Chunk) -> None:
+    fix = "delete it and --resume recomputes it"
+    if r.get("format") != CHUNK_FORMAT or not isinstance(r.get("run"), str):
+        raise ChunkError(
+            f"{path}: written by an older mjship (it does not record which experiment and chunk it is); "
+            f"{fix}, or rerun into a new --out"
+        )
+    want = chunk.identity()
+    if r["run"] != want["run"]:
+        raise ChunkError(f"{path}: a chunk of another experiment (not the one run.json describes); {fix}")
+    if any(type(r.get(k)) is not type(want[k]) or r.get(k) != want[k] for k in _META_KEYS):
+        held = _describe(r)
+        raise ChunkError(f"{path}: holds chunk {held}, not {chunk.describe()}; {fix}")
+    n, width = chunk.stop - chunk.start, chunk.variant.p + 1
+    missing = [k for k in (*_PER_SAMPLE, "kept", "trajectory", "reference") if k not in r]
+    if missing:
+        raise _unreadable(path, f"a damaged chunk: no {missing[0]!r}")
+    bad = [k for k in _PER_SAMPLE if r[k].ndim < 1 or len(r[k]) != n]
+    bad += [k for k in ("roots", "gains") if r[k].shape != (n, width)]
+    if bad:
+        raise _unreadable(path, f"a damaged chunk: {bad[0]!r} has shape {r[bad[0]].shape} for {n} samples")
+    if not np.array_equal(r["sample"], np.arange(chunk.start, chunk.stop)):
+        raise _unreadable(path, f"a damaged chunk: its samples are not {chunk.start}..{chunk.stop - 1}")
+    if r["kept"].ndim != 1 or len(r["trajectory"]) != len(r["kept"]) or not np.isin(r["kept"], r["sample"]).all():
+        raise _unreadable(path, "a damaged chunk: its kept trajectories do not match its samples")
+
+
+def _describe(r: dict) -> str:
+    try:
+        return f"{r['name']} ({r['label']}, samples {int(r['start'])}..{int(r['stop']) - 1})"
+    except (KeyError, TypeError, ValueError):
+        return repr(r.get("name"))
+
+
+def _one_line(err: BaseException) -> str:
+    return " ".join(str(err).split()) or type(err).__name__
+
+
+def _unreadable(path: Path, why: str) -> ChunkError:
+    return ChunkError(f"{path}: not a usable chunk file ({why}); delete it and --resume recomputes it")
