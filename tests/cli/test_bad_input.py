@@ -43,6 +43,19 @@ CASES = [
     ("demo-out-not-empty", ["demo", "--out", "full"], 2, "folder exists and is not empty"),
     ("mc-out-is-file", ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "afile.txt"], 2, "is an existing file"),
     ("mc-out-dot", ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "."], 2, "is the current folder"),
+    # a controller listed twice would run twice into one table
+    (
+        "mc-integrators-twice",
+        ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "o", "--set", "montecarlo.integrators=[1, 1]"],
+        2,
+        "--set montecarlo.integrators=[1, 1]: [montecarlo].integrators: 1 is listed twice (each controller runs once)",
+    ),
+    (
+        "mc-anti-windup-twice",
+        ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "o", "--set", "montecarlo.anti_windup=[true, true]"],
+        2,
+        "[montecarlo].anti_windup: true is listed twice",
+    ),
     # render writes one file
     (
         "render-out-proc",
