@@ -17,8 +17,9 @@ renderer nor matplotlib)::
 from __future__ import annotations
 
 import importlib
-from importlib.metadata import PackageNotFoundError, version
 from typing import TYPE_CHECKING, Any
+
+from mjship._version import __version__ as __version__
 
 # A MUJOCO_GL the user set is checked before any mjship module imports mujoco (a bad value
 # would make `import mujoco` fail); none is chosen here: the backend is chosen at the first
@@ -26,11 +27,6 @@ from typing import TYPE_CHECKING, Any
 from mjship.core import gl as _gl
 
 _gl.check_user_choice()
-
-try:
-    __version__ = version("mjship")
-except PackageNotFoundError:  # a source tree that was never installed
-    __version__ = "0+unknown"
 
 if TYPE_CHECKING:
     from mjship import suite, vessels
@@ -72,20 +68,7 @@ __all__ = [
 ]
 
 
-def _version() -> str:
-    from importlib import metadata
-
-    try:
-        return metadata.version("mjship")
-    except metadata.PackageNotFoundError:  # running from a source tree that is not installed
-        return "0+unknown"
-
-
 def __getattr__(name: str) -> Any:
-    if name == "__version__":
-        version = _version()
-        globals()["__version__"] = version  # looked up once
-        return version
     if name not in _LAZY:
         raise AttributeError(f"module 'mjship' has no attribute {name!r}")
     module, attribute = _LAZY[name]
@@ -97,4 +80,4 @@ assert sorted(__all__) == sorted(_LAZY)
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY) | {"__version__"})
+    return sorted(set(globals()) | set(_LAZY))

@@ -38,7 +38,7 @@ class UsageError(ValueError):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from mjship import __version__
+    from mjship._version import __version__
 
     parser = argparse.ArgumentParser(prog="mjship", description="Marine-vessel simulation on MuJoCo.")
     parser.add_argument(

@@ -231,7 +231,7 @@ def _remove_empty(dirs: list[Path]) -> None:
 
 
 def write_manifest(folder: Path, files: dict[str, dict]) -> None:
-    from mjship import __version__
+    from mjship._version import __version__
 
     data = {
         "written_by": f"mjship {__version__}",

@@ -77,14 +77,14 @@ def provenance() -> dict:
 
     import mujoco
 
-    import mjship
+    from mjship._version import __version__
 
     try:
         dmc = version("dm-control")
     except PackageNotFoundError:
         dmc = None
     return {
-        "mjship": mjship.__version__,
+        "mjship": __version__,
         "mujoco": mujoco.__version__,
         "numpy": np.__version__,
         "dm_control": dmc,
