@@ -13,45 +13,8 @@ from mjship.cli import common
 from mjship.core.outdir import add_force_argument
 from mjship.core.output import atomic_directory, write_json, write_log_csv
 from mjship.core.schema import ScenarioError
+from mjship.metrics.manoeuvres import headline
 from mjship.scenario.container import manoeuvre_metrics
-
-
-def manoeuvre_figure(log, metrics: dict, path, *, title: str = "") -> None:
-    """Track, heading, rudder and roll of a manoeuvre."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7), constrained_layout=True)
-    ax = axes[0, 0]
-    ax.plot(log.column("x"), log.column("y"), lw=1.3)
-    ax.set(xlabel="x [m]", ylabel="y [m]", title="track")
-    ax.axis("equal")
-    axes[0, 1].plot(log.t, [math.degrees(p) for p in log.column("psi")], lw=1.1, label="psi")
-    axes[0, 1].set(xlabel="time [s]", ylabel="heading [deg]", title="heading")
-    axes[1, 0].plot(log.t, [math.degrees(d) for d in log.column("delta")], lw=1.1, label="delta")
-    axes[1, 0].plot(log.t, [math.degrees(d) for d in log.command[:, 0]], lw=0.8, ls=":", label="command")
-    axes[1, 0].set(xlabel="time [s]", ylabel="rudder [deg]", title="rudder")
-    axes[1, 0].legend(fontsize=8)
-    axes[1, 1].plot(log.t, [math.degrees(p) for p in log.column("phi")], lw=1.1)
-    axes[1, 1].set(xlabel="time [s]", ylabel="roll phi [deg] (> 0 starboard down)", title="roll")
-    for a in axes.flat:
-        a.grid(alpha=0.3)
-    fig.suptitle(title)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def _headline(m: dict) -> str:
-    if m["type"] == "turning_circle":
-        return (
-            f"advance {m['advance_m']:.0f} m, transfer {m['transfer_m']:.0f} m, tactical diameter "
-            f"{m['tactical_diameter_m']:.0f} m, steady diameter {m['steady_turning_diameter_m']:.0f} m, "
-            f"steady heel {m['steady_heel_outward_deg']:.2f} deg outward"
-        )
-    shots = ", ".join(f"{o:.2f}" for o in m["overshoot_deg"][:2])
-    return f"overshoot angles {shots} deg, initial turning time {m['initial_turning_time_s']:.1f} s"
 
 
 def _too_short(scenario, log, err) -> str:
@@ -94,8 +57,10 @@ def cmd_manoeuvre(args) -> int:
             },
             tmp / "summary.json",
         )
+        from mjship.render.plots import manoeuvre_figure
+
         manoeuvre_figure(log, metrics, tmp / "manoeuvre.png", title=scenario.name)
-    print(f"{scenario.name}: {_headline(metrics)} -> {args.out}/")
+    print(f"{scenario.name}: {headline(metrics)} -> {args.out}/")
     return 0
 
 

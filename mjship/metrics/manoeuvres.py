@@ -180,3 +180,15 @@ def from_log(log, *, kind: str, execute: float, heading: float | None = None, le
     if kind == "zigzag":
         return zigzag(log.t, log.column("psi"), execute=execute, heading=heading)
     raise ValueError(f"unknown manoeuvre kind {kind!r} (turning_circle, zigzag)")
+
+
+def headline(m: dict) -> str:
+    """One line of a manoeuvre's metrics (summary.json's ``manoeuvre``: :func:`mjship.scenario.container.manoeuvre_metrics`)."""
+    if m["type"] == "turning_circle":
+        return (
+            f"advance {m['advance_m']:.0f} m, transfer {m['transfer_m']:.0f} m, tactical diameter "
+            f"{m['tactical_diameter_m']:.0f} m, steady diameter {m['steady_turning_diameter_m']:.0f} m, "
+            f"steady heel {m['steady_heel_outward_deg']:.2f} deg outward"
+        )
+    shots = ", ".join(f"{o:.2f}" for o in m["overshoot_deg"][:2])
+    return f"overshoot angles {shots} deg, initial turning time {m['initial_turning_time_s']:.1f} s"

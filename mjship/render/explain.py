@@ -52,9 +52,9 @@ def headline(summary: dict) -> str:
         return line
     m = summary.get("manoeuvre")
     if isinstance(m, dict) and "type" in m:
-        from mjship.cli.manoeuvre import _headline
+        from mjship.metrics.manoeuvres import headline as manoeuvre_headline
 
-        return _headline(m)
+        return manoeuvre_headline(m)
     if isinstance(m, dict) and "error" in m:
         return f"manoeuvre metrics unavailable: {m['error']}"
     if summary.get("rms_position_error") is not None:
@@ -154,9 +154,7 @@ def write_figures(folder: Path, setup, log, *, title: str, label: str, summary: 
     elif first == "route.png":
         route_figure(setup, log, folder / first, title=f"{title}: {label}")
     elif first == "manoeuvre.png":
-        from mjship.cli.manoeuvre import manoeuvre_figure
-
-        manoeuvre_figure(log, summary["manoeuvre"], folder / first, title=title)
+        plots.manoeuvre_figure(log, summary["manoeuvre"], folder / first, title=title)
     else:
         plots.tracking_figure({label: log}, folder / first, title=f"{title}: {label}")
     plots.states_figure(log, folder / "states.png", title=title)

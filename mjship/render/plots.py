@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import matplotlib
@@ -69,4 +70,26 @@ def states_figure(log: Log, path: Path, *, title: str = "") -> None:
     if title:
         fig.suptitle(title)
     fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def manoeuvre_figure(log, metrics: dict, path, *, title: str = "") -> None:
+    """Track, heading, rudder and roll of a manoeuvre."""
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), constrained_layout=True)
+    ax = axes[0, 0]
+    ax.plot(log.column("x"), log.column("y"), lw=1.3)
+    ax.set(xlabel="x [m]", ylabel="y [m]", title="track")
+    ax.axis("equal")
+    axes[0, 1].plot(log.t, [math.degrees(p) for p in log.column("psi")], lw=1.1, label="psi")
+    axes[0, 1].set(xlabel="time [s]", ylabel="heading [deg]", title="heading")
+    axes[1, 0].plot(log.t, [math.degrees(d) for d in log.column("delta")], lw=1.1, label="delta")
+    axes[1, 0].plot(log.t, [math.degrees(d) for d in log.command[:, 0]], lw=0.8, ls=":", label="command")
+    axes[1, 0].set(xlabel="time [s]", ylabel="rudder [deg]", title="rudder")
+    axes[1, 0].legend(fontsize=8)
+    axes[1, 1].plot(log.t, [math.degrees(p) for p in log.column("phi")], lw=1.1)
+    axes[1, 1].set(xlabel="time [s]", ylabel="roll phi [deg] (> 0 starboard down)", title="roll")
+    for a in axes.flat:
+        a.grid(alpha=0.3)
+    fig.suptitle(title)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
