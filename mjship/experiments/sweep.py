@@ -32,8 +32,8 @@ import numpy as np
 
 from mjship.core.schema import ScenarioError, take
 from mjship.core.vessel import SimulationError
-from mjship.experiments.sweep_fields import SWEEP_FIELDS, check_sweep
 from mjship.scenario.scenario import Scenario
+from mjship.scenario.sweep_fields import SWEEP_FIELDS, check_sweep
 
 #: Largest default unit of work [samples] (a sweep's samples run one after the other: no batch to fill).
 MAX_SWEEP_CHUNK = 8

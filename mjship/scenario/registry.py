@@ -11,9 +11,7 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from mjship import vessels
-from mjship.experiments import sweep_fields
-from mjship.experiments.paper_b import mc_fields
-from mjship.scenario import builders, container, environment, observer, paper_a
+from mjship.scenario import builders, container, environment, mc_fields, observer, paper_a, sweep_fields
 from mjship.scenario.types import Registered, VesselType
 
 

@@ -40,9 +40,9 @@ from mjship.controllers import LinearAlgebraController
 from mjship.core.batch_sim import simulate_batch
 from mjship.core.schema import ScenarioError, take
 from mjship.environment.loads import ConstantLoad, PaperBDisturbance, SumOfLoads
-from mjship.experiments.paper_b.mc_fields import MC_FIELDS, check_montecarlo  # noqa: F401  (re-exported)
 from mjship.scenario import scenario as scn
 from mjship.scenario.builders import PLANT_NOMINAL, nominal_model
+from mjship.scenario.mc_fields import MC_FIELDS, check_montecarlo  # noqa: F401  (re-exported)
 
 
 def sample_size(eps: float, delta: float) -> int:
