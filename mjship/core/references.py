@@ -18,6 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mjship.controllers.los import Route
+from mjship.controllers.tytus import HarmonicSignal
+
 
 class Reference(abc.ABC):
     """A planar trajectory ``p(t) = [x(t), y(t)]``."""
@@ -196,3 +199,21 @@ REFERENCES: dict[str, type[Reference]] = {
     "circle": Circle,
     "line": StraightLine,
 }
+
+
+# ---------------------------------------------------------------- references without a planar position
+# Paper A's scenarios follow a heading or a route, not a time-parameterised path: their position is
+# NaN, and the metrics (mjship.metrics.heading, .track) tell them apart by type.
+class HeadingReference(HarmonicSignal):
+    """A heading-only reference (a :class:`~mjship.controllers.tytus.HarmonicSignal`): no planar position."""
+
+    def position(self, t):
+        return np.full(np.shape(t) + (2,), np.nan)
+
+
+class RouteReference(Route):
+    """A waypoint route (a :class:`~mjship.controllers.los.Route`) used as a scenario reference: no time
+    parameterisation."""
+
+    def position(self, t):
+        return np.full(np.shape(t) + (2,), np.nan)

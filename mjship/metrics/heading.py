@@ -5,12 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from mjship.core.frames import wrap_angle
+from mjship.core.references import HeadingReference, RouteReference
 
 
 def heading_summary(setup, log):
     """``summary.json`` section of a heading or route run (paper A's metrics)."""
-    from mjship.scenario.paper_a import HeadingReference, RouteReference
-
     ref = setup.reference
     names = log.state_names
     if isinstance(ref, HeadingReference) and "psi" in names:

@@ -30,6 +30,7 @@ import math
 import numpy as np
 
 from mjship.core.frames import wrap_angle_upper
+from mjship.core.references import RouteReference
 
 #: Fraction of the rate limit counted as "at the limit" (the servo's Euler steps make it exact).
 RATE_LIMIT_FRACTION = 0.99
@@ -74,8 +75,6 @@ def _path_distance(reference, log) -> np.ndarray:
 
 def track_metrics(setup, log, *, settle: float = 0.0) -> dict | None:
     """The ``track`` metrics of a run (see the module doc); ``None`` without a path reference."""
-    from mjship.scenario.paper_a import RouteReference
-
     ref, names = setup.reference, log.state_names
     keep = log.t >= settle
     if isinstance(ref, RouteReference):

@@ -29,6 +29,7 @@ import numpy as np
 
 from mjship.controllers.los import EnclosureLOS, GuidanceError, GuidedAutopilot, LookaheadLOS, Route
 from mjship.controllers.tytus import HarmonicSignal, paper_five_state, ship_chain
+from mjship.core.references import HeadingReference, RouteReference
 from mjship.core.schema import Field, ScenarioError, positive
 from mjship.core.vessel import SimulationError
 from mjship.scenario.types import Registered
@@ -40,20 +41,6 @@ from mjship.vessels.linear import models as linear_models
 DEFAULT_RUDDER_SIGN = -1.0
 #: Son & Nomoto's operating point shaft speed [rpm] (spec "Actuators": u = 7 m/s, n = 70 rpm).
 DEFAULT_SHAFT_RPM = APPROACH_RPM
-
-
-class HeadingReference(HarmonicSignal):
-    """A heading-only reference (a :class:`HarmonicSignal`): no planar position."""
-
-    def position(self, t):
-        return np.full(np.shape(t) + (2,), np.nan)
-
-
-class RouteReference(Route):
-    """A waypoint route used as a scenario reference: no time parameterisation."""
-
-    def position(self, t):
-        return np.full(np.shape(t) + (2,), np.nan)
 
 
 def _build_heading_cosine(v: dict):

@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from mjship.core.references import HeadingReference, RouteReference
 from mjship.metrics.heading import heading_summary
 from mjship.metrics.track import track_summary
 from mjship.scenario.container import manoeuvre_metrics
-from mjship.scenario.paper_a import HeadingReference, RouteReference
 
 
 def run_kind(setup) -> str:
