@@ -15,11 +15,20 @@ from __future__ import annotations
 
 import abc
 import math
+from typing import Protocol
 
 import numpy as np
 
 from mjship.core.frames import world_to_body
-from mjship.vessels.cybership.params import PlanarShipParams
+
+
+class DiagonalMasses(Protocol):
+    """What :class:`PaperBDisturbance` reads of a plant's parameters: the diagonal of its mass matrix
+    (e.g. the CyberShip's ``PlanarShipParams``, or any vessel's parameters that have one)."""
+
+    m11: float
+    m22: float
+    m33: float
 
 
 class EnvironmentLoad(abc.ABC):
@@ -120,7 +129,7 @@ class PaperBDisturbance(EnvironmentLoad):
 
     needs_state = False
 
-    def __init__(self, params: PlanarShipParams, *, hold: float, scale=(0.005, 0.0025, 0.02)):
+    def __init__(self, params: DiagonalMasses, *, hold: float, scale=(0.005, 0.0025, 0.02)):
         if not hold > 0:
             raise ValueError(f"disturbance hold time must be positive, got {hold!r}")
         self.amplitude = np.array(scale, float) * [params.m11, params.m22, params.m33]

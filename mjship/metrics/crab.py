@@ -31,11 +31,20 @@ CyberShip) and no controller should follow it.
 from __future__ import annotations
 
 import math
+from typing import Protocol
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from mjship.vessels.cybership.params import PlanarShipParams
+
+class SurgeSwayParams(Protocol):
+    """What the heading of a sway-free hull needs of paper B's model (the CyberShip's ``PlanarShipParams``):
+    surge and sway masses, linear and quadratic sway damping."""
+
+    m11: float
+    m22: float
+    d22: float
+    d22q: float
 
 
 def _current(load, t, q):
@@ -45,7 +54,7 @@ def _current(load, t, q):
     return (0.0, 0.0) if vc is None else (float(vc[0]), float(vc[1]))
 
 
-def _rate(params: PlanarShipParams, reference, load, t: float, psi: float) -> float:
+def _rate(params: SurgeSwayParams, reference, load, t: float, psi: float) -> float:
     p = np.asarray(reference.position(t), float)
     pd = np.asarray(reference.velocity(t), float)
     pdd = np.asarray(reference.acceleration(t), float)
@@ -82,7 +91,7 @@ def water_course(reference, t, load=None) -> np.ndarray:
 
 
 def path_following_heading(
-    params: PlanarShipParams,
+    params: SurgeSwayParams,
     reference,
     t,
     *,
