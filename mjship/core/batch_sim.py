@@ -1,7 +1,7 @@
 """The closed loop for a batch of hulls: :func:`simulate_batch`, and batched loads.
 
-:func:`simulate_batch` is :func:`mjship.core.simulate.simulate` over a
-:class:`~mjship.vessels.cybership.fleet.BatchPlant`: the same control period, zero-order hold,
+:func:`simulate_batch` is :func:`mjship.core.simulate.simulate` over a vessel's batched plant
+(a :class:`BatchedPlant`, what its ``VesselType.fleet`` builds): the same control period, zero-order hold,
 per-physics-step loads and logging times, with the controller called once per
 period on the ``(n, 6)`` batch of states.
 
@@ -16,13 +16,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Protocol
 
+import mujoco
 import numpy as np
 
+from mjship.core.loads import EnvironmentLoad
 from mjship.core.loop import Clock, run_periods
 from mjship.core.vessel import SimulationError, check_warnings
-from mjship.environment.loads import EnvironmentLoad
-from mjship.vessels.cybership.fleet import BatchPlant
 
 #: Largest joint acceleration [m/s^2 or rad/s^2] passed to MuJoCo.  MuJoCo
 #: resets *all* hulls when one qacc exceeds mjMAXVAL = 1e10; anything near that
@@ -31,6 +32,30 @@ MAX_QACC = 1e6
 
 #: Reasons a sample is flagged as diverged (``BatchResult.reason``).
 REASONS = ("", "non-finite", "error", "speed")
+
+
+class BatchedPlant(Protocol):
+    """What :func:`simulate_batch` asks of a fleet (a :class:`~mjship.core.fleet.PlanarFleet` with its
+    vessel's loads and coupling): its state, the generalised force of a command, the hulls' acceleration
+    under it and a load, a physics step, and the fleet of some of its hulls."""
+
+    n: int
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    qpos: np.ndarray
+    qvel: np.ndarray
+
+    def reset(self, q0, nu0) -> None: ...
+
+    def measured_state(self) -> np.ndarray: ...
+
+    def take(self, indices) -> BatchedPlant: ...
+
+    def actuator_force(self, command: np.ndarray) -> np.ndarray: ...
+
+    def model_qacc(self, force: np.ndarray, tau_env=None) -> np.ndarray: ...
+
+    def step(self, qacc: np.ndarray) -> None: ...
 
 
 # ---------------------------------------------------------------- results
@@ -77,7 +102,7 @@ class BatchResult:
 
 
 def simulate_batch(
-    plant: BatchPlant,
+    plant: BatchedPlant,
     controller,
     reference,
     *,

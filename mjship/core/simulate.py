@@ -17,10 +17,10 @@ import mujoco
 import numpy as np
 
 from mjship.core.dynamics import VesselDynamics
+from mjship.core.loads import EnvironmentLoad
 from mjship.core.loop import Clock, control_steps, run_periods, substeps, vessel_advance  # noqa: F401  (timing re-exported)
 from mjship.core.references import Reference
 from mjship.core.vessel import SimulationError, Vessel, check_warnings
-from mjship.environment.loads import EnvironmentLoad
 from mjship.native.hotpath import SampledReference
 from mjship.native.plant import disable_idle_contacts, use_integrator
 

@@ -13,13 +13,13 @@ wind, wave and current models of :mod:`mjship.environment` follow this interface
 
 from __future__ import annotations
 
-import abc
 import math
 from typing import Protocol
 
 import numpy as np
 
 from mjship.core.frames import world_to_body
+from mjship.core.loads import EnvironmentLoad
 
 
 class DiagonalMasses(Protocol):
@@ -29,39 +29,6 @@ class DiagonalMasses(Protocol):
     m11: float
     m22: float
     m33: float
-
-
-class EnvironmentLoad(abc.ABC):
-    """Base of every environmental load model.
-
-    ``needs_state`` is False for loads that ignore ``(q, nu)``; the simulator
-    then passes ``None`` and skips forming them.
-    """
-
-    needs_state = True
-    has_current = False
-
-    def reset(self, rng: np.random.Generator | None, duration: float) -> None:
-        """Draw what the run needs from ``rng``; default: nothing.  (``None`` for a batched load,
-        which draws from its own per-hull seeds.)"""
-
-    def take(self, indices) -> EnvironmentLoad:
-        """A batched load's load of hulls ``indices`` only (a fleet dropping diverged hulls)."""
-        raise NotImplementedError(f"{type(self).__name__} is not a batched load")
-
-    def current(self, t: float, q):
-        """World-frame current velocity ``[Vx, Vy]`` [m/s], or ``None`` (no current)."""
-        return None
-
-    def low_frequency(self) -> EnvironmentLoad:
-        """The part of this load a low-frequency (manoeuvring) model sees: the load less its
-        wave-frequency oscillation (Fossen's separation of low- and wave-frequency motion).  Default:
-        the whole load; :class:`~mjship.environment.waves.Waves` keeps only its mean drift."""
-        return self
-
-    @abc.abstractmethod
-    def __call__(self, t: float, q, nu):
-        """Body-frame load ``[X, Y, N]`` at time ``t`` for the hull state ``(q, nu)``."""
 
 
 class Calm(EnvironmentLoad):
