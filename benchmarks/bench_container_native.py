@@ -25,8 +25,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from mjship.controllers.manoeuvre import RudderStep
+from mjship.core.engine import disable_idle_contacts
 from mjship.core.simulate import model_path, simulate
-from mjship.native.plant import disable_idle_contacts
 from mjship.vessels.container.dynamics import ContainerShip
 from mjship.vessels.container.params import steering_machine
 from mjship.vessels.container.plant import RudderPlant

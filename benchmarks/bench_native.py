@@ -100,7 +100,7 @@ def controller_calls(timings: Timings, n: int = 1000) -> None:
 
     Short rounds (``n`` float calls, ``n / 4`` numpy calls), run many times: on a shared
     machine the best of many short rounds is the least disturbed."""
-    from mjship.native.hotpath import SampledReference, planar_state
+    from mjship.core.hotpath import SampledReference, planar_state
 
     times = (np.arange(n) * 0.1).tolist()
     slow = times[: n // 4]

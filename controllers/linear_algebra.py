@@ -267,7 +267,7 @@ class LinearAlgebraController:
         commands, bit for bit: ``tests/native/test_native_hotpath.py``), without numpy,
         dictionaries or helper calls: the single-vessel loop's hot path.  A reference
         with a ``position_table`` (a dict from the control instants ``t`` and ``t + Ts``
-        to ``(x, y)`` tuples, :class:`mjship.native.hotpath.SampledReference`) is read
+        to ``(x, y)`` tuples, :class:`mjship.core.hotpath.SampledReference`) is read
         from it; any other time goes to ``reference.position``.
         """
         x, y, psi, u, v, r = state

@@ -56,6 +56,10 @@ class VesselDynamics(abc.ABC):
     yaw_sign: float | None = None
     length: float | None = None
     body_z_up: bool = True
+    #: The module of this model's hull compiled into MuJoCo (``supports(dynamics)``,
+    #: ``model(scene, dynamics)``, ``vessel_type``: :func:`mjship.core.engine.native_hull`), or
+    #: ``None``: the Python path only.  Declared by the vessel, like the attributes above.
+    native_hull: str | None = None
 
     @property
     def state_names(self) -> tuple[str, ...]:

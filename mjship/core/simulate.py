@@ -17,12 +17,12 @@ import mujoco
 import numpy as np
 
 from mjship.core.dynamics import VesselDynamics
+from mjship.core.engine import disable_idle_contacts, use_integrator
+from mjship.core.hotpath import SampledReference
 from mjship.core.loads import EnvironmentLoad
 from mjship.core.loop import Clock, control_steps, run_periods, substeps, vessel_advance  # noqa: F401  (timing re-exported)
 from mjship.core.references import Reference
 from mjship.core.vessel import SimulationError, Vessel, check_warnings
-from mjship.native.hotpath import SampledReference
-from mjship.native.plant import disable_idle_contacts, use_integrator
 
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models_xml"
 
@@ -60,7 +60,7 @@ class Plant:
         disable_idle_contacts(self.model)
 
     def use_integrator(self, name: str) -> str:
-        """``"rk4"``, ``"euler"`` or ``"auto"``: see :mod:`mjship.native.plant`."""
+        """``"rk4"``, ``"euler"`` or ``"auto"``: see :mod:`mjship.core.engine`."""
         return use_integrator(self, name)
 
     def reset(self, q, nu) -> None:
@@ -152,7 +152,7 @@ def simulate(
     ref = np.asarray(reference.position(t_log), float) if reference is not None else np.full((n_control + 1, 2), np.nan)
     ctrl = data.ctrl[vessel.index.ctrl_slice]
     # plain floats for state, reference and command where the vessel offers its state as floats
-    # (a native hull: mjship.native.hotpath); the reference is then tabulated at the control instants
+    # (a native hull: mjship.core.hotpath); the reference is then tabulated at the control instants
     state_floats = getattr(vessel, "state_floats", None)
     if state_floats is None and getattr(controller, "float_state", False):  # a controller with a float path
         state_floats = lambda: plant.measured_state().tolist()  # noqa: E731

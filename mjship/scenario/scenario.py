@@ -27,10 +27,10 @@ from typing import Any
 
 import numpy as np
 
+from mjship.core.engine import INTEGRATORS, use_integrator
 from mjship.core.schema import REQUIRED, Field, ScenarioError, positive, take  # noqa: F401  (re-exported)
 from mjship.core.simulate import Log, Plant, control_steps, simulate, substeps
 from mjship.environment import loads as dist
-from mjship.native.plant import INTEGRATORS, use_integrator
 from mjship.scenario.registry import (
     CONTROLLER_WRAPPERS,
     CONTROLLERS,

@@ -7,7 +7,7 @@ Physics
     ``mj_step``, the exact coupling of :mod:`mjship.core.vessel` (model ``qacc`` ->
     ``mj_inverse`` -> ``xfrc_applied``) with the environmental load evaluated at that
     sub-step's time and state: nothing is frozen over a control step.  Where the vessel
-    has a native hull (:mod:`mjship.native`, ``VesselType.native``) MuJoCo evaluates the
+    has a native hull (its dynamics' ``native_hull``, :mod:`mjship.core.engine`) MuJoCo evaluates the
     hydrodynamics itself at every step (the suite keeps MuJoCo's Euler), and in calm water
     ``nstep`` sub-steps are one ``mj_step(m, d, nstep)`` (:func:`mjship.core.loop.vessel_advance`).
 
@@ -34,13 +34,12 @@ from dm_control.rl import control
 from dm_control.suite import base
 from dm_env import specs
 
-from mjship import native
+from mjship.core import engine
 from mjship.core.dynamics import VesselDynamics
 from mjship.core.frames import world_to_body, wrap_angle  # noqa: F401  (wrap_angle: used by the domains)
 from mjship.core.loop import control_steps, substeps, vessel_advance
 from mjship.core.vessel import SimulationError, Vessel, check_warnings
 from mjship.environment.loads import EnvironmentLoad
-from mjship.native.plant import disable_idle_contacts
 
 
 class VesselPhysicsError(control.PhysicsError, SimulationError):
@@ -87,11 +86,11 @@ class VesselPhysics(dm_mujoco.Physics):
         such as the rudder ships' ``RudderVessel`` that also drives machinery joints).
         """
         # The hydrodynamics inside MuJoCo where the vessel has a native model (same dynamics
-        # to round-off: the suite keeps MuJoCo's Euler step, see mjship.native.plant).
-        model = native.native_model(spec, dynamics) if vessel_type is Vessel else None
+        # to round-off: the suite keeps MuJoCo's Euler step, see mjship.core.engine).
+        model = engine.native_model(spec, dynamics) if vessel_type is Vessel else None
         if model is not None:
-            vessel_type = native.native_vessel_type(dynamics)
-            disable_idle_contacts(model)
+            vessel_type = engine.native_vessel_type(dynamics)
+            engine.disable_idle_contacts(model)
         else:
             model = spec.compile()
         if timestep is not None:

@@ -40,8 +40,10 @@ class VesselType:
         vessel's actuator commands; ``None``: the controller drives the actuators directly.
     command_limits : ``command_limits(section) -> [|Tu|, |Tr|]``, the generalised limits handed to the
         controller where ``command`` is set (instead of the actuators' ``ctrlrange``).
-    native : module of its hull model compiled into MuJoCo (:mod:`mjship.native`: ``supports(dynamics)``,
-        ``model(scene, dynamics)``, ``vessel_type``), or ``None`` where it has none (the Python path only).
+
+    A hull model compiled into MuJoCo is named by the vessel's dynamics class
+    (:attr:`~mjship.core.dynamics.VesselDynamics.native_hull`), so that a plant built from the
+    dynamics alone finds it (:func:`mjship.core.engine.use_integrator`).
     """
 
     fields: dict[str, Field]
@@ -56,7 +58,6 @@ class VesselType:
     fleet: Callable[..., Any] | None = None
     command: Callable[..., Any] | None = None
     command_limits: Callable[[dict], Any] | None = None
-    native: str | None = None
 
     def __post_init__(self):
         if (self.command is None) != (self.command_limits is None):
@@ -77,10 +78,6 @@ class VesselType:
     def batchable(self) -> bool:
         """Whether the Monte Carlo experiment can run this vessel as a batch."""
         return self.fleet is not None
-
-    def native_hull(self) -> ModuleType | None:
-        """The native hull module (imported on first use), or ``None``."""
-        return None if self.native is None else importlib.import_module(self.native)
 
     def suite_module(self) -> ModuleType | None:
         """The suite domain module (imported on first use; it needs dm_control)."""

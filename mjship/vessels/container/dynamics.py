@@ -163,6 +163,7 @@ class ContainerShip(RudderShip):
     actuators = ("rudder", "shaft")
     machinery_names = ("delta", "n")
     supports_current = True
+    native_hull = "mjship.vessels.container.native"
 
     @property
     def length(self) -> float:

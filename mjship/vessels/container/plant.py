@@ -37,9 +37,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from mjship.core.engine import disable_idle_contacts
 from mjship.core.simulate import Plant, model_path
 from mjship.core.vessel import SimulationError, Vessel
-from mjship.native.plant import disable_idle_contacts
 from mjship.vessels.container.dynamics import RudderShip
 
 _RPM = 60.0 / (2.0 * math.pi)  # rpm per rad/s
@@ -167,7 +167,7 @@ class RudderPlant(Plant):
         self.model = mujoco.MjModel.from_xml_path(str(self.scene))
         self.model.opt.timestep = timestep
         disable_idle_contacts(self.model)  # nothing in the scene collides
-        self.native, self.integrator = False, "euler"  # the Python path until use_integrator (mjship.native.plant)
+        self.native, self.integrator = False, "euler"  # the Python path until use_integrator (mjship.core.engine)
         self.data = mujoco.MjData(self.model)
         self.dynamics = dynamics
         self.vessel = RudderVessel(self.model, self.data, dynamics)

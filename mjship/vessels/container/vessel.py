@@ -132,5 +132,4 @@ VESSEL = VesselType(
     hull=CONTAINER,
     wind_coefficients="blendermann",
     suite="mjship.vessels.container.suite",
-    native="mjship.vessels.container.native",
 )

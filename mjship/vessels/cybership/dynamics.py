@@ -43,6 +43,7 @@ class PlanarShip(PlanarHull):
 
     actuators = ("surge", "yaw_moment")
     supports_current = True
+    native_hull = "mjship.vessels.cybership.native"
 
     def __init__(self, params: PlanarShipParams):
         self.params = params

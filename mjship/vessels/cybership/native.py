@@ -36,7 +36,7 @@ from pathlib import Path
 import mujoco
 
 from mjship.core.dynamics import VesselDynamics
-from mjship.native.hotpath import planar_state
+from mjship.core.hotpath import planar_state
 from mjship.native.mjcf import model_with_plugin
 from mjship.native.vessel import NativeHullVessel
 from mjship.vessels.cybership.dynamics import PlanarShip

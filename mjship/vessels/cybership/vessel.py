@@ -1,4 +1,4 @@
-"""The CyberShip as a vessel of the registry: its scenario fields, initial state, plant, fleet and native hull."""
+"""The CyberShip as a vessel of the registry: its scenario fields, initial state, plant and fleet (its native hull is its dynamics' ``native_hull``)."""
 
 from __future__ import annotations
 
@@ -39,5 +39,4 @@ VESSEL = VesselType(
     wind_coefficients="projected_area",
     suite="mjship.vessels.cybership.suite",
     fleet=_fleet,
-    native="mjship.vessels.cybership.native",
 )

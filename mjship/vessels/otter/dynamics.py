@@ -49,6 +49,7 @@ class OtterDynamics(PlanarHull):
 
     actuators = ("thrust_port", "thrust_starboard")
     supports_current = True
+    native_hull = "mjship.vessels.otter.native"
     #: Body z axis up (MuJoCo's frame), for the environment's heeling-moment sign.
     body_z_up = True
 

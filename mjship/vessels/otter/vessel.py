@@ -99,5 +99,4 @@ VESSEL = VesselType(
     fleet=_fleet,
     command=wrap_controller,
     command_limits=lambda section: command_limits(),
-    native="mjship.vessels.otter.native",
 )

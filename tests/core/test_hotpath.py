@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from mjship.controllers import LinearAlgebraController
+from mjship.core.hotpath import SampledReference, planar_state
 from mjship.core.references import EightShape, Sinusoid
-from mjship.native.hotpath import SampledReference, planar_state
 from mjship.vessels.cybership.params import parameter_set
 
 
