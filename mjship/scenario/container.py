@@ -17,14 +17,13 @@ from mjship.controllers.manoeuvre import RudderStep, ZigZag
 from mjship.core.schema import Field, ScenarioError
 from mjship.metrics import manoeuvres
 from mjship.scenario.types import Registered
-from mjship.vessels.container.plant import RudderPlant
 
 
 # ------------------------------------------------------------- controllers
 def _hold(c: dict, ctx: dict) -> list[float]:
     """The commands after the rudder's: the shaft speed, where the plant has a shaft."""
     plant = ctx["plant"]
-    if not isinstance(plant, RudderPlant):
+    if getattr(plant.dynamics, "steering", None) is None:  # declared by a rudder ship's dynamics
         raise ScenarioError("[controller]: a rudder manoeuvre needs a rudder ship (a vessel with a rudder servo)")
     if "shaft" not in plant.dynamics.actuators:
         return []

@@ -108,3 +108,15 @@ def test_observer_errors_are_not_wrapped_twice():
     with pytest.raises(ScenarioError) as err:
         Scenario(data, "x").build()
     assert str(err.value).startswith('[observer].type: "model" needs a planar design model'), str(err.value)
+
+
+def test_a_rudder_manoeuvre_needs_a_hull_with_a_rudder_servo():
+    """The manoeuvre controllers ask the plant's dynamics for its declared rudder servo (no vessel class)."""
+    from mjship.core.schema import ScenarioError
+    from mjship.scenario.scenario import Scenario, load_scenario
+
+    cybership = load_scenario("eight")
+    with pytest.raises(ScenarioError, match="needs a rudder ship"):
+        Scenario({**cybership.data, "controller": {"type": "rudder_step"}}, cybership.source).build()
+    setup = load_scenario("container-turning-circle").build()
+    assert setup.plant.dynamics.steering is not None and type(setup.controller).__name__ == "RudderStep"
