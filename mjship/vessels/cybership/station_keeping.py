@@ -68,14 +68,16 @@ def station_keep_runs(seeds, controller: str, *, settle: float = SETTLE_STATION,
     """Rewards of ``controller`` ("weathervane", "C1" or "dp") on ``station_keep`` per seed, and held
     flags (reward > 0.9 at every step after ``settle`` [s]); ``task_kwargs`` go to the task (e.g.
     :data:`DP_TASK`)."""
-    from mjship import suite
     from mjship.suite.base import controller_policy
+    from mjship.vessels.cybership import suite as domain
     from mjship.vessels.cybership.params import parameter_set
 
     P = parameter_set("paper_b")
     rewards, held = [], []
     for seed in seeds:
-        env = suite.load("cybership", "station_keep", task_kwargs={**(task_kwargs or {}), "random": seed})
+        # this domain's own task, as suite.load("cybership", "station_keep", task_kwargs=...) builds it
+        env = domain.SUITE["station_keep"](**{**(task_kwargs or {}), "random": seed})
+        env.task.visualize_reward = False
         ts = env.reset()
         ctl, reference = _controller(controller, env, P)
         policy = controller_policy(env, ctl) if reference is None else controller_policy(env, ctl, reference)
