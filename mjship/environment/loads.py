@@ -13,46 +13,22 @@ wind, wave and current models of :mod:`mjship.environment` follow this interface
 
 from __future__ import annotations
 
-import abc
 import math
+from typing import Protocol
 
 import numpy as np
 
 from mjship.core.frames import world_to_body
-from mjship.vessels.cybership.params import PlanarShipParams
+from mjship.core.loads import EnvironmentLoad
 
 
-class EnvironmentLoad(abc.ABC):
-    """Base of every environmental load model.
+class DiagonalMasses(Protocol):
+    """What :class:`PaperBDisturbance` reads of a plant's parameters: the diagonal of its mass matrix
+    (e.g. the CyberShip's ``PlanarShipParams``, or any vessel's parameters that have one)."""
 
-    ``needs_state`` is False for loads that ignore ``(q, nu)``; the simulator
-    then passes ``None`` and skips forming them.
-    """
-
-    needs_state = True
-    has_current = False
-
-    def reset(self, rng: np.random.Generator | None, duration: float) -> None:
-        """Draw what the run needs from ``rng``; default: nothing.  (``None`` for a batched load,
-        which draws from its own per-hull seeds.)"""
-
-    def take(self, indices) -> EnvironmentLoad:
-        """A batched load's load of hulls ``indices`` only (a fleet dropping diverged hulls)."""
-        raise NotImplementedError(f"{type(self).__name__} is not a batched load")
-
-    def current(self, t: float, q):
-        """World-frame current velocity ``[Vx, Vy]`` [m/s], or ``None`` (no current)."""
-        return None
-
-    def low_frequency(self) -> EnvironmentLoad:
-        """The part of this load a low-frequency (manoeuvring) model sees: the load less its
-        wave-frequency oscillation (Fossen's separation of low- and wave-frequency motion).  Default:
-        the whole load; :class:`~mjship.environment.waves.Waves` keeps only its mean drift."""
-        return self
-
-    @abc.abstractmethod
-    def __call__(self, t: float, q, nu):
-        """Body-frame load ``[X, Y, N]`` at time ``t`` for the hull state ``(q, nu)``."""
+    m11: float
+    m22: float
+    m33: float
 
 
 class Calm(EnvironmentLoad):
@@ -120,7 +96,7 @@ class PaperBDisturbance(EnvironmentLoad):
 
     needs_state = False
 
-    def __init__(self, params: PlanarShipParams, *, hold: float, scale=(0.005, 0.0025, 0.02)):
+    def __init__(self, params: DiagonalMasses, *, hold: float, scale=(0.005, 0.0025, 0.02)):
         if not hold > 0:
             raise ValueError(f"disturbance hold time must be positive, got {hold!r}")
         self.amplitude = np.array(scale, float) * [params.m11, params.m22, params.m33]

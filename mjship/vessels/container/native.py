@@ -1,8 +1,8 @@
 """The container ship's hydrodynamics inside MuJoCo: the ``mjship.container_hull`` plugin.
 
-This module is the container ship's native hull (``VesselType.native`` in
-:mod:`mjship.vessels.container.vessel`): :func:`supports`, :func:`model` and
-:data:`vessel_type` are what :mod:`mjship.native` asks of it; the plugin's C
+This module is the container ship's native hull (named by ``native_hull`` of
+:class:`~mjship.vessels.container.dynamics.ContainerShip`): :func:`supports`, :func:`model` and
+:data:`vessel_type` are what :mod:`mjship.core.engine` asks of it; the plugin's C
 source (``mjship/native/container_hull.c``) and its build live in :mod:`mjship.native`.
 
 :func:`container_hull_model` compiles a scene with the plugin attached to the
@@ -128,6 +128,6 @@ class NativeRudderVessel(NativeHullVessel, RudderVessel):
             self.data.qvel[self.rudder_dof] = 0.0
 
 
-#: What :mod:`mjship.native` asks of a vessel's native hull.
+#: What :mod:`mjship.core.engine` asks of a vessel's native hull.
 model = container_hull_model
 vessel_type = NativeRudderVessel

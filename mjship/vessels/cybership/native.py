@@ -1,8 +1,8 @@
 """The CyberShip's hydrodynamics inside MuJoCo: the generic ``mjship.hull`` plugin, configured as paper B's model.
 
-This module is the CyberShip's native hull (``VesselType.native`` in
-:mod:`mjship.vessels.cybership.vessel`): :func:`supports`, :func:`model` and
-:data:`vessel_type` are what :mod:`mjship.native` asks of it; the plugin's C
+This module is the CyberShip's native hull (named by ``native_hull`` of
+:class:`~mjship.vessels.cybership.dynamics.PlanarShip`): :func:`supports`, :func:`model` and
+:data:`vessel_type` are what :mod:`mjship.core.engine` asks of it; the plugin's C
 source and its build live in :mod:`mjship.native`.
 
 :func:`planar_hull_model` compiles a scene with the plugin attached to the hull
@@ -42,7 +42,7 @@ import numpy as np
 from mjship.core.dynamics import VesselDynamics
 from mjship.core.hull import PLUGIN as HULL_PLUGIN
 from mjship.core.hull import HullModel, hull_config
-from mjship.native.hotpath import planar_state
+from mjship.core.hotpath import planar_state
 from mjship.native.mjcf import model_with_plugin
 from mjship.native.vessel import NativeHullVessel
 from mjship.vessels.cybership.dynamics import PlanarShip
@@ -113,6 +113,6 @@ class NativePlanarVessel(NativeHullVessel):
         return planar_state(self._qpos.tolist(), self._qvel.tolist())
 
 
-#: What :mod:`mjship.native` asks of a vessel's native hull.
+#: What :mod:`mjship.core.engine` asks of a vessel's native hull.
 model = planar_hull_model
 vessel_type = NativePlanarVessel

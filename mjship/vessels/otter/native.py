@@ -1,8 +1,8 @@
 """The Otter's hydrodynamics inside MuJoCo: the generic ``mjship.hull`` plugin, configured as the Otter.
 
-This module is the Otter's native hull (``VesselType.native`` in
-:mod:`mjship.vessels.otter.vessel`): :func:`supports`, :func:`model` and
-:data:`vessel_type` are what :mod:`mjship.native` asks of it; the plugin's C
+This module is the Otter's native hull (named by ``native_hull`` of
+:class:`~mjship.vessels.otter.dynamics.OtterDynamics`): :func:`supports`, :func:`model` and
+:data:`vessel_type` are what :mod:`mjship.core.engine` asks of it; the plugin's C
 source (``mjship/native/hull.c``) and its build live in :mod:`mjship.native`.
 
 The plugin evaluates the model of :class:`~mjship.vessels.otter.dynamics.OtterDynamics` at every
@@ -103,6 +103,6 @@ class NativeOtterVessel(NativePlanarVessel):
         self.data.xfrc_applied[self.body] = [c * x - s * y, s * x + c * y, 0.0, 0.0, 0.0, n - (gx * y - gy * x)]
 
 
-#: What :mod:`mjship.native` asks of a vessel's native hull.
+#: What :mod:`mjship.core.engine` asks of a vessel's native hull.
 model = otter_hull_model
 vessel_type = NativeOtterVessel
