@@ -40,9 +40,9 @@ import mujoco
 import numpy as np
 
 from mjship.core.dynamics import VesselDynamics
+from mjship.core.hotpath import planar_state
 from mjship.core.hull import PLUGIN as HULL_PLUGIN
 from mjship.core.hull import HullModel, hull_config
-from mjship.core.hotpath import planar_state
 from mjship.native.mjcf import model_with_plugin
 from mjship.native.vessel import NativeHullVessel
 from mjship.vessels.cybership.dynamics import PlanarShip
