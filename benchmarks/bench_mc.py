@@ -1,19 +1,23 @@
-"""Paper B's Monte Carlo experiment end to end, against a bare ``mj_step`` in the same run.
+"""Paper B's Monte Carlo experiment end to end on the engine, against a lean bare ``mj_step`` in the same run.
 
-    python benchmarks/bench_mc.py              # the full 3 x 1000 x 400 s experiment (~0.5-1 min)
-    python benchmarks/bench_mc.py --quick      # the baseline, the breakdown and 3 x 100 samples
+    python benchmarks/bench_mc.py              # the full 3 x 1000 x 400 s experiment, and again at half the step
+    python benchmarks/bench_mc.py --quick      # 3 x 100 samples
+    python benchmarks/bench_mc.py --no-half    # skip the half-step run
 
-Prints (issue 11's target: ``mjship mc paper-b-mc-eight``, 3 x 1000 samples x 400 s, <= 15 s wall on
-this 2-core machine):
+Prints (issue 19's targets: ``mjship mc paper-b-mc-eight``, 3 x 1000 samples x 400 s at RK4 with a step
+whose error is below 1e-6 m, <= 15 s wall on this 2-core machine; against the same experiment at half
+the step the median sample's cost within 1e-6 relative and every sample's within 1e-4):
 
-* the baseline: a bare ``mj_step`` of the CyberShip scene (no hydrodynamics, as loaded), and of the
-  500-hull fleet MjModel the experiment steps (per hull), microseconds;
+* the baseline: a lean bare ``mj_step`` of the CyberShip's single-hull model without the hull plugin
+  (contacts off, the experiment's integrator and step, the bindings' timer callback off as in the
+  experiment's workers), microseconds;
 * the experiment through :func:`~mjship.experiments.paper_b.mc_run.run_experiment` with its default
   executor (one process per CPU) and default chunks: wall time, CPU time of all processes, the
-  vessel-steps simulated, and the cost of one vessel-step as a multiple of the bare ``mj_step``;
-* where a chunk's time goes (one C2 chunk of 500 samples, in this process): the fleet's ``mj_step``,
-  its numpy hydrodynamics (``model_qacc``), the batched controller, the rest of the loop; and the
-  output stage (``samples.csv``, ``summary.json``, ``table1.md``, ``fig3.png`` from the chunk files);
+  vessel-steps simulated, and the cost of one vessel-step as a multiple of the lean bare step;
+* where a chunk's time goes (one C2 chunk, in this process): the fleet's rollouts (MuJoCo with the
+  plugin), the batched controller, the rest of the loop;
+* the same experiment at half the step: the relative change of the median cost and of every sample's
+  cost per controller, and the worst sample;
 * chunk-file bytes per sample.
 """
 
@@ -34,11 +38,10 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from mjship.controllers import LinearAlgebraController  # noqa: E402
-from mjship.core.simulate import model_path  # noqa: E402
+from mjship.core.engine_fleet import EngineFleet, lean_timer  # noqa: E402
 from mjship.experiments.paper_b.mc_run import run_experiment  # noqa: E402
 from mjship.experiments.paper_b.montecarlo import Experiment, run_chunk  # noqa: E402
 from mjship.scenario.scenario import load_scenario  # noqa: E402
-from mjship.vessels.cybership import fleet  # noqa: E402
 
 
 def cpu_times() -> float:
@@ -85,19 +88,18 @@ class Timer:
 
 
 def chunk_breakdown(experiment: Experiment) -> dict:
-    """Seconds of one C2 chunk (500 samples) by part, in this process."""
-    chunk = next(c for c in experiment.chunks(500) if c.variant.label == "C2")
-    parts = {name: Timer() for name in ("mj_step", "hydrodynamics", "controller")}
-    saved = fleet.BatchPlant.step, fleet.BatchPlant.model_qacc, LinearAlgebraController.__call__
-    fleet.BatchPlant.step = parts["mj_step"].wrap(saved[0])
-    fleet.BatchPlant.model_qacc = parts["hydrodynamics"].wrap(saved[1])
-    LinearAlgebraController.__call__ = parts["controller"].wrap(saved[2])
+    """Seconds of one C2 chunk by part, in this process."""
+    chunk = next(c for c in experiment.chunks() if c.variant.label == "C2")
+    parts = {name: Timer() for name in ("rollout", "controller")}
+    saved = EngineFleet._run, LinearAlgebraController.__call__
+    EngineFleet._run = parts["rollout"].wrap(saved[0])
+    LinearAlgebraController.__call__ = parts["controller"].wrap(saved[1])
     try:
         t = time.perf_counter()
         result = run_chunk(chunk)
         total = time.perf_counter() - t
     finally:
-        fleet.BatchPlant.step, fleet.BatchPlant.model_qacc, LinearAlgebraController.__call__ = saved
+        EngineFleet._run, LinearAlgebraController.__call__ = saved
     out = {name: timer.seconds for name, timer in parts.items()}
     out["rest"] = total - sum(out.values())
     out["total"] = total
@@ -106,54 +108,97 @@ def chunk_breakdown(experiment: Experiment) -> dict:
     return out
 
 
+def costs(samples_csv: Path) -> dict:
+    """``{(controller, sample): cost}`` (NaN where diverged)."""
+    with open(samples_csv) as fh:
+        return {
+            (row["controller"], int(row["sample"])): float(row["cost"]) if row["diverged"] == "0" else np.nan
+            for row in csv.DictReader(fh)
+        }
+
+
+def lean_bare_step(scenario) -> float:
+    """Seconds per ``mj_step`` of the single-hull model without the plugin (contacts off, same integrator and step)."""
+    setup = scenario.with_changes("scenario", integrator="euler").build()
+    model = mujoco.MjModel.from_xml_path(str(setup.plant.scene))
+    model.opt.timestep = scenario.settings["timestep"]
+    model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    data = mujoco.MjData(model)
+    best = np.inf
+    for _ in range(5):
+        t = time.perf_counter()
+        mujoco.mj_step(model, data, 20000)
+        best = min(best, (time.perf_counter() - t) / 20000)
+    return best
+
+
+def run(scenario, samples: int, folder: Path):
+    experiment = Experiment.from_scenario(scenario, samples=samples)
+    s = scenario.settings
+    cpu, t = cpu_times(), time.perf_counter()
+    run_experiment(experiment, folder, progress=False)
+    wall, cpu = time.perf_counter() - t, cpu_times() - cpu
+    steps = vessel_steps(folder / "samples.csv", s["timestep"], s["duration"])
+    return experiment, wall, cpu, steps
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="3 x 100 samples instead of 3 x 1000")
+    parser.add_argument("--no-half", action="store_true", help="skip the experiment at half the step")
     args = parser.parse_args()
+    lean_timer()  # the baseline's timer setting is the workers'
     print(
         f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, python "
         f"{platform.python_version()}, mujoco {mujoco.__version__}; load average at start {os.getloadavg()[0]:.2f}"
     )
     scenario = load_scenario("paper-b-mc-eight")
     s = scenario.settings
-    scene = mujoco.MjModel.from_xml_path(str(model_path("cybership/scene.xml")))
-    scene.opt.timestep = s["timestep"]
-    bare = bare_mj_step(scene, 20000)
-    hulls = fleet.fleet_model(500, timestep=s["timestep"])
-    bare_fleet = bare_mj_step(hulls, 400) / 500
-    print(f"bare mj_step, CyberShip scene (no hydrodynamics): {bare * 1e6:.2f} us")
-    print(f"bare mj_step, 500-hull fleet model, per hull: {bare_fleet * 1e6:.3f} us")
-
-    samples = 100 if args.quick else 1000
-    experiment = Experiment.from_scenario(scenario, samples=samples)
-    with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "mc"
-        cpu, t = cpu_times(), time.perf_counter()
-        run_experiment(experiment, out, progress=False)
-        wall, cpu = time.perf_counter() - t, cpu_times() - cpu
-        steps = vessel_steps(out / "samples.csv", s["timestep"], s["duration"])
-        chunk_files = sorted((out / "chunks").glob("*.npz"))
-        per_sample = sum(p.stat().st_size for p in chunk_files) / (samples * len(experiment.variants))
-        t = time.perf_counter()
-        run_experiment(experiment, out, resume=True, progress=False)  # every chunk done: the output stage only
-        outputs = time.perf_counter() - t
-    cores = os.cpu_count() or 1
+    bare = lean_bare_step(scenario)
     print(
-        f"experiment {len(experiment.variants)} x {samples} samples x {s['duration']:g} s, "
-        f"{len(chunk_files)} chunks, default executor: {wall:.1f} s wall, {cpu:.1f} CPU-s (all processes); "
-        f"{steps / 1e6:.1f} M vessel-steps: {wall * cores / steps * 1e6:.3f} core-us a vessel-step wall "
-        f"= {wall * cores / steps / bare:.2f}x a bare single-scene mj_step, {cpu / steps / bare:.2f}x in CPU time"
+        f"lean bare mj_step, CyberShip single hull, no plugin, RK4 at {s['timestep']:g} s, no timer: {bare * 1e6:.2f} us"
     )
-    print(f"output stage alone (samples.csv, summary.json, table1.md, fig3.png from the chunk files): {outputs:.2f} s")
-    print(f"chunk files: {per_sample:.0f} bytes a sample")
+    samples = 100 if args.quick else 1000
+    cores = os.cpu_count() or 1
+    with tempfile.TemporaryDirectory() as tmp:
+        experiment, wall, cpu, steps = run(scenario, samples, Path(tmp) / "mc")
+        chunk_files = sorted((Path(tmp) / "mc" / "chunks").glob("*.npz"))
+        per_sample = sum(p.stat().st_size for p in chunk_files) / (samples * len(experiment.variants))
+        print(
+            f"experiment {len(experiment.variants)} x {samples} samples x {s['duration']:g} s at RK4 "
+            f"{s['timestep']:g} s, {len(chunk_files)} chunks, default executor: {wall:.1f} s wall, {cpu:.1f} CPU-s "
+            f"(all processes); {steps / 1e6:.2f} M vessel-steps: {wall * cores / steps * 1e6:.2f} core-us a "
+            f"vessel-step wall = {wall * cores / steps / bare:.2f}x the lean bare step, {cpu / steps / bare:.2f}x in CPU time"
+        )
+        print(f"chunk files: {per_sample:.0f} bytes a sample")
+        if not args.quick:
+            print(f"target <= 15 s wall: {'met' if wall <= 15.0 else 'missed'} ({wall:.1f} s)")
+        if not args.no_half:
+            half = scenario.with_changes("scenario", timestep=s["timestep"] / 2)
+            _, wall2, _, _ = run(half, samples, Path(tmp) / "half")
+            a, b = costs(Path(tmp) / "mc" / "samples.csv"), costs(Path(tmp) / "half" / "samples.csv")
+            print(
+                f"the same at {s['timestep'] / 2:g} s: {wall2:.1f} s wall; cost at {s['timestep']:g} s vs {s['timestep'] / 2:g} s:"
+            )
+            for label in [v.label for v in experiment.variants]:
+                keys = sorted(k for k in a if k[0] == label)
+                x, y = np.array([a[k] for k in keys]), np.array([b[k] for k in keys])
+                both = np.isfinite(x) & np.isfinite(y)
+                rel = np.abs(x[both] - y[both]) / np.abs(y[both])
+                med = abs(np.median(x[both]) - np.median(y[both])) / np.median(y[both])
+                worst = int(np.argmax(rel))
+                print(
+                    f"  {label}: {both.sum()} converged at both, diverged {np.sum(~np.isfinite(x))} / {np.sum(~np.isfinite(y))}; "
+                    f"median cost rel {med:.1e}; samples: median rel {np.median(rel):.1e}, "
+                    f"{np.mean(rel > 1e-4) * 100:.1f} % above 1e-4, worst {rel[worst]:.1e} "
+                    f"(sample {[k for k, ok in zip(keys, both) if ok][worst][1]}, cost {y[both][worst]:.3e} m^2)"
+                )
     parts = chunk_breakdown(experiment)
     total = parts["total"]
     print(f"one C2 chunk of {parts['samples']} samples ({parts['diverged']} diverged), {total:.2f} s in this process:")
-    for name in ("mj_step", "hydrodynamics", "controller", "rest"):
+    for name in ("rollout", "controller", "rest"):
         print(f"  {name:14s} {parts[name]:6.2f} s  {100 * parts[name] / total:5.1f} %")
-    if not args.quick:
-        verdict = "met" if wall <= 15.0 else "missed"
-        print(f"target <= 15 s wall: {verdict} ({wall:.1f} s)")
     print(f"load average at the end {os.getloadavg()[0]:.2f}")
 
 

@@ -1,14 +1,7 @@
-"""Environmental loads on the hull, as body-frame generalised forces.
-
-A load model is built once, ``reset(rng, duration)`` at the start of a run (it
-draws all its randomness there, from the run's seeded generator, so a run is
-reproducible bit for bit), and called as ``load(t, q, nu) -> tau_env`` with the
-body-frame load ``[X, Y, N]`` [N, N, N m] every physics step.
-
-A load with ``has_current = True`` also describes an ocean current:
-``load.current(t, q) -> [Vx, Vy]`` [m/s] in the world frame, which the vessel
-model uses through the relative velocity ``nu - nu_c`` (not as a force).  The
-wind, wave and current models of :mod:`mjship.environment` follow this interface.
+"""Environmental loads on the hull, as body-frame generalised forces: paper B's disturbance, constant
+loads and their sums, on the interface of :mod:`mjship.core.loads` (:class:`EnvironmentLoad`: what a
+load is, how it draws its randomness, and the current it may describe).  The wind, wave and
+current models of :mod:`mjship.environment` follow that interface.
 """
 
 from __future__ import annotations
