@@ -20,6 +20,7 @@ Only planar hulls (slide x, slide y, hinge z) for now: the state is ``[x, y, psi
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 
 import mujoco
@@ -61,7 +62,8 @@ class EngineFleet:
     size: the same object where the plants are the same), all starting at the models' own state.
 
     ``dynamics`` is the planar hull model of the plants (for the body-velocity transforms);
-    ``nthread`` the rollout threads (default: the CPUs).
+    ``nthread`` the rollout threads (default: the CPUs, or 1 in a worker process of a pool, whose
+    processes already share the CPUs).
     """
 
     engine = True
@@ -77,7 +79,9 @@ class EngineFleet:
         if m.nq != 3 or m.nv != 3:
             raise ValueError("the engine fleet takes planar hulls (slide x, slide y, hinge z) only")
         self.dynamics = dynamics
-        self.nthread = nthread or max(1, min(self.n, os.cpu_count() or 1))
+        if nthread is None:
+            nthread = 1 if multiprocessing.parent_process() is not None else (os.cpu_count() or 1)
+        self.nthread = max(1, min(self.n, nthread))
         self._rollout = _rollout or mujoco.rollout.Rollout(nthread=self.nthread)
         # hulls on the same model object share its rollout (one group: rows None means all)
         by_model: dict[int, list[int]] = {}
