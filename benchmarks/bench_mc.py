@@ -34,7 +34,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from mjship.controllers import LinearAlgebraController  # noqa: E402
-from mjship.core.simulate import model_path  # noqa: E402
+from mjship.core.simulate import load_model, model_path  # noqa: E402
 from mjship.experiments.paper_b.mc_run import run_experiment  # noqa: E402
 from mjship.experiments.paper_b.montecarlo import Experiment, run_chunk  # noqa: E402
 from mjship.scenario.scenario import load_scenario  # noqa: E402
@@ -116,7 +116,7 @@ def main() -> None:
     )
     scenario = load_scenario("paper-b-mc-eight")
     s = scenario.settings
-    scene = mujoco.MjModel.from_xml_path(str(model_path("cybership/scene.xml")))
+    scene = load_model(model_path("cybership/scene.xml"), plugin=False)  # the bare scene: no hydrodynamics
     scene.opt.timestep = s["timestep"]
     bare = bare_mj_step(scene, 20000)
     hulls = fleet.fleet_model(500, timestep=s["timestep"])

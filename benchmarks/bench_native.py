@@ -38,7 +38,7 @@ import mujoco.batch  # noqa: E402
 import numpy as np  # noqa: E402
 
 from mjship import native  # noqa: E402
-from mjship.core.simulate import simulate  # noqa: E402
+from mjship.core.simulate import load_model, simulate  # noqa: E402
 from mjship.scenario.scenario import load_scenario  # noqa: E402
 
 
@@ -255,8 +255,8 @@ def main() -> None:
         print(f"\n# load average at end {os.getloadavg()[0]:.2f}")
         return
     scene = model_path("cybership/scene.xml")
-    plain = mujoco.MjModel.from_xml_path(str(scene))
-    no_contact = mujoco.MjModel.from_xml_path(str(scene))
+    plain = load_model(scene, plugin=False)  # the bare scene: no hydrodynamics
+    no_contact = load_model(scene, plugin=False)
     no_contact.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
     n = 20000
     steps, calls, envs = Timings(), Timings(), Timings()
@@ -327,7 +327,7 @@ def otter(args) -> None:
     from mjship.core.simulate import model_path
     from mjship.vessels.otter.params import SCENE
 
-    plain = mujoco.MjModel.from_xml_path(str(model_path(SCENE)))
+    plain = load_model(model_path(SCENE), plugin=False)  # the bare scene: no hydrodynamics
     n = 20000
     steps = Timings()
     steps.add("Otter: bare mj_step, scene as loaded (contacts on)", bare_steps(plain, n), n)

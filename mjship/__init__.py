@@ -11,6 +11,7 @@ renderer nor matplotlib)::
     log = mjship.simulate(plant, controller, reference, duration=..., control_period=..., q0=..., nu0=...)
     env = mjship.suite.load("cybership", "track_eight")   # dm_control environment (needs dm_control)
     run = mjship.load_run("out/")                   # a run folder read back: log, summary, columns
+    mujoco.mj_loadPluginLibrary(mjship.plugin_library())  # then the shipped MJCF load in plain MuJoCo
     mjship.__version__
 """
 
@@ -30,6 +31,7 @@ _gl.check_user_choice()
 
 if TYPE_CHECKING:
     from mjship import suite, vessels
+    from mjship.core.engine import plugin_library
     from mjship.core.runfolder import load_run
     from mjship.core.schema import ScenarioError
     from mjship.core.simulate import Log, Plant, simulate
@@ -48,6 +50,7 @@ _LAZY: dict[str, tuple[str, str | None]] = {
     "Plant": ("mjship.core.simulate", "Plant"),
     "Log": ("mjship.core.simulate", "Log"),
     "load_run": ("mjship.core.runfolder", "load_run"),
+    "plugin_library": ("mjship.core.engine", "plugin_library"),
     "vessels": ("mjship.vessels", None),
     "suite": ("mjship.suite", None),
 }
@@ -61,6 +64,7 @@ __all__ = [
     "SimulationError",
     "load_run",
     "load_scenario",
+    "plugin_library",
     "shipped_scenarios",
     "simulate",
     "suite",

@@ -33,6 +33,9 @@ import mujoco
 from mjship import native
 from mjship.core.dynamics import VesselDynamics
 
+#: Path of mjship's compiled plugin library, built if needed (:func:`mjship.native.plugin_library`): ``mjship.plugin_library``.
+plugin_library = native.plugin_library
+
 INTEGRATORS = ("auto", "rk4", "euler")
 _ENGINE = {"rk4": mujoco.mjtIntegrator.mjINT_RK4, "euler": mujoco.mjtIntegrator.mjINT_EULER}
 

@@ -18,12 +18,13 @@ import mujoco
 import numpy as np
 
 from mjship.core.planar import PlanarHull
-from mjship.core.simulate import model_path
+from mjship.core.simulate import load_spec, model_path
 
 
 def hull_spec(source: str, *, sites: bool = True) -> mujoco.MjSpec:
-    """The hull of ``source`` with only its inertial, joints and (if ``sites``) sites."""
-    spec = mujoco.MjSpec.from_file(str(model_path(source)))
+    """The hull of ``source`` with only its inertial, joints and (if ``sites``) sites (and no plugin:
+    the fleets apply the hydrodynamics themselves)."""
+    spec = load_spec(model_path(source), plugin=False)
     groups = [spec.geoms, spec.meshes, spec.keys, spec.actuators, spec.materials]
     if not sites:
         groups.append(spec.sites)

@@ -23,6 +23,7 @@ from mjship.core.loads import EnvironmentLoad
 from mjship.core.loop import Clock, control_steps, run_periods, substeps, vessel_advance  # noqa: F401  (timing re-exported)
 from mjship.core.references import Reference
 from mjship.core.vessel import SimulationError, Vessel, check_warnings
+from mjship.native.mjcf import load_model, load_spec  # noqa: F401  (load_spec: re-exported for the layers above)
 
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models_xml"
 
@@ -51,7 +52,9 @@ class Plant:
 
     def __init__(self, scene: str | Path, dynamics: VesselDynamics, *, timestep: float):
         self.scene = Path(scene)  # the MJCF, for renderers that add to the scene
-        self.model = mujoco.MjModel.from_xml_path(str(scene))
+        # The Python reference path applies the whole hydrodynamic load itself (xfrc_applied): the
+        # plugin a shipped hull declares is left out; use_integrator attaches it with this dynamics.
+        self.model = load_model(scene, plugin=False)
         self.model.opt.timestep = timestep
         self.data = mujoco.MjData(self.model)
         self.dynamics = dynamics

@@ -2,7 +2,8 @@
 
 The plugins' C sources live here (one file per model, sharing ``hull_common.h``);
 :func:`available` builds them (once, cached) into one library and registers the plugins,
-:func:`why_unavailable` says why it could not.  :mod:`mjship.native.mjcf` attaches a plugin
+:func:`why_unavailable` says why it could not; :func:`plugin_library` is the library's path (built if needed),
+for a plain MuJoCo user's ``mujoco.mj_loadPluginLibrary``.  :mod:`mjship.native.mjcf` attaches a plugin
 to a hull's MJCF and :mod:`mjship.native.vessel` is the coupling the native hulls share.
 
 Which vessel has a native model is the vessel's to say (its dynamics'
@@ -14,6 +15,6 @@ Which vessel has a native model is the vessel's to say (its dynamics'
 from __future__ import annotations
 
 from mjship.native.build import load as available
-from mjship.native.build import why_unavailable
+from mjship.native.build import plugin_library, why_unavailable
 
-__all__ = ["available", "why_unavailable"]
+__all__ = ["available", "plugin_library", "why_unavailable"]

@@ -105,6 +105,25 @@ def library_path() -> Path:
     return target
 
 
+def plugin_library() -> str:
+    """Path of the compiled plugin library (``mjship.hull``, ``mjship.container_hull``), built if needed.
+
+    What a plain MuJoCo user loads before parsing a shipped MJCF that declares the plugin::
+
+        mujoco.mj_loadPluginLibrary(mjship.plugin_library())
+        model = mujoco.MjModel.from_xml_path(".../models_xml/cybership/scene.xml")
+
+    Unlike :func:`load` it ignores ``MJSHIP_NATIVE`` and raises ``RuntimeError`` (with the fix) where
+    the library cannot be built.
+    """
+    try:
+        return str(library_path())
+    except (OSError, RuntimeError, subprocess.SubprocessError) as err:
+        raise RuntimeError(
+            f"mjship's plugin library cannot be built ({err}): install a C compiler (gcc, or set $CC to one)"
+        ) from err
+
+
 def load(*, quiet: bool = False) -> bool:
     """Build (once) and register the native plugins with MuJoCo; False if not possible.
 

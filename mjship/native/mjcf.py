@@ -1,5 +1,17 @@
-"""Attach a native hull plugin to a body of a scene (the XML route; MjSpec's plugin attributes are
-not usable from Python in MuJoCo 4.0.1: setting a body's plugin config crashes)."""
+"""Load mjship's MJCF with or without its hull plugin, and attach a native hull plugin to a body of a
+scene (the XML route; MjSpec's plugin attributes are not usable from Python in MuJoCo 4.0.1: setting
+a body's plugin config crashes).
+
+The shipped CyberShip and Otter MJCF declare the ``mjship.hull`` plugin (``<extension>`` and the hull
+body's ``<plugin>`` with the default parameter set's config), so MuJoCo parses them only once the
+native library is loaded (``mujoco.mj_loadPluginLibrary``, or :func:`mjship.native.available`).
+:func:`load_spec` is how mjship opens them: ``plugin=True`` loads the library first and keeps the
+plugin as the file declares it; ``plugin=False`` removes every ``mjship.*`` plugin element (the
+library is never needed): the Python reference path (which applies the whole hydrodynamic load
+itself through ``xfrc_applied``: with the plugin left in it would count twice), the numpy fleets,
+rendering and the suite's scene, and :func:`model_with_plugin`, which attaches the scenario's own
+configuration.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +20,107 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import mujoco
+
+#: The plugins :func:`load_spec` removes with ``plugin=False``: mjship's own (``mjship.hull``, ...).
+PREFIX = "mjship."
+
+
+def _mjship_plugin(element: ET.Element) -> bool:
+    return element.tag == "plugin" and (element.get("plugin") or "").startswith(PREFIX)
+
+
+def strip_plugins(root: ET.Element) -> bool:
+    """Remove mjship's plugins from the MJCF tree ``root`` in place: their ``<extension>`` declarations
+    (and the instances declared there, with the elements that name them) and every plugin element
+    that names an mjship plugin; an ``<extension>`` left empty goes too.  True if anything was removed."""
+    removed, instances = False, set()
+    for extension in root.iter("extension"):
+        for declared in [p for p in extension if _mjship_plugin(p)]:
+            instances |= {i.get("name") for i in declared.iter("instance")}
+            extension.remove(declared)
+            removed = True
+    for parent in list(root.iter()):
+        for child in list(parent):
+            if _mjship_plugin(child) or (child.tag == "plugin" and child.get("instance") in instances - {None}):
+                parent.remove(child)
+                removed = True
+    for parent in list(root.iter()):
+        for extension in [e for e in parent if e.tag == "extension" and len(e) == 0]:
+            parent.remove(extension)
+    return removed
+
+
+def _inlined(path: Path, main_dir: Path, depth: int = 0) -> ET.Element:
+    """The MJCF tree of ``path`` with its ``<include>`` files put in place (their roots' children),
+    as MuJoCo's parser does; a file name is looked up next to the including file, else next to the
+    main file."""
+    if depth > 32:
+        raise ValueError(f"{path}: includes nested more than 32 deep")
+    root = ET.parse(path).getroot()
+    for parent in list(root.iter()):
+        for index, child in reversed(list(enumerate(parent))):
+            if child.tag != "include":
+                continue
+            name = child.get("file")
+            if not name:
+                raise ValueError(f"{path}: an <include> without a file")
+            found = path.parent / name
+            if not found.exists():
+                found = main_dir / name
+            included = _inlined(found, main_dir, depth + 1)
+            parent.remove(child)
+            for offset, element in enumerate(list(included)):
+                parent.insert(index + offset, element)
+    return root
+
+
+def _files(path: Path, main_dir: Path, seen: set[Path] | None = None) -> list[Path]:
+    """``path`` and every file it includes, recursively."""
+    seen = set() if seen is None else seen
+    if path in seen:
+        return []
+    seen.add(path)
+    out = [path]
+    for include in ET.parse(path).getroot().iter("include"):
+        name = include.get("file") or ""
+        found = path.parent / name if (path.parent / name).exists() else main_dir / name
+        out += _files(found, main_dir, seen)
+    return out
+
+
+def load_spec(scene: str | Path, *, plugin: bool) -> mujoco.MjSpec:
+    """The MJCF file ``scene`` as an MjSpec, with mjship's plugins (``plugin=True``) or without them.
+
+    ``plugin=True``: the native library is loaded first (:func:`mjship.native.available`;
+    ``RuntimeError`` saying why where it cannot be) and the file parsed as it is, its plugin
+    declared and configured as written.  ``plugin=False``: every ``mjship.*`` plugin element is
+    removed before MuJoCo parses it (:func:`strip_plugins`, on the file with its includes put in
+    place), so it compiles without the library; a file that declares none is parsed as it is.
+    """
+    path = Path(scene)
+    if plugin:
+        from mjship.native.build import load, why_unavailable
+
+        if not load(quiet=True):
+            raise RuntimeError(
+                f"{path} declares mjship's hull plugin and the native library is unavailable "
+                f"({why_unavailable()}); load it with plugin=False for the Python reference path"
+            )
+        return mujoco.MjSpec.from_file(str(path))
+    main_dir = path.resolve().parent
+    if not any("plugin" in f.read_text() for f in _files(path.resolve(), main_dir)):
+        return mujoco.MjSpec.from_file(str(path))
+    root = _inlined(path.resolve(), main_dir)
+    if not strip_plugins(root):
+        return mujoco.MjSpec.from_file(str(path))
+    spec = mujoco.MjSpec.from_string(ET.tostring(root, encoding="unicode"))
+    spec.modelfiledir = str(main_dir) + "/"  # asset files (meshes, textures) resolve as from the file
+    return spec
+
+
+def load_model(scene: str | Path, *, plugin: bool) -> mujoco.MjModel:
+    """:func:`load_spec` compiled."""
+    return load_spec(scene, plugin=plugin).compile()
 
 
 def model_with_plugin(
@@ -23,20 +136,24 @@ def model_with_plugin(
     ``config`` is the config itself or ``config(compiled, body_id)``, formed from the scene compiled
     without the plugin (a config that depends on the body's rigid body: ``mjship.hull``'s added mass).
 
-    The native library must be loaded (:func:`mjship.native.available`).  The MJCF is
-    flattened by MuJoCo (includes resolved), the plugin declared in ``<extension>`` and
-    instantiated as the body's first child.  MuJoCo writes numbers to 6 significant digits,
+    The native library must be loaded (:func:`mjship.native.available`).  A file is read without the
+    plugins it declares (:func:`load_spec` with ``plugin=False``: the shipped hulls carry the default
+    parameter set's), then flattened by MuJoCo (includes resolved), the plugin declared in
+    ``<extension>`` (once) and instantiated as the body's first child with ``config``, in place of
+    any plugin the body carried (an MjSpec given with one, say).  MuJoCo writes numbers to 6 significant digits,
     which would round an inertia given as ``fullinertia`` (the Otter's, 1e-5 kg m^2 off): the
     body's inertial is rewritten from the scene's compiled model at full precision, so the
     hull's rigid body (and the load the plugin makes up, ``Vessel.wrench``) is the scene's.
     ``exact_inertial=False`` leaves the flattened inertial as MuJoCo wrote it (the CyberShip's and
     the container ship's hulls, whose compiled models predate the rewrite).
     """
-    spec = scene if isinstance(scene, mujoco.MjSpec) else mujoco.MjSpec.from_file(str(scene))
+    spec = scene if isinstance(scene, mujoco.MjSpec) else load_spec(scene, plugin=False)
     root = ET.fromstring(spec.to_xml())
     hull = next((b for b in root.iter("body") if b.get("name") == body), None)
     if hull is None:
         raise ValueError(f"scene {scene} has no body {body!r}")
+    for carried in hull.findall("plugin"):  # a body has one plugin instance: this one replaces it
+        hull.remove(carried)
     inertial = hull.find("inertial")
     compiled = None
     if (inertial is not None and exact_inertial) or callable(config):

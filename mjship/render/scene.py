@@ -22,6 +22,7 @@ import mujoco
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
+from mjship.core.simulate import load_spec
 from mjship.render import backend, geoms, sea
 from mjship.render.caption import Caption
 from mjship.render.inset import SternView
@@ -135,7 +136,7 @@ class ShipRenderer:
         scene = getattr(plant, "scene", None)
         if waves is None or scene is None:
             return copy.deepcopy(plant.model)
-        spec = mujoco.MjSpec.from_file(str(scene))
+        spec = load_spec(scene, plugin=False)  # a kinematic replay: no hydrodynamics
         sea.add_to_spec(spec, depth=sea.depth(waves, scale))
         model = spec.compile()
         model.opt.timestep = plant.model.opt.timestep

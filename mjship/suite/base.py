@@ -38,6 +38,7 @@ from mjship.core import engine
 from mjship.core.dynamics import VesselDynamics
 from mjship.core.frames import world_to_body, wrap_angle  # noqa: F401  (wrap_angle: used by the domains)
 from mjship.core.loop import control_steps, substeps, vessel_advance
+from mjship.core.simulate import load_spec
 from mjship.core.vessel import SimulationError, Vessel, check_warnings
 from mjship.environment.loads import EnvironmentLoad
 
@@ -256,7 +257,7 @@ def scene_spec(scene: str | Path, *, hull: str) -> mujoco.MjSpec:
     scene : MJCF scene file (vessel, water, light).
     hull : name of the hull body the cameras follow; its length scales the marker and cameras.
     """
-    spec = mujoco.MjSpec.from_file(str(scene))
+    spec = load_spec(scene, plugin=False)  # VesselPhysics.from_spec attaches the dynamics' own plugin
     model = spec.compile()
     body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, hull)
     if body_id < 0:

@@ -9,7 +9,7 @@ import pytest
 from mjship.controllers import LinearAlgebraController
 from mjship.core.batch_sim import simulate_batch
 from mjship.core.references import EightShape
-from mjship.core.simulate import Plant, model_path, simulate
+from mjship.core.simulate import Plant, load_model, model_path, simulate
 from mjship.environment.loads import ConstantLoad, PaperBDisturbance
 from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.fleet import BatchPlant, fleet_model, single_hull_ctrlrange
@@ -19,7 +19,7 @@ HULL = model_path("cybership/cybership.xml")
 
 
 def _single_model():
-    return mujoco.MjModel.from_xml_path(str(HULL))
+    return load_model(HULL, plugin=False)
 
 
 def test_fleet_has_n_independent_hulls_with_the_hulls_inertia():

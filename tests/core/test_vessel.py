@@ -4,7 +4,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjship.core.simulate import Plant, model_path
+from mjship import native
+from mjship.core.simulate import Plant, load_model, model_path
 from mjship.core.vessel import SimulationError, check_warnings
 from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import LEFEBER, PAPER_B, PlanarShipParams
@@ -74,11 +75,16 @@ def test_check_warnings_reads_badqacc():
         check_warnings(plant.data)
 
 
-def test_every_scene_loads_and_steps_without_warnings():
+@pytest.mark.parametrize("plugin", [False, True], ids=["without the plugin", "with the plugin"])
+def test_every_scene_loads_and_steps_without_warnings(plugin):
+    """Every shipped scene, as the Python path loads it (mjship's plugins left out) and as a plain MuJoCo
+    user does (the plugins a hull declares, with the library loaded)."""
+    if plugin and not native.available(quiet=True):
+        pytest.skip(f"native hydrodynamics unavailable: {native.why_unavailable()}")
     scenes = sorted(model_path("").glob("*/scene.xml"))
     assert scenes
     for scene in scenes:
-        model = mujoco.MjModel.from_xml_path(str(scene))
+        model = load_model(scene, plugin=plugin)
         data = mujoco.MjData(model)
         mujoco.mj_resetDataKeyframe(model, data, 0) if model.nkey else None
         for _ in range(500):

@@ -10,7 +10,7 @@ from scipy.integrate import solve_ivp
 
 from mjship.controllers import CommandSchedule
 from mjship.controllers.dynamic_positioning import DynamicPositioning
-from mjship.core.simulate import Plant, model_path, simulate
+from mjship.core.simulate import Plant, load_model, model_path, simulate
 from mjship.vessels.cybership.dynamics import BOW_THRUSTER, PlanarShip, PlanarShipDP
 from mjship.vessels.cybership.params import LEFEBER, PAPER_B
 
@@ -18,7 +18,7 @@ SCENE_DP = model_path("cybership/scene_dp.xml")
 
 
 def test_the_mjcf_thruster_is_the_python_one_and_acts_as_a_sway_force_at_its_lever():
-    model = mujoco.MjModel.from_xml_path(str(SCENE_DP))
+    model = load_model(SCENE_DP, plugin=False)  # the actuator alone, without the hull's hydrodynamics
     a = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, "bow_thruster")
     np.testing.assert_array_equal(model.actuator_gear[a], [0, 1, 0, 0, 0, BOW_THRUSTER["lever"]])
     np.testing.assert_array_equal(model.actuator_ctrlrange[a], [-BOW_THRUSTER["limit"], BOW_THRUSTER["limit"]])

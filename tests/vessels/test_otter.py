@@ -9,7 +9,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from mjship.controllers.allocation import allocate, generalised_force, propeller_speed
-from mjship.core.simulate import model_path
+from mjship.core.simulate import load_model, model_path
 from mjship.scenario.scenario import load_scenario
 from mjship.vessels.otter import OtterDynamics, make_plant, otter_params
 from mjship.vessels.otter.params import KNOT
@@ -18,7 +18,7 @@ P = otter_params()
 
 
 def _model():
-    return mujoco.MjModel.from_xml_path(str(model_path("otter/scene.xml")))
+    return load_model(model_path("otter/scene.xml"), plugin=False)  # the rigid body and actuators alone
 
 
 # ----------------------------------------------------------------- the MJCF is the data

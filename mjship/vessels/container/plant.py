@@ -38,7 +38,7 @@ import mujoco
 import numpy as np
 
 from mjship.core.engine import disable_idle_contacts
-from mjship.core.simulate import Plant, model_path
+from mjship.core.simulate import Plant, load_model, model_path
 from mjship.core.vessel import SimulationError, Vessel
 from mjship.vessels.container.dynamics import RudderShip
 
@@ -164,7 +164,7 @@ class RudderPlant(Plant):
         self, dynamics: RudderShip, *, timestep: float, scene: str | Path | None = None, shaft_rpm: float | None = None
     ):
         self.scene = Path(scene or model_path("container/scene.xml"))  # the MJCF, for renderers
-        self.model = mujoco.MjModel.from_xml_path(str(self.scene))
+        self.model = load_model(self.scene, plugin=False)
         self.model.opt.timestep = timestep
         disable_idle_contacts(self.model)  # nothing in the scene collides
         self.native, self.integrator = False, "euler"  # the Python path until use_integrator (mjship.core.engine)

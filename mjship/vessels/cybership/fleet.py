@@ -41,7 +41,7 @@ import numpy as np
 from mjship.core.fleet import PlanarFleet
 from mjship.core.fleet import fleet_model as _fleet_model
 from mjship.core.planar import planar_qacc
-from mjship.core.simulate import model_path
+from mjship.core.simulate import load_model, model_path
 from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.params import PlanarShipParams
 
@@ -186,7 +186,7 @@ class BatchPlant(PlanarFleet):
 @functools.lru_cache(maxsize=1)
 def single_hull_ctrlrange() -> tuple[np.ndarray, np.ndarray]:
     """``(lo, hi)`` of the hull's MJCF actuators ``(surge, yaw_moment)`` (+-inf if unlimited)."""
-    model = mujoco.MjModel.from_xml_path(str(model_path(HULL_FILE)))
+    model = load_model(model_path(HULL_FILE), plugin=False)
     ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name) for name in PlanarShip.actuators]
     limited = model.actuator_ctrllimited[ids].astype(bool)
     lo = np.where(limited, model.actuator_ctrlrange[ids, 0], -np.inf)
