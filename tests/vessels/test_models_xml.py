@@ -1,14 +1,23 @@
-"""The MJCF carries the hydrodynamic parameters mjship applies, as <custom><numeric> fields."""
+"""The MJCF carries the hydrodynamic parameters mjship applies: the hull plugin's config (the CyberShip,
+the Otter: generated from the parameter files) or <custom><numeric> fields (the container ship)."""
 
 import dataclasses
+import xml.etree.ElementTree as ET
 
 import mujoco
 import numpy as np
 import pytest
 
-from mjship.core.simulate import model_path
+from mjship.core.hull import PLUGIN, HullModel
+from mjship.core.simulate import load_model, model_path
+from mjship.vessels import generate_mjcf
 from mjship.vessels.container.params import ContainerParams
-from mjship.vessels.cybership.params import PAPER_B
+from mjship.vessels.cybership.dynamics import PlanarShip
+from mjship.vessels.cybership.native import plugin_config as cybership_config
+from mjship.vessels.cybership.params import DEFAULT_SET, PAPER_B
+from mjship.vessels.otter.dynamics import OtterDynamics
+from mjship.vessels.otter.native import plugin_config as otter_config
+from mjship.vessels.otter.params import otter_params
 
 
 def _custom(scene: str) -> tuple[dict, dict]:
@@ -24,13 +33,75 @@ def _custom(scene: str) -> tuple[dict, dict]:
     return numeric, text
 
 
-def test_cybership_scene_carries_paper_b():
-    numeric, text = _custom("cybership/scene.xml")
-    assert text["mjship/parameter_set"] == PAPER_B.name
-    expected = {f"mjship/{f}": getattr(PAPER_B, f) for f in PAPER_B.hydro_fields}
-    assert set(numeric) == set(expected)
-    for name, value in expected.items():
-        assert numeric[name].shape == (1,) and numeric[name][0] == value, name  # exactly, not approximately
+def _declared(mjcf: str, body: str) -> dict[str, str]:
+    """The file's own plugin declaration and the hull body's config, read from the XML (no library needed)."""
+    root = ET.parse(model_path(mjcf)).getroot()
+    assert [p.get("plugin") for p in root.iter("extension") for p in p.findall("plugin")] == [PLUGIN]
+    hull = next(b for b in root.iter("body") if b.get("name") == body)
+    (instance,) = hull.findall("plugin")
+    assert instance.get("plugin") == PLUGIN
+    return {c.get("key"): c.get("value") for c in instance.findall("config")}
+
+
+def _rigid(mjcf: str, body: str) -> tuple[mujoco.MjModel, int]:
+    model = load_model(model_path(mjcf), plugin=False)
+    return model, mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body)
+
+
+def test_cybership_hull_declares_the_plugin_with_paper_b():
+    """The hull's plugin config is paper B's model (the default set), exactly: the added mass plus the
+    MJCF body's rigid mass are paper B's totals m11, m22, m33; the damping its dii and diiq."""
+    assert DEFAULT_SET == PAPER_B.name
+    config = _declared("cybership/cybership.xml", "cybership")
+    model, body = _rigid("cybership/cybership.xml", "cybership")
+    hull = HullModel.from_config(model, body, config)
+    assert config == cybership_config(PlanarShip(PAPER_B), HullModel.from_config(model, body, {}))
+    planar = np.ix_([0, 1, 5], [0, 1, 5])
+    # exactly, not approximately
+    np.testing.assert_array_equal(hull.mass_matrix[planar], np.diag([PAPER_B.m11, PAPER_B.m22, PAPER_B.m33]))
+    np.testing.assert_array_equal(hull.damping, np.diag([PAPER_B.d11, PAPER_B.d22, 0, 0, 0, PAPER_B.d33]))
+    np.testing.assert_array_equal(hull.damping_quadratic, [PAPER_B.d11q, PAPER_B.d22q, 0, 0, 0, PAPER_B.d33q])
+    assert set(config) == {"added_mass", "damping", "damping_quadratic"}
+
+
+def test_otter_hull_declares_the_plugin_with_fossens_otter():
+    """The Otter hull's plugin config is OtterDynamics' on otter_params(), exactly."""
+    dynamics = OtterDynamics(otter_params())
+    config = _declared("otter/otter.xml", "otter")
+    assert config == otter_config(dynamics)
+    model, body = _rigid("otter/otter.xml", "otter")
+    hull = HullModel.from_config(model, body, config)
+    a = np.diag(dynamics.params.m_a)
+    np.testing.assert_array_equal(np.diag(hull.added_mass), [a[0], a[1], 0, 0, 0, a[2]])
+    np.testing.assert_array_equal(np.diag(hull.damping), [dynamics.d[0], dynamics.d[1], 0, 0, 0, dynamics.d[2]])
+    np.testing.assert_array_equal(hull.crossflow_x, dynamics.strip_x)
+    assert hull.coriolis_added_drop == ((5, 0), (5, 1))
+
+
+@pytest.mark.parametrize("vessel", generate_mjcf.VESSELS)
+def test_shipped_mjcf_is_what_the_generator_writes(vessel):
+    """Every number written once: the plugin blocks of the shipped file are generated from the parameter
+    files (``python -m mjship.vessels.generate_mjcf``), so an edit on one side without the other fails."""
+    path, text = generate_mjcf.generated(vessel)
+    assert text == path.read_text(), f"{path} is out of date: run `{generate_mjcf.COMMAND}`"
+    # an edited number in the file is put back; a changed parameter would change the file
+    name, config = __import__(vessel, fromlist=["shipped_config"]).shipped_config()
+    key, value = next(iter(config.items()))
+    edited = path.read_text().replace(f'key="{key}" value="{value}"', f'key="{key}" value="1{value}"')
+    assert edited != text and generate_mjcf.render(edited, generate_mjcf.blocks(vessel)) == text
+    other = {**generate_mjcf.blocks(vessel)}
+    part = f"{PLUGIN} config"
+    other[part] = [line.replace(value, "1" + value) for line in other[part]]
+    assert generate_mjcf.render(text, other) != text
+
+
+def test_generator_check_mode_passes_on_the_shipped_files(capsys):
+    assert generate_mjcf.main(["--check"]) == 0
+
+
+def test_generator_refuses_a_file_without_its_markers():
+    with pytest.raises(ValueError, match="expected one block"):
+        generate_mjcf.render("<mujoco/>", generate_mjcf.blocks(generate_mjcf.VESSELS[0]))
 
 
 def test_container_scene_carries_son_nomoto():

@@ -43,9 +43,11 @@ from mjship.core.dynamics import VesselDynamics
 from mjship.core.hotpath import planar_state
 from mjship.core.hull import PLUGIN as HULL_PLUGIN
 from mjship.core.hull import HullModel, hull_config
-from mjship.native.mjcf import model_with_plugin
+from mjship.core.simulate import model_path
+from mjship.native.mjcf import load_model, model_with_plugin
 from mjship.native.vessel import NativeHullVessel
 from mjship.vessels.cybership.dynamics import PlanarShip
+from mjship.vessels.cybership.params import DEFAULT_SET, parameter_set
 
 PLUGIN = HULL_PLUGIN
 _PLANAR = [0, 1, 5]  # surge, sway, yaw in the plugin's 6-DOF indices
@@ -72,12 +74,24 @@ def plugin_config(dynamics: PlanarShip, rigid: HullModel) -> dict[str, str]:
     )
 
 
+#: The shipped MJCF that declares the plugin (its block written by :mod:`mjship.vessels.generate_mjcf`) and its hull body.
+MJCF, BODY = "cybership/cybership.xml", "cybership"
+
+
+def shipped_config() -> tuple[str, dict[str, str]]:
+    """The default parameter set's name and its config on the MJCF's own rigid body: what
+    :data:`MJCF` declares (a run attaches its scenario's set in its place, :func:`planar_hull_model`)."""
+    model = load_model(model_path(MJCF), plugin=False)
+    rigid = HullModel.from_config(model, mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, BODY), {})
+    return DEFAULT_SET, plugin_config(PlanarShip(parameter_set(DEFAULT_SET)), rigid)
+
+
 def planar_hull_model(
     scene: str | Path | mujoco.MjSpec, dynamics: PlanarShip, *, body: str = "cybership", prefix: str = ""
 ) -> mujoco.MjModel:
-    """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body``
-    (the native library must be loaded: :func:`mjship.native.available`), by
-    :func:`mjship.native.mjcf.model_with_plugin`."""
+    """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body`` configured as ``dynamics``
+    (in place of the one the shipped file declares; the native library must be loaded:
+    :func:`mjship.native.available`), by :func:`mjship.native.mjcf.model_with_plugin`."""
 
     def config(compiled: mujoco.MjModel, b: int) -> dict[str, str]:
         return plugin_config(dynamics, HullModel.from_config(compiled, b, {}))

@@ -108,6 +108,8 @@ LEFEBER = dataclasses.replace(
 )
 
 PARAMETER_SETS: dict[str, PlanarShipParams] = {p.name: p for p in (PAPER_B, LEFEBER)}
+#: The set a scenario's ``[vessel].params`` defaults to, and the shipped MJCF's plugin config declares.
+DEFAULT_SET = PAPER_B.name
 
 
 def parameter_set(name: str, *, scale: float = 1.0) -> PlanarShipParams:

@@ -8,7 +8,7 @@ from mjship.core.simulate import Plant, model_path
 from mjship.vessels.base import VesselType
 from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.hull import CYBERSHIP
-from mjship.vessels.cybership.params import PARAMETER_SETS, parameter_set
+from mjship.vessels.cybership.params import DEFAULT_SET, PARAMETER_SETS, parameter_set
 
 
 def _build_cybership(section: dict, timestep: float):
@@ -31,7 +31,7 @@ def _fleet(section: dict, scales, timestep: float, integrator: str = "auto"):
 VESSEL = VesselType(
     fields={
         "model": Field("str"),
-        "params": Field("str", "paper_b", choices=tuple(PARAMETER_SETS)),
+        "params": Field("str", DEFAULT_SET, choices=tuple(PARAMETER_SETS)),
         "scale": positive("multiply every hydrodynamic coefficient (paper B 4.3: 1.15)", 1.0),
     },
     initial_fields=PLANAR_INITIAL,

@@ -43,6 +43,7 @@ from mjship.core.vessel import SimulationError
 from mjship.native.mjcf import model_with_plugin
 from mjship.vessels.cybership.native import NativePlanarVessel
 from mjship.vessels.otter.dynamics import OtterDynamics
+from mjship.vessels.otter.params import MJCF, otter_params  # noqa: F401  (MJCF: the shipped file generate_mjcf writes)
 
 PLUGIN = HULL_PLUGIN
 #: otter.py's C_A with the Munk yaw moment dropped (its CA[5][0] = CA[5][1] = 0).
@@ -67,11 +68,23 @@ def plugin_config(dynamics: OtterDynamics) -> dict[str, str]:
     )
 
 
+#: The hull body of the shipped MJCF (:data:`~mjship.vessels.otter.params.MJCF`) that declares the plugin
+#: (its block written by :mod:`mjship.vessels.generate_mjcf`).
+BODY = "otter"
+
+
+def shipped_config() -> tuple[str, dict[str, str]]:
+    """The default parameters' name and config (Fossen's Otter, :func:`~mjship.vessels.otter.params.otter_params`):
+    what the shipped MJCF declares (a run attaches its own in its place, :func:`otter_hull_model`)."""
+    return "otter_params()", plugin_config(OtterDynamics(otter_params()))
+
+
 def otter_hull_model(
     scene: str | Path | mujoco.MjSpec, dynamics: OtterDynamics, *, body: str = "otter", prefix: str = ""
 ) -> mujoco.MjModel:
-    """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body``
-    (the native library must be loaded: :func:`mjship.native.available`)."""
+    """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body`` configured as ``dynamics``
+    (in place of the one the shipped file declares; the native library must be loaded:
+    :func:`mjship.native.available`)."""
     return model_with_plugin(scene, body=prefix + body, plugin=PLUGIN, config=plugin_config(dynamics))
 
 
