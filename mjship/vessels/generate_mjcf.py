@@ -3,7 +3,7 @@
 The shipped CyberShip and Otter MJCF declare the ``mjship.hull`` plugin, so that a plain MuJoCo user
 who loads the library (``mujoco.mj_loadPluginLibrary(mjship.plugin_library())``) gets mjship's
 hydrodynamics.  Their config is the default parameter set's, generated here from the Python parameter
-files (each vessel's ``native.shipped_config()``) into two blocks of the file between marker comments:
+files (each vessel's ``native.shipped_config()``, :func:`vessels`) into two blocks of the file between marker comments:
 the declaration (``<extension>``) and the hull body's
 ``<plugin>`` with its ``<config>``.  Nothing else of the file is touched::
 
@@ -25,9 +25,19 @@ from pathlib import Path
 from mjship.core.hull import PLUGIN
 from mjship.core.simulate import model_path
 
-#: The vessels whose shipped MJCF declares the plugin: each module has ``MJCF`` (its file, relative
-#: to ``models_xml/``) or a ``params.MJCF``, and ``shipped_config() -> (set name, config)``.
-VESSELS = ("mjship.vessels.cybership.native", "mjship.vessels.otter.native")
+
+def vessels() -> tuple[str, ...]:
+    """The native hull modules whose vessel's shipped MJCF declares the plugin: every
+    ``mjship/vessels/<name>/native.py`` with ``MJCF`` (its file, relative to ``models_xml/``) and
+    ``shipped_config() -> (parameter set name, config)``; a new vessel gives those two, nothing here changes."""
+    found = []
+    for package in sorted(p for p in Path(__file__).resolve().parent.iterdir() if (p / "native.py").exists()):
+        name = f"mjship.vessels.{package.name}.native"
+        module = importlib.import_module(name)
+        if hasattr(module, "shipped_config") and hasattr(module, "MJCF"):
+            found.append(name)
+    return tuple(found)
+
 
 COMMAND = "python -m mjship.vessels.generate_mjcf"
 _BLOCK = re.compile(r"^([ \t]*)<!-- BEGIN {part}\b.*?-->\n.*?^[ \t]*<!-- END {part} -->[ \t]*$", re.S | re.M)
@@ -84,7 +94,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--check", action="store_true", help="change nothing; exit 1 if a file differs")
     args = parser.parse_args(argv)
     stale = []
-    for module_name in VESSELS:
+    for module_name in vessels():
         path, text = generated(module_name)
         if text == path.read_text():
             continue

@@ -78,7 +78,7 @@ def test_otter_hull_declares_the_plugin_with_fossens_otter():
     assert hull.coriolis_added_drop == ((5, 0), (5, 1))
 
 
-@pytest.mark.parametrize("vessel", generate_mjcf.VESSELS)
+@pytest.mark.parametrize("vessel", generate_mjcf.vessels())
 def test_shipped_mjcf_is_what_the_generator_writes(vessel):
     """Every number written once: the plugin blocks of the shipped file are generated from the parameter
     files (``python -m mjship.vessels.generate_mjcf``), so an edit on one side without the other fails."""
@@ -95,13 +95,14 @@ def test_shipped_mjcf_is_what_the_generator_writes(vessel):
     assert generate_mjcf.render(text, other) != text
 
 
-def test_generator_check_mode_passes_on_the_shipped_files(capsys):
+def test_generator_check_mode_passes_on_the_shipped_files():
+    assert generate_mjcf.vessels() == ("mjship.vessels.cybership.native", "mjship.vessels.otter.native")
     assert generate_mjcf.main(["--check"]) == 0
 
 
 def test_generator_refuses_a_file_without_its_markers():
     with pytest.raises(ValueError, match="expected one block"):
-        generate_mjcf.render("<mujoco/>", generate_mjcf.blocks(generate_mjcf.VESSELS[0]))
+        generate_mjcf.render("<mujoco/>", generate_mjcf.blocks(generate_mjcf.vessels()[0]))
 
 
 def test_container_scene_carries_son_nomoto():
