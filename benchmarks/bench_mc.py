@@ -39,6 +39,7 @@ import numpy as np  # noqa: E402
 
 from mjship.controllers import LinearAlgebraController  # noqa: E402
 from mjship.core.engine_fleet import EngineFleet, lean_timer  # noqa: E402
+from mjship.core.simulate import load_model  # noqa: E402
 from mjship.experiments.paper_b.mc_run import run_experiment  # noqa: E402
 from mjship.experiments.paper_b.montecarlo import Experiment, run_chunk  # noqa: E402
 from mjship.scenario.scenario import load_scenario  # noqa: E402
@@ -120,7 +121,7 @@ def costs(samples_csv: Path) -> dict:
 def lean_bare_step(scenario) -> float:
     """Seconds per ``mj_step`` of the single-hull model without the plugin (contacts off, same integrator and step)."""
     setup = scenario.with_changes("scenario", integrator="euler").build()
-    model = mujoco.MjModel.from_xml_path(str(setup.plant.scene))
+    model = load_model(setup.plant.scene, plugin=False)  # the scene without its hull plugin
     model.opt.timestep = scenario.settings["timestep"]
     model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
     model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
