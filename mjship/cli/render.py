@@ -8,6 +8,12 @@ from mjship.render import backend
 
 SUFFIX = {"video": ".mp4", "frame": ".png", "sheet": ".png"}
 
+#: The most video frames ``mjship render`` makes unless ``--max-frames`` allows more (10 min at 30 frames/s).
+DEFAULT_MAX_FRAMES = 18_000
+
+#: About how long one frame takes to render and encode (640x480, fast quality) [s]: the estimate's basis.
+SECONDS_PER_FRAME = 0.02
+
 
 def _usage(message: str):
     from mjship.cli.main import UsageError
@@ -62,6 +68,31 @@ def film(setup, log, path: Path, *, kind: str, options, title: str, t: float | N
         raise _usage(str(err)) from None
 
 
+def _duration_text(seconds: float) -> str:
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.3g} h"
+
+
+def frame_budget(duration: float, options, *, max_frames: int | None) -> int:
+    """The number of video frames a ``duration`` s run becomes; UsageError over the budget (``--max-frames``)."""
+    import math
+
+    speedup = options.speedup_for(duration)
+    frames = int(math.floor(duration * options.fps / speedup + 1e-9)) + 1
+    budget = DEFAULT_MAX_FRAMES if max_frames is None else max_frames
+    if frames > budget:
+        raise _usage(
+            f"--speedup {speedup:g}: a {duration:g} s run at {options.fps:g} frames/s is {frames:.3g} frames "
+            f"({_duration_text(frames / options.fps)} of video, about {_duration_text(frames * SECONDS_PER_FRAME)} "
+            f"to render), over the budget of {budget:.3g} frames; raise --speedup, or pass --max-frames {frames} "
+            "to render it anyway"
+        )
+    return frames
+
+
 def cmd_render(args) -> int:
     from mjship.cli.common import _progress, scenario_from_args
 
@@ -75,11 +106,23 @@ def cmd_render(args) -> int:
     if out.suffix.lower() != SUFFIX[kind]:
         raise _usage(f"--out {args.out!r}: a {kind} is written as {SUFFIX[kind]}")
     options = options_from_args(args)
+    if args.max_frames is not None and args.max_frames < 1:
+        raise _usage(f"--max-frames {args.max_frames}: must be at least 1")
     scenario = scenario_from_args(args)
     duration = scenario.settings["duration"]
     if args.frame is not None and not 0 <= args.frame <= duration:
         raise _usage(f"--frame {args.frame:g}: outside the run (0 to {duration:g} s)")
+    frames = frame_budget(duration, options, max_frames=args.max_frames) if kind == "video" else 0
     check_gl(video=kind == "video")
+    if kind == "video":
+        import sys
+
+        print(
+            f"{scenario.name}: {frames} frames to render ({_duration_text(frames / options.fps)} of video at "
+            f"{options.fps:g} frames/s, {options.speedup_for(duration):g}x), about "
+            f"{_duration_text(frames * SECONDS_PER_FRAME)}",
+            file=sys.stderr,
+        )
     with output_file(args.out, force=args.force) as tmp:
         log, setup = scenario.run(progress=_progress(scenario.name))
         info = film(setup, log, tmp, kind=kind, options=options, title=scenario.name, t=args.frame)
@@ -102,6 +145,13 @@ def add_video_options(p) -> None:
         type=float,
         default=None,
         help="simulated seconds per video second (default: fit the run into 20 s)",
+    )
+    p.add_argument(
+        "--max-frames",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"refuse a video of more than N frames (default {DEFAULT_MAX_FRAMES}: 10 min at 30 frames/s)",
     )
     p.add_argument(
         "--camera",

@@ -32,6 +32,17 @@ def _controller_label(setup) -> str:
     return getattr(setup.controller, "name", type(setup.controller).__name__)
 
 
+def _expected_files(scenario: Scenario, args) -> list[str]:
+    """The names ``mjship run`` may write (for ``--force``: a file of yours there is refused before the run)."""
+    if not args.force:
+        return []
+    from mjship.scenario.summary import figure_names, run_kind
+
+    kind = run_kind(scenario.build())
+    figures = {*figure_names(kind, {}), *figure_names(kind, {"manoeuvre": {"type": ""}})}
+    return ["log.csv", "columns.json", "summary.json", *sorted(figures)] + (["video.mp4"] if args.video else [])
+
+
 def cmd_run(args) -> int:
     scenario = scenario_from_args(args)
     if args.video:
@@ -40,7 +51,7 @@ def cmd_run(args) -> int:
         render.check_gl()
     from mjship.render.explain import headline
 
-    with atomic_directory(args.out, force=args.force) as tmp:
+    with atomic_directory(args.out, force=args.force, expected=_expected_files(scenario, args)) as tmp:
         log, setup = scenario.run(progress=_progress(scenario.name))
         summary = write_run(tmp, scenario, log, setup, label=_controller_label(setup))
         if args.video:

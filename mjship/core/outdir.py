@@ -14,6 +14,12 @@ Policy (the README's "Output folders" section says the same):
 * ``--out`` that is an existing file, ``''``, ``.``, ``..`` or the current
   folder (or one above it) is refused up front; so is a place where no folder
   can be created (e.g. ``/proc/x``).
+* ``--out`` a symbolic link to a folder writes into that folder (the same rules);
+  a dangling link is refused up front.  With ``--force``, a file of yours at a
+  name the command will write (``expected``) is refused before any work.
+* One run at a time per ``--out``: while a run writes it, it holds an exclusive
+  lock on ``.NAME.mjship-lock`` beside it (removed at the end); a second run
+  into the same ``--out`` is refused (exit 2) instead of merging over the first.
 * Everything is written into a hidden sibling ``.NAME.partial-PID-XXXX`` and
   moved into place only when complete.  It is removed on any exit Python sees
   (errors, Ctrl-C, SIGTERM: :func:`install_sigterm_handler`); one left by a
@@ -28,13 +34,18 @@ or an unwritable place is refused up front, an existing file only replaced with
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import fcntl
 import hashlib
 import json
 import os
 import re
 import shutil
 import signal
+import sys
 import tempfile
+import threading
+import time
 from pathlib import Path
 
 #: The manifest file mjship writes into each output folder.
@@ -67,8 +78,46 @@ def install_sigterm_handler():
 
 
 def default_sigterm() -> None:
-    """Process-pool initializer: a worker forked from the CLI dies on SIGTERM (``terminate()``)."""
+    """Process-pool initializer: a worker forked from the CLI dies on SIGTERM (``terminate()``),
+    and with its parent (:func:`die_with_parent`)."""
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    die_with_parent()
+
+
+#: Linux's ``prctl`` option that sends a signal to a process when its parent dies.
+_PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent() -> None:
+    """In a worker process: end when the parent process ends, however it ends (``kill -9`` included).
+
+    On Linux the kernel sends the worker SIGKILL when its parent dies (``prctl(PR_SET_PDEATHSIG)``);
+    elsewhere a daemon thread checks the parent every second.  A worker whose parent is already
+    gone exits at once.  Does nothing in the main process.
+    """
+    import multiprocessing
+
+    parent = multiprocessing.parent_process()
+    if parent is None or parent.pid is None:
+        return
+    armed = False
+    if sys.platform.startswith("linux"):
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            armed = libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) == 0
+        except (OSError, AttributeError):
+            armed = False
+    if not armed:
+        threading.Thread(target=_watch_parent, args=(parent.pid,), daemon=True, name="mjship-parent-watch").start()
+    if os.getppid() != parent.pid:  # the parent died before the signal was armed
+        os._exit(1)
+
+
+def _watch_parent(pid: int) -> None:
+    while True:
+        time.sleep(1.0)
+        if os.getppid() != pid:
+            os._exit(1)
 
 
 # ------------------------------------------------------------------ checks
@@ -148,10 +197,31 @@ def _own_files(folder: Path, manifest: dict) -> tuple[list[str], list[str]]:
     return same, changed
 
 
-def check_out_folder(out, *, force: bool = False, flag: str = "--out") -> Path:
-    """Refuse an unusable output folder before any work starts; return it as a Path."""
+def _check_link(path: Path, flag: str, text: str, what: str) -> None:
+    """A dangling symbolic link is refused (writing would replace the link, or fail at the end)."""
+    if path.is_symlink() and not path.exists():
+        target = os.readlink(path)
+        raise OutputError(
+            f"{flag} {text!r}: is a symbolic link to {target!r}, which does not exist; "
+            f"create {target!r} first, or name a new {what}"
+        )
+
+
+def check_out_folder(out, *, force: bool = False, flag: str = "--out", expected=()) -> Path:
+    """Refuse an unusable output folder before any work starts; return it as a Path.
+
+    ``out`` a symbolic link to a folder is checked as that folder.  ``expected``: names (relative
+    paths) the command will write; with ``force``, a file there that is not mjship's is refused now.
+    """
     text = str(out)
     path = _basic_checks(out, flag)
+    _check_link(path, flag, text, "folder")
+    if path.is_symlink() and path.is_dir():
+        real = path.resolve()
+        if not os.access(real.parent, os.W_OK | os.X_OK):
+            raise OutputError(
+                f"{flag} {text!r}: links to {str(real)!r}, and mjship cannot write in {real.parent} (permission denied)"
+            )
     if path.exists() and not path.is_dir():
         raise OutputError(f"{flag} {text!r}: is an existing file, not a folder; name a new folder")
     if path.is_dir() and any(p.name != MANIFEST for p in path.iterdir()):
@@ -166,11 +236,17 @@ def check_out_folder(out, *, force: bool = False, flag: str = "--out") -> Path:
                 f"{flag} {text!r}: not a folder mjship wrote (no {MANIFEST}); --force only replaces "
                 f"mjship's own output, so name a new folder"
             )
-        changed = _own_files(path, manifest)[1]
+        own, changed = _own_files(path, manifest)
         if changed:
             raise OutputError(
                 f"{flag} {text!r}: {changed[0]} was changed since mjship wrote it; move it away "
                 f"before --force replaces the folder's output"
+            )
+        clash = [rel for rel in expected if (path / rel).exists() and rel not in own]
+        if clash:
+            raise OutputError(
+                f"{flag} {text!r}: {clash[0]} is not mjship's and would be overwritten; "
+                "nothing was changed, move it away and run again"
             )
     elif not path.exists():
         _creatable_parent(path, flag, text)
@@ -180,7 +256,6 @@ def check_out_folder(out, *, force: bool = False, flag: str = "--out") -> Path:
 
 
 # ---------------------------------------------------------- partial folders
-_PARTIAL = re.compile(r"\.partial-(\d+)-")
 
 
 def _pid_alive(pid: int) -> bool:
@@ -194,14 +269,19 @@ def _pid_alive(pid: int) -> bool:
 
 
 def _remove_stale_partials(parent: Path, name: str) -> None:
-    """Remove ``.NAME.partial-PID-*`` entries of ``parent`` left by processes that no longer run."""
-    prefix = f".{name}.partial-"
+    """Remove mjship's temporaries for ``name`` in ``parent`` left by processes that no longer run.
+
+    Those are ``.NAME.partial-PID-*``, and the temporaries made beside one of them
+    (``..NAME.partial-PID-*.partial-*``, written by older versions' video encoder): only names of
+    that pattern, whose PID is not a running process.
+    """
+    pattern = re.compile(rf"^\.+{re.escape(name)}\.partial-(\d+)-")
     try:
         entries = list(parent.iterdir())
     except OSError:
         return
     for entry in entries:
-        m = _PARTIAL.match(entry.name[len(name) + 1 :]) if entry.name.startswith(prefix) else None
+        m = pattern.match(entry.name)
         if m and int(m.group(1)) != os.getpid() and not _pid_alive(int(m.group(1))):
             if entry.is_dir():
                 shutil.rmtree(entry, ignore_errors=True)
@@ -219,7 +299,10 @@ def _make_parents(path: Path) -> list[Path]:
         missing.append(parent)
         parent = parent.parent
     for p in reversed(missing):
-        p.mkdir()
+        try:
+            p.mkdir()
+        except FileExistsError:  # made by another process just now: not ours to remove
+            continue
         made.append(p)
     return made[::-1]
 
@@ -249,7 +332,7 @@ def _listing(folder: Path) -> dict[str, dict]:
     return out
 
 
-def _merge_into(tmp: Path, out: Path, flag: str) -> None:
+def _merge_into(tmp: Path, out: Path, flag: str, text: str) -> None:
     """Move the finished output in ``tmp`` into the existing folder ``out`` (``--force``)."""
     manifest = read_manifest(out) or {"files": {}}
     own, _ = _own_files(out, manifest)
@@ -257,7 +340,7 @@ def _merge_into(tmp: Path, out: Path, flag: str) -> None:
     clash = [rel for rel in new if (out / rel).exists() and rel not in own]
     if clash:
         raise OutputError(
-            f"{flag} {str(out)!r}: {clash[0]} is not mjship's and would be overwritten; "
+            f"{flag} {text!r}: {clash[0]} is not mjship's and would be overwritten; "
             "nothing was changed, move it away and run again"
         )
     for rel in own:
@@ -274,8 +357,54 @@ def _merge_into(tmp: Path, out: Path, flag: str) -> None:
     write_manifest(out, new)
 
 
+#: The suffix of the lock file beside an ``--out`` being written (``.NAME.mjship-lock``).
+LOCK_SUFFIX = ".mjship-lock"
+
+
 @contextlib.contextmanager
-def output_folder(out, *, force: bool = False, flag: str = "--out"):
+def locked(out: Path, *, flag: str = "--out", text: str | None = None, what: str = "folder"):
+    """Hold ``out``'s lock (``.NAME.mjship-lock`` beside it) for the block; refuse if another process holds it.
+
+    An exclusive ``flock`` on the file: the kernel releases it when the holder exits, however it
+    exits, so a lock file left by a killed process is taken over by the next run.  The holder
+    removes the file when it is done.
+    """
+    text = str(out) if text is None else text
+    lock = out.parent / f".{out.name}{LOCK_SUFFIX}"
+    while True:
+        try:
+            fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as err:
+            cannot = "cannot create it" if what == "folder" else "cannot write there"
+            raise OutputError(f"{flag} {text!r}: {cannot}: {err.strerror}") from None
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            holder = os.pread(fd, 32, 0).decode(errors="replace").strip()
+            os.close(fd)
+            who = f"another mjship (pid {holder})" if holder.isdigit() else "another mjship"
+            raise OutputError(
+                f"{flag} {text!r}: {who} is writing it now; wait until it ends, or name another {what}"
+            ) from None
+        try:  # the holder may have removed the file between our open and our lock: lock the new one
+            same = os.stat(lock).st_ino == os.fstat(fd).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    try:
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        yield
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(lock)
+        os.close(fd)
+
+
+@contextlib.contextmanager
+def output_folder(out, *, force: bool = False, flag: str = "--out", expected=()):
     """Yield a hidden temporary folder that becomes ``out`` only if the block succeeds.
 
     Checks ``out`` first (:func:`check_out_folder`, :class:`OutputError`); on
@@ -283,22 +412,40 @@ def output_folder(out, *, force: bool = False, flag: str = "--out"):
     by exception (SIGTERM included, once :func:`install_sigterm_handler` is
     installed) removes the temporary folder and any parent folders it created.
     """
-    out = check_out_folder(out, force=force, flag=flag)
+    text = str(out)
+    out = check_out_folder(out, force=force, flag=flag, expected=expected)
+    if out.is_symlink():  # a link to a folder: write into that folder, beside it
+        out = out.resolve()
     try:
         made = _make_parents(out)
     except OSError as err:
-        raise OutputError(f"{flag} {str(out)!r}: cannot create it: {err.strerror}") from None
+        raise OutputError(f"{flag} {text!r}: cannot create it: {err.strerror}") from None
+    try:
+        with locked(out, flag=flag, text=text):
+            check_out_folder(out, force=force, flag=flag, expected=expected)  # again, now that it is ours
+            yield from _write_folder(out, force=force, flag=flag, text=text)
+    except BaseException:
+        _remove_empty(made)
+        raise
+
+
+def _write_folder(out: Path, *, force: bool, flag: str, text: str):
+    """:func:`output_folder`'s work once ``out`` is locked: the temporary folder, then the move into place."""
     _remove_stale_partials(out.parent, out.name)
     try:
         tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-{os.getpid()}-", dir=out.parent))
     except OSError as err:
-        _remove_empty(made)
-        raise OutputError(f"{flag} {str(out)!r}: cannot create it: {err.strerror}") from None
+        raise OutputError(f"{flag} {text!r}: cannot create it: {err.strerror}") from None
     try:
         tmp.chmod(0o755)
         yield tmp
         if out.is_dir() and any(out.iterdir()):
-            _merge_into(tmp, out, flag)
+            if not force:  # written by someone else while we ran (not an mjship run: those take the lock)
+                raise OutputError(
+                    f"{flag} {text!r}: was filled by something else while mjship ran; nothing was changed, "
+                    "name a new folder"
+                )
+            _merge_into(tmp, out, flag, text)
         else:
             write_manifest(tmp, _listing(tmp))
             if out.is_dir():
@@ -306,7 +453,6 @@ def output_folder(out, *, force: bool = False, flag: str = "--out"):
             tmp.rename(out)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
-        _remove_empty(made)
         raise
     shutil.rmtree(tmp, ignore_errors=True)  # emptied by a merge
 
@@ -333,18 +479,29 @@ def check_out_file(out, *, force: bool = False, flag: str = "--out") -> Path:
 @contextlib.contextmanager
 def output_file(out, *, force: bool = False, flag: str = "--out"):
     """Yield a hidden temporary path (same suffix) that replaces ``out`` only if the block succeeds."""
+    text = str(out)
     out = check_out_file(out, force=force, flag=flag)
     try:
         made = _make_parents(out)
     except OSError as err:
-        raise OutputError(f"{flag} {str(out)!r}: cannot create its folder: {err.strerror}") from None
+        raise OutputError(f"{flag} {text!r}: cannot create its folder: {err.strerror}") from None
+    try:
+        with locked(out, flag=flag, text=text, what="file"):
+            check_out_file(out, force=force, flag=flag)  # again, now that it is ours
+            yield from _write_file(out, flag=flag, text=text)
+    except BaseException:
+        _remove_empty(made)
+        raise
+
+
+def _write_file(out: Path, *, flag: str, text: str):
+    """:func:`output_file`'s work once ``out`` is locked."""
     _remove_stale_partials(out.parent, out.stem)
     try:
         fd, name = tempfile.mkstemp(prefix=f".{out.stem}.partial-{os.getpid()}-", suffix=out.suffix, dir=out.parent)
         os.close(fd)
     except OSError as err:
-        _remove_empty(made)
-        raise OutputError(f"{flag} {str(out)!r}: cannot write there: {err.strerror}") from None
+        raise OutputError(f"{flag} {text!r}: cannot write there: {err.strerror}") from None
     tmp = Path(name)
     try:
         yield tmp
@@ -353,5 +510,4 @@ def output_file(out, *, force: bool = False, flag: str = "--out"):
     except BaseException:
         with contextlib.suppress(OSError):
             tmp.unlink()
-        _remove_empty(made)
         raise

@@ -36,15 +36,15 @@ def read_log_csv(path: Path) -> dict[str, np.ndarray]:
     return {name: data[name] for name in data.dtype.names or ()}
 
 
-def atomic_directory(out: str | Path, *, force: bool = False):
+def atomic_directory(out: str | Path, *, force: bool = False, expected=()):
     """Yield a temporary folder that becomes ``out`` only if the block succeeds.
 
-    The policy (refusing non-empty folders, ``--force``, the manifest) lives in
-    :func:`mjship.core.outdir.output_folder`.
+    The policy (refusing non-empty folders, ``--force``, the manifest, the lock, ``expected``
+    names) lives in :func:`mjship.core.outdir.output_folder`.
     """
     from mjship.core.outdir import output_folder
 
-    return output_folder(out, force=force)
+    return output_folder(out, force=force, expected=expected)
 
 
 def write_json(data: dict, path: Path) -> None:

@@ -22,6 +22,7 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 from tqdm import tqdm
 
+from mjship.core.progress import stream as progress_stream
 from mjship.render.replay import auto_speedup, frame_times
 from mjship.render.scene import CAMERAS, QUALITY, ShipRenderer
 
@@ -84,10 +85,18 @@ class VideoInfo:
 
 @contextlib.contextmanager
 def atomic_file(path: str | Path):
-    """Yield a temporary path beside ``path`` (same suffix) that becomes ``path`` only on success."""
+    """Yield a temporary path beside ``path`` (same suffix) that becomes ``path`` only on success.
+
+    The temporary is ``.STEM.partial-PID-XXXX.SUFFIX`` (the pattern :mod:`mjship.core.outdir` cleans up
+    after a killed process).  ``path`` already such a temporary of this process (the CLI's
+    :func:`~mjship.core.outdir.output_file`) is written directly: no temporary of a temporary.
+    """
     path = Path(path)
+    if re.match(rf"^\..+\.partial-{os.getpid()}-", path.name):
+        yield path
+        return
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.partial-", suffix=path.suffix, dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.partial-{os.getpid()}-", suffix=path.suffix, dir=path.parent)
     os.close(fd)
     try:
         yield Path(tmp)
@@ -152,7 +161,7 @@ def write_video(renderer: ShipRenderer, path: str | Path, *, options: VideoOptio
                 unit="frame",
                 leave=False,
                 disable=not progress,
-                file=sys.stderr,
+                file=progress_stream(),  # one line per state outside a terminal
                 mininterval=0.1 if sys.stderr.isatty() else 10.0,
                 delay=0.0 if sys.stderr.isatty() else 5.0,
             ):

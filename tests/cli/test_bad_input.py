@@ -41,6 +41,34 @@ CASES = [
     ),
     ("report-out-dot", ["report", "paper-a", "--quick", "--out", "."], 2, "is the current folder"),
     ("demo-out-not-empty", ["demo", "--out", "full"], 2, "folder exists and is not empty"),
+    # --out links, and --force with a file of the user's at an output name: refused before the run
+    (
+        "out-dangling-link",
+        ["run", "eight", "--out", "link_dangling"],
+        2,
+        "--out 'link_dangling': is a symbolic link to 'nowhere', which does not exist; create 'nowhere' first",
+    ),
+    (
+        "force-clash-user-file",
+        ["run", "eight", "--out", "forced", "--force"],
+        2,
+        "--out 'forced': log.csv is not mjship's and would be overwritten; nothing was changed",
+    ),
+    # a video's frame budget (like --max-steps)
+    (
+        "render-speedup-tiny",
+        ["render", "eight", "--speedup", "1e-6", "--out", "t.mp4"],
+        2,
+        "--speedup 1e-06: a 400 s run at 30 frames/s is 1.2e+10 frames (1.11e+05 h of video, about 6.67e+04 h "
+        "to render), over the budget of 1.8e+04 frames; raise --speedup, or pass --max-frames 12000000001",
+    ),
+    ("render-max-frames-0", ["render", "eight", "--max-frames", "0", "--out", "t.mp4"], 2, "--max-frames 0: must be"),
+    (
+        "render-max-frames-small",
+        ["render", "eight", "--max-frames", "100", "--out", "t.mp4"],
+        2,
+        "--speedup 20: a 400 s run at 30 frames/s is 601 frames",
+    ),
     ("mc-out-is-file", ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "afile.txt"], 2, "is an existing file"),
     ("mc-out-dot", ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "."], 2, "is the current folder"),
     # a controller listed twice would run twice into one table
@@ -182,6 +210,10 @@ def workdir(tmp_path, monkeypatch):
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "precious.txt").write_text("precious\n")
     (tmp_path / "still.png").write_bytes(b"not mjship's")
+    (tmp_path / "link_dangling").symlink_to("nowhere")
+    (tmp_path / "forced").mkdir()  # an mjship folder (a manifest) holding a log.csv of the user's
+    (tmp_path / "forced" / ".mjship-manifest.json").write_text('{"files": {}}\n')
+    (tmp_path / "forced" / "log.csv").write_text("my own log\n")
     (tmp_path / "latin1.toml").write_bytes('[scenario]\nname = "caf\xe9"\n'.encode("latin-1"))
     return tmp_path
 
@@ -200,7 +232,14 @@ def _one_line(err: str) -> str:
 
 
 @pytest.mark.parametrize("argv, status, fragment", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
-def test_bad_input_is_one_line_exit_2_nothing_written(workdir, capsys, argv, status, fragment):
+def test_bad_input_is_one_line_exit_2_nothing_written(workdir, capsys, monkeypatch, argv, status, fragment):
+    from mjship.scenario.scenario import Scenario
+
+    def no_simulation(*args, **kwargs):
+        raise AssertionError("a refused input got as far as simulating")
+
+    monkeypatch.setattr(Scenario, "simulate", no_simulation)  # every case is refused before any work
+    monkeypatch.setattr(Scenario, "run", no_simulation)
     before = _snapshot(workdir)
     argv = [a.replace("{tmp}", str(workdir)) for a in argv]
     assert main(argv) == status

@@ -134,3 +134,107 @@ def test_unwritable_parent_is_refused(tmp_path, capsys):
     locked.mkdir(mode=0o500)
     assert main(["run", "eight", *SHORT, "--out", str(locked / "x")]) == 2
     assert "permission denied" in capsys.readouterr().err
+
+
+def _mjship(*args, cwd: Path) -> subprocess.Popen:
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[2]))
+    return subprocess.Popen(
+        [sys.executable, "-m", "mjship", *args],
+        cwd=cwd,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def test_two_runs_into_one_new_out_the_second_is_refused(tmp_path):
+    """Two processes into the same new --out: the second is refused (exit 2, one line), the first is intact."""
+    first = _mjship("run", "eight", "--out", "same", "--set", "scenario.duration=3000", cwd=tmp_path)
+    lock = tmp_path / ".same.mjship-lock"
+    deadline = time.monotonic() + 60
+    while not lock.exists() and time.monotonic() < deadline and first.poll() is None:
+        time.sleep(0.05)
+    assert lock.exists(), "the first run never started writing"
+    second = _mjship("run", "eight", "--out", "same", "--set", "scenario.seed=2", cwd=tmp_path)
+    out, err = second.communicate(timeout=120)
+    assert second.returncode == 2, err
+    assert err.strip().splitlines() == [
+        f"mjship: error: --out 'same': another mjship (pid {first.pid}) is writing it now; wait until it ends, "
+        "or name another folder"
+    ]
+    assert first.poll() is None  # the first goes on; stop it (SIGTERM cleans up) to keep the test short
+    first.send_signal(signal.SIGTERM)
+    first.communicate(timeout=60)
+    assert first.returncode == 143
+    assert list(tmp_path.iterdir()) == []  # no output folder, no partial, no lock file
+
+
+def test_lock_left_by_a_killed_run_is_taken_over(tmp_path):
+    """A lock file whose holder is gone (kill -9) does not block the next run, which removes it."""
+    (tmp_path / ".r.mjship-lock").write_text("999999\n")
+    with output_folder(tmp_path / "r") as tmp:
+        (tmp / "x").write_text("done")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r"]
+
+
+def test_out_a_link_to_an_empty_folder_writes_into_that_folder(tmp_path, capsys):
+    (tmp_path / "real").mkdir()
+    (tmp_path / "link").symlink_to("real")
+    assert main(["run", "eight", *SHORT, "--out", str(tmp_path / "link")]) == 0
+    assert (tmp_path / "link").is_symlink() and (tmp_path / "real" / "log.csv").is_file()
+    assert (tmp_path / "real" / MANIFEST).is_file() and _hidden(tmp_path) == []
+    assert "-> " + str(tmp_path / "link") + "/" in capsys.readouterr().out
+
+
+def _dead_pid() -> int:
+    return int(
+        subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True).stdout
+    )
+
+
+def test_output_file_removes_every_temporary_of_its_own_left_by_a_killed_run(tmp_path):
+    """kill -9 during a render left ``.t3.partial-PID-*.mp4`` and (older versions) ``..t3.partial-PID-*.partial-*.mp4``:
+    the next render into t3.mp4 removes both, and nothing of the user's."""
+    dead = _dead_pid()
+    mine = [f".t3.partial-{dead}-abc123.mp4", f"..t3.partial-{dead}-abc123.partial-xyz789.mp4"]
+    users = ["..t3.partial-notes.mp4", "t3.partial-1-x.mp4", ".t3.mp4", f".t3.partial-{os.getpid()}-live.mp4"]
+    for name in mine + users:
+        (tmp_path / name).write_bytes(b"x")
+    with output_file(tmp_path / "t3.mp4") as tmp:
+        tmp.write_bytes(b"video")
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(users + ["t3.mp4"])
+
+
+def test_video_encoder_writes_the_cli_temporary_directly(tmp_path):
+    """No temporary of a temporary: the CLI's ``.NAME.partial-PID-*`` is written as it is."""
+    from mjship.render.video import atomic_file
+
+    cli_tmp = tmp_path / f".t3.partial-{os.getpid()}-abc.mp4"
+    with atomic_file(cli_tmp) as path:
+        assert path == cli_tmp
+    with atomic_file(tmp_path / "plain.mp4") as path:
+        assert path.name.startswith(f".plain.partial-{os.getpid()}-")
+        path.write_bytes(b"x")
+    assert (tmp_path / "plain.mp4").read_bytes() == b"x"
+
+
+@pytest.mark.slow
+def test_kill_9_during_a_render_then_the_next_render_leaves_only_the_video(tmp_path):
+    from mjship.render import backend
+
+    if backend.select_backend() is not None:
+        pytest.skip("no OpenGL for rendering here")
+    proc = _mjship("render", "eight", "--out", "t3.mp4", "--set", "scenario.duration=60", cwd=tmp_path)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        if any(p.stat().st_size > 0 for p in tmp_path.iterdir() if ".partial-" in p.name):
+            break
+        time.sleep(0.1)
+    proc.kill()
+    proc.communicate(timeout=30)
+    assert [p for p in tmp_path.iterdir() if ".partial-" in p.name], "the render never started writing"
+    again = _mjship("render", "eight", "--out", "t3.mp4", "--set", "scenario.duration=5", cwd=tmp_path)
+    _, err = again.communicate(timeout=300)
+    assert again.returncode == 0, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t3.mp4"]
