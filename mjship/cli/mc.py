@@ -37,6 +37,12 @@ def cmd_mc(args) -> int:
         )
     except Interrupted as stop:
         return _interrupted(args, stop)
+    except BaseException:
+        if executor is not None:  # a chunk failed or could not be saved: the other workers' chunks are lost anyway
+            from mjship.experiments.paper_b.montecarlo import stop_workers
+
+            stop_workers(executor)
+        raise
     finally:
         if executor is not None:
             executor.shutdown(cancel_futures=True)

@@ -29,9 +29,9 @@ The workers only need mjship installed; chunks are plain picklable dataclasses.
 from __future__ import annotations
 
 import csv
+import errno
 import json
 import os
-import sys
 from concurrent.futures import Executor, as_completed
 from pathlib import Path
 
@@ -40,6 +40,7 @@ from tqdm import tqdm
 
 from mjship.core.outdir import Terminated
 from mjship.core.output import write_json
+from mjship.core.progress import stream as progress_stream
 from mjship.core.schema import ScenarioError
 from mjship.experiments.paper_b.montecarlo import (
     Chunk,
@@ -198,7 +199,7 @@ def run_experiment(
         unit="sample",
         desc="monte carlo",
         disable=not progress,
-        file=sys.stderr,
+        file=progress_stream(),  # one line per state outside a terminal
         initial=sum(c.stop - c.start for c in chunks if c not in todo),
     )
     stream = SampleStream(out, experiment, chunks)
@@ -210,10 +211,22 @@ def run_experiment(
         for future in as_completed(futures):
             chunk = futures.pop(future)  # drop the future (and its result) once handled
             result = future.result()
-            save_chunk(folder, result, chunk.identity())
-            stream.mark_done([chunk.name], result)
+            try:
+                save_chunk(folder, result, chunk.identity())
+                stream.mark_done([chunk.name], result)
+            except OSError as err:  # a full disk, a folder gone: stop now, not after every other chunk
+                raise _cannot_save(err, out, folder / f"{chunk.name}.npz", chunks) from None
             del result
             bar.update(chunk.stop - chunk.start)
+    except Exception:
+        # A chunk that failed, or one that cannot be saved: the pending chunks are cancelled and the
+        # workers stopped at once (their results would be thrown away), no temporary stays.
+        for future in futures:
+            future.cancel()
+        if own:
+            stop_workers(executor)
+        remove_half_saved(folder)
+        raise
     except KeyboardInterrupt as stop:
         for future in futures:
             future.cancel()
@@ -262,6 +275,19 @@ def run_experiment(
             raise Interrupted.by(stop, len(chunks), len(chunks)) from None
         raise
     return summary
+
+
+def _cannot_save(err: OSError, out: Path, path: Path, chunks) -> OSError:
+    """The error of a chunk that cannot be saved: the file, why, what is saved and ``--resume``."""
+    folder = path.parent
+    saved = sum(1 for c in chunks if (folder / f"{c.name}.npz").exists())
+    why = err.strerror or str(err)
+    hint = "free some space, then" if err.errno == errno.ENOSPC else "fix that, then"
+    return OSError(
+        err.errno,
+        f"{why}; {saved} of {len(chunks)} chunks are saved in {out}/: {hint} continue with --resume",
+        str(path),
+    )
 
 
 # ----------------------------------------------------------------- outputs

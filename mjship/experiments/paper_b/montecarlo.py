@@ -432,8 +432,11 @@ def default_executor(n_chunks: int) -> Executor:
 
 
 def _ignore_sigint() -> None:
+    from mjship.core.outdir import die_with_parent
+
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a forked worker must not inherit the CLI's cleanup handler
+    die_with_parent()  # a parent killed with kill -9 leaves no orphaned worker
 
 
 def stop_workers(executor: Executor) -> None:

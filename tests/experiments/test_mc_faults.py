@@ -1,0 +1,132 @@
+"""``mjship mc`` faults: a full disk stops the run at once; workers die with a parent killed by kill -9."""
+
+from __future__ import annotations
+
+import errno
+import os
+import signal
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mjship.cli import main
+from mjship.experiments.paper_b import mc_run
+
+ROOT = Path(__file__).resolve().parents[2]
+SHORT = ["--set", "scenario.duration=20", "--samples", "4", "--chunk", "1", "--quiet"]
+
+
+def _full_disk_after(monkeypatch, good: int):
+    """``save_chunk`` saves ``good`` chunks, then fails as a full disk does (leaving its temporary)."""
+    real = mc_run.save_chunk
+    calls = {"n": 0}
+
+    def save(folder, result, identity=None):
+        calls["n"] += 1
+        if calls["n"] > good:
+            folder.mkdir(parents=True, exist_ok=True)
+            (folder / f".{result['name']}.tmp.npz").write_bytes(b"half")
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        real(folder, result, identity)
+
+    monkeypatch.setattr(mc_run, "save_chunk", save)
+
+
+def test_full_disk_stops_at_once_names_the_file_and_resume(tmp_path, monkeypatch, capsys):
+    _full_disk_after(monkeypatch, good=1)
+    out = tmp_path / "mc"
+    assert main(["mc", "paper-b-mc-eight", *SHORT, "--out", str(out)]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in lines[0], lines
+    assert lines[0].startswith(f"mjship: error: {out}/chunks/C")
+    assert ".npz: No space left on device; 1 of 12 chunks are saved in " in lines[0]
+    assert lines[0].endswith(": free some space, then continue with --resume")
+    assert [p.name for p in (out / "chunks").iterdir()] == [next((out / "chunks").glob("*.npz")).name]
+    assert not (out / "summary.json").exists()
+
+
+def test_full_disk_cancels_the_pending_chunks(tmp_path, monkeypatch):
+    """The chunks still queued are not computed (one worker: at most the chunk running is lost)."""
+    _full_disk_after(monkeypatch, good=0)
+    ran = []
+    real = mc_run.run_chunk
+
+    def counted(chunk):
+        ran.append(chunk.name)
+        return real(chunk)
+
+    monkeypatch.setattr(mc_run, "run_chunk", counted)
+    from mjship.experiments.paper_b.montecarlo import Experiment
+    from mjship.scenario.scenario import load_scenario
+
+    sc = load_scenario("paper-b-mc-eight").with_changes("montecarlo", chunk=1).with_changes("scenario", duration=20)
+    with ThreadPoolExecutor(max_workers=1) as pool, pytest.raises(OSError, match="continue with --resume") as err:
+        mc_run.run_experiment(
+            Experiment.from_scenario(sc, samples=4, seed=None), tmp_path / "mc", executor=pool, progress=False
+        )
+    assert err.value.errno == errno.ENOSPC
+    assert len(ran) <= 2  # of 12
+    assert not list((tmp_path / "mc" / "chunks").glob(".*"))  # the half-saved temporary is gone
+
+
+def _children(pid: int) -> list[int]:
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                stat = (entry / "stat").read_text()
+            except OSError:
+                continue
+            if int(stat.rsplit(")", 1)[1].split()[1]) == pid:
+                found.append(int(entry.name))
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+@pytest.mark.parametrize("workers", [None, "2"])
+def test_workers_die_with_a_parent_killed_by_kill_9(tmp_path, workers):
+    argv = ["mc", "paper-b-mc-eight", "--samples", "200", "--chunk", "1", "--out", str(tmp_path / "mc")]
+    argv += ["--workers", workers] if workers else []
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "mjship", *argv],
+        env=dict(os.environ, PYTHONPATH=str(ROOT)),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.monotonic() + 60
+    kids: list[int] = []
+    while time.monotonic() < deadline and proc.poll() is None:
+        kids = _children(proc.pid)
+        if kids and (tmp_path / "mc" / "chunks").is_dir():
+            break
+        time.sleep(0.1)
+    assert kids, "the run never started its workers"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    deadline = time.monotonic() + 15
+    while time.monotonic() < deadline and any(_alive(k) for k in kids):
+        time.sleep(0.1)
+    left = [k for k in kids if _alive(k)]
+    for k in left:  # do not leave them behind if the test fails
+        os.kill(k, signal.SIGKILL)
+    assert not left, f"workers {left} outlived their parent"
+
+
+def test_die_with_parent_does_nothing_in_the_main_process():
+    from mjship.core.outdir import die_with_parent
+
+    die_with_parent()  # no exit, no thread
+    assert np.isfinite(1.0)
