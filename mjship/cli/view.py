@@ -1,8 +1,11 @@
 """``mjship view SCENARIO``: watch a scenario run live in MuJoCo's interactive viewer (:mod:`mjship.render.live`).
 
 Closing the window stops the run (exit status 0); a blow-up exits with status 3 as
-``mjship run`` does.  The viewer opens a GLFW window, so it needs a display (on a headless
-machine: ``xvfb-run mjship view eight``); ``MUJOCO_GL`` is not used by it.
+``mjship run`` does.  When the run ends the window stays until closed, and mjship says
+"run finished; close the window or press Ctrl-C" (Ctrl-C then also exits 0); ``--close-at-end``
+ends with the run (what ``xvfb-run`` needs: there is no window to close there).  The viewer
+opens a GLFW window, so it needs a display (on a headless machine:
+``xvfb-run mjship view eight --close-at-end``); ``MUJOCO_GL`` is not used by it.
 """
 
 from __future__ import annotations
@@ -30,6 +33,10 @@ def register(sub) -> None:
     p = sub.add_parser("view", help="watch a scenario run live in MuJoCo's interactive viewer")
     p.add_argument("scenario", help="scenario file or shipped name (e.g. eight)")
     p.add_argument("--speed", type=float, default=1.0, help="ship seconds per wall second (default 1: real time)")
-    p.add_argument("--close-at-end", action="store_true", help="close the window when the run ends")
+    p.add_argument(
+        "--close-at-end",
+        action="store_true",
+        help="close the window when the run ends (without it: wait for the window to close, or Ctrl-C)",
+    )
     add_overrides(p)
     p.set_defaults(handler=cmd_view)

@@ -120,8 +120,13 @@ def view(scenario, *, speed: float = 1.0, close_at_end: bool = False, out=sys.st
     closed = False
     try:
         scenario.simulate(setup, progress=live)
-        while not close_at_end and handle.is_running():  # the run is over: the window stays until closed
-            time.sleep(0.05)
+        if not close_at_end and handle.is_running():  # the run is over: the window stays until closed
+            print("run finished; close the window or press Ctrl-C", file=sys.stderr, flush=True)
+            try:
+                while handle.is_running():
+                    time.sleep(0.05)
+            except KeyboardInterrupt:  # the way out under xvfb-run, where no window can be closed
+                pass
     except ViewerClosed:
         closed = True
     finally:

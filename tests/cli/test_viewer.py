@@ -161,3 +161,46 @@ def test_viewer_under_xvfb_runs_paced_and_closes_cleanly(xvfb):
     match = re.search(r"ran 3\.0 s of ship time in ([0-9.]+) s of wall time", out.stdout)
     assert match, out.stdout
     assert float(match.group(1)) >= 3.0 / 1.5 - 0.02  # paced: 3 s of ship time at 1.5x take 2 s
+
+
+class _EndingHandle(FakeHandle):
+    """A window nobody closes (as under xvfb-run) until the test does."""
+
+    def is_running(self):
+        return self.running
+
+    def close(self):
+        self.running = False
+
+
+@pytest.mark.parametrize("how", ["window closed", "ctrl-c"])
+def test_after_the_run_the_viewer_says_how_to_end(monkeypatch, capsys, how):
+    """The run is over and the window stays: mjship says so on stderr; Ctrl-C then ends it with status 0."""
+    import mujoco.viewer
+
+    handle = _EndingHandle()
+    monkeypatch.setattr(mujoco.viewer, "launch_passive", lambda *a, **k: handle)
+    ticks = {"n": 0}
+
+    def sleep(seconds):
+        ticks["n"] += 1
+        assert ticks["n"] < 100_000, "the viewer never said the run was over"
+        if "run finished; close the window or press Ctrl-C" in capsys.readouterr().err:
+            if how == "ctrl-c":
+                raise KeyboardInterrupt
+            handle.running = False
+
+    monkeypatch.setattr(viewer.time, "sleep", sleep)
+    scenario = load_scenario("eight").with_changes("scenario", duration=1.0)
+    assert viewer.view(scenario, speed=1000.0) == 0
+    assert not handle.running and ticks["n"] >= 1
+
+
+def test_close_at_end_ends_without_waiting(monkeypatch, capsys):
+    import mujoco.viewer
+
+    handle = _EndingHandle()
+    monkeypatch.setattr(mujoco.viewer, "launch_passive", lambda *a, **k: handle)
+    scenario = load_scenario("eight").with_changes("scenario", duration=1.0)
+    assert viewer.view(scenario, speed=1000.0, close_at_end=True) == 0
+    assert "run finished" not in capsys.readouterr().err
