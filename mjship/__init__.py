@@ -17,6 +17,7 @@ renderer nor matplotlib)::
 from __future__ import annotations
 
 import importlib
+import warnings as _warnings
 from typing import TYPE_CHECKING, Any
 
 from mjship._version import __version__ as __version__
@@ -27,6 +28,11 @@ from mjship._version import __version__ as __version__
 from mjship.core import gl as _gl
 
 _gl.check_user_choice()
+
+# glfw warns when it is imported (by dm_control, or MuJoCo's viewer) and finds no display:
+# "GLFWError: (65550) X11: The DISPLAY environment variable is missing".  Importing is not opening
+# a window; where mjship does open one (`mjship view`) it reports a missing display itself.
+_warnings.filterwarnings("ignore", message=r".*The DISPLAY environment variable is missing", module="glfw")
 
 if TYPE_CHECKING:
     from mjship import suite, vessels

@@ -7,6 +7,7 @@ import tomllib
 
 from tqdm import tqdm
 
+from mjship.core.progress import stream as progress_stream
 from mjship.scenario.checks import DEFAULT_MAX_STEPS, SECONDS_PER_STEP, step_budget
 from mjship.scenario.scenario import Scenario, ScenarioError, load_scenario
 
@@ -63,7 +64,7 @@ def _progress(description: str):
         unit="step",
         leave=not tty,
         disable=False,
-        file=sys.stderr,
+        file=progress_stream(),  # one line per state outside a terminal
         mininterval=0.1 if tty else 10.0,
         delay=0.0 if tty else 5.0,
     )

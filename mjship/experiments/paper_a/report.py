@@ -164,29 +164,22 @@ def build_report(out: Path, *, quick: bool = False) -> dict:
 
 
 class _SectionProgress(list):
-    """The report's lines; each ``## section`` heading added is reported on stderr as it starts."""
+    """The report's lines; each ``## section`` heading added is reported on stderr as it starts
+    (one line each, with the elapsed time and an ETA: :class:`mjship.core.progress.Steps`)."""
+
+    #: The report's sections (10 numbered ones and the claims): the ETA's basis.
+    SECTIONS = 11
 
     def __init__(self, lines):
-        import sys
-
-        from tqdm import tqdm
+        from mjship.core.progress import Steps
 
         super().__init__(lines)
-        self._bar = tqdm(
-            total=None,
-            desc="paper A report",
-            unit="section",
-            file=sys.stderr,
-            mininterval=0.0 if sys.stderr.isatty() else 5.0,
-            delay=0.0 if sys.stderr.isatty() else 5.0,
-            bar_format="{desc}{n} sections begun, {elapsed} elapsed",
-        )
+        self._bar = Steps("paper A report", self.SECTIONS)
 
     def _seen(self, items) -> None:
         for item in items:
             if isinstance(item, str) and item.startswith("## "):
-                self._bar.set_description(f"paper A report, {item[3:].strip()[:60]}")
-                self._bar.update(1)
+                self._bar.step(item[3:].strip()[:60])
 
     def __iadd__(self, items):
         items = list(items)
@@ -201,5 +194,4 @@ class _SectionProgress(list):
         self.__iadd__(items)
 
     def done(self) -> None:
-        self._bar.set_description("paper A report")
         self._bar.close()

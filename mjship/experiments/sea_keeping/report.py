@@ -52,10 +52,22 @@ def _scenario(name: str, *, duration: float | None = None, drop=(), controller=N
     return Scenario(data, name)
 
 
+#: The report's runs, announced as they start with the elapsed time and an ETA (set by :func:`build_report`).
+_progress = None
+
+#: How many runs :func:`build_report` announces (quick, full): the basis of the ETA.
+RUNS = (12, 15)
+
+
+def _step(label: str) -> None:
+    if _progress is not None:
+        _progress.step(label)
+
+
 def _run(label, sc, runs):
     from mjship.metrics.track import track_metrics
 
-    print(f"  running {label} ...", flush=True)
+    _step(label)
     log, setup = sc.run()
     m = track_metrics(setup, log)
     runs[label] = (log, setup, m)
@@ -346,7 +358,7 @@ def _rough_sea_spread(calm) -> list[dict]:
 
     from mjship.core.outdir import default_sigterm
 
-    print(f"  running the rough sea at seeds {SEA_SEEDS[0]}..{SEA_SEEDS[-1]} ...", flush=True)
+    _step(f"the rough sea at seeds {SEA_SEEDS[0]}..{SEA_SEEDS[-1]}")
     workers = max(1, min(os.cpu_count() or 1, len(SEA_SEEDS)))
     with ProcessPoolExecutor(max_workers=workers, initializer=default_sigterm) as pool:
         done = list(pool.map(_rough_sea_seed, SEA_SEEDS))
@@ -680,7 +692,7 @@ def _filter(quick, runs, targets, lines, summary):
 
 def _station(quick, runs, targets, lines, summary, out: Path):
     seeds = range(4) if quick else range(40)
-    print("  running station_keep ...", flush=True)
+    _step("station_keep")
     t, rw, hw = station_keep_runs(seeds, "weathervane")
     _, rc, hc = station_keep_runs(seeds, "C1")
     _, rd, hd = station_keep_runs(seeds, "dp", task_kwargs=DP_TASK)
@@ -836,6 +848,19 @@ def _figures(out: Path, runs):
 
 
 def build_report(out: Path, *, quick: bool = False) -> dict:
+    """The report into ``out``; each run is announced on stderr as it starts, with an ETA."""
+    global _progress
+    from mjship.core.progress import Steps
+
+    _progress = Steps("sea-keeping report", RUNS[0] if quick else RUNS[1])
+    try:
+        summary = _build_report(out, quick=quick)
+    finally:
+        _progress = None
+    return summary
+
+
+def _build_report(out: Path, *, quick: bool) -> dict:
     runs, targets, summary = {}, [], {"quick": quick}
     lines = [
         "# Sea-keeping report (issue 14)",
