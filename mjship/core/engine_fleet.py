@@ -20,6 +20,7 @@ Only planar hulls (slide x, slide y, hinge z) for now: the state is ``[x, y, psi
 
 from __future__ import annotations
 
+import copy
 import multiprocessing
 import os
 
@@ -81,7 +82,8 @@ class EngineFleet:
         self.dynamics = dynamics
         if nthread is None:
             nthread = 1 if multiprocessing.parent_process() is not None else (os.cpu_count() or 1)
-        self.nthread = max(1, min(self.n, nthread))
+        # a shared rollout (take) keeps its thread count: rollout wants one MjData per thread
+        self.nthread = nthread if _rollout is not None else max(1, min(self.n, nthread))
         self._rollout = _rollout or mujoco.rollout.Rollout(nthread=self.nthread)
         # hulls on the same model object share its rollout (one group: rows None means all)
         by_model: dict[int, list[int]] = {}
@@ -209,4 +211,33 @@ def fleet_of_plants(make_plant, scales, *, integrator: str, nthread: int | None 
     return EngineFleet(plant_models(plants[s] for s in scales), first.dynamics, nthread=nthread)
 
 
-__all__ = ["EngineFleet", "fleet_of_plants", "lean_timer", "plant_models", "STATE"]
+def lean_spec(spec: mujoco.MjSpec) -> mujoco.MjSpec:
+    """``spec`` without what only the eye needs (geoms, meshes, textures, materials, lights, cameras):
+    its dynamics are the same for a hull whose inertial is explicit and that touches nothing."""
+    for group in (spec.geoms, spec.meshes, spec.textures, spec.materials, spec.lights, spec.cameras):
+        for element in list(group):
+            spec.delete(element)
+    return spec
+
+
+def configured_models(template: mujoco.MjModel, configs: dict, *, like: mujoco.MjModel) -> dict:
+    """``{key: model}``: a copy of ``template`` (a lean hull compiled with a fixed-width
+    ``mjship.hull`` config, :data:`mjship.core.hull.FIXED_WIDTH`) per entry of ``configs``
+    (``{key: config}``, written with the same width) with that config written in, and the engine
+    options of ``like`` (the single run's model: integrator, step, disabled stages).  Copying and
+    rewriting costs ~0.1 ms where compiling a plant costs ~0.1 s: the way to a fleet whose hulls
+    each have their own parameters."""
+    from mjship.core.hull import write_plugin_config
+
+    template.opt.timestep, template.opt.integrator = like.opt.timestep, like.opt.integrator
+    template.opt.disableflags, template.opt.enableflags = like.opt.disableflags, like.opt.enableflags
+    instance = int(template.body_plugin.max())
+    out = {}
+    for key, config in configs.items():
+        model = copy.copy(template)
+        write_plugin_config(model, instance, config)
+        out[key] = model
+    return out
+
+
+__all__ = ["EngineFleet", "configured_models", "fleet_of_plants", "lean_spec", "lean_timer", "plant_models", "STATE"]

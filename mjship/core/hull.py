@@ -57,8 +57,15 @@ def skew(a) -> np.ndarray:
     return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
 
 
-def _numbers(values) -> str:
-    return " ".join(repr(float(v)) for v in np.asarray(values, float).ravel())
+def _numbers(values, width: int | None = None) -> str:
+    texts = (repr(float(v)) for v in np.asarray(values, float).ravel())
+    return " ".join(texts if width is None else (t.ljust(width) for t in texts))
+
+
+#: A field width every float's ``repr`` fits (``-1.2345678901234567e-308``): configs written with it
+#: have one length whatever their numbers, so one compiled model's config can be rewritten in place
+#: (:func:`write_plugin_config`).
+FIXED_WIDTH = 24
 
 
 def hull_config(
@@ -70,10 +77,12 @@ def hull_config(
     crossflow_x=None,
     crossflow_k=None,
     coriolis_added_drop: Sequence[tuple[int, int]] = (),
+    width: int | None = None,
 ) -> dict[str, str]:
     """The plugin's config strings (exact decimal round trips) from numbers; None leaves a key out.
 
     A matrix is 6x6 (36 numbers) or its diagonal (6); ``crossflow_k`` one number or one per strip.
+    ``width``: every number padded to this many characters (:data:`FIXED_WIDTH`).
     """
     config: dict[str, str] = {}
     for key, value in (
@@ -85,7 +94,7 @@ def hull_config(
         ("crossflow_k", crossflow_k),
     ):
         if value is not None:
-            config[key] = _numbers(value)
+            config[key] = _numbers(value, width)
     if coriolis_added_drop:
         config["coriolis_added_drop"] = " ".join(f"{int(i)} {int(j)}" for i, j in coriolis_added_drop)
     return config
@@ -107,6 +116,19 @@ def plugin_config(model: mujoco.MjModel, instance: int) -> dict[str, str]:
     raw = bytes(np.asarray(model.plugin_attr, np.uint8)[int(model.plugin_attradr[instance]) :])
     texts = raw.split(b"\0")[: len(KEYS)]
     return {k: t.decode() for k, t in zip(KEYS, texts) if t}
+
+
+def write_plugin_config(model: mujoco.MjModel, instance: int, config: Mapping[str, str]) -> None:
+    """Rewrite plugin ``instance``'s config in a compiled model, in place (the plugin reads it when an
+    ``MjData`` is made: only data made afterwards see it).  The new config must take exactly the
+    room of the old one (write both with :data:`FIXED_WIDTH`); ``ValueError`` otherwise."""
+    start = int(model.plugin_attradr[instance])
+    ends = [int(a) for a in model.plugin_attradr[instance + 1 :]] + [int(model.npluginattr)]
+    stop = ends[0]
+    block = b"".join(config.get(k, "").encode() + b"\0" for k in KEYS)
+    if len(block) != stop - start:
+        raise ValueError(f"{PLUGIN}: the new config takes {len(block)} bytes, the compiled one {stop - start}")
+    model.plugin_attr[start:stop] = np.frombuffer(block, np.uint8).astype(model.plugin_attr.dtype)
 
 
 @dataclasses.dataclass(frozen=True)

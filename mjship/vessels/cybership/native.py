@@ -58,10 +58,11 @@ def supports(dynamics: VesselDynamics) -> bool:
     return type(dynamics) is PlanarShip
 
 
-def plugin_config(dynamics: PlanarShip, rigid: HullModel) -> dict[str, str]:
+def plugin_config(dynamics: PlanarShip, rigid: HullModel, *, width: int | None = None) -> dict[str, str]:
     """The ``mjship.hull`` config of paper B's model on the rigid body ``rigid`` (the MJCF body's).
 
     Added mass = ``diag(m11, m22, m33)`` less the rigid body's planar mass matrix about CO.
+    ``width``: every number padded to it (:func:`mjship.core.hull.hull_config`).
     """
     p = dynamics.params
     total = np.diag([p.m11, p.m22, p.m33])
@@ -71,6 +72,7 @@ def plugin_config(dynamics: PlanarShip, rigid: HullModel) -> dict[str, str]:
         added_mass=np.diag(added) if not np.any(added - np.diag(np.diag(added))) else added,
         damping=[p.d11, p.d22, 0.0, 0.0, 0.0, p.d33],
         damping_quadratic=[p.d11q, p.d22q, 0.0, 0.0, 0.0, p.d33q],
+        width=width,
     )
 
 
@@ -87,14 +89,19 @@ def shipped_config() -> tuple[str, dict[str, str]]:
 
 
 def planar_hull_model(
-    scene: str | Path | mujoco.MjSpec, dynamics: PlanarShip, *, body: str = "cybership", prefix: str = ""
+    scene: str | Path | mujoco.MjSpec,
+    dynamics: PlanarShip,
+    *,
+    body: str = "cybership",
+    prefix: str = "",
+    width: int | None = None,
 ) -> mujoco.MjModel:
     """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body`` configured as ``dynamics``
     (in place of the one the shipped file declares; the native library must be loaded:
     :func:`mjship.native.available`), by :func:`mjship.native.mjcf.model_with_plugin`."""
 
     def config(compiled: mujoco.MjModel, b: int) -> dict[str, str]:
-        return plugin_config(dynamics, HullModel.from_config(compiled, b, {}))
+        return plugin_config(dynamics, HullModel.from_config(compiled, b, {}), width=width)
 
     return model_with_plugin(scene, body=prefix + body, plugin=PLUGIN, config=config)
 

@@ -19,13 +19,29 @@ def _build_cybership(section: dict, timestep: float):
 def _fleet(section: dict, scales, timestep: float, integrator: str = "auto"):
     """The Monte Carlo batch: one hull per plant scale in ``scales``, each the single run's plant on
     the engine (:class:`~mjship.core.engine_fleet.EngineFleet`, ``integrator``); returns ``(fleet, params)``."""
-    from mjship.core.engine_fleet import fleet_of_plants
+    from mjship.core.engine_fleet import EngineFleet, configured_models, fleet_of_plants, lean_spec
+    from mjship.core.hull import FIXED_WIDTH, HullModel
+    from mjship.core.simulate import load_spec
+    from mjship.vessels.cybership.native import planar_hull_model, plugin_config
 
     params = [parameter_set(section["params"], scale=scale) for scale in scales]
-    fleet = fleet_of_plants(
-        lambda scale: _build_cybership({**section, "scale": scale}, timestep)[0], scales, integrator=integrator
-    )
-    return fleet, params
+    distinct = dict(zip(scales, params))
+    if len(distinct) == 1:  # one plant: its own model for every hull
+        fleet = fleet_of_plants(
+            lambda scale: _build_cybership({**section, "scale": scale}, timestep)[0], scales, integrator=integrator
+        )
+        return fleet, params
+    # a plant per sample: one lean model compiled, copied with each sample's config written in
+    plant = _build_cybership({**section, "scale": scales[0]}, timestep)[0]
+    plant.use_integrator(integrator)
+    if not plant.native:
+        raise ValueError("the Monte Carlo fleet needs the native hull plugin (a C compiler)")
+    spec = lean_spec(load_spec(plant.scene, plugin=False))
+    template = planar_hull_model(spec, plant.dynamics, width=FIXED_WIDTH)
+    rigid = HullModel.from_model(template, "cybership")
+    configs = {s: plugin_config(PlanarShip(p), rigid, width=FIXED_WIDTH) for s, p in distinct.items()}
+    models = configured_models(template, configs, like=plant.model)
+    return EngineFleet([models[s] for s in scales], plant.dynamics), params
 
 
 VESSEL = VesselType(
