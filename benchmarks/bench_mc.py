@@ -3,6 +3,7 @@
     python benchmarks/bench_mc.py              # the full 3 x 1000 x 400 s experiment, and again at half the step
     python benchmarks/bench_mc.py --quick      # 3 x 100 samples
     python benchmarks/bench_mc.py --no-half    # skip the half-step run
+    python benchmarks/bench_mc.py --samples 200   # 3 x 200 samples
 
 Prints (issue 19's targets: ``mjship mc paper-b-mc-eight``, 3 x 1000 samples x 400 s at RK4 with a step
 whose error is below 1e-6 m, <= 15 s wall on this 2-core machine; against the same experiment at half
@@ -148,6 +149,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="3 x 100 samples instead of 3 x 1000")
     parser.add_argument("--no-half", action="store_true", help="skip the experiment at half the step")
+    parser.add_argument("--samples", type=int, default=1000, help="samples per controller (default 1000)")
     args = parser.parse_args()
     lean_timer()  # the baseline's timer setting is the workers'
     print(
@@ -160,7 +162,7 @@ def main() -> None:
     print(
         f"lean bare mj_step, CyberShip single hull, no plugin, RK4 at {s['timestep']:g} s, no timer: {bare * 1e6:.2f} us"
     )
-    samples = 100 if args.quick else 1000
+    samples = 100 if args.quick else args.samples
     cores = os.cpu_count() or 1
     with tempfile.TemporaryDirectory() as tmp:
         experiment, wall, cpu, steps = run(scenario, samples, Path(tmp) / "mc")
@@ -173,7 +175,7 @@ def main() -> None:
             f"vessel-step wall = {wall * cores / steps / bare:.2f}x the lean bare step, {cpu / steps / bare:.2f}x in CPU time"
         )
         print(f"chunk files: {per_sample:.0f} bytes a sample")
-        if not args.quick:
+        if samples == 1000:
             print(f"target <= 15 s wall: {'met' if wall <= 15.0 else 'missed'} ({wall:.1f} s)")
         if not args.no_half:
             half = scenario.with_changes("scenario", timestep=s["timestep"] / 2)
