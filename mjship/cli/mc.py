@@ -6,7 +6,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from mjship.cli.common import add_overrides, scenario_from_args
+from mjship.cli.common import add_overrides, note_seed, scenario_from_args
 
 
 def cmd_mc(args) -> int:
@@ -17,6 +17,7 @@ def cmd_mc(args) -> int:
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers must be at least 1, got {args.workers}")
     scenario = scenario_from_args(args)
+    note_seed(args.seed, "--seed")
     if "sweep" in scenario.data:
         return _cmd_sweep(args, scenario)
     if args.chunk is not None:

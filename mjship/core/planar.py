@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from mjship.core.dynamics import VesselDynamics
-from mjship.core.schema import Field, ScenarioError
+from mjship.core.schema import Field, ScenarioError, angle_deg
 
 
 def planar_qacc(c, s, xd, yd, r, ud, vd, rd):
@@ -64,7 +64,7 @@ PLANAR_INITIAL = {
     "on_reference": Field("bool", False, doc="start exactly on the reference"),
     "x": Field("float", 0.0, doc="[m]"),
     "y": Field("float", 0.0, doc="[m]"),
-    "psi_deg": Field("float", 0.0, doc="heading [deg]"),
+    "psi_deg": angle_deg("heading [deg]"),
     "u": Field("float", 0.0, doc="surge [m/s]"),
     "v": Field("float", 0.0, doc="sway [m/s]"),
     "r": Field("float", 0.0, doc="yaw rate [rad/s]"),

@@ -42,6 +42,11 @@ def positive(doc="", default=REQUIRED) -> Field:
     return Field("float", default, lambda v: v > 0, "must be positive", doc=doc)
 
 
+def angle_deg(doc="", default=0.0) -> Field:
+    """A direction or heading in degrees, within one turn either way ([-360, 360] deg)."""
+    return Field("float", default, lambda v: -360.0 <= v <= 360.0, "must lie in [-360, 360] deg", doc=doc)
+
+
 def _convert(kind: str, value, where: str):
     def bad(expected):
         return ScenarioError(f"{where}: expected {expected}, got {value!r}")
@@ -49,7 +54,10 @@ def _convert(kind: str, value, where: str):
     if kind == "float":
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise bad("a number")
-        value = float(value)
+        try:
+            value = float(value)
+        except OverflowError:  # an integer of more than ~309 digits
+            raise ScenarioError(f"{where}: must be finite, got a {len(str(abs(value)))}-digit integer") from None
         if not math.isfinite(value):
             raise ScenarioError(f"{where}: must be finite, got {value!r}")
         return value

@@ -96,6 +96,7 @@ CONTROLLERS: dict[str, Registered] = {
         },
         _build_linear_algebra,
         "paper B's C1/C2/C3",
+        needs_reference=True,
     ),
     "schedule": Registered(
         {

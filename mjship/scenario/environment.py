@@ -33,7 +33,7 @@ import math
 
 from mjship import vessels
 from mjship.controllers.heading_hold import HeadingHold
-from mjship.core.schema import Field, ScenarioError
+from mjship.core.schema import Field, ScenarioError, angle_deg
 from mjship.environment.current import Current
 from mjship.environment.hull import HullGeometry, VesselFrame
 from mjship.environment.seastate import WMO_SEA_STATES, sea_state
@@ -157,6 +157,20 @@ def _build_waves(values: dict, ctx: dict):
         raise ScenarioError(f"[disturbance] waves: {err}") from None
 
 
+def _one_sea_source(*explicit: str):
+    """``check`` of a table that takes ``sea_state`` or explicit values: not both (neither would say which wins)."""
+
+    def check(values: dict, where: str) -> None:
+        given = [key for key in explicit if values[key] is not None]
+        if values["sea_state"] is not None and given:
+            raise ScenarioError(
+                f"{where}: give sea_state = {values['sea_state']!r} or {' and '.join(explicit)}, not both "
+                f"(sea_state sets {', '.join(explicit)}; remove {' and '.join(given)} or sea_state)"
+            )
+
+    return check
+
+
 _HULL = Field("str", None, choices=tuple(HULLS), doc="hull geometry (default: the vessel's)")
 _SEA_STATE = Field("str", None, choices=tuple(WMO_SEA_STATES), doc="WMO sea state, Froude-scaled to the hull")
 
@@ -165,7 +179,7 @@ DISTURBANCES = {
         {
             "type": Field("str"),
             "speed": _nonnegative("mean speed [m/s]"),
-            "direction_deg": Field("float", 0.0, doc="direction the water moves towards [deg]"),
+            "direction_deg": angle_deg("direction the water moves towards [deg]"),
             "speed_std": _nonnegative("Gauss-Markov standard deviation of the speed [m/s]"),
             "direction_std_deg": _nonnegative("Gauss-Markov standard deviation of the direction [deg]"),
             "time_constant": _positive("Gauss-Markov time constant [s]", 300.0),
@@ -179,7 +193,7 @@ DISTURBANCES = {
             "type": Field("str"),
             "speed": Field("float", None, lambda v: v >= 0, "must be non-negative", doc="mean wind speed [m/s]"),
             "sea_state": _SEA_STATE,
-            "direction_deg": Field("float", 0.0, doc="direction the air moves towards [deg]"),
+            "direction_deg": angle_deg("direction the air moves towards [deg]"),
             "gusts": Field("str", "none", choices=("none", "harris", "norsok")),
             "gust_band": Field("floats", [1e-3, 0.5], doc="[lo, hi] frequency band of the gusts [Hz]"),
             "n_gusts": Field("int", 200, lambda v: v >= 1, "must be at least 1"),
@@ -193,6 +207,7 @@ DISTURBANCES = {
         },
         _build_wind,
         "mean wind plus gusts, loads from the relative wind",
+        check=_one_sea_source("speed"),
     ),
     "waves": Registered(
         {
@@ -200,7 +215,7 @@ DISTURBANCES = {
             "hs": Field("float", None, lambda v: v >= 0, "must be non-negative", doc="significant wave height [m]"),
             "tp": Field("float", None, lambda v: v > 0, "must be positive", doc="peak period [s]"),
             "sea_state": _SEA_STATE,
-            "direction_deg": Field("float", 0.0, doc="direction the waves travel towards [deg]"),
+            "direction_deg": angle_deg("direction the waves travel towards [deg]"),
             "spectrum": Field("str", "jonswap", choices=WAVE_SPECTRA),
             "gamma": Field("float", 3.3, lambda v: v >= 1, "must be >= 1", doc="JONSWAP peak enhancement"),
             "n_components": Field("int", 100, lambda v: v >= 1, "must be at least 1"),
@@ -215,6 +230,7 @@ DISTURBANCES = {
         },
         _build_waves,
         "irregular long-crested waves: first-order Froude-Krylov loads, optional drift",
+        check=_one_sea_source("hs", "tp"),
     ),
 }
 
@@ -247,7 +263,7 @@ CONTROLLERS = {
     "heading_hold": Registered(
         {
             "type": Field("str"),
-            "heading_deg": Field("float", 0.0, doc="set heading [deg]"),
+            "heading_deg": angle_deg("set heading [deg]"),
             "kp": _positive("rudder per heading error [rad/rad]", 3.0),
             "kd": _nonnegative("rudder per yaw rate [s]", 60.0),
             "n_rpm": Field(

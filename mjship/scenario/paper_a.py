@@ -261,7 +261,7 @@ def _ilos(c: dict, ctx: dict, route):
 
 
 CONTROLLERS = {
-    "tytus": Registered(TYTUS_FIELDS, _tytus, "paper A's Tytus high-gain heading autopilot"),
+    "tytus": Registered(TYTUS_FIELDS, _tytus, "paper A's Tytus high-gain heading autopilot", needs_reference=True),
     "los_tytus": Registered(
         {
             **{key: f for key, f in TYTUS_FIELDS.items() if key not in ("form", "design")},

@@ -62,7 +62,11 @@ class Setup:
 # ----------------------------------------------------------------- vessels
 # ------------------------------------------------------------------ top level
 SCENARIO_FIELDS = {
-    "name": Field("str"),
+    "name": Field(
+        "str",
+        check=lambda v: bool(v.strip()) and v.isprintable(),
+        why="must be a non-empty name of printable characters (no newline, tab or NUL)",
+    ),
     "description": Field("str", ""),
     "duration": positive("[s]"),
     "timestep": positive("physics timestep [s]", 0.005),
@@ -76,6 +80,37 @@ SCENARIO_FIELDS = {
     ),
 }
 SECTIONS = ("scenario", "vessel", "controller", "reference", "initial", "disturbance")
+
+
+#: How far from the origin a reference may go [m]: 10,000 km, well inside MuJoCo's state limit (1e10).
+MAX_REFERENCE_DISTANCE = 1e7
+
+
+def _check_reference_size(reference, table: dict, settings: dict) -> None:
+    """Refuse a reference whose path leaves :data:`MAX_REFERENCE_DISTANCE`, or whose speed is not finite,
+    within the run (sampled at up to 20,001 instants), naming its largest key."""
+    if reference is None or not hasattr(reference, "velocity"):
+        return  # a heading or a route: no time-parameterised position
+    duration = settings["duration"]
+    n = int(min(duration / settings["control_period"], 20_000)) + 1
+    t = np.linspace(0.0, duration, n)
+    with np.errstate(all="ignore"):
+        reach = float(np.max(np.abs(np.asarray(reference.position(t), float))))
+        speed = float(np.max(np.abs(np.asarray(reference.velocity(t), float))))
+    if np.isnan(reach):
+        return  # no planar position (a heading reference)
+    if reach <= MAX_REFERENCE_DISTANCE and np.isfinite(speed):
+        return
+    numbers = {k: abs(v) for k, v in table.items() if isinstance(v, (int, float)) and not isinstance(v, bool)}
+    largest = max(numbers, key=lambda k: numbers[k], default=None)
+    key = f" (largest key: [reference].{largest} = {float(table[largest]):g})" if largest is not None else ""
+    what = (
+        f"reaches {reach:.3g} m from the origin" if reach > MAX_REFERENCE_DISTANCE else "has a speed that is not finite"
+    )
+    raise ScenarioError(
+        f"[reference]: the path {what} within [scenario].duration = {duration:g} s{key}; "
+        f"it must stay within {MAX_REFERENCE_DISTANCE:.0e} m (10,000 km) of the origin"
+    )
 
 
 def _typed(section: dict, registry: dict, where: str):
@@ -125,12 +160,27 @@ class Scenario:
         except ValueError as err:
             raise ScenarioError(f"[scenario].{err}") from None
         self._vessel_type()
-        _typed(self.data["controller"], CONTROLLERS, "controller")
+        ctype, _ = _typed(self.data["controller"], CONTROLLERS, "controller")
         if "reference" in self.data:
-            self.build_reference()  # cheap: catches a zero radius or period before any work
+            # cheap: catches a zero radius or period, or a path beyond what floats and MuJoCo hold
+            _check_reference_size(self.build_reference(), self.data["reference"], s)
+        elif ctype.needs_reference:
+            raise ScenarioError(
+                f"missing section [reference]: a [controller] of type {self.data['controller']['type']!r} "
+                f'follows one (e.g. [reference] type = "eight")'
+            )
         for table in self._disturbance_tables():
-            _typed(table, DISTURBANCES, "disturbance")
-        take(self.data.get("initial", {}), self._vessel_type()[0].initial_fields, "[initial]")
+            dtype, values = _typed(table, DISTURBANCES, "disturbance")
+            if dtype.check is not None:
+                dtype.check(values, "[disturbance]")
+        initial = self.data.get("initial", {})
+        take(initial, self._vessel_type()[0].initial_fields, "[initial]")
+        if initial.get("on_reference") is True and len(initial) > 1:
+            others = ", ".join(sorted(k for k in initial if k != "on_reference"))
+            raise ScenarioError(
+                f"[initial]: on_reference = true starts on the reference, so {others} would be ignored; "
+                f"remove {others}, or set on_reference = false"
+            )
         for name, check in EXTRA_SECTIONS.items():
             if name in self.data:
                 check(self.data[name])
@@ -181,9 +231,10 @@ class Scenario:
         if "reference" in self.data:
             rtype, reference = _typed(self.data["reference"], REFERENCES, "reference")
             out.append(("reference", rtype.fields, reference))
-        out.append(
-            ("initial", vtype.initial_fields, take(self.data.get("initial", {}), vtype.initial_fields, "[initial]"))
-        )
+        initial = take(self.data.get("initial", {}), vtype.initial_fields, "[initial]")
+        if initial.get("on_reference"):  # what ran: the state on the reference, not the unused defaults
+            initial = {"on_reference": True}
+        out.append(("initial", vtype.initial_fields, initial))
         tables = []
         for table in self._disturbance_tables():
             dtype, values = _typed(table, DISTURBANCES, "disturbance")
@@ -303,6 +354,10 @@ class Scenario:
 
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario file (or a shipped scenario's name)."""
+    if not isinstance(path, (str, Path)):
+        raise ScenarioError(
+            f"load_scenario: expected a file path or a shipped scenario's name (a str or Path), got {path!r}"
+        )
     path = resolve_scenario(path)
     try:
         with open(path, "rb") as fh:
@@ -332,11 +387,22 @@ def shipped_scenarios() -> dict[str, Path]:
     }
 
 
+def shadowed_shipped(name_or_path: str | Path) -> str | None:
+    """The shipped scenario that a local *file* of the same bare name hides (``eight`` is then the file),
+    or ``None``.  A folder never hides one: it cannot be a scenario file."""
+    name = str(name_or_path)
+    if isinstance(name_or_path, str) and "/" not in name and Path(name).is_file() and name in shipped_scenarios():
+        return name
+    return None
+
+
 def resolve_scenario(name_or_path: str | Path) -> Path:
     path = Path(name_or_path)
+    shipped = shipped_scenarios()
+    if path.is_dir() and str(name_or_path) in shipped:
+        return shipped[str(name_or_path)]  # e.g. the run folder of `mjship run eight --out eight`
     if path.exists():
         return path
-    shipped = shipped_scenarios()
     if str(name_or_path) in shipped:
         return shipped[str(name_or_path)]
     raise ScenarioError(f"no scenario file {str(name_or_path)!r} (shipped: {', '.join(shipped)})")

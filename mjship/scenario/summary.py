@@ -70,8 +70,32 @@ def design_section(setup, log):
     return None
 
 
+def model_range_section(setup, log):
+    """``("model_range", ...)`` of a linear plant (paper A's A1/A2): the largest roll and drift angle
+    reached [deg] against its small-angle range, with a ``warning`` when the run left it; else ``None``."""
+    import math
+
+    dyn = setup.plant.dynamics
+    limit = getattr(dyn, "SMALL_ANGLE_LIMIT_DEG", None)
+    if limit is None:
+        return None
+    names = log.state_names
+    roll = float(np.nanmax(np.abs(np.degrees(log.column("phi"))))) if "phi" in names else 0.0
+    drift = float(np.nanmax(np.abs(np.degrees(np.arctan2(log.column("v"), dyn.speed))))) if "v" in names else 0.0
+    out = {"max_roll_deg": roll, "max_drift_angle_deg": drift, "small_angle_limit_deg": limit}
+    left = [
+        f"{what} reached {value:.3g} deg" for what, value in (("roll", roll), ("drift angle", drift)) if value > limit
+    ]
+    if left or not (math.isfinite(roll) and math.isfinite(drift)):
+        out["warning"] = (
+            f"the linear model left its small-angle range ({', '.join(left) or 'a state not finite'}; "
+            f"it holds within {limit:g} deg): these results mean little"
+        )
+    return "model_range", out
+
+
 #: The sections added after the tracking figures of every run (one line per section).
-SECTIONS = [engine_section, manoeuvre_section, track_summary, heading_summary, design_section]
+SECTIONS = [engine_section, manoeuvre_section, track_summary, heading_summary, design_section, model_range_section]
 
 
 def run_summary(scenario, log, setup, *, label: str) -> dict:

@@ -16,3 +16,7 @@ class Registered:
     fields: dict[str, Field]
     build: Callable
     doc: str = ""
+    #: the controller follows a ``[reference]`` (a scenario without one is refused up front)
+    needs_reference: bool = False
+    #: ``check(values, where)``: keys that exclude each other, raising ScenarioError (run by validate)
+    check: Callable | None = None

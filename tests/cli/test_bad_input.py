@@ -172,6 +172,94 @@ CASES = [
         "compare needs a [controller] of type 'linear_algebra'",
     ),
     ("set-malformed", ["run", "eight", "--set", "scenario.duration", "--out", "o"], 2, "expected SECTION.KEY=VALUE"),
+    # issue 24: the remaining tracebacks
+    (
+        "duration-400-digits",
+        ["run", "eight", "--set", "scenario.duration=" + "9" * 400, "--out", "o"],
+        2,
+        "[scenario].duration: must be finite, got a 400-digit integer",
+    ),
+    (
+        "duration-400-digits-file",
+        ["run", "huge-duration.toml", "--out", "o"],
+        2,
+        "huge-duration.toml: [scenario].duration: must be finite, got a 400-digit integer",
+    ),
+    (
+        "no-reference",
+        ["run", "no-reference.toml", "--out", "o"],
+        2,
+        "missing section [reference]: a [controller] of type 'linear_algebra' follows one",
+    ),
+    (
+        "reference-1e300",
+        ["run", "eight", "--set", "reference.a=1e300", "--out", "o"],
+        2,
+        "[reference]: the path reaches 1e+300 m from the origin within [scenario].duration = 400 s (largest key: [reference].a = 1e+300); it must stay within 1e+07 m",
+    ),
+    (
+        "sinusoid-speed-1e300",
+        ["run", "paper-b-4.3-sinusoid", "--set", "reference.speed=1e300", "--out", "o"],
+        2,
+        "(largest key: [reference].speed = 1e+300)",
+    ),
+    # issue 24: accepted nonsense
+    (
+        "set-newline",
+        ["run", "eight", "--set", "scenario.duration=20.0\nseed = 5", "--out", "o"],
+        2,
+        "--set 'scenario.duration=20.0\\nseed = 5': the value must be one TOML value on one line (it has a newline)",
+    ),
+    (
+        "set-comment",
+        ["run", "eight", "--set", "scenario.duration=20.0 # twenty", "--out", "o"],
+        2,
+        "--set 'scenario.duration=20.0 # twenty': the value must be one TOML value, with nothing after it (no '#' comment)",
+    ),
+    ("set-bare-hash", ["run", "eight", "--set", "scenario.name=a#b", "--out", "o"], 2, "quote a string that has a '#'"),
+    (
+        "current-direction-1e300",
+        ["run", "current-1e300.toml", "--out", "o"],
+        2,
+        "[disturbance].direction_deg: must lie in [-360, 360] deg, got 1e+300",
+    ),
+    (
+        "initial-psi-1e300",
+        ["run", "paper-b-4.3-sinusoid", "--set", "initial.psi_deg=1e300", "--out", "o"],
+        2,
+        "[initial].psi_deg: must lie in [-360, 360] deg, got 1e+300",
+    ),
+    (
+        "name-empty",
+        ["run", "eight", "--set", "scenario.name=''", "--out", "o"],
+        2,
+        "[scenario].name: must be a non-empty name of printable characters (no newline, tab or NUL), got ''",
+    ),
+    (
+        "name-nul",
+        ["run", "eight", "--set", 'scenario.name="a\\u0000b"', "--out", "o"],
+        2,
+        "[scenario].name: must be a non-empty name of printable characters (no newline, tab or NUL), got 'a\\x00b'",
+    ),
+    ("name-newline", ["run", "eight", "--set", 'scenario.name="a\\nb"', "--out", "o"], 2, "got 'a\\nb'"),
+    (
+        "on-reference-and-x",
+        ["run", "eight", "--set", "initial.x=1.0", "--out", "o"],
+        2,
+        "[initial]: on_reference = true starts on the reference, so x would be ignored; remove x, or set on_reference = false",
+    ),
+    (
+        "sea-state-and-hs",
+        ["run", "waves-sea-state-hs.toml", "--out", "o"],
+        2,
+        "[disturbance]: give sea_state = 'moderate' or hs and tp, not both (sea_state sets hs, tp; remove hs or sea_state)",
+    ),
+    (
+        "sea-state-and-wind-speed",
+        ["run", "wind-sea-state-speed.toml", "--out", "o"],
+        2,
+        "[disturbance]: give sea_state = 'rough' or speed, not both",
+    ),
 ]
 
 
@@ -183,6 +271,15 @@ def workdir(tmp_path, monkeypatch):
     (tmp_path / "full" / "precious.txt").write_text("precious\n")
     (tmp_path / "still.png").write_bytes(b"not mjship's")
     (tmp_path / "latin1.toml").write_bytes('[scenario]\nname = "caf\xe9"\n'.encode("latin-1"))
+    eight = (Path(__file__).resolve().parents[2] / "mjship" / "scenario" / "files" / "eight.toml").read_text()
+    (tmp_path / "huge-duration.toml").write_text(eight.replace("duration = 400.0", "duration = " + "9" * 400))
+    (tmp_path / "no-reference.toml").write_text(eight.split("[reference]")[0])
+    for name, table in {
+        "current-1e300.toml": '[disturbance]\ntype = "current"\nspeed = 0.01\ndirection_deg = 1e300\n',
+        "waves-sea-state-hs.toml": '[disturbance]\ntype = "waves"\nsea_state = "moderate"\nhs = 0.01\n',
+        "wind-sea-state-speed.toml": '[disturbance]\ntype = "wind"\nsea_state = "rough"\nspeed = 0.5\n',
+    }.items():
+        (tmp_path / name).write_text(eight + "\n" + table)
     return tmp_path
 
 

@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from mjship.core.schema import Field, ScenarioError, positive
+from mjship.core.schema import Field, ScenarioError, angle_deg, positive
 from mjship.vessels.base import VesselType
 from mjship.vessels.container.dynamics import ContainerShip
 from mjship.vessels.container.hull import CONTAINER
@@ -98,7 +98,7 @@ def rudder_ship_initial(values: dict, reference) -> tuple[np.ndarray, np.ndarray
 COMMON_INITIAL = {
     "x": Field("float", 0.0, doc="[m]"),
     "y": Field("float", 0.0, doc="[m]"),
-    "psi_deg": Field("float", 0.0, doc="heading [deg]"),
+    "psi_deg": angle_deg("heading [deg]"),
     "phi_deg": Field("float", 0.0, doc="roll [deg]"),
     "v": Field("float", 0.0, doc="sway [m/s]"),
     "p_deg_s": Field("float", 0.0, doc="roll rate [deg/s]"),
