@@ -11,6 +11,32 @@ import numpy as np
 
 from mjship.cli.common import add_overrides, scenario_from_args
 
+NO_DISPLAY = "no display: use xvfb-run, or `mjship render` for a video"
+
+
+def display_problem() -> str | None:
+    """Why no window can open here (``None``: a display to try).  Checked before the run, and before
+    GLFW is imported (which prints warnings of its own when there is no display)."""
+    import os
+    import platform
+
+    if platform.system() != "Linux":
+        return None
+    display = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    if not display:
+        return NO_DISPLAY
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            import glfw
+        except Exception:  # noqa: BLE001 - no GLFW library: the viewer says so itself
+            return None
+        if not glfw.init():
+            return f"no display: cannot open {display!r}; use xvfb-run, or `mjship render` for a video"
+    return None
+
 
 def cmd_view(args) -> int:
     from mjship.cli.main import UsageError
@@ -19,6 +45,9 @@ def cmd_view(args) -> int:
     if not (args.speed > 0 and np.isfinite(args.speed)):
         raise UsageError(f"--speed must be a positive number, got {args.speed:g}")
     scenario = scenario_from_args(args)
+    problem = display_problem()
+    if problem is not None:
+        raise UsageError(problem)
     try:
         import mujoco.viewer  # noqa: F401
     except ImportError as err:  # pragma: no cover - every mujoco wheel has it

@@ -45,10 +45,10 @@ def _loadable(backend: str) -> bool:
 def check_user_choice() -> str | None:
     """At import: validate a ``MUJOCO_GL`` the user set (nothing when unset); return the problem or None."""
     global PROBLEM, _checked
-    if _checked or "mujoco" in sys.modules:  # mujoco has read the variable already
+    if _checked or "dm_control._render" in sys.modules:  # dm_control (and mujoco) have read the variable
         _checked = True
         return PROBLEM
-    _checked = True
+    _checked = True  # mujoco imported already (it accepted the value): the checks below still word rendering's error
     system = platform.system()
     requested = os.environ.get("MUJOCO_GL")
     if requested is None:
@@ -72,7 +72,14 @@ def check_user_choice() -> str | None:
             f"MUJOCO_GL={requested!r} needs a display and none is set (DISPLAY is empty); "
             f"use MUJOCO_GL=egl for offscreen rendering"
         )
+        if value == "glx":
+            os.environ["MUJOCO_GL"] = "disable"  # dm_control rejects glx at import, taking the physics down
         return PROBLEM
+    elif value == "glx":
+        PROBLEM = (
+            f"MUJOCO_GL={requested!r} is not accepted by dm_control, which mjship's tasks use; "
+            f"use MUJOCO_GL=glfw for a window (GLX under X11) or MUJOCO_GL=egl offscreen"
+        )
     elif not _loadable(value):
         PROBLEM = (
             f"MUJOCO_GL={requested!r} but its library ({_LIBRARIES[value][-1]}) cannot be loaded; "
