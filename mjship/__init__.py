@@ -30,7 +30,7 @@ _gl.check_user_choice()
 
 if TYPE_CHECKING:
     from mjship import suite, vessels
-    from mjship.core.runfolder import load_run
+    from mjship.core.runfolder import RunFolderError, load_run
     from mjship.core.schema import ScenarioError
     from mjship.core.simulate import Log, Plant, simulate
     from mjship.core.vessel import SimulationError
@@ -48,6 +48,7 @@ _LAZY: dict[str, tuple[str, str | None]] = {
     "Plant": ("mjship.core.simulate", "Plant"),
     "Log": ("mjship.core.simulate", "Log"),
     "load_run": ("mjship.core.runfolder", "load_run"),
+    "RunFolderError": ("mjship.core.runfolder", "RunFolderError"),
     "vessels": ("mjship.vessels", None),
     "suite": ("mjship.suite", None),
 }
@@ -55,6 +56,7 @@ _LAZY: dict[str, tuple[str, str | None]] = {
 __all__ = [
     "Log",
     "Plant",
+    "RunFolderError",
     "Scenario",
     "ScenarioError",
     "Setup",

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import platform
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -98,11 +99,36 @@ def provenance() -> dict:
     }
 
 
+class RunFolderError(ValueError):
+    """A folder is not a run folder :func:`load_run` can read: the message names the path and what it is."""
+
+
 def _read_log(path: Path):
     with open(path) as fh:
         header = fh.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    if header == [""]:
+        raise RunFolderError(f"{path}: empty file (no header); the run did not finish writing its log")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # "input contained no data": said below, in the user's terms
+            data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    except ValueError as err:
+        raise RunFolderError(f"{path}: not a log.csv mjship wrote ({err})") from None
+    if data.shape[0] == 0:
+        raise RunFolderError(f"{path}: has its header but no rows; the run wrote no control period")
+    if data.shape[1] != len(header):
+        raise RunFolderError(f"{path}: {data.shape[1]} values a row for {len(header)} columns in the header")
     return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def _read_json(path: Path) -> dict:
+    try:
+        value = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise RunFolderError(f"{path}: not valid JSON ({err}); the run folder is damaged") from None
+    if not isinstance(value, dict):
+        raise RunFolderError(f"{path}: expected a JSON object, got {type(value).__name__}")
+    return value
 
 
 def load_run(folder) -> dict:
@@ -111,17 +137,29 @@ def load_run(folder) -> dict:
     Returns ``{"log": ..., "summary": dict, "columns": dict or None}``: the log is a
     pandas DataFrame if pandas is importable, else a dict of ``(n,)`` numpy arrays
     by column name.  For a ``compare`` or ``sea-compare`` folder, pass one run's
-    subfolder (e.g. ``out/C2`` or ``out/C2/sea``).
+    subfolder (e.g. ``out/C2`` or ``out/C2/sea``).  A folder that is missing raises
+    ``FileNotFoundError``; one that is not a complete run folder (a Monte Carlo folder,
+    a missing or corrupt ``summary.json``, a ``log.csv`` without rows) :class:`RunFolderError`,
+    naming the path and what it is.
     """
     folder = Path(folder)
+    if not folder.is_dir():
+        raise FileNotFoundError(f"{folder}: no such folder" if not folder.exists() else f"{folder}: not a folder")
     if not (folder / "log.csv").is_file():
+        if (folder / "samples.csv").is_file() or (folder / "chunks").is_dir() or (folder / "run.json").is_file():
+            raise RunFolderError(
+                f"{folder}: a Monte Carlo folder (`mjship mc`), not one run: read its samples.csv "
+                f"and summary.json (e.g. with pandas.read_csv)"
+            )
         subs = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("log.csv"))
         hint = f" (runs inside: {', '.join(str(Path(s).parent) for s in subs)})" if subs else ""
         raise FileNotFoundError(f"{folder}: no log.csv{hint}")
     log = _read_log(folder / "log.csv")
-    summary = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").is_file() else {}
+    if not (folder / "summary.json").is_file():
+        raise RunFolderError(f"{folder / 'summary.json'}: missing; the run folder is incomplete")
+    summary = _read_json(folder / "summary.json")
     columns_file = folder / "columns.json"
-    columns = json.loads(columns_file.read_text())["columns"] if columns_file.is_file() else None
+    columns = _read_json(columns_file).get("columns") if columns_file.is_file() else None
     try:
         import pandas
     except ImportError:
