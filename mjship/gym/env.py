@@ -11,6 +11,11 @@ compatibility layer): the observation dict is flattened in the task's key order 
 * ``truncated`` is true at the task's time limit (``info["time"]`` [s] says when).
 * ``reset(seed=s)`` gives exactly the episode of ``suite.load(domain, task,
   task_kwargs={"random": s})``; ``reset()`` without a seed continues that random stream.
+  Any non-negative integer is a seed, as in Gymnasium: one of ``2**32`` or more seeds the
+  task's ``RandomState`` with all its 32-bit words (:func:`task_random`).
+* A non-finite action (``inf``, ``NaN``) ends the episode: ``terminated``, reward 0, the reason
+  in ``info["physics_error"]``; it is never clipped to a limit.  The vector environment does the
+  same for that sub-environment.
 * ``render_mode="rgb_array"``: ``render()`` returns an ``(height, width, 3)`` ``uint8`` frame
   of the ``camera`` (``"chase"`` or ``"top"``); the OpenGL backend is chosen then
   (:mod:`mjship.render.backend`), not at import.
@@ -25,6 +30,23 @@ from dm_control.rl import control
 
 from mjship import suite
 from mjship.core.vessel import SimulationError
+
+
+def task_random(seed: int) -> np.random.RandomState:
+    """The task's ``RandomState`` of a Gymnasium seed: ``RandomState(seed)`` below ``2**32`` (the
+    ``random=seed`` of :mod:`mjship.suite`), else ``RandomState`` of its 32-bit words, least
+    significant first (every bit used; numpy's ``RandomState(int)`` takes only 32 bits)."""
+    seed = int(seed)
+    if seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed}")
+    if seed < 2**32:
+        return np.random.RandomState(seed)
+    words = []
+    while seed:
+        words.append(seed & 0xFFFFFFFF)
+        seed >>= 32
+    return np.random.RandomState(np.array(words, dtype=np.uint32))
+
 
 #: Observation keys whose bounds are known: (low, high) for every element.
 KNOWN_BOUNDS = {
@@ -115,9 +137,9 @@ class SuiteEnv(gym.Env):
         return {"time": float(self._env.physics.time()), "reward_terms": dict(terms)}
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
+        super().reset(seed=seed)  # Gymnasium refuses a negative or non-integer seed
         if seed is not None:
-            self._env.task._random = np.random.RandomState(seed)
+            self._env.task._random = task_random(seed)
         time_step = self._env.reset()
         self._last_obs = flatten(time_step.observation)
         return self._last_obs.copy(), self._info()

@@ -53,6 +53,7 @@ from dm_control.utils import rewards
 
 from mjship.core.fleet import shard_slices
 from mjship.core.loop import control_steps, substeps
+from mjship.gym.env import task_random
 from mjship.vessels.cybership import suite as cybership
 from mjship.vessels.cybership.fleet import BatchPlant
 from mjship.vessels.cybership.params import PlanarShipParams, parameter_set
@@ -170,7 +171,7 @@ class TrackFleet:
         seeds = list(seeds)
         if len(seeds) != self.n:
             raise ValueError(f"need {self.n} seeds, got {len(seeds)}")
-        self.randoms = [np.random.RandomState(s) for s in seeds]
+        self.randoms = [task_random(s) for s in seeds]
 
     def reset(self, mask=None) -> None:
         """Start new episodes for the hulls in ``mask`` ((n,) bool; None: all)."""
@@ -199,14 +200,19 @@ class TrackFleet:
 
     # -- stepping -----------------------------------------------------------------
     def step(self, actions) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Advance every hull one control period under ``actions`` ``(n, 2)`` in [-1, 1] (clipped).
+        """Advance every hull one control period under ``actions`` ``(n, 2)`` in [-1, 1] (clipped; a row
+        with an ``inf`` or ``NaN`` fails that hull, as a non-finite action ends a :class:`SuiteEnv` episode).
 
         Returns ``(reward (n,), failed (n,) bool, timed_out (n,) bool)``; :attr:`obs` is updated.
         A failed hull (non-finite state or acceleration) keeps its last finite observation and
         gets reward 0, as :class:`mjship.gym.SuiteEnv` does; it must be :meth:`reset`.
         """
         np.copyto(self._previous_obs, self.obs)
-        a = np.clip(np.asarray(actions, np.float64).reshape(self.n, 2), -1.0, 1.0)
+        a = np.array(actions, np.float64).reshape(self.n, 2)
+        # a non-finite action ends that hull's episode (as SuiteEnv.step does), never clipped to a limit
+        bad_action = ~np.all(np.isfinite(a), axis=1)
+        a[bad_action] = 0.0
+        a = np.clip(a, -1.0, 1.0)
         self.ctrl = self.lo + 0.5 * (a + 1.0) * (self.hi - self.lo)
         plant = self.plant
         force = plant.actuator_force(self.ctrl)
@@ -218,7 +224,7 @@ class TrackFleet:
             self._finish(slice(None), reward)
         else:
             self._advance_mujoco(force, failed, reward)
-        failed |= ~np.all(np.isfinite(self.obs), axis=1)
+        failed |= ~np.all(np.isfinite(self.obs), axis=1) | bad_action
         if failed.any():
             reward[failed] = 0.0
             self.obs[failed] = self._previous_obs[failed]

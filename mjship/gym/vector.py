@@ -9,7 +9,10 @@ vectorization_mode="vector_entry_point")`` (after ``import mjship.gym``) or
   single environment's ``reset(seed=s + i)``; ``reset()`` continues each one's random stream;
 * autoreset ``NEXT_STEP`` (Gymnasium's default): the step after a sub-environment ended
   returns its first observation of a new episode, reward 0, neither terminated nor truncated;
-* ``terminated`` on a physics failure of that hull only, ``truncated`` at the time limit.
+* ``terminated`` on a physics failure of that hull only, or a non-finite action in its row
+  (reward 0, its last finite observation, as :class:`mjship.gym.SuiteEnv` does; never clipped),
+  ``truncated`` at the time limit;
+* any non-negative integer is a seed, as in Gymnasium (``2**32`` or more: :func:`mjship.gym.env.task_random`).
 """
 
 from __future__ import annotations

@@ -30,7 +30,14 @@ def _f(value, fmt: str, scale: float = 1.0) -> str:
 
 
 def headline(summary: dict) -> str:
-    """One line of the metrics that matter for this run's kind (angles in deg)."""
+    """One line of the metrics that matter for this run's kind (angles in deg), with the model's
+    validity warning (``summary["model_range"]``) when the run left the range its model holds in."""
+    line = _metrics_line(summary)
+    warning = (summary.get("model_range") or {}).get("warning")
+    return f"{line} (WARNING: {warning})" if warning else line
+
+
+def _metrics_line(summary: dict) -> str:
     if "heading" in summary:
         h = summary["heading"]
         line = (

@@ -472,6 +472,9 @@ class LinearShip(RudderShip):
 
     actuators = ("rudder",)
     machinery_names = ("delta",)
+    #: The small-angle range of the linearisation [deg]: the roll angle and the drift angle
+    #: ``atan(v / U0)`` (run summaries warn beyond it: the model's numbers mean little there).
+    SMALL_ANGLE_LIMIT_DEG = 30.0
     #: Paper A section 2: "linearisation ... for a ship speed of 12.5 m/s".
     PAPER_A_SPEED = 12.5
 
