@@ -40,3 +40,33 @@ def test_readme_commands_write_distinct_folders():
                 outs.append(m.group(1))
     assert len(outs) > 15
     assert len(outs) == len(set(outs)), sorted(o for o in outs if outs.count(o) > 1)
+
+
+def _python_blocks() -> list[str]:
+    return re.findall(r"```python\n(.*?)```", README.read_text(), re.S)
+
+
+def test_readme_python_snippets_use_their_own_folders():
+    """The Python Monte Carlo snippets (plain and Dask) write folders no command above them wrote."""
+    text = README.read_text()
+    outs = set()
+    for block in re.findall(r"```bash\n(.*?)```", text, re.S):
+        outs.update(re.findall(r"--out\s+(\S+)", block))
+    outs.update(re.findall(r"`mjship [^`]*--out\s+(\S+)", text))  # commands in the prose
+    folders = [f for block in _python_blocks() for f in re.findall(r'run_experiment\([^,]+,\s*"([^"]+)"', block)]
+    assert len(folders) == 2, folders
+    assert len(set(folders)) == 2 and not set(folders) & outs, (folders, sorted(outs))
+
+
+def test_readme_dask_snippet_is_guarded_and_self_contained():
+    """LocalCluster's workers re-import the script: everything but imports sits under the main guard."""
+    import ast
+
+    (code,) = [b for b in _python_blocks() if "LocalCluster" in b]
+    tree = ast.parse(code)
+    for node in tree.body:
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            continue
+        assert isinstance(node, ast.If) and ast.unparse(node.test) == "__name__ == '__main__'", ast.unparse(node)
+    imported = {a.asname or a.name for n in tree.body if isinstance(n, ast.ImportFrom) for a in n.names}
+    assert {"run_experiment", "Experiment", "load_scenario"} <= imported
