@@ -36,6 +36,7 @@ def test_nominal_plant_needs_a_planar_design_model():
             "scenario": {"name": "x", "duration": 1.0},
             "vessel": {"model": "container"},
             "controller": {"type": "linear_algebra", "nominal": "plant"},
+            "reference": {"type": "line"},  # linear_algebra follows a reference (refused up front without one)
         }
     )
     with pytest.raises(ScenarioError, match=r"\[controller\]\.nominal"):
