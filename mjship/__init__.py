@@ -38,7 +38,7 @@ _warnings.filterwarnings("ignore", message=r".*The DISPLAY environment variable 
 if TYPE_CHECKING:
     from mjship import suite, vessels
     from mjship.core.engine import plugin_library
-    from mjship.core.runfolder import load_run
+    from mjship.core.runfolder import RunFolderError, load_run
     from mjship.core.schema import ScenarioError
     from mjship.core.simulate import Log, Plant, simulate
     from mjship.core.vessel import SimulationError
@@ -57,6 +57,7 @@ _LAZY: dict[str, tuple[str, str | None]] = {
     "Log": ("mjship.core.simulate", "Log"),
     "load_run": ("mjship.core.runfolder", "load_run"),
     "plugin_library": ("mjship.core.engine", "plugin_library"),
+    "RunFolderError": ("mjship.core.runfolder", "RunFolderError"),
     "vessels": ("mjship.vessels", None),
     "suite": ("mjship.suite", None),
 }
@@ -64,6 +65,7 @@ _LAZY: dict[str, tuple[str, str | None]] = {
 __all__ = [
     "Log",
     "Plant",
+    "RunFolderError",
     "Scenario",
     "ScenarioError",
     "Setup",

@@ -187,3 +187,14 @@ def _toml(value):
     if isinstance(value, list):
         return "[" + ", ".join(_toml(v) for v in value) + "]"
     return repr(value)
+
+
+def test_the_python_api_on_a_used_folder_names_both_fixes(tmp_path):
+    """run_experiment into a folder that holds a run: a ScenarioError naming resume=True and a new folder."""
+    from mjship.core.schema import ScenarioError
+
+    (tmp_path / "mc").mkdir()
+    (tmp_path / "mc" / "notes.txt").write_text("mine")
+    with pytest.raises(ScenarioError, match=r"resume=True\).*new folder"):
+        run_experiment(small(), tmp_path / "mc", executor=ThreadPoolExecutor(1), progress=False)
+    assert [p.name for p in (tmp_path / "mc").iterdir()] == ["notes.txt"]

@@ -99,7 +99,10 @@ def prepare_folder(out: Path, experiment: Experiment, *, resume: bool, executor:
             )
         return experiment.options["chunk"] or chunk
     if out.is_dir() and any(out.iterdir()) and str(out).strip() not in (".", ".."):
-        raise ScenarioError(f"--out: {out} exists and is not empty (use --resume to continue it)")
+        raise ScenarioError(
+            f"--out: {out} exists and is not empty: continue it with --resume (Python: "
+            f"run_experiment(..., resume=True)), or name a new folder"
+        )
     check_out_folder(out)
     out.mkdir(parents=True, exist_ok=True)
     workers = None if executor is None else executor_workers(executor)
