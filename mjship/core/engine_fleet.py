@@ -211,12 +211,20 @@ def fleet_of_plants(make_plant, scales, *, integrator: str, nthread: int | None 
     return EngineFleet(plant_models(plants[s] for s in scales), first.dynamics, nthread=nthread)
 
 
+#: The arena of a lean hull's ``MjData`` [bytes]: a planar hull with its plugin needs a few KB of
+#: MuJoCo's stack (RK4 included); the scene's default (13.6 MB) times one ``MjData`` per sample's
+#: model took a worker of 500 samples to 2 GB.
+LEAN_ARENA = 1 << 18
+
+
 def lean_spec(spec: mujoco.MjSpec) -> mujoco.MjSpec:
-    """``spec`` without what only the eye needs (geoms, meshes, textures, materials, lights, cameras):
-    its dynamics are the same for a hull whose inertial is explicit and that touches nothing."""
+    """``spec`` without what only the eye needs (geoms, meshes, textures, materials, lights, cameras)
+    and with a small arena (:data:`LEAN_ARENA`): its dynamics are the same for a hull whose inertial
+    is explicit and that touches nothing."""
     for group in (spec.geoms, spec.meshes, spec.textures, spec.materials, spec.lights, spec.cameras):
         for element in list(group):
             spec.delete(element)
+    spec.memory = LEAN_ARENA
     return spec
 
 

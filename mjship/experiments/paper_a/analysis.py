@@ -39,6 +39,28 @@ def eigenvalues(A) -> np.ndarray:
     return ev[np.lexsort((ev.imag, ev.real))]
 
 
+def markov_transfer(A, b, c) -> Rational:
+    """``c (sI - A)^-1 b = n(s) / a(s)`` with ``n`` from the Markov parameters ``c A^i b``:
+    ``n_(i+1) = sum_j a_j c A^(i-j) b`` (``a = det(sI - A)``).  A coefficient below its own round-off
+    bound (``1e3 eps sum_j |a_j| |c| |A^(i-j) b|``) is zero: the canonical rows of paper A's
+    five-state loops make most of them vanish exactly, and ``ss2tf``'s difference of two
+    characteristic polynomials left junk there (1e-12 against 1) that became spurious poles at
+    +2.8e11 1/s of the stage transfers.
+    """
+    A, b, c = np.asarray(A, float), np.asarray(b, float), np.asarray(c, float)
+    n = len(b)
+    a = np.poly(A)
+    markov, scale, v = [], [], b
+    for _ in range(n):
+        markov.append(float(c @ v))
+        scale.append(float(np.linalg.norm(c) * np.linalg.norm(v)))
+        v = A @ v
+    num = np.array([sum(a[j] * markov[i - j] for j in range(i + 1)) for i in range(n)])
+    bound = np.array([sum(abs(a[j]) * scale[i - j] for j in range(i + 1)) for i in range(n)])
+    num[np.abs(num) <= 1e3 * np.finfo(float).eps * bound] = 0.0
+    return Rational(num, a)
+
+
 def closed_loop_poles(A, b, K) -> np.ndarray:
     """Poles [1/s] of ``x_dot = (A - b K) x``, sorted by real part, shape ``(n,)``.
 
@@ -200,9 +222,7 @@ def design_check(A, b, controller, *, state_names=SHIP_STATES, warn: bool = True
     for loop in controller.loops:
         if loop.reference.is_zero:
             continue
-        c = measure_vector(loop.measure, state_names)
-        num, den = scipy.signal.ss2tf(A, b[:, None], c[None, :], np.zeros((1, 1)))
-        t_i = reduce(Rational(num[0], den))
+        t_i = reduce(markov_transfer(A, b, measure_vector(loop.measure, state_names)))
         P = reduce(Rational(np.polymul(t_i.num, previous.den), np.polymul(t_i.den, previous.num)))
         sign = float(np.sign(P.hf_gain)) or 1.0
         inf = theorem2_infimum(P, controller.k, sign)
