@@ -1,7 +1,8 @@
 """The closed loop for a batch of hulls: :func:`simulate_batch`, and batched loads.
 
 :func:`simulate_batch` is :func:`mjship.core.simulate.simulate` over a vessel's batched plant
-(a :class:`BatchedPlant`, what its ``VesselType.fleet`` builds): the same control period, zero-order hold,
+(what its ``VesselType.fleet`` builds: an :class:`~mjship.core.engine_fleet.EngineFleet`, whose hulls
+MuJoCo steps with their own plugin, or a numpy-coupled :class:`BatchedPlant`): the same control period, zero-order hold,
 per-physics-step loads and logging times, with the controller called once per
 period on the ``(n, 6)`` batch of states.
 
