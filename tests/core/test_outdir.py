@@ -32,6 +32,7 @@ def test_run_writes_a_manifest_of_exactly_its_files(tmp_path):
         assert entry["sha256"] == file_digest(out / rel) and entry["bytes"] == (out / rel).stat().st_size
 
 
+@pytest.mark.slow  # ~9 s: three full runs
 def test_force_replaces_only_mjship_files(tmp_path, capsys):
     out = tmp_path / "r"
     assert main(["compare", "eight", "--set", "scenario.duration=1", "--out", str(out)]) == 0

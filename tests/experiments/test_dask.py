@@ -40,6 +40,7 @@ def _scenario(tmp_path):
     return path
 
 
+@pytest.mark.slow  # ~14 s: starts a Dask cluster and the CLI twice
 def test_cli_scheduler_and_bad_address(tmp_path, cluster, capsys):
     path = _scenario(tmp_path)
     args = ["mc", str(path), "--samples", "3", "--quiet"]
@@ -55,6 +56,7 @@ def test_cli_scheduler_and_bad_address(tmp_path, cluster, capsys):
     assert main(args + ["--out", str(tmp_path / "both"), "--dask", "--scheduler", "tcp://x:1"]) == 2
 
 
+@pytest.mark.slow  # ~11 s: a sweep on a Dask cluster
 def test_a_sweep_on_the_scheduler_writes_the_local_bytes(tmp_path, cluster, capsys):
     """A [sweep] (any vessel; here the container ship's Tytus gains) takes --scheduler too."""
     args = [

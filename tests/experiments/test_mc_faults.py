@@ -95,6 +95,7 @@ def _alive(pid: int) -> bool:
     return state != "Z"
 
 
+@pytest.mark.slow  # ~4 s a case: a real mc killed with kill -9
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 @pytest.mark.parametrize("workers", [None, "2"])
 def test_workers_die_with_a_parent_killed_by_kill_9(tmp_path, workers):

@@ -192,6 +192,7 @@ def test_a_hundred_thousand_samples_run_in_bounded_memory(tmp_path):
     assert lines == 1 + 100_000
 
 
+@pytest.mark.slow  # ~8 s: a real mc stopped by SIGTERM
 def test_sigterm_leaves_no_output_that_looks_complete(tmp_path):
     """``mjship mc`` killed with SIGTERM mid-run: exit 143 (128 + SIGTERM, as every mjship command), the done chunks' rows in samples.partial.csv
     (a prefix of what the full run writes), no samples.csv, summary.json, table1.md or fig3.png."""
