@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 
+import mjship.scenario
 from mjship.cli import main
 
 SHORT = ["--set", "scenario.duration=2"]
@@ -303,7 +304,8 @@ def workdir(tmp_path, monkeypatch):
     (tmp_path / "forced" / ".mjship-manifest.json").write_text('{"files": {}}\n')
     (tmp_path / "forced" / "log.csv").write_text("my own log\n")
     (tmp_path / "latin1.toml").write_bytes('[scenario]\nname = "caf\xe9"\n'.encode("latin-1"))
-    eight = (Path(__file__).resolve().parents[2] / "mjship" / "scenario" / "files" / "eight.toml").read_text()
+    # the installed package's copy (the floors run copies tests/ away from the source tree)
+    eight = (Path(mjship.scenario.__file__).resolve().parent / "files" / "eight.toml").read_text()
     (tmp_path / "huge-duration.toml").write_text(eight.replace("duration = 400.0", "duration = " + "9" * 400))
     (tmp_path / "no-reference.toml").write_text(eight.split("[reference]")[0])
     for name, table in {
