@@ -28,6 +28,8 @@ import mujoco
 import mujoco.rollout
 import numpy as np
 
+from mjship.core.fleet import PlanarFleet
+
 #: The physics state a hull's row holds: time, qpos, qvel, act, plugin state (the current), ...
 STATE = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
 CTRL = int(mujoco.mjtState.mjSTATE_CTRL)
@@ -58,11 +60,12 @@ def lean_timer() -> None:
         mujoco.mj_resetCallbacks()
 
 
-class EngineFleet:
+class EngineFleet(PlanarFleet):
     """``n`` planar hulls, hull ``i`` on ``models[i]`` (a list of compiled single-hull models of one
     size: the same object where the plants are the same), all starting at the models' own state.
 
-    ``dynamics`` is the planar hull model of the plants (for the body-velocity transforms);
+    ``dynamics`` is the planar hull model of the plants (for the body-velocity transforms; the
+    measured state is :class:`~mjship.core.fleet.PlanarFleet`'s, ``reset`` writes the state rows);
     ``nthread`` the rollout threads (default: the CPUs, or 1 in a worker process of a pool, whose
     processes already share the CPUs).
     """
@@ -125,11 +128,6 @@ class EngineFleet:
         self.data.time = 0.0
         self.qpos[:] = q0
         self.qvel[:] = self.dynamics.qvel_from_nu(q0, np.broadcast_to(np.asarray(nu0, float), (self.n, 3)))
-
-    def measured_state(self) -> np.ndarray:
-        """``[x, y, psi, u, v, r]`` of every hull, shape ``(n, 6)``."""
-        q = self.qpos
-        return np.concatenate([q, self.dynamics.nu_from_qvel(q, self.qvel)], axis=1)
 
     def actuator_force(self, command: np.ndarray) -> np.ndarray:
         """The held commands ``(n, nu)`` as MuJoCo applies them (clamped to ``ctrlrange``); they are
