@@ -13,8 +13,20 @@ HERE = Path(__file__).resolve().parent
 
 
 def packages() -> list[str]:
-    """Every package under mjship/ (controllers/ as mjship.controllers), and models_xml/ as mjship.models_xml."""
-    return [*find_packages(where=str(HERE), include=["mjship", "mjship.*"]), "mjship.models_xml"]
+    """Every package under mjship/ (controllers/ as mjship.controllers), and models_xml/ as mjship.models_xml.
+
+    Each vessel folder under models_xml/ (data only: MJCF, meshes, README) is declared as its own package
+    ``mjship.models_xml.<vessel>``: setuptools installs a folder's data either way, but warns that an
+    undeclared one "would be ignored" by a later release.
+    """
+    vessels = sorted(
+        d.name for d in (HERE / "models_xml").iterdir() if d.is_dir() and not d.name.startswith((".", "_"))
+    )
+    return [
+        *find_packages(where=str(HERE), include=["mjship", "mjship.*"]),
+        "mjship.models_xml",
+        *(f"mjship.models_xml.{name}" for name in vessels),
+    ]
 
 
 if __name__ == "__main__":

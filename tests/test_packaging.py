@@ -82,3 +82,75 @@ def test_the_native_plugins_headers_are_package_data():
     files = {f.as_posix() for d in dists for f in (d.files or [])}
     if any(f.startswith("mjship/") and f.endswith(".py") for f in files):  # an installed wheel's RECORD
         assert {f"mjship/native/{name}" for name in included} <= files
+
+
+def _repo_file(name: str):
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    if not (root / "pyproject.toml").is_file() or not (root / name).is_file():
+        pytest.skip(f"not in the source tree: {name}")  # the floors run copies tests/ away from it
+    return root / name
+
+
+def test_changelog_and_citation_carry_the_distribution_version():
+    """CHANGELOG.md has a section for the installed version, and CITATION.cff names the same version."""
+    import re
+
+    version = md.version("mjship")
+    changelog = _repo_file("CHANGELOG.md").read_text()
+    assert re.search(rf"^## \[{re.escape(version)}\]", changelog, re.M), f"CHANGELOG.md has no [{version}] section"
+    citation = _repo_file("CITATION.cff").read_text()
+    assert re.search(rf"^version: {re.escape(version)}$", citation, re.M)
+    assert re.search(r"^cff-version: 1\.2\.0$", citation, re.M)
+
+
+def test_readme_images_are_absolute_links_to_files_in_the_repository():
+    """A package index renders README.md away from the repository: every image is an absolute URL, and each
+    points at a file that exists in this checkout (the raw URL of the main branch)."""
+    import re
+
+    readme = _repo_file("README.md")
+    root = readme.parent
+    images = re.findall(r"!\[[^\]]*\]\(([^)\s]+)\)", readme.read_text())
+    assert images, "the README shows no image"
+    prefix = "https://raw.githubusercontent.com/mjship/mjship/main/"
+    for url in images:
+        assert url.startswith(prefix), f"README image {url!r} is not an absolute link under {prefix}"
+        assert (root / url[len(prefix) :]).is_file(), f"README image {url!r} names no file in the repository"
+
+
+@pytest.mark.slow
+def test_sdist_runs_the_suite_and_the_wheel_builds_without_warnings(tmp_path):
+    """``python -m build`` (isolated, as a user or a package index builds): the sdist carries the tests,
+    examples, benchmarks, CI scripts and contributor files (the suite runs from it), every model folder
+    is a declared package (setuptools warns "would be ignored" otherwise), and the wheel carries each
+    shipped MJCF file."""
+    import subprocess
+    import tarfile
+    import zipfile
+
+    root = _repo_file("pyproject.toml").parent
+    pytest.importorskip("build")
+    proc = subprocess.run(
+        [sys.executable, "-m", "build", "--outdir", str(tmp_path), str(root)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert "would be ignored" not in proc.stdout + proc.stderr
+    (sdist,) = tmp_path.glob("mjship-*.tar.gz")
+    with tarfile.open(sdist) as tar:
+        names = {n.split("/", 1)[1] for n in tar.getnames() if "/" in n}
+    for path in root.glob("tests/**/*.py"):
+        assert path.relative_to(root).as_posix() in names, f"the sdist lacks {path.relative_to(root)}"
+    wanted = ["CONTRIBUTING.md", "CHANGELOG.md", "CITATION.cff", "ci/floors.sh", ".ci/run"]
+    wanted += [p.relative_to(root).as_posix() for p in [*root.glob("examples/*.py"), *root.glob("benchmarks/*.py")]]
+    for name in wanted:
+        assert name in names, f"the sdist lacks {name}"
+    (wheel,) = tmp_path.glob("mjship-*.whl")
+    with zipfile.ZipFile(wheel) as whl:
+        shipped = set(whl.namelist())
+    for path in root.glob("models_xml/**/*.xml"):
+        assert f"mjship/models_xml/{path.relative_to(root / 'models_xml').as_posix()}" in shipped
