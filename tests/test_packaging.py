@@ -124,8 +124,8 @@ def test_readme_images_are_absolute_links_to_files_in_the_repository():
 def test_sdist_runs_the_suite_and_the_wheel_builds_without_warnings(tmp_path):
     """``python -m build`` (isolated, as a user or a package index builds): the sdist carries the tests,
     examples, benchmarks, CI scripts and contributor files (the suite runs from it), every model folder
-    is a declared package (setuptools warns "would be ignored" otherwise), and the wheel carries each
-    shipped MJCF file."""
+    is a declared package (setuptools warns "would be ignored" otherwise), and the wheel carries every
+    file of each model folder."""
     import subprocess
     import tarfile
     import zipfile
@@ -152,5 +152,5 @@ def test_sdist_runs_the_suite_and_the_wheel_builds_without_warnings(tmp_path):
     (wheel,) = tmp_path.glob("mjship-*.whl")
     with zipfile.ZipFile(wheel) as whl:
         shipped = set(whl.namelist())
-    for path in root.glob("models_xml/**/*.xml"):
-        assert f"mjship/models_xml/{path.relative_to(root / 'models_xml').as_posix()}" in shipped
+    for path in root.glob("models_xml/*/*"):  # MJCF, meshes, README, LICENSE, CHANGELOG, preview
+        assert f"mjship/models_xml/{path.relative_to(root / 'models_xml').as_posix()}" in shipped, path

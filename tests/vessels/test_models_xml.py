@@ -119,8 +119,25 @@ def test_container_scene_carries_son_nomoto():
         assert numeric[name][0] == value, name
 
 
-@pytest.mark.parametrize("vessel", ["cybership", "container"])
-def test_vessel_readme_and_preview_exist(vessel):
+def _model_folders() -> list[str]:
+    """Every model folder shipped (each holds a scene.xml): the contract below is the same for all."""
+    return sorted(p.parent.name for p in model_path("").glob("*/scene.xml"))
+
+
+def test_every_vessel_has_a_model_folder():
+    from mjship import vessels
+
+    assert set(_model_folders()) >= {name for name in vessels.names() if name != "linear"}
+
+
+@pytest.mark.parametrize("vessel", _model_folders())
+def test_model_folder_follows_the_menagerie_contract(vessel):
+    """MuJoCo Menagerie's folder contract: a README with the model's source, licence, frames and units, what
+    the scene adds, its parameters and its minimum MuJoCo version (mjship's declared floor); a LICENSE, a
+    CHANGELOG and a preview image in the folder itself."""
+    import importlib.metadata as md
+    import re
+
     folder = model_path(vessel)
     readme = (folder / "README.md").read_text()
     for heading in (
@@ -132,3 +149,12 @@ def test_vessel_readme_and_preview_exist(vessel):
     ):
         assert heading in readme, heading
     assert "(preview.png)" in readme and (folder / "preview.png").stat().st_size > 10_000
+    assert (folder / "LICENSE").read_text().split()[:4] == ["Apache", "License", "Version", "2.0,"]
+    assert re.search(r"^## \d+\.\d+\.\d+", (folder / "CHANGELOG.md").read_text(), re.M)
+    (floor,) = [
+        m.group(1)
+        for r in md.requires("mjship") or []
+        if (m := re.match(r"mujoco\b.*>=\s*([0-9.]+)", r.replace(" ", "")))
+    ]
+    stated = re.findall(r"Minimum MuJoCo version: ([0-9.]+)", readme)
+    assert stated == [floor], f"{vessel}: README states {stated}, the declared floor is {floor}"
