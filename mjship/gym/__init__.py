@@ -17,7 +17,8 @@ vec = gym.make_vec("mjship/CyberShip-TrackCircle-v0", num_envs=1024, vectorizati
 
 from __future__ import annotations
 
-import functools
+import inspect
+import warnings
 
 try:
     import gymnasium as gym
@@ -45,14 +46,62 @@ def env_id(domain: str, task: str) -> str:
     return f"mjship/{VESSELS[domain]}-{''.join(w.capitalize() for w in task.split('_'))}-v0"
 
 
+def _factory_defaults(domain: str, task: str) -> tuple[float, float]:
+    """The task factory's default ``(time_limit, control_timestep)`` [s], read from its signature (no env built)."""
+    params = inspect.signature(vessels.get(domain).suite_module().SUITE[task]).parameters
+    return float(params["time_limit"].default), float(params["control_timestep"].default)
+
+
+def episode_steps(domain: str, task: str) -> int:
+    """Agent steps in a default episode of the task: ``time_limit / control_timestep`` (the spec's
+    ``max_episode_steps``)."""
+    time_limit, period = _factory_defaults(domain, task)
+    return round(time_limit / period)
+
+
+def _requested_steps(domain: str, task: str, kwargs: dict) -> int:
+    time_limit, period = _factory_defaults(domain, task)
+    return round(float(kwargs.get("time_limit", time_limit)) / float(kwargs.get("control_timestep", period)))
+
+
 def make_env(domain: str, task: str, **kwargs) -> SuiteEnv:
-    """:class:`SuiteEnv` of a suite task (``gym.make`` calls this)."""
+    """:class:`SuiteEnv` of a suite task (``gym.make`` calls this, with the spec's ``domain`` and ``task``).
+
+    ``gym.make`` wraps it in ``TimeLimit(max_episode_steps)``, the spec's default episode
+    (:func:`episode_steps`); a ``time_limit`` or ``control_timestep`` that makes the episode longer needs
+    ``max_episode_steps`` to match, or the wrapper truncates it first: a warning says so.
+    """
+    steps, default = _requested_steps(domain, task, kwargs), episode_steps(domain, task)
+    if steps > default:
+        warnings.warn(
+            f"{env_id(domain, task)}: time_limit/control_timestep give {steps} steps an episode, the spec's "
+            f"max_episode_steps is {default}: unless gym.make was given max_episode_steps={steps} (or None), "
+            "its TimeLimit wrapper truncates the episode first",
+            stacklevel=2,
+        )
     return SuiteEnv(domain, task, **kwargs)
 
 
-def make_vector_env(num_envs: int, *, reference: str, **kwargs) -> TrackVectorEnv:
-    """:class:`TrackVectorEnv` (``gym.make_vec(..., vectorization_mode="vector_entry_point")``)."""
-    return TrackVectorEnv(num_envs, reference=reference, **kwargs)
+def make_vector_env(num_envs: int, *, domain: str, task: str, max_episode_steps: int | None = None, **kwargs):
+    """:class:`TrackVectorEnv` of a tracking task (``gym.make_vec(..., vectorization_mode="vector_entry_point")``).
+
+    ``max_episode_steps`` (``make_vec`` passes the spec's) sets the episode length in agent steps where no
+    ``time_limit`` [s] is given; a ``time_limit`` overrides the spec's default, and a ``max_episode_steps``
+    of its own that disagrees with it is refused.
+    """
+    if max_episode_steps is not None:
+        if not (isinstance(max_episode_steps, int) and max_episode_steps > 0):
+            raise ValueError(f"max_episode_steps must be a positive integer, got {max_episode_steps!r}")
+        steps = _requested_steps(domain, task, kwargs)
+        if "time_limit" not in kwargs:
+            period = float(kwargs.get("control_timestep", _factory_defaults(domain, task)[1]))
+            kwargs["time_limit"] = max_episode_steps * period
+        elif steps != max_episode_steps and max_episode_steps != episode_steps(domain, task):
+            raise ValueError(
+                f"max_episode_steps={max_episode_steps} disagrees with time_limit={kwargs['time_limit']!r} s "
+                f"({steps} steps): give one of them"
+            )
+    return TrackVectorEnv(num_envs, reference=VECTOR_TASKS[domain, task], **kwargs)
 
 
 def register_all() -> tuple[str, ...]:
@@ -63,13 +112,12 @@ def register_all() -> tuple[str, ...]:
         ids.append(name)
         if name in gym.registry:
             continue
-        vector = None
-        if (domain, task) in VECTOR_TASKS:
-            vector = functools.partial(make_vector_env, reference=VECTOR_TASKS[domain, task])
         gym.register(
             name,
-            entry_point=functools.partial(make_env, domain, task),
-            vector_entry_point=vector,
+            entry_point="mjship.gym:make_env",
+            vector_entry_point="mjship.gym:make_vector_env" if (domain, task) in VECTOR_TASKS else None,
+            max_episode_steps=episode_steps(domain, task),
+            kwargs={"domain": domain, "task": task},
             disable_env_checker=False,
             order_enforce=True,
         )
@@ -79,4 +127,13 @@ def register_all() -> tuple[str, ...]:
 #: Every registered id, in :data:`mjship.suite.ALL_TASKS` order.
 ENV_IDS = register_all()
 
-__all__ = ["ENV_IDS", "BatchEnvironment", "SuiteEnv", "TrackFleet", "TrackVectorEnv", "env_id", "register_all"]
+__all__ = [
+    "ENV_IDS",
+    "BatchEnvironment",
+    "SuiteEnv",
+    "TrackFleet",
+    "TrackVectorEnv",
+    "env_id",
+    "episode_steps",
+    "register_all",
+]

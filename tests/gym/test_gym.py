@@ -170,3 +170,67 @@ def test_check_env_dp_station_keeping():
     env = gym.make("mjship/CyberShip-StationKeep-v0", time_limit=2.0, bow_thruster=True, load_angle=None)
     assert env.action_space.shape == (3,)
     check_env(env.unwrapped, skip_render_check=True)
+
+
+# ------------------------------------------------------------------ specs
+@pytest.mark.parametrize("env_id", mjship.gym.ENV_IDS)
+def test_spec_serialises_and_names_the_tasks_episode(env_id):
+    """String entry points with kwargs: ``EnvSpec.to_json`` works (Minari stores it) and round-trips;
+    ``max_episode_steps`` is the built task's own episode, ``time_limit / control_timestep``."""
+    from gymnasium.envs.registration import EnvSpec
+
+    spec = gym.spec(env_id)
+    assert EnvSpec.from_json(spec.to_json()) == spec
+    dm = gym.make(env_id).unwrapped.dm_env
+    assert spec.max_episode_steps == dm._step_limit  # the control steps the built task runs (suite.base sets it)
+
+
+def test_the_specs_time_limit_is_the_episodes_and_a_longer_one_is_warned_about():
+    env = gym.make("mjship/CyberShip-TrackCircle-v0")
+    env.reset(seed=0)
+    steps = 0
+    while True:
+        *_, terminated, truncated, _ = env.step(np.zeros(2))
+        steps += 1
+        if terminated or truncated:
+            break
+    assert (steps, truncated) == (1000, True)  # 100 s / 0.1 s: the env's own limit and the wrapper's agree
+    with pytest.warns(UserWarning, match="max_episode_steps=2000"):
+        gym.make("mjship/CyberShip-TrackCircle-v0", time_limit=200.0)
+
+
+def test_vector_entry_point_takes_max_episode_steps_or_time_limit():
+    def limit(**kwargs):
+        vec = gym.make_vec(
+            "mjship/CyberShip-TrackCircle-v0", num_envs=2, vectorization_mode="vector_entry_point", **kwargs
+        )
+        try:
+            return vec.fleet.step_limit
+        finally:
+            vec.close()
+
+    assert limit() == gym.spec("mjship/CyberShip-TrackCircle-v0").max_episode_steps == 1000
+    assert limit(max_episode_steps=300) == 300
+    assert limit(time_limit=50.0) == 500  # the spec's default steps give way to an explicit time limit
+    with pytest.raises(ValueError, match="max_episode_steps=300 disagrees with time_limit=50.0"):
+        limit(max_episode_steps=300, time_limit=50.0)
+
+
+@pytest.mark.slow  # ~12 s: importing JAX (Minari's DataCollector needs it)
+def test_minari_records_an_episode(tmp_path, monkeypatch):
+    """``minari.DataCollector`` on an mjship env (it serialises the spec): the stored episode is the one a
+    plain env of the same seed and actions steps through."""
+    pytest.importorskip("jax", reason="Minari's DataCollector needs JAX: pip install 'mjship[minari]'")
+    minari = pytest.importorskip("minari")
+    monkeypatch.setenv("MINARI_DATASETS_PATH", str(tmp_path))
+    actions = np.random.default_rng(3).uniform(-1, 1, (40, 2))
+    env = minari.DataCollector(gym.make("mjship/CyberShip-TrackCircle-v0", time_limit=4.0))
+    expected_obs, expected_rew = _episode(gym.make("mjship/CyberShip-TrackCircle-v0", time_limit=4.0), 11, actions)
+    _episode(env, 11, actions)
+    dataset = env.create_dataset(dataset_id="mjship/cybership-track-circle/test-v0", algorithm_name="uniform random")
+    (episode,) = list(dataset.iterate_episodes())
+    assert np.array_equal(episode.observations, expected_obs)
+    assert np.array_equal(episode.rewards, expected_rew)
+    assert np.array_equal(episode.actions, actions)
+    assert episode.truncations[-1] and not episode.terminations.any()
+    assert dataset.spec.env_spec.id == "mjship/CyberShip-TrackCircle-v0"
