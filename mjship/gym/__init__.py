@@ -52,7 +52,7 @@ def _factory_defaults(domain: str, task: str) -> tuple[float, float]:
     return float(params["time_limit"].default), float(params["control_timestep"].default)
 
 
-def episode_steps(domain: str, task: str) -> int:
+def default_episode_steps(domain: str, task: str) -> int:
     """Agent steps in a default episode of the task: ``time_limit / control_timestep`` (the spec's
     ``max_episode_steps``)."""
     time_limit, period = _factory_defaults(domain, task)
@@ -68,10 +68,10 @@ def make_env(domain: str, task: str, **kwargs) -> SuiteEnv:
     """:class:`SuiteEnv` of a suite task (``gym.make`` calls this, with the spec's ``domain`` and ``task``).
 
     ``gym.make`` wraps it in ``TimeLimit(max_episode_steps)``, the spec's default episode
-    (:func:`episode_steps`); a ``time_limit`` or ``control_timestep`` that makes the episode longer needs
+    (:func:`default_episode_steps`); a ``time_limit`` or ``control_timestep`` that makes the episode longer needs
     ``max_episode_steps`` to match, or the wrapper truncates it first: a warning says so.
     """
-    steps, default = _requested_steps(domain, task, kwargs), episode_steps(domain, task)
+    steps, default = _requested_steps(domain, task, kwargs), default_episode_steps(domain, task)
     if steps > default:
         warnings.warn(
             f"{env_id(domain, task)}: time_limit/control_timestep give {steps} steps an episode, the spec's "
@@ -96,7 +96,7 @@ def make_vector_env(num_envs: int, *, domain: str, task: str, max_episode_steps:
         if "time_limit" not in kwargs:
             period = float(kwargs.get("control_timestep", _factory_defaults(domain, task)[1]))
             kwargs["time_limit"] = max_episode_steps * period
-        elif steps != max_episode_steps and max_episode_steps != episode_steps(domain, task):
+        elif steps != max_episode_steps and max_episode_steps != default_episode_steps(domain, task):
             raise ValueError(
                 f"max_episode_steps={max_episode_steps} disagrees with time_limit={kwargs['time_limit']!r} s "
                 f"({steps} steps): give one of them"
@@ -116,7 +116,7 @@ def register_all() -> tuple[str, ...]:
             name,
             entry_point="mjship.gym:make_env",
             vector_entry_point="mjship.gym:make_vector_env" if (domain, task) in VECTOR_TASKS else None,
-            max_episode_steps=episode_steps(domain, task),
+            max_episode_steps=default_episode_steps(domain, task),
             kwargs={"domain": domain, "task": task},
             disable_env_checker=False,
             order_enforce=True,
@@ -134,6 +134,6 @@ __all__ = [
     "TrackFleet",
     "TrackVectorEnv",
     "env_id",
-    "episode_steps",
+    "default_episode_steps",
     "register_all",
 ]

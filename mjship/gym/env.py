@@ -121,6 +121,7 @@ class SuiteEnv(gym.Env):
         )
         self.observation_space = observation_box(self._env.observation_spec())
         self._last_obs = None
+        self._ended: str | bool = False  # "terminated" / "truncated" once the episode has ended
 
     @property
     def physics(self):
@@ -142,20 +143,28 @@ class SuiteEnv(gym.Env):
             self._env.task._random = task_random(seed)
         time_step = self._env.reset()
         self._last_obs = flatten(time_step.observation)
+        self._ended = False
         return self._last_obs.copy(), self._info()
 
     def step(self, action):
         if self._last_obs is None:
             raise RuntimeError("call reset() before step()")
+        if self._ended:  # dm_control would start a new episode here, with reward None
+            raise RuntimeError(
+                f"the episode ended ({self._ended}): call reset() before step() "
+                "(a Gymnasium env does not reset itself; the vector env does)"
+            )
         try:
             time_step = self._env.step(np.asarray(action, np.float64))
         except (SimulationError, control.PhysicsError) as err:
             self._env._reset_next_step = True
+            self._ended = "terminated"
             info = {"time": float(self._env.physics.time()), "physics_error": str(err)}
             return self._last_obs.copy(), 0.0, True, False, info
         obs = flatten(time_step.observation)
         if not np.all(np.isfinite(obs)):  # a state gone non-finite without a MuJoCo warning
             self._env._reset_next_step = True
+            self._ended = "terminated"
             return (
                 self._last_obs.copy(),
                 0.0,
@@ -167,6 +176,8 @@ class SuiteEnv(gym.Env):
         last = time_step.last()
         terminated = bool(last and time_step.discount == 0.0)
         truncated = bool(last and not terminated)
+        if last:
+            self._ended = "terminated" if terminated else "truncated"
         return obs.copy(), float(time_step.reward), terminated, truncated, self._info()
 
     def render(self):

@@ -234,3 +234,21 @@ def test_minari_records_an_episode(tmp_path, monkeypatch):
     assert np.array_equal(episode.actions, actions)
     assert episode.truncations[-1] and not episode.terminations.any()
     assert dataset.spec.env_spec.id == "mjship/CyberShip-TrackCircle-v0"
+
+
+def test_step_after_the_episode_ended_is_refused_until_reset():
+    """dm_control restarts an ended episode on the next step (reward ``None``); the Gymnasium env refuses the
+    step with a clear error instead, after a truncation and after a physics failure alike, and reset recovers."""
+    env = gym.make("mjship/CyberShip-TrackCircle-v0", time_limit=0.3)
+    env.reset(seed=0)
+    flags = [env.step(np.zeros(2))[3] for _ in range(3)]
+    assert flags == [False, False, True]
+    with pytest.raises(RuntimeError, match=r"episode ended \(truncated\): call reset\(\)"):
+        env.step(np.zeros(2))
+    env.reset(seed=0)
+    env.unwrapped.physics.data.qvel[:] = np.nan
+    assert env.step(np.zeros(2))[2]  # terminated
+    with pytest.raises(RuntimeError, match=r"episode ended \(terminated\)"):
+        env.step(np.zeros(2))
+    obs, _ = env.reset(seed=0)
+    assert env.step(np.zeros(2))[1] >= 0.0  # a float reward again
