@@ -261,3 +261,13 @@ class Vessel:
         self.apply_loads(tau_env, current)
         mujoco.mj_step(self.model, self.data)
         check_warnings(self.data, time=self.data.time)
+
+
+def hull_length(model: mujoco.MjModel, body: int) -> float:
+    """Length over all [m] of the geoms of ``body`` (the hull, not its child bodies)."""
+    geoms = np.flatnonzero(model.geom_bodyid == body)
+    if not len(geoms):
+        raise ValueError(f"body {body} has no geoms to measure")
+    centre = model.geom_pos[geoms, 0] + model.geom_aabb[geoms, 0]
+    half = model.geom_aabb[geoms, 3]
+    return float((centre + half).max() - (centre - half).min())

@@ -5,7 +5,10 @@ plant's own ``MjModel`` / ``MjData``; after every control period the viewer (MuJ
 *passive* viewer, ``mujoco.viewer.launch_passive``) is synchronised and the loop waits until
 the wall clock has caught up with ``ship time / speed`` -- real time at ``--speed 1``.  The
 reference path (dashed, light) and the track sailed so far (solid) are drawn as user-scene
-geoms, as in the videos.  Closing the window stops the run (exit status 0); a blow-up
+geoms, as in the videos (a waypoint route as its legs).  The camera tracks the hull (MuJoCo's
+tracking camera, from a few hull lengths; the viewer's own camera keys and mouse switch it to a
+free camera), and the top-left corner shows the speed-up achieved so far against the one asked
+for.  Closing the window stops the run (exit status 0); a blow-up
 raises :class:`~mjship.core.vessel.SimulationError` (``mjship view`` exits with status 3, as ``mjship run`` does).
 
 The viewer opens a GLFW window, so it needs a display (on a headless machine:
@@ -42,11 +45,38 @@ def _segment(scene, a, b, rgba, width: float, z: float) -> None:
     scene.ngeom += 1
 
 
-def path_points(reference, duration: float, n: int = PATH_SEGMENTS + 1) -> np.ndarray:
-    """``(m, 2)`` points [m] of the reference over the run (empty without a reference)."""
+def path_points(reference, duration: float, n: int = PATH_SEGMENTS + 1, *, controller=None) -> np.ndarray:
+    """``(m, 2)`` points [m] of the path to draw: a route's waypoints (the reference's, or the guidance's of
+    ``controller``), else the reference's positions over the run; empty where there is no path (a
+    heading-only reference)."""
+    waypoints = getattr(reference, "waypoints", None)
+    if waypoints is None and controller is not None:
+        from mjship.render.guidance import route_of
+
+        waypoints = route_of(controller)
+    if waypoints is not None:
+        return np.asarray(waypoints, float)[:, :2]
     if reference is None:
         return np.empty((0, 2))
-    return np.asarray(reference.position(np.linspace(0.0, duration, n)), float)
+    points = np.asarray(reference.position(np.linspace(0.0, duration, n)), float)
+    return points[np.all(np.isfinite(points), axis=1)]
+
+
+def track_hull(handle, plant, *, lengths: float = 4.0) -> None:
+    """Point the viewer's camera at the hull and follow it (MuJoCo's tracking camera), from ``lengths`` hull
+    lengths away, looking down 25 deg."""
+    import mujoco
+
+    from mjship.core.vessel import hull_length
+
+    model, body = plant.model, plant.vessel.body
+    with handle.lock():
+        handle.cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+        handle.cam.trackbodyid = body
+        handle.cam.distance = lengths * hull_length(model, body)
+        handle.cam.elevation = -25.0
+        handle.cam.azimuth = 135.0
+        handle.cam.lookat[:] = plant.data.xpos[body]
 
 
 class LiveRun:
@@ -82,6 +112,23 @@ class LiveRun:
         for a, b in zip(self.track[:-1], self.track[1:]):
             _segment(scene, a, b, _TRACK_RGBA, 3.0, z)
 
+    def achieved(self, wall: float) -> float:
+        """Ship seconds per wall second so far."""
+        return self.ship_time / wall if wall > 0 else float("inf")
+
+    def status(self, wall: float):
+        """The viewer's top-left overlay: the speed-up achieved against the one asked for, and ship time."""
+        import mujoco
+
+        achieved = self.achieved(wall)
+        behind = " (the machine is too slow for it)" if achieved < 0.95 * self.speed else ""
+        return (
+            mujoco.mjtFontScale.mjFONTSCALE_150,
+            mujoco.mjtGridPos.mjGRID_TOPLEFT,
+            "speed-up\nship time",
+            f"{achieved:.1f}x of {self.speed:g}x{behind}\n{self.ship_time:.1f} s",
+        )
+
     def __call__(self, done: int, total: int) -> None:
         if not self.handle.is_running():
             raise ViewerClosed
@@ -90,6 +137,9 @@ class LiveRun:
             self.track.append(self._position())
         with self.handle.lock():
             self._redraw()
+        wall = time.perf_counter() - self.started
+        if wall > 0 and hasattr(self.handle, "set_texts"):
+            self.handle.set_texts(self.status(wall))
         self.handle.sync()
         wait = self.started + self.ship_time / self.speed - time.perf_counter()
         if wait > 0:
@@ -109,10 +159,11 @@ def view(scenario, *, speed: float = 1.0, close_at_end: bool = False, out=sys.st
     before = set(threading.enumerate())
     handle = mujoco.viewer.launch_passive(plant.model, plant.data, show_left_ui=False, show_right_ui=False)
     ui_threads = set(threading.enumerate()) - before
+    track_hull(handle, plant)
     live = LiveRun(
         handle,
         plant,
-        path=path_points(setup.reference, s["duration"]),
+        path=path_points(setup.reference, s["duration"], controller=setup.controller),
         duration=s["duration"],
         speed=speed,
         control_period=s["control_period"],

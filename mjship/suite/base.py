@@ -39,7 +39,7 @@ from mjship.core.dynamics import VesselDynamics
 from mjship.core.frames import world_to_body, wrap_angle  # noqa: F401  (wrap_angle: used by the domains)
 from mjship.core.loop import control_steps, substeps, vessel_advance
 from mjship.core.simulate import load_spec
-from mjship.core.vessel import SimulationError, Vessel, check_warnings
+from mjship.core.vessel import SimulationError, Vessel, check_warnings, hull_length
 from mjship.environment.loads import EnvironmentLoad
 
 
@@ -239,16 +239,6 @@ def body_frame(vector, psi: float) -> np.ndarray:
 
 
 # ------------------------------------------------------------------- the scene
-def hull_length(model: mujoco.MjModel, body: int) -> float:
-    """Length over all [m] of the geoms of ``body`` (the hull, not its child bodies)."""
-    geoms = np.flatnonzero(model.geom_bodyid == body)
-    if not len(geoms):
-        raise ValueError(f"body {body} has no geoms to measure")
-    centre = model.geom_pos[geoms, 0] + model.geom_aabb[geoms, 0]
-    half = model.geom_aabb[geoms, 3]
-    return float((centre + half).max() - (centre - half).min())
-
-
 def scene_spec(scene: str | Path, *, hull: str) -> mujoco.MjSpec:
     """The vessel's scene with what the suite needs added: a ``target`` marker and two cameras.
 

@@ -25,6 +25,7 @@ class FakeHandle:
         import mujoco
 
         self.user_scn = mujoco.MjvScene(mujoco.MjModel.from_xml_string("<mujoco/>"), maxgeom=maxgeom)
+        self.cam = mujoco.MjvCamera()
         self.syncs = 0
         self.running = True
 
@@ -204,3 +205,34 @@ def test_close_at_end_ends_without_waiting(monkeypatch, capsys):
     scenario = load_scenario("eight").with_changes("scenario", duration=1.0)
     assert viewer.view(scenario, speed=1000.0, close_at_end=True) == 0
     assert "run finished" not in capsys.readouterr().err
+
+
+@pytest.mark.slow  # ~20-60 s: a real viewer rendering with llvmpipe, and three settled screenshots
+@pytest.mark.parametrize("scenario, route", [("paper-a-los-route", True), ("eight", False)])
+def test_viewer_tracks_the_ship_and_draws_the_route_under_xvfb(xvfb, tmp_path, scenario, route):
+    """A screenshot of the real viewer: the ship is in frame, at the window's centre (the tracking camera; the
+    LOS route's ship starts 300 m from the scene centre, where a free camera showed only sea), and the path
+    is drawn where it is a waypoint route (a time reference is drawn for the run's 2 s only: under the hull).  Each is a difference of two screenshots of the same frame: with and
+    without the path geoms, with and without the ship's geoms."""
+    pytest.importorskip("PIL.ImageGrab")
+    env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    env.update(DISPLAY=xvfb, PYTHONPATH=str(ROOT))
+    out = tmp_path / "shots.npz"
+    script = Path(__file__).with_name("viewer_screenshots.py")
+    proc = subprocess.run(
+        [sys.executable, str(script), scenario, "2.0", str(out)], env=env, capture_output=True, text=True, timeout=300
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    shots = np.load(out)
+    drawn, no_path, no_ship = (shots[k].astype(np.int16) for k in ("all", "no_path", "no_ship"))
+    window = np.argwhere(drawn.max(axis=2) > 0)  # the viewer window on the black root window
+    (top, left), (bottom, right) = window.min(axis=0), window.max(axis=0)
+    path = np.abs(drawn - no_path).max(axis=2) > 20
+    ship = np.abs(no_path - no_ship).max(axis=2) > 20
+    if route:
+        assert path.sum() > 200, f"{path.sum()} pixels of path drawn"
+    assert ship.sum() > 500, f"{ship.sum()} pixels of ship in frame"
+    centre = np.array([(top + bottom) / 2, (left + right) / 2])
+    size = np.array([bottom - top, right - left])
+    offset = np.abs(np.argwhere(ship).mean(axis=0) - centre) / size
+    assert (offset < 0.15).all(), f"the ship is {offset} window sizes off the centre"
