@@ -45,7 +45,7 @@ def cmd_manoeuvre(args) -> int:
         from mjship.scenario.resolved import resolved
 
         write_log_csv(log, tmp / "log.csv")
-        runfolder.write_columns(log_columns(log)[0], tmp / "columns.json")
+        runfolder.write_columns(log_columns(log)[0], tmp / "columns.json", log.actuator_info)
         write_json(
             {
                 "scenario": scenario.name,

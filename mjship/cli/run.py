@@ -22,7 +22,7 @@ def write_run(folder: Path, scenario: Scenario, log, setup, *, label: str) -> di
 
     summary = scenario.summary(log, setup, label=label)  # the same as the Python API's
     write_log_csv(log, folder / "log.csv")
-    runfolder.write_columns(log_columns(log)[0], folder / "columns.json")
+    runfolder.write_columns(log_columns(log)[0], folder / "columns.json", log.actuator_info)
     explain.write_figures(folder, setup, log, title=scenario.name, label=label, summary=summary)
     write_json(summary, folder / "summary.json")
     return summary

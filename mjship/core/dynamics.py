@@ -22,9 +22,38 @@ a model that supports currents (``supports_current = True``) accepts it in
 from __future__ import annotations
 
 import abc
+import dataclasses
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+
+
+@dataclasses.dataclass(frozen=True)
+class Actuator:
+    """What one actuator's command is, for ``columns.json`` and plot axes: its ``unit`` (as in
+    ``log.csv``) and its ``meaning`` (what the number is, e.g. ``"surge force Tu"``)."""
+
+    unit: str
+    meaning: str
+
+
+@dataclasses.dataclass(frozen=True)
+class RenderHints:
+    """Which parts of the vessel's MJCF the renderer moves (names as the MJCF writes them).
+
+    The axes are the MJCF's own: a hinge turns about its joint ``axis``; a propeller disc geom
+    is a cylinder whose z axis is the shaft (blades are drawn on it, turned about that axis).
+
+    rudder_joint : hinge set to the logged rudder angle, or ``None``.
+    propeller_joint : hinge turned by the shaft, or ``None``.
+    propeller_geoms : propeller discs that get turning blades drawn on them (hulls without a
+        propeller joint).
+    """
+
+    rudder_joint: str | None = None
+    propeller_joint: str | None = None
+    propeller_geoms: tuple[str, ...] = ()
 
 
 class VesselDynamics(abc.ABC):
@@ -40,12 +69,19 @@ class VesselDynamics(abc.ABC):
         Body-frame velocity names, in ``nu`` order (e.g. ``("u", "v", "r")``).
     actuators : tuple of str
         MuJoCo actuator names this model reads its inputs from.
+    actuator_info : mapping of str to Actuator
+        Unit and meaning of each actuator's command, by name (a vessel sets ``actuators`` to its
+        keys, so the names are written once): ``columns.json`` and the plots read them.
+    render_hints : RenderHints
+        The MJCF's rudder and propeller parts, for the renderer.
     """
 
     joints: tuple[str, ...]
     q_names: tuple[str, ...]
     nu_names: tuple[str, ...]
     actuators: tuple[str, ...]
+    actuator_info: Mapping[str, Actuator] = {}
+    render_hints: RenderHints = RenderHints()
     #: True when :meth:`nu_dot` takes a current ``nu_c``.
     supports_current: bool = False
     #: What a vessel offers beyond the equations, declared (not probed): the rudder servo of

@@ -18,12 +18,17 @@ from __future__ import annotations
 import json
 import platform
 import warnings
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
-#: Unit and meaning of each log.csv column that mjship's vessels write.  Angles
-#: are in radians and rates in rad/s everywhere in log.csv; the shaft in rpm.
+from mjship.core.dynamics import Actuator
+
+#: Unit and meaning of each log.csv column of the core's: time, the measured state and the
+#: reference.  Angles are in radians and rates in rad/s everywhere in log.csv; the shaft in rpm.
+#: The actuator columns (``<name>_cmd`` and ``<name>``) are the vessel's: its dynamics'
+#: ``actuator_info`` (:class:`~mjship.core.dynamics.Actuator`), which the log carries.
 COLUMNS: dict[str, tuple[str, str]] = {
     "t": ("s", "time"),
     "x": ("m", "north/world-x position of the hull"),
@@ -38,34 +43,44 @@ COLUMNS: dict[str, tuple[str, str]] = {
     "n": ("rpm", "propeller shaft speed"),
     "x_ref": ("m", "reference position x (empty/NaN when the run follows a heading, not a path)"),
     "y_ref": ("m", "reference position y (empty/NaN when the run follows a heading, not a path)"),
-    "surge": ("N", "surge force Tu applied (after the actuator limit)"),
-    "yaw_moment": ("N m", "yaw moment Tr applied (after the actuator limit)"),
-    "surge_cmd": ("N", "surge force Tu commanded by the controller"),
-    "yaw_moment_cmd": ("N m", "yaw moment Tr commanded by the controller"),
-    "rudder": ("rad", "rudder angle demand passed to the steering machine (after its limits)"),
-    "rudder_cmd": ("rad", "rudder angle commanded by the controller"),
-    "shaft": ("rpm", "shaft speed demand passed to the shaft (after its limit)"),
-    "shaft_cmd": ("rpm", "shaft speed commanded by the controller"),
 }
+UNDOCUMENTED = ("?", "not documented by mjship (added by a plugin vessel)")
 
 
-def describe_columns(names) -> dict[str, dict[str, str]]:
-    """``{name: {"unit": ..., "meaning": ...}}`` for the columns ``names`` (in order)."""
+def column_info(name: str, actuators: Mapping[str, Actuator] | None = None) -> tuple[str, str]:
+    """``(unit, meaning)`` of log column ``name``: the core's (:data:`COLUMNS`), or an actuator's
+    applied (``<name>``) or commanded (``<name>_cmd``) value from ``actuators`` (a log's
+    ``actuator_info``); :data:`UNDOCUMENTED` for a column neither knows."""
+    if name in COLUMNS:
+        return COLUMNS[name]
+    actuators = actuators or {}
+    if name in actuators:
+        a = actuators[name]
+        return a.unit, f"{a.meaning} applied (after the actuator limit)"
+    if name.endswith("_cmd") and name[: -len("_cmd")] in actuators:
+        a = actuators[name[: -len("_cmd")]]
+        return a.unit, f"{a.meaning} commanded by the controller"
+    return UNDOCUMENTED
+
+
+def describe_columns(names, actuators: Mapping[str, Actuator] | None = None) -> dict[str, dict[str, str]]:
+    """``{name: {"unit": ..., "meaning": ...}}`` for the columns ``names`` (in order), the actuator
+    columns from ``actuators`` (a log's ``actuator_info``)."""
     out = {}
     for name in names:
-        unit, meaning = COLUMNS.get(name, ("?", "not documented by mjship (added by a plugin vessel)"))
+        unit, meaning = column_info(name, actuators)
         out[name] = {"unit": unit, "meaning": meaning}
     return out
 
 
-def write_columns(names, path: Path) -> None:
+def write_columns(names, path: Path, actuators: Mapping[str, Actuator] | None = None) -> None:
     from mjship.core.jsonout import write_json
 
     write_json(
         {
             "file": "log.csv",
             "angles": "rad (rates rad/s); the shaft in rpm",
-            "columns": describe_columns(names),
+            "columns": describe_columns(names, actuators),
             "order": list(names),
         },
         path,

@@ -11,12 +11,13 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections.abc import Mapping
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
-from mjship.core.dynamics import VesselDynamics
+from mjship.core.dynamics import Actuator, VesselDynamics
 from mjship.core.engine import disable_idle_contacts, use_integrator
 from mjship.core.hotpath import SampledReference
 from mjship.core.loads import EnvironmentLoad
@@ -86,6 +87,7 @@ class Log:
     reference : (n, 2) reference position [m].
     command : (n, nu) controller command (before actuator limits).
     applied : (n, nu) actuator force after the actuator limits.
+    actuator_info : unit and meaning of each actuator, by name (the dynamics' ``actuator_info``).
     """
 
     t: np.ndarray
@@ -96,6 +98,7 @@ class Log:
     state_names: tuple[str, ...]
     actuator_names: tuple[str, ...]
     wall_time: float = 0.0
+    actuator_info: Mapping[str, Actuator] = dataclasses.field(default_factory=dict)
 
     def column(self, name: str) -> np.ndarray:
         return self.state[:, self.state_names.index(name)]
@@ -206,4 +209,5 @@ def simulate(
         plant.dynamics.state_names,
         plant.dynamics.actuators,
         wall_time=time.perf_counter() - started,
+        actuator_info=plant.dynamics.actuator_info,
     )

@@ -5,14 +5,17 @@ from __future__ import annotations
 
 import math
 
-from mjship.core.runfolder import COLUMNS
+from mjship.core.runfolder import UNDOCUMENTED, column_info
 
 _DEG = math.degrees(1.0)
 
 
-def unit_and_scale(name: str) -> tuple[str, float]:
-    """Plot unit of a log column and the factor from the log's unit (rad -> deg)."""
-    unit = COLUMNS.get(name, ("", ""))[0]
+def unit_and_scale(name: str, actuators=None) -> tuple[str, float]:
+    """Plot unit of a log column and the factor from the log's unit (rad -> deg); an actuator's
+    unit from ``actuators`` (the log's ``actuator_info``)."""
+    unit = column_info(name, actuators)[0]
+    if unit == UNDOCUMENTED[0]:
+        unit = ""
     if unit == "rad":
         return "deg", _DEG
     if unit == "rad/s":
@@ -32,14 +35,14 @@ def actuator_axes(ax, log, *, label_prefix: str = "", color=None, twin=None):
     right-hand axis ``twin`` (made if None).  Returns the twin (or None); a legend of both is drawn."""
     groups: dict[str, list[int]] = {}
     for j, name in enumerate(log.actuator_names):
-        groups.setdefault(unit_and_scale(name)[0], []).append(j)
+        groups.setdefault(unit_and_scale(name, log.actuator_info)[0], []).append(j)
     if len(groups) > 1 and twin is None:
         twin = ax.twinx()
     for k, (unit, idx) in enumerate(list(groups.items())[:2]):
         a = ax if k == 0 else twin
         for n, j in enumerate(idx):
             name = log.actuator_names[j]
-            scale = unit_and_scale(name)[1]
+            scale = unit_and_scale(name, log.actuator_info)[1]
             a.plot(
                 log.t,
                 scale * log.applied[:, j],

@@ -162,17 +162,16 @@ class ShipRenderer:
         corners = np.concatenate(corners)
         self.length = float(np.ptp(corners[:, 0]))  # hull length over all [m]
         self.stern_x = float(corners[:, 0].min())  # aft end in the body frame [m]
+        # The parts the vessel declares (its dynamics' render_hints), looked up in the hull's tree.
+        hints = self.replay.dynamics.render_hints
         self.joint_qpos = {}  # machinery joints: "rudder", "propeller" -> qpos address
-        for name in ("rudder", "propeller"):
-            jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
+        for kind, name in (("rudder", hints.rudder_joint), ("propeller", hints.propeller_joint)):
+            jid = -1 if name is None else mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
             if jid >= 0 and m.body_rootid[m.jnt_bodyid[jid]] == root:
-                self.joint_qpos[name] = int(m.jnt_qposadr[jid])
+                self.joint_qpos[kind] = int(m.jnt_qposadr[jid])
         # a propeller without a joint gets blades drawn on its disc geoms
-        self.propellers = (
-            []
-            if "propeller" in self.joint_qpos
-            else [int(g) for g in self.vessel_geoms if "propeller" in m.geom(g).name]
-        )
+        discs = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, name) for name in hints.propeller_geoms]
+        self.propellers = [] if "propeller" in self.joint_qpos else [int(g) for g in self.vessel_geoms if g in discs]
 
     def _prepare_overlays(self, log, path) -> None:
         r = self.replay

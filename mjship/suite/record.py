@@ -79,5 +79,6 @@ def rollout(env: control.Environment, policy: Callable, *, max_steps: int | None
         tuple(vessel.dynamics.state_names),
         tuple(vessel.dynamics.actuators),
         wall_time=time.perf_counter() - started,
+        actuator_info=vessel.dynamics.actuator_info,
     )
     return EpisodePlant(physics.model.ptr, physics.data.ptr, vessel.dynamics, vessel), log

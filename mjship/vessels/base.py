@@ -41,6 +41,15 @@ class VesselType:
         vessel's actuator commands; ``None``: the controller drives the actuators directly.
     command_limits : ``command_limits(section) -> [|Tu|, |Tr|]``, the generalised limits handed to the
         controller where ``command`` is set (instead of the actuators' ``ctrlrange``).
+    actuator_limits : ``actuator_limits(section) -> {actuator: (lo, hi)}``, the limits of the actuators
+        as the vessel's parameters give them (the built plant's ``ctrlrange`` must equal them: the
+        vessel-contract test checks it), or ``None`` where the MJCF's ``ctrlrange`` is the only place
+        they are written.
+
+    What the actuators are (unit, meaning) and which MJCF parts are its rudders and propellers
+    the vessel's dynamics declare (:attr:`~mjship.core.dynamics.VesselDynamics.actuator_info`,
+    :attr:`~mjship.core.dynamics.VesselDynamics.render_hints`), so that a plant built from the
+    dynamics alone (a suite episode) carries them.
 
     A hull model compiled into MuJoCo is named by the vessel's dynamics class
     (:attr:`~mjship.core.dynamics.VesselDynamics.native_hull`), so that a plant built from the
@@ -59,6 +68,7 @@ class VesselType:
     fleet: Callable[..., Any] | None = None
     command: Callable[..., Any] | None = None
     command_limits: Callable[[dict], Any] | None = None
+    actuator_limits: Callable[[dict], dict[str, tuple[float, float]]] | None = None
 
     def __post_init__(self):
         if (self.command is None) != (self.command_limits is None):

@@ -36,7 +36,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from mjship.core.dynamics import VesselDynamics
+from mjship.core.dynamics import Actuator, RenderHints, VesselDynamics
 from mjship.vessels.container.params import ContainerParams, Shaft, SteeringMachine
 from mjship.vessels.linear import models as linear_models
 
@@ -44,6 +44,10 @@ _NP = SimpleNamespace(sin=np.sin, cos=np.cos, sqrt=np.sqrt, atan=np.arctan)
 
 #: mjship frame <- NED model frame, on the linear state [v, r, p, phi, psi].
 FRAME_SIGNS = np.array([-1.0, -1.0, 1.0, 1.0, -1.0])
+
+
+#: The rudder actuator of every rudder ship: the angle demand ``delta_c`` to the steering machine.
+RUDDER = Actuator("rad", "rudder angle demand passed to the steering machine")
 
 
 class RudderShip(VesselDynamics):
@@ -60,6 +64,8 @@ class RudderShip(VesselDynamics):
     nu_names = ("u", "v", "p", "r")
     machinery_names: tuple[str, ...] = ("delta",)
     steering: SteeringMachine
+    #: The MJCF's rudder and propeller hinges (the container ship's scene, also the linear plants').
+    render_hints = RenderHints(rudder_joint="rudder", propeller_joint="propeller")
     #: d r / d delta sign at small rudder in mjship's frame (starboard rudder: clockwise).
     yaw_sign = -1.0
 
@@ -160,7 +166,8 @@ class ContainerShip(RudderShip):
     (``x(t) = x_calm(t) + V_c t``), Fossen's irrotational-current property.
     """
 
-    actuators = ("rudder", "shaft")
+    actuator_info = {"rudder": RUDDER, "shaft": Actuator("rpm", "shaft speed demand passed to the shaft")}
+    actuators = tuple(actuator_info)
     machinery_names = ("delta", "n")
     supports_current = True
     native_hull = "mjship.vessels.container.native"
@@ -470,7 +477,8 @@ class LinearShip(RudderShip):
     speed : forward speed U0 [m/s]; paper A linearised at 12.5 m/s (section 2).
     """
 
-    actuators = ("rudder",)
+    actuator_info = {"rudder": RUDDER}
+    actuators = tuple(actuator_info)
     machinery_names = ("delta",)
     #: The small-angle range of the linearisation [deg]: the roll angle and the drift angle
     #: ``atan(v / U0)`` (run summaries warn beyond it: the model's numbers mean little there).

@@ -307,7 +307,7 @@ class Shaft:
         Where the numbers come from.
     """
 
-    n_max: float = 160.0
+    n_max: float = SHAFT_MAX_RPM
     tm_high: float = 5.65
     tm_low: float = 18.83
     n_switch: float = 0.3

@@ -31,6 +31,7 @@ from mjship.vessels.container.params import (
     SHAFT_MAX_RPM,
     STEERING_MACHINES,
     ContainerParams,
+    Shaft,
     steering_machine,
 )
 from mjship.vessels.container.plant import RudderPlant
@@ -77,6 +78,16 @@ def _build_container(section: dict, timestep: float):
         params = params.scaled(section["scale"])
     dynamics = ContainerShip(params, steering=steering_from(section))
     return RudderPlant(dynamics, timestep=timestep, shaft_rpm=section["n_rpm"]), params
+
+
+def rudder_limits(section: dict) -> dict[str, tuple[float, float]]:
+    """The rudder actuator's limit [rad]: the steering machine's angle limit."""
+    delta_max = steering_from(section).delta_max
+    return {"rudder": (-delta_max, delta_max)}
+
+
+def _container_limits(section: dict) -> dict[str, tuple[float, float]]:
+    return {**rudder_limits(section), "shaft": (-Shaft().n_max, Shaft().n_max)}
 
 
 def rudder_ship_initial(values: dict, reference) -> tuple[np.ndarray, np.ndarray]:
@@ -132,4 +143,5 @@ VESSEL = VesselType(
     hull=CONTAINER,
     wind_coefficients="blendermann",
     suite="mjship.vessels.container.suite",
+    actuator_limits=_container_limits,
 )

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from mjship.core.dynamics import Actuator, RenderHints
 from mjship.core.planar import PlanarHull, planar_qacc
 from mjship.vessels.cybership.params import PlanarShipParams
 
@@ -41,7 +42,13 @@ class PlanarShip(PlanarHull):
     world-frame acceleration is neglected, as in Fossen's treatment.
     """
 
-    actuators = ("surge", "yaw_moment")
+    #: Paper B's generalised thrusts at the centre of gravity (the MJCF's ``surge`` and ``yaw_moment``).
+    actuator_info = {
+        "surge": Actuator("N", "surge force Tu"),
+        "yaw_moment": Actuator("N m", "yaw moment Tr"),
+    }
+    actuators = tuple(actuator_info)
+    render_hints = RenderHints(propeller_geoms=("propeller_port", "propeller_starboard"))
     supports_current = True
     native_hull = "mjship.vessels.cybership.native"
 
@@ -107,7 +114,11 @@ class PlanarShipDP(PlanarShip):
     thruster's limit.  Everything else is paper B's eq. 1 (the sway row gains ``+ F``).
     """
 
-    actuators = ("surge", "yaw_moment", "bow_thruster")
+    actuator_info = {
+        **PlanarShip.actuator_info,
+        "bow_thruster": Actuator("N", "sway force F of the bow tunnel thruster (also a yaw moment lever F)"),
+    }
+    actuators = tuple(actuator_info)
 
     def __init__(self, params: PlanarShipParams, *, lever: float = BOW_THRUSTER["lever"]):
         super().__init__(params)

@@ -10,7 +10,13 @@ from mjship.core.schema import Field, positive
 from mjship.vessels.base import VesselType
 from mjship.vessels.container.dynamics import LinearShip
 from mjship.vessels.container.plant import RudderPlant
-from mjship.vessels.container.vessel import COMMON_INITIAL, STEERING_FIELDS, rudder_ship_initial, steering_from
+from mjship.vessels.container.vessel import (
+    COMMON_INITIAL,
+    STEERING_FIELDS,
+    rudder_limits,
+    rudder_ship_initial,
+    steering_from,
+)
 
 
 def _build_linear(section: dict, timestep: float):
@@ -30,4 +36,5 @@ VESSEL = VesselType(
     initial=rudder_ship_initial,
     name="linear",
     description="paper A's linear steering models A1/A2 at constant speed, with the rudder servo",
+    actuator_limits=rudder_limits,
 )

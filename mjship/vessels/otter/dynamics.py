@@ -35,6 +35,7 @@ import math
 
 import numpy as np
 
+from mjship.core.dynamics import Actuator, RenderHints
 from mjship.core.planar import PlanarHull, planar_qacc
 from mjship.vessels.otter.params import RHO, OtterParams, otter_params
 
@@ -47,7 +48,12 @@ class OtterDynamics(PlanarHull):
     params : the Otter's data (default: Fossen's, :func:`otter_params`).
     """
 
-    actuators = ("thrust_port", "thrust_starboard")
+    actuator_info = {
+        "thrust_port": Actuator("N", "thrust of the port propeller along body x"),
+        "thrust_starboard": Actuator("N", "thrust of the starboard propeller along body x"),
+    }
+    actuators = tuple(actuator_info)
+    render_hints = RenderHints(propeller_geoms=("propeller_port", "propeller_starboard"))
     supports_current = True
     native_hull = "mjship.vessels.otter.native"
     #: Body z axis up (MuJoCo's frame), for the environment's heeling-moment sign.

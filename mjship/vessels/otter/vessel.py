@@ -61,6 +61,12 @@ def command_limits(params: OtterParams | None = None) -> np.ndarray:
     )
 
 
+def actuator_limits(section: dict | None = None) -> dict[str, tuple[float, float]]:
+    """Each propeller's thrust limits [N]: half the bollard pull astern and ahead."""
+    p = otter_params()
+    return {name: (p.thrust_min, p.thrust_max) for name in OtterDynamics.actuators}
+
+
 def wrap_controller(controller, section: dict | None = None, params: OtterParams | None = None):
     """``controller`` (commands ``[Tu, Tr]``, on the state of the control point) followed by
     the Otter's thrust allocation: a controller of the two propeller thrusts."""
@@ -101,4 +107,5 @@ VESSEL = VesselType(
     fleet=_fleet,
     command=wrap_controller,
     command_limits=lambda section: command_limits(),
+    actuator_limits=actuator_limits,
 )
