@@ -331,13 +331,24 @@ def controller_policy(env: control.Environment, controller, reference=None):
     )
 
 
+def combined_reward(terms, floors) -> float:
+    """The reward of ``terms`` (each in [0, 1]): the product over ``floors`` (term name -> floor
+    ``f >= 0``, in order) of ``(f + term) / (f + 1)``.  A term of floor 0 is necessary (the reward
+    is 0 without it); a term of floor ``f`` scales the reward between ``f / (f + 1)`` and 1."""
+    reward = 1.0
+    for name, floor in floors.items():
+        reward = reward * (floor + terms[name]) / (floor + 1.0)
+    return reward
+
+
 class VesselTask(base.Task):
     """Base of the suite's tasks on one mjship hull.
 
     Subclasses implement ``_initialize(physics)`` (the episode's initial state and goal),
     ``_update_target(physics)`` (the goal at the current time), ``_observe(physics)`` and
     ``_reward_terms(physics)`` (an ordered mapping of named terms in [0, 1] whose
-    ``"reward"`` entry is the reward).
+    ``"reward"`` entry is the reward, :func:`combined_reward` of the terms and the task's
+    ``REWARD_FLOORS``).
 
     Parameters
     ----------
@@ -347,6 +358,9 @@ class VesselTask(base.Task):
     observe_reward_terms : also put the reward terms into the observation (``reward_terms``).
     random : seed or ``numpy.random.RandomState`` of the episodes.
     """
+
+    #: How the reward combines the terms (:func:`combined_reward`): every term but ``"reward"``, by name.
+    REWARD_FLOORS: dict[str, float] = {}
 
     def __init__(
         self,

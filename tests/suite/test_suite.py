@@ -3,6 +3,7 @@
 Episodes are kept short through the ``time_limit`` task kwarg.
 """
 
+import math
 import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede the first dm_control import
@@ -16,23 +17,6 @@ from mjship.suite.base import action_to_ctrl, ctrl_to_action
 
 TASKS = [pytest.param(d, t, id=f"{d}-{t}") for d, t in suite.ALL_TASKS]
 SHORT = 3.0  # s: episode length of the invariant tests (30 control steps)
-
-
-_track = lambda t: t["position"] * (1 + t["heading"]) / 2 * (4 + t["small_control"]) / 5  # noqa: E731
-_course = lambda t: t["heading"] * (1 + t["small_roll"]) / 2 * (4 + t["small_control"]) / 5  # noqa: E731
-#: Each task's reward from its terms, as its docstring states it.
-REWARD = {
-    ("cybership", "track_eight"): _track,
-    ("cybership", "track_circle"): _track,
-    ("cybership", "track_sine"): _track,
-    ("cybership", "station_keep"): lambda t: _track(t) * (1 + t["small_velocity"]) / 2,
-    ("otter", "track_eight"): lambda t: t["position"] * (1 + t["heading"]) / 2 * (4 + t["small_thrust"]) / 5,
-    ("container", "course_keep"): _course,
-    ("container", "turn"): _course,
-    ("container", "track_route"): lambda t: (
-        t["track"] * (1 + t["heading"]) / 2 * (1 + t["small_roll"]) / 2 * (4 + t["small_control"]) / 5
-    ),
-}
 
 
 def _load(domain, task, **task_kwargs):
@@ -60,7 +44,6 @@ def test_constants_follow_dm_control():
     assert set(suite.EXTRA) == set(suite.ALL_TASKS) - set(suite.BENCHMARKING)
     assert set(suite.TASKS_BY_DOMAIN["cybership"]) == {"track_eight", "track_circle", "track_sine", "station_keep"}
     assert set(suite.TASKS_BY_DOMAIN["container"]) == {"course_keep", "turn", "track_route"}
-    assert set(REWARD) == set(suite.ALL_TASKS)
 
 
 def test_unknown_domain_and_task_are_clear_errors():
@@ -197,7 +180,12 @@ def test_reward_terms_are_exposed_and_make_the_reward(domain, task):
     assert all(0.0 <= v <= 1.0 for v in terms.values())
     np.testing.assert_array_equal(steps[-1].observation["reward_terms"], list(terms.values()))
     assert steps[-1].reward == terms["reward"]
-    assert terms["reward"] == pytest.approx(REWARD[(domain, task)](terms), rel=1e-12)
+    # the task's reward is the product its REWARD_FLOORS declare, of every term it exposes
+    floors = env.task.REWARD_FLOORS
+    assert set(floors) == set(terms) - {"reward"} and all(f >= 0 for f in floors.values())
+    assert min(floors.values()) == 0.0  # some term is necessary: a run far off the goal earns nothing
+    expected = math.prod((f + terms[name]) / (f + 1.0) for name, f in floors.items())
+    assert terms["reward"] == pytest.approx(expected, rel=1e-12)
 
 
 @pytest.mark.parametrize("domain,task", TASKS)

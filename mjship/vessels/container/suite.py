@@ -142,6 +142,7 @@ class Course(_Steering):
     """
 
     position_goal = False  # the goal is a course; the marker only rides under the ship
+    REWARD_FLOORS = {"heading": 0.0, "small_roll": 1.0, "small_control": 4.0}
 
     def __init__(self, *, change_min: float, change_max: float, yaw_rate_noise: float = 0.0, **kwargs):
         if not 0 <= change_min <= change_max <= math.pi:
@@ -171,7 +172,7 @@ class Course(_Steering):
 
     def _reward_terms(self, physics):
         terms = self._common_terms(physics, physics.heading_error())
-        terms["reward"] = terms["heading"] * (1.0 + terms["small_roll"]) / 2.0 * (4.0 + terms["small_control"]) / 5.0
+        terms["reward"] = base.combined_reward(terms, self.REWARD_FLOORS)
         return terms
 
 
@@ -202,6 +203,8 @@ class TrackRoute(_Steering):
     ``track * (1 + heading) / 2 * (1 + small_roll) / 2 * (4 + small_control) / 5``, ``track`` on
     the cross-track error (full within 0.1 L, 0.1 at 1.1 L) and ``heading`` on the LOS heading.
     """
+
+    REWARD_FLOORS = {"track": 0.0, "heading": 1.0, "small_roll": 1.0, "small_control": 4.0}
 
     def __init__(
         self,
@@ -280,15 +283,7 @@ class TrackRoute(_Steering):
             )
         )
         terms.update(self._common_terms(physics, physics.heading_error()))
-        terms["reward"] = (
-            terms["track"]
-            * (1.0 + terms["heading"])
-            / 2.0
-            * (1.0 + terms["small_roll"])
-            / 2.0
-            * (4.0 + terms["small_control"])
-            / 5.0
-        )
+        terms["reward"] = base.combined_reward(terms, self.REWARD_FLOORS)
         return terms
 
 

@@ -156,6 +156,8 @@ class Track(base.VesselTask):
     ``small_control = tolerance(action, margin 1, quadratic)`` (mean over the actuators).
     """
 
+    REWARD_FLOORS = {"position": 0.0, "heading": 1.0, "small_control": 4.0}
+
     def __init__(self, reference: str, *, position_noise: float = 0.3, heading_noise: float = 0.3, **kwargs):
         if reference not in REFERENCES:
             raise ValueError(f"unknown reference {reference!r} (known: {', '.join(REFERENCES)})")
@@ -196,7 +198,7 @@ class Track(base.VesselTask):
     def _reward_terms(self, physics):
         terms = _pose_terms(physics)
         terms["small_control"] = _small_control(self.normalised_control(physics))
-        terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_control"]) / 5.0
+        terms["reward"] = base.combined_reward(terms, self.REWARD_FLOORS)
         return terms
 
 
@@ -228,6 +230,8 @@ class StationKeep(base.VesselTask):
     ``scene_dp.xml``) ``controllers/dynamic_positioning.py`` holds the pose with the load from any
     side (``load_angle=None``).
     """
+
+    REWARD_FLOORS = {"position": 0.0, "heading": 1.0, "small_velocity": 1.0, "small_control": 4.0}
 
     def __init__(
         self,
@@ -287,15 +291,7 @@ class StationKeep(base.VesselTask):
         terms = _pose_terms(physics)
         terms["small_velocity"] = scalar.tolerance(physics.speed(), margin=_SPEED_MARGIN)
         terms["small_control"] = _small_control(self.normalised_control(physics))
-        terms["reward"] = (
-            terms["position"]
-            * (1.0 + terms["heading"])
-            / 2.0
-            * (1.0 + terms["small_velocity"])
-            / 2.0
-            * (4.0 + terms["small_control"])
-            / 5.0
-        )
+        terms["reward"] = base.combined_reward(terms, self.REWARD_FLOORS)
         return terms
 
 

@@ -107,6 +107,8 @@ class Track(base.VesselTask):
     in thrust, not in the normalised action, whose zero is not zero thrust).
     """
 
+    REWARD_FLOORS = {"position": 0.0, "heading": 1.0, "small_thrust": 4.0}
+
     def __init__(self, *, position_noise: float = 1.0, heading_noise: float = 0.3, **kwargs):
         for name, value in (("position_noise", position_noise), ("heading_noise", heading_noise)):
             if not (math.isfinite(value) and value >= 0):
@@ -156,7 +158,7 @@ class Track(base.VesselTask):
         terms["small_thrust"] = float(
             np.mean(rewards.tolerance(physics.thrust() / hi, margin=1.0, value_at_margin=0.0, sigmoid="quadratic"))
         )
-        terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_thrust"]) / 5.0
+        terms["reward"] = base.combined_reward(terms, self.REWARD_FLOORS)
         return terms
 
 
