@@ -47,7 +47,7 @@ FRAME_SIGNS = np.array([-1.0, -1.0, 1.0, 1.0, -1.0])
 
 
 #: The rudder actuator of every rudder ship: the angle demand ``delta_c`` to the steering machine.
-RUDDER = Actuator("rad", "rudder angle demand passed to the steering machine")
+RUDDER = Actuator("rad", "rudder angle demand delta_c to the steering machine")
 
 
 class RudderShip(VesselDynamics):
@@ -166,7 +166,7 @@ class ContainerShip(RudderShip):
     (``x(t) = x_calm(t) + V_c t``), Fossen's irrotational-current property.
     """
 
-    actuator_info = {"rudder": RUDDER, "shaft": Actuator("rpm", "shaft speed demand passed to the shaft")}
+    actuator_info = {"rudder": RUDDER, "shaft": Actuator("rpm", "shaft speed demand n_c to the shaft")}
     actuators = tuple(actuator_info)
     machinery_names = ("delta", "n")
     supports_current = True
