@@ -145,7 +145,7 @@ def test_sdist_runs_the_suite_and_the_wheel_builds_without_warnings(tmp_path):
         names = {n.split("/", 1)[1] for n in tar.getnames() if "/" in n}
     for path in root.glob("tests/**/*.py"):
         assert path.relative_to(root).as_posix() in names, f"the sdist lacks {path.relative_to(root)}"
-    wanted = ["CONTRIBUTING.md", "CHANGELOG.md", "CITATION.cff", "ci/floors.sh", ".ci/run"]
+    wanted = ["CONTRIBUTING.md", "CHANGELOG.md", "CITATION.cff", "ci/floors.sh", ".ci/run", "docs/conf.py"]
     wanted += [p.relative_to(root).as_posix() for p in [*root.glob("examples/*.py"), *root.glob("benchmarks/*.py")]]
     for name in wanted:
         assert name in names, f"the sdist lacks {name}"

@@ -1,13 +1,13 @@
 """Gymnasium environments of the mjship suite, registered on import.
 
-```python
-import gymnasium as gym
-import mjship.gym  # registers mjship/CyberShip-TrackEight-v0, ...
+::
 
-env = gym.make("mjship/CyberShip-TrackCircle-v0", render_mode="rgb_array")
-obs, info = env.reset(seed=0)
-vec = gym.make_vec("mjship/CyberShip-TrackCircle-v0", num_envs=1024, vectorization_mode="vector_entry_point")
-```
+    import gymnasium as gym
+    import mjship.gym  # registers mjship/CyberShip-TrackEight-v0, ...
+
+    env = gym.make("mjship/CyberShip-TrackCircle-v0", render_mode="rgb_array")
+    obs, info = env.reset(seed=0)
+    vec = gym.make_vec("mjship/CyberShip-TrackCircle-v0", num_envs=1024, vectorization_mode="vector_entry_point")
 
 ``gym.make("mjship.gym:mjship/CyberShip-TrackCircle-v0")`` imports this module itself
 (Gymnasium 1.x has no plugin entry points).  One id per task of :data:`mjship.suite.ALL_TASKS`

@@ -1,12 +1,12 @@
 """dm_control-style task suite on the mjship vessels.
 
-```python
-from mjship import suite
-env = suite.load("cybership", "track_eight")
-time_step = env.reset()
-while not time_step.last():
-    time_step = env.step(policy(time_step))
-```
+::
+
+    from mjship import suite
+    env = suite.load("cybership", "track_eight")
+    time_step = env.reset()
+    while not time_step.last():
+        time_step = env.step(policy(time_step))
 
 As in ``dm_control.suite``: ``load(domain_name, task_name, task_kwargs, environment_kwargs,
 visualize_reward)``, the task lists ``ALL_TASKS``, ``BENCHMARKING``, ``EXTRA`` and
