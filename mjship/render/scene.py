@@ -185,6 +185,12 @@ class ShipRenderer:
             step = max(1, len(ref) // MAX_SEGMENTS)
             self.path = np.vstack([ref[::step], ref[-1:]])
         self.line_px = max(1.5, self.height / 240 * 1.5)
+        # the route does not change: its line geoms are made once and copied into every frame's scene
+        self._path_geoms = (
+            None
+            if self.path is None
+            else geoms.line_geoms(self.path, z=self.z_line, rgba=PATH_RGBA, width=self.line_px)
+        )
         # Propeller spin: thrust fraction integrated in time, 1.5 rev/s of video at full thrust.
         signal = self._propeller_signal(log)
         spin = None
@@ -258,8 +264,8 @@ class ShipRenderer:
                 ring = np.linspace(0, 2 * np.pi, 33)
                 circle = state[:2] + MARKER_PX / 2 * metres_per_px * np.column_stack([np.cos(ring), np.sin(ring)])
                 geoms.polyline(scn, circle, z=2 * z, rgba=MARKER_RGBA, width=px)
-        if self.path is not None:
-            geoms.polyline(scn, self.path, z=z, rgba=PATH_RGBA, width=px)
+        if self._path_geoms is not None:
+            geoms.add_block(scn, self._path_geoms)
         k = int(np.searchsorted(log.t, t, side="right"))
         past = log.state[:k, :2]
         if len(past):
