@@ -23,6 +23,8 @@ block of ``mjvGeom`` records.  The GL work is thus equal (the script checks that
 frames are the same pixels); what differs is mjship's per-frame work: replaying the log
 (interpolation, ``mj_forward``), the camera, the overlay geoms and their Python.  Timed
 batches of the two alternate; each figure is the best batch; the load average is printed.
+Below each row, mjship's frame timed part by part (replay, camera, scene update, propeller
+blades, overlays, GL render and read-back; each the best batch) says where its time goes.
 """
 
 from __future__ import annotations
@@ -113,12 +115,40 @@ def like_for_like(name: str, log, setup, quality: str, times: list[float], repea
                 else:
                     best_s = min(best_s, elapsed)
         stock.close()
+        parts = frame_parts(r, times, repeats)
     extra = 1e3 * (best_m - best_s) / n
     print(
         f"| {name} | {quality} | {geoms_per_frame:.0f} | {n / best_m:.1f} | {n / best_s:.1f} | "
         f"{best_s / best_m:.2f} | {extra:.2f} | {'yes' if equal else 'NO'} | {before}; {load()} |",
         flush=True,
     )
+    print(f"#   {name}, {quality}: parts of mjship's frame [ms] " + ", ".join(f"{k} {v:.2f}" for k, v in parts.items()))
+
+
+def frame_parts(r: ShipRenderer, times: list[float], repeats: int) -> dict[str, float]:
+    """mjship's frame (``render(t, caption=False)``, no inset) step by step [ms a frame], each the best batch."""
+    best: dict[str, float] = {}
+    for _ in range(repeats):
+        total = dict.fromkeys(("replay", "camera", "update_scene", "blades", "overlays", "GL render"), 0.0)
+        for t in times:
+            t0 = time.perf_counter()
+            state = r._set_state(t)
+            t1 = time.perf_counter()
+            r._set_camera("chase", t, state)
+            t2 = time.perf_counter()
+            r.renderer.update_scene(r.data, r.camera)
+            t3 = time.perf_counter()
+            r._moving_parts(r.renderer.scene, t)
+            t4 = time.perf_counter()
+            r._overlays(r.renderer.scene, t, state, "chase")
+            t5 = time.perf_counter()
+            r.renderer.render()
+            t6 = time.perf_counter()
+            for key, dt in zip(total, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5), strict=True):
+                total[key] += dt
+        for key, value in total.items():
+            best[key] = min(best.get(key, float("inf")), 1e3 * value / len(times))
+    return best
 
 
 def main() -> None:
