@@ -82,7 +82,10 @@ class _Layout:
         self.line = self.records(scn, 0, 1)[0].copy()
 
     def records(self, scn: mujoco.MjvScene, first: int, n: int) -> np.ndarray:
-        """Geoms ``first`` to ``first + n`` (< ``scn.maxgeom``) of ``scn`` as a writable (n, stride) uint8 view."""
+        """Geoms ``first`` to ``first + n`` (``first + n <= scn.maxgeom``) of ``scn`` as a writable (n, stride) uint8 view.
+
+        The view does not keep ``scn`` alive: use it at once (copy it to keep the bytes).
+        """
         address = scn.geoms[first].pos.ctypes.data + self.start
         return np.ctypeslib.as_array((ctypes.c_uint8 * (n * self.stride)).from_address(address)).reshape(n, -1)
 
