@@ -21,7 +21,6 @@ import math
 from typing import Callable
 
 import numpy as np
-from scipy import integrate
 
 #: Standard gravity [m/s^2] (CGPM 1901, ISO 80000-3).
 GRAVITY = 9.80665
@@ -68,6 +67,8 @@ def jonswap_normalisation(gamma: float) -> float:
     # Dimensionless: hs = 4 (m0 = 1), wp = 1.
     def f(w):
         return float(pierson_moskowitz(w, hs=4.0, tp=2 * math.pi) * _peak_enhancement(w, 1.0, gamma))
+
+    from scipy import integrate  # here, not at import: calm-water runs never load scipy
 
     m0 = sum(integrate.quad(f, a, b, limit=200)[0] for a, b in ((0.0, 1.0), (1.0, 3.0), (3.0, np.inf)))
     return 1.0 / m0
@@ -161,6 +162,8 @@ def spectrum_band(spectrum: Callable, *, peak: float, fraction: float = 0.999) -
     Widens the band geometrically until the energy outside it, by quadrature,
     is below ``1 - fraction``.
     """
+    from scipy import integrate  # here, not at import: calm-water runs never load scipy
+
     total = integrate.quad(spectrum, 0.0, peak, limit=200)[0] + integrate.quad(spectrum, peak, np.inf, limit=200)[0]
     if total <= 0:
         return 0.5 * peak, 2.0 * peak
