@@ -109,7 +109,10 @@ def use_integrator(plant, name: str) -> str:
         native.available(quiet=name == "rk4")  # asked for rk4: the error below is the one line
         model = native_model(plant.scene, plant.dynamics)
         if model is not None:
-            model.opt.timestep = plant.model.opt.timestep
+            # the step of the Python path's model where it was built (and maybe changed), else the
+            # plant's own: a plant whose Python path was never asked for is never compiled twice
+            python = vars(plant).get("model")
+            model.opt.timestep = python.opt.timestep if python is not None else plant.timestep
             disable_idle_contacts(model)
             plant.model, plant.data = model, mujoco.MjData(model)
             plant.vessel = native_vessel(plant.model, plant.data, plant.dynamics)

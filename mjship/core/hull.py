@@ -112,20 +112,35 @@ def _matrix(text: str | None) -> np.ndarray:
 
 
 def plugin_config(model: mujoco.MjModel, instance: int) -> dict[str, str]:
-    """The config of plugin ``instance`` of a compiled model, ``{key: text}`` (empty keys left out)."""
+    """The config of plugin ``instance`` of a compiled model, ``{key: text}`` (empty keys left out; the
+    blanks that pad a value rewritten in place, :func:`write_plugin_config`, stripped)."""
     raw = bytes(np.asarray(model.plugin_attr, np.uint8)[int(model.plugin_attradr[instance]) :])
     texts = raw.split(b"\0")[: len(KEYS)]
-    return {k: t.decode() for k, t in zip(KEYS, texts) if t}
+    return {k: t.decode().strip() for k, t in zip(KEYS, texts) if t}
 
 
-def write_plugin_config(model: mujoco.MjModel, instance: int, config: Mapping[str, str]) -> None:
+def write_plugin_config(model: mujoco.MjModel, instance: int, config: Mapping[str, str], *, pad: bool = False) -> None:
     """Rewrite plugin ``instance``'s config in a compiled model, in place (the plugin reads it when an
     ``MjData`` is made: only data made afterwards see it).  The new config must take exactly the
-    room of the old one (write both with :data:`FIXED_WIDTH`); ``ValueError`` otherwise."""
+    room of the old one (write both with :data:`FIXED_WIDTH`); ``ValueError`` otherwise.
+
+    ``pad``: each value may be shorter than the compiled one of its key and is padded with blanks
+    (which the plugin skips) to its room; the keys set must be the same.
+    """
     start = int(model.plugin_attradr[instance])
     ends = [int(a) for a in model.plugin_attradr[instance + 1 :]] + [int(model.npluginattr)]
     stop = ends[0]
-    block = b"".join(config.get(k, "").encode() + b"\0" for k in KEYS)
+    if pad:
+        room = bytes(np.asarray(model.plugin_attr[start:stop], np.uint8)).split(b"\0")[: len(KEYS)]
+        values = []
+        for key, old in zip(KEYS, room):
+            value = config.get(key, "").encode()
+            if len(value) > len(old) or bool(value) != bool(old):
+                raise ValueError(f"{PLUGIN}: config {key!r} of {len(value)} bytes does not fit the compiled {len(old)}")
+            values.append(value.ljust(len(old)))
+        block = b"".join(v + b"\0" for v in values)
+    else:
+        block = b"".join(config.get(k, "").encode() + b"\0" for k in KEYS)
     if len(block) != stop - start:
         raise ValueError(f"{PLUGIN}: the new config takes {len(block)} bytes, the compiled one {stop - start}")
     model.plugin_attr[start:stop] = np.frombuffer(block, np.uint8).astype(model.plugin_attr.dtype)

@@ -48,19 +48,42 @@ class Plant:
     scene : MJCF file of the scene.
     dynamics : the hull's equations of motion.
     timestep : physics timestep [s] (overrides the scene's).
+
+    ``model``, ``data`` and ``vessel`` are the Python reference path's until :meth:`use_integrator`
+    puts the native hull in their place; the Python path's model is compiled when first asked
+    for, so a plant that goes native at once (:meth:`mjship.scenario.scenario.Scenario.build`)
+    compiles its scene once.
     """
+
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    vessel: Vessel
 
     def __init__(self, scene: str | Path, dynamics: VesselDynamics, *, timestep: float):
         self.scene = Path(scene)  # the MJCF, for renderers that add to the scene
-        # The Python reference path applies the whole hydrodynamic load itself (xfrc_applied): the
-        # plugin a shipped hull declares is left out; use_integrator attaches it with this dynamics.
-        self.model = load_model(scene, plugin=False)
-        self.model.opt.timestep = timestep
-        self.data = mujoco.MjData(self.model)
         self.dynamics = dynamics
-        self.vessel = Vessel(self.model, self.data, dynamics)
+        self.timestep = timestep  # the Python path's and the native model's step
         self.native, self.integrator = False, "euler"  # the Python reference path
-        disable_idle_contacts(self.model)
+
+    def _python_path(self) -> None:
+        """Compile the Python reference path: the scene without mjship's plugins, which this
+        path's :class:`~mjship.core.vessel.Vessel` applies itself (``xfrc_applied``: the plugin a
+        shipped hull declares is left out; use_integrator attaches it with this dynamics)."""
+        model = load_model(self.scene, plugin=False)
+        model.opt.timestep = self.timestep
+        disable_idle_contacts(model)
+        self.model, self.data = model, mujoco.MjData(model)
+        self.vessel = self._python_vessel(self.model, self.data)
+
+    def _python_vessel(self, model: mujoco.MjModel, data: mujoco.MjData) -> Vessel:
+        return Vessel(model, data, self.dynamics)
+
+    def __getattr__(self, name: str):
+        # only reached while model/data/vessel are unset: the Python path, built on first use
+        if name in ("model", "data", "vessel") and "scene" in self.__dict__:
+            self._python_path()
+            return self.__dict__[name]
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def use_integrator(self, name: str) -> str:
         """``"rk4"``, ``"euler"`` or ``"auto"``: see :mod:`mjship.core.engine`."""

@@ -107,20 +107,32 @@ def load_spec(scene: str | Path, *, plugin: bool) -> mujoco.MjSpec:
                 f"({why_unavailable()}); load it with plugin=False for the Python reference path"
             )
         return mujoco.MjSpec.from_file(str(path))
+    root = _stripped_root(path)
+    if root is None:
+        return mujoco.MjSpec.from_file(str(path))
+    return _spec_of(root, path)
+
+
+def _stripped_root(path: Path) -> ET.Element | None:
+    """The MJCF tree of file ``path`` (includes in place) without mjship's plugins, or None where
+    it declares none (MuJoCo then parses the file as it is)."""
     main_dir = path.resolve().parent
     if not any("plugin" in f.read_text() for f in _files(path.resolve(), main_dir)):
-        return mujoco.MjSpec.from_file(str(path))
+        return None
     root = _inlined(path.resolve(), main_dir)
-    if not strip_plugins(root):
-        return mujoco.MjSpec.from_file(str(path))
+    return root if strip_plugins(root) else None
+
+
+def _spec_of(root: ET.Element, path: Path) -> mujoco.MjSpec:
+    """An MjSpec of the MJCF tree ``root`` read from file ``path``."""
     spec = mujoco.MjSpec.from_string(ET.tostring(root, encoding="unicode"))
-    spec.modelfiledir = str(main_dir) + "/"  # asset files (meshes, textures) resolve as from the file
+    spec.modelfiledir = str(path.resolve().parent) + "/"  # asset files (meshes, textures) resolve as from the file
     return spec
 
 
 def load_model(scene: str | Path, *, plugin: bool) -> mujoco.MjModel:
     """:func:`load_spec` compiled."""
-    return load_spec(scene, plugin=plugin).compile()
+    return compile_spec(load_spec(scene, plugin=plugin))
 
 
 def model_with_plugin(
@@ -135,29 +147,36 @@ def model_with_plugin(
 
     ``config`` is the config itself or ``config(compiled, body_id)``, formed from the scene compiled
     without the plugin (a config that depends on the body's rigid body: ``mjship.hull``'s added mass).
+    The plugin is declared in ``<extension>`` (once) and instantiated as the body's first child with
+    ``config``, in place of any plugin the body carried.  The native library must be loaded
+    (:func:`mjship.native.available`).
 
-    The native library must be loaded (:func:`mjship.native.available`).  A file is read without the
-    plugins it declares (:func:`load_spec` with ``plugin=False``: the shipped hulls carry the default
-    parameter set's), then flattened by MuJoCo (includes resolved), the plugin declared in
-    ``<extension>`` (once) and instantiated as the body's first child with ``config``, in place of
-    any plugin the body carried (an MjSpec given with one, say).  MuJoCo writes numbers to 6 significant digits,
-    which would round an inertia given as ``fullinertia`` (the Otter's, 1e-5 kg m^2 off): the
-    body's inertial is rewritten from the scene's compiled model at full precision, so the
-    hull's rigid body (and the load the plugin makes up, ``Vessel.wrench``) is the scene's.
-    ``exact_inertial=False`` leaves the flattened inertial as MuJoCo wrote it (the CyberShip's and
-    the container ship's hulls, whose compiled models predate the rewrite).
+    A file with a ``config`` given as such is compiled once: its own MJCF tree (includes put in
+    place, the plugins it declares removed: the shipped hulls carry the default parameter set's),
+    every number as the file writes it.  An MjSpec (or a callable ``config``) goes through
+    MuJoCo's XML writer, which writes numbers to 6 significant digits and so would round an
+    inertia given as ``fullinertia`` (the Otter's, 1e-5 kg m^2 off): the body's inertial is then
+    rewritten from the scene's compiled model at full precision, so the hull's rigid body (and the
+    load the plugin makes up, ``Vessel.wrench``) is the scene's.  ``exact_inertial=False`` leaves
+    the flattened inertial as MuJoCo wrote it (the container ship's hull, whose compiled models
+    predate the rewrite).  A callable ``config`` that should compile once is a provisional config
+    and a rewrite in place (:func:`mjship.core.hull.write_plugin_config`, as the CyberShip's
+    :func:`~mjship.vessels.cybership.native.planar_hull_model` does).
     """
+    if not isinstance(scene, mujoco.MjSpec) and not callable(config):
+        path = Path(scene)
+        root = _stripped_root(path)
+        if root is None:
+            root = _inlined(path.resolve(), path.resolve().parent)
+        _attach(root, body=body, plugin=plugin, config=config, what=str(scene))
+        return compile_spec(_spec_of(root, path))
     spec = scene if isinstance(scene, mujoco.MjSpec) else load_spec(scene, plugin=False)
     root = ET.fromstring(spec.to_xml())
-    hull = next((b for b in root.iter("body") if b.get("name") == body), None)
-    if hull is None:
-        raise ValueError(f"scene {scene} has no body {body!r}")
-    for carried in hull.findall("plugin"):  # a body has one plugin instance: this one replaces it
-        hull.remove(carried)
+    hull = _body(root, body, str(scene))
     inertial = hull.find("inertial")
     compiled = None
     if (inertial is not None and exact_inertial) or callable(config):
-        compiled = spec.copy().compile() if hasattr(spec, "copy") else spec.compile()
+        compiled = compile_spec(spec.copy() if hasattr(spec, "copy") else spec)
     if callable(config):
         assert compiled is not None
         config = config(compiled, mujoco.mj_name2id(compiled, mujoco.mjtObj.mjOBJ_BODY, body))
@@ -172,6 +191,27 @@ def model_with_plugin(
             ("diaginertia", compiled.body_inertia[b]),
         ):
             inertial.set(key, " ".join(repr(float(v)) for v in values))
+    _attach(root, body=body, plugin=plugin, config=config, what=str(scene))
+    return mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
+
+
+def compile_spec(spec: mujoco.MjSpec) -> mujoco.MjModel:
+    """``spec`` compiled: the one call through which mjship compiles a scene it loads."""
+    return spec.compile()
+
+
+def _body(root: ET.Element, body: str, what: str) -> ET.Element:
+    hull = next((b for b in root.iter("body") if b.get("name") == body), None)
+    if hull is None:
+        raise ValueError(f"scene {what} has no body {body!r}")
+    return hull
+
+
+def _attach(root: ET.Element, *, body: str, plugin: str, config: Mapping[str, str], what: str) -> None:
+    """Declare ``plugin`` in ``root``'s ``<extension>`` (once) and make it ``body``'s first child with ``config``."""
+    hull = _body(root, body, what)
+    for carried in hull.findall("plugin"):  # a body has one plugin instance: this one replaces it
+        hull.remove(carried)
     extension = root.find("extension")
     if extension is None:
         extension = ET.Element("extension")
@@ -182,4 +222,3 @@ def model_with_plugin(
     for key, value in config.items():
         ET.SubElement(element, "config", key=key, value=value)
     hull.insert(0, element)
-    return mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))

@@ -37,8 +37,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from mjship.core.engine import disable_idle_contacts
-from mjship.core.simulate import Plant, load_model, model_path
+from mjship.core.simulate import Plant, model_path
 from mjship.core.vessel import SimulationError, Vessel
 from mjship.vessels.container.dynamics import RudderShip
 
@@ -163,15 +162,11 @@ class RudderPlant(Plant):
     def __init__(
         self, dynamics: RudderShip, *, timestep: float, scene: str | Path | None = None, shaft_rpm: float | None = None
     ):
-        self.scene = Path(scene or model_path("container/scene.xml"))  # the MJCF, for renderers
-        self.model = load_model(self.scene, plugin=False)
-        self.model.opt.timestep = timestep
-        disable_idle_contacts(self.model)  # nothing in the scene collides
-        self.native, self.integrator = False, "euler"  # the Python path until use_integrator (mjship.core.engine)
-        self.data = mujoco.MjData(self.model)
-        self.dynamics = dynamics
-        self.vessel = RudderVessel(self.model, self.data, dynamics)
+        super().__init__(scene or model_path("container/scene.xml"), dynamics, timestep=timestep)
         self.shaft_rpm = shaft_rpm
+
+    def _python_vessel(self, model: mujoco.MjModel, data: mujoco.MjData) -> RudderVessel:
+        return RudderVessel(model, data, self.dynamics)
 
     def initial_velocity(self, nu) -> np.ndarray:
         """``[u, v, p, r, delta(, n)]`` with NaN entries resolved.

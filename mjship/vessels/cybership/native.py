@@ -41,8 +41,8 @@ import numpy as np
 
 from mjship.core.dynamics import VesselDynamics
 from mjship.core.hotpath import planar_state
+from mjship.core.hull import FIXED_WIDTH, HullModel, hull_config, write_plugin_config
 from mjship.core.hull import PLUGIN as HULL_PLUGIN
-from mjship.core.hull import HullModel, hull_config
 from mjship.core.simulate import model_path
 from mjship.native.mjcf import load_model, model_with_plugin
 from mjship.native.vessel import NativeHullVessel
@@ -98,12 +98,27 @@ def planar_hull_model(
 ) -> mujoco.MjModel:
     """Compile ``scene`` (an MJCF file or an MjSpec) with the plugin on ``body`` configured as ``dynamics``
     (in place of the one the shipped file declares; the native library must be loaded:
-    :func:`mjship.native.available`), by :func:`mjship.native.mjcf.model_with_plugin`."""
+    :func:`mjship.native.available`), by :func:`mjship.native.mjcf.model_with_plugin`.
+
+    A file is compiled once: with room for any config (a 6x6 added mass, every number
+    :data:`~mjship.core.hull.FIXED_WIDTH` wide), then the config formed from that model's own
+    rigid body written in (:func:`~mjship.core.hull.write_plugin_config`, padded with blanks the
+    plugin skips: the numbers it reads are the config's)."""
+    name = prefix + body
+    if not isinstance(scene, mujoco.MjSpec):
+        room = hull_config(
+            added_mass=np.zeros((6, 6)), damping=np.zeros(6), damping_quadratic=np.zeros(6), width=FIXED_WIDTH
+        )
+        model = model_with_plugin(scene, body=name, plugin=PLUGIN, config=room)
+        b = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+        config = plugin_config(dynamics, HullModel.from_config(model, b, {}), width=width)
+        write_plugin_config(model, int(model.body_plugin[b]), config, pad=True)
+        return model
 
     def config(compiled: mujoco.MjModel, b: int) -> dict[str, str]:
         return plugin_config(dynamics, HullModel.from_config(compiled, b, {}), width=width)
 
-    return model_with_plugin(scene, body=prefix + body, plugin=PLUGIN, config=config)
+    return model_with_plugin(scene, body=name, plugin=PLUGIN, config=config)
 
 
 def world_wrench(q, tau_env) -> list[float]:
