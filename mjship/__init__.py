@@ -21,14 +21,14 @@ import importlib
 import warnings as _warnings
 from typing import TYPE_CHECKING, Any
 
-from mjship._version import __version__ as __version__
-
 # A MUJOCO_GL the user set is checked before any mjship module imports mujoco (a bad value
 # would make `import mujoco` fail); none is chosen here: the backend is chosen at the first
 # render (mjship.render.backend).  mjship.core.gl is standard library only.
 from mjship.core import gl as _gl
 
 _gl.check_user_choice()
+# ... and MuJoCo's GLFW context (glfw and libglfw) is loaded when a context is made, not by `import mujoco`
+_gl.defer_glfw()
 
 # glfw warns when it is imported (by dm_control, or MuJoCo's viewer) and finds no display:
 # "GLFWError: (65550) X11: The DISPLAY environment variable is missing".  Importing is not opening
@@ -37,6 +37,7 @@ _warnings.filterwarnings("ignore", message=r".*The DISPLAY environment variable 
 
 if TYPE_CHECKING:
     from mjship import suite, vessels
+    from mjship._version import __version__ as __version__
     from mjship.core.engine import plugin_library
     from mjship.core.runfolder import RunFolderError, load_run
     from mjship.core.schema import ScenarioError
@@ -81,6 +82,10 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
+    if name == "__version__":  # read from the installed distribution when asked (mjship._version)
+        from mjship import _version
+
+        return _version.version()
     if name not in _LAZY:
         raise AttributeError(f"module 'mjship' has no attribute {name!r}")
     module, attribute = _LAZY[name]
@@ -92,4 +97,4 @@ assert sorted(__all__) == sorted(_LAZY)
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))
+    return sorted(set(globals()) | set(_LAZY) | {"__version__"})

@@ -88,3 +88,60 @@ def check_user_choice() -> str | None:
     if PROBLEM is not None:
         os.environ["MUJOCO_GL"] = "disable"  # keep `import mujoco` (the physics) working
     return PROBLEM
+
+
+# -- MuJoCo's GLFW context, loaded when one is made ------------------------------------------------
+# With MUJOCO_GL unset on Linux, `import mujoco` imports its GLFW context (mujoco.glfw), which imports
+# the glfw package and loads libglfw (~0.05-0.15 s, and GLFW's warnings where there is no display)
+# for a physics run that never renders.  defer_glfw() puts a stand-in module at "mujoco.glfw" before
+# mujoco is imported: its GLContext loads the real module when a context is first made, then
+# points mujoco at the real class, so a context made later is MuJoCo's own GLFW context as before.
+
+_REAL = "mujoco.glfw"
+#: where mujoco keeps its context class (mujoco 4: rendering.classic; mujoco 3.x: gl_context)
+_HOLDERS = ("mujoco.rendering.classic.gl_context", "mujoco.rendering.classic.renderer", "mujoco.gl_context", "mujoco")
+
+
+class _DeferredGLFWContext:
+    """Stands for ``mujoco.glfw.GLContext`` until a context is made: then it is one (a subclass of
+    this class and of the real one, so subclasses MuJoCo forms, e.g. its renderer's, keep working)."""
+
+    _mixed: dict = {}
+
+    def __new__(cls, *args, **kwargs):
+        real = real_glfw_context()
+        mixed = cls._mixed.get(cls)
+        if mixed is None:
+            mixed = cls._mixed[cls] = type(cls.__name__, (cls, real), {})
+        return object.__new__(mixed)  # Python then calls the real __init__(*args, **kwargs)
+
+
+def real_glfw_context() -> type:
+    """MuJoCo's GLFW context class, importing it (and glfw) now; mujoco is pointed at it."""
+    stand_in = sys.modules.get(_REAL)
+    if stand_in is not None and getattr(stand_in, "_mjship_deferred", False):
+        del sys.modules[_REAL]
+    import importlib
+
+    real = importlib.import_module(_REAL).GLContext
+    for name in _HOLDERS:
+        holder = sys.modules.get(name)
+        if holder is not None and getattr(holder, "GLContext", None) is _DeferredGLFWContext:
+            holder.GLContext = real  # type: ignore[attr-defined]
+    return real
+
+
+def defer_glfw() -> bool:
+    """Before mujoco is imported, on Linux with ``MUJOCO_GL`` unset (MuJoCo would choose GLFW): put the
+    stand-in at ``mujoco.glfw``.  True if it did."""
+    if platform.system() != "Linux" or os.environ.get("MUJOCO_GL") is not None:
+        return False
+    if "mujoco" in sys.modules or _REAL in sys.modules:
+        return False
+    import types
+
+    stand_in = types.ModuleType(_REAL, "mjship's stand-in for mujoco.glfw until a GLFW context is made")
+    stand_in.GLContext = _DeferredGLFWContext  # type: ignore[attr-defined]
+    stand_in._mjship_deferred = True  # type: ignore[attr-defined]
+    sys.modules[_REAL] = stand_in
+    return True
