@@ -64,6 +64,16 @@ def _set_ctrlrange(model: mujoco.MjModel, name: str, limit: float) -> None:
         model.actuator_ctrllimited[aid] = 0
 
 
+def check_timestep(dynamics: RudderShip, timestep: float) -> None:
+    """``ValueError`` where ``timestep`` exceeds the steering machine's time constant."""
+    steering = dynamics.steering
+    if not steering.ideal and timestep > steering.time_constant:
+        raise ValueError(
+            f"timestep {timestep:g} s exceeds the steering machine's time "
+            f"constant {steering.time_constant:g} s (forward Euler would be inaccurate)"
+        )
+
+
 class RudderVessel(Vessel):
     """A 4-DOF rudder ship in an MjModel, with its rudder and propeller joints.
 
@@ -82,12 +92,7 @@ class RudderVessel(Vessel):
         super().__init__(model, data, dynamics, prefix=prefix)
         self.rudder_q, self.rudder_dof = _joint(model, prefix + "rudder")
         self.propeller_q, self.propeller_dof = _joint(model, prefix + "propeller")
-        steering = dynamics.steering
-        if not steering.ideal and model.opt.timestep > steering.time_constant:
-            raise ValueError(
-                f"timestep {model.opt.timestep:g} s exceeds the steering machine's time "
-                f"constant {steering.time_constant:g} s (forward Euler would be inaccurate)"
-            )
+        check_timestep(dynamics, model.opt.timestep)
         self._shaft = shaft
 
     # -- state ---------------------------------------------------------------
@@ -162,6 +167,7 @@ class RudderPlant(Plant):
     def __init__(
         self, dynamics: RudderShip, *, timestep: float, scene: str | Path | None = None, shaft_rpm: float | None = None
     ):
+        check_timestep(dynamics, timestep)  # now, not when the Python path's model is first compiled
         super().__init__(scene or model_path("container/scene.xml"), dynamics, timestep=timestep)
         self.shaft_rpm = shaft_rpm
 
