@@ -153,7 +153,8 @@ def model_with_plugin(
 
     A file with a ``config`` given as such is compiled once: its own MJCF tree (includes put in
     place, the plugins it declares removed: the shipped hulls carry the default parameter set's),
-    every number as the file writes it.  An MjSpec (or a callable ``config``) goes through
+    every number as the file writes it (compiled from XML, so asset files resolve from the working
+    folder, as on the MjSpec route: the shipped scenes have none).  An MjSpec (or a callable ``config``) goes through
     MuJoCo's XML writer, which writes numbers to 6 significant digits and so would round an
     inertia given as ``fullinertia`` (the Otter's, 1e-5 kg m^2 off): the body's inertial is then
     rewritten from the scene's compiled model at full precision, so the hull's rigid body (and the
@@ -169,7 +170,9 @@ def model_with_plugin(
         if root is None:
             root = _inlined(path.resolve(), path.resolve().parent)
         _attach(root, body=body, plugin=plugin, config=config, what=str(scene))
-        return compile_spec(_spec_of(root, path))
+        # MuJoCo's XML compiler, as for an MjSpec below: MuJoCo 3.3's MjSpec.from_string loses a
+        # plugin's config on the way to compile (the container ship's plugin then fails at once)
+        return mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
     spec = scene if isinstance(scene, mujoco.MjSpec) else load_spec(scene, plugin=False)
     root = ET.fromstring(spec.to_xml())
     hull = _body(root, body, str(scene))
