@@ -37,8 +37,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from mjship.core.engine import disable_idle_contacts
-from mjship.core.simulate import Plant, load_model, model_path
+from mjship.core.simulate import Plant, model_path
 from mjship.core.vessel import SimulationError, Vessel
 from mjship.vessels.container.dynamics import RudderShip
 
@@ -65,6 +64,16 @@ def _set_ctrlrange(model: mujoco.MjModel, name: str, limit: float) -> None:
         model.actuator_ctrllimited[aid] = 0
 
 
+def check_timestep(dynamics: RudderShip, timestep: float) -> None:
+    """``ValueError`` where ``timestep`` exceeds the steering machine's time constant."""
+    steering = dynamics.steering
+    if not steering.ideal and timestep > steering.time_constant:
+        raise ValueError(
+            f"timestep {timestep:g} s exceeds the steering machine's time "
+            f"constant {steering.time_constant:g} s (forward Euler would be inaccurate)"
+        )
+
+
 class RudderVessel(Vessel):
     """A 4-DOF rudder ship in an MjModel, with its rudder and propeller joints.
 
@@ -83,12 +92,7 @@ class RudderVessel(Vessel):
         super().__init__(model, data, dynamics, prefix=prefix)
         self.rudder_q, self.rudder_dof = _joint(model, prefix + "rudder")
         self.propeller_q, self.propeller_dof = _joint(model, prefix + "propeller")
-        steering = dynamics.steering
-        if not steering.ideal and model.opt.timestep > steering.time_constant:
-            raise ValueError(
-                f"timestep {model.opt.timestep:g} s exceeds the steering machine's time "
-                f"constant {steering.time_constant:g} s (forward Euler would be inaccurate)"
-            )
+        check_timestep(dynamics, model.opt.timestep)
         self._shaft = shaft
 
     # -- state ---------------------------------------------------------------
@@ -163,15 +167,12 @@ class RudderPlant(Plant):
     def __init__(
         self, dynamics: RudderShip, *, timestep: float, scene: str | Path | None = None, shaft_rpm: float | None = None
     ):
-        self.scene = Path(scene or model_path("container/scene.xml"))  # the MJCF, for renderers
-        self.model = load_model(self.scene, plugin=False)
-        self.model.opt.timestep = timestep
-        disable_idle_contacts(self.model)  # nothing in the scene collides
-        self.native, self.integrator = False, "euler"  # the Python path until use_integrator (mjship.core.engine)
-        self.data = mujoco.MjData(self.model)
-        self.dynamics = dynamics
-        self.vessel = RudderVessel(self.model, self.data, dynamics)
+        check_timestep(dynamics, timestep)  # now, not when the Python path's model is first compiled
+        super().__init__(scene or model_path("container/scene.xml"), dynamics, timestep=timestep)
         self.shaft_rpm = shaft_rpm
+
+    def _python_vessel(self, model: mujoco.MjModel, data: mujoco.MjData) -> RudderVessel:
+        return RudderVessel(model, data, self.dynamics)
 
     def initial_velocity(self, nu) -> np.ndarray:
         """``[u, v, p, r, delta(, n)]`` with NaN entries resolved.
