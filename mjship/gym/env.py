@@ -88,13 +88,16 @@ class SuiteEnv(gym.Env):
     Parameters
     ----------
     domain, task : a pair of :data:`mjship.suite.ALL_TASKS`, e.g. ``("cybership", "track_circle")``.
-    render_mode : ``None`` or ``"rgb_array"``.
-    width, height : rendered frame size [px]; camera : ``"chase"`` or ``"top"``.
+    render_mode : ``None``, ``"rgb_array"`` (``(height, width, 3)`` uint8 frames), ``"depth_array"``
+        (``(height, width)`` float32 distances from the camera [m]) or ``"human"`` (MuJoCo's interactive
+        viewer on the task's physics, synchronised at every :meth:`render`; needs a display).
+    width, height : rendered frame size [px]; camera : ``"chase"`` or ``"top"`` (not used by ``"human"``:
+        the viewer's camera tracks the hull).
     **task_kwargs : keyword arguments of the task factory (``time_limit`` [s], ``load``,
         ``params``, ...); not ``random``: seed through :meth:`reset`.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+    metadata = {"render_modes": ["rgb_array", "depth_array", "human"], "render_fps": 10}
 
     def __init__(
         self,
@@ -107,8 +110,10 @@ class SuiteEnv(gym.Env):
         camera: str = "chase",
         **task_kwargs,
     ):
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            modes = ", ".join(repr(m) for m in self.metadata["render_modes"])
+            raise ValueError(f"render_mode must be None or one of {modes}, got {render_mode!r}")
+        self._viewer = None
         if "random" in task_kwargs:
             raise ValueError("seed the environment with reset(seed=...), not random=")
         self.domain, self.task = domain, task
@@ -181,15 +186,49 @@ class SuiteEnv(gym.Env):
         return obs.copy(), float(time_step.reward), terminated, truncated, self._info()
 
     def render(self):
-        if self.render_mode != "rgb_array":
+        if self.render_mode is None:
+            return None
+        if self.render_mode == "human":
+            self._render_human()
             return None
         from mjship.render import backend
 
         if backend.select_backend() is not None:
             raise backend.gl_error()
-        return self._env.physics.render(self.height, self.width, camera_id=self.camera)
+        depth = self.render_mode == "depth_array"
+        return self._env.physics.render(self.height, self.width, camera_id=self.camera, depth=depth)
+
+    def _render_human(self) -> None:
+        """Open MuJoCo's passive viewer on the physics at the first call (its camera tracking the hull), then
+        synchronise it; a closed window is reopened at the next call."""
+        if self._viewer is not None and not self._viewer.is_running():
+            self._close_viewer()
+        if self._viewer is None:
+            import threading
+
+            import mujoco.viewer
+
+            from mjship.render.live import track_hull
+
+            physics = self._env.physics
+            before = set(threading.enumerate())
+            viewer = mujoco.viewer.launch_passive(
+                physics.model.ptr, physics.data.ptr, show_left_ui=False, show_right_ui=False
+            )
+            self._viewer_threads = set(threading.enumerate()) - before
+            track_hull(viewer, physics.model.ptr, physics.vessel.body)
+            self._viewer = viewer
+        self._viewer.sync()
+
+    def _close_viewer(self) -> None:
+        self._viewer.close()
+        for thread in self._viewer_threads:  # a daemon UI thread killed at exit aborts the interpreter
+            thread.join(timeout=10.0)
+        self._viewer = None
 
     def close(self):
+        if self._viewer is not None:
+            self._close_viewer()
         self._env.close()
 
 

@@ -236,3 +236,28 @@ def test_viewer_tracks_the_ship_and_draws_the_route_under_xvfb(xvfb, tmp_path, s
     size = np.array([bottom - top, right - left])
     offset = np.abs(np.argwhere(ship).mean(axis=0) - centre) / size
     assert (offset < 0.15).all(), f"the ship is {offset} window sizes off the centre"
+
+
+@pytest.mark.slow  # a real viewer window under Xvfb
+def test_gymnasium_human_render_mode_opens_the_viewer_under_xvfb(xvfb):
+    """``render_mode="human"`` opens MuJoCo's passive viewer on the env's own physics, its camera tracking the
+    hull, synchronised at every ``render()``; ``close()`` closes it."""
+    env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    env.update(DISPLAY=xvfb, PYTHONPATH=str(ROOT))
+    code = (
+        "import gymnasium as gym, mujoco, numpy as np, mjship.gym\n"
+        "env = gym.make('mjship/CyberShip-TrackCircle-v0', render_mode='human')\n"
+        "env.reset(seed=0)\n"
+        "for _ in range(5):\n"
+        "    env.step(np.zeros(2)); assert env.render() is None\n"
+        "viewer = env.unwrapped._viewer\n"
+        "assert viewer.is_running() and viewer.cam.type == mujoco.mjtCamera.mjCAMERA_TRACKING\n"
+        "assert viewer.cam.trackbodyid == env.unwrapped.physics.vessel.body\n"
+        "assert viewer.d is not None\n"
+        "env.close()\n"
+        "assert env.unwrapped._viewer is None\n"
+        "print('ok')\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=180)
+    assert out.returncode == 0, out.stderr[-3000:]
+    assert out.stdout.strip().endswith("ok")

@@ -252,3 +252,24 @@ def test_step_after_the_episode_ended_is_refused_until_reset():
         env.step(np.zeros(2))
     obs, _ = env.reset(seed=0)
     assert env.step(np.zeros(2))[1] >= 0.0  # a float reward again
+
+
+def test_depth_array_gives_distances_and_the_hull_is_nearer_than_the_sea():
+    """``render_mode="depth_array"``: float32 distances [m]; the chase camera sees the hull in front of the
+    sea behind it (the hull's pixels, from a segmentation render of the same frame, are the nearest)."""
+    env = gym.make("mjship/CyberShip-TrackCircle-v0", render_mode="depth_array", width=160, height=120)
+    env.reset(seed=0)
+    depth = env.render()
+    assert depth.shape == (120, 160) and depth.dtype == np.float32 and np.isfinite(depth).all() and (depth > 0).all()
+    physics = env.unwrapped.physics
+    seg = physics.render(120, 160, camera_id="chase", segmentation=True)
+    hull_geoms = np.flatnonzero(physics.model.geom_bodyid == physics.vessel.body)
+    hull = (seg[..., 1] == 5) & np.isin(seg[..., 0], hull_geoms)  # objtype 5: mjOBJ_GEOM
+    assert hull.sum() > 20
+    assert np.median(depth[hull]) < np.median(depth[~hull])
+    env.close()
+
+
+def test_an_unknown_render_mode_names_the_modes():
+    with pytest.raises(ValueError, match="one of 'rgb_array', 'depth_array', 'human', got 'ansi'"):
+        mjship.gym.SuiteEnv("cybership", "track_circle", render_mode="ansi")
