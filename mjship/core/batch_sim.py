@@ -119,6 +119,7 @@ def simulate_batch(
     full: bool = False,
     compact_below: float = 0.5,
     progress=None,
+    timer: bool | None = None,
 ) -> BatchResult:
     """Run ``n`` closed loops together for ``duration`` seconds.
 
@@ -139,6 +140,8 @@ def simulate_batch(
     compact_below : when the samples still running fall to this fraction of the fleet, carry on
         with a fleet of those only (the flagged ones are frozen anyway); 0 never compacts.
     progress : optional ``progress(done, total)`` called every control period.
+    timer : keep MuJoCo's timer callback in the loop (``data.timer``; default ``MJSHIP_TIMER=1``
+        or not: :mod:`mjship.core.timer`).
     """
     n = plant.n
     clock = Clock.of(plant.model.opt.timestep, control_period, duration)
@@ -244,7 +247,13 @@ def simulate_batch(
 
     with np.errstate(invalid="ignore", over="ignore"):
         done = run_periods(
-            clock, sample=sample, substep=substep, end_period=end_period, progress=progress, advance=advance
+            clock,
+            sample=sample,
+            substep=substep,
+            end_period=end_period,
+            progress=progress,
+            advance=advance,
+            timer=timer,
         )
         if done == n_control:
             final = observe(n_control, t_log[-1])

@@ -29,6 +29,7 @@ import mujoco.rollout
 import numpy as np
 
 from mjship.core.fleet import PlanarFleet
+from mjship.core.timer import lean_process
 
 #: The physics state a hull's row holds: time, qpos, qvel, act, plugin state (the current), ...
 STATE = int(mujoco.mjtState.mjSTATE_FULLPHYSICS)
@@ -51,13 +52,12 @@ def lean_timer() -> None:
     """Step without the Python bindings' timer callback (``mjcb_time``) in this process.
 
     The bindings install a C timer that MuJoCo calls around every pipeline stage: on a small hull
-    it is 40-60 % of a step.  ``mj_resetCallbacks`` (MuJoCo's API) sets it back to NULL; what is
-    lost is ``data.timer`` (MuJoCo's profiler reads zero).  Only where no other global callback
-    is set from Python (it resets those too): mjship's Monte Carlo workers.
+    it is 40-60 % of a step.  :func:`mjship.core.timer.lean_process` sets the pointer to NULL (and
+    only it: the other global callbacks stay); what is lost is ``data.timer`` (MuJoCo's profiler
+    reads zero).  For mjship's Monte Carlo workers; the loops themselves run untimed anyway
+    (:func:`mjship.core.timer.untimed`).
     """
-    getters = ("control", "passive", "act_bias", "act_dyn", "act_gain", "contactfilter", "sensor")
-    if all(getattr(mujoco, f"get_mjcb_{name}")() is None for name in getters):
-        mujoco.mj_resetCallbacks()
+    lean_process()
 
 
 class EngineFleet(PlanarFleet):

@@ -17,11 +17,14 @@ without a Python round trip; the times handed to ``sample`` are plain floats.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from typing import Callable
 
 import mujoco
 import numpy as np
+
+from mjship.core.timer import untimed
 
 
 def substeps(timestep: float, period: float) -> int:
@@ -79,6 +82,7 @@ def run_periods(
     end_period: Callable[[int, float], None],
     progress=None,
     advance: Callable[[int], None] | None = None,
+    timer: bool | None = None,
 ) -> int:
     """The zero-order-hold loop; returns how many periods ran.
 
@@ -87,6 +91,9 @@ def run_periods(
     held -- ``advance(n)`` where given (:func:`vessel_advance`), else :func:`hold` of ``substep``;
     ``end_period(i, t_{i+1})`` checks the physics and sets the clock; ``progress(i + 1, periods)``
     if given.  The times are plain floats ``i Ts``.
+
+    The periods run without MuJoCo's timer callback (:func:`mjship.core.timer.untimed`:
+    ``data.timer`` durations stay zero) unless ``timer`` is true (or ``MJSHIP_TIMER=1``).
     """
     if advance is None:
         if substep is None:
@@ -98,19 +105,23 @@ def run_periods(
 
     times = clock.times.tolist()
     n_sub = clock.substeps
-    for i in range(clock.periods):
-        if sample(i, times[i]) is False:
-            return i
-        advance(n_sub)
-        end_period(i, times[i + 1])
-        if progress is not None:
-            progress(i + 1, clock.periods)
+    with untimed(timer):
+        for i in range(clock.periods):
+            if sample(i, times[i]) is False:
+                return i
+            advance(n_sub)
+            end_period(i, times[i + 1])
+            if progress is not None:
+                progress(i + 1, clock.periods)
     return clock.periods
 
 
 def vessel_substep(vessel, load, model, data) -> Callable[[], None]:
     """One physics sub-step of a MuJoCo hull: the load (and current) at this time and state, then ``mj_step``."""
     apply_environment = vessel.apply_environment
+    if getattr(vessel, "_wrench_map", False) is None:  # the Python path's constant wrench map, made now:
+        vessel.wrench_from_qfrc([0.0] * (vessel.index.dof_slice.stop - vessel.index.dof_slice.start))
+        # (it makes an MjData, which on mujoco 3.x reinstalls the bindings' timer: not inside the loop)
 
     def substep() -> None:
         apply_environment(load)
@@ -129,11 +140,7 @@ def vessel_advance(vessel, load, model, data) -> Callable[[int], None]:
     """
     if load is None and getattr(vessel, "native", False):
         vessel.apply_environment(None)
-
-        def engine(n: int) -> None:
-            mujoco.mj_step(model, data, n)
-
-        return engine
+        return functools.partial(mujoco.mj_step, model, data)  # engine(n): mj_step(model, data, n)
     substep = vessel_substep(vessel, load, model, data)
 
     def python(n: int) -> None:

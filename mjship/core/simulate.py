@@ -22,6 +22,7 @@ from mjship.core.hotpath import SampledReference
 from mjship.core.loads import EnvironmentLoad
 from mjship.core.loop import Clock, control_steps, run_periods, substeps, vessel_advance  # noqa: F401  (timing re-exported)
 from mjship.core.references import Reference
+from mjship.core.timer import untimed
 from mjship.core.vessel import SimulationError, Vessel, check_warnings
 from mjship.native.mjcf import load_model, load_spec  # noqa: F401  (load_spec: re-exported for the layers above)
 
@@ -132,6 +133,7 @@ def simulate(
     load: EnvironmentLoad | None = None,
     seed: int = 0,
     progress=None,
+    timer: bool | None = None,
 ) -> Log:
     """Run the closed loop for ``duration`` seconds and log it at the control period.
 
@@ -139,19 +141,19 @@ def simulate(
     with ``has_current`` also gives the world-frame current, which acts through
     the relative velocity (:mod:`mjship.core.dynamics`).
     Raises :class:`~mjship.core.vessel.SimulationError` when the physics blows up.
+    The loop steps without MuJoCo's timer callback (``data.timer`` durations stay zero,
+    :mod:`mjship.core.timer`) unless ``timer`` is true or ``MJSHIP_TIMER=1``.
     """
     model, data, vessel = plant.model, plant.data, plant.vessel
     clock = Clock.of(model.opt.timestep, control_period, duration)
     n_control = clock.periods
-    plant.reset(q0, nu0)
+    with untimed(timer):  # (its mj_forward; the loop is run_periods' block: data.timer stays zero)
+        plant.reset(q0, nu0)
     controller.reset()
     if load is not None:
         load.reset(np.random.default_rng(seed), duration)
     ns, nu_act = len(plant.dynamics.state_names), len(plant.dynamics.actuators)
     t_log = clock.times
-    states = np.empty((n_control + 1, ns))
-    commands = np.zeros((n_control + 1, nu_act))
-    applied = np.zeros((n_control + 1, nu_act))
     ref = np.asarray(reference.position(t_log), float) if reference is not None else np.full((n_control + 1, 2), np.nan)
     ctrl = data.ctrl[vessel.index.ctrl_slice]
     # plain floats for state, reference and command where the vessel offers its state as floats
@@ -163,10 +165,20 @@ def simulate(
     measure = state_floats if state_floats is not None else plant.measured_state
     if plain and isinstance(reference, Reference):
         reference = SampledReference(reference, t_log[:-1], control_period)
+    # the log: one row a period, as tuples of floats (plain path) or arrays, stacked at the end
+    states: list = []
+    commands: list = []
+    applied: list = []
+    log_state, log_command, log_applied = states.append, commands.append, applied.append
+    actuator_force = vessel.actuator_force
+    clamp = None  # the actuator limits on the command's floats: what Vessel.actuator_force reads back from ctrl
+    if plain and type(vessel).actuator_force is Vessel.actuator_force:
+        clamp = list(zip(vessel.index.lo, vessel.index.hi))
+    ctrl_set = ctrl.__setitem__
 
     def sample(i: int, t: float) -> None:
         state = measure()
-        states[i] = state
+        log_state(tuple(state) if plain else state)
         command = controller(t, state, reference)
         if not (plain and type(command) is list):  # a float path's command is a list already
             command = (
@@ -177,12 +189,28 @@ def simulate(
         finite = math.isfinite(sum(command)) if plain else bool(np.all(np.isfinite(command)))
         if not finite:  # (a sum is NaN when any term is NaN or when +inf meets -inf)
             raise SimulationError(f"controller returned a non-finite command {command} at t = {t:.6g} s")
-        commands[i] = command
+        if plain and type(command) is list and len(command) == nu_act:
+            command = tuple(command)  # (a controller may reuse its list)
+            for k, c in enumerate(command):
+                ctrl_set(k, c)
+            log_command(command)
+            if clamp is not None:
+                log_applied(tuple([min(max(c, lo), hi) for c, (lo, hi) in zip(command, clamp)]))
+            else:
+                log_applied(actuator_force())
+            return
+        row = np.zeros(nu_act)
+        row[:] = command  # (broadcasts as the log's rows always did)
+        log_command(row)
         ctrl[:] = command
-        applied[i] = vessel.actuator_force()
+        log_applied(actuator_force())
+
+    warnings = data.warning.number  # a view of MuJoCo's warning counters
+    warned = warnings.tolist
 
     def end_period(i: int, t_next: float) -> None:
-        check_warnings(data, time=t_next)
+        if any(warned()):  # any warning at all: is it one of the fatal ones?
+            check_warnings(data, time=t_next)
         data.time = t_next  # no drift of the clock from summing dt
 
     started = time.perf_counter()
@@ -192,17 +220,22 @@ def simulate(
         advance=vessel_advance(vessel, load, model, data),
         end_period=end_period,
         progress=progress,
+        timer=timer,
     )
-    states[-1] = plant.measured_state()
-    if not np.all(np.isfinite(states)):
+    states.append(plant.measured_state())
+    commands.append(commands[-1])
+    applied.append(applied[-1])
+    states_arr = np.array(states, float).reshape(n_control + 1, ns)
+    if not np.all(np.isfinite(states_arr)):
         raise SimulationError("the state became non-finite")
-    commands[-1], applied[-1] = commands[-2], applied[-2]
+    commands_arr = np.array(commands, float).reshape(n_control + 1, nu_act)
+    applied_arr = np.array(applied, float).reshape(n_control + 1, nu_act)
     return Log(
         t_log,
-        states,
+        states_arr,
         ref,
-        commands,
-        applied,
+        commands_arr,
+        applied_arr,
         plant.dynamics.state_names,
         plant.dynamics.actuators,
         wall_time=time.perf_counter() - started,
