@@ -1,23 +1,33 @@
 """Native (in-engine) hydrodynamics: closed-loop speed as ratios to a bare mj_step, in one run.
 
-    python benchmarks/bench_native.py [--seconds 40] [--repeats 3] [--calls-only]
+    python benchmarks/bench_native.py [--seconds 40] [--repeats 3] [--calls-only] [--clock wall|cpu]
 
-Prints, best of ``--repeats`` (the machine is shared: the best run is the least disturbed):
+``--clock cpu`` times with ``time.thread_time`` (the CPU the timing thread used: on a machine loaded
+by other jobs it leaves out the time it waits for a core; the ``mujoco.batch.Batch`` fleet rows,
+stepped on its own threads, are left out then); ``wall`` (default) with ``time.perf_counter``.
 
-* bare ``mj_step`` of the CyberShip scene without hydrodynamics, as MuJoCo loads it
-  (contacts on) and with contacts off (what mjship's plants use: nothing collides);
+Prints, best of ``--repeats`` (the machine is shared: the best run is the least disturbed), with
+MuJoCo's timer callback off (``mjcb_time`` NULL: how mjship's loops step, :mod:`mjship.core.timer`)
+and on (the bindings' timer, ``timer=True``), each against the *lean* baseline of the same timer
+setting: a bare ``mj_step`` of the scene without hydrodynamics, contacts off (what mjship's plants
+use: nothing collides), the same integrator:
+
+* bare ``mj_step`` of the CyberShip scene without hydrodynamics, contacts off, Euler and RK4 (the
+  baselines), and Euler as MuJoCo loads it (contacts on: for comparison only);
 * ``mj_step`` of the scene with the ``mjship.hull`` plugin (configured as the CyberShip), Euler and RK4;
 * ``simulate`` of the ``eight`` scenario (controller C2 and log included) per physics
-  step: Python reference path (Euler), native Euler, native RK4;
+  step: Python reference path (Euler), native Euler, native RK4, also against the plugin's own
+  ``mj_step`` (the plant without a loop);
 * controller calls C1/C2/C3 (paper B) and the Tytus chain (paper A: alone, and behind the
   enclosure LOS and ILOS guidance of the container scenarios), numpy and plain floats, microseconds
   (``--calls-only``: these alone);
 * ``env.step`` of the suite's ``cybership/track_eight`` and dm_control's ``cartpole/swingup``;
-* a fleet of 1000 CyberShips with the plugin on ``mujoco.batch.Batch`` (one and two threads),
+* (timer off) a fleet of 1000 CyberShips with the plugin on ``mujoco.batch.Batch`` (one and two threads),
   against today's fleet (1000 hulls in one MjModel, loads in numpy: ``mjship.vessels.cybership.fleet``);
 * error against ``solve_ivp`` and cost per integrator and step (paper B 4.3, 120 s);
-* the Otter (``mjship.hull`` configured as the Otter): bare ``mj_step`` of its scene, ``simulate`` of ``otter-eight``
-  per physics step (Python reference path, native Euler, native RK4) and its error against
+* the Otter (``mjship.hull`` configured as the Otter): bare ``mj_step`` of its scene (contacts off, Euler and RK4),
+  ``simulate`` of ``otter-eight`` per physics step (Python reference path, native Euler, native RK4), both
+  timer settings, and its error against
   ``solve_ivp`` and cost per integrator and step (120 s).  ``--only otter`` runs this part alone.
 """
 
@@ -39,7 +49,11 @@ import numpy as np  # noqa: E402
 
 from mjship import native  # noqa: E402
 from mjship.core.simulate import load_model, simulate  # noqa: E402
+from mjship.core.timer import untimed  # noqa: E402
 from mjship.scenario.scenario import load_scenario  # noqa: E402
+
+CLOCK = {"wall": time.perf_counter, "cpu": time.thread_time}
+clock = time.perf_counter  # set by --clock
 
 
 class Timings:
@@ -49,18 +63,30 @@ class Timings:
     def __init__(self):
         self.items: list[tuple[str, object, int]] = []
 
-    def add(self, name: str, fn, per: int) -> None:
-        """``fn()`` does ``per`` units of work (steps, calls)."""
-        self.items.append((name, fn, per))
+    def add(self, name: str, fn, per: int, timer: bool = False) -> None:
+        """``fn()`` does ``per`` units of work (steps, calls), with MuJoCo's timer callback on (``timer``) or off."""
+
+        def timed(fn=fn, timer=timer):
+            with untimed(timer):
+                fn()
+
+        self.items.append((name, timed, per))
 
     def run(self, repeats: int) -> dict[str, float]:
         out = {name: np.inf for name, _, _ in self.items}
         for _ in range(repeats):
             for name, fn, per in self.items:
-                start = time.perf_counter()
+                start = clock()
                 fn()
-                out[name] = min(out[name], (time.perf_counter() - start) / per)
+                out[name] = min(out[name], (clock() - start) / per)
         return out
+
+
+def lean(model, integrator=mujoco.mjtIntegrator.mjINT_EULER):
+    """``model`` with contacts off and ``integrator``: the baseline's settings (and the plants')."""
+    model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    model.opt.integrator = integrator
+    return model
 
 
 def bare_steps(model, n: int):
@@ -70,7 +96,7 @@ def bare_steps(model, n: int):
     return lambda: mujoco.mj_step(model, data, n)
 
 
-def closed_loop(integrator: str, seconds: float, name: str = "eight"):
+def closed_loop(integrator: str, seconds: float, name: str = "eight", timer: bool = False):
     """``simulate`` on scenario ``name`` with ``integrator`` ("python": the reference path), and its step count."""
     scenario = load_scenario(name).with_changes("scenario", duration=seconds)
     s = scenario.settings
@@ -90,6 +116,7 @@ def closed_loop(integrator: str, seconds: float, name: str = "eight"):
             q0=setup.q0,
             nu0=setup.nu0,
             load=setup.load,
+            timer=timer,
         )
 
     return run, round(s["duration"] / s["timestep"])
@@ -230,13 +257,17 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--only", choices=("all", "otter"), default="all", help="otter: the Otter's figures alone")
     parser.add_argument("--calls-only", action="store_true", help="time the controller calls only")
+    parser.add_argument("--clock", choices=tuple(CLOCK), default="wall", help="wall time or the process's CPU time")
     args = parser.parse_args()
+    global clock
+    clock = CLOCK[args.clock]
     if not native.available():
         sys.exit("native hydrodynamics unavailable: nothing to compare")
     load1 = os.getloadavg()[0]
     print(
         f"# {platform.processor() or platform.machine()}, {os.cpu_count()} cores, python "
-        f"{platform.python_version()}, mujoco {mujoco.__version__}; load average at start {load1:.2f}"
+        f"{platform.python_version()}, mujoco {mujoco.__version__}, numpy {np.__version__}; "
+        f"load average at start {load1:.2f}; clock: {args.clock}"
     )
     if args.only == "otter":
         otter(args)
@@ -255,23 +286,33 @@ def main() -> None:
         print(f"\n# load average at end {os.getloadavg()[0]:.2f}")
         return
     scene = model_path("cybership/scene.xml")
-    plain = load_model(scene, plugin=False)  # the bare scene: no hydrodynamics
-    no_contact = load_model(scene, plugin=False)
-    no_contact.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
     n = 20000
     steps, calls, envs = Timings(), Timings(), Timings()
-    steps.add("bare mj_step, scene as loaded (contacts on)", bare_steps(plain, n), n)
-    steps.add("bare mj_step, contacts off", bare_steps(no_contact, n), n)
-    for name, integ in (("Euler", mujoco.mjtIntegrator.mjINT_EULER), ("RK4", mujoco.mjtIntegrator.mjINT_RK4)):
-        model = planar_hull_model(scene, PlanarShip(parameter_set("paper_b")))
-        model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
-        model.opt.integrator = integ
-        steps.add(f"mj_step with the hydro plugin, {name}", bare_steps(model, n), n)
-    for name in ("python", "euler", "rk4"):
-        label = {"python": "Python reference path, Euler", "euler": "native, Euler", "rk4": "native, RK4"}[name]
-        steps.add(f"simulate eight (C2 + log), {label}", *closed_loop(name, args.seconds))
-
-    for nthread in (1, 2):
+    euler, rk4 = mujoco.mjtIntegrator.mjINT_EULER, mujoco.mjtIntegrator.mjINT_RK4
+    for timer in (False, True):
+        tag = TAG[timer]
+        steps.add(
+            f"bare mj_step, contacts off, Euler, {tag}", bare_steps(lean(load_model(scene, plugin=False)), n), n, timer
+        )
+        steps.add(
+            f"bare mj_step, contacts off, RK4, {tag}",
+            bare_steps(lean(load_model(scene, plugin=False), rk4), n),
+            n,
+            timer,
+        )
+        steps.add(
+            f"bare mj_step, scene as loaded (contacts on), Euler, {tag}",
+            bare_steps(load_model(scene, plugin=False), n),
+            n,
+            timer,
+        )
+        for name, integ in (("Euler", euler), ("RK4", rk4)):
+            model = lean(planar_hull_model(scene, PlanarShip(parameter_set("paper_b"))), integ)
+            steps.add(f"mj_step with the hydro plugin, {name}, {tag}", bare_steps(model, n), n, timer)
+        for name in ("python", "euler", "rk4"):
+            label = {"python": "Python reference path, Euler", "euler": "native, Euler", "rk4": "native, RK4"}[name]
+            steps.add(f"simulate eight (C2 + log), {label}, {tag}", *closed_loop(name, args.seconds, timer=timer))
+    for nthread in (1, 2) if args.clock == "wall" else ():  # (its own threads: no thread_time)
         fleet = planar_hull_model(scene, PlanarShip(parameter_set("paper_b")))
         fleet.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
         batch = mujoco.batch.Batch(fleet, 1000, nthread=nthread, persistent=True)
@@ -281,7 +322,7 @@ def main() -> None:
             f"fleet of 1000 on mujoco.batch.Batch, plugin, Euler, {nthread} thread(s), per vessel-step",
             lambda b=batch: b.step(nstep=10),
             10 * 1000,
-        )
+        )  # (timer off)
     from mjship.vessels.cybership.fleet import BatchPlant
 
     fleet_plant = BatchPlant([parameter_set("paper_b")] * 1000, timestep=0.005)
@@ -298,10 +339,7 @@ def main() -> None:
         10 * 1000,
     )
     rows = steps.run(args.repeats)
-    bare = rows["bare mj_step, scene as loaded (contacts on)"]
-    print("\n| what | us per physics step | steps/s | x bare mj_step (contacts on) |\n|---|---|---|---|")
-    for name, sec in rows.items():
-        print(f"| {name} | {sec * 1e6:.2f} | {1 / sec:,.0f} | {sec / bare:.2f} |")
+    print_steps(rows)
     controller_calls(calls)
     print("\n| controller | us per call |\n|---|---|")
     for name, sec in calls.run(10 * args.repeats).items():
@@ -322,26 +360,57 @@ def main() -> None:
     otter(args)
 
 
+TAG = {False: "timer off", True: "timer on"}
+
+
+def print_steps(rows: dict[str, float], prefix: str = "") -> None:
+    """The step table: each row against the lean bare step (contacts off) of its integrator and timer
+    setting, and a closed loop also against the plugin's own step (the plant alone) where there is one."""
+    print(
+        "\n| what | us per physics step | steps/s | x bare mj_step (contacts off, same integrator and timer) "
+        "| x the plugin's mj_step (same integrator and timer) |\n|---|---|---|---|---|"
+    )
+    for name, sec in rows.items():
+        tag = TAG[name.endswith(TAG[True])]
+        integrator = "RK4" if "RK4" in name else "Euler"
+        bare = rows.get(f"{prefix}bare mj_step, contacts off, {integrator}, {tag}")
+        plugin = (
+            rows.get(f"mj_step with the hydro plugin, {integrator}, {tag}")
+            if not prefix and "simulate" in name
+            else None
+        )
+        ratio = f"{sec / bare:.2f}" if bare else ""
+        versus = f"{sec / plugin:.2f}" if plugin else ""
+        print(f"| {name} | {sec * 1e6:.2f} | {1 / sec:,.0f} | {ratio} | {versus} |")
+
+
 def otter(args) -> None:
     """The Otter's figures: closed loop per physics step against its bare scene, accuracy against cost."""
     from mjship.core.simulate import model_path
     from mjship.vessels.otter.params import SCENE
 
-    plain = load_model(model_path(SCENE), plugin=False)  # the bare scene: no hydrodynamics
-    n = 20000
-    steps = Timings()
-    steps.add("Otter: bare mj_step, scene as loaded (contacts on)", bare_steps(plain, n), n)
-    for name in ("python", "euler", "rk4"):
-        label = {"python": "Python reference path, Euler", "euler": "native, Euler", "rk4": "native, RK4"}[name]
+    scene, n, steps = model_path(SCENE), 20000, Timings()
+    for timer in (False, True):
+        tag = TAG[timer]
         steps.add(
-            f"Otter: simulate otter-eight (C2 + allocation + log), {label}",
-            *closed_loop(name, args.seconds, "otter-eight"),
+            f"Otter: bare mj_step, contacts off, Euler, {tag}",
+            bare_steps(lean(load_model(scene, plugin=False)), n),
+            n,
+            timer,
         )
-    rows = steps.run(args.repeats)
-    bare = rows["Otter: bare mj_step, scene as loaded (contacts on)"]
-    print("\n| what | us per physics step | steps/s | x bare mj_step of the Otter scene |\n|---|---|---|---|")
-    for name, sec in rows.items():
-        print(f"| {name} | {sec * 1e6:.2f} | {1 / sec:,.0f} | {sec / bare:.2f} |")
+        steps.add(
+            f"Otter: bare mj_step, contacts off, RK4, {tag}",
+            bare_steps(lean(load_model(scene, plugin=False), mujoco.mjtIntegrator.mjINT_RK4), n),
+            n,
+            timer,
+        )
+        for name in ("python", "euler", "rk4"):
+            label = {"python": "Python reference path, Euler", "euler": "native, Euler", "rk4": "native, RK4"}[name]
+            steps.add(
+                f"Otter: simulate otter-eight (C2 + allocation + log), {label}, {tag}",
+                *closed_loop(name, args.seconds, "otter-eight", timer=timer),
+            )
+    print_steps(steps.run(args.repeats), prefix="Otter: ")
     print(
         "\n| Otter (otter-eight), integrator, step | position error over 120 s [m] | heading error [rad] | "
         "us per simulated s (open-loop replay) |\n|---|---|---|---|"

@@ -171,9 +171,9 @@ def simulate(
     applied: list = []
     log_state, log_command, log_applied = states.append, commands.append, applied.append
     actuator_force = vessel.actuator_force
-    clamp = None  # the actuator limits on the command's floats: what Vessel.actuator_force reads back from ctrl
-    if plain and type(vessel).actuator_force is Vessel.actuator_force:
-        clamp = list(zip(vessel.index.lo, vessel.index.hi))
+    # the actuator limits on the command's floats: what Vessel.actuator_force reads back from ctrl
+    clamp = plain and type(vessel).actuator_force is Vessel.actuator_force
+    lower, upper = vessel.index.lo, vessel.index.hi
     ctrl_set = ctrl.__setitem__
 
     def sample(i: int, t: float) -> None:
@@ -194,8 +194,8 @@ def simulate(
             for k, c in enumerate(command):
                 ctrl_set(k, c)
             log_command(command)
-            if clamp is not None:
-                log_applied(tuple([min(max(c, lo), hi) for c, (lo, hi) in zip(command, clamp)]))
+            if clamp:
+                log_applied(tuple(map(min, map(max, command, lower), upper)))  # min(max(c, lo), hi)
             else:
                 log_applied(actuator_force())
             return
