@@ -311,7 +311,8 @@ def main() -> None:
             steps.add(f"mj_step with the hydro plugin, {name}, {tag}", bare_steps(model, n), n, timer)
         for name in ("python", "euler", "rk4"):
             label = {"python": "Python reference path, Euler", "euler": "native, Euler", "rk4": "native, RK4"}[name]
-            steps.add(f"simulate eight (C2 + log), {label}, {tag}", *closed_loop(name, args.seconds, timer=timer))
+            run, per = closed_loop(name, args.seconds, timer=timer)
+            steps.add(f"simulate eight (C2 + log), {label}, {tag}", run, per, timer)
     for nthread in (1, 2) if args.clock == "wall" else ():  # (its own threads: no thread_time)
         fleet = planar_hull_model(scene, PlanarShip(parameter_set("paper_b")))
         fleet.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
@@ -409,6 +410,7 @@ def otter(args) -> None:
             steps.add(
                 f"Otter: simulate otter-eight (C2 + allocation + log), {label}, {tag}",
                 *closed_loop(name, args.seconds, "otter-eight", timer=timer),
+                timer,
             )
     print_steps(steps.run(args.repeats), prefix="Otter: ")
     print(

@@ -37,6 +37,7 @@ import numpy as np
 
 from .gains import gains_from_roots
 
+_sin, _cos, _atan2, _floor = math.sin, math.cos, math.atan2, math.floor  # the float path's
 _SCALAR_OPS = SimpleNamespace(sin=math.sin, cos=math.cos, atan2=math.atan2, floor=math.floor)
 _ARRAY_OPS = SimpleNamespace(sin=np.sin, cos=np.cos, atan2=np.arctan2, floor=np.floor)
 
@@ -137,7 +138,9 @@ class LinearAlgebraController:
             prm.d33 / prm.m33,
         )
         self._floats = self._scalar_consts is not None and self.integral_on == "position"  # a float path
-        self._fast = (self.period, self.p, self._period_heading, self.taylor_order + 1, self.anti_windup)
+        consts = self._scalar_consts or (None, None, None)
+        self._fast = (self.period, self.p, self._period_heading, self.taylor_order + 1, self.anti_windup, *consts)
+        self._fast += (self._law_consts,)
         self._table_of, self._table = None, {}  # the float path's reference and its position table
         self._integrators = None  # {channel: [U1..Up]}
         self._history = {"psi": [], "u": [], "r": []}
@@ -192,10 +195,8 @@ class LinearAlgebraController:
         return angle + period * ops.floor((near - angle) / period + 0.5)
 
     # -- the law -------------------------------------------------------------
-    def __call__(self, t: float, state, reference) -> np.ndarray:
-        """Commands ``[Tu, Tr]`` (shape ``(2,)`` or ``(n, 2)``) for ``state = [x, y, psi, u, v, r]``."""
-        if type(state) is list and self._floats:
-            return self._call_floats(t, state, reference)
+    def _call_general(self, t: float, state, reference) -> np.ndarray:
+        """:meth:`__call__` on numpy (a batch, or a state that is not a list of floats)."""
         if type(state) is not list:
             state = np.asarray(state, float)
         scalar = type(state) is list or state.ndim == 1
@@ -260,66 +261,90 @@ class LinearAlgebraController:
         self._saturated = float(saturated) if scalar else saturated.astype(float)
         return command
 
-    def _call_floats(self, t: float, state: list, reference) -> list[float]:
-        """:meth:`__call__` for one vessel on Python floats (``integral_on="position"``): ``[Tu, Tr]``.
+    def __call__(self, t: float, state, reference):
+        """Commands ``[Tu, Tr]`` (shape ``(2,)`` or ``(n, 2)``) for ``state = [x, y, psi, u, v, r]``.
 
-        The same operations in the same order as the general path (so the same
-        commands, bit for bit: ``tests/native/test_native_hotpath.py``), without numpy,
-        dictionaries or helper calls: the single-vessel loop's hot path.  A reference
-        with a ``position_table`` (a dict from the control instants ``t`` and ``t + Ts``
-        to ``(x, y)`` tuples, :class:`mjship.core.hotpath.SampledReference`) is read
-        from it; any other time goes to ``reference.position``.
+        A list of floats (one vessel, ``integral_on="position"``) takes the float path below and
+        gets a list ``[Tu, Tr]``: the same operations in the same order as the general path
+        (:meth:`_call_general`, so the same commands, bit for bit:
+        ``tests/native/test_native_hotpath.py``), without numpy, dictionaries or helper calls: the
+        single-vessel loop's hot path.  A reference with a ``position_table`` (a dict from the
+        control instants ``t`` and ``t + Ts`` to ``(x, y)`` tuples,
+        :class:`mjship.core.hotpath.SampledReference`) is read from it; any other time goes to
+        ``reference.position``.
         """
+        if type(state) is not list or not self._floats:
+            return self._call_general(t, state, reference)
         x, y, psi, u, v, r = state
-        ts, p, period, keep, anti_windup = self._fast
+        ts, p, period, keep, anti_windup, k, gains, limits, law = self._fast
         if reference is not self._table_of:  # the reference's table, looked up once per reference
             self._table_of, self._table = reference, getattr(reference, "position_table", None) or {}
         table, t1 = self._table, t + ts
         xr, yr = table.get(t) or _point(reference, t)
         xr1, yr1 = table.get(t1) or _point(reference, t1)
-        k, gains, limits = self._scalar_consts
-        if self._integrators is None:
-            self._integrators = {c: [0.0] * p for c in self.channels}
         ex, ey = xr - x, yr - y
-        int_x = int_y = 0.0
         if p:
-            gate = 1.0 - self._saturated if anti_windup else 1.0
-            sx, sy = self._integrators["x"], self._integrators["y"]
-            src_x, src_y, step, int_x, int_y = ex, ey, gate * ts, 0, 0  # sum() starts from int 0 too
-            for j in range(p):
-                sx[j] = src_x = sx[j] + step * src_x
-                sy[j] = src_y = sy[j] + step * src_y
-                int_x += gains[j] * src_x
-                int_y += gains[j] * src_y
-        dx = xr1 - k * ex + int_x - x
-        dy = yr1 - k * ey + int_y - y
-        a = dy / ts - v * math.cos(psi)
-        b = dx / ts + v * math.sin(psi)
-        angle = math.atan2(a, b)
-        psi_ez = angle + period * math.floor((psi - angle) / period + 0.5)  # eq. 6, branch nearest psi
-        u_ez = a * math.sin(psi_ez) + b * math.cos(psi_ez)  # eq. 7
-        e_psi = psi_ez - psi
+            integrators = self._integrators
+            if integrators is None:
+                integrators = self._integrators = {c: [0.0] * p for c in self.channels}
+            sx, sy = integrators["x"], integrators["y"]
+            step = (1.0 - self._saturated if anti_windup else 1.0) * ts
+            if p == 1:  # C2: the loop below, once (sum() starts from int 0: 0 + g s is g s to the bit)
+                sx[0] = src_x = sx[0] + step * ex
+                sy[0] = src_y = sy[0] + step * ey
+                int_x, int_y = 0 + gains[0] * src_x, 0 + gains[0] * src_y
+            elif p == 2:  # C3: twice
+                g0, g1 = gains
+                sx[0] = src_x = sx[0] + step * ex
+                sy[0] = src_y = sy[0] + step * ey
+                int_x, int_y = 0 + g0 * src_x, 0 + g0 * src_y
+                sx[1] = src_x = sx[1] + step * src_x
+                sy[1] = src_y = sy[1] + step * src_y
+                int_x += g1 * src_x
+                int_y += g1 * src_y
+            else:
+                src_x, src_y, int_x, int_y = ex, ey, 0, 0  # sum() starts from int 0 too
+                for j in range(p):
+                    sx[j] = src_x = sx[j] + step * src_x
+                    sy[j] = src_y = sy[j] + step * src_y
+                    int_x += gains[j] * src_x
+                    int_y += gains[j] * src_y
+            dx = xr1 - k * ex + int_x - x
+            dy = yr1 - k * ey + int_y - y
+        else:
+            if self._integrators is None:
+                self._integrators = {c: [] for c in self.channels}
+            dx = xr1 - k * ex + 0.0 - x
+            dy = yr1 - k * ey + 0.0 - y
+        a = dy / ts - v * _cos(psi)
+        b = dx / ts + v * _sin(psi)
+        angle = _atan2(a, b)
+        psi_ez = angle + period * _floor((psi - angle) / period + 0.5)  # eq. 6, branch nearest psi
+        u_ez = a * _sin(psi_ez) + b * _cos(psi_ez)  # eq. 7
         # the Taylor extrapolations (_extrapolate), written out: histories newest first, shifted in place
         hp, hu, hr = self._hists
-        if len(hp) == keep == 2:  # the default order 1, past its first call
+        if keep == 2 and len(hp) == 2:  # the default order 1, past its first call
             h = hp[0]
-            hp[1], hp[0] = h, psi_ez
-            r_ez = (2.0 * psi_ez + -1.0 * h - k * e_psi + 0.0 - psi) / ts  # eq. 8
+            hp[1] = h
+            hp[0] = psi_ez
+            r_ez = (2.0 * psi_ez + -1.0 * h - k * (psi_ez - psi) + 0.0 - psi) / ts  # eq. 8
             h = hu[0]
-            hu[1], hu[0] = h, u_ez
+            hu[1] = h
+            hu[0] = u_ez
             u_next = 2.0 * u_ez + -1.0 * h - k * (u_ez - u) + 0.0
             h = hr[0]
-            hr[1], hr[0] = h, r_ez
+            hr[1] = h
+            hr[0] = r_ez
             r_next = 2.0 * r_ez + -1.0 * h - k * (r_ez - r) + 0.0
         else:
-            r_ez = (_taylor(hp, psi_ez, keep) - k * e_psi + 0.0 - psi) / ts  # eq. 8
+            r_ez = (_taylor(hp, psi_ez, keep) - k * (psi_ez - psi) + 0.0 - psi) / ts  # eq. 8
             u_next = _taylor(hu, u_ez, keep) - k * (u_ez - u) + 0.0
             r_next = _taylor(hr, r_ez, keep) - k * (r_ez - r) + 0.0
-        m11, m22_m11, d11_m11, m33, m11_m22_m33, d33_m33 = self._law_consts
+        m11, m22_m11, d11_m11, m33, m11_m22_m33, d33_m33 = law
         tu = m11 * ((u_next - u) / ts - m22_m11 * v * r + d11_m11 * u)
         tr = m33 * ((r_next - r) / ts - m11_m22_m33 * u * v + d33_m33 * r)
         self.sacrificed = (psi_ez, u_ez, r_ez)
-        self._saturated = float(abs(tu) > limits[0] or abs(tr) > limits[1])
+        self._saturated = 1.0 if abs(tu) > limits[0] or abs(tr) > limits[1] else 0.0
         return [tu, tr]
 
 
