@@ -171,9 +171,8 @@ def simulate(
     applied: list = []
     log_state, log_command, log_applied = states.append, commands.append, applied.append
     actuator_force = vessel.actuator_force
-    # the actuator limits on the command's floats: what Vessel.actuator_force reads back from ctrl
-    clamp = plain and type(vessel).actuator_force is Vessel.actuator_force
-    lower, upper = vessel.index.lo, vessel.index.hi
+    # Vessel.actuator_force is ctrl (the command's floats) clamped to ctrlrange: formed once at the end
+    clamp = type(vessel).actuator_force is Vessel.actuator_force
     ctrl_set = ctrl.__setitem__
 
     def sample(i: int, t: float) -> None:
@@ -194,16 +193,15 @@ def simulate(
             for k, c in enumerate(command):
                 ctrl_set(k, c)
             log_command(command)
-            if clamp:
-                log_applied(tuple(map(min, map(max, command, lower), upper)))  # min(max(c, lo), hi)
-            else:
+            if not clamp:
                 log_applied(actuator_force())
             return
         row = np.zeros(nu_act)
         row[:] = command  # (broadcasts as the log's rows always did)
         log_command(row)
         ctrl[:] = command
-        log_applied(actuator_force())
+        if not clamp:
+            log_applied(actuator_force())
 
     warnings = data.warning.number  # a view of MuJoCo's warning counters
     warned = warnings.tolist
@@ -224,12 +222,17 @@ def simulate(
     )
     states.append(plant.measured_state())
     commands.append(commands[-1])
-    applied.append(applied[-1])
     states_arr = np.array(states, float).reshape(n_control + 1, ns)
     if not np.all(np.isfinite(states_arr)):
         raise SimulationError("the state became non-finite")
     commands_arr = np.array(commands, float).reshape(n_control + 1, nu_act)
-    applied_arr = np.array(applied, float).reshape(n_control + 1, nu_act)
+    if clamp:  # min(max(c, lo), hi) of every row, as Vessel.actuator_force forms it (signed zeros too)
+        lo, hi = vessel.index.ctrl_lo, vessel.index.ctrl_hi
+        above = np.where(lo > commands_arr, lo, commands_arr)
+        applied_arr = np.where(hi < above, hi, above)
+    else:
+        applied.append(applied[-1])
+        applied_arr = np.array(applied, float).reshape(n_control + 1, nu_act)
     return Log(
         t_log,
         states_arr,
