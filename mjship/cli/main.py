@@ -78,6 +78,13 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = build_parser()
     args = parser.parse_args(argv)
+    from mjship.core.timer import keep_timer
+
+    try:
+        keep_timer()  # a bad MJSHIP_TIMER is refused before any work, as a bad --set is
+    except ValueError as err:
+        _say(f"mjship: error: {err}")
+        return 2
     mujoco_warnings = _quiet_mujoco_warnings()
     previous = install_sigterm_handler()  # SIGTERM cleans up partial output like Ctrl-C
     try:

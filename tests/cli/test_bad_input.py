@@ -428,3 +428,17 @@ def test_glx_without_display_is_one_clean_line(tmp_path):
     assert "MUJOCO_GL='glx' needs a display" in line and "MUJOCO_GL=egl" in line
     assert "GLFW" not in proc.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_bad_mjship_timer_is_one_line_exit_2_before_any_work(workdir, capsys, monkeypatch):
+    from mjship.scenario.scenario import Scenario
+
+    def no_simulation(*args, **kwargs):
+        raise AssertionError("a refused input got as far as simulating")
+
+    monkeypatch.setattr(Scenario, "run", no_simulation)
+    monkeypatch.setenv("MJSHIP_TIMER", "yes")
+    before = _snapshot(workdir)
+    assert main(["run", "eight", "--out", str(workdir / "t")]) == 2
+    assert _one_line(capsys.readouterr().err) == "mjship: error: MJSHIP_TIMER must be 0 or 1, got 'yes'"
+    assert _snapshot(workdir) == before
