@@ -12,7 +12,9 @@ usual choice for differential-thrust USVs): ``Tr`` is kept if ``|Tr| <= l (t_max
 t_min)`` and only ``Tu`` is moved, to the nearest value that both propellers can
 give; otherwise ``Tr`` is clipped to that bound and ``Tu = t_min + t_max``.
 
-Pure numpy: nothing here imports mujoco or mjship.
+Pure numpy: nothing here imports mujoco or mjship.  :class:`AllocatedController` given one
+vessel's state as a ``list`` of floats (the single-vessel loop's hot path, :mod:`controllers.base`)
+allocates on floats and answers with a list: :func:`allocate`'s operations in its order.
 """
 
 from __future__ import annotations
@@ -69,12 +71,16 @@ class AllocatedController:
     :mod:`controllers` (e.g. paper B's :class:`~controllers.LinearAlgebraController`).
     ``demand`` and ``saturated`` keep the last generalised demand and whether the
     allocation had to change it (a bool, or ``(n,)`` for a batch of states ``(n, 6)``).
+    A state given as a list of floats is allocated on floats (the demand kept as a list, the
+    thrusts returned as one; equal to the numpy path, ``tests/controllers/test_fast_paths.py``).
     """
 
     def __init__(self, inner, *, lever: float, t_min: float, t_max: float):
         allocate([0.0, 0.0], lever=lever, t_min=t_min, t_max=t_max)  # validate once
         self.inner, self.lever, self.t_min, self.t_max = inner, float(lever), float(t_min), float(t_max)
         self.period = getattr(inner, "period", None)
+        self.float_state = getattr(inner, "float_state", False)  # the simulator hands lists when the inner asks
+        self._float_consts = (self.lever, self.t_min, self.t_max, self.lever * (self.t_max - self.t_min))
         self.reset()
 
     @property
@@ -86,14 +92,34 @@ class AllocatedController:
         self.demand = None
         self.saturated = False
 
-    def __call__(self, t: float, state, reference) -> np.ndarray:
-        demand = np.asarray(self.inner(t, state, reference), float)
+    def __call__(self, t: float, state, reference):
+        demand = self.inner(t, state, reference)
+        if type(state) is list:  # one vessel on plain floats
+            return self._call_floats(demand if type(demand) is list else np.asarray(demand, float).tolist())
+        demand = np.asarray(demand, float)
         thrust = allocate(demand, lever=self.lever, t_min=self.t_min, t_max=self.t_max)
         achieved = generalised_force(thrust, lever=self.lever)
         self.demand = demand
         changed = np.any(np.abs(achieved - demand) > 1e-9 * (1.0 + np.abs(demand)), axis=-1)
         self.saturated = bool(changed) if changed.ndim == 0 else changed  # (n,) for a batch
         return thrust
+
+    def _call_floats(self, demand: list) -> list[float]:
+        """:func:`allocate` and the saturation flag of :meth:`__call__` on floats (``np.clip`` is
+        ``min(max(.))``): ``[T_port, T_stbd]``."""
+        tu, tr = demand
+        lever, t_min, t_max, tr_max = self._float_consts
+        tr = min(max(tr, -tr_max), tr_max)
+        half_diff = abs(tr) / (2.0 * lever)  # |T_s - T_p| / 2
+        tu = min(max(tu, 2.0 * (t_min + half_diff)), 2.0 * (t_max - half_diff))
+        delta = tr / (2.0 * lever)
+        tp, ts = tu / 2.0 - delta, tu / 2.0 + delta
+        du, dr = demand
+        self.demand = demand
+        self.saturated = abs(tp + ts - du) > 1e-9 * (1.0 + abs(du)) or abs(lever * (ts - tp) - dr) > 1e-9 * (
+            1.0 + abs(dr)
+        )
+        return [tp, ts]
 
     def __repr__(self) -> str:
         return f"AllocatedController({self.inner!r}, lever={self.lever:g}, t_min={self.t_min:g}, t_max={self.t_max:g})"

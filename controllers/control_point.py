@@ -9,7 +9,9 @@ diagonal there (``M' = H^T M H``, ``v_o = v_p - l r``): the coupling term
 ``m23 - l m22`` vanishes (Fossen 2021, sec. 3.3, change of the body reference point).
 
 The wrapped controller is called with the state of that point ``[x_p, y_p, psi, u,
-v + l r, r]``; it tracks the reference with the point.  Pure numpy.
+v + l r, r]``; it tracks the reference with the point.  Pure numpy; a state given as a
+``list`` of floats (the single-vessel loop's hot path, :mod:`controllers.base`) is moved on
+floats and handed on as a list, the same operations in the same order as :meth:`point_state`.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ class ControlPointController:
             raise ValueError(f"lever must be finite, got {lever!r}")
         self.inner, self.lever = inner, float(lever)
         self.period = getattr(inner, "period", None)
+        self.float_state = getattr(inner, "float_state", False)  # the simulator hands lists when the inner asks
 
     @property
     def name(self) -> str:
@@ -49,4 +52,10 @@ class ControlPointController:
         return np.stack([x + lever * np.cos(psi), y + lever * np.sin(psi), psi, u, v + lever * r, r], axis=-1)
 
     def __call__(self, t: float, state, reference):
+        if type(state) is list:  # one vessel on plain floats: no numpy (a numpy call on scalars costs ~1 us)
+            x, y, psi, u, v, r = state
+            lever = self.lever
+            return self.inner(
+                t, [x + lever * math.cos(psi), y + lever * math.sin(psi), psi, u, v + lever * r, r], reference
+            )
         return self.inner(t, self.point_state(state), reference)
