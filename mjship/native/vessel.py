@@ -35,6 +35,31 @@ class NativeHullVessel(Vessel):
             raise ValueError(f"the hull body (id {self.body}) carries no {self.plugin} plugin")
         adr = int(model.plugin_stateadr[instance])
         self._current = data.plugin_state[adr : adr + 2]
+        self._wrench = data.xfrc_applied[self.body]  # the environment's row (a view)
+
+    def apply_environment(self, load) -> None:
+        """:meth:`~mjship.core.vessel.Vessel.apply_environment`; a load that reads no state
+        (``needs_state`` false) and puts no force on the hull (a current alone) is asked with
+        ``q = nu = None`` and written as plain floats: the wrench row cleared, the current's two
+        slots set (the same values :meth:`apply_loads` writes, without forming the state)."""
+        if load is None or getattr(load, "needs_state", True):
+            super().apply_environment(load)
+            return
+        t = self.data.time
+        current = load.current(t, None) if getattr(load, "has_current", False) else None
+        tau_env = load(t, None, None)
+        if tau_env is not None:
+            self.apply_loads(tau_env, current)
+            return
+        self._wrench[:] = 0.0
+        if current is None:
+            self._current[:] = 0.0
+            return
+        cx, cy = current
+        if not math.isfinite(cx + cy):
+            raise SimulationError(f"non-finite current {list(current)} at t = {t:.6g} s")
+        slots = self._current
+        slots[0], slots[1] = cx, cy
 
     def apply_loads(self, tau_env=None, current=None) -> None:
         """Write the environment: ``tau_env`` (body frame) as a world wrench at the COM in
