@@ -94,8 +94,23 @@ class AllocatedController:
 
     def __call__(self, t: float, state, reference):
         demand = self.inner(t, state, reference)
-        if type(state) is list:  # one vessel on plain floats
-            return self._call_floats(demand if type(demand) is list else np.asarray(demand, float).tolist())
+        if type(state) is list:  # one vessel on plain floats: :func:`allocate`'s operations in its order
+            if type(demand) is not list:
+                demand = np.asarray(demand, float).tolist()
+            du, dr = demand
+            lever, t_min, t_max, tr_max = self._float_consts
+            # np.clip(x, lo, hi) is minimum(maximum(x, lo), hi): the same value (NaN passes through)
+            tr = -tr_max if dr < -tr_max else (tr_max if dr > tr_max else dr)
+            half_diff = abs(tr) / (2.0 * lever)  # |T_s - T_p| / 2
+            lo, hi = 2.0 * (t_min + half_diff), 2.0 * (t_max - half_diff)
+            tu = lo if du < lo else (hi if du > hi else du)
+            delta = tr / (2.0 * lever)
+            tp, ts = tu / 2.0 - delta, tu / 2.0 + delta
+            self.demand = demand
+            self.saturated = abs(tp + ts - du) > 1e-9 * (1.0 + abs(du)) or abs(lever * (ts - tp) - dr) > 1e-9 * (
+                1.0 + abs(dr)
+            )
+            return [tp, ts]
         demand = np.asarray(demand, float)
         thrust = allocate(demand, lever=self.lever, t_min=self.t_min, t_max=self.t_max)
         achieved = generalised_force(thrust, lever=self.lever)
@@ -103,23 +118,6 @@ class AllocatedController:
         changed = np.any(np.abs(achieved - demand) > 1e-9 * (1.0 + np.abs(demand)), axis=-1)
         self.saturated = bool(changed) if changed.ndim == 0 else changed  # (n,) for a batch
         return thrust
-
-    def _call_floats(self, demand: list) -> list[float]:
-        """:func:`allocate` and the saturation flag of :meth:`__call__` on floats (``np.clip`` is
-        ``min(max(.))``): ``[T_port, T_stbd]``."""
-        tu, tr = demand
-        lever, t_min, t_max, tr_max = self._float_consts
-        tr = min(max(tr, -tr_max), tr_max)
-        half_diff = abs(tr) / (2.0 * lever)  # |T_s - T_p| / 2
-        tu = min(max(tu, 2.0 * (t_min + half_diff)), 2.0 * (t_max - half_diff))
-        delta = tr / (2.0 * lever)
-        tp, ts = tu / 2.0 - delta, tu / 2.0 + delta
-        du, dr = demand
-        self.demand = demand
-        self.saturated = abs(tp + ts - du) > 1e-9 * (1.0 + abs(du)) or abs(lever * (ts - tp) - dr) > 1e-9 * (
-            1.0 + abs(dr)
-        )
-        return [tp, ts]
 
     def __repr__(self) -> str:
         return f"AllocatedController({self.inner!r}, lever={self.lever:g}, t_min={self.t_min:g}, t_max={self.t_max:g})"
