@@ -46,9 +46,11 @@ chain's call, numpy against plain floats).
 from __future__ import annotations
 
 import argparse
+import atexit
 import importlib
 import os
 import platform
+import shutil
 import sys
 import tarfile
 import tempfile
@@ -72,27 +74,32 @@ PVS_OTTER = ("headingAutopilot", 100.0, 0.3, -30.0, 200.0)
 TARGET = 20.0
 
 
+class BadInput(Exception):
+    """A bad ``--pvs``: one line, exit status 2, before any timing."""
+
+
 def load_pvs(source: str | None):
     """Import PVS from an archive, a source tree or the environment; returns its package and where it came from."""
     if source is not None:
         path = Path(source)
         if not path.exists():
-            sys.exit(f"--pvs: {source!r} does not exist")
+            raise BadInput(f"--pvs: {source!r} does not exist")
         if path.is_file():
             if not tarfile.is_tarfile(path):
-                sys.exit(f"--pvs: {source!r} is neither a folder nor a tar archive")
+                raise BadInput(f"--pvs: {source!r} is neither a folder nor a tar archive")
             folder = Path(tempfile.mkdtemp(prefix="pvs-"))
+            atexit.register(shutil.rmtree, folder, ignore_errors=True)
             with tarfile.open(path) as tar:
                 tar.extractall(folder, filter="data")
             path = folder
         found = sorted(path.glob("**/python_vehicle_simulator/vehicles/otter.py"))
         if not found:
-            sys.exit(f"--pvs: no python_vehicle_simulator/vehicles/otter.py under {source!r}")
+            raise BadInput(f"--pvs: no python_vehicle_simulator/vehicles/otter.py under {source!r}")
         sys.path.insert(0, str(found[0].parents[2]))
     try:
         pvs = importlib.import_module("python_vehicle_simulator")
     except ImportError as err:
-        sys.exit(f"--pvs: cannot import python_vehicle_simulator ({err}); give --pvs PATH_OR_ARCHIVE")
+        raise BadInput(f"--pvs: cannot import python_vehicle_simulator ({err}); give --pvs PATH_OR_ARCHIVE") from None
     return pvs, Path(list(pvs.__path__)[0])  # a namespace package: no __init__.py
 
 
@@ -231,11 +238,15 @@ def main(argv=None) -> int:
     parser.add_argument("--repeats", type=int, default=3, help="rounds; the best of each is kept (default 3)")
     parser.add_argument("--samples", type=int, default=None, help="steps (default: PVS main.py's N)")
     args = parser.parse_args(argv)
-    if args.repeats < 1:
-        parser.error("--repeats must be at least 1")
-    if args.samples is not None and args.samples < 1:
-        parser.error("--samples must be at least 1")
-    pvs, where = load_pvs(args.pvs)
+    for key, value in (("--repeats", args.repeats), ("--samples", args.samples)):
+        if value is not None and value < 1:
+            print(f"{key}: must be at least 1, got {value}", file=sys.stderr)
+            return 2
+    try:
+        pvs, where = load_pvs(args.pvs)
+    except BadInput as err:
+        print(err, file=sys.stderr)
+        return 2
     pvs_main = importlib.import_module("python_vehicle_simulator.main")  # its settings: sampleTime, N
     from python_vehicle_simulator.lib import simulate
     from python_vehicle_simulator.lib.gnc import attitudeEuler
