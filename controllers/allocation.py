@@ -72,7 +72,7 @@ class AllocatedController:
     ``demand`` and ``saturated`` keep the last generalised demand and whether the
     allocation had to change it (a bool, or ``(n,)`` for a batch of states ``(n, 6)``).
     A state given as a list of floats is allocated on floats (the demand kept as a list, the
-    thrusts returned as one; equal to the numpy path, ``tests/controllers/test_fast_paths.py``).
+    thrusts returned as one; equal to the numpy path, ``tests/controllers/test_otter_chain_floats.py``).
     """
 
     def __init__(self, inner, *, lever: float, t_min: float, t_max: float):
