@@ -186,11 +186,6 @@ EXCEPTIONS = {
     # issue 14's sea-keeping report studies the CyberShip's station keeping (its bow thruster and keeper)
     ("mjship.experiments.sea_keeping.report", "mjship.vessels.cybership.dynamics"),
     ("mjship.experiments.sea_keeping.report", "mjship.vessels.cybership.station_keeping"),
-    # the fleet vector env is the CyberShip's (its track task on its batched plant); a vessel-generic
-    # one would go through VesselType.fleet and .suite
-    ("mjship.gym.fleet", "mjship.vessels.cybership.fleet"),
-    ("mjship.gym.fleet", "mjship.vessels.cybership.params"),
-    ("mjship.gym.fleet", "mjship.vessels.cybership.suite"),
 }
 #: isinstance checks against a class of a named vessel outside mjship/vessels/ that stay: (module, class).
 ISINSTANCE_EXCEPTIONS = {

@@ -120,6 +120,12 @@ class EngineFleet(PlanarFleet):
         self._xfrc = _offset(m, CTRL_XFRC, mujoco.mjtState.mjSTATE_XFRC_APPLIED)
         self._control = np.zeros((self.n, 1, self._xfrc + 6 * m.nbody))
         self.force = np.zeros((self.n, m.nu))
+        self.initial_row = row  # a hull's state at the model's reset (time 0)
+        instance = int(m.body_plugin[self._body])
+        self.current = None  # (n, 2) views of the rows' world-frame current [Vx, Vy] (the plugin's state)
+        if instance >= 0 and m.plugin_statenum[instance] >= 2:
+            adr = _offset(m, STATE, mujoco.mjtState.mjSTATE_PLUGIN) + int(m.plugin_stateadr[instance])
+            self.current = self.state[:, adr : adr + 2]
 
     def reset(self, q0, nu0) -> None:
         """Every hull at ``q0`` with body velocity ``nu0`` (each ``(3,)`` or ``(n, 3)``), time 0."""
@@ -128,6 +134,14 @@ class EngineFleet(PlanarFleet):
         self.data.time = 0.0
         self.qpos[:] = q0
         self.qvel[:] = self.dynamics.qvel_from_nu(q0, np.broadcast_to(np.asarray(nu0, float), (self.n, 3)))
+
+    def reset_rows(self, rows, q0, nu0) -> None:
+        """Hulls ``rows`` (indices) restart at time 0 from the model's reset state, at ``q0`` with body
+        velocity ``nu0`` (each ``(len(rows), 3)``): what ``mj_resetData`` and ``set_state`` give a single run."""
+        q0 = np.asarray(q0, float)
+        self.state[rows] = self.initial_row
+        self.qpos[rows] = q0
+        self.qvel[rows] = self.dynamics.qvel_from_nu(q0, np.asarray(nu0, float))
 
     def actuator_force(self, command: np.ndarray) -> np.ndarray:
         """The held commands ``(n, nu)`` as MuJoCo applies them (clamped to ``ctrlrange``); they are
@@ -171,10 +185,15 @@ class EngineFleet(PlanarFleet):
         """``nstep`` physics steps in calm water with the held forces; returns the hulls gone bad."""
         return self._run(nstep, np.repeat(self.force[:, None, :], nstep, axis=1), CTRL)
 
-    def substep(self, tau_env: np.ndarray) -> np.ndarray:
+    def substep(self, tau_env: np.ndarray, current: np.ndarray | None = None) -> np.ndarray:
         """One physics step under body-frame loads ``tau_env`` ``(n, 3)`` about CO (written as the world
-        wrench at each hull's centre of mass, as the single run's vessel writes it); returns the
-        hulls gone bad."""
+        wrench at each hull's centre of mass, as the single run's vessel writes it) and, given, the
+        world-frame currents ``current`` ``(n, 2)`` [m/s] (the plugin's state, as the single run's
+        vessel writes it); returns the hulls gone bad."""
+        if current is not None:
+            if self.current is None:
+                raise ValueError("this fleet's hulls carry no current channel (the hull plugin's state)")
+            self.current[:] = current
         psi = self.qpos[:, 2]
         c, s = np.cos(psi), np.sin(psi)
         x, y, n = tau_env[:, 0], tau_env[:, 1], tau_env[:, 2]

@@ -11,8 +11,8 @@ vec = gym.make_vec("mjship/CyberShip-TrackCircle-v0", num_envs=1024, vectorizati
 
 ``gym.make("mjship.gym:mjship/CyberShip-TrackCircle-v0")`` imports this module itself
 (Gymnasium 1.x has no plugin entry points).  One id per task of :data:`mjship.suite.ALL_TASKS`
-(:data:`ENV_IDS`); the CyberShip tracking tasks also have a vector entry point, the fleet of
-:mod:`mjship.gym.vector`.  Version ``v0`` is the suite domains' ``VERSION = 1``.
+(:data:`ENV_IDS`); the tracking tasks of :data:`VECTOR_TASKS` (the CyberShip's and the Otter's) also
+have a vector entry point, the fleet of :mod:`mjship.gym.vector`.  Version ``v0`` is the suite domains' ``VERSION = 1``.
 """
 
 from __future__ import annotations
@@ -26,18 +26,14 @@ except ImportError:
 
 from mjship import suite, vessels
 from mjship.gym.env import SuiteEnv
-from mjship.gym.fleet import BatchEnvironment, TrackFleet
+from mjship.gym.fleet import BatchEnvironment, TrackFleet, vector_tasks
 from mjship.gym.vector import TrackVectorEnv
 
 #: Domain name -> the id's vessel part (each suite domain's ``GYM_NAME``, through the vessel registry).
 VESSELS = {domain: vessels.get(domain).suite_module().GYM_NAME for domain in suite.TASKS_BY_DOMAIN}
 #: Tracking tasks the fleet (vector entry point) implements: ``(domain, task)`` -> reference
 #: (each suite domain's ``GYM_VECTOR_TASKS``).
-VECTOR_TASKS = {
-    (domain, task): reference
-    for domain in suite.TASKS_BY_DOMAIN
-    for task, reference in getattr(vessels.get(domain).suite_module(), "GYM_VECTOR_TASKS", {}).items()
-}
+VECTOR_TASKS = vector_tasks()
 
 
 def env_id(domain: str, task: str) -> str:
@@ -50,9 +46,9 @@ def make_env(domain: str, task: str, **kwargs) -> SuiteEnv:
     return SuiteEnv(domain, task, **kwargs)
 
 
-def make_vector_env(num_envs: int, *, reference: str, **kwargs) -> TrackVectorEnv:
+def make_vector_env(num_envs: int, *, domain: str, task: str, **kwargs) -> TrackVectorEnv:
     """:class:`TrackVectorEnv` (``gym.make_vec(..., vectorization_mode="vector_entry_point")``)."""
-    return TrackVectorEnv(num_envs, reference=reference, **kwargs)
+    return TrackVectorEnv(num_envs, domain=domain, task=task, **kwargs)
 
 
 def register_all() -> tuple[str, ...]:
@@ -65,7 +61,7 @@ def register_all() -> tuple[str, ...]:
             continue
         vector = None
         if (domain, task) in VECTOR_TASKS:
-            vector = functools.partial(make_vector_env, reference=VECTOR_TASKS[domain, task])
+            vector = functools.partial(make_vector_env, domain=domain, task=task)
         gym.register(
             name,
             entry_point=functools.partial(make_env, domain, task),

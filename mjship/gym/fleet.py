@@ -1,12 +1,27 @@
-"""The CyberShip tracking tasks on a fleet of N hulls stepped together.
+"""A suite tracking task on a fleet of N hulls stepped together on the engine.
 
-:class:`TrackFleet` is :class:`mjship.vessels.cybership.suite.Track` (same initial-state
-distribution, observation, reward, time limit) for N independent episodes at once, on
-:class:`mjship.vessels.cybership.fleet.BatchPlant` (one MjModel with N hulls, hydrodynamics in numpy over
-all of them).  Episode ``i`` draws its starts from its own ``numpy.random.RandomState``,
-seeded exactly as ``suite.load("cybership", task, task_kwargs={"random": seed})``, so the
-fleet's episode ``i`` is the single environment's episode to round-off (the two paths round
-``M qacc`` differently; tests/gym/test_gym_vector.py compares them element by element).
+:class:`TrackFleet` is a tracking task of :mod:`mjship.suite` (``cybership`` ``track_eight`` /
+``track_circle`` / ``track_sine``, ``otter`` ``track_eight``: each domain's ``GYM_VECTOR_TASKS``) for N
+independent episodes at once.  It builds the single environment of that task
+(``suite.load(domain, task, task_kwargs)``, the one :class:`mjship.gym.SuiteEnv` steps) and runs N
+copies of its physics: the same compiled model (the vessel's scene with the ``mjship.hull`` plugin,
+MuJoCo's integrator and step as the single environment has them; only engine stages that change
+nothing for a hull that touches nothing are switched off, :data:`IDLE_DISABLED`), each hull a row
+of MuJoCo's physics state advanced by ``mujoco.rollout`` on threads
+(:class:`mjship.core.engine_fleet.EngineFleet`).  The start draws, the environmental load, the
+observation and the reward are the single task's (``draw_start``, ``load``, ``fleet_reward_terms``).
+Episode ``i`` draws from its own ``numpy.random.RandomState`` seeded as
+``suite.load(domain, task, task_kwargs={"random": seed})``, so the fleet's episode ``i`` is the single
+environment's episode to round-off (tests/gym/test_gym_vector.py compares them element by element).
+
+Environmental loads: ``load=`` (any :class:`~mjship.environment.loads.EnvironmentLoad`: a
+current, wind, waves, their sum) as for the single task.  Each hull gets its own copy, drawn at
+each episode start from that episode's random state as the single task draws it; before every
+physics step its load (written as the world wrench at the centre of mass) and its current (the
+plugin's current channel) are evaluated at that hull's time and state, as the single
+environment's sub-steps do (:mod:`mjship.core.loop`).  In calm water a control period is one
+``rollout`` of all the sub-steps; with a load it is one ``rollout`` step per sub-step, and the
+load itself is evaluated hull by hull in Python (the single task's load objects), so it costs more.
 
 Two faces over the same fleet:
 
@@ -16,53 +31,99 @@ Two faces over the same fleet:
   observations ``{key: (N, k)}``), and an episode that was ``LAST`` restarts at the next step
   (dm_env's own convention, per episode).
 
-Two engines advance the hulls, tested against each other element by element:
-
-* ``engine="mujoco"`` (default): every physics sub-step, the hydrodynamic ``qacc*`` of all
-  hulls in numpy, ``qfrc_applied = diag(M) qacc*`` and one ``mj_step`` of the fleet model
-  (:class:`~mjship.vessels.cybership.fleet.BatchPlant`);
-* ``engine="numpy"``: the same ``qacc*`` and the same semi-implicit Euler update MuJoCo's
-  ``Euler`` integrator makes for slide and hinge joints (``qvel += h qacc``, then
-  ``qpos += h qvel``), on contiguous numpy arrays, without ``mj_step``'s kinematics,
-  inertia and bias passes over N bodies (for these joints they change nothing: the mass
-  matrix is constant and diagonal and the bias force vanishes, ``check_mass_matrix``).
-  It differs from the MuJoCo engine by MuJoCo's rounding of ``(M qacc*) / M``; it is about
-  5-10 times faster (benchmarks/bench_vector.py).
-
-The MuJoCo engine on several cores: ``shards=K`` splits the fleet into K contiguous groups of
-hulls, each its own fleet MjModel/MjData, and ``threads=T`` steps them on a pool of T threads
-(each thread runs its shards' whole control period: the numpy loads and ``mj_step``, which
-releases the GIL).  A hull's step reads only its own rows, so the result is the same bit for
-bit for any K and T (tests/gym/test_gym_vector.py); the default is one shard per core.
-
-Calm water only (no environmental load); the station-keeping task and the container ship
-are single-environment only.
+``threads`` is the number of ``rollout`` threads (default: the cores this process may use); a hull's
+step reads and writes its own state row only, so no result depends on it (tests/gym/test_gym_vector.py).
 """
 
 from __future__ import annotations
 
 import collections
-import concurrent.futures
+import copy
 import dataclasses
 import math
 import os
 
 import dm_env
+import mujoco
+import mujoco.rollout
 import numpy as np
-from dm_control.utils import rewards
 
-from mjship.core.fleet import shard_slices
-from mjship.core.loop import control_steps, substeps
+from mjship import suite
+from mjship.core.engine_fleet import EngineFleet
 from mjship.gym.env import task_random
-from mjship.vessels.cybership import suite as cybership
-from mjship.vessels.cybership.fleet import BatchPlant
-from mjship.vessels.cybership.params import PlanarShipParams, parameter_set
 
-#: Observation keys and sizes, in the single task's order.
+#: Observation keys and sizes of a tracking task, in the single task's order (``reward_terms`` is
+#: appended where the task observes them).
 OBSERVATION = collections.OrderedDict(position_error=2, heading_error=2, velocity=3, reference_velocity=3)
-#: Largest joint acceleration passed to MuJoCo [m/s^2, rad/s^2]: one larger is a blow-up of this
-#: hull (full thrust on 17.6 kg gives < 0.1 m/s^2); MuJoCo would reset the whole fleet past 1e10.
-MAX_QACC = 1e6
+
+#: Engine stages the fleet's copy of the single model switches off: a hull on slide and hinge joints
+#: that touches nothing, with gravity normal to every joint and no sensors, has nothing for them, so
+#: each step is the same bit for bit (tests/gym/test_gym_vector.py); ``mjDSBL_SPRING`` and
+#: ``mjDSBL_DAMPER`` stay on (both off, MuJoCo skips the passive forces, the hull plugin's among them),
+#: and so do actuation and the control clamp.  A name this MuJoCo does not know is skipped.
+IDLE_DISABLED = (
+    "mjDSBL_CONTACT",
+    "mjDSBL_CONSTRAINT",
+    "mjDSBL_EQUALITY",
+    "mjDSBL_FRICTIONLOSS",
+    "mjDSBL_LIMIT",
+    "mjDSBL_GRAVITY",
+    "mjDSBL_SENSOR",
+    "mjDSBL_MIDPHASE",
+    "mjDSBL_WARMSTART",
+    "mjDSBL_FILTERPARENT",
+    "mjDSBL_REFSAFE",
+    "mjDSBL_EULERDAMP",
+    "mjDSBL_ISLAND",
+)
+
+
+def idle_disableflags() -> int:
+    """The ``opt.disableflags`` bits of :data:`IDLE_DISABLED` this MuJoCo knows."""
+    bits = 0
+    for name in IDLE_DISABLED:
+        bits |= int(getattr(mujoco.mjtDisableBit, name, 0))
+    return bits
+
+
+def vector_tasks() -> dict[tuple[str, str], str]:
+    """``(domain, task) -> reference`` of every task with a fleet (each suite domain's ``GYM_VECTOR_TASKS``)."""
+    from mjship import vessels
+
+    return {
+        (domain, task): reference
+        for domain in suite.TASKS_BY_DOMAIN
+        for task, reference in getattr(vessels.get(domain).suite_module(), "GYM_VECTOR_TASKS", {}).items()
+    }
+
+
+def resolve_task(domain: str | None, task: str | None, reference: str | None) -> tuple[str, str]:
+    """``(domain, task)``: the fleet task named by ``task`` or by its ``reference``; without a domain, the
+    first domain (registry order) offering it; without either, that domain's first (``GYM_VECTOR_TASKS``)."""
+    tasks = vector_tasks()
+    if domain is None:
+        offering = [d for (d, t), r in tasks.items() if (task is None or t == task) and (reference in (None, r))]
+        if not offering:
+            raise ValueError(f"no vector environment follows task {task!r} / reference {reference!r}")
+        domain = offering[0]
+    own = {t: r for (d, t), r in tasks.items() if d == domain}
+    if not own:
+        known = sorted({d for d, _ in tasks})
+        raise ValueError(f"domain {domain!r} has no vector environment (known: {', '.join(known)})")
+    if task is None:
+        by_reference = {}
+        for t, r in own.items():
+            by_reference.setdefault(r, t)
+        if reference is None:
+            return domain, next(iter(own))
+        if reference not in by_reference:
+            raise ValueError(f"unknown reference {reference!r} for {domain} (known: {', '.join(by_reference)})")
+        return domain, by_reference[reference]
+    if task not in own:
+        raise ValueError(f"{domain} task {task!r} has no vector environment (known: {', '.join(own)})")
+    if reference is not None and own[task] != reference:
+        raise ValueError(f"{domain} {task} follows the {own[task]!r} reference, not {reference!r}")
+    return domain, task
 
 
 @dataclasses.dataclass
@@ -74,7 +135,7 @@ class BatchTimeStep:
     step_type : (n,) ``int`` of ``dm_env.StepType`` (0 first, 1 mid, 2 last).
     reward : (n,) reward of the step (0 for a first step).
     discount : (n,) 0 where the episode ended on a physics failure, else 1.
-    observation : ``{key: (n, k)}`` in :data:`OBSERVATION` order.
+    observation : ``{key: (n, k)}`` in :attr:`TrackFleet.observation_sizes` order.
     """
 
     step_type: np.ndarray
@@ -90,80 +151,75 @@ class BatchTimeStep:
 
 
 class TrackFleet:
-    """N CyberShip tracking episodes on one fleet model.
+    """N episodes of a suite tracking task on the engine.
 
     Parameters
     ----------
     n : number of hulls.
-    reference : ``"eight"``, ``"circle"`` or ``"sine"`` (:data:`mjship.vessels.cybership.suite.REFERENCES`).
-    time_limit : episode length [s]; control_timestep : agent period [s];
-    physics_timestep : MuJoCo step [s] (the scene's 0.005 s: 20 sub-steps per 0.1 s).
-    params : parameter-set name or ``PlanarShipParams`` (every hull the same).
-    position_noise, heading_noise : initial offset bounds [m], [rad], as the single task.
-    engine : ``"mujoco"`` or ``"numpy"`` (see the module docstring).
-    threads : threads stepping the MuJoCo engine's shards (default: the cores this process may
-        use); shards : fleet models the hulls are split into (default: ``threads``).  Neither
-        changes a result; the numpy engine ignores both.
+    domain : suite domain (``"cybership"``, ``"otter"``; default: the first in the registry offering the
+        task or reference); task : its tracking task (default: the one following ``reference``, or the
+        domain's first ``GYM_VECTOR_TASKS`` entry); reference : ``"circle"``, ``"eight"``, ``"sine"``
+        (the CyberShip's; the Otter has ``"eight"``).
+    threads : ``rollout`` threads (default: the cores this process may use); changes no result.
+    **task_kwargs : the task factory's keyword arguments, as for :class:`mjship.gym.SuiteEnv`
+        (``time_limit`` [s], ``control_timestep`` [s], ``physics_timestep`` [s], ``params``,
+        ``position_noise`` [m], ``heading_noise`` [rad], ``load``, ``observe_reward_terms``).
     """
 
     def __init__(
         self,
         n: int,
         *,
-        reference: str = "circle",
-        time_limit: float = cybership._DEFAULT_TIME_LIMIT,
-        control_timestep: float = cybership._CONTROL_TIMESTEP,
-        physics_timestep: float = 0.005,
-        params: str | PlanarShipParams = "paper_b",
-        position_noise: float = 0.3,
-        heading_noise: float = 0.3,
-        engine: str = "mujoco",
+        domain: str | None = None,
+        task: str | None = None,
+        reference: str | None = None,
         threads: int | None = None,
-        shards: int | None = None,
+        **task_kwargs,
     ):
-        if engine not in ("mujoco", "numpy"):
-            raise ValueError(f"engine must be 'mujoco' or 'numpy', got {engine!r}")
-        self.engine = engine
         if not (isinstance(n, (int, np.integer)) and n >= 1):
             raise ValueError(f"n must be a positive integer, got {n!r}")
-        for name, value in (("threads", threads), ("shards", shards)):
-            if value is not None and not (isinstance(value, (int, np.integer)) and value >= 1):
-                raise ValueError(f"{name} must be a positive integer, got {value!r}")
-        if reference not in cybership.REFERENCES:
-            raise ValueError(f"unknown reference {reference!r} (known: {', '.join(cybership.REFERENCES)})")
-        if isinstance(params, str):
-            params = parameter_set(params)
+        if threads is not None and not (isinstance(threads, (int, np.integer)) and threads >= 1):
+            raise ValueError(f"threads must be a positive integer, got {threads!r}")
+        if "random" in task_kwargs:
+            raise ValueError("seed the fleet with seed() / reset(seed=...), not random=")
+        self.domain, self.task_name = resolve_task(domain, task, reference)
+        self.single = suite.load(self.domain, self.task_name, task_kwargs=task_kwargs)  # checks every argument
+        self.task, physics = self.single.task, self.single.physics
+        if not getattr(physics.vessel, "native", False):
+            raise ValueError("the vector environment runs the native hull plugin, which could not be built")
         self.n = int(n)
-        self.n_sub = substeps(physics_timestep, control_timestep)
-        self.step_limit = control_steps(time_limit, control_timestep, name="time_limit")
-        self.control_timestep, self.time_limit = float(control_timestep), float(time_limit)
-        self.reference, self.period = cybership.REFERENCES[reference]()
-        self.position_noise, self.heading_noise = float(position_noise), float(heading_noise)
-        self.plant = BatchPlant([params] * self.n, timestep=physics_timestep)  # the fleet's state
+        self.n_sub = int(round(self.single.control_timestep() / physics.timestep()))  # checked by the suite
+        self.step_limit = int(self.single._step_limit)
+        self.control_timestep, self.time_limit = float(self.single.control_timestep()), self.task.time_limit
+        model = copy.copy(physics.model.ptr)
+        model.opt.disableflags |= idle_disableflags()
+        self.model = model
         threads = available_cores() if threads is None else int(threads)
-        shards = min(self.n, threads if shards is None else int(shards))
-        if engine == "mujoco" and shards > 1:  # the plant holds the state between control steps
-            self._shards = [
-                (part, BatchPlant([params] * (part.stop - part.start), timestep=physics_timestep))
-                for part in shard_slices(self.n, shards)
-            ]
-        else:
-            self._shards = [(slice(None), self.plant)]
-        self.threads = min(threads, len(self._shards))
-        self._pool = self._new_pool()
-        self.lo, self.hi = self.plant.ctrl_lo, self.plant.ctrl_hi
-        self._dt = float(physics_timestep)
+        self.threads = max(1, min(self.n, threads))
+        self.plant = EngineFleet([model] * self.n, physics.vessel.dynamics, nthread=self.threads)
+        ids, lo, hi = self.task._actuation(physics)
+        self._ids, self.lo, self.hi = np.asarray(ids), lo, hi
+        self.load = self.task.load
+        self.loads = [copy.deepcopy(self.load) for _ in range(self.n)] if self.load is not None else None
+        self.observation_sizes = collections.OrderedDict(OBSERVATION)
+        self._observe_terms = self.task.observe_reward_terms
+        if self._observe_terms:
+            self.observation_sizes["reward_terms"] = len(self.task.reward_terms(physics))
+        single_keys = list(self.single.observation_spec())
+        if single_keys != list(self.observation_sizes):
+            raise ValueError(f"{self.domain} {self.task_name}: observation {single_keys} is not a tracking task's")
+        self.reference = self.task._base_reference
         self.randoms = [np.random.RandomState() for _ in range(self.n)]
         self.t0 = np.zeros(self.n)  # each episode's start along the reference [s]
-        self.substep = np.zeros(self.n, np.int64)  # physics steps since each episode began
         self.steps = np.zeros(self.n, np.int64)  # control steps since each episode began
-        self.ctrl = np.zeros((self.n, 2))  # held command, physical units [N, N m]
-        self.obs = np.zeros((self.n, sum(OBSERVATION.values())))
+        self.ctrl = np.zeros((self.n, len(self._ids)))  # held command in action order, physical units
+        self.obs = np.zeros((self.n, sum(self.observation_sizes.values())))
         self._previous_obs = np.zeros_like(self.obs)
         self._target = np.zeros((self.n, 2))
         self._target_heading = np.zeros(self.n)
         self._ref_velocity = np.zeros((self.n, 2))
         self._turn_rate = np.zeros(self.n)
+        self._heading_error = np.zeros(self.n)
 
     # -- episodes -----------------------------------------------------------------
     def seed(self, seeds) -> None:
@@ -178,21 +234,13 @@ class TrackFleet:
         idx = np.arange(self.n) if mask is None else np.flatnonzero(mask)
         if not len(idx):
             return
-        ref = self.reference
         q, nu = np.zeros((len(idx), 3)), np.zeros((len(idx), 3))
-        for row, i in enumerate(idx):  # the draws of cybership.Track._initialize, in its order
+        for row, i in enumerate(idx):  # the single task's draws, in its order (VesselTask.initialize_episode)
             rnd = self.randoms[i]
-            t0 = float(rnd.uniform(0.0, self.period))
-            radius = self.position_noise * math.sqrt(rnd.uniform())
-            angle = rnd.uniform(-math.pi, math.pi)
-            x, y = ref.position(t0) + radius * np.array([math.cos(angle), math.sin(angle)])
-            psi = float(ref.path_heading(t0)) + rnd.uniform(-self.heading_noise, self.heading_noise)
-            u = float(ref.path_speed(t0)) * rnd.uniform(0.5, 1.0)
-            self.t0[i], q[row], nu[row] = t0, (x, y, psi), (u, 0.0, 0.0)
-        plant = self.plant
-        plant.qpos[idx] = q
-        plant.qvel[idx] = plant.dynamics.qvel_from_nu(q, nu)
-        self.substep[idx] = 0
+            self.t0[i], q[row], nu[row] = self.task.draw_start(rnd)
+            if self.loads is not None:
+                self.loads[i].reset(np.random.default_rng(rnd.randint(0, 2**31 - 1, size=4)), self.time_limit + 1.0)
+        self.plant.reset_rows(idx, q, nu)
         self.steps[idx] = 0
         self.ctrl[idx] = 0.0
         self._update_target(idx)
@@ -200,146 +248,77 @@ class TrackFleet:
 
     # -- stepping -----------------------------------------------------------------
     def step(self, actions) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Advance every hull one control period under ``actions`` ``(n, 2)`` in [-1, 1] (clipped; a row
+        """Advance every hull one control period under ``actions`` ``(n, k)`` in [-1, 1] (clipped; a row
         with an ``inf`` or ``NaN`` fails that hull, as a non-finite action ends a :class:`SuiteEnv` episode).
 
         Returns ``(reward (n,), failed (n,) bool, timed_out (n,) bool)``; :attr:`obs` is updated.
-        A failed hull (non-finite state or acceleration) keeps its last finite observation and
-        gets reward 0, as :class:`mjship.gym.SuiteEnv` does; it must be :meth:`reset`.
+        A failed hull (non-finite state, load or acceleration, or a MuJoCo reset) keeps its last finite
+        observation and gets reward 0, as :class:`mjship.gym.SuiteEnv` does; it must be :meth:`reset`.
         """
         np.copyto(self._previous_obs, self.obs)
-        a = np.array(actions, np.float64).reshape(self.n, 2)
+        a = np.array(actions, np.float64).reshape(self.n, len(self._ids))
         # a non-finite action ends that hull's episode (as SuiteEnv.step does), never clipped to a limit
         bad_action = ~np.all(np.isfinite(a), axis=1)
         a[bad_action] = 0.0
         a = np.clip(a, -1.0, 1.0)
         self.ctrl = self.lo + 0.5 * (a + 1.0) * (self.hi - self.lo)
         plant = self.plant
-        force = plant.actuator_force(self.ctrl)
-        failed, reward = np.zeros(self.n, bool), np.empty(self.n)
-        self.substep += self.n_sub
+        plant.force[:, self._ids] = self.ctrl
         self.steps += 1
-        if self.engine == "numpy":
-            self._advance_numpy(force)
-            self._finish(slice(None), reward)
+        if self.loads is None:
+            failed = plant.advance(self.n_sub)
         else:
-            self._advance_mujoco(force, failed, reward)
-        failed |= ~np.all(np.isfinite(self.obs), axis=1) | bad_action
+            failed = np.zeros(self.n, bool)
+            for _ in range(self.n_sub):
+                failed |= self._substep()
+        failed |= bad_action
+        self._update_target(slice(None))
+        self._observe(slice(None))
+        reward = self.reward()
+        failed |= ~np.all(np.isfinite(self.obs), axis=1)
         if failed.any():
             reward[failed] = 0.0
             self.obs[failed] = self._previous_obs[failed]
         return reward, failed, self.steps >= self.step_limit
 
-    def _new_pool(self) -> concurrent.futures.ThreadPoolExecutor | None:
-        if self.threads < 2:
-            return None
-        return concurrent.futures.ThreadPoolExecutor(self.threads, thread_name_prefix="mjship-fleet")
+    def _substep(self) -> np.ndarray:
+        """One physics step of every hull under its own load and current at its time and state."""
+        plant = self.plant
+        t, q = plant.state[:, 0], plant.qpos
+        nu = plant.dynamics.nu_from_qvel(q, plant.qvel)
+        tau, current = np.zeros((self.n, 3)), None
+        if getattr(self.load, "has_current", False):
+            current = np.zeros((self.n, 2))
+        needs_state = getattr(self.load, "needs_state", True)
+        with np.errstate(invalid="ignore"):
+            for i, load in enumerate(self.loads):
+                ti, qi = float(t[i]), q[i]
+                f = load(ti, qi, nu[i]) if needs_state else load(ti, None, None)
+                if f is not None:
+                    tau[i] = f
+                if current is not None:
+                    current[i] = load.current(ti, qi)
+        return plant.substep(tau, current)
 
     def close(self) -> None:
-        """Stop the thread pool (a later :meth:`step` steps the shards one after another)."""
-        if self._pool is not None:
-            self._pool.shutdown()
-            self._pool = None
-
-    def _finish(self, part: slice, reward: np.ndarray) -> None:
-        """After the physics of hulls ``part``: their target, observation and ``reward[part]``."""
-        self._update_target(part)
-        self._observe(part)
-        reward[part] = self.reward_terms(part)["reward"]
-
-    def _advance_mujoco(self, force, failed, reward=None) -> None:
-        """``n_sub`` MuJoCo steps of every shard (on the pool when there is one), then, given
-        ``reward``, :meth:`_finish` of each shard's hulls (in the same thread)."""
-        if len(self._shards) == 1:
-            self._advance_plant(self.plant, force, failed)
-            if reward is not None:
-                self._finish(slice(None), reward)
-            return
-        fleet = self.plant
-
-        def advance(job) -> None:
-            part, plant = job
-            plant.qpos[:] = fleet.qpos[part]
-            plant.qvel[:] = fleet.qvel[part]
-            self._advance_plant(plant, force[part], failed[part])  # failed[part]: a view, set in place
-            fleet.qpos[part] = plant.qpos
-            fleet.qvel[part] = plant.qvel
-            if reward is not None:  # every step of a hull reads and writes its own rows only
-                self._finish(part, reward)
-
-        if self._pool is None:
-            for job in self._shards:
-                advance(job)
-        else:
-            for _ in self._pool.map(advance, self._shards):
-                pass  # re-raises a shard's exception here
-        fleet.data.time = self._shards[0][1].data.time
-
-    def _advance_plant(self, plant: BatchPlant, force, failed) -> None:
-        """``n_sub`` MuJoCo steps of ``plant`` under ``force``; ``failed`` (its rows) updated in place."""
-        for _ in range(self.n_sub):
-            qacc = plant.model_qacc(force)
-            if not np.abs(qacc).max() < MAX_QACC:  # also catches NaN
-                failed |= ~np.all(np.abs(qacc) < MAX_QACC, axis=1)
-                qacc[failed] = 0.0
-                plant.qvel[failed] = 0.0  # frozen, finite: a NaN would make MuJoCo reset the whole fleet
-                plant.qpos[failed] = np.nan_to_num(plant.qpos[failed], nan=0.0, posinf=0.0, neginf=0.0)
-            plant.step(qacc)
-
-    def _advance_numpy(self, force) -> None:
-        """``n_sub`` semi-implicit Euler steps of ``qacc*``.
-
-        The operations of :meth:`BatchPlant.model_qacc` in the same order (so ``qacc*`` is the
-        same bit for bit; ``x + (-y)`` is ``x - y`` exactly), written in place on contiguous
-        ``(n,)`` arrays; the integration is MuJoCo's Euler for slide and hinge joints.
-        """
-        plant, h = self.plant, self._dt
-        p = plant.params
-        x, y, psi = (np.ascontiguousarray(plant.qpos[:, k]) for k in range(3))
-        xd, yd, r = (np.ascontiguousarray(plant.qvel[:, k]) for k in range(3))
-        tu, tr = np.ascontiguousarray(force[:, 0]), np.ascontiguousarray(force[:, 1])
-        if not plant._linear:
-            nu_dot = plant.dynamics._nu_dot
-        c, s, u, v, t1, t2 = (np.empty(self.n) for _ in range(6))
-        ud, vd, rd = np.empty(self.n), np.empty(self.n), np.empty(self.n)
-        m11, m22, m33, d11, d22, d33 = p.m11, p.m22, p.m33, p.d11, p.d22, p.d33
-        minus_m11, m11_minus_m22 = plant._minus_m11, plant._m11_minus_m22
-        mul, add, sub, div = np.multiply, np.add, np.subtract, np.divide
-        for _ in range(self.n_sub):
-            np.cos(psi, out=c)
-            np.sin(psi, out=s)
-            add(mul(c, xd, out=u), mul(s, yd, out=t1), out=u)  # u = c xd + s yd
-            sub(mul(c, yd, out=v), mul(s, xd, out=t1), out=v)  # v = -s xd + c yd
-            if plant._linear:  # BatchPlant._linear_nu_dot
-                mul(mul(m22, v, out=t1), r, out=t1)
-                div(add(sub(t1, mul(d11, u, out=t2), out=t1), tu, out=t1), m11, out=ud)
-                mul(mul(minus_m11, u, out=t1), r, out=t1)
-                div(sub(t1, mul(d22, v, out=t2), out=t1), m22, out=vd)
-                mul(mul(m11_minus_m22, u, out=t1), v, out=t1)
-                div(add(sub(t1, mul(d33, r, out=t2), out=t1), tr, out=t1), m33, out=rd)
-            else:
-                ud[:], vd[:], rd[:] = nu_dot(u, v, r, tu, tr, 0.0, 0.0, 0.0)
-            # qacc (mjship.core.planar.planar_qacc), then qvel += h qacc and qpos += h qvel
-            sub(sub(mul(c, ud, out=t1), mul(s, vd, out=t2), out=t1), mul(r, yd, out=t2), out=t1)
-            add(add(mul(s, ud, out=t2), mul(c, vd, out=u), out=t2), mul(r, xd, out=v), out=t2)
-            add(xd, mul(t1, h, out=t1), out=xd)
-            add(yd, mul(t2, h, out=t2), out=yd)
-            add(r, mul(rd, h, out=rd), out=r)
-            add(x, mul(xd, h, out=t1), out=x)
-            add(y, mul(yd, h, out=t1), out=y)
-            add(psi, mul(r, h, out=t1), out=psi)
-        plant.qpos[:, 0], plant.qpos[:, 1], plant.qpos[:, 2] = x, y, psi
-        plant.qvel[:, 0], plant.qvel[:, 1], plant.qvel[:, 2] = xd, yd, r
+        """Stop the rollout threads (a later :meth:`step` rolls the hulls on one thread, with the same results)."""
+        plant = self.plant
+        plant._rollout.close()
+        plant.nthread = self.threads = 1
+        plant._rollout = mujoco.rollout.Rollout(nthread=1)
+        for i, (models, rows, datas) in enumerate(plant._groups):
+            plant._groups[i] = (models, rows, datas[:1])
 
     def time(self) -> np.ndarray:
-        """Each episode's time [s]."""
-        return self.substep * self._dt
+        """Each episode's time [s] (MuJoCo's clock of each hull)."""
+        return self.plant.state[:, 0].copy()
 
     def _update_target(self, idx) -> None:
-        t = self.substep[idx] * self._dt + self.t0[idx]
-        vel, acc = self.reference.velocity(t), self.reference.acceleration(t)
+        t = self.plant.state[idx, 0] + self.t0[idx]
+        ref = self.reference
+        vel, acc = ref.velocity(t), ref.acceleration(t)
         vx, vy, ax, ay = vel[:, 0], vel[:, 1], acc[:, 0], acc[:, 1]
-        self._target[idx] = self.reference.position(t)
+        self._target[idx] = ref.position(t)
         self._target_heading[idx] = np.arctan2(vy, vx)
         self._ref_velocity[idx] = vel
         self._turn_rate[idx] = (vx * ay - vy * ax) / (vx * vx + vy * vy)
@@ -350,7 +329,8 @@ class TrackFleet:
         psi = q[:, 2]
         c, s = np.cos(psi), np.sin(psi)
         d = self._target[idx] - q[:, :2]
-        e_psi = (self._target_heading[idx] - psi + math.pi) % (2.0 * math.pi) - math.pi
+        e_psi = np.remainder(self._target_heading[idx] - psi + math.pi, 2.0 * math.pi) - math.pi
+        self._heading_error[idx] = e_psi
         vel = plant.qvel[idx]
         rv = self._ref_velocity[idx]
         obs = self.obs
@@ -363,26 +343,14 @@ class TrackFleet:
         )
         obs[idx, 7], obs[idx, 8] = c * rv[:, 0] + s * rv[:, 1], -s * rv[:, 0] + c * rv[:, 1]
         obs[idx, 9] = self._turn_rate[idx]
+        if self._observe_terms:
+            obs[idx, 10:] = np.stack(list(self.reward_terms(idx).values()), axis=1)
 
     def reward_terms(self, idx=slice(None)) -> collections.OrderedDict:
         """The single task's reward terms of hulls ``idx`` (default: all), each ``(n,)`` in [0, 1]."""
-        q, obs = self.plant.qpos[idx], self.obs[idx]
-        d = self._target[idx] - q[:, :2]
+        d = self._target[idx] - self.plant.qpos[idx, :2]
         distance = np.hypot(d[:, 0], d[:, 1])
-        e_psi = np.abs(np.arctan2(obs[:, 2], obs[:, 3]))
-        norm = np.clip(2.0 * (self.ctrl[idx] - self.lo) / (self.hi - self.lo) - 1.0, -1.0, 1.0)
-        terms = collections.OrderedDict()
-        terms["position"] = rewards.tolerance(
-            distance, bounds=(0.0, cybership._POSITION_BOUND), margin=cybership._POSITION_MARGIN
-        )
-        terms["heading"] = rewards.tolerance(
-            e_psi, bounds=(0.0, cybership._HEADING_BOUND), margin=cybership._HEADING_MARGIN
-        )
-        terms["small_control"] = np.mean(
-            rewards.tolerance(norm, margin=1.0, value_at_margin=0.0, sigmoid="quadratic"), axis=1
-        )
-        terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_control"]) / 5.0
-        return terms
+        return self.task.fleet_reward_terms(distance, self._heading_error[idx], self.ctrl[idx], self.lo, self.hi)
 
     def reward(self) -> np.ndarray:
         return self.reward_terms()["reward"]
@@ -390,7 +358,7 @@ class TrackFleet:
     def observation_dict(self) -> collections.OrderedDict:
         """:attr:`obs` split by key: ``{key: (n, k)}`` (copies)."""
         out, start = collections.OrderedDict(), 0
-        for key, size in OBSERVATION.items():
+        for key, size in self.observation_sizes.items():
             out[key] = self.obs[:, start : start + size].copy()
             start += size
         return out
@@ -400,7 +368,7 @@ class BatchEnvironment:
     """dm_env-style batch API over a :class:`TrackFleet` (see the module docstring).
 
     ``env = BatchEnvironment(1024, reference="circle", seed=0)``; ``ts = env.reset()``;
-    ``ts = env.step(actions)`` with actions ``(n, 2)`` in [-1, 1].  Episode ``i`` is seeded
+    ``ts = env.step(actions)`` with actions ``(n, k)`` in [-1, 1].  Episode ``i`` is seeded
     ``seed + i`` (or ``seeds[i]``).
     """
 
@@ -438,17 +406,19 @@ class BatchEnvironment:
     def action_spec(self):
         from dm_env import specs
 
-        return specs.BoundedArray((self.fleet.n, 2), np.float64, -1.0, 1.0, name="surge\tyaw_moment")
+        spec = self.fleet.single.action_spec()
+        return specs.BoundedArray((self.fleet.n, *spec.shape), np.float64, -1.0, 1.0, name=spec.name)
 
     def observation_spec(self):
         from dm_env import specs
 
         return collections.OrderedDict(
-            (k, specs.Array((self.fleet.n, size), np.float64, name=k)) for k, size in OBSERVATION.items()
+            (k, specs.Array((self.fleet.n, size), np.float64, name=k))
+            for k, size in self.fleet.observation_sizes.items()
         )
 
     def close(self) -> None:
-        """Stop the fleet's thread pool (dm_env's ``close``; also on leaving a ``with`` block)."""
+        """Stop the fleet's rollout threads (dm_env's ``close``; also on leaving a ``with`` block)."""
         self.fleet.close()
 
     def __enter__(self):
@@ -466,4 +436,13 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
-__all__ = ["BatchEnvironment", "BatchTimeStep", "TrackFleet", "OBSERVATION", "available_cores"]
+__all__ = [
+    "BatchEnvironment",
+    "BatchTimeStep",
+    "TrackFleet",
+    "OBSERVATION",
+    "IDLE_DISABLED",
+    "available_cores",
+    "resolve_task",
+    "vector_tasks",
+]

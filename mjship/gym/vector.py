@@ -1,9 +1,10 @@
-"""A Gymnasium ``VectorEnv`` of the CyberShip tracking tasks on one fleet model.
+"""A Gymnasium ``VectorEnv`` of a suite tracking task on a fleet of hulls stepped on the engine.
 
 ``gymnasium.make_vec("mjship/CyberShip-TrackCircle-v0", num_envs=1024,
-vectorization_mode="vector_entry_point")`` (after ``import mjship.gym``) or
-:class:`TrackVectorEnv` directly.  Every sub-environment is the single environment
-:class:`mjship.gym.SuiteEnv` of the same task (see :mod:`mjship.gym.fleet`):
+vectorization_mode="vector_entry_point")`` (or ``mjship/Otter-TrackEight-v0``; after
+``import mjship.gym``) or :class:`TrackVectorEnv` directly.  Every sub-environment is the single
+environment :class:`mjship.gym.SuiteEnv` of the same task, on the same model and step (see
+:mod:`mjship.gym.fleet`), with the same task keyword arguments (``load=`` a current, wind or waves too):
 
 * ``reset(seed=s)`` seeds sub-environment ``i`` with ``s + i`` (a list: one seed each), the
   single environment's ``reset(seed=s + i)``; ``reset()`` continues each one's random stream;
@@ -23,37 +24,49 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from mjship.gym.env import observation_box
-from mjship.gym.fleet import OBSERVATION, TrackFleet
+from mjship.gym.fleet import TrackFleet
 
 
-def _single_spaces():
-    from dm_env import specs
-
-    spec = {k: specs.Array((size,), np.float64, name=k) for k, size in OBSERVATION.items()}
-    return observation_box(spec), gym.spaces.Box(-1.0, 1.0, (2,), np.float64)
+def _single_spaces(fleet: TrackFleet):
+    """The single environment's observation and action spaces (those of :class:`mjship.gym.SuiteEnv`)."""
+    single = fleet.single
+    spec = single.action_spec()
+    action = gym.spaces.Box(spec.minimum.astype(np.float64), spec.maximum.astype(np.float64), dtype=np.float64)
+    return observation_box(single.observation_spec()), action
 
 
 class TrackVectorEnv(VectorEnv):
-    """``num_envs`` CyberShip tracking episodes stepped together.
+    """``num_envs`` episodes of a suite tracking task stepped together.
 
     Parameters
     ----------
     num_envs : fleet size.
-    reference : ``"eight"``, ``"circle"`` or ``"sine"``.
-    **fleet_kwargs : ``time_limit`` [s], ``control_timestep`` [s], ``physics_timestep`` [s],
-        ``params``, ``position_noise`` [m], ``heading_noise`` [rad], ``engine``, ``threads`` and
-        ``shards`` (the MuJoCo engine on several cores; no result depends on them)
+    domain : ``"cybership"`` or ``"otter"`` (default: the first offering the task or reference, the
+        CyberShip); task : its tracking task, or reference : ``"circle"`` (the default task),
+        ``"eight"`` or ``"sine"`` (the CyberShip's; the Otter's ``"eight"``).
+    **fleet_kwargs : ``threads`` (no result depends on it) and the task's keyword arguments:
+        ``time_limit`` [s], ``control_timestep`` [s], ``physics_timestep`` [s], ``params``,
+        ``position_noise`` [m], ``heading_noise`` [rad], ``load``, ``observe_reward_terms``
         (:class:`~mjship.gym.fleet.TrackFleet`).
     """
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
-    def __init__(self, num_envs: int, *, reference: str = "circle", render_mode: str | None = None, **fleet_kwargs):
+    def __init__(
+        self,
+        num_envs: int,
+        *,
+        domain: str | None = None,
+        task: str | None = None,
+        reference: str | None = None,
+        render_mode: str | None = None,
+        **fleet_kwargs,
+    ):
         if render_mode is not None:
             raise ValueError("the vector environment does not render; render a SuiteEnv of the same task")
-        self.fleet = TrackFleet(num_envs, reference=reference, **fleet_kwargs)
+        self.fleet = TrackFleet(num_envs, domain=domain, task=task, reference=reference, **fleet_kwargs)
         self.num_envs = self.fleet.n
-        self.single_observation_space, self.single_action_space = _single_spaces()
+        self.single_observation_space, self.single_action_space = _single_spaces(self.fleet)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.render_mode = None

@@ -1,22 +1,50 @@
-"""The fleet vector environment against the single environment, element by element."""
+"""The fleet vector environment (the engine: mujoco.rollout of the single env's model) against the
+single environment, element by element."""
+
+import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 gym = pytest.importorskip("gymnasium")
 
+import mjship  # noqa: E402
 import mjship.gym  # noqa: E402,F401  (registers the ids)
+from mjship.environment import Waves  # noqa: E402
+from mjship.environment.current import Current  # noqa: E402
+from mjship.environment.loads import SumOfLoads  # noqa: E402
 from mjship.gym import BatchEnvironment, TrackVectorEnv  # noqa: E402
 
 N = 4
 TIME_LIMIT = 2.0  # s: 20 control steps, so 45 steps cross two autoresets
+#: The fleet steps the single env's own compiled model (same integrator, step, plugin) with the same
+#: state and inputs, so its hulls' states are the single env's bit for bit; the observation and reward
+#: differ only by the reference's evaluation (vectorised against the scalar path) and the target
+#: heading's round trip through the marker's quaternion: a few ulps of O(10) values (4.4e-16 measured),
+#: on any MuJoCo/numpy.  1e-12 leaves that three orders of margin.
+ROUND_OFF = 1e-12
+
+TASKS = [  # (domain, task, gymnasium id)
+    ("cybership", "track_circle", "mjship/CyberShip-TrackCircle-v0"),
+    ("cybership", "track_eight", "mjship/CyberShip-TrackEight-v0"),
+    ("otter", "track_eight", "mjship/Otter-TrackEight-v0"),
+]
 
 
-def _single_runs(seeds, actions, reference="circle"):
+def _sea(domain):
+    """A varying current and an irregular sea on ``domain``'s hull (the single task's ``load=``)."""
+    current = Current(speed=0.1, direction=0.5, speed_std=0.03, direction_std=0.2, time_constant=3.0)
+    waves = Waves(hs=0.05, tp=2.0, direction=1.0, hull=mjship.vessels.get(domain).hull, n_components=20)
+    return SumOfLoads([current, waves])
+
+
+def _single_runs(env_id, seeds, actions, **kwargs):
     """Each seed's observations/rewards from SuiteEnv, with Gymnasium's NEXT_STEP autoreset done by hand."""
     out = []
     for i, seed in enumerate(seeds):
-        env = gym.make(f"mjship/CyberShip-Track{reference.capitalize()}-v0", time_limit=TIME_LIMIT)
+        env = gym.make(env_id, **kwargs)
         obs, _ = env.reset(seed=int(seed))
         rows, rewards, done = [obs], [], False
         for a in actions[:, i]:
@@ -32,12 +60,8 @@ def _single_runs(seeds, actions, reference="circle"):
     return out
 
 
-@pytest.mark.parametrize("engine, shards", [("mujoco", 1), ("mujoco", 2), ("numpy", 1)])
-@pytest.mark.parametrize("reference", ["circle", "eight"])
-def test_each_sub_env_is_the_single_env(engine, shards, reference):
-    actions = np.random.default_rng(3).uniform(-1.2, 1.2, (45, N, 2))  # some beyond the limits: clipped
-    vec = TrackVectorEnv(N, reference=reference, time_limit=TIME_LIMIT, engine=engine, shards=shards, threads=shards)
-    obs, _ = vec.reset(seed=11)
+def _vector_run(vec, actions, seed):
+    obs, _ = vec.reset(seed=seed)
     rows, rewards, truncs = [obs], [], []
     for a in actions:
         obs, reward, terminated, truncated, _ = vec.step(a)
@@ -45,11 +69,64 @@ def test_each_sub_env_is_the_single_env(engine, shards, reference):
         rewards.append(reward)
         truncs.append(truncated)
         assert not terminated.any()
-    rows, rewards, truncs = np.array(rows), np.array(rewards), np.array(truncs)
+    return np.array(rows), np.array(rewards), np.array(truncs)
+
+
+@pytest.mark.parametrize("domain, task, env_id, threads", [(*t, k + 1) for k, t in enumerate(TASKS)])
+def test_each_sub_env_is_the_single_env(domain, task, env_id, threads):
+    actions = np.random.default_rng(3).uniform(-1.2, 1.2, (45, N, 2))  # some beyond the limits: clipped
+    vec = TrackVectorEnv(N, domain=domain, task=task, time_limit=TIME_LIMIT, threads=threads)
+    rows, rewards, truncs = _vector_run(vec, actions, 11)
     assert truncs[19].all() and truncs[40].all() and truncs.sum() == 2 * N  # 20 steps, reset, 20 steps
-    for i, (ref_obs, ref_rew) in enumerate(_single_runs(11 + np.arange(N), actions, reference)):
-        np.testing.assert_allclose(rows[:, i], ref_obs, rtol=0, atol=1e-12)
-        np.testing.assert_allclose(rewards[:, i], ref_rew, rtol=0, atol=1e-12)
+    for i, (ref_obs, ref_rew) in enumerate(_single_runs(env_id, 11 + np.arange(N), actions, time_limit=TIME_LIMIT)):
+        np.testing.assert_allclose(rows[:, i], ref_obs, rtol=0, atol=ROUND_OFF)
+        np.testing.assert_allclose(rewards[:, i], ref_rew, rtol=0, atol=ROUND_OFF)
+
+
+@pytest.mark.parametrize("domain, task, env_id", [TASKS[0], TASKS[2]])
+def test_a_current_and_waves_as_in_the_single_env(domain, task, env_id):
+    """``load=`` a varying current (the plugin's relative velocity) and waves (a wrench at the COM, off
+    CO on the Otter): each hull draws its own sea from its episode's random state, as the single task."""
+    n, steps = 2, 22  # across an autoreset: the new episode draws a new sea
+    actions = np.random.default_rng(5).uniform(-1.0, 1.0, (steps, n, 2))
+    vec = TrackVectorEnv(n, domain=domain, task=task, time_limit=TIME_LIMIT, load=_sea(domain))
+    rows, rewards, _ = _vector_run(vec, actions, 7)
+    calm, _, _ = _vector_run(TrackVectorEnv(n, domain=domain, task=task, time_limit=TIME_LIMIT), actions, 7)
+    assert np.abs(rows[1:, :, :2] - calm[1:, :, :2]).max() > 1e-3  # the sea moves the hulls [m]
+    assert not np.array_equal(rows[5, 0], rows[5, 1])  # their own draws
+    singles = _single_runs(env_id, 7 + np.arange(n), actions, time_limit=TIME_LIMIT, load=_sea(domain))
+    for i, (ref_obs, ref_rew) in enumerate(singles):
+        np.testing.assert_allclose(rows[:, i], ref_obs, rtol=0, atol=ROUND_OFF)
+        np.testing.assert_allclose(rewards[:, i], ref_rew, rtol=0, atol=ROUND_OFF)
+
+
+def test_the_fleet_is_the_single_env_over_a_long_run():
+    """300 control steps (30 s, 6000 physics steps) of a closed loop whose actions depend on the
+    observation: round-off would grow if the fleet's physics differed from the single env's; it does
+    not (the same model, the same state), so 1e-10 holds where a second integrator drifted."""
+    n, steps = 3, 300
+    gains = np.random.default_rng(0).uniform(-1.0, 1.0, (n, 2, 10))
+
+    def policy(obs):  # hull by hull, the single env's own products
+        return np.array([np.tanh(gains[i] @ obs[i]) for i in range(n)])
+
+    vec = TrackVectorEnv(n, reference="sine", time_limit=steps * 0.1)
+    obs, _ = vec.reset(seed=0)
+    fleet_rewards = []
+    for _ in range(steps):
+        obs, reward, _, _, _ = vec.step(policy(obs))
+        fleet_rewards.append(reward)
+    fleet_rewards = np.array(fleet_rewards)
+    for i in range(n):
+        env = gym.make("mjship/CyberShip-TrackSine-v0", time_limit=steps * 0.1)
+        o, _ = env.reset(seed=i)
+        single = []
+        for _ in range(steps):
+            o, reward, _, _, _ = env.step(np.tanh(gains[i] @ o))
+            single.append(reward)
+        np.testing.assert_allclose(fleet_rewards[:, i], single, rtol=0, atol=1e-10)
+        np.testing.assert_allclose(obs[i], o, rtol=0, atol=1e-10)
+    assert not np.array_equal(fleet_rewards[0], fleet_rewards[-1])
 
 
 def _trajectory(n, steps, broken=None, **kwargs):
@@ -60,19 +137,19 @@ def _trajectory(n, steps, broken=None, **kwargs):
     actions = np.random.default_rng(8).uniform(-1.2, 1.2, (steps, n, 2))
     for k, a in enumerate(actions):
         if k == 7 and broken is not None:
-            vec.fleet.plant.qvel[broken] = np.nan  # a blow-up in one shard, mid-episode
+            vec.fleet.plant.qvel[broken] = np.nan  # a blow-up of one hull, mid-episode
         for rows, value in zip(out, vec.step(a)):
             rows.append(value)
     vec.close()
     return [np.array(rows) for rows in out]
 
 
-@pytest.mark.parametrize("threads, shards", [(1, 2), (2, 2), (2, 3), (2, 7)])
-def test_shards_and_threads_change_nothing_bit_for_bit(threads, shards):
-    """The MuJoCo engine split over shards, stepped on threads, equals one fleet model exactly,
-    through autoresets (45 steps: two episodes) and a failed hull in the last shard."""
-    one = _trajectory(7, 45, broken=6, threads=1, shards=1)
-    split = _trajectory(7, 45, broken=6, threads=threads, shards=shards)
+@pytest.mark.parametrize("threads", [2, 3])
+def test_threads_change_nothing_bit_for_bit(threads):
+    """The rollout on several threads equals one thread exactly, through autoresets (45 steps: two
+    episodes) and a failed hull."""
+    one = _trajectory(7, 45, broken=6, threads=1)
+    split = _trajectory(7, 45, broken=6, threads=threads)
     assert one[2][7].tolist() == [False] * 6 + [True]  # the blow-up terminated hull 6 alone
     for a, b in zip(one, split):
         assert np.array_equal(a, b)
@@ -80,33 +157,24 @@ def test_shards_and_threads_change_nothing_bit_for_bit(threads, shards):
         TrackVectorEnv(2, threads=0)
 
 
-def test_engines_agree_to_round_off_over_a_long_run():
-    rng = np.random.default_rng(0)
-    actions = rng.uniform(-1, 1, (300, 64, 2))
-    runs = {}
-    for engine in ("mujoco", "numpy"):
-        vec = TrackVectorEnv(64, reference="sine", engine=engine)
-        vec.reset(seed=0)
-        runs[engine] = np.array([vec.step(a)[0] for a in actions])
-    np.testing.assert_allclose(runs["numpy"], runs["mujoco"], rtol=0, atol=1e-10)
-    assert not np.array_equal(runs["numpy"][0], runs["numpy"][-1])
-
-
-def test_per_env_seeds_and_make_vec():
-    vec = gym.make_vec("mjship/CyberShip-TrackCircle-v0", num_envs=3, vectorization_mode="vector_entry_point")
+@pytest.mark.parametrize("domain, task, env_id", [TASKS[0], TASKS[2]])
+def test_per_env_seeds_and_make_vec(domain, task, env_id):
+    vec = gym.make_vec(env_id, num_envs=3, vectorization_mode="vector_entry_point")
     obs, _ = vec.reset(seed=[5, 5, 6])
     assert np.array_equal(obs[0], obs[1]) and not np.array_equal(obs[0], obs[2])
-    single, _ = gym.make("mjship/CyberShip-TrackCircle-v0").reset(seed=6)
+    single_env = gym.make(env_id)
+    single, _ = single_env.reset(seed=6)
     assert np.array_equal(obs[2], single)  # the start is drawn the same way, bit for bit
+    assert vec.single_observation_space == single_env.observation_space
+    assert vec.single_action_space == single_env.action_space
     assert vec.single_observation_space.contains(obs[2])
     assert vec.observation_space.shape == (3, 10) and vec.action_space.shape == (3, 2)
 
 
-@pytest.mark.parametrize("engine", ["mujoco", "numpy"])
-def test_a_failed_hull_terminates_alone(engine):
+def test_a_failed_hull_terminates_alone():
     actions = np.full((N, 2), 0.3)
-    ref = TrackVectorEnv(N, time_limit=TIME_LIMIT, engine=engine)
-    vec = TrackVectorEnv(N, time_limit=TIME_LIMIT, engine=engine)
+    ref = TrackVectorEnv(N, time_limit=TIME_LIMIT)
+    vec = TrackVectorEnv(N, time_limit=TIME_LIMIT)
     ref.reset(seed=0)
     first, _ = vec.reset(seed=0)
     vec.fleet.plant.qvel[2] = np.nan
@@ -139,17 +207,59 @@ def test_dm_env_batch_api():
     assert env.action_spec().shape == (N, 2)
 
 
-def test_batch_environment_close_stops_the_thread_pool_and_steps_on_the_same():
-    """``close()`` (or leaving ``with``) shuts the fleet's pool; a closed batch still steps its shards,
-    one after another, bit for bit as the pooled one does."""
+def test_batch_environment_close_stops_the_threads_and_steps_on_one():
+    """``close()`` (or leaving ``with``) stops the rollout threads; a closed batch still steps, on one
+    thread, bit for bit as the threaded one does."""
     actions = np.random.default_rng(2).uniform(-1, 1, (6, 5, 2))
     runs = []
     for close_first in (False, True):
-        with BatchEnvironment(5, seed=3, reference="circle", threads=2, shards=2) as env:
+        with BatchEnvironment(5, seed=3, reference="circle", threads=2) as env:
             env.reset()
             if close_first:
                 env.close()
-                assert env.fleet._pool is None
+                assert env.fleet.threads == 1
             runs.append([env.step(a).observation["position_error"].copy() for a in actions])
-        assert env.fleet._pool is None
+        assert env.fleet.threads == 1
     np.testing.assert_array_equal(np.array(runs[0]), np.array(runs[1]))
+
+
+def test_bad_fleet_arguments_name_the_argument():
+    with pytest.raises(ValueError, match="reference 'square'"):
+        TrackVectorEnv(2, reference="square")
+    with pytest.raises(ValueError, match="'container' has no vector environment"):
+        TrackVectorEnv(2, domain="container")
+    with pytest.raises(ValueError, match="follows the 'eight' reference"):
+        TrackVectorEnv(2, domain="otter", task="track_eight", reference="circle")
+    with pytest.raises(ValueError, match="n must be a positive integer"):
+        TrackVectorEnv(0)
+
+
+_RSS = """
+import resource, sys
+import numpy as np
+from mjship.gym import TrackVectorEnv
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+vec = TrackVectorEnv({n}, domain="{domain}", threads=2)
+vec.reset(seed=0)
+for _ in range(2):
+    vec.step(np.zeros(({n}, 2)))
+print(before, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("domain", ["cybership", "otter"])
+def test_ten_thousand_hulls_fit_in_2_gb(domain):
+    """Memory linear in N: 10^4 hulls (peak resident set of a fresh process, KiB on Linux) in < 2 GB,
+    and 10^4 cost < 12 times what 10^3 cost above the imports (a model per fleet, a state row a hull)."""
+    peaks = {}
+    for n in (1000, 10_000):
+        out = subprocess.run(
+            [sys.executable, "-c", _RSS.format(n=n, domain=domain)], capture_output=True, text=True, check=True
+        )
+        before, after = (int(v) for v in out.stdout.split())
+        peaks[n] = (before, after)
+    assert peaks[10_000][1] * 1024 < 2e9
+    growth = (peaks[10_000][1] - peaks[10_000][0]) / max(peaks[1000][1] - peaks[1000][0], 1)
+    assert growth < 12, peaks
+    assert math.isfinite(growth)

@@ -27,7 +27,7 @@ import functools
 import math
 
 import numpy as np
-from dm_control.utils import containers
+from dm_control.utils import containers, rewards
 
 from mjship.core import references
 from mjship.core.simulate import model_path
@@ -43,8 +43,10 @@ SUITE = containers.TaggedTasks()
 VERSION = 1
 #: The Gymnasium ids' vessel part (``mjship/CyberShip-TrackEight-v0``, :mod:`mjship.gym`).
 GYM_NAME = "CyberShip"
-#: Tasks with a vector entry point, the fleet of :class:`mjship.gym.vector.TrackVectorEnv`: task -> reference.
-GYM_VECTOR_TASKS = {"track_eight": "eight", "track_circle": "circle", "track_sine": "sine"}
+#: Tasks with a vector entry point, the fleet of :class:`mjship.gym.vector.TrackVectorEnv`: task -> reference
+#: (the tasks whose class offers ``draw_start`` and ``fleet_reward_terms``).
+#: The first is the vector environment's default task.
+GYM_VECTOR_TASKS = {"track_circle": "circle", "track_eight": "eight", "track_sine": "sine"}
 
 _DEFAULT_TIME_LIMIT = 100.0  # s: 1000 control steps of Ts, as dm_control's 1000-step episodes
 _CONTROL_TIMESTEP = 0.1  # s: paper B section 4, sampling time Ts
@@ -169,15 +171,22 @@ class Track(base.VesselTask):
         self._ref_turn_rate = 0.0  # the last target update (one evaluation per step)
         super().__init__(actuators=PlanarShip.actuators, **kwargs)
 
-    def _initialize(self, physics):
-        self.reference = Shifted(self._base_reference, float(self.random.uniform(0.0, self.period)))
-        ref = self.reference
-        radius = self.position_noise * math.sqrt(self.random.uniform())
-        angle = self.random.uniform(-math.pi, math.pi)
+    def draw_start(self, random) -> tuple[float, list[float], list[float]]:
+        """An episode's start drawn from ``random``: ``(t0, q0, nu0)``, the shift into the path [s],
+        the pose ``[x, y, psi]`` and the body velocity ``[u, 0, 0]`` (the fleet draws the same way)."""
+        t0 = float(random.uniform(0.0, self.period))
+        ref = Shifted(self._base_reference, t0)
+        radius = self.position_noise * math.sqrt(random.uniform())
+        angle = random.uniform(-math.pi, math.pi)
         x, y = ref.position(0.0) + radius * np.array([math.cos(angle), math.sin(angle)])
-        psi = float(ref.path_heading(0.0)) + self.random.uniform(-self.heading_noise, self.heading_noise)
-        u = float(ref.path_speed(0.0)) * self.random.uniform(0.5, 1.0)
-        physics.vessel.set_state([x, y, psi], [u, 0.0, 0.0])
+        psi = float(ref.path_heading(0.0)) + random.uniform(-self.heading_noise, self.heading_noise)
+        u = float(ref.path_speed(0.0)) * random.uniform(0.5, 1.0)
+        return t0, [x, y, psi], [u, 0.0, 0.0]
+
+    def _initialize(self, physics):
+        t0, q0, nu0 = self.draw_start(self.random)
+        self.reference = Shifted(self._base_reference, t0)
+        physics.vessel.set_state(q0, nu0)
 
     def _update_target(self, physics):
         t, ref = physics.time(), self.reference
@@ -196,6 +205,22 @@ class Track(base.VesselTask):
     def _reward_terms(self, physics):
         terms = _pose_terms(physics)
         terms["small_control"] = _small_control(self.normalised_control(physics))
+        terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_control"]) / 5.0
+        return terms
+
+    def fleet_reward_terms(self, distance, heading_error, ctrl, lo, hi) -> collections.OrderedDict:
+        """:meth:`_reward_terms` of N hulls at once (the vector environment's): ``distance`` and
+        ``heading_error`` ``(n,)`` [m, rad], the commands ``ctrl`` ``(n, k)`` in action order within
+        ``[lo, hi]``; each term ``(n,)``."""
+        terms = collections.OrderedDict()
+        terms["position"] = rewards.tolerance(distance, bounds=(0.0, _POSITION_BOUND), margin=_POSITION_MARGIN)
+        terms["heading"] = rewards.tolerance(
+            np.abs(heading_error), bounds=(0.0, _HEADING_BOUND), margin=_HEADING_MARGIN
+        )
+        norm = np.clip(2.0 * (ctrl - lo) / (hi - lo) - 1.0, -1.0, 1.0)
+        terms["small_control"] = np.mean(
+            rewards.tolerance(norm, margin=1.0, value_at_margin=0.0, sigmoid="quadratic"), axis=1
+        )
         terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_control"]) / 5.0
         return terms
 

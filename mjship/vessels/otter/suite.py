@@ -37,8 +37,11 @@ from mjship.vessels.otter.params import OtterParams
 from mjship.vessels.otter.vessel import SCENE
 
 SUITE = containers.TaggedTasks()
-#: The Gymnasium ids' vessel part (``mjship/Otter-...-v0``, :mod:`mjship.gym`); no vector entry point.
+#: The Gymnasium ids' vessel part (``mjship/Otter-...-v0``, :mod:`mjship.gym`).
 GYM_NAME = "Otter"
+#: Tasks with a vector entry point, the fleet of :class:`mjship.gym.vector.TrackVectorEnv`: task -> reference
+#: (the tasks whose class offers ``draw_start`` and ``fleet_reward_terms``).
+GYM_VECTOR_TASKS = {"track_eight": "eight"}
 
 #: Bump when the dynamics, observations or rewards of the domain's tasks change.
 #: Changelog: 1 (2026-12) first release.
@@ -113,18 +116,26 @@ class Track(base.VesselTask):
                 raise ValueError(f"{name} must be non-negative and finite, got {value!r}")
         self.position_noise, self.heading_noise = float(position_noise), float(heading_noise)
         self.reference: references.Reference = EIGHT
+        self._base_reference, self.period = EIGHT, EIGHT.period
         self._ref_velocity, self._ref_turn_rate = np.zeros(2), 0.0
         super().__init__(actuators=OtterDynamics.actuators, **kwargs)
 
-    def _initialize(self, physics):
-        self.reference = _Shifted(EIGHT, float(self.random.uniform(0.0, EIGHT.period)))
-        ref = self.reference
-        radius = self.position_noise * math.sqrt(self.random.uniform())
-        angle = self.random.uniform(-math.pi, math.pi)
+    def draw_start(self, random) -> tuple[float, list[float], list[float]]:
+        """An episode's start drawn from ``random``: ``(t0, q0, nu0)``, the shift into the path [s],
+        the pose ``[x, y, psi]`` and the body velocity ``[u, 0, 0]`` (the fleet draws the same way)."""
+        t0 = float(random.uniform(0.0, self.period))
+        ref = _Shifted(self._base_reference, t0)
+        radius = self.position_noise * math.sqrt(random.uniform())
+        angle = random.uniform(-math.pi, math.pi)
         x, y = ref.position(0.0) + radius * np.array([math.cos(angle), math.sin(angle)])
-        psi = float(ref.path_heading(0.0)) + self.random.uniform(-self.heading_noise, self.heading_noise)
-        u = float(ref.path_speed(0.0)) * self.random.uniform(0.5, 1.0)
-        physics.vessel.set_state([x, y, psi], [u, 0.0, 0.0])
+        psi = float(ref.path_heading(0.0)) + random.uniform(-self.heading_noise, self.heading_noise)
+        u = float(ref.path_speed(0.0)) * random.uniform(0.5, 1.0)
+        return t0, [x, y, psi], [u, 0.0, 0.0]
+
+    def _initialize(self, physics):
+        t0, q0, nu0 = self.draw_start(self.random)
+        self.reference = _Shifted(self._base_reference, t0)
+        physics.vessel.set_state(q0, nu0)
 
     def _update_target(self, physics):
         t = physics.time()
@@ -155,6 +166,22 @@ class Track(base.VesselTask):
         )
         terms["small_thrust"] = float(
             np.mean(rewards.tolerance(physics.thrust() / hi, margin=1.0, value_at_margin=0.0, sigmoid="quadratic"))
+        )
+        terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_thrust"]) / 5.0
+        return terms
+
+    def fleet_reward_terms(self, distance, heading_error, ctrl, lo, hi) -> collections.OrderedDict:
+        """:meth:`_reward_terms` of N hulls at once (the vector environment's): ``distance`` and
+        ``heading_error`` ``(n,)`` [m, rad], the commands ``ctrl`` ``(n, 2)`` in action order within
+        ``[lo, hi]`` (so they are the thrusts); each term ``(n,)``."""
+        terms = collections.OrderedDict()
+        terms["position"] = rewards.tolerance(distance, bounds=(0.0, _POSITION_BOUND), margin=_POSITION_MARGIN)
+        terms["heading"] = rewards.tolerance(
+            np.abs(heading_error), bounds=(0.0, _HEADING_BOUND), margin=_HEADING_MARGIN
+        )
+        thrust = np.minimum(np.maximum(ctrl, lo), hi)
+        terms["small_thrust"] = np.mean(
+            rewards.tolerance(thrust / hi, margin=1.0, value_at_margin=0.0, sigmoid="quadratic"), axis=1
         )
         terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + terms["small_thrust"]) / 5.0
         return terms
