@@ -13,8 +13,8 @@ Prints, best of ``--repeats`` (the machine is shared: the best run is the least 
   enclosure LOS and ILOS guidance of the container scenarios), numpy and plain floats, microseconds
   (``--calls-only``: these alone);
 * ``env.step`` of the suite's ``cybership/track_eight`` and dm_control's ``cartpole/swingup``;
-* a fleet of 1000 CyberShips with the plugin on ``mujoco.batch.Batch`` (one and two threads),
-  against today's fleet (1000 hulls in one MjModel, loads in numpy: ``mjship.vessels.cybership.fleet``);
+* a fleet of 1000 CyberShips with the plugin on ``mujoco.batch.Batch`` (one and two threads)
+  (the one-model numpy fleet it was compared with is gone: benchmarks/bench_vector.py measures the engine fleet);
 * error against ``solve_ivp`` and cost per integrator and step (paper B 4.3, 120 s);
 * the Otter (``mjship.hull`` configured as the Otter): bare ``mj_step`` of its scene, ``simulate`` of ``otter-eight``
   per physics step (Python reference path, native Euler, native RK4) and its error against
@@ -282,21 +282,6 @@ def main() -> None:
             lambda b=batch: b.step(nstep=10),
             10 * 1000,
         )
-    from mjship.vessels.cybership.fleet import BatchPlant
-
-    fleet_plant = BatchPlant([parameter_set("paper_b")] * 1000, timestep=0.005)
-    fleet_plant.reset([0.0, 0.0, 0.0], [0.1, 0.0, 0.01])
-    fleet_force = np.random.default_rng(0).uniform(-1, 1, (1000, 2))
-
-    def fleet_steps(plant=fleet_plant, force=fleet_force):
-        for _ in range(10):
-            plant.step(plant.model_qacc(force))
-
-    steps.add(
-        "fleet of 1000 in one MjModel (mjship.vessels.cybership.fleet, numpy loads), Euler, per vessel-step",
-        fleet_steps,
-        10 * 1000,
-    )
     rows = steps.run(args.repeats)
     bare = rows["bare mj_step, scene as loaded (contacts on)"]
     print("\n| what | us per physics step | steps/s | x bare mj_step (contacts on) |\n|---|---|---|---|")

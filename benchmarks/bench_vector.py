@@ -1,38 +1,60 @@
-"""Env-steps per second of the fleet vector environment against N single environments.
+"""Env-steps per second of the fleet vector environment (on the engine) against a lean bare step.
 
-    python benchmarks/bench_vector.py                 # N = 1024, both engines, 64 single envs
-    python benchmarks/bench_vector.py --n 256 --steps 100 --threads 1 2 4
+    python benchmarks/bench_vector.py                  # N = 1024, CyberShip and Otter, 1 and 2 threads
+    python benchmarks/bench_vector.py --n 256 --steps 20 --threads 1 --no-memory
 
-Work: ``mjship/CyberShip-TrackCircle-v0``, control steps of 0.1 s with 20 physics sub-steps
-of 0.005 s, random actions in [-1, 1].  An env-step is one environment advanced one control
-step (20 physics steps, observation and reward).  Baseline: :class:`mjship.gym.SuiteEnv`
-instances stepped one after another in a Python loop (what ``gymnasium.vector.SyncVectorEnv``
-does); each is its own MjModel, so its cost per env-step does not depend on how many there
-are, and ``--single`` of them (default 64; building one takes ~0.2 s) give the rate of N.
-The figures are best-of-``--repeats`` rates per wall-clock second and per CPU second of this
-process (on a shared machine the CPU-time rate is the steadier one), all measured in this one
-run; the ratio is the figure to compare between machines.  The MuJoCo engine runs with each of
-``--threads`` (default 1 and 2; as many shards as threads, :class:`mjship.gym.fleet.TrackFleet`);
-on a shared machine the wall-clock rate with several threads depends on the other processes, so
-the load average (``os.getloadavg``) is printed before and after.  Also printed: ``mj_step`` of
-the fleet model with the full pipeline against the lean one the fleet uses, and where a fleet
-step's time goes.
+Work: ``mjship/CyberShip-TrackCircle-v0`` (0.1 s control steps of 20 physics steps of 0.005 s) and
+``mjship/Otter-TrackEight-v0`` (0.1 s of 10 steps of 0.01 s), the single environments' own steps and
+integrator (MuJoCo's Euler, the ``mjship.hull`` plugin), random actions in [-1, 1], calm water.  An
+env-step is one environment advanced one control step (its physics steps, observation and reward).
+
+Printed for each vessel, all in this one run (the machine may be shared: the load average is
+printed before and after, and the CPU-time rates are the steadier figures):
+
+* the fleet :class:`mjship.gym.vector.TrackVectorEnv` of ``--n`` hulls on each of ``--threads``:
+  env-steps per wall-clock second, per CPU second of this process, CPU microseconds per env-step,
+  and the target (300,000 env-steps/s wall on 2 cores) met or not;
+* the lean bare-step baseline: the same ``mujoco.rollout`` of ``--n`` copies of the same scene without
+  the hull plugin (contacts off, the same integrator, step and timer setting, no Python between the
+  sub-steps), and the fleet's cost as a ratio to it;
+* the engines the fleet could use for its physics (one control period of every hull): a persistent
+  ``mujoco.rollout.Rollout`` (what it uses; in MuJoCo 3.3.6 and 4.x), ``mujoco.batch.Batch`` (MuJoCo
+  4.x only), CPU nanoseconds per hull-step;
+* where a fleet step goes (physics, target, observation, reward);
+* each of the above again with MuJoCo's timer callback off (:func:`mjship.core.engine_fleet.lean_timer`,
+  process-wide: the bindings' ``mjcb_time`` costs 30-40 % of a small hull's step);
+* peak resident memory of a fresh process holding a fleet of 1,000 and of 10,000 hulls (target: 10^4 in < 2 GB).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import platform
+import subprocess
 import sys
 import time
 from pathlib import Path
 
+import mujoco
+import mujoco.rollout
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from mjship.gym import SuiteEnv, TrackVectorEnv  # noqa: E402
-from mjship.vessels.cybership.fleet import HULL_FILE  # noqa: E402
+from mjship.core.engine import disable_idle_contacts  # noqa: E402
+from mjship.core.engine_fleet import CTRL, STATE, lean_timer  # noqa: E402
+from mjship.core.simulate import model_path  # noqa: E402
+from mjship.gym import TrackVectorEnv  # noqa: E402
+from mjship.gym.fleet import idle_disableflags  # noqa: E402
+from mjship.suite import base  # noqa: E402
+
+#: (domain, task, scene, hull body) of each vector environment measured.
+TASKS = [
+    ("cybership", "track_circle", "cybership/scene.xml", "cybership"),
+    ("otter", "track_eight", "otter/scene.xml", "otter"),
+]
+TARGET = 300_000  # env-steps per wall-clock second on 2 cores (issue 19)
 
 
 def _best(fn, repeats: int) -> tuple[float, float]:
@@ -45,8 +67,9 @@ def _best(fn, repeats: int) -> tuple[float, float]:
     return wall, cpu
 
 
-def fleet_rate(n: int, steps: int, engine: str, repeats: int, threads: int = 1) -> tuple[float, float]:
-    env = TrackVectorEnv(n, reference="circle", engine=engine, threads=threads)
+def fleet_rate(domain, task, n, steps, repeats, threads):
+    """``(env-steps/s wall, env-steps per CPU s)`` of the vector env."""
+    env = TrackVectorEnv(n, domain=domain, task=task, threads=threads)
     env.reset(seed=0)
     actions = np.random.default_rng(0).uniform(-1.0, 1.0, (steps, n, 2))
 
@@ -59,94 +82,146 @@ def fleet_rate(n: int, steps: int, engine: str, repeats: int, threads: int = 1) 
     return n * steps / wall, n * steps / cpu
 
 
-def mj_step_us(n: int, steps: int, repeats: int) -> tuple[float, float]:
-    """Best CPU microseconds of one ``mj_step`` of the ``n``-hull fleet model: full pipeline, lean."""
-    import mujoco
-
-    from mjship.core import fleet as core_fleet
-
-    out = []
-    for lean in (False, True):
-        model = core_fleet.fleet_model(n, timestep=0.005, source=HULL_FILE, lean=lean)
-        data = mujoco.MjData(model)
-
-        def run(model=model, data=data):
-            for _ in range(steps):
-                mujoco.mj_step(model, data)
-
-        out.append(_best(run, repeats)[1] / steps * 1e6)
-    return out[0], out[1]
+def bare_model(scene: str, hull: str, like: mujoco.MjModel) -> mujoco.MjModel:
+    """The suite's scene of the hull without the hull plugin, contacts off, with ``like``'s options."""
+    model = base.scene_spec(model_path(scene), hull=hull).compile()
+    disable_idle_contacts(model)
+    model.opt.timestep, model.opt.integrator = like.opt.timestep, like.opt.integrator
+    model.opt.disableflags |= like.opt.disableflags | idle_disableflags()
+    return model
 
 
-def single_rate(count: int, steps: int, repeats: int) -> tuple[float, float]:
-    envs = [SuiteEnv("cybership", "track_circle") for _ in range(count)]
-    for i, env in enumerate(envs):
-        env.reset(seed=i)
-    actions = np.random.default_rng(0).uniform(-1.0, 1.0, (steps, count, 2))
+def rollout_ns(model, n, nstep, repeats, threads):
+    """Best ``(wall, cpu)`` nanoseconds per hull-step of one ``Rollout`` of ``n`` hulls, ``nstep`` steps."""
+    size = mujoco.mj_stateSize(model, STATE)
+    data = mujoco.MjData(model)
+    row = np.empty(size)
+    mujoco.mj_getState(model, data, row, STATE)
+    state = np.tile(row, (n, 1))
+    ctrl = np.zeros((n, nstep, model.nu))
+    out = np.empty((n, nstep, size))
+    with mujoco.rollout.Rollout(nthread=threads) as roll:
+        datas = [mujoco.MjData(model) for _ in range(threads)]
 
-    def run():
-        for a in actions:
-            for env, action in zip(envs, a):
-                env.step(action)
+        def run():
+            roll.rollout([model] * n, datas, state, ctrl, control_spec=CTRL, nstep=nstep, state=out, skip_checks=True)
 
-    wall, cpu = _best(run, repeats)
-    return count * steps / wall, count * steps / cpu
+        wall, cpu = _best(run, repeats)
+    return wall / (n * nstep) * 1e9, cpu / (n * nstep) * 1e9
 
 
-def breakdown(n: int, steps: int, engine: str) -> dict[str, float]:
-    """Milliseconds per fleet step in each part (physics, reference, observation, reward), one thread."""
-    env = TrackVectorEnv(n, reference="circle", engine=engine, threads=1)
+def batch_ns(model, n, nstep, repeats, threads):
+    """As :func:`rollout_ns` on ``mujoco.batch.Batch`` (None where this MuJoCo has none)."""
+    try:
+        import mujoco.batch
+    except ImportError:
+        return None
+    batch = mujoco.batch.Batch(model, nsim=n, nthread=threads)
+    wall, cpu = _best(lambda: batch.step(nstep=nstep), repeats)
+    return wall / (n * nstep) * 1e9, cpu / (n * nstep) * 1e9
+
+
+def breakdown(domain, task, n, steps):
+    """Milliseconds per fleet step in each part, one thread."""
+    env = TrackVectorEnv(n, domain=domain, task=task, threads=1)
     env.reset(seed=0)
     fleet = env.fleet
-    force = fleet.plant.actuator_force(fleet.ctrl)
     parts = {
-        "physics (20 sub-steps)": (lambda: fleet._advance_numpy(force))
-        if engine == "numpy"
-        else (lambda: fleet._advance_mujoco(force, np.zeros(n, bool))),
-        "reference/target": lambda: fleet._update_target(slice(None)),
+        f"physics ({fleet.n_sub} sub-steps)": lambda: fleet.plant.advance(fleet.n_sub),
+        "target": lambda: fleet._update_target(slice(None)),
         "observation": lambda: fleet._observe(slice(None)),
         "reward": fleet.reward,
     }
     out = {}
     for name, fn in parts.items():
-        start = time.perf_counter()
+        start = time.process_time()
         for _ in range(steps):
             fn()
-        out[name] = (time.perf_counter() - start) / steps * 1e3
+        out[name] = (time.process_time() - start) / steps * 1e3
     a = np.zeros((n, 2))
-    start = time.perf_counter()
+    start = time.process_time()
     for _ in range(steps):
         env.step(a)
-    out["whole step"] = (time.perf_counter() - start) / steps * 1e3
+    out["whole step"] = (time.process_time() - start) / steps * 1e3
+    env.close()
     return out
+
+
+_RSS = """
+import resource, numpy as np
+from mjship.gym import TrackVectorEnv
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+vec = TrackVectorEnv({n}, domain="{domain}", task="{task}", threads=2)
+vec.reset(seed=0)
+vec.step(np.zeros(({n}, 2)))
+print(before, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
+def peak_rss_mb(domain, task, n) -> tuple[float, float]:
+    """Peak resident set [MB] of a fresh process after its imports and after a fleet of ``n`` hulls."""
+    out = subprocess.run(
+        [sys.executable, "-c", _RSS.format(n=n, domain=domain, task=task)], capture_output=True, text=True, check=True
+    )
+    before, after = (int(v) * 1024 / 1e6 for v in out.stdout.split())  # ru_maxrss: KiB on Linux
+    return before, after
+
+
+def measure(args, timer: str) -> None:
+    for domain, task, scene, hull in TASKS:
+        env = TrackVectorEnv(1, domain=domain, task=task)
+        model, n_sub = env.fleet.model, env.fleet.n_sub
+        env.close()
+        print(
+            f"\n## {domain} {task} (timer callback {timer}): N = {args.n}, {n_sub} physics steps of {model.opt.timestep} s"
+        )
+        bare = bare_model(scene, hull, model)
+        for threads in args.threads:
+            rate, cpu_rate = fleet_rate(domain, task, args.n, args.steps, args.repeats, threads)
+            b_wall, b_cpu = rollout_ns(bare, args.n, n_sub, args.repeats, threads)
+            bare_env_cpu = b_cpu * n_sub / 1e3  # us of CPU per env-step, bare
+            print(
+                f"fleet threads={threads}: {rate:10,.0f} env-steps/s wall, {cpu_rate:10,.0f} per CPU s, "
+                f"{1e6 / cpu_rate:6.2f} CPU us/env-step; lean bare step {bare_env_cpu:5.2f} CPU us/env-step "
+                f"(fleet {1e6 / cpu_rate / bare_env_cpu:4.2f}x it); target {TARGET:,} wall: "
+                f"{'met' if rate >= TARGET else 'NOT met'}"
+            )
+        for threads in args.threads:
+            plugin = rollout_ns(model, args.n, n_sub, args.repeats, threads)
+            batch = batch_ns(model, args.n, n_sub, args.repeats, threads)
+            line = f"physics engines, threads={threads}, ns/hull-step (wall, CPU): Rollout {plugin[0]:.0f}, {plugin[1]:.0f}"
+            line += "; mujoco.batch: absent" if batch is None else f"; mujoco.batch {batch[0]:.0f}, {batch[1]:.0f}"
+            print(line)
+        parts = breakdown(domain, task, args.n, max(5, args.steps // 4))
+        print("where a fleet step goes (1 thread, CPU ms): " + ", ".join(f"{k} {v:.2f}" for k, v in parts.items()))
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=1024, help="fleet size")
-    parser.add_argument("--steps", type=int, default=200, help="control steps per timed fleet run")
-    parser.add_argument("--single", type=int, default=64, help="single environments in the baseline")
-    parser.add_argument("--single-steps", type=int, default=10)
+    parser.add_argument("--steps", type=int, default=20, help="control steps per timed fleet run")
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="MuJoCo-engine thread counts")
+    parser.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="rollout thread counts")
+    parser.add_argument("--no-memory", action="store_true", help="skip the peak-memory subprocesses")
     args = parser.parse_args()
 
+    print(
+        f"{platform.node()} {platform.machine()}, {os.cpu_count()} CPUs, Python {platform.python_version()}, "
+        f"mujoco {mujoco.__version__}, numpy {np.__version__}"
+    )
     print("load average (1, 5, 15 min) before: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
-    base, base_cpu = single_rate(args.single, args.single_steps, args.repeats)
-    print(f"{args.single} single SuiteEnvs in a loop: {base:10,.0f} env-steps/s wall, {base_cpu:10,.0f} per CPU s")
-    runs = [("mujoco", t) for t in args.threads] + [("numpy", 1)]
-    for engine, threads in runs:
-        rate, cpu = fleet_rate(args.n, args.steps, engine, args.repeats, threads)
-        print(
-            f"fleet N={args.n}, engine={engine:6s}, threads={threads}: {rate:10,.0f} env-steps/s wall "
-            f"({rate / base:5.1f}x the single envs), {cpu:10,.0f} per CPU s; target 200,000 wall: "
-            f"{'met' if rate >= 2e5 else 'NOT met'}"
-        )
-    full, lean = mj_step_us(args.n, 100, args.repeats)
-    print(f"mj_step of the {args.n}-hull fleet model: full pipeline {full:.0f} us, lean {lean:.0f} us (CPU time)")
-    for engine in ("mujoco", "numpy"):
-        parts = breakdown(args.n, max(20, args.steps // 4), engine)
-        print(f"where a fleet step goes (engine={engine}, ms): " + ", ".join(f"{k} {v:.2f}" for k, v in parts.items()))
+    measure(args, "on (the bindings' default)")
+    lean_timer()
+    measure(args, "off (lean_timer)")
+    if not args.no_memory:
+        print()
+        for domain, task, _, _ in TASKS:
+            for n in (1000, 10_000):
+                before, after = peak_rss_mb(domain, task, n)
+                print(
+                    f"peak RSS, {domain} fleet of {n:6,}: {after:7.0f} MB ({after - before:6.0f} MB above the imports)"
+                    + (f"; target < 2000 MB: {'met' if after < 2000 else 'NOT met'}" if n == 10_000 else "")
+                )
     print("load average (1, 5, 15 min) after: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
 
 

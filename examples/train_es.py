@@ -14,7 +14,7 @@ Gaussian perturbations of the parameters, centred-rank fitness shaping, an Adam 
 estimated gradient.  Every perturbed policy of an iteration is scored on the same episode
 starts (common random numbers: seeds drawn from the iteration's generator), all of them in
 one fleet of ``2 * population * episodes`` hulls stepped together
-(:class:`mjship.gym.fleet.TrackFleet`, numpy engine).  The mean policy is scored on
+(:class:`mjship.gym.fleet.TrackFleet`, on the engine).  The mean policy is scored on
 ``--eval-episodes`` fixed held-out starts each iteration: that is the learning curve.
 
 Outputs in ``--out``: ``learning_curve.png`` (return against iteration and env-steps),
@@ -80,8 +80,8 @@ def main() -> None:
 
     rng = np.random.default_rng(args.seed)
     pop, eps = args.population, args.episodes
-    train = TrackFleet(2 * pop * eps, reference="circle", engine="numpy")
-    evaluate = TrackFleet(args.eval_episodes, reference="circle", engine="numpy")
+    train = TrackFleet(2 * pop * eps, reference="circle")
+    evaluate = TrackFleet(args.eval_episodes, reference="circle")
     eval_seeds = 10_000 + np.arange(args.eval_episodes)  # held out: training seeds are < 2**31 - 1 from rng
     theta = np.zeros(N_PARAMS)
     m, v = np.zeros(N_PARAMS), np.zeros(N_PARAMS)

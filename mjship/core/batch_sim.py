@@ -2,7 +2,7 @@
 
 :func:`simulate_batch` is :func:`mjship.core.simulate.simulate` over a vessel's batched plant
 (what its ``VesselType.fleet`` builds: an :class:`~mjship.core.engine_fleet.EngineFleet`, whose hulls
-MuJoCo steps with their own plugin, or a numpy-coupled :class:`BatchedPlant`): the same control period, zero-order hold,
+MuJoCo steps with their own plugin): the same control period, zero-order hold,
 per-physics-step loads and logging times, with the controller called once per
 period on the ``(n, 6)`` batch of states.
 
@@ -17,9 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Protocol
 
-import mujoco
 import numpy as np
 
 from mjship.core.engine_fleet import EngineFleet
@@ -27,37 +25,8 @@ from mjship.core.loads import EnvironmentLoad
 from mjship.core.loop import Clock, run_periods
 from mjship.core.vessel import SimulationError, check_warnings
 
-#: Largest joint acceleration [m/s^2 or rad/s^2] passed to MuJoCo.  MuJoCo
-#: resets *all* hulls when one qacc exceeds mjMAXVAL = 1e10; anything near that
-#: is a blow-up of this model (|Tu| <= 1 N on 17.6 kg gives < 0.1 m/s^2).
-MAX_QACC = 1e6
-
 #: Reasons a sample is flagged as diverged (``BatchResult.reason``).
 REASONS = ("", "non-finite", "error", "speed")
-
-
-class BatchedPlant(Protocol):
-    """What :func:`simulate_batch` asks of a fleet (a :class:`~mjship.core.fleet.PlanarFleet` with its
-    vessel's loads and coupling): its state, the generalised force of a command, the hulls' acceleration
-    under it and a load, a physics step, and the fleet of some of its hulls."""
-
-    n: int
-    model: mujoco.MjModel
-    data: mujoco.MjData
-    qpos: np.ndarray
-    qvel: np.ndarray
-
-    def reset(self, q0, nu0) -> None: ...
-
-    def measured_state(self) -> np.ndarray: ...
-
-    def take(self, indices) -> BatchedPlant: ...
-
-    def actuator_force(self, command: np.ndarray) -> np.ndarray: ...
-
-    def model_qacc(self, force: np.ndarray, tau_env=None) -> np.ndarray: ...
-
-    def step(self, qacc: np.ndarray) -> None: ...
 
 
 # ---------------------------------------------------------------- results
@@ -104,7 +73,7 @@ class BatchResult:
 
 
 def simulate_batch(
-    plant: BatchedPlant | EngineFleet,
+    plant: EngineFleet,
     controller,
     reference,
     *,
@@ -218,17 +187,10 @@ def simulate_batch(
         tau_env = None
         if load is not None:
             tau_env = load(data.time, plant.qpos, None) if load.needs_state else load(data.time, None, None)
-        if isinstance(plant, EngineFleet):  # MuJoCo steps each hull's own model (a load: step by step)
-            env = np.zeros((len(rows), 3)) if tau_env is None else np.where(active[:, None], tau_env, 0.0)
-            flag(plant.substep(env), 1, period_start)
-            data.time = float(data.time + plant.model.opt.timestep)
-            return
-        qacc = plant.model_qacc(force, tau_env)
-        if not np.abs(qacc).max() <= MAX_QACC:  # rare: find the culprits (NaN fails <=)
-            flag(~np.all(np.abs(qacc) <= MAX_QACC, axis=1), 1, period_start)
-        if not active.all():
-            qacc[~active] = 0.0
-        plant.step(qacc)
+        # MuJoCo steps each hull's own model (a load: step by step)
+        env = np.zeros((len(rows), 3)) if tau_env is None else np.where(active[:, None], tau_env, 0.0)
+        flag(plant.substep(env), 1, period_start)
+        data.time = float(data.time + plant.model.opt.timestep)
 
     def end_period(i: int, t_next: float) -> None:
         data = plant.data
@@ -236,10 +198,9 @@ def simulate_batch(
         data.time = t_next
 
     advance = None
-    if load is None and isinstance(plant, EngineFleet):  # calm water: a period is one rollout
+    if load is None:  # calm water: a period is one rollout
 
         def advance(n: int) -> None:
-            assert isinstance(plant, EngineFleet)
             flag(plant.advance(n), 1, period_start)
 
     with np.errstate(invalid="ignore", over="ignore"):
@@ -267,4 +228,4 @@ def simulate_batch(
     )
 
 
-__all__ = ["BatchResult", "simulate_batch", "SimulationError", "MAX_QACC"]
+__all__ = ["BatchResult", "simulate_batch", "SimulationError"]

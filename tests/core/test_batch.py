@@ -1,103 +1,32 @@
-"""The batched fleet: exact coupling, batch == single runs, divergence flags."""
+"""The batched closed loop on the engine fleet: batch == single runs, divergence flags, compaction."""
 
 import math
 
-import mujoco
 import numpy as np
 import pytest
 
 from mjship.controllers import LinearAlgebraController
 from mjship.core.batch_sim import simulate_batch
+from mjship.core.engine_fleet import fleet_of_plants
 from mjship.core.references import EightShape
-from mjship.core.simulate import Plant, load_model, model_path, simulate
+from mjship.core.simulate import Plant, model_path, simulate
 from mjship.environment.loads import ConstantLoad, PaperBDisturbance
 from mjship.vessels.cybership.dynamics import PlanarShip
-from mjship.vessels.cybership.fleet import BatchPlant, fleet_model, single_hull_ctrlrange
 from mjship.vessels.cybership.params import LEFEBER, PAPER_B
 
-HULL = model_path("cybership/cybership.xml")
+SCENE = model_path("cybership/scene.xml")
 
 
-def _single_model():
-    return load_model(HULL, plugin=False)
+def _fleet(params, timestep):
+    """The Monte Carlo's fleet on the engine: hull ``i`` the single run's plant of ``params[i]`` (its own
+    ``mjship.hull`` plugin) at RK4, rolled by mujoco.rollout (:class:`mjship.core.engine_fleet.EngineFleet`)."""
+    return fleet_of_plants(lambda p: Plant(SCENE, PlanarShip(p), timestep=timestep), list(params), integrator="rk4")
 
 
-def test_fleet_has_n_independent_hulls_with_the_hulls_inertia():
-    n = 7
-    model = fleet_model(n, timestep=0.01)
-    single = _single_model()
-    assert (model.nq, model.nv, model.nu, model.ngeom) == (3 * n, 3 * n, 0, 0)
-    assert [model.joint(i).name for i in range(3)] == ["v0/x", "v0/y", "v0/yaw"]
-    plant = BatchPlant([PAPER_B] * n, timestep=0.01)
-    body = mujoco.mj_name2id(single, mujoco.mjtObj.mjOBJ_BODY, "cybership")
-    m, izz = single.body_mass[body], single.body_inertia[body][2]
-    np.testing.assert_array_equal(plant.mass, np.tile([m, m, izz], (n, 1)))
-    lo, hi = single_hull_ctrlrange()
-    np.testing.assert_array_equal(hi, single.actuator_ctrlrange[:, 1])
-    np.testing.assert_array_equal(lo, single.actuator_ctrlrange[:, 0])
-
-
-def test_the_lean_fleet_steps_bit_for_bit_as_the_full_engine():
-    """The engine stages the CyberShip's fleet model skips (mjship.core.fleet.LEAN_DISABLED)
-    contribute nothing to these hulls: every step equals the full pipeline's, bit for bit."""
-    from mjship.core.fleet import fleet_model as full_fleet_model
-    from mjship.core.fleet import lean_disableflags
-    from mjship.vessels.cybership.fleet import HULL_FILE
-
-    n = 20
-    lean, full = fleet_model(n, timestep=0.01), full_fleet_model(n, timestep=0.01, source=HULL_FILE)
-    assert full.opt.disableflags & lean_disableflags() != lean_disableflags()
-    assert lean.opt.disableflags == full.opt.disableflags | lean_disableflags()
-    assert (lean.nsite, full.nsite) == (0, n) and (lean.nbody, lean.nv) == (full.nbody, full.nv)
-    data = [mujoco.MjData(lean), mujoco.MjData(full)]
-    rng = np.random.default_rng(5)
-    q0, v0 = rng.uniform(-5, 5, 3 * n), rng.uniform(-1, 1, 3 * n)
-    for d in data:
-        d.qpos[:], d.qvel[:] = q0, v0
-    for _ in range(100):
-        force = rng.uniform(-20, 20, 3 * n)
-        for model, d in zip((lean, full), data):
-            d.qfrc_applied[:] = force
-            mujoco.mj_step(model, d)
-        for field in ("qpos", "qvel", "qacc"):
-            assert np.array_equal(getattr(data[0], field), getattr(data[1], field)), field
-
-
-def test_numpy_generalised_force_equals_mj_inverse_on_the_whole_fleet():
-    n = 50
-    rng = np.random.default_rng(1)
-    plant = BatchPlant([PAPER_B] * n, timestep=0.01)
-    plant.qpos[:] = rng.uniform(-5, 5, (n, 3))
-    plant.qvel[:] = rng.uniform(-0.3, 0.3, (n, 3))
-    qacc = plant.model_qacc(rng.uniform(-1, 1, (n, 2)))
-    mujoco.mj_forward(plant.model, plant.data)
-    plant.data.qacc[:] = qacc.ravel()
-    mujoco.mj_inverse(plant.model, plant.data)
-    inverse = plant.data.qfrc_inverse.reshape(n, 3)
-    np.testing.assert_allclose(plant.mass * qacc, inverse, rtol=4 * np.finfo(float).eps, atol=1e-15)
-    # and MuJoCo's forward dynamics under qfrc_applied = M qacc* yields qacc*
-    plant.step(qacc)
-    np.testing.assert_allclose(plant.data.qacc.reshape(n, 3), qacc, rtol=4 * np.finfo(float).eps, atol=1e-15)
-
-
-@pytest.mark.parametrize("quadratic", [0.0, 0.7])
-def test_batch_acceleration_equals_the_single_hull_model_element_by_element(quadratic):
-    import dataclasses
-
-    n = 20
-    rng = np.random.default_rng(2)
-    params = [
-        dataclasses.replace(PAPER_B.scaled(s), d11q=quadratic, d33q=quadratic / 2) for s in rng.uniform(0.8, 1.2, n)
-    ]
-    plant = BatchPlant(params, timestep=0.01)
-    plant.qpos[:] = rng.uniform(-5, 5, (n, 3))
-    plant.qvel[:] = rng.uniform(-0.3, 0.3, (n, 3))
-    force = rng.uniform(-1, 1, (n, 2))
-    env = rng.uniform(-0.2, 0.2, (n, 3))
-    batch = plant.model_qacc(force, env)
-    for i in range(n):
-        one = PlanarShip(params[i]).qacc_from_state(plant.qpos[i], plant.qvel[i], force[i], tuple(env[i]))
-        np.testing.assert_array_equal(batch[i], one)
+def _single_plant(p, timestep):
+    plant = Plant(SCENE, PlanarShip(p), timestep=timestep)
+    plant.use_integrator("rk4")
+    return plant
 
 
 def test_batched_paper_b_disturbance_draws_each_samples_table_as_alone():
@@ -126,19 +55,20 @@ def test_sample_in_a_batch_is_bit_identical_to_the_same_sample_in_another_batch(
     q0 = np.array([-1.0, -1.0, 0.3])
     kw = dict(duration=30.0, control_period=0.1, q0=q0, nu0=np.zeros(3), full=True)
     reference, controller = _eight_setup(4, roots)
-    many = simulate_batch(BatchPlant([PAPER_B] * 4, timestep=0.02), controller, reference, **kw)
+    many = simulate_batch(_fleet([PAPER_B] * 4, 0.02), controller, reference, **kw)
     reference, controller = _eight_setup(1, roots[:, 2:3])
-    one = simulate_batch(BatchPlant([PAPER_B], timestep=0.02), controller, reference, **kw)
+    one = simulate_batch(_fleet([PAPER_B], 0.02), controller, reference, **kw)
     np.testing.assert_array_equal(many.states[:, 2], one.states[:, 0])
     assert many.cost[2] == one.cost[0]
 
 
+@pytest.mark.slow
 def test_batch_equals_single_vessel_simulate_to_rounding():
     """Each sample of a batch against mjship.core.simulate.simulate on the single-hull scene.
 
-    The two paths round ``M qacc*`` and the controller's atan2 differently
-    (numpy vs math), a few ulps per step; over 300 control periods of a
-    stable closed loop the positions agree to ~1e-14 m.
+    Each hull is the single run's own model (plugin, RK4, step) stepped by rollout; the batched
+    controller's numpy atan2 may differ from math's by an ulp, so over 300 control periods of a
+    stable closed loop the positions agree to round-off (1e-12 m).
     """
     roots = np.array([[0.9, 0.7, 0.95], [0.85, 0.99, 0.6]])
     scales = [1.0, 1.15, 0.9]
@@ -149,7 +79,7 @@ def test_batch_equals_single_vessel_simulate_to_rounding():
     seeds = [5, 6, 7]
     ctrl = LinearAlgebraController(params=PAPER_B, period=0.1, roots=roots, limits=(1.0, 1.0), anti_windup=True)
     batch = simulate_batch(
-        BatchPlant(params, timestep=0.02),
+        _fleet(params, 0.05),
         ctrl,
         reference,
         duration=30.0,
@@ -160,7 +90,7 @@ def test_batch_equals_single_vessel_simulate_to_rounding():
         full=True,
     )
     for i in range(3):
-        plant = Plant(model_path("cybership/scene.xml"), PlanarShip(params[i]), timestep=0.02)
+        plant = _single_plant(params[i], 0.05)
         single_ctrl = LinearAlgebraController(
             params=PAPER_B, period=0.1, roots=roots[:, i], limits=(1.0, 1.0), anti_windup=True
         )
@@ -187,7 +117,7 @@ def test_batched_controller_equals_scalar_controllers_with_anti_windup():
     roots = rng.uniform(0.5, 0.99, (3, n))
     reference, batch = _eight_setup(n, roots, anti_windup=True)
     run = simulate_batch(
-        BatchPlant([PAPER_B] * n, timestep=0.1),
+        _fleet([PAPER_B] * n, 0.1),
         batch,
         reference,
         duration=30.0,
@@ -207,20 +137,16 @@ def test_batched_controller_equals_scalar_controllers_with_anti_windup():
 
 
 def test_diverging_samples_are_flagged_and_frozen_while_the_rest_carry_on():
+    # (this and the next two: physics steps of 0.1 s, one a control period: what they test is the loop)
     roots = np.full((2, 4), 0.9)
-    params = [PAPER_B, PAPER_B.scaled(1e-300), PAPER_B, PAPER_B]  # sample 1: 1e-300 kg -> overflow
+    params = [PAPER_B] * 4
     # sample 3: a 3 N head-on load beats the 1 N thruster: the ship is pushed off and lost
     load = ConstantLoad(np.array([[0, 0, 0], [0, 0, 0], [0, 0, 0], [-3.0, 0, 0]]))
     reference, controller = _eight_setup(4, roots)
-    kw = dict(
-        duration=60.0,
-        control_period=0.1,
-        q0=np.array([0.0, 0.0, 0.4636]),
-        nu0=np.zeros(3),
-        divergence_error=5.0,
-        full=True,
-    )
-    result = simulate_batch(BatchPlant(params, timestep=0.02), controller, reference, load=load, **kw)
+    kw = dict(duration=60.0, control_period=0.1, nu0=np.zeros(3), divergence_error=5.0, full=True)
+    q0 = np.tile([0.0, 0.0, 0.4636], (4, 1))
+    q0[1, 0] = np.nan  # sample 1: a non-finite state from the start
+    result = simulate_batch(_fleet(params, 0.1), controller, reference, load=load, q0=q0, **kw)
     assert result.diverged.tolist() == [False, True, False, True]
     assert result.reason.tolist() == ["", "non-finite", "", "error"]
     assert np.isnan(result.cost[[1, 3]]).all() and np.isfinite(result.cost[[0, 2]]).all()
@@ -228,13 +154,14 @@ def test_diverging_samples_are_flagged_and_frozen_while_the_rest_carry_on():
     assert 5.0 < result.diverged_at[3] < 20.0
     assert result.diverged_at[1] == 0.0
     reference, controller = _eight_setup(1, roots[:, :1])
-    alone = simulate_batch(BatchPlant([PAPER_B], timestep=0.02), controller, reference, **kw)
+    alone = simulate_batch(_fleet([PAPER_B], 0.1), controller, reference, q0=q0[0], **kw)
     np.testing.assert_array_equal(result.states[:, 0], alone.states[:, 0])
     np.testing.assert_array_equal(result.states[:, 2], alone.states[:, 0])
     frozen = result.states[int(result.diverged_at[3] / 0.1) + 1 :, 3]
     assert np.all(frozen == frozen[0])
 
 
+@pytest.mark.slow
 def test_dropping_diverged_samples_from_the_fleet_changes_nothing():
     roots = np.array([[0.9, 0.6, 0.95, 0.7, 0.8], [0.85, 0.99, 0.6, 0.9, 0.75]])
     load = ConstantLoad(np.array([[0, 0, 0], [-3.0, 0, 0], [0, 0, 0], [0, 3.0, 0], [-3.0, 0, 0]]))
@@ -243,7 +170,7 @@ def test_dropping_diverged_samples_from_the_fleet_changes_nothing():
         reference, controller = _eight_setup(5, roots)
         runs.append(
             simulate_batch(
-                BatchPlant([PAPER_B] * 5, timestep=0.02),
+                _fleet([PAPER_B] * 5, 0.1),
                 controller,
                 reference,
                 load=load,
@@ -274,10 +201,8 @@ def test_a_shared_gain_controller_runs_a_batch_and_is_never_split():
         nu0=np.array([0.089, 0, 0]),
         divergence_error=3.0,
     )
-    shared = simulate_batch(
-        BatchPlant([PAPER_B] * 3, timestep=0.02), controller, EightShape(period=400.0), load=load, **kw
-    )
+    shared = simulate_batch(_fleet([PAPER_B] * 3, 0.1), controller, EightShape(period=400.0), load=load, **kw)
     reference, per_sample = _eight_setup(3, np.full((2, 3), 0.9))
-    split = simulate_batch(BatchPlant([PAPER_B] * 3, timestep=0.02), per_sample, reference, load=load, **kw)
+    split = simulate_batch(_fleet([PAPER_B] * 3, 0.1), per_sample, reference, load=load, **kw)
     assert shared.diverged.tolist() == [False, True, True]
     np.testing.assert_array_equal(shared.error, split.error)

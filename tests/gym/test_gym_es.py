@@ -15,6 +15,7 @@ import mjship.gym  # noqa: E402,F401
 ROOT = Path(__file__).resolve().parents[2]
 
 
+@pytest.mark.slow  # the fleet on the engine: 94 s on the shared 2-core VM (load 13)
 @pytest.mark.skipif(not (ROOT / "examples" / "train_es.py").exists(), reason="examples/ is not installed")
 def test_a_few_es_iterations_improve_the_return(tmp_path):
     out = subprocess.run(

@@ -415,32 +415,16 @@ def test_invalid_otter_parameters_raise_a_clear_error(field, value):
         dataclasses.replace(P, **{field: value})
 
 
-def test_batch_plant_force_is_mujocos_inverse_dynamics():
-    """The closed-form joint forces of a hull with its CG off the yaw axis equal mj_inverse
-    on the fleet (heading-dependent mass matrix and centripetal bias force included)."""
-    from mjship.vessels.otter.batch import OtterBatchPlant
-
-    plant = OtterBatchPlant(5, timestep=0.01)
-    rng = np.random.default_rng(8)
-    plant.qpos[:] = rng.normal(size=(5, 3)) * [3, 3, 2]
-    plant.qvel[:] = rng.normal(size=(5, 3))
-    qacc = rng.normal(size=(5, 3))
-    mujoco.mj_forward(plant.model, plant.data)
-    plant.data.qacc[:] = qacc.ravel()
-    mujoco.mj_inverse(plant.model, plant.data)
-    np.testing.assert_allclose(plant.generalised_force(qacc).ravel(), plant.data.qfrc_inverse, rtol=1e-12, atol=1e-10)
-
-
 def test_batched_closed_loop_equals_single_runs():
-    """simulate_batch on the Otter fleet with a batch of C2 gains through the allocation equals
-    mjship.core.simulate hull by hull (measured: 3e-12 over 30 s): what the Monte Carlo runs
-    on the vessel's fleet plant (tests/vessels/test_otter_integration.py)."""
+    """simulate_batch on the Otter's engine fleet (each hull the single run's plant, RK4, rolled by
+    mujoco.rollout) with a batch of C2 gains through the allocation equals mjship.core.simulate hull
+    by hull: what the Monte Carlo runs (tests/vessels/test_otter_integration.py)."""
     from mjship.controllers import LinearAlgebraController
     from mjship.core.batch_sim import simulate_batch
+    from mjship.core.engine_fleet import fleet_of_plants
     from mjship.core.references import EightShape
     from mjship.core.simulate import simulate
     from mjship.vessels.otter import command_limits, wrap_controller
-    from mjship.vessels.otter.batch import OtterBatchPlant
 
     roots = np.array([[0.85, 0.9, 0.93], [0.85, 0.9, 0.93]])
     ref = EightShape(a=16.0, b=8.0, period=120.0)
@@ -457,7 +441,7 @@ def test_batched_closed_loop_equals_single_runs():
     )
     q0, nu0 = [0.0, -2.0, math.pi / 4], [0.0, 0.0, 0.0]
     batch = simulate_batch(
-        OtterBatchPlant(3, timestep=0.01),
+        fleet_of_plants(lambda _: make_plant(timestep=0.01), [0, 0, 0], integrator="rk4"),
         make(roots),
         ref,
         duration=30.0,
@@ -468,7 +452,7 @@ def test_batched_closed_loop_equals_single_runs():
     )
     assert not batch.diverged.any()
     for i in range(3):
-        log = simulate(
-            make_plant(timestep=0.01), make(roots[:, i]), ref, duration=30.0, control_period=0.1, q0=q0, nu0=nu0
-        )
+        plant = make_plant(timestep=0.01)
+        plant.use_integrator("rk4")
+        log = simulate(plant, make(roots[:, i]), ref, duration=30.0, control_period=0.1, q0=q0, nu0=nu0)
         np.testing.assert_allclose(batch.states[:, i], log.state, rtol=0, atol=1e-8)
