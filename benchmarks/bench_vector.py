@@ -23,7 +23,8 @@ printed before and after, and the CPU-time rates are the steadier figures):
 * where a fleet step goes (physics, target, observation, reward);
 * each of the above again with MuJoCo's timer callback off (:func:`mjship.core.engine_fleet.lean_timer`,
   process-wide: the bindings' ``mjcb_time`` costs 30-40 % of a small hull's step);
-* peak resident memory of a fresh process holding a fleet of 1,000 and of 10,000 hulls (target: 10^4 in < 2 GB).
+* resident and peak memory of a fresh process holding a fleet of 1,000 and of 10,000 hulls, and what a
+  hull adds between them (target: 10^4 in < 2 GB, linear in N).
 """
 
 from __future__ import annotations
@@ -150,21 +151,26 @@ def breakdown(domain, task, n, steps):
 _RSS = """
 import resource, numpy as np
 from mjship.gym import TrackVectorEnv
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+
+def rss():  # resident set now [KiB] (Linux)
+    return next(int(line.split()[1]) for line in open("/proc/self/status") if line.startswith("VmRSS:"))
+
+before = rss()
 vec = TrackVectorEnv({n}, domain="{domain}", task="{task}", threads=2)
 vec.reset(seed=0)
 vec.step(np.zeros(({n}, 2)))
-print(before, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+print(before, rss(), resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 """
 
 
-def peak_rss_mb(domain, task, n) -> tuple[float, float]:
-    """Peak resident set [MB] of a fresh process after its imports and after a fleet of ``n`` hulls."""
+def memory_mb(domain, task, n) -> tuple[float, float, float]:
+    """``(resident after the imports, resident with a stepped fleet of n hulls, peak)`` [MB] of a fresh
+    process (Linux: /proc/self/status and ``ru_maxrss``, KiB)."""
     out = subprocess.run(
         [sys.executable, "-c", _RSS.format(n=n, domain=domain, task=task)], capture_output=True, text=True, check=True
     )
-    before, after = (int(v) * 1024 / 1e6 for v in out.stdout.split())  # ru_maxrss: KiB on Linux
-    return before, after
+    before, after, peak = (int(v) * 1024 / 1e6 for v in out.stdout.split())
+    return before, after, peak
 
 
 def measure(args, timer: str) -> None:
@@ -216,12 +222,16 @@ def main() -> None:
     if not args.no_memory:
         print()
         for domain, task, _, _ in TASKS:
+            used = {}
             for n in (1000, 10_000):
-                before, after = peak_rss_mb(domain, task, n)
+                before, after, peak = memory_mb(domain, task, n)
+                used[n] = after - before
                 print(
-                    f"peak RSS, {domain} fleet of {n:6,}: {after:7.0f} MB ({after - before:6.0f} MB above the imports)"
-                    + (f"; target < 2000 MB: {'met' if after < 2000 else 'NOT met'}" if n == 10_000 else "")
+                    f"memory, {domain} fleet of {n:6,}: resident {after:6.0f} MB ({used[n]:5.0f} MB above the "
+                    f"imports), peak {peak:6.0f} MB"
+                    + (f"; target 10^4 in < 2000 MB: {'met' if peak < 2000 else 'NOT met'}" if n == 10_000 else "")
                 )
+            print(f"  what a hull adds between 1,000 and 10,000: {(used[10_000] - used[1000]) * 1e3 / 9000:.1f} kB")
     print("load average (1, 5, 15 min) after: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
 
 

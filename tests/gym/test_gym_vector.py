@@ -1,7 +1,6 @@
 """The fleet vector environment (the engine: mujoco.rollout of the single env's model) against the
 single environment, element by element."""
 
-import math
 import subprocess
 import sys
 
@@ -235,31 +234,36 @@ def test_bad_fleet_arguments_name_the_argument():
 
 
 _RSS = """
-import resource, sys
-import numpy as np
+import resource, numpy as np
 from mjship.gym import TrackVectorEnv
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+
+def rss():  # resident set now [KiB] (Linux)
+    return next(int(line.split()[1]) for line in open("/proc/self/status") if line.startswith("VmRSS:"))
+
+before = rss()
 vec = TrackVectorEnv({n}, domain="{domain}", threads=2)
 vec.reset(seed=0)
 for _ in range(2):
     vec.step(np.zeros(({n}, 2)))
-print(before, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+print(before, rss(), resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 """
 
 
 @pytest.mark.slow
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc/self/status")
 @pytest.mark.parametrize("domain", ["cybership", "otter"])
-def test_ten_thousand_hulls_fit_in_2_gb(domain):
-    """Memory linear in N: 10^4 hulls (peak resident set of a fresh process, KiB on Linux) in < 2 GB,
-    and 10^4 cost < 12 times what 10^3 cost above the imports (a model per fleet, a state row a hull)."""
-    peaks = {}
-    for n in (1000, 10_000):
+def test_ten_thousand_hulls_fit_in_2_gb_and_memory_is_linear(domain):
+    """10^4 hulls: the process's peak resident set < 2 GB; and what a hull adds between 2,000 and
+    10,000 hulls is < 16 kB (measured ~6 kB: its state row, its rollout record of each sub-step, its
+    observation; arrays sized per hull on any version), where the one-model fleet's N^2 mass-matrix
+    memory (532 MB at 1000 hulls, 6.4 GB at 4000) was ~1 MB a hull by 4000."""
+    used = {}
+    for n in (2000, 10_000):
         out = subprocess.run(
             [sys.executable, "-c", _RSS.format(n=n, domain=domain)], capture_output=True, text=True, check=True
         )
-        before, after = (int(v) for v in out.stdout.split())
-        peaks[n] = (before, after)
-    assert peaks[10_000][1] * 1024 < 2e9
-    growth = (peaks[10_000][1] - peaks[10_000][0]) / max(peaks[1000][1] - peaks[1000][0], 1)
-    assert growth < 12, peaks
-    assert math.isfinite(growth)
+        before, after, peak = (int(v) for v in out.stdout.split())
+        used[n] = (after - before, peak)
+    assert used[10_000][1] * 1024 < 2e9, used
+    per_hull = (used[10_000][0] - used[2000][0]) * 1024 / 8000
+    assert per_hull < 16e3, used
