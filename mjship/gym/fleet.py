@@ -49,7 +49,7 @@ import mujoco.rollout
 import numpy as np
 
 from mjship import suite
-from mjship.core.engine_fleet import EngineFleet
+from mjship.core.engine_fleet import EngineFleet, lean_timer
 from mjship.gym.env import task_random
 
 #: Observation keys and sizes of a tracking task, in the single task's order (``reward_terms`` is
@@ -161,6 +161,9 @@ class TrackFleet:
         domain's first ``GYM_VECTOR_TASKS`` entry); reference : ``"circle"``, ``"eight"``, ``"sine"``
         (the CyberShip's; the Otter has ``"eight"``).
     threads : ``rollout`` threads (default: the cores this process may use); changes no result.
+    fast_timer : switch the Python bindings' MuJoCo timer callback off in this process
+        (:func:`mjship.core.engine_fleet.lean_timer`: 30-40 % of a small hull's step; ``data.timer``
+        then reads zero everywhere in the process, so it is not the default); changes no result.
     **task_kwargs : the task factory's keyword arguments, as for :class:`mjship.gym.SuiteEnv`
         (``time_limit`` [s], ``control_timestep`` [s], ``physics_timestep`` [s], ``params``,
         ``position_noise`` [m], ``heading_noise`` [rad], ``load``, ``observe_reward_terms``).
@@ -174,6 +177,7 @@ class TrackFleet:
         task: str | None = None,
         reference: str | None = None,
         threads: int | None = None,
+        fast_timer: bool = False,
         **task_kwargs,
     ):
         if not (isinstance(n, (int, np.integer)) and n >= 1):
@@ -187,6 +191,8 @@ class TrackFleet:
         self.task, physics = self.single.task, self.single.physics
         if not getattr(physics.vessel, "native", False):
             raise ValueError("the vector environment runs the native hull plugin, which could not be built")
+        if fast_timer:
+            lean_timer()
         self.n = int(n)
         self.n_sub = int(round(self.single.control_timestep() / physics.timestep()))  # checked by the suite
         self.step_limit = int(self.single._step_limit)

@@ -156,6 +156,29 @@ def test_threads_change_nothing_bit_for_bit(threads):
         TrackVectorEnv(2, threads=0)
 
 
+@pytest.mark.slow  # two fresh processes: ~30 s on the shared VM
+def test_the_fast_timer_changes_nothing_bit_for_bit():
+    """``fast_timer=True`` switches the bindings' timer callback off (process-wide, so in a child
+    process here): the trajectory is the default's exactly."""
+    code = (
+        "import numpy as np, sys\n"
+        "sys.path.insert(0, {root!r})\n"
+        "from test_gym_vector import _trajectory\n"
+        "np.save(sys.argv[1], np.concatenate([np.asarray(a, float).ravel() for a in _trajectory(3, 25, fast_timer={fast})]))\n"
+    )
+    import pathlib
+    import tempfile
+
+    root = str(pathlib.Path(__file__).parent)
+    out = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for fast in (False, True):
+            path = f"{tmp}/{fast}.npy"
+            subprocess.run([sys.executable, "-c", code.format(root=root, fast=fast), path], check=True)
+            out.append(np.load(path))
+    assert np.array_equal(out[0], out[1], equal_nan=True)
+
+
 @pytest.mark.parametrize("domain, task, env_id", [TASKS[0], TASKS[2]])
 def test_per_env_seeds_and_make_vec(domain, task, env_id):
     vec = gym.make_vec(env_id, num_envs=3, vectorization_mode="vector_entry_point")
