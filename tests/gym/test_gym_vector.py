@@ -99,6 +99,20 @@ def test_a_current_and_waves_as_in_the_single_env(domain, task, env_id):
         np.testing.assert_allclose(rewards[:, i], ref_rew, rtol=0, atol=ROUND_OFF)
 
 
+def test_observed_reward_terms_as_in_the_single_env():
+    """``observe_reward_terms=True`` appends the task's terms (the Otter's ``small_thrust`` on thrust)
+    to the observation, as the single env does, across an autoreset."""
+    n, steps = 2, 12
+    actions = np.random.default_rng(1).uniform(-1.0, 1.0, (steps, n, 2))
+    kwargs = dict(time_limit=1.0, observe_reward_terms=True)
+    vec = TrackVectorEnv(n, domain="otter", task="track_eight", **kwargs)
+    rows, rewards, _ = _vector_run(vec, actions, 3)
+    assert vec.single_observation_space.shape == (14,) and rows.shape == (steps + 1, n, 14)
+    for i, (ref_obs, ref_rew) in enumerate(_single_runs("mjship/Otter-TrackEight-v0", [3, 4], actions, **kwargs)):
+        np.testing.assert_allclose(rows[:, i], ref_obs, rtol=0, atol=ROUND_OFF)
+        np.testing.assert_allclose(rewards[:, i], ref_rew, rtol=0, atol=ROUND_OFF)
+
+
 def test_the_fleet_is_the_single_env_over_a_long_run():
     """300 control steps (30 s, 6000 physics steps) of a closed loop whose actions depend on the
     observation: round-off would grow if the fleet's physics differed from the single env's; it does
