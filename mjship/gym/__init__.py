@@ -11,8 +11,8 @@
 
 ``gym.make("mjship.gym:mjship/CyberShip-TrackCircle-v0")`` imports this module itself
 (Gymnasium 1.x has no plugin entry points).  One id per task of :data:`mjship.suite.ALL_TASKS`
-(:data:`ENV_IDS`); the CyberShip tracking tasks also have a vector entry point, the fleet of
-:mod:`mjship.gym.vector`.  Version ``v0`` is the suite domains' ``VERSION = 1``.
+(:data:`ENV_IDS`); the tracking tasks of :data:`VECTOR_TASKS` (the CyberShip's and the Otter's) also
+have a vector entry point, the fleet of :mod:`mjship.gym.vector`.  Version ``v0`` is the suite domains' ``VERSION = 1``.
 """
 
 from __future__ import annotations
@@ -27,18 +27,14 @@ except ImportError:
 
 from mjship import suite, vessels
 from mjship.gym.env import SuiteEnv
-from mjship.gym.fleet import BatchEnvironment, TrackFleet
+from mjship.gym.fleet import BatchEnvironment, TrackFleet, vector_tasks
 from mjship.gym.vector import TrackVectorEnv
 
 #: Domain name -> the id's vessel part (each suite domain's ``GYM_NAME``, through the vessel registry).
 VESSELS = {domain: vessels.get(domain).suite_module().GYM_NAME for domain in suite.TASKS_BY_DOMAIN}
 #: Tracking tasks the fleet (vector entry point) implements: ``(domain, task)`` -> reference
 #: (each suite domain's ``GYM_VECTOR_TASKS``).
-VECTOR_TASKS = {
-    (domain, task): reference
-    for domain in suite.TASKS_BY_DOMAIN
-    for task, reference in getattr(vessels.get(domain).suite_module(), "GYM_VECTOR_TASKS", {}).items()
-}
+VECTOR_TASKS = vector_tasks()
 
 
 def env_id(domain: str, task: str) -> str:
@@ -82,7 +78,9 @@ def make_env(domain: str, task: str, **kwargs) -> SuiteEnv:
     return SuiteEnv(domain, task, **kwargs)
 
 
-def make_vector_env(num_envs: int, *, domain: str, task: str, max_episode_steps: int | None = None, **kwargs):
+def make_vector_env(
+    num_envs: int, *, domain: str, task: str, max_episode_steps: int | None = None, **kwargs
+) -> TrackVectorEnv:
     """:class:`TrackVectorEnv` of a tracking task (``gym.make_vec(..., vectorization_mode="vector_entry_point")``).
 
     ``max_episode_steps`` (``make_vec`` passes the spec's) sets the episode length in agent steps where no
@@ -101,7 +99,7 @@ def make_vector_env(num_envs: int, *, domain: str, task: str, max_episode_steps:
                 f"max_episode_steps={max_episode_steps} disagrees with time_limit={kwargs['time_limit']!r} s "
                 f"({steps} steps): give one of them"
             )
-    return TrackVectorEnv(num_envs, reference=VECTOR_TASKS[domain, task], **kwargs)
+    return TrackVectorEnv(num_envs, domain=domain, task=task, **kwargs)
 
 
 def register_all() -> tuple[str, ...]:
