@@ -208,7 +208,7 @@ class SuiteEnv(gym.Env):
 
             import mujoco.viewer
 
-            from mjship.render.live import track_hull
+            from mjship.render.backend import track_hull
 
             physics = self._env.physics
             before = set(threading.enumerate())

@@ -93,3 +93,19 @@ def gl_error(err: BaseException | None = None) -> GLUnavailableError:
     backend = os.environ.get("MUJOCO_GL", "<unset>")
     reason = str(err).strip().splitlines()[0] if err is not None and str(err).strip() else type(err).__name__
     return GLUnavailableError(f"no OpenGL for rendering (MUJOCO_GL={backend!r}): {reason}")
+
+
+def track_hull(handle, model, body: int, *, lengths: float = 4.0) -> None:
+    """Point a viewer's camera at hull ``body`` of ``model`` and follow it (MuJoCo's tracking camera), from
+    ``lengths`` hull lengths away, looking down 25 deg (``mjship view`` and the Gymnasium envs' ``"human"``
+    mode)."""
+    import mujoco
+
+    from mjship.core.vessel import hull_length
+
+    with handle.lock():
+        handle.cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+        handle.cam.trackbodyid = body
+        handle.cam.distance = lengths * hull_length(model, body)
+        handle.cam.elevation = -25.0
+        handle.cam.azimuth = 135.0

@@ -62,22 +62,6 @@ def path_points(reference, duration: float, n: int = PATH_SEGMENTS + 1, *, contr
     return points[np.all(np.isfinite(points), axis=1)]
 
 
-def track_hull(handle, model, body: int, *, lengths: float = 4.0) -> None:
-    """Point a viewer's camera at hull ``body`` of ``model`` and follow it (MuJoCo's tracking camera), from
-    ``lengths`` hull lengths away, looking down 25 deg (``mjship view`` and the Gymnasium envs' ``"human"``
-    mode)."""
-    import mujoco
-
-    from mjship.core.vessel import hull_length
-
-    with handle.lock():
-        handle.cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-        handle.cam.trackbodyid = body
-        handle.cam.distance = lengths * hull_length(model, body)
-        handle.cam.elevation = -25.0
-        handle.cam.azimuth = 135.0
-
-
 class LiveRun:
     """The pacing and drawing done after every control period (``simulate``'s ``progress`` hook).
 
@@ -158,6 +142,8 @@ def view(scenario, *, speed: float = 1.0, close_at_end: bool = False, out=sys.st
     before = set(threading.enumerate())
     handle = mujoco.viewer.launch_passive(plant.model, plant.data, show_left_ui=False, show_right_ui=False)
     ui_threads = set(threading.enumerate()) - before
+    from mjship.render.backend import track_hull
+
     track_hull(handle, plant.model, plant.vessel.body)
     live = LiveRun(
         handle,
