@@ -47,6 +47,7 @@ def dask_executor(*, scheduler: str | None = None, workers: int | None = None, t
         if scheduler is None:
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
             client = Client(cluster)
+            client.register_plugin(_die_with_parent_plugin())
         else:
             try:
                 client = Client(scheduler, timeout=timeout)
@@ -60,3 +61,24 @@ def dask_executor(*, scheduler: str | None = None, workers: int | None = None, t
     finally:
         if cluster is not None:
             cluster.close()
+
+
+def _die_with_parent_plugin():
+    """A worker plugin: each local worker process ends with this process, however it ends (``kill -9``).
+
+    Dask's own worker processes exit when the pipe from their parent closes, from a thread that needs
+    the GIL; :func:`mjship.core.outdir.die_with_parent` asks the kernel instead (Linux), so a worker in
+    the middle of a chunk ends at once too.  Only for the ``LocalCluster`` mjship starts, never for a
+    user's scheduler.
+    """
+    from distributed.diagnostics.plugin import WorkerPlugin
+
+    class DieWithParent(WorkerPlugin):
+        name = "mjship-die-with-parent"
+
+        def setup(self, worker) -> None:
+            from mjship.core.outdir import die_with_parent
+
+            die_with_parent()
+
+    return DieWithParent()

@@ -9,6 +9,7 @@ at most).
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import subprocess
@@ -72,6 +73,19 @@ CASES = [
     ),
     ("mc-out-is-file", ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "afile.txt"], 2, "is an existing file"),
     ("mc-out-dot", ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "."], 2, "is the current folder"),
+    # a folder another mjship is writing (the fixture holds its lock, as a running `mjship mc` does)
+    (
+        "mc-out-being-written",
+        ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "busy"],
+        2,
+        "--out 'busy': another mjship (pid {pid}) is writing it now; wait until it ends, or name another folder",
+    ),
+    (
+        "mc-resume-being-written",
+        ["mc", "paper-b-mc-eight", "--samples", "1", "--out", "busy", "--resume"],
+        2,
+        "--out 'busy': another mjship (pid {pid}) is writing it now",
+    ),
     # a controller listed twice would run twice into one table
     (
         "mc-integrators-twice",
@@ -295,6 +309,13 @@ CASES = [
 @pytest.fixture
 def workdir(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
+    # "busy": an mc folder whose lock is held, as `mjship mc` holds it while it writes (a real second
+    # process: tests/experiments/test_mc_faults.py); an flock conflicts across open files in one process too
+    (tmp_path / "busy").mkdir()
+    (tmp_path / "busy" / "run.json").write_text("{}\n")
+    lock = os.open(tmp_path / ".busy.mjship-lock", os.O_RDWR | os.O_CREAT)
+    fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    os.write(lock, f"{os.getpid()}\n".encode())
     (tmp_path / "afile.txt").write_text("keep me\n")
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "precious.txt").write_text("precious\n")
@@ -314,7 +335,8 @@ def workdir(tmp_path, monkeypatch):
         "wind-sea-state-speed.toml": '[disturbance]\ntype = "wind"\nsea_state = "rough"\nspeed = 0.5\n',
     }.items():
         (tmp_path / name).write_text(eight + "\n" + table)
-    return tmp_path
+    yield tmp_path
+    os.close(lock)
 
 
 def _snapshot(folder: Path) -> dict:
@@ -341,6 +363,7 @@ def test_bad_input_is_one_line_exit_2_nothing_written(workdir, capsys, monkeypat
     monkeypatch.setattr(Scenario, "run", no_simulation)
     before = _snapshot(workdir)
     argv = [a.replace("{tmp}", str(workdir)) for a in argv]
+    fragment = fragment.replace("{pid}", str(os.getpid()))
     assert main(argv) == status
     line = _one_line(capsys.readouterr().err)
     assert line.startswith("mjship: error: ")

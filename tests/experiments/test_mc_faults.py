@@ -1,4 +1,5 @@
-"""``mjship mc`` faults: a full disk stops the run at once; workers die with a parent killed by kill -9."""
+"""``mjship mc`` faults: a full disk stops the run at once; workers (local or Dask) die with a parent killed by
+kill -9; a second run into a folder another one is writing is refused."""
 
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ import numpy as np
 import pytest
 
 from mjship.cli import main
+from mjship.core.outdir import OutputError
 from mjship.experiments.paper_b import mc_run
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -95,26 +97,47 @@ def _alive(pid: int) -> bool:
     return state != "Z"
 
 
-@pytest.mark.slow  # ~4 s a case: a real mc killed with kill -9
+def _descendants(pid: int) -> list[int]:
+    found = []
+    for kid in _children(pid):
+        found += [kid, *_descendants(kid)]
+    return found
+
+
+def _has_dask() -> bool:
+    try:
+        import dask.distributed  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+@pytest.mark.slow  # ~4 s a case (Dask: ~10 s): a real mc killed with kill -9
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
-@pytest.mark.parametrize("workers", [None, "2"])
+@pytest.mark.parametrize("workers", [None, "2", "dask"])
 def test_workers_die_with_a_parent_killed_by_kill_9(tmp_path, workers):
+    """No worker survives its parent: local process pools, and a --dask LocalCluster's workers (and the
+    multiprocessing helper processes it starts)."""
+    if workers == "dask" and not _has_dask():
+        pytest.skip("dask.distributed is not installed (the dask extra)")
     argv = ["mc", "paper-b-mc-eight", "--samples", "200", "--chunk", "1", "--out", str(tmp_path / "mc")]
-    argv += ["--workers", workers] if workers else []
+    argv += {None: [], "2": ["--workers", "2"], "dask": ["--dask", "--workers", "2"]}[workers]
     proc = subprocess.Popen(
         [sys.executable, "-m", "mjship", *argv],
         env=dict(os.environ, PYTHONPATH=str(ROOT)),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 120
     kids: list[int] = []
     while time.monotonic() < deadline and proc.poll() is None:
-        kids = _children(proc.pid)
-        if kids and (tmp_path / "mc" / "chunks").is_dir():
+        kids = _descendants(proc.pid)
+        if kids and (tmp_path / "mc" / "chunks").is_dir():  # a chunk is saved: the workers are at work
+            kids = _descendants(proc.pid)
             break
         time.sleep(0.1)
     assert kids, "the run never started its workers"
+    assert workers != "dask" or len(kids) >= 2, kids  # both Dask workers are there
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
     deadline = time.monotonic() + 15
@@ -124,6 +147,65 @@ def test_workers_die_with_a_parent_killed_by_kill_9(tmp_path, workers):
     for k in left:  # do not leave them behind if the test fails
         os.kill(k, signal.SIGKILL)
     assert not left, f"workers {left} outlived their parent"
+
+
+def _mc(*argv, cwd: Path) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "mjship", "mc", "paper-b-mc-eight", *SHORT, *argv],
+        cwd=cwd,
+        env=dict(os.environ, PYTHONPATH=str(ROOT)),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+@pytest.mark.slow  # ~30 s: three real mc processes and an uninterrupted run to compare with
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="SIGSTOP/SIGCONT")
+def test_a_second_mc_into_a_folder_being_written_is_refused(tmp_path):
+    """Two ``mjship mc`` into one new folder at once: the second is refused (exit 2, one line naming the
+    folder and the run that holds it), and so are ``--resume`` of it and the Python API; the first ends
+    exactly as an uninterrupted run does (samples.csv, table1.md byte-identical)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from mjship.experiments.paper_b.montecarlo import Experiment
+    from mjship.scenario.scenario import load_scenario
+
+    first = _mc("--workers", "1", "--out", "same", cwd=tmp_path)
+    lock = tmp_path / ".same.mjship-lock"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and first.poll() is None:
+        if lock.exists() and lock.read_text().strip() == str(first.pid):
+            break
+        time.sleep(0.02)
+    assert lock.exists(), "the first run never took its lock"
+    os.kill(first.pid, signal.SIGSTOP)  # it holds the folder while the others try (no race on how long it runs)
+    try:
+        refusal = (
+            f"--out 'same': another mjship (pid {first.pid}) is writing it now; wait until it ends, "
+            "or name another folder"
+        )
+        for extra in ([], ["--resume"]):
+            other = _mc("--out", "same", *extra, cwd=tmp_path)
+            out, err = other.communicate(timeout=120)
+            assert other.returncode == 2, (extra, err)
+            assert err.strip().splitlines() == [f"mjship: error: {refusal}"], extra
+            assert out == ""
+        sc = load_scenario("paper-b-mc-eight").with_changes("scenario", duration=20).with_changes("montecarlo", chunk=1)
+        experiment = Experiment.from_scenario(sc, samples=4, seed=None)
+        for resume in (False, True):
+            with pytest.raises(OutputError) as refused:
+                mc_run.run_experiment(experiment, tmp_path / "same", resume=resume, progress=False)
+            assert str(refused.value) == refusal.replace("'same'", repr(str(tmp_path / "same")))
+    finally:
+        os.kill(first.pid, signal.SIGCONT)
+    out, err = first.communicate(timeout=300)
+    assert first.returncode == 0, err
+    assert "-> same/" in out
+    assert not lock.exists()  # removed by its holder at the end
+    mc_run.run_experiment(experiment, tmp_path / "whole", executor=ThreadPoolExecutor(2), progress=False)
+    for name in ("samples.csv", "table1.md"):
+        assert (tmp_path / "same" / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
 
 
 def test_die_with_parent_does_nothing_in_the_main_process():

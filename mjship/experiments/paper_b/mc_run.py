@@ -1,6 +1,7 @@
 """Running a Monte Carlo experiment: chunks on an executor, then its outputs.
 
-Output folder::
+Output folder (locked while a run writes it, as ``mjship run``'s ``--out``: a second run into it,
+``resume`` or not, is refused at once; :func:`folder_lock`)::
 
     run.json        the experiment (scenario, samples, seed, variants): --resume checks it
     chunks/*.npz    one file per finished chunk, written atomically as it finishes: every
@@ -28,6 +29,7 @@ The workers only need mjship installed; chunks are plain picklable dataclasses.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import errno
 import json
@@ -185,6 +187,41 @@ def run_experiment(
     runs only the rest.
     """
     out = Path(out)
+    with folder_lock(out, resume=resume):
+        return _run_locked(experiment, out, executor=executor, resume=resume, progress=progress)
+
+
+@contextlib.contextmanager
+def folder_lock(out: Path, *, resume: bool):
+    """Hold ``out``'s lock (:func:`mjship.core.outdir.locked`, as ``mjship run`` does) for the whole run.
+
+    A second run into the same folder, new or ``--resume``, is refused at once (:class:`OutputError`,
+    "another mjship (pid N) is writing it now") instead of writing the same chunks beside the first.
+    A new folder's missing parents are made for the lock file (and removed again if refused).
+    """
+    from mjship.core.outdir import _make_parents, _remove_empty, check_out_folder, locked
+
+    target = out.resolve() if out.is_symlink() else out
+    if resume and not target.is_dir():
+        yield  # prepare_folder says that it holds no run
+        return
+    made: list[Path] = []
+    if not target.exists():
+        check_out_folder(out)  # a usable name in a writable place, before anything is made
+        try:
+            made = _make_parents(target)
+        except OSError as err:
+            raise ScenarioError(f"--out: {out}: cannot create it: {err.strerror}") from None
+    try:
+        with locked(target.absolute(), text=str(out)):
+            yield
+    except BaseException:
+        _remove_empty(made)
+        raise
+
+
+def _run_locked(experiment: Experiment, out: Path, *, executor, resume: bool, progress: bool) -> dict:
+    """:func:`run_experiment` once ``out`` is locked."""
     saved_chunk = prepare_folder(out, experiment, resume=resume, executor=executor)
     folder = out / "chunks"
     # Each chunk file records the experiment (run.json's hash), its place and its samples: a resumed run
