@@ -52,6 +52,21 @@ def test_full_disk_stops_at_once_names_the_file_and_resume(tmp_path, monkeypatch
     assert not (out / "summary.json").exists()
 
 
+@pytest.mark.slow  # ~15 s: the experiment twice (stopped and resumed, and uninterrupted)
+def test_resume_after_a_full_disk_ends_as_an_uninterrupted_run(tmp_path, monkeypatch, capsys):
+    """After the full disk's stop, ``--resume`` (space freed) runs the rest: the same bytes as one run in one go."""
+    _full_disk_after(monkeypatch, good=3)
+    part, whole = tmp_path / "part", tmp_path / "whole"
+    assert main(["mc", "paper-b-mc-eight", *SHORT, "--out", str(part)]) == 2
+    assert "continue with --resume" in capsys.readouterr().err
+    monkeypatch.undo()  # the space is back
+    assert main(["mc", "paper-b-mc-eight", *SHORT, "--out", str(part), "--resume"]) == 0
+    assert main(["mc", "paper-b-mc-eight", *SHORT, "--out", str(whole)]) == 0
+    for name in ("samples.csv", "table1.md"):
+        assert (part / name).read_bytes() == (whole / name).read_bytes(), name
+    assert sorted(p.name for p in (part / "chunks").iterdir()) == sorted(p.name for p in (whole / "chunks").iterdir())
+
+
 def test_full_disk_cancels_the_pending_chunks(tmp_path, monkeypatch):
     """The chunks still queued are not computed (one worker: at most the chunk running is lost)."""
     _full_disk_after(monkeypatch, good=0)
