@@ -179,6 +179,24 @@ def _frames(video: Path) -> tuple[int, tuple[int, int]]:
     return frames, tuple(meta["size"])
 
 
+def _promised_frames(command: str) -> int:
+    """A video's frames: 30 frames/s of the run played ``--speedup`` times faster (default: the smallest of 1, 2,
+    5, 10, 20, ... that fits it into 20 s), from t = 0 to the run's end, both included."""
+    import mjship
+
+    scenario = command.split()[2]
+    duration = mjship.load_scenario(scenario).data["scenario"]["duration"]
+    speedup = re.search(r"--speedup\s+(\S+)", command)
+    if speedup:
+        fast = float(speedup.group(1))
+    else:
+        fast, steps = 1.0, [2.0, 2.5, 2.0]
+        while duration / fast > 20.0:
+            fast *= steps[0]
+            steps = steps[1:] + steps[:1]
+    return math.floor(duration * 30 / fast + 1e-9) + 1
+
+
 def _check_bash(reader: Reader, line: str, proc: subprocess.CompletedProcess, names: set[str]) -> None:
     """What one command should have produced."""
     command, _, comment = line.partition("  #")
@@ -191,10 +209,8 @@ def _check_bash(reader: Reader, line: str, proc: subprocess.CompletedProcess, na
             assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", command
         elif target.suffix == ".mp4":
             frames, size = _frames(target)
-            if "--speedup" not in command:  # "H.264, 640x480, 30 frames/s, fitted into 20 s"
-                assert (frames, size) == (600, (640, 480)), (command, frames, size)
-            else:
-                assert frames > 1, command
+            assert frames == _promised_frames(command), (command, frames)
+            assert size == (640, 480), (command, size)
         else:
             made = {p.name for p in target.iterdir()}
             assert "summary.json" in made or "report.md" in made, (command, sorted(made))
@@ -243,7 +259,7 @@ PYTHON_CHECKS = {
 }
 
 
-@pytest.mark.slow  # ~10-20 min: every README command in order (the Monte Carlo ones on 20 samples a controller)
+@pytest.mark.slow  # every README command in order: ~65 min on the 2-core VM at load 14-19 (sea-compare, report lead)
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="bash and the shell shims")
 def test_readme_blocks_run_in_order_in_a_fresh_folder(tmp_path):
     pytest.importorskip("imageio_ffmpeg", reason="the README's videos need the video extra")
