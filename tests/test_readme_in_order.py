@@ -259,7 +259,7 @@ PYTHON_CHECKS = {
 }
 
 
-@pytest.mark.slow  # every README command in order: ~65 min on the 2-core VM at load 14-19 (sea-compare, report lead)
+@pytest.mark.slow  # every README command in order: ~75 min on the 2-core VM at load 14-19 (sea-compare, report lead)
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="bash and the shell shims")
 def test_readme_blocks_run_in_order_in_a_fresh_folder(tmp_path):
     pytest.importorskip("imageio_ffmpeg", reason="the README's videos need the video extra")
