@@ -206,3 +206,30 @@ def test_theorem2_infimum_is_zero_when_the_stage_loop_has_a_right_half_plane_roo
 
     # 1/2 - 1/(s + 1) vanishes at s = 1
     assert theorem2_infimum(Rational((1.0,), (1.0, 1.0)), 2.0, -1.0) == 0.0
+
+
+def test_theorem2_verdict_carries_its_margin_from_closed_forms():
+    """The verdict's margin is the largest real part of a zero of ``1/k + P``, against closed forms:
+    ``P = 1/(s - 1)``: ``s = 1 - k`` (holds by 999 at k = 1000, though P itself is unstable);
+    ``P = 1/(s + 1)^3``: ``(s + 1)^3 = -k``, ``s = -1 + k^(1/3) e^(i pi/3)``, Re = -1 + 5 = +4 (fails);
+    ``P = (s + a)/(s (s + a))`` with a = 1e-9: the common factor is no zero (1/s's: ``s = -k``);
+    ``P = s`` (a derivative stage): ``s = -1/k``."""
+    from mjship.controllers.tytus import Rational
+    from mjship.experiments.paper_a.analysis import StageCheck, reduce, rightmost_zero, theorem2_infimum
+
+    k = 1000.0
+    assert rightmost_zero(Rational((1.0,), (1.0, -1.0)), k) == pytest.approx(1.0 - k, rel=1e-12)
+    cubic = Rational((1.0,), (1.0, 3.0, 3.0, 1.0))
+    assert rightmost_zero(cubic, k) == pytest.approx(-1.0 + k ** (1 / 3) * 0.5, rel=1e-9)
+    assert theorem2_infimum(cubic, k) == 0.0
+    a = 1e-9
+    cancelled = reduce(Rational((1.0, a), np.polymul((1.0, 0.0), (1.0, a))))
+    assert rightmost_zero(cancelled, k) == pytest.approx(-k, rel=1e-6)
+    derivative = Rational((1.0, 0.0), (1.0,))
+    assert rightmost_zero(derivative, k) == pytest.approx(-1.0 / k, rel=1e-12)
+    ok = StageCheck("u'", derivative, 1.0, theorem2_infimum(derivative, k), True, rightmost_zero(derivative, k))
+    assert ok.verdict == "ok: zeros at Re <= -0.001"
+    fails = StageCheck("u", cubic, 1.0, 0.0, False, rightmost_zero(cubic, k))
+    assert fails.verdict == "fails: a zero at Re = +4"
+    edge = StageCheck("x", cubic, 1.0, 0.0, False, 3e-13)
+    assert edge.verdict.startswith("undecided: a zero at Re = 3.0e-13")

@@ -145,6 +145,19 @@ class StageCheck:
     sign: float  # sign of P_i's high-frequency gain
     infimum: float
     holds: bool
+    #: The largest real part of a zero of ``1/k + s_i P_i`` (the roots of ``den + k s_i num``; -inf: none):
+    #: the verdict's margin.  It holds iff this is < 0, and a verdict is decided only when it is far from 0
+    #: compared with round-off (``|Re| > 1e-9`` here, against ~1e-12 rounding of the polynomial roots).
+    rightmost_zero: float = -np.inf
+
+    @property
+    def verdict(self) -> str:
+        """``"ok"``/``"fails"`` with its margin, e.g. ``"ok: zeros at Re <= -0.053"``."""
+        z = self.rightmost_zero
+        if abs(z) <= 1e-9:
+            return f"undecided: a zero at Re = {z:.1e}, within round-off of the axis"
+        where = "no zeros" if z == -np.inf else f"zeros at Re <= {z:.3g}"
+        return f"ok: {where}" if self.holds else f"fails: a zero at Re = {z:+.3g}"
 
 
 @dataclasses.dataclass
@@ -177,6 +190,15 @@ def _fmt(p: complex) -> str:
     return f"{p.real:.4g}" if abs(p.imag) < 1e-12 else f"{p.real:.4g}{p.imag:+.4g}j"
 
 
+def rightmost_zero(P: Rational, k: float, sign: float = 1.0) -> float:
+    """The largest real part of a zero of ``1/k + sign P(s)``: of a root of ``den + k sign num`` (``P``
+    reduced, so a common factor of ``num`` and ``den`` is no zero); ``-inf`` where there is none."""
+    closed = np.polyadd(np.asarray(P.den), k * sign * np.asarray(P.num))
+    if len(np.trim_zeros(closed, "f")) <= 1:
+        return -np.inf
+    return float(np.roots(closed).real.max())
+
+
 def theorem2_infimum(P: Rational, k: float, sign: float = 1.0) -> float:
     """``inf_{Re s >= 0} |1/k + sign P(s)|``.
 
@@ -185,10 +207,7 @@ def theorem2_infimum(P: Rational, k: float, sign: float = 1.0) -> float:
     the infimum is taken on the imaginary axis (or at infinity).  Zeros of ``f``
     are the roots of ``den + k sign num``.
     """
-    num, den = np.asarray(P.num) * sign, np.asarray(P.den)
-    closed = np.polyadd(den, k * num)
-    roots = np.roots(closed) if len(np.trim_zeros(closed, "f")) > 1 else np.array([])
-    if np.any(roots.real >= -1e-12):
+    if rightmost_zero(P, k, sign) >= -1e-12:
         return 0.0
 
     def mag(logw):
@@ -226,7 +245,7 @@ def design_check(A, b, controller, *, state_names=SHIP_STATES, warn: bool = True
         P = reduce(Rational(np.polymul(t_i.num, previous.den), np.polymul(t_i.den, previous.num)))
         sign = float(np.sign(P.hf_gain)) or 1.0
         inf = theorem2_infimum(P, controller.k, sign)
-        stages.append(StageCheck(loop.name, P, sign, inf, inf > 0))
+        stages.append(StageCheck(loop.name, P, sign, inf, inf > 0, rightmost_zero(P, controller.k, sign)))
         previous = t_i
     check = DesignCheck(controller.k, poles, stages)
     if warn and not check.stable:

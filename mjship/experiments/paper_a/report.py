@@ -125,7 +125,7 @@ def _design_section(lines: list, summary: dict) -> dict:
                     f"- **{model}, {label}**: {'stable' if chk.stable else '**UNSTABLE**'}, poles "
                     + ", ".join(_c(z) for z in chk.poles)
                     + "; Theorem 2: "
-                    + ", ".join(f"{s.name} {s.infimum:.3g} ({'ok' if s.holds else 'fails'})" for s in chk.stages)
+                    + ", ".join(f"{s.name} {s.infimum:.3g} ({s.verdict})" for s in chk.stages)
                 )
                 summary.setdefault("design", {})[f"{model}: {label}"] = {
                     "stable": chk.stable,
