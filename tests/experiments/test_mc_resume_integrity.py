@@ -167,6 +167,7 @@ CASES = [
 ]
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 @pytest.mark.parametrize("spoil, fragment", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
 def test_a_bad_chunk_file_is_refused_in_one_line_and_nothing_changes(runs, tmp_path, capsys, spoil, fragment):
     part = _interrupted_copy(runs, tmp_path)
@@ -204,6 +205,7 @@ def test_every_bad_chunk_file_is_checked_before_work_starts(runs, tmp_path, caps
     assert _snapshot(part) == before and not (part / "chunks" / "C1-000002.npz").exists()
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_a_bad_chunk_file_through_the_command_line_is_no_traceback(runs, tmp_path):
     """The installed command, a truncated chunk: stderr is the one line, exit status 2."""
     part = _interrupted_copy(runs, tmp_path)

@@ -43,6 +43,7 @@ def test_default_chunk_leaves_work_for_every_worker(samples, variants, workers):
         assert chunks <= CHUNKS_PER_WORKER * workers + workers
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_executor_workers_and_the_chunk_recorded_for_resume(tmp_path):
     assert executor_workers(ThreadPoolExecutor(3)) == 3
     with ProcessPoolExecutor(2) as pool:
@@ -117,6 +118,7 @@ def test_chunk_files_keep_scores_and_a_bounded_set_of_trajectories(tmp_path):
     )
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_fig3_shows_the_best_the_worst_and_evenly_spaced_trials_and_says_how_many(tmp_path, monkeypatch):
     figures, drawn = [], []
     monkeypatch.setattr(mc_plots.plt, "close", lambda fig: figures.append(fig))
@@ -252,6 +254,7 @@ class _TempWritingExecutor(ThreadPoolExecutor):
         raise KeyboardInterrupt
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_an_interruption_while_a_chunk_is_being_saved_counts_only_saved_chunks(tmp_path):
     """The half-written temporary file is neither read nor counted; a resume removes it and
     finishes with the same samples.csv as an uninterrupted run."""
@@ -269,6 +272,7 @@ def test_an_interruption_while_a_chunk_is_being_saved_counts_only_saved_chunks(t
     assert (part / "samples.csv").read_bytes() == (tmp_path / "whole" / "samples.csv").read_bytes()
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_an_interruption_while_finishing_leaves_nothing_that_looks_complete(tmp_path, monkeypatch):
     """Ctrl-C inside the last stage (fig3, table1, summary.json): no temporary file stays, no
     samples.csv/fig3.png/table1.md without summary.json; --resume then writes the same outputs."""
@@ -292,6 +296,7 @@ def test_an_interruption_while_finishing_leaves_nothing_that_looks_complete(tmp_
         assert (part / name).read_bytes() == (tmp_path / "whole" / name).read_bytes()
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_chunk_files_written_before_the_kept_key_still_load(tmp_path):
     """A chunk saved by mjship before the output stage kept only fig3's trajectories holds every
     sample's trajectory and no "kept": it loads with kept = every sample (so --resume works)."""

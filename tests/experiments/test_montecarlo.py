@@ -95,6 +95,7 @@ def test_a_sample_of_the_experiment_equals_its_scenario_run_alone(tmp_path):
         assert c["guarantee"]["eps"] == pytest.approx(1 - 0.01 ** (1 / 7)) and c["guarantee"]["delta"] == 0.01
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_fixed_seed_reproduces_samples_csv_exactly_across_executors_and_chunking(tmp_path):
     run_experiment(small(), tmp_path / "a", executor=ThreadPoolExecutor(2), progress=False)
     with ProcessPoolExecutor(2) as pool:
@@ -124,6 +125,7 @@ def _interrupt():
     raise KeyboardInterrupt
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_resume_after_an_interruption_equals_an_uninterrupted_run(tmp_path):
     run_experiment(small(), tmp_path / "whole", executor=ThreadPoolExecutor(2), progress=False)
     with pytest.raises(Interrupted) as stop:
@@ -158,6 +160,7 @@ def test_diverging_samples_are_flagged_in_samples_csv_and_the_summary(tmp_path):
     assert c2["diverged"] == 7 and "best" not in c2 and c2["empirical_max_cost"] == math.inf
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_cli_runs_and_rejects_bad_input_without_output(tmp_path, capsys):
     import tomllib  # noqa: F401  (the scenario is written as TOML below)
 

@@ -52,6 +52,7 @@ def test_batch_wave_filter_equals_one_filter_per_vessel():
     )
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_montecarlo_sample_with_observer_equals_its_scenario_run_alone(tmp_path):
     experiment, costs = _costs(tmp_path, SMALL, "with")
     variant = experiment.variants[0]
@@ -80,6 +81,7 @@ def test_montecarlo_rejects_an_observer_without_a_batched_version(tmp_path, chan
         Experiment.from_scenario(Scenario(data))
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_sweep_samples_run_with_the_observer():
     scenario = load_scenario("container-mc-tytus-heading").with_changes("scenario", duration=20.0)
     data = copy.deepcopy(scenario.data)

@@ -27,6 +27,7 @@ def test_fig7_on_the_mujoco_plant_matches_the_exact_zoh_loop():
     assert np.max(np.abs(log.command[:, 0])) > 15.0  # why no steering machine can do it
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_closed_loop_poles_fitted_from_mujoco_runs_match_the_analytic_ones():
     base = {
         "scenario": {"name": "poles", "duration": 6.0, "timestep": 0.002, "control_period": 0.002},

@@ -350,6 +350,7 @@ def test_cli_refuses_a_wrong_suffix_and_leaves_nothing(tmp_path, capsys):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_run_with_video_adds_a_decodable_video(tmp_path):
     import imageio_ffmpeg
 

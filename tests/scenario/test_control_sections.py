@@ -26,6 +26,7 @@ def test_observer_is_declared_in_the_registry_without_import_side_effects():
     ]
 
 
+@pytest.mark.slow  # among the default suite's slowest (~10-25 s on 2 cores); CI runs it
 def test_observer_section_resolved_with_its_defaults():
     from mjship.scenario.scenario import load_scenario, resolve_scenario
 
