@@ -81,6 +81,7 @@ class AllocatedController:
         self.period = getattr(inner, "period", None)
         self.float_state = getattr(inner, "float_state", False)  # the simulator hands lists when the inner asks
         self._float_consts = (self.lever, self.t_min, self.t_max, self.lever * (self.t_max - self.t_min))
+        self.float_call = self._float_path()
         self.reset()
 
     @property
@@ -92,13 +93,19 @@ class AllocatedController:
         self.demand = None
         self.saturated = False
 
-    def __call__(self, t: float, state, reference):
-        demand = self.inner(t, state, reference)
-        if type(state) is list:  # one vessel on plain floats: :func:`allocate`'s operations in its order
+    def _float_path(self):
+        """The list path of :meth:`__call__` as a closure: :func:`allocate`'s operations in its order,
+        on the demand of the inner controller's own float path (``inner.float_call``, read at each
+        call: the inner's reset rebuilds it) where it has one, else of the inner controller."""
+        inner, (lever, t_min, t_max, tr_max) = self.inner, self._float_consts
+        has_float = hasattr(inner, "float_call")
+        asarray, this = np.asarray, self
+
+        def call(t, state, reference):
+            demand = (inner.float_call or inner)(t, state, reference) if has_float else inner(t, state, reference)
             if type(demand) is not list:
-                demand = np.asarray(demand, float).tolist()
+                demand = asarray(demand, float).tolist()
             du, dr = demand
-            lever, t_min, t_max, tr_max = self._float_consts
             # np.clip(x, lo, hi) is minimum(maximum(x, lo), hi): the same value (NaN passes through)
             tr = -tr_max if dr < -tr_max else (tr_max if dr > tr_max else dr)
             half_diff = abs(tr) / (2.0 * lever)  # |T_s - T_p| / 2
@@ -106,11 +113,18 @@ class AllocatedController:
             tu = lo if du < lo else (hi if du > hi else du)
             delta = tr / (2.0 * lever)
             tp, ts = tu / 2.0 - delta, tu / 2.0 + delta
-            self.demand = demand
-            self.saturated = abs(tp + ts - du) > 1e-9 * (1.0 + abs(du)) or abs(lever * (ts - tp) - dr) > 1e-9 * (
+            this.demand = demand
+            this.saturated = abs(tp + ts - du) > 1e-9 * (1.0 + abs(du)) or abs(lever * (ts - tp) - dr) > 1e-9 * (
                 1.0 + abs(dr)
             )
             return [tp, ts]
+
+        return call
+
+    def __call__(self, t: float, state, reference):
+        if type(state) is list:  # one vessel on plain floats: :func:`allocate`'s operations in its order
+            return self.float_call(t, state, reference)
+        demand = self.inner(t, state, reference)
         demand = np.asarray(demand, float)
         thrust = allocate(demand, lever=self.lever, t_min=self.t_min, t_max=self.t_max)
         achieved = generalised_force(thrust, lever=self.lever)

@@ -15,7 +15,10 @@ One vessel's state may also come as a Python ``list`` of floats: a controller wi
 plain-float path (C1/C2/C3, the Tytus chain, LOS/ILOS guidance + autopilot; numpy on
 scalars costs microseconds a call) then answers with a ``list``, equal to its numpy
 path's command to round-off.  ``float_state = True`` on a controller tells the
-simulator to hand it such lists (:func:`mjship.core.simulate.simulate`).
+simulator to hand it such lists (:func:`mjship.core.simulate.simulate`).  A controller may
+also offer its list path as ``float_call``, a function ``(t, state, reference) -> list`` (or
+``None``: none), valid until its next ``reset()``: the simulator calls it directly (one Python
+frame less than ``controller(...)``, which gives the same command), and so does a wrapper around it.
 """
 
 from __future__ import annotations

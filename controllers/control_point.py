@@ -36,6 +36,7 @@ class ControlPointController:
         self.inner, self.lever = inner, float(lever)
         self.period = getattr(inner, "period", None)
         self.float_state = getattr(inner, "float_state", False)  # the simulator hands lists when the inner asks
+        self.float_call = self._float_path()
 
     @property
     def name(self) -> str:
@@ -51,11 +52,29 @@ class ControlPointController:
         lever = self.lever
         return np.stack([x + lever * np.cos(psi), y + lever * np.sin(psi), psi, u, v + lever * r, r], axis=-1)
 
+    def _float_path(self):
+        """The list path of :meth:`__call__` as a closure: the point's state handed to the inner
+        controller's own float path (``inner.float_call``, read at each call: the inner's reset
+        rebuilds it) where it has one, else to the inner controller."""
+        inner, lever, sin, cos = self.inner, self.lever, math.sin, math.cos
+        if not hasattr(inner, "float_call"):
+            inner_call = inner
+
+            def call(t, state, reference):
+                x, y, psi, u, v, r = state
+                return inner_call(t, [x + lever * cos(psi), y + lever * sin(psi), psi, u, v + lever * r, r], reference)
+
+            return call
+
+        def call_float(t, state, reference):
+            x, y, psi, u, v, r = state
+            return (inner.float_call or inner)(
+                t, [x + lever * cos(psi), y + lever * sin(psi), psi, u, v + lever * r, r], reference
+            )
+
+        return call_float
+
     def __call__(self, t: float, state, reference):
         if type(state) is list:  # one vessel on plain floats: no numpy (a numpy call on scalars costs ~1 us)
-            x, y, psi, u, v, r = state
-            lever = self.lever
-            return self.inner(
-                t, [x + lever * math.cos(psi), y + lever * math.sin(psi), psi, u, v + lever * r, r], reference
-            )
+            return self.float_call(t, state, reference)
         return self.inner(t, self.point_state(state), reference)

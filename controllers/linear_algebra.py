@@ -138,15 +138,21 @@ class LinearAlgebraController:
             prm.d33 / prm.m33,
         )
         self._floats = self._scalar_consts is not None and self.integral_on == "position"  # a float path
-        consts = self._scalar_consts or (None, None, None)
-        self._fast = (self.period, self.p, self._period_heading, self.taylor_order + 1, self.anti_windup, *consts)
-        self._fast += (self._law_consts,)
-        self._table_of, self._table = None, {}  # the float path's reference and its position table
-        self._integrators = None  # {channel: [U1..Up]}
+        self._integrators = None  # {channel: [U1..Up]} (the float path's: from the start)
         self._history = {"psi": [], "u": [], "r": []}
         self._hists = (self._history["psi"], self._history["u"], self._history["r"])  # the float path's
         self._saturated = 0.0
         self.sacrificed = None  # (psi_ez, u_ez, r_ez) of the last call, for diagnosis
+        self.float_call = self._float_path()
+
+    def __getstate__(self):  # copy, deepcopy, pickle: the closure is rebuilt on the copy's own memory
+        state = self.__dict__.copy()
+        state["float_call"] = None
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self.float_call = self._float_path()
 
     def take(self, indices) -> "LinearAlgebraController":
         """The controllers of batch elements ``indices`` (shape ``(m,)``), with their memory.
@@ -264,88 +270,109 @@ class LinearAlgebraController:
     def __call__(self, t: float, state, reference):
         """Commands ``[Tu, Tr]`` (shape ``(2,)`` or ``(n, 2)``) for ``state = [x, y, psi, u, v, r]``.
 
-        A list of floats (one vessel, ``integral_on="position"``) takes the float path below and
-        gets a list ``[Tu, Tr]``: the same operations in the same order as the general path
-        (:meth:`_call_general`, so the same commands, bit for bit:
-        ``tests/native/test_native_hotpath.py``), without numpy, dictionaries or helper calls: the
-        single-vessel loop's hot path.  A reference with a ``position_table`` (a dict from the
+        A list of floats (one vessel, ``integral_on="position"``) takes the float path
+        (``float_call``, built by :meth:`_float_path`) and gets a list ``[Tu, Tr]``: the same
+        operations in the same order as the general path (:meth:`_call_general`, so the same
+        commands, bit for bit: ``tests/controllers/test_float_call.py``), without numpy,
+        dictionaries or helper calls: the single-vessel loop's hot path.  A reference with a ``position_table`` (a dict from the
         control instants ``t`` and ``t + Ts`` to ``(x, y)`` tuples,
         :class:`mjship.core.hotpath.SampledReference`) is read from it; any other time goes to
         ``reference.position``.
         """
-        if type(state) is not list or not self._floats:
-            return self._call_general(t, state, reference)
-        x, y, psi, u, v, r = state
-        ts, p, period, keep, anti_windup, k, gains, limits, law = self._fast
-        if reference is not self._table_of:  # the reference's table, looked up once per reference
-            self._table_of, self._table = reference, getattr(reference, "position_table", None) or {}
-        table, t1 = self._table, t + ts
-        xr, yr = table.get(t) or _point(reference, t)
-        xr1, yr1 = table.get(t1) or _point(reference, t1)
-        ex, ey = xr - x, yr - y
-        if p:
-            integrators = self._integrators
-            if integrators is None:
-                integrators = self._integrators = {c: [0.0] * p for c in self.channels}
-            sx, sy = integrators["x"], integrators["y"]
-            step = (1.0 - self._saturated if anti_windup else 1.0) * ts
-            if p == 1:  # C2: the loop below, once (sum() starts from int 0: 0 + g s is g s to the bit)
-                sx[0] = src_x = sx[0] + step * ex
-                sy[0] = src_y = sy[0] + step * ey
-                int_x, int_y = 0 + gains[0] * src_x, 0 + gains[0] * src_y
-            elif p == 2:  # C3: twice
-                g0, g1 = gains
-                sx[0] = src_x = sx[0] + step * ex
-                sy[0] = src_y = sy[0] + step * ey
-                int_x, int_y = 0 + g0 * src_x, 0 + g0 * src_y
-                sx[1] = src_x = sx[1] + step * src_x
-                sy[1] = src_y = sy[1] + step * src_y
-                int_x += g1 * src_x
-                int_y += g1 * src_y
-            else:
-                src_x, src_y, int_x, int_y = ex, ey, 0, 0  # sum() starts from int 0 too
-                for j in range(p):
-                    sx[j] = src_x = sx[j] + step * src_x
-                    sy[j] = src_y = sy[j] + step * src_y
-                    int_x += gains[j] * src_x
-                    int_y += gains[j] * src_y
-            dx = xr1 - k * ex + int_x - x
-            dy = yr1 - k * ey + int_y - y
-        else:
-            if self._integrators is None:
-                self._integrators = {c: [] for c in self.channels}
-            dx = xr1 - k * ex + 0.0 - x
-            dy = yr1 - k * ey + 0.0 - y
-        a = dy / ts - v * _cos(psi)
-        b = dx / ts + v * _sin(psi)
-        angle = _atan2(a, b)
-        psi_ez = angle + period * _floor((psi - angle) / period + 0.5)  # eq. 6, branch nearest psi
-        u_ez = a * _sin(psi_ez) + b * _cos(psi_ez)  # eq. 7
-        # the Taylor extrapolations (_extrapolate), written out: histories newest first, shifted in place
+        if type(state) is list:
+            call = self.float_call
+            if call is not None:
+                return call(t, state, reference)
+        return self._call_general(t, state, reference)
+
+    def _float_path(self):
+        """The float path (:meth:`__call__` on a list of floats) as a closure over this controller's
+        constants and memory (the integrator and history lists, which :meth:`_call_general` shares),
+        or ``None`` where there is none (a batch of gains, ``integral_on="all"``).  Built by
+        :meth:`reset`; a wrapper's float path calls it directly (one Python frame less)."""
+        if not self._floats:
+            return None
+        ts, p, period, keep = self.period, self.p, self._period_heading, self.taylor_order + 1
+        anti_windup, (k, gains, limits) = self.anti_windup, self._scalar_consts
+        lim_u, lim_r = limits
+        m11, m22_m11, d11_m11, m33, m11_m22_m33, d33_m33 = self._law_consts
+        sin, cos, atan2, floor, point, taylor = _sin, _cos, _atan2, _floor, _point, _taylor
+        if self._integrators is None:
+            self._integrators = {c: [0.0] * p for c in self.channels}
+        integrators = self._integrators
+        sx, sy = integrators["x"], integrators["y"]
         hp, hu, hr = self._hists
-        if keep == 2 and len(hp) == 2:  # the default order 1, past its first call
-            h = hp[0]
-            hp[1] = h
-            hp[0] = psi_ez
-            r_ez = (2.0 * psi_ez + -1.0 * h - k * (psi_ez - psi) + 0.0 - psi) / ts  # eq. 8
-            h = hu[0]
-            hu[1] = h
-            hu[0] = u_ez
-            u_next = 2.0 * u_ez + -1.0 * h - k * (u_ez - u) + 0.0
-            h = hr[0]
-            hr[1] = h
-            hr[0] = r_ez
-            r_next = 2.0 * r_ez + -1.0 * h - k * (r_ez - r) + 0.0
-        else:
-            r_ez = (_taylor(hp, psi_ez, keep) - k * (psi_ez - psi) + 0.0 - psi) / ts  # eq. 8
-            u_next = _taylor(hu, u_ez, keep) - k * (u_ez - u) + 0.0
-            r_next = _taylor(hr, r_ez, keep) - k * (r_ez - r) + 0.0
-        m11, m22_m11, d11_m11, m33, m11_m22_m33, d33_m33 = law
-        tu = m11 * ((u_next - u) / ts - m22_m11 * v * r + d11_m11 * u)
-        tr = m33 * ((r_next - r) / ts - m11_m22_m33 * u * v + d33_m33 * r)
-        self.sacrificed = (psi_ez, u_ez, r_ez)
-        self._saturated = 1.0 if abs(tu) > limits[0] or abs(tr) > limits[1] else 0.0
-        return [tu, tr]
+        g0 = gains[0] if p else None
+        g1 = gains[1] if p > 1 else None
+        table_of, table = None, {}  # the reference's table, looked up once per reference
+        this = self
+
+        def call(t, state, reference):
+            nonlocal table_of, table
+            x, y, psi, u, v, r = state
+            if reference is not table_of:
+                table_of, table = reference, getattr(reference, "position_table", None) or {}
+            t1 = t + ts
+            xr, yr = table.get(t) or point(reference, t)
+            xr1, yr1 = table.get(t1) or point(reference, t1)
+            ex, ey = xr - x, yr - y
+            if p:
+                step = (1.0 - this._saturated) * ts if anti_windup else ts  # (1.0 * ts is ts)
+                if p == 1:  # C2: the loop below, once (sum() starts from int 0: 0 + g s is g s to the bit)
+                    sx[0] = src_x = sx[0] + step * ex
+                    sy[0] = src_y = sy[0] + step * ey
+                    int_x, int_y = 0 + g0 * src_x, 0 + g0 * src_y
+                elif p == 2:  # C3: twice
+                    sx[0] = src_x = sx[0] + step * ex
+                    sy[0] = src_y = sy[0] + step * ey
+                    int_x, int_y = 0 + g0 * src_x, 0 + g0 * src_y
+                    sx[1] = src_x = sx[1] + step * src_x
+                    sy[1] = src_y = sy[1] + step * src_y
+                    int_x += g1 * src_x
+                    int_y += g1 * src_y
+                else:
+                    src_x, src_y, int_x, int_y = ex, ey, 0, 0  # sum() starts from int 0 too
+                    for j in range(p):
+                        sx[j] = src_x = sx[j] + step * src_x
+                        sy[j] = src_y = sy[j] + step * src_y
+                        int_x += gains[j] * src_x
+                        int_y += gains[j] * src_y
+                dx = xr1 - k * ex + int_x - x
+                dy = yr1 - k * ey + int_y - y
+            else:
+                dx = xr1 - k * ex + 0.0 - x
+                dy = yr1 - k * ey + 0.0 - y
+            a = dy / ts - v * cos(psi)
+            b = dx / ts + v * sin(psi)
+            angle = atan2(a, b)
+            psi_ez = angle + period * floor((psi - angle) / period + 0.5)  # eq. 6, branch nearest psi
+            u_ez = a * sin(psi_ez) + b * cos(psi_ez)  # eq. 7
+            # the Taylor extrapolations (_extrapolate), written out: histories newest first, shifted in place
+            # (2 w0 + -1.0 h is 2 w0 - h to the bit: IEEE a - b is a + (-b), and -1.0 h is -h exactly)
+            if keep == 2 and len(hp) == 2:  # the default order 1, past its first call
+                h = hp[0]
+                hp[1] = h
+                hp[0] = psi_ez
+                r_ez = (2.0 * psi_ez - h - k * (psi_ez - psi) + 0.0 - psi) / ts  # eq. 8
+                h = hu[0]
+                hu[1] = h
+                hu[0] = u_ez
+                u_next = 2.0 * u_ez - h - k * (u_ez - u) + 0.0
+                h = hr[0]
+                hr[1] = h
+                hr[0] = r_ez
+                r_next = 2.0 * r_ez - h - k * (r_ez - r) + 0.0
+            else:
+                r_ez = (taylor(hp, psi_ez, keep) - k * (psi_ez - psi) + 0.0 - psi) / ts  # eq. 8
+                u_next = taylor(hu, u_ez, keep) - k * (u_ez - u) + 0.0
+                r_next = taylor(hr, r_ez, keep) - k * (r_ez - r) + 0.0
+            tu = m11 * ((u_next - u) / ts - m22_m11 * v * r + d11_m11 * u)
+            tr = m33 * ((r_next - r) / ts - m11_m22_m33 * u * v + d33_m33 * r)
+            this.sacrificed = (psi_ez, u_ez, r_ez)
+            this._saturated = 1.0 if abs(tu) > lim_u or abs(tr) > lim_r else 0.0
+            return [tu, tr]
+
+        return call
 
 
 def _taylor(h: list, value: float, keep: int) -> float:

@@ -191,6 +191,8 @@ def simulate(
     measure = state_floats if state_floats is not None else plant.measured_state
     if plain and isinstance(reference, Reference):
         reference = SampledReference(reference, t_log[:-1], control_period)
+    # a controller's own float path (``float_call``, controllers.base), called directly: one frame less
+    call = (getattr(controller, "float_call", None) if plain else None) or controller
     # the log: one row a period, as tuples of floats (plain path) or arrays, stacked at the end
     states: list = []
     commands: list = []
@@ -204,7 +206,7 @@ def simulate(
     def sample(i: int, t: float) -> None:
         state = measure()
         log_state(tuple(state) if plain else state)
-        command = controller(t, state, reference)
+        command = call(t, state, reference)
         if not (plain and type(command) is list):  # a float path's command is a list already
             command = (
                 command.tolist()
