@@ -303,6 +303,7 @@ class GuidedAutopilot:
         self.period = autopilot.period
         self.name = name or f"{type(guidance).__name__}+{getattr(autopilot, 'name', 'autopilot')}"
         self.history: list[tuple] = []
+        self.float_call = self._float_path()
 
     def reset(self) -> None:
         self.guidance.reset()
@@ -314,15 +315,7 @@ class GuidedAutopilot:
 
     def __call__(self, t: float, state, reference=None) -> np.ndarray:
         if type(state) is list:  # the single-vessel hot path: floats through, the command a list
-            ix, iy, ipsi, iu, iv = self._i
-            x, y, psi, u, v = state[ix], state[iy], state[ipsi], state[iu], state[iv]
-            cos_phi = math.cos(state[self._phi]) if self._phi is not None else 1.0
-            c, s = math.cos(psi), math.sin(psi)
-            psi_o, rate, e, leg, fallback = self._guide(x, y, u * c - v * s * cos_phi, u * s + v * c * cos_phi)
-            self.history.append((t, e, leg, fallback))
-            if self._jet_call is not None:
-                return self._jet_call(t, state, None, (psi_o, rate))
-            return self.autopilot(t, state, HeadingJet((psi_o, rate)))
+            return self.float_call(t, state, reference)
         state = np.asarray(state, float)
         x, y, psi, u, v = (float(state[i]) for i in self._i)
         cos_phi = math.cos(state[self._phi]) if self._phi is not None else 1.0
@@ -331,6 +324,31 @@ class GuidedAutopilot:
         out = self.guidance((x, y), velocity)
         self.history.append((t, out.cross_track, out.leg, out.fallback))
         return self.autopilot(t, state, HeadingJet((out.psi_o, out.psi_o_rate)))
+
+    def _float_path(self):
+        """The list path of :meth:`__call__` as a closure (``float_call``, what simulate calls):
+        the guidance's float law, then the autopilot's jet call where it has one."""
+        (ix, iy, ipsi, iu, iv), iphi = self._i, self._phi
+        guide, jet_call, autopilot, this, cos, sin = (
+            self._guide,
+            self._jet_call,
+            self.autopilot,
+            self,
+            math.cos,
+            math.sin,
+        )
+
+        def call(t: float, state: list, reference=None) -> list:
+            x, y, psi, u, v = state[ix], state[iy], state[ipsi], state[iu], state[iv]
+            cos_phi = cos(state[iphi]) if iphi is not None else 1.0
+            c, s = cos(psi), sin(psi)
+            psi_o, rate, e, leg, fallback = guide(x, y, u * c - v * s * cos_phi, u * s + v * c * cos_phi)
+            this.history.append((t, e, leg, fallback))
+            if jet_call is not None:
+                return jet_call(t, state, None, (psi_o, rate))
+            return autopilot(t, state, HeadingJet((psi_o, rate)))
+
+        return call
 
     def _guide_numpy(self, x: float, y: float, vx: float, vy: float) -> tuple:
         out = self.guidance((x, y), (vx, vy))
