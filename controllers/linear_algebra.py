@@ -295,6 +295,7 @@ class LinearAlgebraController:
         ts, p, period, keep = self.period, self.p, self._period_heading, self.taylor_order + 1
         anti_windup, (k, gains, limits) = self.anti_windup, self._scalar_consts
         lim_u, lim_r = limits
+        neg_u, neg_r = -lim_u, -lim_r
         m11, m22_m11, d11_m11, m33, m11_m22_m33, d33_m33 = self._law_consts
         sin, cos, atan2, floor, point, taylor = _sin, _cos, _atan2, _floor, _point, _taylor
         if self._integrators is None:
@@ -369,7 +370,8 @@ class LinearAlgebraController:
             tu = m11 * ((u_next - u) / ts - m22_m11 * v * r + d11_m11 * u)
             tr = m33 * ((r_next - r) / ts - m11_m22_m33 * u * v + d33_m33 * r)
             this.sacrificed = (psi_ez, u_ez, r_ez)
-            this._saturated = 1.0 if abs(tu) > lim_u or abs(tr) > lim_r else 0.0
+            # |T| > L is T > L or T < -L, exactly (negation is exact; a NaN fails both, as |NaN| > L)
+            this._saturated = 1.0 if tu > lim_u or tu < neg_u or tr > lim_r or tr < neg_r else 0.0
             return [tu, tr]
 
         return call
