@@ -60,6 +60,11 @@ def disable_idle_contacts(model: mujoco.MjModel) -> None:
         model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
 
 
+def rk4_available() -> bool:
+    """Whether the native plugins build here (what ``"auto"`` needs to run ``"rk4"``)."""
+    return native.available()
+
+
 def native_hull(dynamics: VesselDynamics) -> ModuleType | None:
     """The native hull module ``dynamics`` names (:attr:`VesselDynamics.native_hull`), if it supports
     this model (a subclass with more inputs, say, may not), else None."""

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from mjship.core.engine import INTEGRATORS, use_integrator
+from mjship.core.engine import INTEGRATORS, rk4_available, use_integrator
 from mjship.core.schema import REQUIRED, Field, ScenarioError, positive, take  # noqa: F401  (re-exported)
 from mjship.core.simulate import Log, Plant, control_steps, simulate, substeps
 from mjship.environment import loads as dist
@@ -40,6 +40,7 @@ from mjship.scenario.registry import (
     REFERENCES,
     VESSELS,
 )
+from mjship.scenario.steps import default_step
 from mjship.scenario.types import Registered, VesselType  # noqa: F401  (re-exported)
 
 SCENARIO_PACKAGE = "mjship.scenario.files"
@@ -69,7 +70,11 @@ SCENARIO_FIELDS = {
     ),
     "description": Field("str", ""),
     "duration": positive("[s]"),
-    "timestep": positive("physics timestep [s]", 0.005),
+    "timestep": positive(
+        "physics timestep [s]; default: the vessel's RK4 step on rk4, 0.005 on euler (each fitted to divide "
+        "control_period)",
+        None,
+    ),
     "control_period": positive("Ts [s]", 0.1),
     "seed": Field("int", 0, lambda v: v >= 0, "must be non-negative"),
     "integrator": Field(
@@ -80,6 +85,19 @@ SCENARIO_FIELDS = {
     ),
 }
 SECTIONS = ("scenario", "vessel", "controller", "reference", "initial", "disturbance")
+
+
+#: The physics step [s] of a scenario that gives none and runs Euler (a vessel without an RK4 step,
+#: ``integrator = "euler"``, or no C compiler): 0.005 s, fitted to divide the control period.
+EULER_TIMESTEP = 0.005
+
+
+def _default_timestep(settings: dict, vtype: VesselType) -> float:
+    """The step a scenario that names none runs at (see ``SCENARIO_FIELDS["timestep"]``)."""
+    step = vtype.timestep
+    if step is None or settings["integrator"] == "euler" or (settings["integrator"] == "auto" and not rk4_available()):
+        step = EULER_TIMESTEP
+    return default_step(step, settings["control_period"])
 
 
 #: How far from the origin a reference may go [m]: 10,000 km, well inside MuJoCo's state limit (1e10).
@@ -140,7 +158,11 @@ class Scenario:
 
     @property
     def settings(self) -> dict:
-        return take(self.data.get("scenario"), SCENARIO_FIELDS, "[scenario]")
+        """The ``[scenario]`` values, defaults filled in (``timestep`` too: see ``SCENARIO_FIELDS``)."""
+        s = take(self.data.get("scenario"), SCENARIO_FIELDS, "[scenario]")
+        if s["timestep"] is None:
+            s["timestep"] = _default_timestep(s, self._vessel_type()[0])
+        return s
 
     def validate(self) -> None:
         """Check everything that can be checked without building MuJoCo models."""

@@ -41,6 +41,10 @@ class VesselType:
         vessel's actuator commands; ``None``: the controller drives the actuators directly.
     command_limits : ``command_limits(section) -> [|Tu|, |Tr|]``, the generalised limits handed to the
         controller where ``command`` is set (instead of the actuators' ``ctrlrange``).
+    timestep : the default RK4 physics step [s] of a scenario that gives none (the largest step of the
+        1-2-5 series below it that divides the control period, :func:`mjship.scenario.steps.default_step`):
+        chosen by issue 20's accuracy rule (:mod:`mjship.scenario.steps`); ``None``: the vessel has no RK4
+        path (the scenario layer's Euler default applies).
 
     A hull model compiled into MuJoCo is named by the vessel's dynamics class
     (:attr:`~mjship.core.dynamics.VesselDynamics.native_hull`), so that a plant built from the
@@ -59,6 +63,7 @@ class VesselType:
     fleet: Callable[..., Any] | None = None
     command: Callable[..., Any] | None = None
     command_limits: Callable[[dict], Any] | None = None
+    timestep: float | None = None
 
     def __post_init__(self):
         if (self.command is None) != (self.command_limits is None):

@@ -31,6 +31,10 @@ def _check_finite(owner: str, obj, names) -> None:
 APPROACH_RPM = 70.0
 #: The shaft's speed limit [rpm] (:class:`Shaft`, spec "Actuators").
 SHAFT_MAX_RPM = 160.0
+#: Default RK4 physics step [s] of its scenarios (issue 20's rule, :mod:`mjship.scenario.steps`): the
+#: calm-water manoeuvres are within 8.5e-7 m of the converged run at 0.1 s, 3.3e-5 m off at 0.25 s;
+#: benchmarks/README.md, "Default steps".
+RK4_TIMESTEP = 0.1
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,7 @@ from mjship.vessels.container.dynamics import ContainerShip
 from mjship.vessels.container.hull import CONTAINER
 from mjship.vessels.container.params import (
     APPROACH_RPM,
+    RK4_TIMESTEP,
     SHAFT_MAX_RPM,
     STEERING_MACHINES,
     ContainerParams,
@@ -128,6 +129,7 @@ VESSEL = VesselType(
     build=_build_container,
     initial=rudder_ship_initial,
     name="container",
+    timestep=RK4_TIMESTEP,
     description="Son & Nomoto S175 container ship, 4 DOF with roll, rudder servo and shaft (paper A)",
     hull=CONTAINER,
     wind_coefficients="blendermann",

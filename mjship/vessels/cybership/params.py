@@ -110,6 +110,10 @@ LEFEBER = dataclasses.replace(
 PARAMETER_SETS: dict[str, PlanarShipParams] = {p.name: p for p in (PAPER_B, LEFEBER)}
 #: The set a scenario's ``[vessel].params`` defaults to, and the shipped MJCF's plugin config declares.
 DEFAULT_SET = PAPER_B.name
+#: Default RK4 physics step [s] of its scenarios (issue 20's rule, :mod:`mjship.scenario.steps`): the
+#: calm-water eight and the open-loop turn are within 2.4e-10 and 7.2e-9 m of the converged run at the
+#: whole control period (0.1 s); benchmarks/README.md, "Default steps".
+RK4_TIMESTEP = 0.1
 
 
 def parameter_set(name: str, *, scale: float = 1.0) -> PlanarShipParams:

@@ -8,7 +8,7 @@ from mjship.core.simulate import Plant, model_path
 from mjship.vessels.base import VesselType
 from mjship.vessels.cybership.dynamics import PlanarShip
 from mjship.vessels.cybership.hull import CYBERSHIP
-from mjship.vessels.cybership.params import DEFAULT_SET, PARAMETER_SETS, parameter_set
+from mjship.vessels.cybership.params import DEFAULT_SET, PARAMETER_SETS, RK4_TIMESTEP, parameter_set
 
 
 def _build_cybership(section: dict, timestep: float):
@@ -54,6 +54,7 @@ VESSEL = VesselType(
     build=_build_cybership,
     initial=planar_initial,
     name="cybership",
+    timestep=RK4_TIMESTEP,
     description="CyberShip II 1:70 supply-ship model, 3 DOF, surge force and yaw moment (paper B)",
     hull=CYBERSHIP,
     wind_coefficients="projected_area",

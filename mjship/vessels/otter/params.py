@@ -35,6 +35,10 @@ KNOT = 0.5144
 #: MJCF of the vessel alone and of its scene, relative to ``models_xml/``.
 MJCF = "otter/otter.xml"
 SCENE = "otter/scene.xml"
+#: Default RK4 physics step [s] of its scenarios (issue 20's rule, :mod:`mjship.scenario.steps`): on the
+#: eight 0.01 s is within 2.8e-7 m of the converged run, 0.02 s is 3.3e-6 m off; benchmarks/README.md,
+#: "Default steps".
+RK4_TIMESTEP = 0.01
 
 
 @dataclasses.dataclass(frozen=True)

@@ -18,7 +18,7 @@ from mjship.core.simulate import Plant, model_path
 from mjship.vessels.base import VesselType
 from mjship.vessels.otter.dynamics import OtterDynamics
 from mjship.vessels.otter.hull import OTTER_HULL
-from mjship.vessels.otter.params import SCENE, OtterParams, otter_params
+from mjship.vessels.otter.params import RK4_TIMESTEP, SCENE, OtterParams, otter_params
 
 
 def make_plant(params: OtterParams | None = None, *, timestep: float) -> Plant:
@@ -94,6 +94,7 @@ VESSEL = VesselType(
     build=build_plant,
     initial=planar_initial,
     name="otter",
+    timestep=RK4_TIMESTEP,
     description="Fossen's Otter USV, 2 m catamaran, 3 DOF, two fixed propellers (differential thrust)",
     hull=OTTER_HULL,
     wind_coefficients="projected_area",
