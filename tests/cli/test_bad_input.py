@@ -133,16 +133,16 @@ CASES = [
         2,
         "[reference].wavelength: must be positive",
     ),
-    # the step budget
+    # the step budget (at a 5 ms step: eight's own is the control period, issue 20)
     (
         "duration-1e9",
-        ["run", "eight", "--set", "scenario.duration=1e9", "--out", "o"],
+        ["run", "eight", "--set", "scenario.duration=1e9", "--set", "scenario.timestep=0.005", "--out", "o"],
         2,
         "[scenario].duration = 1e+09 s at [scenario].timestep = 0.005 s is 2e+11 physics steps",
     ),
     (
         "duration-1e6",
-        ["run", "eight", "--set", "scenario.duration=1e6", "--out", "o"],
+        ["run", "eight", "--set", "scenario.duration=1e6", "--set", "scenario.timestep=0.005", "--out", "o"],
         2,
         "is 2e+08 physics steps (about 50 min, 1e+07 log rows), over the budget of 5e+06",
     ),
@@ -154,7 +154,7 @@ CASES = [
     ),
     (
         "budget-names-flag",
-        ["compare", "eight", "--set", "scenario.duration=1e6", "--out", "o"],
+        ["compare", "eight", "--set", "scenario.duration=1e6", "--set", "scenario.timestep=0.005", "--out", "o"],
         2,
         "pass --max-steps 200000001 to run it anyway",
     ),

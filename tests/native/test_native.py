@@ -98,7 +98,7 @@ def test_python_path_writes_only_xfrc_applied_and_wrenches_agree():
     ],
 )
 def test_native_euler_equals_the_python_path_element_by_element(name, load, duration):
-    scenario = load_scenario(name).with_changes("scenario", duration=duration)
+    scenario = load_scenario(name).with_changes("scenario", duration=duration, timestep=0.005)  # the Python plant's
     logs = []
     for integrator in ("python", "euler"):
         setup = scenario.with_changes("scenario", integrator="euler").build()
@@ -168,8 +168,9 @@ def _replay_error(plant, q0, nu0, forces, period):
 
 @pytest.fixture(scope="module")
 def sinusoid_log():
-    """120 s of paper B 4.3 (plant +15 %) on the default path (RK4, native), logged."""
-    scenario = load_scenario("paper-b-4.3-sinusoid").with_changes("scenario", duration=120.0)
+    """120 s of paper B 4.3 (plant +15 %) on the default path (RK4, native) at issue 11's 5 ms (the
+    replays below step at it; the file's own step is issue 20's, tests/scenario/test_default_steps.py), logged."""
+    scenario = load_scenario("paper-b-4.3-sinusoid").with_changes("scenario", duration=120.0, timestep=0.005)
     setup = scenario.build()
     assert setup.plant.integrator == "rk4" and setup.plant.native
     return scenario.simulate(setup), setup  # the scenario's own run (its seed, 0, is simulate's default)

@@ -124,7 +124,7 @@ _SEA = [
     ids=["calm", "current", "wind-waves"],
 )
 def test_native_euler_equals_the_python_path_element_by_element(disturbance):
-    scenario = load_scenario("otter-eight").with_changes("scenario", duration=60.0, integrator="euler")
+    scenario = load_scenario("otter-eight").with_changes("scenario", duration=60.0, integrator="euler", timestep=0.01)
     if disturbance is not None:
         scenario = Scenario({**scenario.data, "disturbance": disturbance}, scenario.source)
     logs = []

@@ -87,8 +87,8 @@ def test_environment_wrench_round_trips_through_xfrc_applied():
         assert_allclose(R.T @ w[3:], [load[2], 0, load[3]], atol=1e-15)
 
 
-def _scenario_log(name: str, duration: float, integrator: str):
-    scenario = load_scenario(name).with_changes("scenario", duration=duration, integrator="euler")
+def _scenario_log(name: str, duration: float, integrator: str, step: float):
+    scenario = load_scenario(name).with_changes("scenario", duration=duration, integrator="euler", timestep=step)
     setup = scenario.build()
     if integrator == "python":  # the reference implementation
         p = setup.plant
@@ -98,16 +98,16 @@ def _scenario_log(name: str, duration: float, integrator: str):
 
 
 @pytest.mark.parametrize(
-    "name, duration",
+    "name, duration, step",  # each at its own Euler step (a scenario without one runs Euler at 0.005 s)
     [
-        ("container-turning-circle", 400.0),  # turn
-        ("container-zigzag-10-10", 400.0),  # zig-zag
-        ("container-course-rough-sea", 300.0),  # current, wind (gusts) and waves, closed loop
-        ("container-ilos-cross-current", 200.0),  # current, ILOS + Tytus chain at 0.01 s
+        ("container-turning-circle", 400.0, 0.05),  # turn
+        ("container-zigzag-10-10", 400.0, 0.05),  # zig-zag
+        ("container-course-rough-sea", 300.0, 0.05),  # current, wind (gusts) and waves, closed loop
+        ("container-ilos-cross-current", 200.0, 0.01),  # current, ILOS + Tytus chain at 0.01 s
     ],
 )
-def test_native_euler_equals_the_python_path_element_by_element(name, duration):
-    ref, nat = (_scenario_log(name, duration, integrator) for integrator in ("python", "euler"))
+def test_native_euler_equals_the_python_path_element_by_element(name, duration, step):
+    ref, nat = (_scenario_log(name, duration, integrator, step) for integrator in ("python", "euler"))
     assert ref.state.shape == nat.state.shape
     assert_allclose(nat.state[:2], ref.state[:2], rtol=0, atol=1e-12)  # one control period: round-off
     scale = np.abs(ref.state).max(axis=0)
