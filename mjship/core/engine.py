@@ -61,8 +61,9 @@ def disable_idle_contacts(model: mujoco.MjModel) -> None:
 
 
 def rk4_available() -> bool:
-    """Whether the native plugins build here (what ``"auto"`` needs to run ``"rk4"``)."""
-    return native.available()
+    """Whether the native plugins build here (what ``"auto"`` needs to run ``"rk4"``); quiet: the
+    build's one line is printed where a plant falls back (:func:`use_integrator`)."""
+    return native.probe()
 
 
 def native_hull(dynamics: VesselDynamics) -> ModuleType | None:

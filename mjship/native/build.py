@@ -127,13 +127,18 @@ def plugin_library() -> str:
 def load(*, quiet: bool = False) -> bool:
     """Build (once) and register the native plugins with MuJoCo; False if not possible.
 
-    The first failure prints one line to stderr (unless ``quiet``) and is
+    The first failure prints one line to stderr (unless ``quiet``: then no call prints it) and is
     remembered for the life of the process.
     """
     if "ok" in _state:
+        if not _state["ok"] and "told" not in _state:  # only a probe() has asked: this is the first call
+            if quiet:
+                _state["told"] = True
+            else:
+                _tell()
         return _state["ok"]
     if os.environ.get("MJSHIP_NATIVE", "1") == "0":
-        _state["ok"], _state["why"] = False, "MJSHIP_NATIVE=0"
+        _state["ok"], _state["why"], _state["told"] = False, "MJSHIP_NATIVE=0", True  # asked for: nothing to tell
         return False
     try:
         path = library_path()
@@ -141,9 +146,28 @@ def load(*, quiet: bool = False) -> bool:
         _state["ok"], _state["path"] = True, path
     except (OSError, RuntimeError, FileNotFoundError, subprocess.SubprocessError) as err:
         _state["ok"], _state["why"] = False, str(err)
-        if not quiet:
-            print(f"mjship: native hydrodynamics unavailable ({err}); using the Python path", file=sys.stderr)
+        if quiet:
+            _state["told"] = True
+        else:
+            _tell()
     return _state["ok"]
+
+
+def probe() -> bool:
+    """:func:`load` without printing, and without silencing the line of the next call that is not quiet
+    (a scenario choosing its default step asks before any plant does)."""
+    told = "told" in _state
+    ok = load(quiet=True)
+    if not told and not ok and _state.get("why") != "MJSHIP_NATIVE=0":
+        _state.pop("told", None)
+    return ok
+
+
+def _tell() -> None:
+    """Print the failure's one line, once."""
+    if not _state.get("told"):
+        _state["told"] = True
+        print(f"mjship: native hydrodynamics unavailable ({_state['why']}); using the Python path", file=sys.stderr)
 
 
 def why_unavailable() -> str | None:

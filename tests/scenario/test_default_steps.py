@@ -25,7 +25,7 @@ SHIPPED = shipped_scenarios()
 #: Scenarios that keep their file's step because no candidate meets the rule: a body-frame load
 #: (paper B's eq. 32 disturbance, waves, wind) is turned into a world wrench at the start of each
 #: physics step and held over it while the hull turns, so the error is first order in the step
-#: (~0.18 m/s x step on paper B's circles), and 1e-6 m would need a step below Ts / 1000.  The test
+#: (0.16-0.18 m/s x step on paper B's circles), and 1e-6 m would need a step below Ts / 1000.  The test
 #: shows it over the prefix given [s] (a wave step costs ~10x a calm one in Python): the prefix is the
 #: start of the whole run (the same draws), so the whole run's largest error is at least the prefix's.
 FIRST_ORDER: dict[str, float] = {
