@@ -77,7 +77,7 @@ def test_the_default_step_is_the_largest_within_a_micrometre_of_the_converged_ru
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(FIRST_ORDER))
-def test_a_load_held_over_each_physics_step_leaves_a_first_order_error_so_the_file_keeps_its_step(name):
+def test_a_load_held_over_each_physics_step_leaves_a_low_order_error_so_the_file_keeps_its_step(name):
     scenario = load_scenario(name)
     s = scenario.settings
     step, period, duration = s["timestep"], s["control_period"], FIRST_ORDER[name]
