@@ -5,9 +5,9 @@ names a smaller one) is the largest candidate ``Ts / n`` (n in the 1-2-5 series)
 position error against the converged run stays below 1e-6 m: at the step the error is below, at the
 next larger candidate it is not (unless the step is the control period itself).
 
-The converged run is the scenario at 1/8 of its step; a run at 1/4 differs from it by less than
-1e-8 m (1 % of the tolerance), which bounds the reference's own error for any convergence order
->= 1 (``e(h) <= d(2h, h)``), so each comparison below is decided by more than the reference's error.
+The converged run is the scenario at 1/8 of its step; its difference ``d`` from a run at 1/4 bounds
+its own error for any convergence order >= 1 (``e(h) <= d(2h, h)``), and each verdict must hold by
+more than ``d`` (the tightest, ``container-ilos-route``: 9.58e-7 m at its step, d = 1.5e-8 m).
 The margins each holds by are in benchmarks/README.md ("Default steps"); the errors are truncation
 errors of the integrator (RK4: 16x per halving), far above round-off (~1e-10 m over these runs),
 so they do not move between supported MuJoCo/numpy versions.
@@ -65,14 +65,15 @@ def test_the_default_step_is_the_largest_within_a_micrometre_of_the_converged_ru
     s = scenario.settings
     step, period = s["timestep"], s["control_period"]
     reference = run_at(scenario, step / REFERENCE_DIVISOR)
-    converged = errors(run_at(scenario, 2 * step / REFERENCE_DIVISOR), reference)[0]
-    assert converged < TOLERANCE / 100, f"reference not converged: {converged:.3e} m"
+    # d bounds the reference's own error: each verdict below holds with the true error anywhere in +-d
+    d = errors(run_at(scenario, 2 * step / REFERENCE_DIVISOR), reference)[0]
+    assert d < TOLERANCE / 10, f"reference not converged: {d:.3e} m"
     error = errors(run_at(scenario, step), reference)[0]
-    assert error < TOLERANCE, f"{name} at {step:g} s: {error:.3e} m"
+    assert error + d < TOLERANCE, f"{name} at {step:g} s: {error:.3e} m (+- {d:.1e})"
     larger = next_larger(step, period)
     if larger is not None and name not in SAMPLES_NEED_LESS:
         coarse = errors(run_at(scenario, larger), reference)[0]
-        assert coarse >= TOLERANCE, f"{name}: {larger:g} s is within {coarse:.3e} m: the default could be larger"
+        assert coarse - d >= TOLERANCE, f"{name}: {larger:g} s is within {coarse:.3e} m (+- {d:.1e}): could be larger"
 
 
 @pytest.mark.slow
