@@ -70,7 +70,7 @@ def test_zigzag_overshoot_from_the_log_equals_the_ode_extrema():
     # a heading error of O(h) can move by one period, so the reference replays the logged commands.
     sc = (
         load_scenario("container-zigzag-10-10")
-        .with_changes("scenario", duration=duration)
+        .with_changes("scenario", duration=duration, timestep=0.05)  # the h of the comment (its own is 0.1 s)
         .with_changes("controller", at=execute)
     )
     log, setup = sc.run()
