@@ -45,6 +45,10 @@ class VesselType:
         as the vessel's parameters give them (the built plant's ``ctrlrange`` must equal them: the
         vessel-contract test checks it), or ``None`` where the MJCF's ``ctrlrange`` is the only place
         they are written.
+    timestep : the default RK4 physics step [s] of a scenario that gives none (the largest step of the
+        1-2-5 series below it that divides the control period, :func:`mjship.scenario.steps.default_step`):
+        chosen by issue 20's accuracy rule (:mod:`mjship.scenario.steps`); ``None``: the vessel has no RK4
+        path (the scenario layer's Euler default applies).
 
     What the actuators are (unit, meaning) and which MJCF parts are its rudders and propellers
     the vessel's dynamics declare (:attr:`~mjship.core.dynamics.VesselDynamics.actuator_info`,
@@ -69,6 +73,7 @@ class VesselType:
     command: Callable[..., Any] | None = None
     command_limits: Callable[[dict], Any] | None = None
     actuator_limits: Callable[[dict], dict[str, tuple[float, float]]] | None = None
+    timestep: float | None = None
 
     def __post_init__(self):
         if (self.command is None) != (self.command_limits is None):
