@@ -48,7 +48,8 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
-    scenario = load_scenario("eight").with_changes("scenario", duration=60.0)
+    # at the step its figures were recorded at (20 per control period; eight's default is now 0.1 s)
+    scenario = load_scenario("eight").with_changes("scenario", duration=60.0, timestep=0.005)
     setup = scenario.build()
     s = scenario.settings
     kw = dict(duration=s["duration"], control_period=s["control_period"], q0=setup.q0, nu0=setup.nu0)

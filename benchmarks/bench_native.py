@@ -99,6 +99,8 @@ def bare_steps(model, n: int):
 def closed_loop(integrator: str, seconds: float, name: str = "eight", timer: bool = False):
     """``simulate`` on scenario ``name`` with ``integrator`` ("python": the reference path), and its step count."""
     scenario = load_scenario(name).with_changes("scenario", duration=seconds)
+    if name == "eight":  # the step these figures were recorded at (20 per control period); its default is now 0.1 s
+        scenario = scenario.with_changes("scenario", timestep=0.005)
     s = scenario.settings
     setup = scenario.with_changes("scenario", integrator="euler" if integrator == "python" else integrator).build()
     if integrator == "python":
