@@ -139,8 +139,9 @@ class SuiteEnv(gym.Env):
         return self._env
 
     def _info(self) -> dict:
-        terms = self._env.task.reward_terms(self._env.physics)
-        return {"time": float(self._env.physics.time()), "reward_terms": dict(terms)}
+        terms = dict(self._env.task.reward_terms(self._env.physics))
+        flat = {f"reward_{name}": float(value) for name, value in terms.items() if name != "reward"}
+        return {"time": float(self._env.physics.time()), "reward_terms": terms, **flat}
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)  # Gymnasium refuses a negative or non-integer seed

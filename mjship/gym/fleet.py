@@ -280,7 +280,8 @@ class TrackFleet:
         failed |= bad_action
         self._update_target(slice(None))
         self._observe(slice(None))
-        reward = self.reward()
+        self.last_terms = self.reward_terms()  # the vector env's info: each term (n,), this step's
+        reward = self.last_terms["reward"].copy()
         failed |= ~np.all(np.isfinite(self.obs), axis=1)
         if failed.any():
             reward[failed] = 0.0

@@ -13,7 +13,10 @@ environment :class:`mjship.gym.SuiteEnv` of the same task, on the same model and
 * ``terminated`` on a physics failure of that hull only, or a non-finite action in its row
   (reward 0, its last finite observation, as :class:`mjship.gym.SuiteEnv` does; never clipped),
   ``truncated`` at the time limit;
-* any non-negative integer is a seed, as in Gymnasium (``2**32`` or more: :func:`mjship.gym.env.task_random`).
+* any non-negative integer is a seed, as in Gymnasium (``2**32`` or more: :func:`mjship.gym.env.task_random`);
+* ``info`` after a step: ``"time"`` [s] and every reward term flat as ``"reward_<term>"`` (the single
+  environment's ``info`` keys), ``(num_envs,)`` arrays with Gymnasium's ``"_<key>"`` masks, False for a
+  sub-environment that failed or restarted at this step (its values mean nothing there).
 """
 
 from __future__ import annotations
@@ -60,10 +63,18 @@ class TrackVectorEnv(VectorEnv):
         task: str | None = None,
         reference: str | None = None,
         render_mode: str | None = None,
+        autoreset_mode: AutoresetMode | str | None = None,
         **fleet_kwargs,
     ):
         if render_mode is not None:
             raise ValueError("the vector environment does not render; render a SuiteEnv of the same task")
+        if autoreset_mode is not None:
+            mode = autoreset_mode.value if isinstance(autoreset_mode, AutoresetMode) else str(autoreset_mode)
+            if mode != AutoresetMode.NEXT_STEP.value:
+                raise ValueError(
+                    f"autoreset_mode {mode!r} is not implemented: the fleet resets an ended sub-environment at its "
+                    f"next step ({AutoresetMode.NEXT_STEP.value!r}, Gymnasium's default)"
+                )
         self.fleet = TrackFleet(num_envs, domain=domain, task=task, reference=reference, **fleet_kwargs)
         self.num_envs = self.fleet.n
         self.single_observation_space, self.single_action_space = _single_spaces(self.fleet)
@@ -96,7 +107,12 @@ class TrackVectorEnv(VectorEnv):
         terminated = failed & ~restart
         truncated = timed_out & ~restart & ~terminated
         self._restart = terminated | truncated
-        return fleet.obs.copy(), reward, terminated, truncated, {}
+        valid = ~(failed | restart)
+        info = {"time": fleet.time(), "_time": valid.copy()}
+        for name, value in fleet.last_terms.items():
+            if name != "reward":
+                info[f"reward_{name}"], info[f"_reward_{name}"] = np.array(value, float), valid.copy()
+        return fleet.obs.copy(), reward, terminated, truncated, info
 
     def close_extras(self, **kwargs):
         fleet = getattr(self, "fleet", None)  # absent when the constructor refused its arguments

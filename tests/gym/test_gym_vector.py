@@ -304,3 +304,37 @@ def test_ten_thousand_hulls_fit_in_2_gb_and_memory_is_linear(domain):
     assert used[10_000][1] * 1024 < 2e9, used
     per_hull = (used[10_000][0] - used[2000][0]) * 1024 / 8000
     assert per_hull < 16e3, used
+
+
+@pytest.mark.parametrize("domain, task, env_id", [TASKS[0], TASKS[2]])
+def test_info_carries_time_and_the_flat_reward_terms_of_the_single_env(domain, task, env_id):
+    """The vector env's ``info``: ``time`` and each ``reward_<term>``, per sub-env, equal to the single env's
+    ``info`` of the same seed and actions (to round-off); the masks are False where a sub-env restarts."""
+    n, steps = 2, 22  # over an autoreset at step 21
+    actions = np.random.default_rng(9).uniform(-1.0, 1.0, (steps, n, 2))
+    vec = TrackVectorEnv(n, domain=domain, task=task, time_limit=TIME_LIMIT)
+    vec.reset(seed=4)
+    infos = [vec.step(a)[4] for a in actions]
+    assert not infos[20]["_time"].any() and infos[19]["_time"].all()  # step 21 restarts both (20 steps a run)
+    for i in range(n):
+        env = gym.make(env_id, time_limit=TIME_LIMIT)
+        env.reset(seed=4 + i)
+        for k in range(20):
+            single = env.step(actions[k, i])[4]
+            flat = {key: value for key, value in single.items() if key.startswith("reward_") and key != "reward_terms"}
+            assert flat and set(flat) == {key for key in infos[k] if key.startswith("reward_")}
+            assert infos[k]["time"][i] == pytest.approx(single["time"], abs=1e-12)
+            for key, value in flat.items():
+                assert infos[k][f"_{key}"][i]
+                assert infos[k][key][i] == pytest.approx(value, abs=ROUND_OFF)
+
+
+def test_autoreset_mode_next_step_is_accepted_and_the_others_refused():
+    from gymnasium.vector import AutoresetMode
+
+    assert (
+        TrackVectorEnv(1, autoreset_mode=AutoresetMode.NEXT_STEP).metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    )
+    TrackVectorEnv(1, autoreset_mode="NextStep").close()
+    with pytest.raises(ValueError, match="autoreset_mode 'SameStep' is not implemented"):
+        TrackVectorEnv(1, autoreset_mode=AutoresetMode.SAME_STEP)
