@@ -40,7 +40,7 @@ from mjship.scenario.registry import (
     REFERENCES,
     VESSELS,
 )
-from mjship.scenario.steps import default_step
+from mjship.scenario.step_rule import default_step
 from mjship.scenario.types import Registered, VesselType  # noqa: F401  (re-exported)
 
 SCENARIO_PACKAGE = "mjship.scenario.files"
