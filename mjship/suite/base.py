@@ -22,6 +22,7 @@ Task
 from __future__ import annotations
 
 import collections
+import dataclasses
 import functools
 import math
 from pathlib import Path
@@ -34,7 +35,7 @@ from dm_control.rl import control
 from dm_control.suite import base
 from dm_env import specs
 
-from mjship.core import engine
+from mjship.core import engine, references
 from mjship.core.dynamics import VesselDynamics
 from mjship.core.frames import world_to_body, wrap_angle  # noqa: F401  (wrap_angle: used by the domains)
 from mjship.core.loop import control_steps, substeps, vessel_advance
@@ -490,6 +491,40 @@ def environment(
     # gives one step too many when the quotient rounds up (1.1 / 0.1 = 11.000000000000002).
     env._step_limit = n_control
     return env
+
+
+@dataclasses.dataclass(frozen=True)
+class Shifted(references.Reference):
+    """``base`` started ``t0`` seconds into itself: ``p(t) = base.p(t + t0)``."""
+
+    base: references.Reference
+    t0: float
+
+    def _derivatives(self, t, order):
+        return self.base._derivatives(t + self.t0, order)
+
+
+class PathStart:
+    """The start of a tracking episode, for a task with ``period``, ``_base_reference``, ``position_noise``
+    [m] and ``heading_noise`` [rad]: a random point of the path, a pose near it and a forward speed."""
+
+    def draw_start(self, random) -> tuple[float, list[float], list[float]]:
+        """An episode's start drawn from ``random``: ``(t0, q0, nu0)``, the shift into the path [s],
+        the pose ``[x, y, psi]`` and the body velocity ``[u, 0, 0]`` (the fleet draws the same way)."""
+        t0 = float(random.uniform(0.0, self.period))  # type: ignore[attr-defined]
+        ref = Shifted(self._base_reference, t0)  # type: ignore[attr-defined]
+        radius = self.position_noise * math.sqrt(random.uniform())  # type: ignore[attr-defined]
+        angle = random.uniform(-math.pi, math.pi)
+        x, y = ref.position(0.0) + radius * np.array([math.cos(angle), math.sin(angle)])
+        noise = self.heading_noise  # type: ignore[attr-defined]
+        psi = float(ref.path_heading(0.0)) + random.uniform(-noise, noise)
+        u = float(ref.path_speed(0.0)) * random.uniform(0.5, 1.0)
+        return t0, [x, y, psi], [u, 0.0, 0.0]
+
+    def _initialize(self, physics):
+        t0, q0, nu0 = self.draw_start(self.random)  # type: ignore[attr-defined]
+        self.reference = Shifted(self._base_reference, t0)  # type: ignore[attr-defined]
+        physics.vessel.set_state(q0, nu0)
 
 
 def task_variant(vessel: str, name: str, func, **fixed):

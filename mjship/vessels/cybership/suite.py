@@ -22,7 +22,6 @@ them by name (``observe_reward_terms=True`` also puts them in the observation).
 from __future__ import annotations
 
 import collections
-import dataclasses
 import functools
 import math
 
@@ -86,17 +85,6 @@ class Physics(base.VesselPhysics):
         return math.hypot(u, v)
 
 
-@dataclasses.dataclass(frozen=True)
-class Shifted(references.Reference):
-    """``base`` started ``t0`` seconds into itself: ``p(t) = base.p(t + t0)``."""
-
-    base: references.Reference
-    t0: float
-
-    def _derivatives(self, t, order):
-        return self.base._derivatives(t + self.t0, order)
-
-
 def _eight():
     ref = references.EightShape()
     return ref, ref.period
@@ -144,7 +132,7 @@ def _small_control(action: np.ndarray) -> float:
     return sum(values) / len(values)
 
 
-class Track(base.VesselTask):
+class Track(base.PathStart, base.VesselTask):
     """Follow a reference trajectory in position, pointing along it.
 
     Each episode starts ``t0 ~ U(0, period)`` into the path; the ship starts at the
@@ -172,23 +160,6 @@ class Track(base.VesselTask):
         self._ref_velocity = np.zeros(2)  # reference velocity [m/s] and path turn rate [rad/s] at
         self._ref_turn_rate = 0.0  # the last target update (one evaluation per step)
         super().__init__(actuators=PlanarShip.actuators, **kwargs)
-
-    def draw_start(self, random) -> tuple[float, list[float], list[float]]:
-        """An episode's start drawn from ``random``: ``(t0, q0, nu0)``, the shift into the path [s],
-        the pose ``[x, y, psi]`` and the body velocity ``[u, 0, 0]`` (the fleet draws the same way)."""
-        t0 = float(random.uniform(0.0, self.period))
-        ref = Shifted(self._base_reference, t0)
-        radius = self.position_noise * math.sqrt(random.uniform())
-        angle = random.uniform(-math.pi, math.pi)
-        x, y = ref.position(0.0) + radius * np.array([math.cos(angle), math.sin(angle)])
-        psi = float(ref.path_heading(0.0)) + random.uniform(-self.heading_noise, self.heading_noise)
-        u = float(ref.path_speed(0.0)) * random.uniform(0.5, 1.0)
-        return t0, [x, y, psi], [u, 0.0, 0.0]
-
-    def _initialize(self, physics):
-        t0, q0, nu0 = self.draw_start(self.random)
-        self.reference = Shifted(self._base_reference, t0)
-        physics.vessel.set_state(q0, nu0)
 
     def _update_target(self, physics):
         t, ref = physics.time(), self.reference

@@ -20,7 +20,6 @@ each a ``rewards.tolerance`` term in [0, 1], by name in ``env.task.reward_terms(
 from __future__ import annotations
 
 import collections
-import dataclasses
 import math
 import tomllib
 from importlib import resources
@@ -84,18 +83,7 @@ class Physics(base.VesselPhysics):
         return self.actuator_force()
 
 
-@dataclasses.dataclass(frozen=True)
-class _Shifted(references.Reference):
-    """``base`` started ``t0`` seconds into itself."""
-
-    base: references.Reference
-    t0: float
-
-    def _derivatives(self, t, order):
-        return self.base._derivatives(t + self.t0, order)
-
-
-class Track(base.VesselTask):
+class Track(base.PathStart, base.VesselTask):
     """Follow :data:`EIGHT` in position, pointing along it.
 
     Each episode starts ``t0 ~ U(0, period)`` into the path; the boat starts at the
@@ -121,23 +109,6 @@ class Track(base.VesselTask):
         self._base_reference, self.period = EIGHT, EIGHT.period
         self._ref_velocity, self._ref_turn_rate = np.zeros(2), 0.0
         super().__init__(actuators=OtterDynamics.actuators, **kwargs)
-
-    def draw_start(self, random) -> tuple[float, list[float], list[float]]:
-        """An episode's start drawn from ``random``: ``(t0, q0, nu0)``, the shift into the path [s],
-        the pose ``[x, y, psi]`` and the body velocity ``[u, 0, 0]`` (the fleet draws the same way)."""
-        t0 = float(random.uniform(0.0, self.period))
-        ref = _Shifted(self._base_reference, t0)
-        radius = self.position_noise * math.sqrt(random.uniform())
-        angle = random.uniform(-math.pi, math.pi)
-        x, y = ref.position(0.0) + radius * np.array([math.cos(angle), math.sin(angle)])
-        psi = float(ref.path_heading(0.0)) + random.uniform(-self.heading_noise, self.heading_noise)
-        u = float(ref.path_speed(0.0)) * random.uniform(0.5, 1.0)
-        return t0, [x, y, psi], [u, 0.0, 0.0]
-
-    def _initialize(self, physics):
-        t0, q0, nu0 = self.draw_start(self.random)
-        self.reference = _Shifted(self._base_reference, t0)
-        physics.vessel.set_state(q0, nu0)
 
     def _update_target(self, physics):
         t = physics.time()
