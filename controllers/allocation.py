@@ -23,6 +23,8 @@ import math
 
 import numpy as np
 
+from .base import has_float_path
+
 
 def allocate(tau, *, lever: float, t_min: float, t_max: float) -> np.ndarray:
     """Propeller thrusts ``[T_port, T_stbd]`` [N] for ``tau = [Tu, Tr]`` [N, N m], saturated.
@@ -98,11 +100,11 @@ class AllocatedController:
         on the demand of the inner controller's own float path (``inner.float_call``, read at each
         call: the inner's reset rebuilds it) where it has one, else of the inner controller."""
         inner, (lever, t_min, t_max, tr_max) = self.inner, self._float_consts
-        has_float = hasattr(inner, "float_call")
+        has_float = has_float_path(inner)
         asarray, this = np.asarray, self
 
         def call(t, state, reference):
-            demand = (inner.float_call or inner)(t, state, reference) if has_float else inner(t, state, reference)
+            demand = inner.float_call(t, state, reference) if has_float else inner(t, state, reference)
             if type(demand) is not list:
                 demand = asarray(demand, float).tolist()
             du, dr = demand

@@ -84,3 +84,12 @@ def state_indices(state_names, what: str, needed=POSE_STATES) -> list[int]:
         return [names.index(s) for s in needed]
     except ValueError:
         raise ValueError(f"{what} needs states {', '.join(needed)}; got {names}") from None
+
+
+def has_float_path(controller) -> bool:
+    """Whether ``controller.float_call`` is exactly what calling ``controller`` on a list state does: the class
+    whose ``__call__`` runs is the one that builds the float path (``_float_path``).  False for a subclass
+    that wraps ``__call__`` and for a wrapper that delegates attributes to an inner controller (an observer
+    in front of it): those must be called themselves."""
+    owner = next((k for k in type(controller).__mro__ if "__call__" in vars(k)), None)
+    return owner is not None and "_float_path" in vars(owner) and "float_call" in getattr(controller, "__dict__", {})

@@ -20,6 +20,8 @@ import math
 
 import numpy as np
 
+from .base import has_float_path
+
 
 class ControlPointController:
     """``inner`` applied to the state of the point ``lever`` [m] ahead of the body origin.
@@ -57,7 +59,7 @@ class ControlPointController:
         controller's own float path (``inner.float_call``, read at each call: the inner's reset
         rebuilds it) where it has one, else to the inner controller."""
         inner, lever, sin, cos = self.inner, self.lever, math.sin, math.cos
-        if not hasattr(inner, "float_call"):
+        if not has_float_path(inner):
             inner_call = inner
 
             def call(t, state, reference):
@@ -68,7 +70,7 @@ class ControlPointController:
 
         def call_float(t, state, reference):
             x, y, psi, u, v, r = state
-            return (inner.float_call or inner)(
+            return inner.float_call(
                 t, [x + lever * cos(psi), y + lever * sin(psi), psi, u, v + lever * r, r], reference
             )
 

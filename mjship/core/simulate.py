@@ -17,6 +17,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from mjship.controllers.base import has_float_path
 from mjship.core.dynamics import Actuator, VesselDynamics
 from mjship.core.engine import disable_idle_contacts, use_integrator
 from mjship.core.hotpath import SampledReference
@@ -40,6 +41,12 @@ def model_path(relative: str) -> Path:
     if not path.exists():
         raise FileNotFoundError(f"no shipped model {relative!r}")
     return path
+
+
+def direct_float_call(controller):
+    """``controller.float_call`` where calling it is exactly calling ``controller`` on a list state
+    (:func:`mjship.controllers.base.has_float_path`), else ``None`` (call the controller itself)."""
+    return controller.float_call if has_float_path(controller) else None
 
 
 class Plant:
@@ -192,7 +199,7 @@ def simulate(
     if plain and isinstance(reference, Reference):
         reference = SampledReference(reference, t_log[:-1], control_period)
     # a controller's own float path (``float_call``, controllers.base), called directly: one frame less
-    call = (getattr(controller, "float_call", None) if plain else None) or controller
+    call = (direct_float_call(controller) if plain else None) or controller
     # the log: one row a period, as tuples of floats (plain path) or arrays, stacked at the end
     states: list = []
     commands: list = []

@@ -18,7 +18,10 @@ SECTION = "## What we found reproducing paper B"
 
 
 def _make_table():
-    spec = importlib.util.spec_from_file_location("make_table", ROOT / "reports" / "paper-b" / "make_table.py")
+    script = ROOT / "reports" / "paper-b" / "make_table.py"
+    if not script.is_file():
+        pytest.skip("not in the source tree: reports/paper-b/make_table.py")  # the floors run copies tests/ away
+    spec = importlib.util.spec_from_file_location("make_table", script)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

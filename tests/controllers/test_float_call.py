@@ -119,3 +119,51 @@ def test_simulate_on_the_float_call_equals_the_numpy_path():
     assert math.isfinite(float(np.sum(logs[0].state)))
     np.testing.assert_array_equal(logs[0].state, logs[1].state)
     np.testing.assert_array_equal(logs[0].command, logs[1].command)
+
+
+def test_simulate_calls_a_wrapper_of_a_float_path_controller_itself():
+    """A subclass that wraps ``__call__`` or an observer that delegates attributes to the controller behind it
+    must be called itself: its ``float_call`` (its own or the inner controller's) is not what ``__call__`` does."""
+    from mjship.controllers.observer import ObservedController
+    from mjship.core.simulate import direct_float_call
+
+    setup = load_scenario("eight").build()
+    c2 = setup.controller
+    assert direct_float_call(c2) is c2.float_call  # the plain controller: its float path is its call
+
+    class Wrapped(type(c2)):
+        def __call__(self, t, state, reference=None):
+            return super().__call__(t, state, reference)
+
+    wrapped = Wrapped.__new__(Wrapped)
+    wrapped.__dict__.update(c2.__dict__)
+    assert direct_float_call(wrapped) is None
+
+    class Identity:
+        def __call__(self, state):
+            return state
+
+    assert direct_float_call(ObservedController(Identity(), c2)) is None
+
+
+def test_a_chain_wrapping_an_observed_controller_runs_the_observer():
+    """The control point's float path calls the inner controller's float path only where that is the inner
+    controller's call: an observer in front of C2 still sees every state."""
+    from mjship.controllers.control_point import ControlPointController
+    from mjship.controllers.observer import ObservedController
+
+    setup = load_scenario("eight").build()
+    c2 = setup.controller
+    ref = SampledReference(setup.reference, np.array([0.0, 0.1]), c2.period)
+    seen = []
+
+    class Counting:
+        def __call__(self, state):
+            seen.append(list(state))
+            return state
+
+    chain = ControlPointController(ObservedController(Counting(), c2), lever=0.2)
+    state = [0.1, -0.2, 0.3, 0.05, 0.0, 0.01]
+    chain(0.0, list(state), ref)
+    chain.float_call(0.1, list(state), ref)
+    assert len(seen) == 2
