@@ -205,26 +205,16 @@ class SuiteEnv(gym.Env):
         if self._viewer is not None and not self._viewer.is_running():
             self._close_viewer()
         if self._viewer is None:
-            import threading
-
-            import mujoco.viewer
-
-            from mjship.render.backend import track_hull
+            from mjship.render.backend import open_viewer
 
             physics = self._env.physics
-            before = set(threading.enumerate())
-            viewer = mujoco.viewer.launch_passive(
-                physics.model.ptr, physics.data.ptr, show_left_ui=False, show_right_ui=False
-            )
-            self._viewer_threads = set(threading.enumerate()) - before
-            track_hull(viewer, physics.model.ptr, physics.vessel.body)
-            self._viewer = viewer
+            self._viewer, self._viewer_threads = open_viewer(physics.model.ptr, physics.data.ptr, physics.vessel.body)
         self._viewer.sync()
 
     def _close_viewer(self) -> None:
-        self._viewer.close()
-        for thread in self._viewer_threads:  # a daemon UI thread killed at exit aborts the interpreter
-            thread.join(timeout=10.0)
+        from mjship.render.backend import close_viewer
+
+        close_viewer(self._viewer, self._viewer_threads)
         self._viewer = None
 
     def close(self):

@@ -109,3 +109,25 @@ def track_hull(handle, model, body: int, *, lengths: float = 4.0) -> None:
         handle.cam.distance = lengths * hull_length(model, body)
         handle.cam.elevation = -25.0
         handle.cam.azimuth = 135.0
+
+
+def open_viewer(model, data, body: int):
+    """MuJoCo's passive viewer on ``model``/``data`` (no side panels), its camera tracking hull ``body``
+    (:func:`track_hull`); returns the handle and the UI threads it started, for :func:`close_viewer`."""
+    import threading
+
+    import mujoco.viewer
+
+    before = set(threading.enumerate())
+    handle = mujoco.viewer.launch_passive(model, data, show_left_ui=False, show_right_ui=False)
+    threads = set(threading.enumerate()) - before
+    track_hull(handle, model, body)
+    return handle, threads
+
+
+def close_viewer(handle, threads) -> None:
+    """Close a viewer of :func:`open_viewer` and wait for its UI threads: a daemon UI thread killed at
+    interpreter exit aborts the process."""
+    handle.close()
+    for thread in threads:
+        thread.join(timeout=10.0)

@@ -131,20 +131,13 @@ class LiveRun:
 
 def view(scenario, *, speed: float = 1.0, close_at_end: bool = False, out=sys.stdout) -> int:
     """Run ``scenario`` live in the passive viewer; return the exit status."""
-    import threading
-
-    import mujoco.viewer
+    from mjship.render.backend import close_viewer, open_viewer
 
     setup = scenario.build()
     s = scenario.settings
     plant = setup.plant
     plant.reset(setup.q0, setup.nu0)
-    before = set(threading.enumerate())
-    handle = mujoco.viewer.launch_passive(plant.model, plant.data, show_left_ui=False, show_right_ui=False)
-    ui_threads = set(threading.enumerate()) - before
-    from mjship.render.backend import track_hull
-
-    track_hull(handle, plant.model, plant.vessel.body)
+    handle, ui_threads = open_viewer(plant.model, plant.data, plant.vessel.body)
     live = LiveRun(
         handle,
         plant,
@@ -166,9 +159,7 @@ def view(scenario, *, speed: float = 1.0, close_at_end: bool = False, out=sys.st
     except ViewerClosed:
         closed = True
     finally:
-        handle.close()
-        for thread in ui_threads:  # a daemon UI thread killed at exit aborts the interpreter
-            thread.join(timeout=10.0)
+        close_viewer(handle, ui_threads)
     wall = time.perf_counter() - live.started
     state = "window closed at" if closed else "ran"
     print(
