@@ -247,8 +247,8 @@ class EngineFleet(PlanarFleet):
         return self._groups_made
 
     def _shard_models(self):
-        """The shards: ``(models, datas, layout, padding, groups)`` (``datas``: an ``MjData`` by model
-        object and thread, filled as they step), shard ``j`` holding hulls ``j k .. j k + k - 1``
+        """The shards: ``(models, datas, layout, padding, groups)`` (``datas``: ``(MjData, its warning
+        counters, its xfrc_applied)`` by model object and thread, filled as they step), shard ``j`` holding hulls ``j k .. j k + k - 1``
         (the last one padded with hulls at rest on the first hull's model: a fleet compacted below
         ``k`` hulls is one padded shard); shards of the same hull models are one model object."""
         from mjship.core import shard as sharding
@@ -346,23 +346,29 @@ class EngineFleet(PlanarFleet):
         xfrc = bool(spec & int(mujoco.mjtState.mjSTATE_XFRC_APPLIED))
         dt = self.model.opt.timestep
 
+        set_state, get_state, mj_step = mujoco.mj_setState, mujoco.mj_getState, mujoco.mj_step
+        first, second, third = RESETS
+
         def step(thread: int, block) -> None:
+            # the per-shard Python holds the GIL (only mj_step releases it), so it is kept to plain
+            # indexing on views made once per MjData: ~0.5 us a shard where numpy calls took ~4.5
             for j in block:
                 model = shards[j]
-                data = datas.get((id(model), thread))
-                if data is None:  # a block is always stepped by the same thread: no race on a key
-                    data = datas[id(model), thread] = mujoco.MjData(model)
-                mujoco.mj_setState(model, data, rows[j], STATE)
+                entry = datas.get((id(model), thread))
+                if entry is None:  # a block is always stepped by the same thread: no race on a key
+                    data = mujoco.MjData(model)
+                    entry = datas[id(model), thread] = (data, data.warning.number, data.xfrc_applied)
+                data, warnings, applied = entry
+                set_state(model, data, rows[j], STATE)
                 if not xfrc:  # as rollout's fresh MjData: no applied force but the control's
-                    data.xfrc_applied[:] = 0.0
-                mujoco.mj_setState(model, data, ctrl[j], spec)
+                    applied.fill(0.0)
+                set_state(model, data, ctrl[j], spec)
                 # a reset clears the warning counters and then bumps one: zeroed, any count is a reset
-                warnings = data.warning.number
-                warnings[RESETS] = 0
+                warnings[first] = warnings[second] = warnings[third] = 0
                 clock = data.time + nstep * dt  # where the shard's clock goes unless MuJoCo resets it
-                mujoco.mj_step(model, data, nstep)
-                mujoco.mj_getState(model, data, out[j], STATE)
-                if warnings[RESETS].any() or not abs(data.time - clock) <= 1e-9:
+                mj_step(model, data, nstep)
+                get_state(model, data, out[j], STATE)
+                if warnings[first] or warnings[second] or warnings[third] or not abs(data.time - clock) <= 1e-9:
                     out[j] = np.nan  # MuJoCo reset the shard (a bad state or acceleration): rerun its hulls
 
         if self.nthread == 1 or len(shards) == 1:
