@@ -12,7 +12,8 @@ Each round runs, in fresh interpreters and in turn (so the machine's load falls 
 * ``lean``: plain MuJoCo doing the same physics, the baseline: ``import mujoco``, load mjship's plugin
   library, compile the shipped CyberShip scene (its declared ``mjship.hull``: the default parameters
   that ``eight`` runs), RK4, contacts off, the bindings' timer as MuJoCo sets it, and
-  ``mj_step(m, d, 2000)`` (10 s at 5 ms), no controller;
+  ``mj_step`` for the same 10 s at the step ``eight`` resolves (its vessel's default RK4 step, 0.1 s
+  since 22 Dec 2026; 5 ms before), no controller;
 * ``python``: ``python -c pass``, the interpreter's own start;
 * with ``--compare TREE``: the ``mjship`` command again on another source tree of mjship (say, a
   checkout of the commit before a change), in the same rounds: a before/after under the same load.
@@ -55,7 +56,7 @@ log = scenario.simulate(setup)
 t3 = time.perf_counter()
 import json, sys
 print(json.dumps({{"import": t1 - t0, "build": t2 - t1, "run": t3 - t2, "rows": len(log.t),
-                  "integrator": setup.plant.integrator}}))
+                  "integrator": setup.plant.integrator, "timestep": setup.plant.model.opt.timestep}}))
 """
 
 LEAN = """
@@ -66,7 +67,7 @@ t1 = time.perf_counter()
 mujoco.mj_loadPluginLibrary(sys.argv[1])
 m = mujoco.MjModel.from_xml_path(sys.argv[2])
 m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
-m.opt.timestep = 0.005
+m.opt.timestep = float(sys.argv[4])
 m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
 d = mujoco.MjData(m)
 d.ctrl[:] = [0.5, 0.1]
@@ -124,9 +125,12 @@ def main() -> None:
     from mjship.native import plugin_library
 
     library, scene = str(plugin_library()), str(model_path("cybership/scene.xml"))
+    _, _, resolved = timed([sys.executable, "-c", MJSHIP], env)  # the step and integrator eight runs
+    assert resolved is not None and resolved["integrator"] == "rk4", resolved
+    step = float(resolved["timestep"])
     runs = {
         "mjship": [sys.executable, "-c", MJSHIP],
-        "lean": [sys.executable, "-c", LEAN, library, scene, str(SECONDS)],
+        "lean": [sys.executable, "-c", LEAN, library, scene, str(SECONDS), repr(step)],
         "python": [sys.executable, "-c", "pass"],
     }
     envs = {name: env for name in runs}
@@ -150,7 +154,8 @@ def main() -> None:
                 best[name][key] = min(best[name].get(key, float("inf")), value)
     print(f"load average at end: {load_average()}")
     m, lean, bare = best["mjship"], best["lean"], best["python"]
-    print(f"best of {args.repeats}, fresh processes, {SECONDS:g} s simulated (2000 RK4 steps, 100 control periods):")
+    steps = round(SECONDS / step)
+    print(f"best of {args.repeats}, fresh processes, {SECONDS:g} s simulated ({steps} RK4 steps of {step:g} s, 100 control periods):")
     print(f"  {'':<34}{'wall s':>9}{'cpu s':>9}{'import':>9}{'build':>9}{'run':>9}")
     rows = [("mjship: load_scenario('eight').run()", m), ("lean: plain MuJoCo, same physics", lean)]
     if args.compare is not None:
