@@ -160,6 +160,16 @@ def controller_calls(timings: Timings, n: int = 1000) -> None:
         )
 
 
+def suite_steps(domain: str, task: str) -> str:
+    """The control step and the physics steps in it of a suite task, as words."""
+    from mjship import suite
+
+    env = suite.load(domain, task, task_kwargs={"random": 0})
+    control, physics = env.control_timestep(), env.physics.timestep()
+    integrator = mujoco.mjtIntegrator(env.physics.model.opt.integrator).name.removeprefix("mjINT_")
+    return f"{control:g} s, {round(control / physics)} {integrator} steps of {physics:g} s"
+
+
 def env_steps(domain: str, task: str, n: int = 500):
     """``env.step`` with uniform random actions."""
     if domain == "cartpole":
@@ -332,7 +342,11 @@ def main() -> None:
     print("\n| controller | us per call |\n|---|---|")
     for name, sec in calls.run(10 * args.repeats).items():
         print(f"| {name} | {sec * 1e6:.2f} |")
-    envs.add("mjship cybership/track_eight (0.1 s, 20 substeps)", env_steps("cybership", "track_eight"), 500)
+    envs.add(
+        f"mjship cybership/track_eight ({suite_steps('cybership', 'track_eight')})",
+        env_steps("cybership", "track_eight"),
+        500,
+    )
     envs.add("dm_control cartpole/swingup", env_steps("cartpole", "swingup"), 500)
     env_rows = envs.run(args.repeats)
     cart = env_rows["dm_control cartpole/swingup"]

@@ -155,7 +155,9 @@ def main() -> None:
     print(f"load average at end: {load_average()}")
     m, lean, bare = best["mjship"], best["lean"], best["python"]
     steps = round(SECONDS / step)
-    print(f"best of {args.repeats}, fresh processes, {SECONDS:g} s simulated ({steps} RK4 steps of {step:g} s, 100 control periods):")
+    print(
+        f"best of {args.repeats}, fresh processes, {SECONDS:g} s simulated ({steps} RK4 steps of {step:g} s, 100 control periods):"
+    )
     print(f"  {'':<34}{'wall s':>9}{'cpu s':>9}{'import':>9}{'build':>9}{'run':>9}")
     rows = [("mjship: load_scenario('eight').run()", m), ("lean: plain MuJoCo, same physics", lean)]
     if args.compare is not None:
