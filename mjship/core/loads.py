@@ -28,6 +28,10 @@ class EnvironmentLoad(abc.ABC):
 
     needs_state = True
     has_current = False
+    #: True where the load puts no force on the hull and its current (if any) is the same at every time
+    #: and state (calm water, a constant current alone): a native hull's loop then writes it once a
+    #: control period instead of before every physics step (:func:`mjship.core.loop.vessel_advance`).
+    constant_flow = False
 
     def reset(self, rng: np.random.Generator | None, duration: float) -> None:
         """Draw what the run needs from ``rng``; default: nothing.  (``None`` for a batched load,

@@ -135,12 +135,24 @@ def vessel_advance(vessel, load, model, data) -> Callable[[int], None]:
 
     A hull whose hydrodynamics MuJoCo evaluates itself (``vessel.native``, :mod:`mjship.native`)
     in calm water (``load is None``) has nothing to write from Python between steps: its
-    environment channels are cleared once here and ``advance(n)`` is one ``mj_step(model, data, n)``.
-    Otherwise it is :func:`hold` of :func:`vessel_substep` (the load before every ``mj_step``).
+    environment channels are cleared once here and ``advance(n)`` is one ``mj_step(model, data, n)``;
+    under a load with ``constant_flow`` (a constant current alone) ``advance(n)`` writes the current
+    (the vessel's ``constant_flow_writer``: the values every step's write would give) and then makes
+    that one call.  Otherwise it is :func:`hold` of :func:`vessel_substep` (the load before every
+    ``mj_step``).
     """
     if load is None and getattr(vessel, "native", False):
         vessel.apply_environment(None)
         return functools.partial(mujoco.mj_step, model, data)  # engine(n): mj_step(model, data, n)
+    writer = getattr(vessel, "constant_flow_writer", None) if getattr(load, "constant_flow", False) else None
+    if writer is not None and getattr(vessel, "native", False):
+        write, step = writer(load), mujoco.mj_step  # a constant current alone: written once a period
+
+        def engine(n: int) -> None:
+            write()
+            step(model, data, n)
+
+        return engine
     substep = vessel_substep(vessel, load, model, data)
 
     def python(n: int) -> None:

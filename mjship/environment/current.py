@@ -87,6 +87,10 @@ class Current(EnvironmentLoad):
     def varies(self) -> bool:
         return self.speed_std > 0 or self.direction_std > 0
 
+    @property
+    def constant_flow(self) -> bool:  # no force; the same current at every time (EnvironmentLoad)
+        return not self.varies
+
     def reset(self, rng, duration):
         if not self.varies:
             return

@@ -28,6 +28,7 @@ class Calm(EnvironmentLoad):
     """No environmental load."""
 
     needs_state = False
+    constant_flow = True
 
     def __call__(self, t, q, nu):
         return None
@@ -155,6 +156,7 @@ class SumOfLoads(EnvironmentLoad):
         self.needs_state = any(getattr(load, "needs_state", True) for load in self.loads)
         self._currents = [load for load in self.loads if getattr(load, "has_current", False)]
         self.has_current = bool(self._currents)
+        self.constant_flow = all(getattr(load, "constant_flow", False) for load in self.loads)
 
     def reset(self, rng, duration):
         for load in self.loads:

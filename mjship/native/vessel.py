@@ -61,6 +61,22 @@ class NativeHullVessel(Vessel):
         slots = self._current
         slots[0], slots[1] = cx, cy
 
+    def constant_flow_writer(self, load) -> Callable[[], None]:
+        """For a load with ``constant_flow`` (no force, the same current at every time and state): a
+        function that writes it as :meth:`apply_environment` does (the wrench row cleared, the
+        current's two slots set: the same values), its current asked and checked once, here."""
+        current = load.current(0.0, None) if getattr(load, "has_current", False) else None
+        cx, cy = (0.0, 0.0) if current is None else current
+        if not math.isfinite(cx + cy):
+            raise SimulationError(f"non-finite current {[cx, cy]}")
+        wrench, slots = self._wrench, self._current
+
+        def write() -> None:
+            wrench.fill(0.0)
+            slots[0], slots[1] = cx, cy
+
+        return write
+
     def apply_loads(self, tau_env=None, current=None) -> None:
         """Write the environment: ``tau_env`` (body frame) as a world wrench at the COM in
         ``xfrc_applied``, and the world-frame current."""

@@ -69,3 +69,46 @@ def test_a_non_finite_current_is_refused_on_the_float_write():
 
     with pytest.raises(SimulationError, match="non-finite current"):
         setup.plant.vessel.apply_environment(Broken(speed=0.1))
+
+
+@pytest.mark.parametrize("name", ["otter-eight", "eight"])
+def test_a_constant_current_written_once_a_period_is_the_run_written_every_step(name):
+    """Under a load with ``constant_flow`` (a constant current alone) a native hull's loop writes the current once a
+    control period (:func:`mjship.core.loop.vessel_advance`) and steps its sub-steps in one ``mj_step`` call; what
+    it writes is what every step's write gave, so the log is the per-step general path's, bit for bit."""
+    scenario = _with_current(name, 20.0, speed=0.3, direction_deg=-30.0)
+    fast_setup, slow_setup = scenario.build(), scenario.build()
+    assert fast_setup.load.constant_flow and fast_setup.plant.vessel.native
+    slow_vessel = slow_setup.plant.vessel
+    slow_vessel.constant_flow_writer = None  # the per-step path: the load before every mj_step
+    slow_vessel.apply_environment = lambda load: Vessel.apply_environment(slow_vessel, load)
+    fast_vessel, asked = fast_setup.plant.vessel, []
+    fast_vessel.apply_environment = lambda load: asked.append(load)  # the once-a-period path never asks it
+    fast, slow = scenario.simulate(fast_setup), scenario.simulate(slow_setup)
+    assert not asked
+    np.testing.assert_array_equal(fast.state, slow.state)
+    np.testing.assert_array_equal(fast.applied, slow.applied)
+    calm = load_scenario(name).with_changes("scenario", duration=20.0).run()[0]
+    assert np.max(np.abs(fast.state[:, :2] - calm.state[:, :2])) > 0.1  # the current acted
+
+
+def test_which_loads_are_a_constant_flow():
+    """Only loads with no force whose current is the same at every time: calm water and a constant current."""
+    from mjship.environment.loads import Calm, ConstantLoad, SumOfLoads
+
+    steady, varying = Current(speed=0.3), Current(speed=0.3, speed_std=0.05)
+    assert Calm().constant_flow and steady.constant_flow and not varying.constant_flow
+    assert SumOfLoads([Calm(), steady]).constant_flow
+    assert not SumOfLoads([steady, ConstantLoad([1.0, 0.0, 0.0])]).constant_flow
+    assert not SumOfLoads([steady, varying]).constant_flow
+
+
+def test_a_non_finite_constant_current_is_refused_by_its_writer():
+    setup = _with_current("otter-eight", 10.0, speed=0.3, direction_deg=30.0).build()
+
+    class Broken(Current):
+        def current(self, t, q):
+            return (math.nan, 0.0)
+
+    with pytest.raises(SimulationError, match="non-finite current"):
+        setup.plant.vessel.constant_flow_writer(Broken(speed=0.1))
