@@ -9,9 +9,10 @@ timing.  :func:`mjship.core.simulate.simulate` (one hull),
 ``Physics.step`` (dm_control drives the periods, :func:`vessel_advance` the sub-steps) use them.
 
 The native fast path (:mod:`mjship.native`) lives here too: where a hull's hydrodynamics
-run inside MuJoCo and no environment is written from Python, :func:`vessel_advance`
-advances a whole period with one ``mj_step(model, data, n)``, the same sub-steps
-without a Python round trip; the times handed to ``sample`` are plain floats.
+run inside MuJoCo and the environment does not change within a period (calm water, or a
+constant current alone: written once a period), :func:`vessel_advance` advances a whole
+period with one ``mj_step(model, data, n)``, the same sub-steps without a Python round
+trip; the times handed to ``sample`` are plain floats.
 """
 
 from __future__ import annotations

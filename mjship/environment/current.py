@@ -89,7 +89,8 @@ class Current(EnvironmentLoad):
 
     @property
     def constant_flow(self) -> bool:  # no force; the same current at every time (EnvironmentLoad)
-        return not self.varies
+        own = type(self).current is Current.current and type(self).__call__ is Current.__call__
+        return own and not self.varies  # (a subclass with its own current or force is not known to be constant)
 
     def reset(self, rng, duration):
         if not self.varies:

@@ -28,7 +28,10 @@ class Calm(EnvironmentLoad):
     """No environmental load."""
 
     needs_state = False
-    constant_flow = True
+
+    @property
+    def constant_flow(self) -> bool:  # no force, no current (EnvironmentLoad); a subclass that adds one is not
+        return type(self).__call__ is Calm.__call__ and type(self).current is EnvironmentLoad.current
 
     def __call__(self, t, q, nu):
         return None

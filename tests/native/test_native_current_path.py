@@ -102,6 +102,16 @@ def test_which_loads_are_a_constant_flow():
     assert not SumOfLoads([steady, ConstantLoad([1.0, 0.0, 0.0])]).constant_flow
     assert not SumOfLoads([steady, varying]).constant_flow
 
+    class Ramp(Current):  # a current of its own making: not known to be constant
+        def current(self, t, q):
+            return (0.03 * t, 0.0)
+
+    class Gust(Calm):  # calm water with a force of its own
+        def __call__(self, t, q, nu):
+            return (1.0, 0.0, 0.0)
+
+    assert not Ramp(speed=0.0).constant_flow and not Gust().constant_flow
+
 
 def test_a_non_finite_constant_current_is_refused_by_its_writer():
     setup = _with_current("otter-eight", 10.0, speed=0.3, direction_deg=30.0).build()
@@ -112,3 +122,15 @@ def test_a_non_finite_constant_current_is_refused_by_its_writer():
 
     with pytest.raises(SimulationError, match="non-finite current"):
         setup.plant.vessel.constant_flow_writer(Broken(speed=0.1))
+
+
+def test_a_varying_current_is_written_before_every_physics_step():
+    """A Gauss-Markov current is not a constant flow: the native hull's loop writes it before every step."""
+    scenario = _with_current("otter-eight", 5.0, speed=0.3, direction_deg=30.0, speed_std=0.05, time_constant=10.0)
+    setup = scenario.build()
+    vessel, asked = setup.plant.vessel, []
+    write = vessel.apply_environment
+    vessel.apply_environment = lambda load: (asked.append(load), write(load))
+    assert not setup.load.constant_flow
+    scenario.simulate(setup)
+    assert len(asked) == round(5.0 / setup.plant.model.opt.timestep)  # 250 steps of 0.02 s
