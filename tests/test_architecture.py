@@ -83,7 +83,7 @@ ALLOWED: dict[str, set[str]] = {
     "suite registry": {"vessels registry"},
     "scenario": {"controllers", "core", "environment", "metrics", "vessels", "vessels registry"},
     "render": {"core", "environment", "metrics", "render.backend", "scenario"},
-    "experiments": {"controllers", "core", "environment", "metrics", "scenario", "vessels", "vessels registry"},
+    "experiments": {"controllers", "core", "environment", "metrics", "mjx", "scenario", "vessels", "vessels registry"},
     "gym": {"core", "render.backend", "suite registry", "vessels", "vessels registry"},
     "cli": {
         "_version",

@@ -22,7 +22,12 @@ def cmd_mc(args) -> int:
         return _cmd_sweep(args, scenario)
     if args.chunk is not None:
         scenario = scenario.with_changes("montecarlo", chunk=args.chunk)
+    if args.engine is not None:
+        scenario = scenario.with_changes("montecarlo", engine=args.engine)
     experiment = Experiment.from_scenario(scenario, samples=args.samples, seed=args.seed)
+    if experiment.options["engine"] == "mjx" and (args.workers is not None or args.scheduler is not None or args.dask):
+        flag = "--workers" if args.workers is not None else ("--scheduler" if args.scheduler is not None else "--dask")
+        raise UsageError(f"{flag}: the mjx engine runs its chunks in this process (JAX parallelises on its device)")
     if args.scheduler is not None or args.dask:
         return _on_dask(args, experiment)
     executor = None
@@ -109,6 +114,8 @@ def _cmd_sweep(args, scenario) -> int:
 
     if args.resume:
         raise UsageError("--resume: a [sweep] runs in one go (no chunk files to resume from)")
+    if args.engine is not None:
+        raise UsageError("--engine: a [sweep] runs its samples as single scenarios (the engine is [montecarlo]'s)")
     if args.chunk is not None:
         scenario = scenario.with_changes("sweep", chunk=args.chunk)
     sweep = Sweep.from_scenario(scenario, samples=args.samples, seed=args.seed)
@@ -186,6 +193,12 @@ def register(sub) -> None:
         help="run the chunks on a Dask LocalCluster of --workers processes (needs mjship[dask])",
     )
     p.add_argument("--chunk", type=int, default=None, help="samples per batch (default: [montecarlo].chunk)")
+    p.add_argument(
+        "--engine",
+        choices=("mujoco", "mjx"),
+        default=None,
+        help="the samples' physics (default: [montecarlo].engine, mujoco; mjx: on a JAX device, needs mjship[mjx])",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     add_overrides(p)
     p.set_defaults(handler=cmd_mc)

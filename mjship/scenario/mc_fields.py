@@ -53,6 +53,12 @@ MC_FIELDS = {
         doc="samples per batch (default: at most 500, and at least 2 chunks per worker)",
     ),
     "trajectory_every": Field("int", 10, lambda v: v >= 1, "must be at least 1", doc="control periods"),
+    "engine": Field(
+        "str",
+        "mujoco",
+        choices=("mujoco", "mjx"),
+        doc="the samples' physics: MuJoCo with the hull plugin, or MJX on a JAX device (mjship[mjx]; RK4, calm water)",
+    ),
 }
 
 

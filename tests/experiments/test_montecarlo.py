@@ -201,3 +201,24 @@ def test_the_python_api_on_a_used_folder_names_both_fixes(tmp_path):
     with pytest.raises(ScenarioError, match=r"resume=True\).*new folder"):
         run_experiment(small(), tmp_path / "mc", executor=ThreadPoolExecutor(1), progress=False)
     assert [p.name for p in (tmp_path / "mc").iterdir()] == ["notes.txt"]
+
+
+def test_the_mjx_engine_is_refused_in_one_line_before_any_work_where_it_cannot_run(monkeypatch, tmp_path, capsys):
+    """``--engine mjx`` (``[montecarlo].engine``) without jax or mujoco-mjx, an engine that is not one, and
+    ``--engine`` on a ``[sweep]``: exit 2, one line naming the key, no folder.  (Where jax is installed,
+    tests/mjx/test_mjx_monte_carlo.py runs the engine itself.)"""
+    import mjship.mjx
+
+    monkeypatch.setattr(mjship.mjx, "missing", lambda: "mjship.mjx needs jax: pip install 'mjship[mjx]'")
+    cases = [
+        (["paper-b-mc-eight", "--engine", "mjx"], '[montecarlo].engine: "mjx": mjship.mjx needs jax'),
+        (["paper-b-mc-eight", "--set", "montecarlo.engine=mjx"], '[montecarlo].engine: "mjx": mjship.mjx needs jax'),
+        (["paper-b-mc-eight", "--set", "montecarlo.engine=warp"], "[montecarlo].engine"),
+        (["container-mc-tytus-heading", "--engine", "mjx"], "--engine: a [sweep] runs its samples as single scenarios"),
+    ]
+    for i, (argv, line) in enumerate(cases):
+        out = tmp_path / f"run{i}"
+        assert main(["mc", *argv, "--samples", "2", "--out", str(out), "--quiet"]) == 2
+        err = capsys.readouterr().err
+        assert line in err and err.count("\n") == 1, err
+        assert not out.exists()

@@ -236,7 +236,7 @@ def _run_locked(experiment: Experiment, out: Path, *, executor, resume: bool, pr
     todo = [c for c in chunks if not (folder / f"{c.name}.npz").exists()]
     own = executor is None and len(todo) > 0
     if own:
-        executor = default_executor(len(todo))
+        executor = default_executor(len(todo), experiment.options["engine"])
     bar = tqdm(
         total=experiment.samples * len(experiment.variants),
         unit="sample",

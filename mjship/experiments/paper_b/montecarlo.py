@@ -236,6 +236,14 @@ class Experiment:
         plant, params = vessel_type.fleet(
             vessel, [d["scale"] for d in draws], s["timestep"], integrator=s["integrator"]
         )
+        if self.options["engine"] == "mjx":
+            plant = on_mjx(
+                plant,
+                vessel_type,
+                vessel,
+                s["timestep"],
+                has_load=any(v["type"] != "none" for v in scenario.disturbances()),
+            )
         cvalues = scenario.section("controller")
         roots = np.stack([d["roots"] for d in draws], axis=1)  # (p+1, n)
         nominal = nominal_model(cvalues, params[0], vessel_type, vessel)
@@ -275,6 +283,29 @@ class Experiment:
             "load": load,
             "draws": draws,
         }
+
+
+def on_mjx(fleet, vessel_type, vessel: dict, timestep: float, *, has_load: bool):
+    """``fleet`` (an engine fleet) with its physics on MJX (:class:`mjship.mjx.engine.MjxEngineFleet`), or
+    ``ScenarioError`` naming ``[montecarlo].engine`` where it cannot run there."""
+    from mjship.mjx import missing
+
+    why = missing()
+    if why is None and has_load:
+        why = "the mjx engine runs calm water only (no [disturbance]: loads through xfrc_applied are not on it)"
+    if why is None:
+        from mjship.mjx.engine import unsupported
+
+        why = unsupported(fleet)
+    if why is not None:
+        fleet.close()
+        raise ScenarioError(f'[montecarlo].engine: "mjx": {why}')
+    from mjship.mjx.engine import MjxEngineFleet
+
+    single, _ = vessel_type.build(vessel, timestep)
+    out = MjxEngineFleet.of_scene(fleet, single.scene)
+    fleet.close()
+    return out
 
 
 def batch_load(scenario: scn.Scenario, params, seeds, period: float):
@@ -426,8 +457,14 @@ def run_chunk(chunk: Chunk) -> dict:
     }
 
 
-def default_executor(n_chunks: int) -> Executor:
-    """Local processes, one per CPU (at most one per chunk); Ctrl-C goes to the parent only."""
+def default_executor(n_chunks: int, engine: str = "mujoco") -> Executor:
+    """Local processes, one per CPU (at most one per chunk); Ctrl-C goes to the parent only.  On the mjx
+    engine one thread of this process: JAX parallelises on its device, and a process forked from one that
+    has started JAX can deadlock."""
+    if engine == "mjx":
+        from concurrent.futures import ThreadPoolExecutor
+
+        return ThreadPoolExecutor(1)
     return ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, n_chunks)), initializer=_ignore_sigint)
 
 
