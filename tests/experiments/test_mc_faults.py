@@ -137,12 +137,14 @@ def test_workers_die_with_a_parent_killed_by_kill_9(tmp_path, workers):
         pytest.skip("dask.distributed is not installed (the dask extra)")
     argv = ["mc", "paper-b-mc-eight", "--samples", "200", "--chunk", "1", "--out", str(tmp_path / "mc")]
     argv += {None: [], "2": ["--workers", "2"], "dask": ["--dask", "--workers", "2"]}[workers]
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "mjship", *argv],
-        env=dict(os.environ, PYTHONPATH=str(ROOT)),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    errors = tmp_path / "stderr.txt"  # what the run said, for the message of a run that never got going
+    with errors.open("w") as stream:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "mjship", *argv],
+            env=dict(os.environ, PYTHONPATH=str(ROOT)),
+            stdout=subprocess.DEVNULL,
+            stderr=stream,
+        )
     deadline = time.monotonic() + 120
     kids: list[int] = []
     while time.monotonic() < deadline and proc.poll() is None:
@@ -151,7 +153,14 @@ def test_workers_die_with_a_parent_killed_by_kill_9(tmp_path, workers):
             kids = _descendants(proc.pid)
             break
         time.sleep(0.1)
-    assert kids, "the run never started its workers"
+    if not kids:
+        status = proc.poll()
+        proc.kill()  # not left running behind a failed test
+        proc.wait(timeout=30)
+        raise AssertionError(
+            f"the run never started its workers (exit status {status}, load average {os.getloadavg()}): "
+            f"{errors.read_text()[-2000:]}"
+        )
     assert workers != "dask" or len(kids) >= 2, kids  # both Dask workers are there
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
