@@ -60,15 +60,17 @@ def test_otter_in_a_current_runs_the_same_on_both_paths():
     assert np.max(np.abs(fast.state[:, :2] - calm.state[:, :2])) > 0.3  # measured 0.77 m
 
 
+class _Broken(Current):
+    """A current whose value is not finite."""
+
+    def current(self, t, q):
+        return (math.nan, 0.0)
+
+
 def test_a_non_finite_current_is_refused_on_the_float_write():
     setup = _with_current("otter-eight", 10.0, speed=0.3, direction_deg=30.0).build()
-
-    class Broken(Current):
-        def current(self, t, q):
-            return (math.nan, 0.0)
-
     with pytest.raises(SimulationError, match="non-finite current"):
-        setup.plant.vessel.apply_environment(Broken(speed=0.1))
+        setup.plant.vessel.apply_environment(_Broken(speed=0.1))
 
 
 @pytest.mark.parametrize("name", ["otter-eight", "eight"])
@@ -115,13 +117,8 @@ def test_which_loads_are_a_constant_flow():
 
 def test_a_non_finite_constant_current_is_refused_by_its_writer():
     setup = _with_current("otter-eight", 10.0, speed=0.3, direction_deg=30.0).build()
-
-    class Broken(Current):
-        def current(self, t, q):
-            return (math.nan, 0.0)
-
     with pytest.raises(SimulationError, match="non-finite current"):
-        setup.plant.vessel.constant_flow_writer(Broken(speed=0.1))
+        setup.plant.vessel.constant_flow_writer(_Broken(speed=0.1))
 
 
 def test_a_varying_current_is_written_before_every_physics_step():
