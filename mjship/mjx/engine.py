@@ -2,9 +2,9 @@
 ``[montecarlo] engine = "mjx"`` (``mjship mc SCENARIO --set montecarlo.engine=mjx``) steps its samples with.
 
 Everything but the physics is the engine fleet's own (the state rows, the measured state, the
-actuators' clamp, ``reset``/``reset_rows``/``take``, the flags): only :meth:`MjxEngineFleet._run`, the
-hulls' ``nstep`` steps with the command held, goes to :class:`~mjship.mjx.fleet.MjxFleet` (MuJoCo's RK4
-scheme, the JAX hull at every stage).  So a sample's run is its CPU run to round-off, the rest of the
+actuators' clamp, ``reset``/``reset_rows``/``take``, the flags and the reset test of its ``_run``): only
+:meth:`MjxEngineFleet._single`, the hulls' ``nstep`` steps with the command held, goes to
+:class:`~mjship.mjx.fleet.MjxFleet` (MuJoCo's RK4 scheme, the JAX hull at every stage).  So a sample's run is its CPU run to round-off, the rest of the
 experiment (controller, scoring, files) being the same code.
 
 What it does not run (refused with one line, before any work): MuJoCo's Euler (MJX steps RK4 only),
@@ -98,17 +98,14 @@ class MjxEngineFleet(EngineFleet):
 
     def take(self, indices) -> MjxEngineFleet:
         """The hulls ``indices`` in their current state (the same device model; their own numbers)."""
-        smaller = EngineFleet([self.models[i] for i in indices], self.dynamics, nthread=1)
-        smaller.state[:] = self.state[indices]
-        smaller._psi[:] = self._psi[indices]
-        smaller.data.time = self.data.time
-        smaller.force = self.force[indices]
+        smaller = EngineFleet.take(self, indices)  # the engine fleet's copy of their rows
         # one hull's numbers for all: the same MjxFleet (its jitted run is cached by object and shapes)
         return MjxEngineFleet(smaller, self._plain, _mjx=self._mjx if self._mjx.shared else None)
 
-    def _run(self, nstep: int, control: np.ndarray, spec: int) -> np.ndarray:
-        """Every hull ``nstep`` MJX RK4 steps with ``control`` held; returns the hulls gone non-finite
-        (their rows left as they were, their clocks advanced)."""
+    def _single(self, nstep: int, control: np.ndarray, spec: int, only) -> np.ndarray:
+        """Every hull's state after ``nstep`` MJX RK4 steps with ``control`` held (``only`` is None: this fleet
+        has no shards to rerun); :meth:`EngineFleet._run` keeps it and flags the hulls gone non-finite.  Loads
+        through ``xfrc_applied`` (:meth:`EngineFleet.substep`) are refused (``ValueError``)."""
         if spec != CTRL:
             raise ValueError(
                 "the mjx engine runs calm water only (no loads through xfrc_applied: waves, wind, "
@@ -129,14 +126,4 @@ class MjxEngineFleet(EngineFleet):
         dt = m.opt.timestep
         for _ in range(nstep):  # the clock as mj_step advances it (time += timestep a step: bit for bit)
             last[:, 0] += dt
-        bad = ~np.isfinite(last).all(axis=1)
-        if bad.any():
-            self.state[~bad] = last[~bad]
-            self._time[bad] = last[bad, 0]
-        else:
-            self.state[:] = last
-        return bad
-
-    def substep(self, tau_env: np.ndarray, current: np.ndarray | None = None) -> np.ndarray:
-        """Loads through ``xfrc_applied`` are not on the MJX path: refused (``ValueError``)."""
-        return self._run(1, np.zeros((self.n, 1, 0)), 0)
+        return last
