@@ -236,14 +236,6 @@ class Experiment:
         plant, params = vessel_type.fleet(
             vessel, [d["scale"] for d in draws], s["timestep"], integrator=s["integrator"]
         )
-        if self.options["engine"] == "mjx":
-            plant = on_mjx(
-                plant,
-                vessel_type,
-                vessel,
-                s["timestep"],
-                has_load=any(v["type"] != "none" for v in scenario.disturbances()),
-            )
         cvalues = scenario.section("controller")
         roots = np.stack([d["roots"] for d in draws], axis=1)  # (p+1, n)
         nominal = nominal_model(cvalues, params[0], vessel_type, vessel)
@@ -273,6 +265,8 @@ class Experiment:
             raise ScenarioError("[reference]: the Monte Carlo experiment needs a reference to score")
         q0, nu0 = scenario.initial_state(reference)
         load = batch_load(scenario, params, [d["disturbance_seed"] for d in draws], s["control_period"])
+        if self.options["engine"] == "mjx":
+            plant = on_mjx(plant, vessel_type, vessel, s["timestep"], has_load=load is not None)
         return {
             "plant": plant,
             "controller": controller,
