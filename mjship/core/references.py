@@ -26,8 +26,9 @@ class Reference(abc.ABC):
     """A planar trajectory ``p(t) = [x(t), y(t)]``."""
 
     @abc.abstractmethod
-    def _derivatives(self, t: np.ndarray, order: int) -> tuple[np.ndarray, np.ndarray]:
-        """``(d^order x/dt^order, d^order y/dt^order)`` at the times ``t``."""
+    def _derivatives(self, t: np.ndarray, order: int, xp=np) -> tuple[np.ndarray, np.ndarray]:
+        """``(d^order x/dt^order, d^order y/dt^order)`` at the times ``t``; ``xp``: the array namespace
+        its functions come from (``numpy``; ``jax.numpy`` for the MJX vector environment, traced)."""
 
     def _eval(self, t, order):
         t_arr = np.asarray(t, float)
@@ -70,9 +71,9 @@ def _check(reference, *rules) -> None:
             raise ValueError(f"{name}: {why}, got {value!r}{' ' + unit if unit else ''}")
 
 
-def _sin_derivative(amplitude, omega, phase, t, order):
-    """``d^order/dt^order  amplitude sin(omega t + phase)``."""
-    return amplitude * omega**order * np.sin(omega * t + phase + order * math.pi / 2)
+def _sin_derivative(amplitude, omega, phase, t, order, xp=np):
+    """``d^order/dt^order  amplitude sin(omega t + phase)`` (``xp``: numpy or jax.numpy)."""
+    return amplitude * omega**order * xp.sin(omega * t + phase + order * math.pi / 2)
 
 
 @dataclass(frozen=True)
@@ -89,7 +90,7 @@ class StraightLine(Reference):
     def __post_init__(self):
         _check(self, ("speed", "m/s", lambda v: v >= 0, "must not be negative"))
 
-    def _derivatives(self, t, order):
+    def _derivatives(self, t, order, xp=np):
         c, s = math.cos(self.heading), math.sin(self.heading)
         if order == 0:
             return self.start[0] + self.speed * c * t, self.start[1] + self.speed * s * t
@@ -119,9 +120,9 @@ class Sinusoid(Reference):
             ("wavelength", "m", lambda v: v > 0, "must be positive"),
         )
 
-    def _derivatives(self, t, order):
+    def _derivatives(self, t, order, xp=np):
         omega = 2 * math.pi * self.speed / self.wavelength
-        y = _sin_derivative(self.amplitude, omega, 0.0, t, order)
+        y = _sin_derivative(self.amplitude, omega, 0.0, t, order, xp)
         if order == 0:
             return self.start[0] + self.speed * t, self.start[1] + y
         if order == 1:
@@ -153,14 +154,14 @@ class Circle(Reference):
             ("direction", "", lambda v: v in (1, -1), "must be 1 (counter-clockwise) or -1 (clockwise)"),
         )
 
-    def _derivatives(self, t, order):
+    def _derivatives(self, t, order, xp=np):
         omega = self.direction * self.speed / self.radius
         # angle of the start point seen from the centre
         theta0 = self.start_heading - self.direction * math.pi / 2
         cx = self.start[0] - self.radius * math.cos(theta0)
         cy = self.start[1] - self.radius * math.sin(theta0)
-        x = _sin_derivative(self.radius, omega, theta0 + math.pi / 2, t, order)
-        y = _sin_derivative(self.radius, omega, theta0, t, order)
+        x = _sin_derivative(self.radius, omega, theta0 + math.pi / 2, t, order, xp)
+        y = _sin_derivative(self.radius, omega, theta0, t, order, xp)
         if order == 0:
             return cx + x, cy + y
         return x, y
@@ -184,10 +185,10 @@ class EightShape(Reference):
     def __post_init__(self):
         _check(self, ("period", "s", lambda v: v > 0, "must be positive"))
 
-    def _derivatives(self, t, order):
+    def _derivatives(self, t, order, xp=np):
         w = 2 * math.pi / self.period
-        x = _sin_derivative(self.a, w, 0.0, t, order)
-        y = _sin_derivative(self.b, 2 * w, 0.0, t, order)
+        x = _sin_derivative(self.a, w, 0.0, t, order, xp)
+        y = _sin_derivative(self.b, 2 * w, 0.0, t, order, xp)
         if order == 0:
             return self.centre[0] + x, self.centre[1] + y
         return x, y

@@ -139,6 +139,39 @@ def resolve_task(domain: str | None, task: str | None, reference: str | None) ->
     return domain, task
 
 
+def path_targets(xp, reference, t):
+    """What a tracking task aims at, at the times ``t`` (n,) [s] along ``reference``: ``((x, y), heading,
+    (vx, vy), turn_rate)``, the reference point [m], its path heading ``atan2(vy, vx)`` [rad], its velocity
+    [m/s] and the path's turn rate ``d heading / dt`` [rad/s]; from the reference's own derivatives (what
+    position/velocity/acceleration stack; a constant broadcasts).  ``xp``: numpy (:class:`TrackFleet`) or
+    jax.numpy (the MJX vector environment, :mod:`mjship.mjx.vector`)."""
+    derivatives = reference._derivatives
+    (vx, vy), (ax, ay) = derivatives(t, 1, xp), derivatives(t, 2, xp)
+    return derivatives(t, 0, xp), xp.arctan2(vy, vx), (vx, vy), (vx * ay - vy * ax) / (vx * vx + vy * vy)
+
+
+def track_observation(xp, q, target, target_heading, ref_velocity, turn_rate, *, qvel=None, body_velocity=None):
+    """A tracking task's first ten observation columns and the heading error, for hulls at planar pose ``q``
+    (n, 3) aiming at :func:`path_targets`'s ``target`` (n, 2), ``target_heading`` (n,), ``ref_velocity``
+    (n, 2) and ``turn_rate`` (n,): ``(columns, e_psi)``, ``columns`` a list of ten (n,) arrays (the position
+    error and the reference velocity in the body frame, the heading error's sine and cosine, the body
+    velocities ``u, v, r``, the turn rate) and ``e_psi`` (n,) in [-pi, pi).  The velocities come from the planar
+    joints' ``qvel`` (n, 3), turned into the body frame, or are given as ``body_velocity`` (n, 3).  ``xp``: numpy
+    or jax.numpy."""
+    psi = q[:, 2]
+    c, s = xp.cos(psi), xp.sin(psi)
+    d = target - q[:, :2]
+    e_psi = xp.remainder(target_heading - psi + math.pi, 2.0 * math.pi) - math.pi
+    rv = ref_velocity
+    columns = [c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1], xp.sin(e_psi), xp.cos(e_psi)]
+    if body_velocity is None:
+        columns += [c * qvel[:, 0] + s * qvel[:, 1], -s * qvel[:, 0] + c * qvel[:, 1], qvel[:, 2]]
+    else:
+        columns += [body_velocity[:, 0], body_velocity[:, 1], body_velocity[:, 2]]
+    columns += [c * rv[:, 0] + s * rv[:, 1], -s * rv[:, 0] + c * rv[:, 1], turn_rate]
+    return columns, e_psi
+
+
 @dataclasses.dataclass
 class BatchTimeStep:
     """A dm_env ``TimeStep`` for N episodes: every field an array over the fleet.
@@ -355,38 +388,30 @@ class TrackFleet:
 
     def _update_target(self, idx) -> None:
         t = self.plant.state[idx, 0] + self.t0[idx]
-        # the reference's own derivatives (what position/velocity/acceleration stack; a constant broadcasts)
-        derivatives = self.reference._derivatives
-        (vx, vy), (ax, ay) = derivatives(t, 1), derivatives(t, 2)
-        self._target[idx, 0], self._target[idx, 1] = derivatives(t, 0)
-        self._target_heading[idx] = np.arctan2(vy, vx)
+        (x, y), heading, (vx, vy), turn_rate = path_targets(np, self.reference, t)
+        self._target[idx, 0], self._target[idx, 1] = x, y
+        self._target_heading[idx] = heading
         self._ref_velocity[idx, 0], self._ref_velocity[idx, 1] = vx, vy
-        self._turn_rate[idx] = (vx * ay - vy * ax) / (vx * vx + vy * vy)
+        self._turn_rate[idx] = turn_rate
 
     def _observe(self, idx) -> None:
         plant = self.plant
         state = None if plant.planar else plant.measured_state()[idx]  # a free hull's measured state
         q = plant.qpos[idx] if state is None else state[:, :3]
-        psi = q[:, 2]
-        c, s = np.cos(psi), np.sin(psi)
-        d = self._target[idx] - q[:, :2]
-        e_psi = np.remainder(self._target_heading[idx] - psi + math.pi, 2.0 * math.pi) - math.pi
+        columns, e_psi = track_observation(
+            np,
+            q,
+            self._target[idx],
+            self._target_heading[idx],
+            self._ref_velocity[idx],
+            self._turn_rate[idx],
+            qvel=plant.qvel[idx] if state is None else None,
+            body_velocity=None if state is None else state[:, 3:6],  # the measured state's u, v, r
+        )
         self._heading_error[idx] = e_psi
-        rv = self._ref_velocity[idx]
         obs = self.obs
-        obs[idx, 0], obs[idx, 1] = c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]
-        obs[idx, 2], obs[idx, 3] = np.sin(e_psi), np.cos(e_psi)
-        if state is None:
-            vel = plant.qvel[idx]
-            obs[idx, 4], obs[idx, 5], obs[idx, 6] = (
-                c * vel[:, 0] + s * vel[:, 1],
-                -s * vel[:, 0] + c * vel[:, 1],
-                vel[:, 2],
-            )
-        else:  # the body velocities u, v, r of the measured state
-            obs[idx, 4:7] = state[:, 3:6]
-        obs[idx, 7], obs[idx, 8] = c * rv[:, 0] + s * rv[:, 1], -s * rv[:, 0] + c * rv[:, 1]
-        obs[idx, 9] = self._turn_rate[idx]
+        for k, column in enumerate(columns):
+            obs[idx, k] = column
         end = 10
         if state is not None and self._attitude is not None:
             obs[idx, 10:16] = state[:, self._attitude]
@@ -511,6 +536,8 @@ __all__ = [
     "BatchTimeStep",
     "TrackFleet",
     "OBSERVATION",
+    "path_targets",
+    "track_observation",
     "IDLE_DISABLED",
     "HULLS_PER_THREAD",
     "SHARD",

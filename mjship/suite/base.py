@@ -524,8 +524,8 @@ class Shifted(references.Reference):
     base: references.Reference
     t0: float
 
-    def _derivatives(self, t, order):
-        return self.base._derivatives(t + self.t0, order)
+    def _derivatives(self, t, order, xp=np):
+        return self.base._derivatives(t + self.t0, order, xp)
 
 
 class PathStart:

@@ -118,21 +118,24 @@ class Track(base.PathStart, base.VesselTask):
         terms["reward"] = base.combined_reward(terms, self.REWARD_FLOORS)
         return terms
 
-    def fleet_reward_terms(self, distance, heading_error, ctrl, lo, hi) -> collections.OrderedDict:
+    def fleet_reward_terms(
+        self, distance, heading_error, ctrl, lo, hi, *, xp=np, tolerance=rewards.tolerance
+    ) -> collections.OrderedDict:
         """:meth:`_reward_terms` of N hulls at once (the vector environment's): ``distance`` and
         ``heading_error`` ``(n,)`` [m, rad], the commands ``ctrl`` ``(n, k)`` in action order within
-        ``[lo, hi]``; each term ``(n,)``."""
+        ``[lo, hi]``; each term ``(n,)``.  ``xp`` and ``tolerance``: the array namespace and dm_control's
+        ``rewards.tolerance`` for it (jax.numpy and :func:`mjship.mjx.vector.tolerance` on MJX)."""
         s = self._scales
         terms = collections.OrderedDict()
-        terms["position"] = rewards.tolerance(distance, bounds=(0.0, s["position_bound"]), margin=s["position_margin"])
-        terms["heading"] = rewards.tolerance(
-            np.abs(heading_error), bounds=(0.0, s["heading_bound"]), margin=s["heading_margin"]
+        terms["position"] = tolerance(distance, bounds=(0.0, s["position_bound"]), margin=s["position_margin"])
+        terms["heading"] = tolerance(
+            xp.abs(heading_error), bounds=(0.0, s["heading_bound"]), margin=s["heading_margin"]
         )
         if self.CONTROL_TERM == "small_control":
-            x = np.clip(2.0 * (ctrl - lo) / (hi - lo) - 1.0, -1.0, 1.0)
+            x = xp.clip(2.0 * (ctrl - lo) / (hi - lo) - 1.0, -1.0, 1.0)
         else:
-            x = np.minimum(np.maximum(ctrl, lo), hi) / np.maximum(np.abs(lo), np.abs(hi))
-        effort = np.mean(rewards.tolerance(x, margin=1.0, value_at_margin=0.0, sigmoid="quadratic"), axis=1)
+            x = xp.minimum(xp.maximum(ctrl, lo), hi) / xp.maximum(xp.abs(lo), xp.abs(hi))
+        effort = xp.mean(tolerance(x, margin=1.0, value_at_margin=0.0, sigmoid="quadratic"), axis=1)
         terms[self.CONTROL_TERM] = effort
         terms["reward"] = terms["position"] * (1.0 + terms["heading"]) / 2.0 * (4.0 + effort) / 5.0
         return terms
