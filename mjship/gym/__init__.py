@@ -80,14 +80,17 @@ def make_env(domain: str, task: str, **kwargs) -> SuiteEnv:
 
 
 def make_vector_env(
-    num_envs: int, *, domain: str, task: str, max_episode_steps: int | None = None, **kwargs
-) -> TrackVectorEnv:
+    num_envs: int, *, domain: str, task: str, max_episode_steps: int | None = None, engine: str = "mujoco", **kwargs
+):
     """:class:`TrackVectorEnv` of a tracking task (``gym.make_vec(..., vectorization_mode="vector_entry_point")``).
 
     ``max_episode_steps`` (``make_vec`` passes the spec's) sets the episode length in agent steps where no
     ``time_limit`` [s] is given; a ``time_limit`` overrides the spec's default, and a ``max_episode_steps``
-    of its own that disagrees with it is refused.
+    of its own that disagrees with it is refused.  ``engine="mjx"``: the same task with every step on the JAX
+    device (:class:`mjship.mjx.vector.MjxTrackVectorEnv`, device arrays; ``pip install 'mjship[mjx]'``).
     """
+    if engine not in ("mujoco", "mjx"):
+        raise ValueError(f"engine must be 'mujoco' or 'mjx', got {engine!r}")
     if max_episode_steps is not None:
         if not (isinstance(max_episode_steps, int) and max_episode_steps > 0):
             raise ValueError(f"max_episode_steps must be a positive integer, got {max_episode_steps!r}")
@@ -100,6 +103,14 @@ def make_vector_env(
                 f"max_episode_steps={max_episode_steps} disagrees with time_limit={kwargs['time_limit']!r} s "
                 f"({steps} steps): give one of them"
             )
+    if engine == "mjx":
+        from mjship.mjx import missing
+
+        if missing():
+            raise ImportError(missing())
+        from mjship.mjx.vector import MjxTrackVectorEnv
+
+        return MjxTrackVectorEnv(num_envs, domain=domain, task=task, **kwargs)
     return TrackVectorEnv(num_envs, domain=domain, task=task, **kwargs)
 
 

@@ -1,0 +1,237 @@
+"""The tracking task's vector environment on MJX (mjship.mjx.vector), on the JAX CPU device: from the same
+starts it is the CPU fleet (mjship.gym.fleet.TrackFleet, the C plugin) to round-off over a 120 s closed loop for
+every planar vessel's task; its autoreset, failures, seeds and start draws are the task's."""
+
+import math
+
+import numpy as np
+import pytest
+
+from mjship.mjx import missing
+
+if missing():
+    pytest.skip(missing(), allow_module_level=True)
+
+from mjship.mjx import hull as jhull  # noqa: E402
+
+jhull.enable_x64()
+
+import gymnasium as gym  # noqa: E402
+import jax  # noqa: E402
+from dm_control.utils import rewards  # noqa: E402
+
+import mjship.gym  # noqa: E402,F401  (registers the ids)
+from mjship.environment.current import Current  # noqa: E402
+from mjship.environment.loads import ConstantLoad  # noqa: E402
+from mjship.gym.fleet import TrackFleet, vector_tasks  # noqa: E402
+from mjship.gym.vector import TrackVectorEnv  # noqa: E402
+from mjship.mjx.vector import MjxBatchEnvironment, MjxTrackFleet, MjxTrackVectorEnv, tolerance  # noqa: E402
+
+PLANAR = [(d, t) for (d, t) in vector_tasks() if not t.endswith("6dof")]
+
+
+def test_tolerance_is_dm_controls():
+    """:func:`tolerance` against dm_control's on a grid through and beyond both bounds, both sigmoids and a zero
+    margin; within 4 ulp of 1 (exp against numpy's exp: last-bit differences)."""
+    x = np.linspace(-3.0, 3.0, 601)
+    for bounds in ((0.0, 0.0), (-0.5, 0.25), (0.0, 1.0)):
+        for margin in (0.0, 0.3, 1.0, math.pi / 2):
+            for sigmoid, value in (("gaussian", 0.1), ("quadratic", 0.0), ("quadratic", 0.2)):
+                kw = dict(bounds=bounds, margin=margin, sigmoid=sigmoid, value_at_margin=value)
+                np.testing.assert_allclose(
+                    np.asarray(tolerance(x, **kw)), rewards.tolerance(x, **kw), rtol=0, atol=1e-15
+                )
+    with pytest.raises(ValueError, match="sigmoid 'linear'"):
+        tolerance(x, margin=1.0, sigmoid="linear")
+
+
+def _linear_policy(k: int, dim: int):
+    gain = np.random.default_rng(0).normal(0.0, 0.5, (k, dim))
+    return lambda obs: np.tanh(np.asarray(obs) @ gain.T)
+
+
+def _same_starts(cpu: TrackFleet, dev: MjxTrackFleet) -> None:
+    q = cpu.plant.qpos.copy()
+    dev.reset_to(cpu.t0, q, cpu.plant.dynamics.nu_from_qvel(q, cpu.plant.qvel))
+
+
+def _closed_loop(domain, task, seconds, **kw):
+    """Each fleet driven for ``seconds`` by the same feedback of its OWN observation; the largest differences."""
+    n = 4
+    cpu = TrackFleet(n, domain=domain, task=task, **kw)
+    cpu.seed(range(10, 10 + n))
+    cpu.reset()
+    dev = MjxTrackFleet(n, domain=domain, task=task, **kw)
+    _same_starts(cpu, dev)
+    policy = _linear_policy(len(cpu._ids), cpu.obs.shape[1])
+    scale = np.zeros(cpu.obs.shape[1])
+    worst = {"obs": 0.0, "reward": 0.0, "time": 0.0}
+    for _ in range(int(round(seconds / cpu.control_timestep))):
+        reward, failed, timed_out = cpu.step(policy(cpu.obs))
+        reward_d, terminated, truncated, terms = dev.step(policy(dev.state.obs))
+        assert not (failed.any() or timed_out.any() or np.asarray(terminated).any() or np.asarray(truncated).any())
+        scale = np.maximum(scale, np.abs(cpu.obs).max(0))
+        worst["obs"] = max(worst["obs"], float((np.abs(np.asarray(dev.state.obs) - cpu.obs) / (1.0 + scale)).max()))
+        worst["reward"] = max(worst["reward"], float(np.abs(np.asarray(reward_d) - reward).max()))
+        worst["time"] = max(worst["time"], float(np.abs(np.asarray(dev.state.time) - cpu.time()).max()))
+        for name, value in terms.items():
+            np.testing.assert_allclose(np.asarray(value), cpu.last_terms[name], rtol=0, atol=1e-9)
+    return worst
+
+
+@pytest.mark.parametrize("domain, task", PLANAR)
+def test_closed_loop_equals_the_cpu_fleet(domain, task):
+    """120 s of closed loop from the CPU fleet's starts: every observation column within 1e-9 of its scale, each
+    reward within 1e-9, the clocks bit for bit.  Measured: 3e-15 (CyberShip) to 1e-13 (supply, Otter) relative;
+    the bound leaves room for another platform's libm (XLA's sin/exp against numpy's) amplified over 1200 steps."""
+    worst = _closed_loop(domain, task, 120.0, time_limit=130.0)
+    assert worst["obs"] < 1e-9 and worst["reward"] < 1e-9, worst
+    assert worst["time"] == 0.0
+
+
+def test_closed_loop_in_a_constant_current_equals_the_cpu_fleet():
+    """The same in a 0.05 m/s current across the CyberShip's path (the CPU fleet's per-step load route)."""
+    worst = _closed_loop("cybership", "track_eight", 30.0, load=Current(speed=0.05, direction=1.0))
+    assert worst["obs"] < 1e-9 and worst["reward"] < 1e-9, worst
+
+
+def test_autoreset_next_step():
+    """At the time limit every episode is truncated; the next step is each one's first of a new episode: reward
+    0, neither terminated nor truncated, clock and step count 0, the observation of its new start."""
+    fleet = MjxTrackFleet(3, domain="cybership", task="track_circle", time_limit=1.0)
+    fleet.reset(seed=0)
+    zero = np.zeros((3, 2))
+    for k in range(10):
+        reward, terminated, truncated, _ = fleet.step(zero)
+        assert bool(np.asarray(truncated).all()) == (k == 9) and not np.asarray(terminated).any()
+    before_key = np.asarray(fleet.state.key)
+    reward, terminated, truncated, _ = fleet.step(zero)
+    s = fleet.state
+    assert not np.asarray(terminated | truncated).any() and (np.asarray(reward) == 0).all()
+    assert (np.asarray(s.time) == 0).all() and (np.asarray(s.steps) == 0).all() and not np.asarray(s.restart).any()
+    assert (np.asarray(s.key) != before_key).any(axis=1).all()  # a new draw, from the next key
+    obs = np.asarray(s.obs)
+    again = fleet.reset_to(
+        s.t0, s.qpos, np.stack([_body(q, v) for q, v in zip(np.asarray(s.qpos), np.asarray(s.qvel))])
+    )
+    np.testing.assert_allclose(obs, np.asarray(again.obs), rtol=0, atol=1e-15)
+    reward, terminated, truncated, _ = fleet.step(zero)
+    assert (np.asarray(reward) > 0).all()
+
+
+def _body(q, qvel):
+    c, s = np.cos(q[2]), np.sin(q[2])
+    return np.array([c * qvel[0] + s * qvel[1], -s * qvel[0] + c * qvel[1], qvel[2]])
+
+
+def test_a_non_finite_action_terminates_its_row_only():
+    """A NaN in row 1: that episode terminated with reward 0 and its last observation; the others go on; at the
+    next step row 1 restarts (reward 0) and the others are rewarded."""
+    fleet = MjxTrackFleet(3, domain="cybership", task="track_eight")
+    fleet.reset(seed=4)
+    fleet.step(np.zeros((3, 2)))
+    last = np.asarray(fleet.state.obs)
+    actions = np.zeros((3, 2))
+    actions[1, 0] = np.nan
+    reward, terminated, truncated, _ = fleet.step(actions)
+    assert np.asarray(terminated).tolist() == [False, True, False] and not np.asarray(truncated).any()
+    assert float(reward[1]) == 0.0 and (np.asarray(reward)[[0, 2]] > 0).all()
+    np.testing.assert_array_equal(np.asarray(fleet.state.obs)[1], last[1])
+    assert (np.asarray(fleet.state.obs)[[0, 2]] != last[[0, 2]]).any(axis=1).all()
+    reward, terminated, truncated, _ = fleet.step(np.zeros((3, 2)))
+    assert float(reward[1]) == 0.0 and int(fleet.state.steps[1]) == 0 and not np.asarray(terminated).any()
+
+
+def test_seeds_are_per_episode_and_repeat_bit_for_bit():
+    """Episode i of reset(seed=s) is seeded s + i: the same episodes whatever the fleet's size, the same bits on
+    a second run; other seeds, other starts."""
+    actions = np.random.default_rng(1).uniform(-1, 1, (5, 2))  # each step's, for every episode
+    fleets = {n: MjxTrackFleet(n, domain="cybership", task="track_sine", time_limit=0.3) for n in (3, 5)}
+
+    def run(n, seed):
+        fleet = fleets[n]
+        fleet.reset(seed=seed)
+        out = [np.asarray(fleet.state.obs)]
+        for a in actions:
+            fleet.step(np.tile(a, (n, 1)))  # crosses the 3-step limit: the restarts draw from each episode's key
+            out.append(np.asarray(fleet.state.obs))
+        return np.stack(out)
+
+    three, five = run(3, 7), run(5, 7)
+    np.testing.assert_array_equal(three, five[:, :3])
+    np.testing.assert_array_equal(three, run(3, 7))
+    other = run(3, 8)
+    np.testing.assert_array_equal(other[:, :2], five[:, 1:3])  # seed 8 + i is seed 7 + (i + 1)
+    assert (other[0, 2, :5] != three[0, 2, :5]).all()  # another start: pose errors and surge (sway, yaw rate 0)
+    with pytest.raises(ValueError, match="below 2\\*\\*64"):
+        MjxTrackFleet(1, domain="cybership", task="track_sine").reset(seed=2**64)
+
+
+def test_start_draws_are_the_tasks():
+    """512 starts: t0 in [0, period), the hull within position_noise of the path point at t0, its heading within
+    heading_noise of the path tangent there, its speed 0.5-1 times the path's, no sway or yaw rate; each range
+    filled (extremes within 5 % of its ends).  Checked with the numpy reference."""
+    fleet = MjxTrackFleet(512, domain="cybership", task="track_eight")
+    s = fleet.reset(seed=0)
+    task, ref = fleet.task, fleet.reference
+    t0, q, qvel = np.asarray(s.t0), np.asarray(s.qpos), np.asarray(s.qvel)
+    nu = np.stack([_body(qi, vi) for qi, vi in zip(q, qvel)])
+    assert 0 <= t0.min() and t0.max() < task.period and t0.max() - t0.min() > 0.95 * task.period
+    radius = np.hypot(*(q[:, :2] - ref.position(t0)).T)
+    assert radius.max() <= task.position_noise * (1 + 1e-12) and radius.max() > 0.95 * task.position_noise
+    dpsi = np.remainder(q[:, 2] - ref.path_heading(t0) + np.pi, 2 * np.pi) - np.pi
+    assert np.abs(dpsi).max() <= task.heading_noise * (1 + 1e-12) and np.abs(dpsi).max() > 0.95 * task.heading_noise
+    fraction = nu[:, 0] / ref.path_speed(t0)
+    assert fraction.min() >= 0.5 - 1e-12 and fraction.max() <= 1 + 1e-12 and fraction.max() - fraction.min() > 0.45
+    np.testing.assert_allclose(nu[:, 1:], 0.0, atol=1e-15)
+
+
+def test_refused_with_one_line():
+    with pytest.raises(ValueError, match="planar hulls only"):
+        MjxTrackFleet(2, domain="otter", task="track_eight_6dof")
+    with pytest.raises(ValueError, match="^load: .*constant current only"):
+        MjxTrackFleet(2, domain="cybership", task="track_circle", load=ConstantLoad([0.1, 0.0, 0.0]))
+    with pytest.raises(ValueError, match="^load: "):
+        MjxTrackFleet(2, domain="cybership", task="track_circle", load=Current(speed=0.05, speed_std=0.01))
+    with pytest.raises(ValueError, match="n must be a positive integer"):
+        MjxTrackFleet(0, domain="cybership", task="track_circle")
+
+
+def test_gymnasium_vector_env_of_device_arrays():
+    """gym.make_vec(..., engine="mjx"): the CPU vector env's spaces, device arrays out, float32 observations in the
+    observation space, rewards and info terms per sub-environment; reset(seed) repeats."""
+    env = gym.make_vec(
+        "mjship/CyberShip-TrackCircle-v0", num_envs=4, vectorization_mode="vector_entry_point", engine="mjx"
+    )
+    cpu = TrackVectorEnv(4, domain="cybership", task="track_circle")
+    assert isinstance(env, MjxTrackVectorEnv)
+    assert env.observation_space == cpu.observation_space and env.action_space == cpu.action_space
+    obs, info = env.reset(seed=3)
+    assert isinstance(obs, jax.Array) and obs.dtype == np.float32 and env.observation_space.contains(np.asarray(obs))
+    obs2, reward, terminated, truncated, info = env.step(env.action_space.sample())
+    assert all(isinstance(a, jax.Array) for a in (obs2, reward, terminated, truncated, info["time"]))
+    assert (
+        reward.shape == (4,)
+        and reward.dtype == np.float64
+        and set(info)
+        == {
+            "time",
+            "reward_position",
+            "reward_heading",
+            "reward_small_control",
+        }
+    )
+    np.testing.assert_allclose(np.asarray(info["time"]), 0.1, rtol=1e-15)
+    np.testing.assert_array_equal(np.asarray(env.reset(seed=3)[0]), np.asarray(obs))
+    cpu.close()
+
+
+def test_dm_env_batch_step_types():
+    """FIRST at reset, MID, LAST at the limit (discount 1: a time limit), FIRST again with reward 0."""
+    env = MjxBatchEnvironment(2, seed=0, domain="cybership", task="track_circle", time_limit=0.2)
+    ts = env.reset()
+    assert np.asarray(ts.first()).all() and list(ts.observation) == list(env.observation_spec())
+    kinds = [np.asarray(env.step(np.zeros((2, 2))).step_type).tolist() for _ in range(3)]
+    assert kinds == [[1, 1], [2, 2], [0, 0]]
+    ts = env.step(np.zeros((2, 2)))
+    assert np.asarray(ts.step_type).tolist() == [1, 1] and (np.asarray(ts.discount) == 1).all()
