@@ -11,7 +11,11 @@ Prints, with the JAX device named and the load average at the start and the end 
   ``EngineFleet`` steps it, on every core: vessel-steps/s;
 * the MJX fleet: :class:`mjship.mjx.fleet.MjxFleet` (the hull in JAX at every RK4 stage, MJX's actuator
   loads), jitted, vmapped over the hulls, timed after its compile (its compile time printed apart):
-  vessel-steps/s and the ratios against both.  Commands held over the run, every hull its own.
+  vessel-steps/s and the ratios against both.  Commands held over the run, every hull its own;
+* the vector environments of the CyberShip's ``track_circle`` (0.1 s control steps, one RK4 step each, the
+  observation and reward included, autoreset on): the CPU fleet's (:class:`mjship.gym.fleet.TrackFleet`, the C
+  plugin, the default threads and shards) and the MJX one's (:class:`mjship.mjx.vector.MjxTrackFleet`, every
+  step one jitted call on the device, the actions a device array): env-steps/s and their ratio.
 """
 
 from __future__ import annotations
@@ -59,6 +63,8 @@ def main(argv=None) -> None:
     parser.add_argument("--steps", type=int, default=100, help="RK4 steps per hull")
     parser.add_argument("--timestep", type=float, default=0.1, help="the CyberShip's RK4 step [s]")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--envs", type=int, default=1024, help="vector environments' size")
+    parser.add_argument("--env-steps", type=int, default=50, help="control steps timed per vector-env repeat")
     args = parser.parse_args(argv)
     n, steps, h = args.hulls, args.steps, args.timestep
     lean_timer()
@@ -114,7 +120,49 @@ def main(argv=None) -> None:
         f"MJX fleet on {device.platform} ({n} hulls, first call {compile_s:.1f} s with the compile): "
         f"{gpu:,.0f} vessel-steps/s = {gpu / cpu:.3g} x the CPU fleet, {gpu / lean:.3g} x lean"
     )
+    vector(args.envs, args.env_steps, args.repeats, device)
     print(f"load average at end: {load()}")
+
+
+def vector(n: int, steps: int, repeats: int, device) -> None:
+    """env-steps/s of the CPU and MJX vector environments of the CyberShip's track_circle (see the docstring)."""
+    import jax.numpy as jnp
+
+    from mjship.gym.fleet import TrackFleet
+    from mjship.mjx.vector import MjxTrackFleet
+
+    actions = np.random.default_rng(1).uniform(-1.0, 1.0, (steps, n, 2))
+    cpu = TrackFleet(n, domain="cybership", task="track_circle")
+    cpu.seed(range(n))
+    cpu.reset()
+    best = np.inf
+    for _ in range(repeats):
+        t = time.perf_counter()
+        for a in actions:
+            _, failed, timed_out = cpu.step(a)
+            cpu.reset(failed | timed_out)
+        best = min(best, time.perf_counter() - t)
+    cpu_rate, threads = n * steps / best, cpu.threads
+    cpu.close()
+    print(f"CPU vector env (TrackFleet, C plugin, {threads} threads, {n} envs): {cpu_rate:,.0f} env-steps/s")
+    dev = MjxTrackFleet(n, domain="cybership", task="track_circle")
+    dev.reset(seed=0)
+    on_device = jnp.asarray(actions)
+    t = time.perf_counter()
+    dev.step(on_device[0])[0].block_until_ready()
+    compile_s = time.perf_counter() - t
+    best = np.inf
+    for _ in range(repeats):
+        t = time.perf_counter()
+        for a in on_device:
+            reward = dev.step(a)[0]
+        reward.block_until_ready()
+        best = min(best, time.perf_counter() - t)
+    rate = n * steps / best
+    print(
+        f"MJX vector env on {device.platform} ({n} envs, first step {compile_s:.1f} s with the compile): "
+        f"{rate:,.0f} env-steps/s = {rate / cpu_rate:.3g} x the CPU vector env"
+    )
 
 
 if __name__ == "__main__":

@@ -102,3 +102,16 @@ def test_make_vec_gives_the_fleet_with_the_single_envs_spaces_and_start(domain, 
     assert vec.single_action_space == single.action_space
     assert vec.unwrapped.fleet.step_limit == gym.spec(env_id).max_episode_steps
     vec.close()
+
+
+def test_make_vec_engine_is_checked_and_mjx_without_jax_names_the_extra(monkeypatch):
+    """engine= names the physics: anything but "mujoco" or "mjx" is refused; "mjx" where jax or mujoco-mjx is
+    missing raises the install line (the MJX vector env itself is tested in tests/mjx)."""
+    import mjship.mjx
+
+    env_id = mjship.gym.env_id("cybership", "track_circle")
+    with pytest.raises(ValueError, match="engine must be 'mujoco' or 'mjx', got 'warp'"):
+        gym.make_vec(env_id, num_envs=2, vectorization_mode="vector_entry_point", engine="warp")
+    monkeypatch.setattr(mjship.mjx, "missing", lambda: "mjship.mjx needs jax: pip install 'mjship[mjx]'")
+    with pytest.raises(ImportError, match=r"pip install 'mjship\[mjx\]'"):
+        gym.make_vec(env_id, num_envs=2, vectorization_mode="vector_entry_point", engine="mjx")
