@@ -14,7 +14,7 @@ Prints, with the JAX device named and the load average at the start and the end 
   vessel-steps/s and the ratios against both.  Commands held over the run, every hull its own;
 * the vector environments of the CyberShip's ``track_circle`` (0.1 s control steps, one RK4 step each, the
   observation and reward included, autoreset on): the CPU fleet's (:class:`mjship.gym.fleet.TrackFleet`, the C
-  plugin, the default threads and shards) and the MJX one's (:class:`mjship.mjx.vector.MjxTrackFleet`, every
+  plugin, the default threads and shards) and the MJX one's (:class:`mjship.gym.mjx_vector.MjxTrackFleet`, every
   step one jitted call on the device, the actions a device array): env-steps/s and their ratio.
 """
 
@@ -129,7 +129,7 @@ def vector(n: int, steps: int, repeats: int, device) -> None:
     import jax.numpy as jnp
 
     from mjship.gym.fleet import TrackFleet
-    from mjship.mjx.vector import MjxTrackFleet
+    from mjship.gym.mjx_vector import MjxTrackFleet
 
     actions = np.random.default_rng(1).uniform(-1.0, 1.0, (steps, n, 2))
     cpu = TrackFleet(n, domain="cybership", task="track_circle")

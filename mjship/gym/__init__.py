@@ -87,7 +87,7 @@ def make_vector_env(
     ``max_episode_steps`` (``make_vec`` passes the spec's) sets the episode length in agent steps where no
     ``time_limit`` [s] is given; a ``time_limit`` overrides the spec's default, and a ``max_episode_steps``
     of its own that disagrees with it is refused.  ``engine="mjx"``: the same task with every step on the JAX
-    device (:class:`mjship.mjx.vector.MjxTrackVectorEnv`, device arrays; ``pip install 'mjship[mjx]'``).
+    device (:class:`mjship.gym.mjx_vector.MjxTrackVectorEnv`, device arrays; ``pip install 'mjship[mjx]'``).
     """
     if engine not in ("mujoco", "mjx"):
         raise ValueError(f"engine must be 'mujoco' or 'mjx', got {engine!r}")
@@ -108,7 +108,7 @@ def make_vector_env(
 
         if missing():
             raise ImportError(missing())
-        from mjship.mjx.vector import MjxTrackVectorEnv
+        from mjship.gym.mjx_vector import MjxTrackVectorEnv
 
         return MjxTrackVectorEnv(num_envs, domain=domain, task=task, **kwargs)
     return TrackVectorEnv(num_envs, domain=domain, task=task, **kwargs)

@@ -144,7 +144,7 @@ def path_targets(xp, reference, t):
     (vx, vy), turn_rate)``, the reference point [m], its path heading ``atan2(vy, vx)`` [rad], its velocity
     [m/s] and the path's turn rate ``d heading / dt`` [rad/s]; from the reference's own derivatives (what
     position/velocity/acceleration stack; a constant broadcasts).  ``xp``: numpy (:class:`TrackFleet`) or
-    jax.numpy (the MJX vector environment, :mod:`mjship.mjx.vector`)."""
+    jax.numpy (the MJX vector environment, :mod:`mjship.gym.mjx_vector`)."""
     derivatives = reference._derivatives
     (vx, vy), (ax, ay) = derivatives(t, 1, xp), derivatives(t, 2, xp)
     return derivatives(t, 0, xp), xp.arctan2(vy, vx), (vx, vy), (vx * ay - vy * ax) / (vx * vx + vy * vy)

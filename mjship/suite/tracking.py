@@ -124,7 +124,7 @@ class Track(base.PathStart, base.VesselTask):
         """:meth:`_reward_terms` of N hulls at once (the vector environment's): ``distance`` and
         ``heading_error`` ``(n,)`` [m, rad], the commands ``ctrl`` ``(n, k)`` in action order within
         ``[lo, hi]``; each term ``(n,)``.  ``xp`` and ``tolerance``: the array namespace and dm_control's
-        ``rewards.tolerance`` for it (jax.numpy and :func:`mjship.mjx.vector.tolerance` on MJX)."""
+        ``rewards.tolerance`` for it (jax.numpy and :func:`mjship.gym.mjx_vector.tolerance` on MJX)."""
         s = self._scales
         terms = collections.OrderedDict()
         terms["position"] = tolerance(distance, bounds=(0.0, s["position_bound"]), margin=s["position_margin"])

@@ -1,4 +1,4 @@
-"""The tracking task's vector environment on MJX (mjship.mjx.vector), on the JAX CPU device: from the same
+"""The tracking task's vector environment on MJX (mjship.gym.mjx_vector), on the JAX CPU device: from the same
 starts it is the CPU fleet (mjship.gym.fleet.TrackFleet, the C plugin) to round-off over a 120 s closed loop for
 every planar vessel's task; its autoreset, failures, seeds and start draws are the task's."""
 
@@ -24,8 +24,8 @@ import mjship.gym  # noqa: E402,F401  (registers the ids)
 from mjship.environment.current import Current  # noqa: E402
 from mjship.environment.loads import ConstantLoad  # noqa: E402
 from mjship.gym.fleet import TrackFleet, vector_tasks  # noqa: E402
+from mjship.gym.mjx_vector import MjxBatchEnvironment, MjxTrackFleet, MjxTrackVectorEnv, tolerance  # noqa: E402
 from mjship.gym.vector import TrackVectorEnv  # noqa: E402
-from mjship.mjx.vector import MjxBatchEnvironment, MjxTrackFleet, MjxTrackVectorEnv, tolerance  # noqa: E402
 
 PLANAR = [(d, t) for (d, t) in vector_tasks() if not t.endswith("6dof")]
 
