@@ -37,22 +37,23 @@ HARRIS_LENGTH, HARRIS_KAPPA = 1800.0, 0.0026
 NORSOK_AMPLITUDE, NORSOK_FREQ_SCALE, NORSOK_EXPONENT = 320.0, 172.0, 0.468
 
 
-def pierson_moskowitz(omega, *, hs: float, tp: float) -> np.ndarray:
+def pierson_moskowitz(omega, *, hs: float, tp: float, xp=np) -> np.ndarray:
     """Pierson-Moskowitz (modified, two-parameter ITTC/ISSC) spectrum [m^2 s/rad].
 
     ``S(w) = (5/16) Hs^2 wp^4 w^-5 exp(-5/4 (wp/w)^4)``, ``wp = 2 pi / Tp``
-    (DNV-RP-C205, wave spectra).  ``m0 = Hs^2/16`` exactly.
+    (DNV-RP-C205, wave spectra).  ``m0 = Hs^2/16`` exactly.  ``xp``: numpy, or jax.numpy (a sea drawn on
+    the device, :mod:`mjship.gym.mjx_vector`).
     """
-    omega = np.asarray(omega, float)
+    omega = xp.asarray(omega, float)
     wp = 2.0 * math.pi / tp
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-        s = 5.0 / 16.0 * hs**2 * wp**4 * omega**-5.0 * np.exp(-1.25 * (wp / omega) ** 4)
-    return np.where(omega > 0, s, 0.0)
+        s = 5.0 / 16.0 * hs**2 * wp**4 * omega**-5.0 * xp.exp(-1.25 * (wp / omega) ** 4)
+    return xp.where(omega > 0, s, 0.0)
 
 
-def _peak_enhancement(omega, wp, gamma):
-    sigma = np.where(omega <= wp, *JONSWAP_SIGMA)
-    return gamma ** np.exp(-0.5 * ((omega - wp) / (sigma * wp)) ** 2)
+def _peak_enhancement(omega, wp, gamma, xp=np):
+    sigma = xp.where(omega <= wp, *JONSWAP_SIGMA)
+    return gamma ** xp.exp(-0.5 * ((omega - wp) / (sigma * wp)) ** 2)
 
 
 @functools.lru_cache(maxsize=64)
@@ -74,15 +75,16 @@ def jonswap_normalisation(gamma: float) -> float:
     return 1.0 / m0
 
 
-def jonswap(omega, *, hs: float, tp: float, gamma: float = 3.3) -> np.ndarray:
+def jonswap(omega, *, hs: float, tp: float, gamma: float = 3.3, xp=np) -> np.ndarray:
     """JONSWAP spectrum [m^2 s/rad]: ``A_gamma S_PM(w) gamma^exp(-(w - wp)^2 / (2 sigma^2 wp^2))``.
 
     ``gamma`` is the peak-enhancement factor (3.3: the JONSWAP mean; 1: Pierson-Moskowitz),
-    ``A_gamma`` from :func:`jonswap_normalisation` so that ``m0 = Hs^2/16``.
+    ``A_gamma`` from :func:`jonswap_normalisation` so that ``m0 = Hs^2/16``.  ``xp``: numpy or jax.numpy.
     """
-    omega = np.asarray(omega, float)
+    omega = xp.asarray(omega, float)
     wp = 2.0 * math.pi / tp
-    return jonswap_normalisation(gamma) * pierson_moskowitz(omega, hs=hs, tp=tp) * _peak_enhancement(omega, wp, gamma)
+    pm = pierson_moskowitz(omega, hs=hs, tp=tp, xp=xp)
+    return jonswap_normalisation(gamma) * pm * _peak_enhancement(omega, wp, gamma, xp)
 
 
 def harris(f, *, mean_speed: float) -> np.ndarray:

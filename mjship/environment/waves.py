@@ -54,25 +54,72 @@ from mjship.environment.loads import EnvironmentLoad
 WAVE_SPECTRA = ("jonswap", "pierson_moskowitz")
 
 
-def _sinc_and_h(x: np.ndarray, sin_x: np.ndarray, cos_x: np.ndarray, x_min: float, x_max: float):
+def _sinc_and_h(x: np.ndarray, sin_x: np.ndarray, cos_x: np.ndarray, x_min, x_max, xp=np):
     """``sinc(x) = sin(x)/x`` and ``h(x) = (cos x - sin(x)/x) / x`` (``~ -x/3`` near 0).
 
     With ``x = a l / 2``: ``int_{-l/2}^{l/2} xi e^{-i a xi} d xi = i F(a)``,
     ``F(a) = l cos(a l/2)/a - 2 sin(a l/2)/a^2 = (l^2 / 2) h(a l / 2)``.
-    ``x_min``, ``x_max`` bound ``|x|`` (they pick the branch without a per-element test).
-    Series below ``|x| = 1e-2``: truncation error < 1e-13 relative.
+    ``x_min``, ``x_max`` bound ``|x|`` (they pick the branch without a per-element test; None: not known,
+    each element tested, as under ``jax.jit``).  Series below ``|x| = 1e-2``: truncation error < 1e-13 relative.
     """
-    if x_min >= 1e-2:
+    if x_min is not None and x_min >= 1e-2:
         sinc = sin_x / x
         return sinc, (cos_x - sinc) / x
     x2 = x * x
     series = 1.0 - x2 / 6.0 + x2 * x2 / 120.0, x * (-1.0 / 3.0 + x2 / 30.0)
-    if x_max < 1e-2:
+    if x_max is not None and x_max < 1e-2:
         return series
-    small = np.abs(x) < 1e-2
-    safe = np.where(small, 1.0, x)
-    sinc = np.where(small, series[0], sin_x / safe)
-    return sinc, np.where(small, series[1], (cos_x - sinc) / safe)
+    small = xp.abs(x) < 1e-2
+    safe = xp.where(small, 1.0, x)
+    sinc = xp.where(small, series[0], sin_x / safe)
+    return sinc, xp.where(small, series[1], (cos_x - sinc) / safe)
+
+
+def sea_tables(omega, amplitude, phase, *, hull: HullGeometry, rho: float, xp=np) -> dict:
+    """What :meth:`Waves.wrench` needs of a drawn sea, from its harmonics (``(..., n)`` arrays; a leading axis:
+    one sea a hull): ``omega``, ``amplitude``, ``phase``, the wave numbers ``k = omega^2 / g`` [1/m], ``rga`` =
+    ``rho g a (1 - e^{-k T}) / k`` (the pressure's depth integral over the draft T) [N/m], ``half_l`` and ``half_b``
+    = ``k L / 2`` and ``k B / 2``, and ``m0 = sum a^2 / 2`` [m^2].  ``xp``: numpy or jax.numpy."""
+    k = omega**2 / spectra.GRAVITY
+    z = (1.0 - xp.exp(-k * hull.box_draft)) / k  # depth integral of e^{kz} [m]
+    return dict(
+        omega=omega,
+        amplitude=amplitude,
+        phase=phase,
+        k=k,
+        rga=rho * spectra.GRAVITY * amplitude * z,  # [N/m^2 * m]
+        half_l=k * hull.length / 2.0,
+        half_b=k * hull.beam / 2.0,
+        m0=0.5 * xp.sum(amplitude**2, axis=-1),
+        # pi/2 added to the second three of the six phases: one sine call gives their sines and cosines
+        quarter=xp.concatenate((xp.zeros(3 * k.shape[-1]), xp.full(3 * k.shape[-1], math.pi / 2))),
+    )
+
+
+def first_order_wrench(sea: dict, t, x, y, psi, *, direction: float, hull: HullGeometry, xp=np, bounded=True):
+    """Body-frame ``(X, Y, N)`` [N, N, N m] of the first-order Froude-Krylov loads of one drawn sea
+    (:func:`sea_tables`) on the hull at ``(x, y, psi)`` and time ``t`` (the module docstring's closed forms).
+    ``xp``: numpy (one hull, :meth:`Waves.wrench`) or jax.numpy (one hull under ``jax.vmap``); ``bounded``: the
+    tables' ``half_l``/``half_b`` are sorted, so their ends bound the sinc's argument (numpy's branch choice)."""
+    n = sea["k"].shape[-1]
+    chi = direction - psi
+    c, s = (math.cos(chi), math.sin(chi)) if xp is np else (xp.cos(chi), xp.sin(chi))  # one float: libm's
+    theta = sea["omega"] * t - sea["k"] * (x * math.cos(direction) + y * math.sin(direction)) + sea["phase"]
+    half_x, half_y = sea["half_l"] * c, sea["half_b"] * s  # k_x L/2, k_y B/2
+    # One sine call for sin/cos of the three phases (the per-step hot path).
+    trig = xp.sin(xp.concatenate((half_x, half_y, theta, half_x, half_y, theta)) + sea["quarter"])
+    trig = trig.reshape(2, 3, n)
+    (sx, sy, sin_t), (cx, cy, cos_t) = trig
+    ac, as_ = abs(c), abs(s)
+    lx = (ac * sea["half_l"][0], ac * sea["half_l"][-1]) if bounded else (None, None)
+    ly = (as_ * sea["half_b"][0], as_ * sea["half_b"][-1]) if bounded else (None, None)
+    sinc_x, h_x = _sinc_and_h(half_x, sx, cx, *lx, xp)
+    sinc_y, h_y = _sinc_and_h(half_y, sy, cy, *ly, xp)
+    rga, length, beam = sea["rga"], hull.length, hull.beam
+    big_x = -2.0 * beam * ((rga * sinc_y * sx) @ sin_t)
+    big_y = -2.0 * length * ((rga * sinc_x * sy) @ sin_t)
+    big_n = (rga * (beam * beam * sx * h_y - length * length * sy * h_x)) @ cos_t
+    return big_x, big_y, big_n
 
 
 class Waves(EnvironmentLoad):
@@ -138,15 +185,10 @@ class Waves(EnvironmentLoad):
 
     def reset(self, rng, duration):
         h = spectra.draw_harmonics(rng, self.spectrum, band=self.band, n=self.n_components)
-        k = h.omega**2 / spectra.GRAVITY
         self._components = h
-        self._omega, self._amp, self._phase, self._k = h.omega, h.amplitude, h.phase, k
-        hull = self.hull
-        self._z = (1.0 - np.exp(-k * hull.box_draft)) / k  # depth integral of e^{kz} [m]
-        self._rga = self.rho * spectra.GRAVITY * h.amplitude * self._z  # [N/m^2 * m]
+        self._sea = sea_tables(h.omega, h.amplitude, h.phase, hull=self.hull, rho=self.rho)
+        self._omega, self._amp, self._phase, self._k = h.omega, h.amplitude, h.phase, self._sea["k"]
         self._m0 = h.variance
-        self._half_l, self._half_b = k * hull.length / 2.0, k * hull.beam / 2.0
-        self._quarter = np.concatenate((np.zeros(3 * len(k)), np.full(3 * len(k), math.pi / 2)))
 
     @property
     def components(self) -> spectra.Harmonics:
@@ -176,25 +218,12 @@ class Waves(EnvironmentLoad):
         self._require()
         if self.hs == 0.0:
             return 0.0, 0.0, 0.0, 0.0
-        hull, n = self.hull, self.n_components
-        chi = self.direction - psi
-        c, s = math.cos(chi), math.sin(chi)
-        theta = self._omega * t - self._k * (x * self._cb + y * self._sb) + self._phase
-        half_x, half_y = self._half_l * c, self._half_b * s  # k_x L/2, k_y B/2
-        # One sine call for sin/cos of the three phases (the per-step hot path).
-        trig = np.sin(np.concatenate((half_x, half_y, theta, half_x, half_y, theta)) + self._quarter)
-        trig = trig.reshape(2, 3, n)
-        (sx, sy, sin_t), (cx, cy, cos_t) = trig
-        ac, as_ = abs(c), abs(s)
-        sinc_x, h_x = _sinc_and_h(half_x, sx, cx, ac * self._half_l[0], ac * self._half_l[-1])
-        sinc_y, h_y = _sinc_and_h(half_y, sy, cy, as_ * self._half_b[0], as_ * self._half_b[-1])
-        rga, length, beam = self._rga, hull.length, hull.beam
-        big_x = -2.0 * beam * float((rga * sinc_y * sx) @ sin_t)
-        big_y = -2.0 * length * float((rga * sinc_x * sy) @ sin_t)
-        big_n = float((rga * (beam * beam * sx * h_y - length * length * sy * h_x)) @ cos_t)
+        hull = self.hull
+        big_x, big_y, big_n = map(float, first_order_wrench(self._sea, t, x, y, psi, direction=self.direction, hull=hull))
         big_k = self.frame.heel_sign() * hull.metacentric_height * big_y if self.frame.has_roll else 0.0
         if self.drift_coefficient:
-            drift_x, drift_y = self._drift(c, s)
+            chi = self.direction - psi
+            drift_x, drift_y = self._drift(math.cos(chi), math.sin(chi))
             big_x, big_y = big_x + drift_x, big_y + drift_y
         return big_x, big_y, big_k, big_n
 
