@@ -84,7 +84,7 @@ ALLOWED: dict[str, set[str]] = {
     "scenario": {"controllers", "core", "environment", "metrics", "vessels", "vessels registry"},
     "render": {"core", "environment", "metrics", "render.backend", "scenario"},
     "experiments": {"controllers", "core", "environment", "metrics", "mjx", "scenario", "vessels", "vessels registry"},
-    "gym": {"core", "mjx", "render.backend", "suite registry", "vessels", "vessels registry"},
+    "gym": {"core", "environment", "mjx", "render.backend", "suite registry", "vessels", "vessels registry"},
     "cli": {
         "_version",
         "controllers",

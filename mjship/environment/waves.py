@@ -177,11 +177,11 @@ class Waves(EnvironmentLoad):
         self._components = None
 
     # -- the sea state ------------------------------------------------------------------
-    def spectrum(self, omega):
-        """The sea's one-sided spectrum ``S(omega)`` [m^2 s/rad]."""
+    def spectrum(self, omega, xp=np):
+        """The sea's one-sided spectrum ``S(omega)`` [m^2 s/rad] (``xp``: numpy or jax.numpy)."""
         if self.spectrum_name == "pierson_moskowitz":
-            return spectra.pierson_moskowitz(omega, hs=self.hs, tp=self.tp)
-        return spectra.jonswap(omega, hs=self.hs, tp=self.tp, gamma=self.gamma)
+            return spectra.pierson_moskowitz(omega, hs=self.hs, tp=self.tp, xp=xp)
+        return spectra.jonswap(omega, hs=self.hs, tp=self.tp, gamma=self.gamma, xp=xp)
 
     def reset(self, rng, duration):
         h = spectra.draw_harmonics(rng, self.spectrum, band=self.band, n=self.n_components)
@@ -219,7 +219,9 @@ class Waves(EnvironmentLoad):
         if self.hs == 0.0:
             return 0.0, 0.0, 0.0, 0.0
         hull = self.hull
-        big_x, big_y, big_n = map(float, first_order_wrench(self._sea, t, x, y, psi, direction=self.direction, hull=hull))
+        big_x, big_y, big_n = map(
+            float, first_order_wrench(self._sea, t, x, y, psi, direction=self.direction, hull=hull)
+        )
         big_k = self.frame.heel_sign() * hull.metacentric_height * big_y if self.frame.has_roll else 0.0
         if self.drift_coefficient:
             chi = self.direction - psi
@@ -227,12 +229,12 @@ class Waves(EnvironmentLoad):
             big_x, big_y = big_x + drift_x, big_y + drift_y
         return big_x, big_y, big_k, big_n
 
-    def _drift(self, c: float, s: float) -> tuple[float, float]:
-        """Mean drift ``(X, Y)`` [N] for ``cos, sin`` of the wave direction relative to the bow."""
+    def _drift(self, c: float, s: float, m0=None) -> tuple[float, float]:
+        """Mean drift ``(X, Y)`` [N] for ``cos, sin`` of the wave direction relative to the bow, of the drawn sea's
+        ``m0`` (default this run's; a device sea's, :func:`sea_tables`)."""
         hull = self.hull
-        drift = (
-            self.drift_coefficient * self.rho * spectra.GRAVITY * self._m0 * (hull.length * abs(s) + hull.beam * abs(c))
-        )
+        m0 = self._m0 if m0 is None else m0
+        drift = self.drift_coefficient * self.rho * spectra.GRAVITY * m0 * (hull.length * abs(s) + hull.beam * abs(c))
         return drift * c, drift * s
 
     def drift_wrench(self, psi: float) -> tuple[float, float, float, float]:

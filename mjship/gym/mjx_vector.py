@@ -23,9 +23,15 @@ episodes (the CPU fleet's, for a comparison): from the same starts the two are t
 120 s closed loop (``tests/mjx/test_mjx_vector.py``).
 
 Covered: the planar hulls' tracking tasks (``mjship.gym.fleet.vector_tasks``: the CyberShip's, the 3-DOF
-Otter's, the supply vessel's), in calm water or a constant current (a load whose ``constant_flow`` is true).
-Refused with one line: the 6-DOF Otter (a free hull's measured state is not on the device yet), loads with a
-force or a varying current (waves, wind: through ``xfrc_applied``, not on the MJX path).  MuJoCo resets a
+Otter's, the supply vessel's), in calm water, a constant current (a load whose ``constant_flow`` is true), a
+:class:`~mjship.environment.waves.Waves` sea, or the sum of a sea and constant currents.  A sea is drawn on the
+device at each episode start (its harmonics: one frequency uniform in each of the band's bins, a uniform phase,
+the amplitude of the sea's spectrum, as ``spectra.draw_harmonics`` draws them, from the episode's key) and its
+first-order and mean-drift loads are evaluated on the device before every physics step at the hull's clock and
+pose (:func:`mjship.environment.waves.first_order_wrench`, the CPU sea's own function), written as the world
+wrench at the centre of mass (``xfrc_applied``, held over the step's RK4 stages as MuJoCo holds it), as the CPU
+fleet's sub-steps do.  Refused with one line: the 6-DOF Otter (a free hull's measured state is not on the device
+yet), and any other load (wind, paper B's disturbance, a varying current, a subclass of a load).  MuJoCo resets a
 hull whose acceleration passes 1e10 (a failure on the CPU fleet); here such a hull runs on until its state
 or observation is not finite (then terminated).
 
@@ -49,6 +55,8 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from mjship import suite
+from mjship.environment.loads import SumOfLoads
+from mjship.environment.waves import Waves, first_order_wrench, sea_tables
 from mjship.gym.env import SPACE_DTYPE, action_box, observation_box
 from mjship.gym.fleet import OBSERVATION, BatchTimeStep, path_targets, resolve_task, track_observation
 from mjship.mjx import hull as jhull
@@ -86,6 +94,29 @@ class EnvState(NamedTuple):
     obs: jax.Array  # (n, dim) float64 observation
     key: jax.Array  # (n, 2) each hull's jax.random key (raw uint32 words)
     restart: jax.Array  # (n,) bool: the episode ended at the last step and restarts at the next
+    sea: dict  # each hull's drawn sea (mjship.environment.waves.sea_tables, (n, components) arrays); {}: no waves
+
+
+def device_loads(load) -> tuple[Waves | None, np.ndarray]:
+    """A task's ``load`` as the device takes it: ``(waves, current)``, its :class:`Waves` (or None) and the
+    constant world current [Vx, Vy] [m/s] of the rest; ``ValueError`` (one line) for any other load."""
+    if load is None:
+        return None, np.zeros(2)
+    parts = list(load.loads) if type(load) is SumOfLoads else [load]
+    waves = [part for part in parts if type(part) is Waves]
+    rest = [part for part in parts if type(part) is not Waves]
+    if len(waves) > 1 or not all(getattr(part, "constant_flow", False) for part in rest):
+        raise ValueError(
+            "load: the MJX vector environment takes calm water, a constant current, one Waves sea or their sum "
+            "(wind, paper B's disturbance and varying currents are not on the device)"
+        )
+    if waves and waves[0].frame.has_roll:
+        raise ValueError("load: the MJX vector environment's Waves act on a planar hull (frame without roll)")
+    current = np.zeros(2)
+    for part in rest:
+        if getattr(part, "has_current", False):
+            current = current + np.asarray(part.current(0.0, np.zeros(3)), float)
+    return (waves[0] if waves else None), current
 
 
 def _keys(seeds) -> jax.Array:
@@ -118,12 +149,7 @@ class MjxTrackFleet:
             raise ValueError(
                 "the MJX vector environment reads the native hull plugin's model, which could not be built"
             )
-        load = self.task.load
-        if load is not None and not getattr(load, "constant_flow", False):
-            raise ValueError(
-                "load: the MJX vector environment takes calm water or a constant current only "
-                "(forces and varying currents go through xfrc_applied, which is not on the MJX path)"
-            )
+        self.waves, self.current = device_loads(self.task.load)
         self.n = int(n)
         self.n_sub = int(round(self.single.control_timestep() / physics.timestep()))
         self.step_limit = int(self.single._step_limit)
@@ -139,7 +165,8 @@ class MjxTrackFleet:
         ids, lo, hi = self.task._actuation(physics)
         self._ids, self.lo, self.hi = np.asarray(ids), np.asarray(lo, float), np.asarray(hi, float)
         self.nu = int(model.nu)
-        self.current = np.zeros(2) if load is None else np.array(load.current(0.0, np.zeros(3)), float)
+        self._body = int(np.flatnonzero(model.body_plugin >= 0)[0])  # the hull's (MjxFleet checked it)
+        self._rg, self._nbody = np.array(model.body_ipos[self._body, :2]), int(model.nbody)  # COM from CO, body frame
         self.observation_sizes = collections.OrderedDict(OBSERVATION)
         self._observe_terms = self.task.observe_reward_terms
         if self._observe_terms:
@@ -155,8 +182,9 @@ class MjxTrackFleet:
 
     # -- pure device functions (jitted; ``self`` holds only constants) ---------------------------------------
     def _start(self, key):
-        """One hull's episode start from its key: ``(key, t0, qpos, qvel)`` (PathStart.draw_start's draws)."""
-        key, *parts = jax.random.split(key, 6)
+        """One hull's episode start from its key: ``(key, t0, qpos, qvel, sea)`` (PathStart.draw_start's draws;
+        the sea, where the task has waves, :meth:`_draw_sea`)."""
+        key, *parts = jax.random.split(key, 7)
         task = self.task
         t0 = jax.random.uniform(parts[0], (), minval=0.0, maxval=task.period)
         radius = task.position_noise * jnp.sqrt(jax.random.uniform(parts[1], ()))
@@ -166,7 +194,40 @@ class MjxTrackFleet:
         psi = heading + jax.random.uniform(parts[3], (), minval=-noise, maxval=noise)
         u = jnp.hypot(vx, vy) * jax.random.uniform(parts[4], (), minval=0.5, maxval=1.0)
         q = jnp.array([x + radius * jnp.cos(angle), y + radius * jnp.sin(angle), psi])
-        return key, t0, q, self._qvel(q, jnp.array([u, 0.0, 0.0]))
+        sea = {} if self.waves is None else self._draw_sea(parts[5])
+        return key, t0, q, self._qvel(q, jnp.array([u, 0.0, 0.0])), sea
+
+    def _draw_sea(self, key) -> dict:
+        """One sea from ``key``, as ``spectra.draw_harmonics`` draws one: ``n`` equal bins of the band, a frequency
+        uniform in each, a phase uniform on [0, 2 pi), the amplitude ``sqrt(2 S(w) dw)``; its tables."""
+        w = self.waves
+        lo, hi = w.band
+        n = w.n_components
+        dw = (hi - lo) / n
+        k_omega, k_phase = jax.random.split(key)
+        omega = lo + dw * (jnp.arange(n) + jax.random.uniform(k_omega, (n,)))
+        phase = jax.random.uniform(k_phase, (n,), minval=0.0, maxval=2.0 * np.pi)
+        amplitude = jnp.sqrt(2.0 * w.spectrum(omega, xp=jnp) * dw)
+        return sea_tables(omega, amplitude, phase, hull=w.hull, rho=w.rho, xp=jnp)
+
+    def _xfrc(self, sea, t, q):
+        """The sea's load on one hull at clock ``t`` and pose ``q`` as ``xfrc_applied`` (nbody, 6): the body-frame
+        ``(X, Y, N)`` about CO written as the world wrench at the centre of mass (EngineFleet.substep's)."""
+        w = self.waves
+        x, y, psi = q[0], q[1], q[2]
+        big_x, big_y, big_n = first_order_wrench(
+            sea, t, x, y, psi, direction=w.direction, hull=w.hull, xp=jnp, bounded=False
+        )
+        if w.drift_coefficient:
+            chi = w.direction - psi
+            drift_x, drift_y = w._drift(jnp.cos(chi), jnp.sin(chi), sea["m0"])
+            big_x, big_y = big_x + drift_x, big_y + drift_y
+        if w.hs == 0.0:
+            big_x, big_y, big_n = 0.0 * big_x, 0.0 * big_y, 0.0 * big_n  # Waves.wrench: calm
+        c, s = jnp.cos(psi), jnp.sin(psi)
+        moment = big_n - (self._rg[0] * big_y - self._rg[1] * big_x)
+        wrench = jnp.stack([c * big_x - s * big_y, s * big_x + c * big_y, 0.0 * c, 0.0 * c, 0.0 * c, moment])
+        return jnp.zeros((self._nbody, 6)).at[self._body].set(wrench)
 
     @staticmethod
     def _qvel(q, nu):
@@ -189,24 +250,24 @@ class MjxTrackFleet:
         return jnp.stack(columns, axis=1), terms
 
     def _fresh(self, key):
-        """New episodes from keys ``(n, 2)``: ``(key, qpos, qvel, time, t0, steps, ctrl)`` at their starts."""
-        key, t0, qpos, qvel = jax.vmap(self._start)(key)
+        """New episodes from keys ``(n, 2)``: ``(key, qpos, qvel, time, t0, steps, ctrl, sea)`` at their starts."""
+        key, t0, qpos, qvel, sea = jax.vmap(self._start)(key)
         m = key.shape[0]
-        return key, qpos, qvel, jnp.zeros(m), t0, jnp.zeros(m, jnp.int64), jnp.zeros((m, len(self._ids)))
+        return key, qpos, qvel, jnp.zeros(m), t0, jnp.zeros(m, jnp.int64), jnp.zeros((m, len(self._ids))), sea
 
     @partial(jax.jit, static_argnums=0)
     def _reset(self, key) -> EnvState:
-        key, qpos, qvel, time, t0, steps, ctrl = self._fresh(key)
+        key, qpos, qvel, time, t0, steps, ctrl, sea = self._fresh(key)
         obs, _ = self._observe(qpos, qvel, time, t0, ctrl)
-        return EnvState(qpos, qvel, time, t0, steps, ctrl, obs, key, jnp.zeros(key.shape[0], bool))
+        return EnvState(qpos, qvel, time, t0, steps, ctrl, obs, key, jnp.zeros(key.shape[0], bool), sea)
 
     @partial(jax.jit, static_argnums=0)
-    def _placed(self, key, t0, qpos, nu) -> EnvState:
+    def _placed(self, key, t0, qpos, nu, sea) -> EnvState:
         m = qpos.shape[0]
         time, steps, ctrl = jnp.zeros(m), jnp.zeros(m, jnp.int64), jnp.zeros((m, len(self._ids)))
         qvel = self._qvel(qpos, nu)
         obs, _ = self._observe(qpos, qvel, time, t0, ctrl)
-        return EnvState(qpos, qvel, time, t0, steps, ctrl, obs, key, jnp.zeros(m, bool))
+        return EnvState(qpos, qvel, time, t0, steps, ctrl, obs, key, jnp.zeros(m, bool), sea)
 
     @partial(jax.jit, static_argnums=0)
     def _step(self, state: EnvState, actions):
@@ -218,14 +279,15 @@ class MjxTrackFleet:
         force = jnp.zeros((ctrl.shape[0], self.nu)).at[:, self._ids].set(ctrl)
         fleet, h, current = self.mjx, self.mjx.timestep, jnp.asarray(self.current)
 
-        def period(qpos, qvel, time, command):
+        def period(qpos, qvel, time, command, sea):
             def one(_, s):
-                q, v = fleet.rk4(fleet.params, s[0], s[1], command, current)
+                xfrc = None if self.waves is None else self._xfrc(sea, s[2], s[0])  # at the step's start
+                q, v = fleet.rk4(fleet.params, s[0], s[1], command, current, xfrc)
                 return q, v, s[2] + h
 
             return jax.lax.fori_loop(0, self.n_sub, one, (qpos, qvel, time))
 
-        qpos, qvel, time = jax.vmap(period)(state.qpos, state.qvel, state.time, force)
+        qpos, qvel, time = jax.vmap(period)(state.qpos, state.qvel, state.time, force, state.sea)
         steps = state.steps + 1
         obs, terms = self._observe(qpos, qvel, time, state.t0, ctrl)
         failed = bad_action | ~jnp.isfinite(qpos).all(1) | ~jnp.isfinite(qvel).all(1) | ~jnp.isfinite(obs).all(1)
@@ -234,7 +296,7 @@ class MjxTrackFleet:
         timed_out = steps >= self.step_limit
         # NEXT_STEP autoreset: the episodes that ended at the last step start anew (this step of theirs is dropped)
         restart = state.restart
-        key, q0, v0, time0, t00, steps0, ctrl0 = self._fresh(state.key)
+        key, q0, v0, time0, t00, steps0, ctrl0, sea0 = self._fresh(state.key)
         obs0, _ = self._observe(q0, v0, time0, t00, ctrl0)
 
         def pick(fresh, stepped):
@@ -244,10 +306,11 @@ class MjxTrackFleet:
         key = pick(key, state.key)
         qpos, qvel, time, t0 = pick(q0, qpos), pick(v0, qvel), pick(time0, time), pick(t00, state.t0)
         steps, ctrl, obs = pick(steps0, steps), pick(ctrl0, ctrl), pick(obs0, obs)
+        sea = jax.tree_util.tree_map(pick, sea0, state.sea)
         reward = jnp.where(restart, 0.0, reward)
         terminated = failed & ~restart
         truncated = timed_out & ~restart & ~terminated
-        new = EnvState(qpos, qvel, time, t0, steps, ctrl, obs, key, terminated | truncated)
+        new = EnvState(qpos, qvel, time, t0, steps, ctrl, obs, key, terminated | truncated, sea)
         terms = {name: value for name, value in terms.items() if name != "reward"}
         return new, reward, terminated, truncated, terms
 
@@ -268,12 +331,21 @@ class MjxTrackFleet:
         self.state = self._reset(key)
         return self.state
 
-    def reset_to(self, t0, q, nu) -> EnvState:
+    def reset_to(self, t0, q, nu, seas=None) -> EnvState:
         """Episodes from given starts: ``t0`` (n,) [s] along the path, pose ``q`` (n, 3) [m, m, rad] and body
-        velocity ``nu`` (n, 3) [m/s, m/s, rad/s] (e.g. a :class:`~mjship.gym.fleet.TrackFleet`'s after its reset)."""
+        velocity ``nu`` (n, 3) [m/s, m/s, rad/s] (e.g. a :class:`~mjship.gym.fleet.TrackFleet`'s after its reset);
+        where the task has waves, ``seas``: each hull's drawn harmonics (n ``spectra.Harmonics``, e.g. the CPU
+        fleet's ``Waves.components``)."""
         key = self.state.key if self.state is not None else _keys(range(self.n))
         arrays = [jnp.asarray(np.asarray(a, float)) for a in (t0, q, nu)]
-        self.state = self._placed(key, *arrays)
+        sea: dict = {}
+        if self.waves is not None:
+            if seas is None or len(seas) != self.n:
+                raise ValueError(f"this task has waves: give reset_to the {self.n} hulls' seas")
+            w = self.waves
+            tables = [sea_tables(h.omega, h.amplitude, h.phase, hull=w.hull, rho=w.rho) for h in seas]
+            sea = {name: jnp.asarray(np.stack([t[name] for t in tables])) for name in tables[0]}
+        self.state = self._placed(key, *arrays, sea)
         return self.state
 
     def step(self, actions):
@@ -376,4 +448,4 @@ class MjxBatchEnvironment:
         )
 
 
-__all__ = ["EnvState", "MjxBatchEnvironment", "MjxTrackFleet", "MjxTrackVectorEnv", "tolerance"]
+__all__ = ["device_loads", "EnvState", "MjxBatchEnvironment", "MjxTrackFleet", "MjxTrackVectorEnv", "tolerance"]

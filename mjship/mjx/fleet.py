@@ -33,6 +33,7 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 from mujoco import mjx
+from mujoco.mjx._src import support as mjx_support
 
 from mjship.core.hull import PLANAR_DOFS, HullModel
 from mjship.mjx import hull as jhull
@@ -71,8 +72,10 @@ class MjxFleet:
         self._d0 = mjx.make_data(self.mx)
         self.nu = int(plugin_model.nu)
 
-    def qacc(self, p, qpos, qvel, ctrl, current):
-        """One hull's joint acceleration at a stage (MJX loads, JAX hull)."""
+    def qacc(self, p, qpos, qvel, ctrl, current, xfrc=None):
+        """One hull's joint acceleration at a stage (MJX loads, JAX hull); ``xfrc``: the model's
+        ``xfrc_applied`` (nbody, 6), world wrenches at the bodies' centres of mass, held over the step as
+        MuJoCo holds them (``J' xfrc`` at the stage's pose)."""
         m = self.mx
         d = self._d0.replace(qpos=qpos, qvel=qvel, ctrl=ctrl)
         d = mjx.kinematics(m, d)
@@ -80,25 +83,28 @@ class MjxFleet:
         d = mjx.transmission(m, d)
         d = d.tree_replace({"_impl.actuator_velocity": d._impl.actuator_moment @ qvel})  # as mjx.fwd_velocity
         d = mjx.fwd_actuation(m, d)
-        return jhull.qacc(p, self.dofs, qpos, qvel, d.qfrc_actuator + d.qfrc_applied, current)
+        qfrc = d.qfrc_actuator + d.qfrc_applied
+        if xfrc is not None:
+            qfrc = qfrc + mjx_support.xfrc_accumulate(m, d.replace(xfrc_applied=xfrc))
+        return jhull.qacc(p, self.dofs, qpos, qvel, qfrc, current)
 
-    def rk4(self, p, qpos, qvel, ctrl, current):
-        """One physics step of one hull, MuJoCo's RK4 (``mj_RungeKutta``, 4 stages)."""
+    def rk4(self, p, qpos, qvel, ctrl, current, xfrc=None):
+        """One physics step of one hull, MuJoCo's RK4 (``mj_RungeKutta``, 4 stages); ``xfrc`` as :meth:`qacc`."""
         h, step, turn = self.timestep, self.integrate_pos, self.stage_velocity
-        v1, a1 = qvel, self.qacc(p, qpos, qvel, ctrl, current)
+        v1, a1 = qvel, self.qacc(p, qpos, qvel, ctrl, current, xfrc)
         u1 = v1
         v2 = qvel + h * 0.5 * a1
         q2 = step(qpos, 0.5 * u1, h)
         u2 = turn(v2, h * 0.5 * u1)
-        a2 = self.qacc(p, q2, v2, ctrl, current)
+        a2 = self.qacc(p, q2, v2, ctrl, current, xfrc)
         v3 = qvel + h * 0.5 * a2
         q3 = step(qpos, 0.5 * u2, h)
         u3 = turn(v3, h * 0.5 * u2)
-        a3 = self.qacc(p, q3, v3, ctrl, current)
+        a3 = self.qacc(p, q3, v3, ctrl, current, xfrc)
         v4 = qvel + h * a3
         q4 = step(qpos, u3, h)
         u4 = turn(v4, h * u3)
-        a4 = self.qacc(p, q4, v4, ctrl, current)
+        a4 = self.qacc(p, q4, v4, ctrl, current, xfrc)
         du = u1 / 6 + u2 / 3 + u3 / 3 + u4 / 6
         da = a1 / 6 + a2 / 3 + a3 / 3 + a4 / 6
         return step(qpos, du, h), qvel + h * da

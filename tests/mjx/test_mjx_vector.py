@@ -22,10 +22,13 @@ from dm_control.utils import rewards  # noqa: E402
 
 import mjship.gym  # noqa: E402,F401  (registers the ids)
 from mjship.environment.current import Current  # noqa: E402
-from mjship.environment.loads import ConstantLoad  # noqa: E402
+from mjship.environment.loads import ConstantLoad, SumOfLoads  # noqa: E402
+from mjship.environment.waves import Waves, first_order_wrench, sea_tables  # noqa: E402
 from mjship.gym.fleet import TrackFleet, vector_tasks  # noqa: E402
 from mjship.gym.mjx_vector import MjxBatchEnvironment, MjxTrackFleet, MjxTrackVectorEnv, tolerance  # noqa: E402
 from mjship.gym.vector import TrackVectorEnv  # noqa: E402
+from mjship.vessels.cybership.hull import CYBERSHIP  # noqa: E402
+from mjship.vessels.otter.hull import OTTER_HULL  # noqa: E402
 
 PLANAR = [(d, t) for (d, t) in vector_tasks() if not t.endswith("6dof")]
 
@@ -55,6 +58,16 @@ def _same_starts(cpu: TrackFleet, dev: MjxTrackFleet) -> None:
     dev.reset_to(cpu.t0, q, cpu.plant.dynamics.nu_from_qvel(q, cpu.plant.qvel))
 
 
+def _sea(hull, hs, tp, **kw):
+    return Waves(hs=hs, tp=tp, direction=0.8, hull=hull, n_components=40, **kw)
+
+
+def _seas(cpu: TrackFleet):
+    """The harmonics each CPU hull's sea drew at its episode start (its load a Waves or a sum holding one)."""
+    loads = [load.loads if isinstance(load, SumOfLoads) else [load] for load in cpu.loads]
+    return [next(part for part in parts if isinstance(part, Waves)).components for parts in loads]
+
+
 def _closed_loop(domain, task, seconds, **kw):
     """Each fleet driven for ``seconds`` by the same feedback of its OWN observation; the largest differences."""
     n = 4
@@ -62,7 +75,9 @@ def _closed_loop(domain, task, seconds, **kw):
     cpu.seed(range(10, 10 + n))
     cpu.reset()
     dev = MjxTrackFleet(n, domain=domain, task=task, **kw)
-    _same_starts(cpu, dev)
+    q = cpu.plant.qpos.copy()
+    nu = cpu.plant.dynamics.nu_from_qvel(q, cpu.plant.qvel)
+    dev.reset_to(cpu.t0, q, nu, _seas(cpu) if dev.waves is not None else None)
     policy = _linear_policy(len(cpu._ids), cpu.obs.shape[1])
     scale = np.zeros(cpu.obs.shape[1])
     worst = {"obs": 0.0, "reward": 0.0, "time": 0.0}
@@ -76,6 +91,7 @@ def _closed_loop(domain, task, seconds, **kw):
         worst["time"] = max(worst["time"], float(np.abs(np.asarray(dev.state.time) - cpu.time()).max()))
         for name, value in terms.items():
             np.testing.assert_allclose(np.asarray(value), cpu.last_terms[name], rtol=0, atol=1e-9)
+    worst["final_qpos"] = cpu.plant.qpos.copy()
     return worst
 
 
@@ -93,6 +109,71 @@ def test_closed_loop_in_a_constant_current_equals_the_cpu_fleet():
     """The same in a 0.05 m/s current across the CyberShip's path (the CPU fleet's per-step load route)."""
     worst = _closed_loop("cybership", "track_eight", 30.0, load=Current(speed=0.05, direction=1.0))
     assert worst["obs"] < 1e-9 and worst["reward"] < 1e-9, worst
+
+
+@pytest.mark.parametrize(
+    "domain, hull, hs, tp, speed", [("cybership", CYBERSHIP, 0.03, 1.0, 0.02), ("otter", OTTER_HULL, 0.5, 4.0, 0.2)]
+)
+def test_closed_loop_in_waves_and_a_current_equals_the_cpu_fleet(domain, hull, hs, tp, speed):
+    """A JONSWAP sea (first order and mean drift) with a current across it, 120 s: the device's sea loads (the
+    CPU hulls' drawn harmonics, evaluated on the device at every physics step) give the CPU fleet's run within
+    the calm-water bound (measured: 6e-14 CyberShip, 4e-14 Otter); the sea moves the hulls by more than 1 cm
+    from where a calm run from the same starts ends (so it is felt, not zero)."""
+    waves = _sea(hull, hs, tp, drift_coefficient=0.5)
+    load = SumOfLoads([waves, Current(speed=speed, direction=-1.0)])
+    worst = _closed_loop(domain, "track_eight", 120.0, time_limit=130.0, load=load)
+    assert worst["obs"] < 1e-9 and worst["reward"] < 1e-9, worst
+    calm = _closed_loop(domain, "track_eight", 120.0, time_limit=130.0, load=Current(speed=speed, direction=-1.0))
+    assert np.hypot(*(worst["final_qpos"] - calm["final_qpos"])[:, :2].T).min() > 0.01
+
+
+def test_device_wrench_is_the_numpy_seas():
+    """first_order_wrench on the device (every element's sinc branch tested) against Waves.wrench's numpy
+    path (its branch chosen from the tables' ends), at headings putting the sea ahead, abeam and between
+    (the small-argument series near 0 and pi/2), within 1e-12 of the force's scale."""
+    import jax.numpy as jnp
+
+    waves = _sea(CYBERSHIP, 0.05, 1.2)
+    waves.reset(np.random.default_rng(5), 100.0)
+    h = waves.components
+    host = sea_tables(h.omega, h.amplitude, h.phase, hull=waves.hull, rho=waves.rho)
+    device = {k: jnp.asarray(v) for k, v in host.items()}
+    f = jax.jit(
+        lambda t, x, y, psi: jnp.stack(
+            first_order_wrench(device, t, x, y, psi, direction=0.8, hull=CYBERSHIP, xp=jnp, bounded=False)
+        )
+    )
+    scale = 0.0
+    for psi in (0.8, 0.8 + 1e-9, 0.8 + math.pi / 2, 0.8 - math.pi / 2 + 1e-9, 2.0, -2.5):
+        for t, x, y in ((0.0, 0.0, 0.0), (13.7, 1.5, -2.0), (250.0, -40.0, 12.0)):
+            expected = np.array(waves.wrench(t, x, y, psi))[[0, 1, 3]]
+            scale = max(scale, np.abs(expected).max())
+            np.testing.assert_allclose(np.asarray(f(t, x, y, psi)), expected, rtol=0, atol=1e-12 * max(1.0, scale))
+    assert scale > 0.5  # [N]: a sea that pushes
+
+
+def test_device_seas_are_drawn_from_the_spectrum():
+    """256 seas drawn at reset: each frequency inside its bin of the band, phases on [0, 2 pi), amplitudes
+    sqrt(2 S(w) dw) of the numpy spectrum at the drawn frequencies (1e-12 of the largest), and the seas' mean m0 within 2 %
+    of the spectrum's integral over the band (99.8 % of Hs^2 / 16; each sea's m0 is a random-frequency Riemann sum
+    of it)."""
+    waves = _sea(CYBERSHIP, 0.04, 1.1)
+    fleet = MjxTrackFleet(256, domain="cybership", task="track_circle", load=waves)
+    sea = {k: np.asarray(v) for k, v in fleet.reset(seed=0).sea.items()}
+    lo, hi = waves.band
+    dw = (hi - lo) / waves.n_components
+    bins = lo + dw * np.arange(waves.n_components)
+    assert ((sea["omega"] >= bins) & (sea["omega"] < bins + dw)).all()
+    assert (sea["phase"] >= 0).all() and (sea["phase"] < 2 * np.pi).all() and np.ptp(sea["phase"]) > 6.0
+    amplitude = np.sqrt(2 * waves.spectrum(sea["omega"]) * dw)  # the band's tails reach 1e-160 m: XLA flushes those
+    np.testing.assert_allclose(sea["amplitude"], amplitude, rtol=1e-12, atol=1e-12 * amplitude.max())
+    from scipy import integrate
+
+    expected = integrate.quad(lambda w: float(waves.spectrum(w)), lo, hi, limit=200, points=[2 * np.pi / waves.tp])[0]
+    assert abs(expected / (waves.hs**2 / 16) - 0.998) < 1e-3  # the band holds 99.8 % of m0 (spectrum_band)
+    assert abs(sea["m0"].mean() / expected - 1) < 0.02
+    other = {k: np.asarray(v) for k, v in fleet.reset(seed=1).sea.items()}
+    assert (other["phase"] != sea["phase"]).all()
 
 
 def test_autoreset_next_step():
@@ -189,8 +270,11 @@ def test_start_draws_are_the_tasks():
 def test_refused_with_one_line():
     with pytest.raises(ValueError, match="planar hulls only"):
         MjxTrackFleet(2, domain="otter", task="track_eight_6dof")
-    with pytest.raises(ValueError, match="^load: .*constant current only"):
+    with pytest.raises(ValueError, match="^load: .*one Waves sea or their sum"):
         MjxTrackFleet(2, domain="cybership", task="track_circle", load=ConstantLoad([0.1, 0.0, 0.0]))
+    two_seas = SumOfLoads([_sea(CYBERSHIP, 0.03, 1.0), _sea(CYBERSHIP, 0.02, 2.0)])
+    with pytest.raises(ValueError, match="^load: "):
+        MjxTrackFleet(2, domain="cybership", task="track_circle", load=two_seas)
     with pytest.raises(ValueError, match="^load: "):
         MjxTrackFleet(2, domain="cybership", task="track_circle", load=Current(speed=0.05, speed_std=0.01))
     with pytest.raises(ValueError, match="n must be a positive integer"):
