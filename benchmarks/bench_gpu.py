@@ -15,7 +15,9 @@ Prints, with the JAX device named and the load average at the start and the end 
 * the vector environments of the CyberShip's ``track_circle`` (0.1 s control steps, one RK4 step each, the
   observation and reward included, autoreset on): the CPU fleet's (:class:`mjship.gym.fleet.TrackFleet`, the C
   plugin, the default threads and shards) and the MJX one's (:class:`mjship.gym.mjx_vector.MjxTrackFleet`, every
-  step one jitted call on the device, the actions a device array): env-steps/s and their ratio.
+  step one jitted call on the device, the actions a device array): env-steps/s and their ratio, in calm water
+  and in a sea (first-order and drift loads at every physics step: on the CPU the sea's numpy code hull by hull,
+  on the device :func:`mjship.environment.waves.first_order_wrench` batched).
 """
 
 from __future__ import annotations
@@ -120,19 +122,28 @@ def main(argv=None) -> None:
         f"MJX fleet on {device.platform} ({n} hulls, first call {compile_s:.1f} s with the compile): "
         f"{gpu:,.0f} vessel-steps/s = {gpu / cpu:.3g} x the CPU fleet, {gpu / lean:.3g} x lean"
     )
-    vector(args.envs, args.env_steps, args.repeats, device)
+    vector(args.envs, args.env_steps, args.repeats, device, None)
+    from mjship.environment import Waves
+    from mjship.vessels.cybership.hull import CYBERSHIP
+
+    sea = Waves(hs=0.03, tp=1.0, direction=0.8, hull=CYBERSHIP, n_components=40, drift_coefficient=0.5)
+    vector(args.envs, args.env_steps, args.repeats, device, sea)
     print(f"load average at end: {load()}")
 
 
-def vector(n: int, steps: int, repeats: int, device) -> None:
-    """env-steps/s of the CPU and MJX vector environments of the CyberShip's track_circle (see the docstring)."""
+def vector(n: int, steps: int, repeats: int, device, sea) -> None:
+    """env-steps/s of the CPU and MJX vector environments of the CyberShip's track_circle (see the docstring),
+    in calm water (``sea`` None) or in a sea (its first-order and drift loads at every physics step)."""
     import jax.numpy as jnp
 
     from mjship.gym.fleet import TrackFleet
     from mjship.gym.mjx_vector import MjxTrackFleet
 
+    where = "calm water" if sea is None else f"a sea (Hs {sea.hs} m, Tp {sea.tp} s, {sea.n_components} harmonics)"
+    print(f"vector environments, CyberShip track_circle, {where}:")
+    kw = {} if sea is None else {"load": sea}
     actions = np.random.default_rng(1).uniform(-1.0, 1.0, (steps, n, 2))
-    cpu = TrackFleet(n, domain="cybership", task="track_circle")
+    cpu = TrackFleet(n, domain="cybership", task="track_circle", **kw)
     cpu.seed(range(n))
     cpu.reset()
     best = np.inf
@@ -145,7 +156,7 @@ def vector(n: int, steps: int, repeats: int, device) -> None:
     cpu_rate, threads = n * steps / best, cpu.threads
     cpu.close()
     print(f"CPU vector env (TrackFleet, C plugin, {threads} threads, {n} envs): {cpu_rate:,.0f} env-steps/s")
-    dev = MjxTrackFleet(n, domain="cybership", task="track_circle")
+    dev = MjxTrackFleet(n, domain="cybership", task="track_circle", **kw)
     dev.reset(seed=0)
     on_device = jnp.asarray(actions)
     t = time.perf_counter()
