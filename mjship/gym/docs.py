@@ -144,9 +144,8 @@ def _describe(env_id, spec, env) -> str:
     if (domain, task_name) in vector_tasks():
         out += ["Vector entry point: `gym.make_vec(id, num_envs=N, vectorization_mode='vector_entry_point')`, the"]
         out += ["fleet `mjship.gym.TrackVectorEnv` with these spaces batched."]
-        if not task_name.endswith("6dof"):
-            out += ["With `engine='mjx'` (`mjship[mjx]`): `mjship.gym.mjx_vector.MjxTrackVectorEnv`, every step on the"]
-            out += ["JAX device (physics, observation, reward, autoreset), its arrays device arrays."]
+        out += ["With `engine='mjx'` (`mjship[mjx]`): `mjship.gym.mjx_vector.MjxTrackVectorEnv`, every step on the"]
+        out += ["JAX device (physics, observation, reward, autoreset), its arrays device arrays."]
     out += [""]
 
     # actions

@@ -22,16 +22,17 @@ another episode than :class:`~mjship.gym.fleet.TrackFleet`'s.  :meth:`MjxTrackFl
 episodes (the CPU fleet's, for a comparison): from the same starts the two are the same to round-off over a
 120 s closed loop (``tests/mjx/test_mjx_vector.py``).
 
-Covered: the planar hulls' tracking tasks (``mjship.gym.fleet.vector_tasks``: the CyberShip's, the 3-DOF
-Otter's, the supply vessel's), in calm water, a constant current (a load whose ``constant_flow`` is true), a
+Covered: every tracking task with a vector environment (``mjship.gym.fleet.vector_tasks``: the CyberShip's, the
+Otter's in 3 and 6 degrees of freedom, the supply vessel's; a free hull observed as the CPU fleet observes it, its
+attitude and rates too), in calm water, a constant current (a load whose ``constant_flow`` is true), a
 :class:`~mjship.environment.waves.Waves` sea, or the sum of a sea and constant currents.  A sea is drawn on the
 device at each episode start (its harmonics: one frequency uniform in each of the band's bins, a uniform phase,
 the amplitude of the sea's spectrum, as ``spectra.draw_harmonics`` draws them, from the episode's key) and its
 first-order and mean-drift loads are evaluated on the device before every physics step at the hull's clock and
 pose (:func:`mjship.environment.waves.first_order_wrench`, the CPU sea's own function), written as the world
 wrench at the centre of mass (``xfrc_applied``, held over the step's RK4 stages as MuJoCo holds it), as the CPU
-fleet's sub-steps do.  Refused with one line: the 6-DOF Otter (a free hull's measured state is not on the device
-yet), and any other load (wind, paper B's disturbance, a varying current, a subclass of a load).  MuJoCo resets a
+fleet's sub-steps do (planar hulls; a sea on the 6-DOF hull is refused).  Refused with one line: any other load
+(wind, paper B's disturbance, a varying current, a subclass of a load).  MuJoCo resets a
 hull whose acceleration passes 1e10 (a failure on the CPU fleet); here such a hull runs on until its state
 or observation is not finite (then terminated).
 
@@ -58,7 +59,14 @@ from mjship import suite
 from mjship.environment.loads import SumOfLoads
 from mjship.environment.waves import Waves, first_order_wrench, sea_tables
 from mjship.gym.env import SPACE_DTYPE, action_box, observation_box
-from mjship.gym.fleet import OBSERVATION, BatchTimeStep, path_targets, resolve_task, track_observation
+from mjship.gym.fleet import (
+    FREE_OBSERVATION,
+    OBSERVATION,
+    BatchTimeStep,
+    path_targets,
+    resolve_task,
+    track_observation,
+)
 from mjship.mjx import hull as jhull
 from mjship.mjx.fleet import MjxFleet
 
@@ -85,8 +93,8 @@ def tolerance(x, bounds=(0.0, 0.0), margin=0.0, sigmoid="gaussian", value_at_mar
 class EnvState(NamedTuple):
     """The fleet's state on the device, every field over the hulls (leading axis ``n``)."""
 
-    qpos: jax.Array  # (n, 3) the planar joints [x, y, psi] [m, m, rad]
-    qvel: jax.Array  # (n, 3) their velocities [m/s, m/s, rad/s]
+    qpos: jax.Array  # (n, 3) the planar joints [x, y, psi] [m, m, rad]; a free joint's (n, 7) [m, quaternion]
+    qvel: jax.Array  # (n, 3) their velocities [m/s, m/s, rad/s]; a free joint's (n, 6) (world linear, body angular)
     time: jax.Array  # (n,) each episode's clock [s] (MuJoCo's: time += timestep a physics step)
     t0: jax.Array  # (n,) each episode's start along the reference [s]
     steps: jax.Array  # (n,) control steps since each episode began
@@ -157,17 +165,17 @@ class MjxTrackFleet:
         model = copy.copy(physics.model.ptr)
         plain = physics.source_spec.compile()  # the same MJCF without the plugin, as MJX takes it
         self.mjx = MjxFleet(model, plain)
-        if self.mjx.nq != 3:
-            raise ValueError(
-                f"{self.domain} {self.task_name}: the MJX vector environment steps planar hulls only "
-                "(a free hull's measured state is not on the device)"
-            )
+        self.free = self.mjx.nq == 7  # a free-joint hull (the 6-DOF Otter); else planar slide, slide, hinge
+        if self.free and self.waves is not None:
+            raise ValueError("load: the MJX vector environment's Waves act on a planar hull (not a free joint)")
         ids, lo, hi = self.task._actuation(physics)
         self._ids, self.lo, self.hi = np.asarray(ids), np.asarray(lo, float), np.asarray(hi, float)
         self.nu = int(model.nu)
         self._body = int(np.flatnonzero(model.body_plugin >= 0)[0])  # the hull's (MjxFleet checked it)
         self._rg, self._nbody = np.array(model.body_ipos[self._body, :2]), int(model.nbody)  # COM from CO, body frame
         self.observation_sizes = collections.OrderedDict(OBSERVATION)
+        if self.free:
+            self.observation_sizes.update((key, len(v)) for key, v in FREE_OBSERVATION.items())
         self._observe_terms = self.task.observe_reward_terms
         if self._observe_terms:
             self.observation_sizes["reward_terms"] = len(self.task.reward_terms(physics))
@@ -195,7 +203,8 @@ class MjxTrackFleet:
         u = jnp.hypot(vx, vy) * jax.random.uniform(parts[4], (), minval=0.5, maxval=1.0)
         q = jnp.array([x + radius * jnp.cos(angle), y + radius * jnp.sin(angle), psi])
         sea = {} if self.waves is None else self._draw_sea(parts[5])
-        return key, t0, q, self._qvel(q, jnp.array([u, 0.0, 0.0])), sea
+        qpos, qvel = self._place(q, jnp.array([u, 0.0, 0.0]))
+        return key, t0, qpos, qvel, sea
 
     def _draw_sea(self, key) -> dict:
         """One sea from ``key``, as ``spectra.draw_harmonics`` draws one: ``n`` equal bins of the band, a frequency
@@ -229,18 +238,43 @@ class MjxTrackFleet:
         wrench = jnp.stack([c * big_x - s * big_y, s * big_x + c * big_y, 0.0 * c, 0.0 * c, 0.0 * c, moment])
         return jnp.zeros((self._nbody, 6)).at[self._body].set(wrench)
 
-    @staticmethod
-    def _qvel(q, nu):
-        """The planar joints' velocity of body velocity ``nu`` at pose ``q`` (PlanarDynamics.qvel_from_nu)."""
-        c, s = jnp.cos(q[..., 2]), jnp.sin(q[..., 2])
-        return jnp.stack([c * nu[..., 0] - s * nu[..., 1], s * nu[..., 0] + c * nu[..., 1], nu[..., 2]], axis=-1)
+    def _place(self, q, nu):
+        """One hull's joints ``(qpos, qvel)`` at planar pose ``q`` = ``[x, y, psi]`` with body velocity ``nu`` =
+        ``[u, v, r]``: the planar joints' (PlanarDynamics.qvel_from_nu), or a free joint's level at the waterline
+        (Otter6Dynamics.fleet_start: the quaternion of a yaw, world linear and body angular velocity)."""
+        c, s = jnp.cos(q[2]), jnp.sin(q[2])
+        world = jnp.stack([c * nu[0] - s * nu[1], s * nu[0] + c * nu[1]])
+        if not self.free:
+            return q, jnp.concatenate([world, nu[2:3]])
+        zero = 0.0 * c
+        qpos = jnp.stack([q[0], q[1], zero, jnp.cos(q[2] / 2), zero, zero, jnp.sin(q[2] / 2)])
+        return qpos, jnp.stack([world[0], world[1], zero, zero, zero, nu[2]])
+
+    def _measured(self, qpos, qvel):
+        """A free hull's measured state of its joints (Otter6Dynamics.fleet_state's columns, psi in (-pi, pi]):
+        ``(pose, body velocity, attitude)``: ``[x, y, psi]``, ``[u, v, r]`` and ``[z, phi, theta, w, p, q]``."""
+        w, x, y, z = qpos[3], qpos[4], qpos[5], qpos[6]
+        r20 = 2 * (x * z - w * y)
+        r21, r22 = 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
+        r10, r00 = 2 * (x * y + w * z), 1 - 2 * (y * y + z * z)
+        phi, theta, psi = jnp.arctan2(r21, r22), -jnp.arcsin(jnp.clip(r20, -1.0, 1.0)), jnp.arctan2(r10, r00)
+        lin = jhull.quat_to_mat(qpos[3:7]).T @ qvel[:3]  # R' v: the body-frame linear velocity
+        pose = jnp.stack([qpos[0], qpos[1], psi])
+        return pose, jnp.stack([lin[0], lin[1], qvel[5]]), jnp.stack([qpos[2], phi, theta, lin[2], qvel[3], qvel[4]])
 
     def _observe(self, qpos, qvel, time, t0, ctrl):
         """Observations ``(n, dim)`` and reward terms ``{name: (n,)}`` of hulls in the given state."""
         target, heading, ref_velocity, turn_rate = path_targets(jnp, self.reference, time + t0)
+        if self.free:
+            pose, body, attitude = jax.vmap(self._measured)(qpos, qvel)
+            velocity = {"body_velocity": body}
+        else:
+            pose, attitude, velocity = qpos, None, {"qvel": qvel}
         columns, e_psi = track_observation(
-            jnp, qpos, jnp.stack(target, -1), heading, jnp.stack(ref_velocity, -1), turn_rate, qvel=qvel
+            jnp, pose, jnp.stack(target, -1), heading, jnp.stack(ref_velocity, -1), turn_rate, **velocity
         )
+        if attitude is not None:
+            columns = columns + [attitude[:, k] for k in range(attitude.shape[1])]
         d = jnp.stack(target, -1) - qpos[:, :2]
         terms = self.task.fleet_reward_terms(
             jnp.hypot(d[:, 0], d[:, 1]), e_psi, ctrl, self.lo, self.hi, xp=jnp, tolerance=tolerance
@@ -265,7 +299,7 @@ class MjxTrackFleet:
     def _placed(self, key, t0, qpos, nu, sea) -> EnvState:
         m = qpos.shape[0]
         time, steps, ctrl = jnp.zeros(m), jnp.zeros(m, jnp.int64), jnp.zeros((m, len(self._ids)))
-        qvel = self._qvel(qpos, nu)
+        qpos, qvel = jax.vmap(self._place)(qpos, nu)
         obs, _ = self._observe(qpos, qvel, time, t0, ctrl)
         return EnvState(qpos, qvel, time, t0, steps, ctrl, obs, key, jnp.zeros(m, bool), sea)
 

@@ -30,7 +30,7 @@ from mjship.gym.vector import TrackVectorEnv  # noqa: E402
 from mjship.vessels.cybership.hull import CYBERSHIP  # noqa: E402
 from mjship.vessels.otter.hull import OTTER_HULL  # noqa: E402
 
-PLANAR = [(d, t) for (d, t) in vector_tasks() if not t.endswith("6dof")]
+TASKS = list(vector_tasks())
 
 
 def test_tolerance_is_dm_controls():
@@ -53,11 +53,6 @@ def _linear_policy(k: int, dim: int):
     return lambda obs: np.tanh(np.asarray(obs) @ gain.T)
 
 
-def _same_starts(cpu: TrackFleet, dev: MjxTrackFleet) -> None:
-    q = cpu.plant.qpos.copy()
-    dev.reset_to(cpu.t0, q, cpu.plant.dynamics.nu_from_qvel(q, cpu.plant.qvel))
-
-
 def _sea(hull, hs, tp, **kw):
     return Waves(hs=hs, tp=tp, direction=0.8, hull=hull, n_components=40, **kw)
 
@@ -75,9 +70,8 @@ def _closed_loop(domain, task, seconds, **kw):
     cpu.seed(range(10, 10 + n))
     cpu.reset()
     dev = MjxTrackFleet(n, domain=domain, task=task, **kw)
-    q = cpu.plant.qpos.copy()
-    nu = cpu.plant.dynamics.nu_from_qvel(q, cpu.plant.qvel)
-    dev.reset_to(cpu.t0, q, nu, _seas(cpu) if dev.waves is not None else None)
+    state = cpu.plant.measured_state()  # [x, y, psi, u, v, r, ...] of a planar or a free hull
+    dev.reset_to(cpu.t0, state[:, :3], state[:, 3:6], _seas(cpu) if dev.waves is not None else None)
     policy = _linear_policy(len(cpu._ids), cpu.obs.shape[1])
     scale = np.zeros(cpu.obs.shape[1])
     worst = {"obs": 0.0, "reward": 0.0, "time": 0.0}
@@ -95,10 +89,11 @@ def _closed_loop(domain, task, seconds, **kw):
     return worst
 
 
-@pytest.mark.parametrize("domain, task", PLANAR)
+@pytest.mark.parametrize("domain, task", TASKS)
 def test_closed_loop_equals_the_cpu_fleet(domain, task):
     """120 s of closed loop from the CPU fleet's starts: every observation column within 1e-9 of its scale, each
     reward within 1e-9, the clocks bit for bit.  Measured: 3e-15 (CyberShip) to 1e-13 (supply, Otter) relative;
+    the 6-DOF Otter's attitude and rates too;
     the bound leaves room for another platform's libm (XLA's sin/exp against numpy's) amplified over 1200 steps."""
     worst = _closed_loop(domain, task, 120.0, time_limit=130.0)
     assert worst["obs"] < 1e-9 and worst["reward"] < 1e-9, worst
@@ -268,8 +263,8 @@ def test_start_draws_are_the_tasks():
 
 
 def test_refused_with_one_line():
-    with pytest.raises(ValueError, match="planar hulls only"):
-        MjxTrackFleet(2, domain="otter", task="track_eight_6dof")
+    with pytest.raises(ValueError, match="^load: .*planar hull"):
+        MjxTrackFleet(2, domain="otter", task="track_eight_6dof", load=_sea(OTTER_HULL, 0.5, 4.0))
     with pytest.raises(ValueError, match="^load: .*one Waves sea or their sum"):
         MjxTrackFleet(2, domain="cybership", task="track_circle", load=ConstantLoad([0.1, 0.0, 0.0]))
     two_seas = SumOfLoads([_sea(CYBERSHIP, 0.03, 1.0), _sea(CYBERSHIP, 0.02, 2.0)])
