@@ -7,8 +7,9 @@ actuators' clamp, ``reset``/``reset_rows``/``take``, the flags and the reset tes
 :class:`~mjship.mjx.fleet.MjxFleet` (MuJoCo's RK4 scheme, the JAX hull at every stage).  So a sample's run is its CPU run to round-off, the rest of the
 experiment (controller, scoring, files) being the same code.
 
-What it does not run (refused with one line, before any work): MuJoCo's Euler (MJX steps RK4 only),
-loads through ``xfrc_applied`` (waves, wind, paper B's disturbance: the fleet's ``substep``), hulls whose
+Loads through ``xfrc_applied`` (paper B's disturbance, waves, wind: the fleet's ``substep``, evaluated on the host
+each physics step as for the MuJoCo engine) go to the device with the commands and are held over the step.
+What it does not run (refused with one line, before any work): MuJoCo's Euler (MJX steps RK4 only), hulls whose
 actuators have their own state (the Otter's shaft speeds) and models with plugins beside the hull's.
 MuJoCo resets a hull whose acceleration or state passes 1e10 (then flagged); on MJX such a hull runs on
 until it is not finite or the experiment's divergence test flags it (10 m off the path, far earlier).
@@ -21,7 +22,7 @@ import hashlib
 import mujoco
 import numpy as np
 
-from mjship.core.engine_fleet import CTRL, STATE, EngineFleet, _offset
+from mjship.core.engine_fleet import CTRL, CTRL_XFRC, STATE, EngineFleet, _offset
 from mjship.core.hull import HullModel
 from mjship.mjx import hull as jhull
 from mjship.mjx.fleet import MjxFleet
@@ -105,21 +106,22 @@ class MjxEngineFleet(EngineFleet):
     def _single(self, nstep: int, control: np.ndarray, spec: int, only) -> np.ndarray:
         """Every hull's state after ``nstep`` MJX RK4 steps with ``control`` held (``only`` is None: this fleet
         has no shards to rerun); :meth:`EngineFleet._run` keeps it and flags the hulls gone non-finite.  Loads
-        through ``xfrc_applied`` (:meth:`EngineFleet.substep`) are refused (``ValueError``)."""
-        if spec != CTRL:
-            raise ValueError(
-                "the mjx engine runs calm water only (no loads through xfrc_applied: waves, wind, "
-                "paper B's disturbance)"
-            )
+        through ``xfrc_applied`` (:meth:`EngineFleet.substep`'s, ``spec`` CTRL_XFRC) are held over the step as
+        MuJoCo holds them."""
         import jax.numpy as jnp
 
         m, n = self.model, self.n
         nq, nv = int(m.nq), int(m.nv)
         current = self.current if self.current is not None else np.zeros((n, 2))
         inputs = [self.qpos, self.qvel, control[:, :1, : m.nu], current]
+        if spec == CTRL_XFRC:  # the loads EngineFleet.substep wrote, as xfrc_applied (nbody, 6) a hull
+            inputs.append(control[:, :1, self._xfrc : self._xfrc + 6 * m.nbody].reshape(n, 1, m.nbody, 6))
+        elif spec != CTRL:
+            raise ValueError(f"the mjx engine takes the commands and xfrc_applied, not state spec {spec}")
         if self._mjx.shared and bucket(n) > n:  # rows of the first hull, run and dropped
             inputs = [np.concatenate([a, np.repeat(a[:1], bucket(n) - n, axis=0)]) for a in inputs]
-        qs, vs = self._mjx.run(*(jnp.asarray(np.ascontiguousarray(a, float)) for a in inputs), int(nstep))
+        device = [jnp.asarray(np.ascontiguousarray(a, float)) for a in inputs]
+        qs, vs = self._mjx.run(*device[:4], int(nstep), *device[4:])
         last = self.state.copy()
         last[:, self._q : self._q + nq] = np.asarray(qs)[:n, 0]
         last[:, self._v : self._v + nv] = np.asarray(vs)[:n, 0]

@@ -136,27 +136,30 @@ class MjxFleet:
         return jnp.concatenate([pos, jhull.quat_mul(quat, turn)])
 
     @partial(jax.jit, static_argnums=(0, 5))
-    def run(self, qpos, qvel, ctrl, current, steps: int):
+    def run(self, qpos, qvel, ctrl, current, steps: int, xfrc=None):
         """Every hull through ``ctrl.shape[1]`` control periods of ``steps`` physics steps each.
 
         ``qpos`` (n, nq), ``qvel`` (n, nv); ``ctrl`` (n, periods, nu), held over each period; ``current``
-        (n, 2) world [Vx, Vy] [m/s], held.  Returns ``(qpos, qvel)`` at every period's end, (n, periods, nq)
-        and (n, periods, nv).
+        (n, 2) world [Vx, Vy] [m/s], held; ``xfrc`` (n, periods, nbody, 6) or None: the model's
+        ``xfrc_applied`` [N, N m], held over each period as ``ctrl`` is (:meth:`qacc`).  Returns ``(qpos, qvel)``
+        at every period's end, (n, periods, nq) and (n, periods, nv).
         """
 
-        def one(p, q, v, u, c):
-            def period(state, command):
+        def one(p, q, v, u, c, x):
+            def period(state, held):
+                command, wrench = held
+
                 def step(_, s):
-                    return self.rk4(p, s[0], s[1], command, c)
+                    return self.rk4(p, s[0], s[1], command, c, wrench)
 
                 state = jax.lax.fori_loop(0, steps, step, state)
                 return state, state
 
-            _, (qs, vs) = jax.lax.scan(period, (q, v), u)
+            _, (qs, vs) = jax.lax.scan(period, (q, v), (u, x))
             return qs, vs
 
-        axes = (None if self.shared else 0, 0, 0, 0, 0)
-        return jax.vmap(one, in_axes=axes)(self.params, qpos, qvel, ctrl, current)
+        axes = (None if self.shared else 0, 0, 0, 0, 0, None if xfrc is None else 0)
+        return jax.vmap(one, in_axes=axes)(self.params, qpos, qvel, ctrl, current, xfrc)
 
 
 def vessel_steps(n: int, periods: int, steps: int) -> int:

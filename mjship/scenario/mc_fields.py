@@ -57,7 +57,7 @@ MC_FIELDS = {
         "str",
         "mujoco",
         choices=("mujoco", "mjx"),
-        doc="the samples' physics: MuJoCo with the hull plugin, or MJX on a JAX device (mjship[mjx]; RK4, calm water)",
+        doc="the samples' physics: MuJoCo with the hull plugin, or MJX on a JAX device (mjship[mjx]; RK4)",
     ),
 }
 

@@ -17,8 +17,10 @@ from mjship.mjx.engine import MjxEngineFleet, bucket  # noqa: E402
 from mjship.scenario.scenario import load_scenario  # noqa: E402
 
 
-def _scores(engine: str, samples: int, duration: float):
+def _scores(engine: str, samples: int, duration: float, **disturbance):
     scenario = load_scenario("paper-b-mc-eight").with_changes("scenario", duration=duration)
+    if disturbance:
+        scenario = scenario.with_changes("disturbance", **disturbance)
     experiment = Experiment.from_scenario(scenario.with_changes("montecarlo", engine=engine), samples=samples, seed=1)
     return [run_chunk(chunk) for chunk in experiment.chunks(samples)]
 
@@ -37,6 +39,26 @@ def test_every_sample_on_mjx_scores_as_on_the_mujoco_engine():
         relative.append(np.abs(a["cost"] - b["cost"]) / np.abs(a["cost"]))
     relative = np.concatenate(relative)
     assert np.median(relative) <= 1e-9 and relative.max() <= 1e-4, relative
+
+
+def test_disturbed_samples_on_mjx_score_as_on_the_mujoco_engine():
+    """Paper B's disturbance (its loads evaluated on the host every physics step and written as xfrc_applied, as
+    for the MuJoCo engine) on 3 controllers x 4 samples x 30 s: the same flags, the median cost within 1e-9
+    relative and every one within 1e-4 (the calm-water test's bounds and reasons; measured, 8 samples x 60 s:
+    median 5.0e-12, worst 1.6e-8), and the disturbance is felt: every cost differs from its calm one by more than
+    0.1 %, ten times the bound (measured: 0.78 % to 1.8e6 times)."""
+    kw = {"type": "paper_b"}
+    cpu, mjx = _scores("mujoco", 4, 30.0, **kw), _scores("mjx", 4, 30.0, **kw)
+    calm = _scores("mujoco", 4, 30.0)
+    relative, felt = [], []
+    for a, b, c in zip(cpu, mjx, calm):
+        assert a["label"] == b["label"]
+        np.testing.assert_array_equal(a["diverged"], b["diverged"])
+        relative.append(np.abs(a["cost"] - b["cost"]) / np.abs(a["cost"]))
+        felt.append(np.abs(a["cost"] - c["cost"]) / np.abs(c["cost"]))
+    relative = np.concatenate(relative)
+    assert np.median(relative) <= 1e-9 and relative.max() <= 1e-4, relative
+    assert np.concatenate(felt).min() > 1e-3, felt
 
 
 def test_a_compacted_fleet_steps_its_hulls_bit_for_bit_as_the_whole_fleet():
@@ -58,8 +80,6 @@ def test_a_compacted_fleet_steps_its_hulls_bit_for_bit_as_the_whole_fleet():
 
 def test_what_mjx_does_not_run_is_refused_naming_the_key(tmp_path, capsys):
     base = load_scenario("paper-b-mc-eight").with_changes("montecarlo", engine="mjx")
-    with pytest.raises(ScenarioError, match=r'\[montecarlo\]\.engine: "mjx": .*calm water only'):
-        Experiment.from_scenario(base.with_changes("disturbance", type="paper_b"), samples=2)
     with pytest.raises(ScenarioError, match=r'\[montecarlo\]\.engine: "mjx": .*RK4 only'):
         Experiment.from_scenario(base.with_changes("scenario", integrator="euler", timestep=0.01), samples=2)
     out = tmp_path / "run"

@@ -266,7 +266,7 @@ class Experiment:
         q0, nu0 = scenario.initial_state(reference)
         load = batch_load(scenario, params, [d["disturbance_seed"] for d in draws], s["control_period"])
         if self.options["engine"] == "mjx":
-            plant = on_mjx(plant, vessel_type, vessel, s["timestep"], has_load=load is not None)
+            plant = on_mjx(plant, vessel_type, vessel, s["timestep"])
         return {
             "plant": plant,
             "controller": controller,
@@ -279,14 +279,12 @@ class Experiment:
         }
 
 
-def on_mjx(fleet, vessel_type, vessel: dict, timestep: float, *, has_load: bool):
+def on_mjx(fleet, vessel_type, vessel: dict, timestep: float):
     """``fleet`` (an engine fleet) with its physics on MJX (:class:`mjship.mjx.engine.MjxEngineFleet`), or
     ``ScenarioError`` naming ``[montecarlo].engine`` where it cannot run there."""
     from mjship.mjx import missing
 
     why = missing()
-    if why is None and has_load:
-        why = "the mjx engine runs calm water only (no [disturbance]: loads through xfrc_applied are not on it)"
     if why is None:
         from mjship.mjx.engine import unsupported
 
