@@ -4,6 +4,12 @@
     python benchmarks/bench_mc.py --quick      # 3 x 100 samples
     python benchmarks/bench_mc.py --no-half    # skip the half-step run
     python benchmarks/bench_mc.py --samples 200   # 3 x 200 samples
+    python benchmarks/bench_mc.py --engine mjx --samples 100   # the mjx engine against the MuJoCo engine
+    python benchmarks/bench_mc.py --engine mjx --samples 100000 --no-cpu   # issue 25's 1e5-sample run (a GPU)
+
+With ``--engine mjx`` (``mjship[mjx]``) it runs the experiment on the mjx engine (the samples' physics on the
+default JAX device, named) and, unless ``--no-cpu``, on the MuJoCo engine in the same run: wall time, vessel-steps
+and vessel-steps/s of each, their ratio, and how far the costs are apart (median and worst relative); nothing else.
 
 Prints (issue 19's targets: ``mjship mc paper-b-mc-eight``, 3 x 1000 samples x 400 s at RK4 with a step
 whose error is below 1e-6 m, <= 15 s wall on this 2-core machine; against the same experiment at half
@@ -145,11 +151,42 @@ def run(scenario, samples: int, folder: Path):
     return experiment, wall, cpu, steps
 
 
+def compare_engines(scenario, samples: int, *, cpu_run: bool) -> None:
+    """The experiment on the mjx engine and (``cpu_run``) on the MuJoCo engine, in this run (``--engine mjx``)."""
+    import jax
+
+    device = jax.devices()[0]
+    s = scenario.settings
+    runs = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for engine in ("mjx", "mujoco") if cpu_run else ("mjx",):
+            folder = Path(tmp) / engine
+            _, wall, cpu, steps = run(scenario.with_changes("montecarlo", engine=engine), samples, folder)
+            runs[engine] = wall, steps, costs(folder / "samples.csv")
+            where = f"JAX {jax.__version__} on {device.platform} ({device.device_kind})" if engine == "mjx" else "CPU"
+            print(
+                f"{engine} engine ({where}), 3 x {samples} samples x {s['duration']:g} s at RK4 {s['timestep']:g} s: "
+                f"{wall:.1f} s wall, {cpu:.1f} CPU-s, {steps / 1e6:.2f} M vessel-steps, {steps / wall:,.0f} vessel-steps/s"
+            )
+    if cpu_run:
+        (wall_x, steps_x, a), (wall_c, steps_c, b) = runs["mjx"], runs["mujoco"]
+        keys = sorted(k for k in a if np.isfinite(a[k]) and np.isfinite(b[k]))
+        rel = np.array([abs(a[k] - b[k]) / abs(b[k]) for k in keys])
+        same = sum(np.isfinite(a[k]) == np.isfinite(b[k]) for k in a)
+        print(
+            f"mjx / mujoco: {wall_c / wall_x:.3g}x the speed (wall), {(steps_x / wall_x) / (steps_c / wall_c):.3g}x the "
+            f"vessel-steps/s; {same} of {len(a)} samples flagged alike; costs relative: median {np.median(rel):.1e}, "
+            f"worst {rel.max():.1e}"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="3 x 100 samples instead of 3 x 1000")
     parser.add_argument("--no-half", action="store_true", help="skip the experiment at half the step")
     parser.add_argument("--samples", type=int, default=1000, help="samples per controller (default 1000)")
+    parser.add_argument("--engine", choices=("mujoco", "mjx"), default="mujoco", help="mjx: compare the engines")
+    parser.add_argument("--no-cpu", action="store_true", help="with --engine mjx: skip the MuJoCo engine's run")
     args = parser.parse_args()
     lean_timer()  # the baseline's timer setting is the workers'
     print(
@@ -164,6 +201,10 @@ def main() -> None:
     )
     samples = 100 if args.quick else args.samples
     cores = os.cpu_count() or 1
+    if args.engine == "mjx":
+        compare_engines(scenario, samples, cpu_run=not args.no_cpu)
+        print(f"load average at end {os.getloadavg()[0]:.2f}")
+        return
     with tempfile.TemporaryDirectory() as tmp:
         experiment, wall, cpu, steps = run(scenario, samples, Path(tmp) / "mc")
         chunk_files = sorted((Path(tmp) / "mc" / "chunks").glob("*.npz"))
