@@ -142,6 +142,10 @@ class MjxTrackFleet:
     Parameters: ``n`` hulls; ``domain``, ``task``, ``reference`` and ``**task_kwargs`` as for
     :class:`mjship.gym.fleet.TrackFleet` (``time_limit`` [s], ``control_timestep`` [s], ``physics_timestep`` [s],
     ``params``, ``position_noise`` [m], ``heading_noise`` [rad], ``load``, ``observe_reward_terms``).
+
+    The physics is float64 (the C plugin's ``mjtNum``): making a fleet switches JAX to float64 for the whole
+    process (``jax_enable_x64``, :func:`mjship.mjx.hull.enable_x64`), so arrays a learner then makes without a
+    dtype are float64 too (slower on most GPUs: give them ``jnp.float32``).
     """
 
     def __init__(self, n: int, *, domain: str | None = None, task: str | None = None, reference=None, **task_kwargs):
@@ -149,7 +153,6 @@ class MjxTrackFleet:
             raise ValueError(f"n must be a positive integer, got {n!r}")
         if "random" in task_kwargs:
             raise ValueError("seed the fleet with reset(seed=...), not random=")
-        jhull.enable_x64()
         self.domain, self.task_name = resolve_task(domain, task, reference)
         self.single = suite.load(self.domain, self.task_name, task_kwargs=task_kwargs)  # checks every argument
         self.task, physics = self.single.task, self.single.physics
@@ -158,6 +161,9 @@ class MjxTrackFleet:
                 "the MJX vector environment reads the native hull plugin's model, which could not be built"
             )
         self.waves, self.current = device_loads(self.task.load)
+        if self.waves is not None and self.waves.hs == 0.0:
+            self.waves = None  # a calm sea: no load (Waves.wrench's zeros)
+        jhull.enable_x64()  # the arguments are good: the physics is float64 from here on
         self.n = int(n)
         self.n_sub = int(round(self.single.control_timestep() / physics.timestep()))
         self.step_limit = int(self.single._step_limit)
@@ -187,6 +193,7 @@ class MjxTrackFleet:
         self.term_names = list(self.task.reward_terms(physics))
         self.reference = self.task._base_reference
         self.state: EnvState | None = None
+        self.valid = None  # (n,) bool after a step: False where a hull failed or restarted at it
 
     # -- pure device functions (jitted; ``self`` holds only constants) ---------------------------------------
     def _start(self, key):
@@ -231,8 +238,6 @@ class MjxTrackFleet:
             chi = w.direction - psi
             drift_x, drift_y = w._drift(jnp.cos(chi), jnp.sin(chi), sea["m0"])
             big_x, big_y = big_x + drift_x, big_y + drift_y
-        if w.hs == 0.0:
-            big_x, big_y, big_n = 0.0 * big_x, 0.0 * big_y, 0.0 * big_n  # Waves.wrench: calm
         c, s = jnp.cos(psi), jnp.sin(psi)
         moment = big_n - (self._rg[0] * big_y - self._rg[1] * big_x)
         wrench = jnp.stack([c * big_x - s * big_y, s * big_x + c * big_y, 0.0 * c, 0.0 * c, 0.0 * c, moment])
@@ -346,7 +351,8 @@ class MjxTrackFleet:
         truncated = timed_out & ~restart & ~terminated
         new = EnvState(qpos, qvel, time, t0, steps, ctrl, obs, key, terminated | truncated, sea)
         terms = {name: value for name, value in terms.items() if name != "reward"}
-        return new, reward, terminated, truncated, terms
+        valid = ~(failed | restart)  # this step's info means something (TrackVectorEnv's Gymnasium masks)
+        return new, reward, terminated, truncated, terms, valid
 
     # -- the host's side -----------------------------------------------------------------------------
     def reset(self, seed=None) -> EnvState:
@@ -358,7 +364,7 @@ class MjxTrackFleet:
             else:
                 key = self.state.key
         else:
-            seeds = [int(seed) + i for i in range(self.n)] if np.ndim(seed) == 0 else list(seed)
+            seeds = [int(seed) + i for i in range(self.n)] if np.ndim(seed) == 0 else [int(s) for s in seed]
             if len(seeds) != self.n:
                 raise ValueError(f"need {self.n} seeds, got {len(seeds)}")
             key = _keys(seeds)
@@ -387,7 +393,7 @@ class MjxTrackFleet:
         terms)``, device arrays; :attr:`state` (its ``obs``, float64) updated."""
         if self.state is None:
             raise RuntimeError("call reset() before step()")
-        self.state, reward, terminated, truncated, terms = self._step(self.state, actions)
+        self.state, reward, terminated, truncated, terms, self.valid = self._step(self.state, actions)
         return reward, terminated, truncated, terms
 
     def observation_dict(self) -> collections.OrderedDict:
@@ -406,15 +412,38 @@ class MjxTrackVectorEnv(VectorEnv):
     with ``s + i``, autoreset ``NEXT_STEP``, ``terminated`` on a failure or a non-finite action, ``truncated`` at
     the time limit, float32 observations and float64 rewards, ``info["reward_<term>"]``), but every array it
     returns is a ``jax.Array`` on the device and the episodes are :class:`MjxTrackFleet`'s (JAX's draws).
-    ``info`` holds ``"time"`` [s] and the reward terms without Gymnasium's ``"_<key>"`` masks (a restarted or
-    failed sub-environment's values there mean nothing: it is the one ``terminated | truncated`` last step).
+    ``info`` after a step: ``"time"`` [s] and every reward term as ``"reward_<term>"``, each with Gymnasium's
+    ``"_<key>"`` mask, False for a sub-environment that failed or restarted at this step (as the CPU one's).
+    ``autoreset_mode`` other than ``NEXT_STEP`` is refused; the CPU fleet's ``threads``, ``shard`` and
+    ``fast_timer`` do not apply here and are refused naming the key.  Making one switches JAX to float64 for the
+    process (:class:`MjxTrackFleet`).
     """
 
     metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
-    def __init__(self, num_envs: int, *, domain=None, task=None, reference=None, render_mode=None, **task_kwargs):
+    def __init__(
+        self,
+        num_envs: int,
+        *,
+        domain=None,
+        task=None,
+        reference=None,
+        render_mode=None,
+        autoreset_mode: AutoresetMode | str | None = None,
+        **task_kwargs,
+    ):
         if render_mode is not None:
             raise ValueError("the vector environment does not render; render a SuiteEnv of the same task")
+        if autoreset_mode is not None:
+            mode = autoreset_mode.value if isinstance(autoreset_mode, AutoresetMode) else str(autoreset_mode)
+            if mode != AutoresetMode.NEXT_STEP.value:
+                raise ValueError(
+                    f"autoreset_mode {mode!r} is not implemented: the fleet resets an ended sub-environment at its "
+                    f"next step ({AutoresetMode.NEXT_STEP.value!r}, Gymnasium's default)"
+                )
+        for key in ("threads", "shard", "fast_timer"):
+            if key in task_kwargs:
+                raise ValueError(f"{key}: a setting of the CPU vector env (engine='mujoco'); the MJX one has none")
         self.fleet = MjxTrackFleet(num_envs, domain=domain, task=task, reference=reference, **task_kwargs)
         self.num_envs = self.fleet.n
         single = self.fleet.single
@@ -432,8 +461,10 @@ class MjxTrackVectorEnv(VectorEnv):
 
     def step(self, actions):
         reward, terminated, truncated, terms = self.fleet.step(actions)
-        state = self.fleet.state
-        info = {"time": state.time, **{f"reward_{k}": v for k, v in terms.items()}}
+        state, valid = self.fleet.state, self.fleet.valid
+        info = {"time": state.time, "_time": valid}
+        for name, value in terms.items():
+            info[f"reward_{name}"], info[f"_reward_{name}"] = value, valid
         return state.obs.astype(SPACE_DTYPE), reward, terminated, truncated, info
 
 
@@ -480,6 +511,15 @@ class MjxBatchEnvironment:
             (k, specs.Array((self.fleet.n, size), np.float64, name=k))
             for k, size in self.fleet.observation_sizes.items()
         )
+
+    def close(self) -> None:
+        """dm_env's ``close`` (also on leaving a ``with`` block): the device fleet holds no threads or files."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
 
 __all__ = ["device_loads", "EnvState", "MjxBatchEnvironment", "MjxTrackFleet", "MjxTrackVectorEnv", "tolerance"]

@@ -8,7 +8,8 @@ actuators' clamp, ``reset``/``reset_rows``/``take``, the flags and the reset tes
 experiment (controller, scoring, files) being the same code.
 
 Loads through ``xfrc_applied`` (paper B's disturbance, waves, wind: the fleet's ``substep``, evaluated on the host
-each physics step as for the MuJoCo engine) go to the device with the commands and are held over the step.
+each physics step as for the MuJoCo engine) go to the device with the commands and are held over the step: one
+host-device round trip a physics step (correct, and slow on a CPU device), for hulls of one centre of mass.
 What it does not run (refused with one line, before any work): MuJoCo's Euler (MJX steps RK4 only), hulls whose
 actuators have their own state (the Otter's shaft speeds) and models with plugins beside the hull's.
 MuJoCo resets a hull whose acceleration or state passes 1e10 (then flagged); on MJX such a hull runs on
@@ -86,6 +87,8 @@ class MjxEngineFleet(EngineFleet):
                 own = {key: HullModel.from_model(m, self._body) for key, m in distinct.items()}
                 _mjx = MjxFleet(self.model, plain_model, hulls=[own[id(m)] for m in self.models])
         self._mjx = _mjx
+        # the device model's one centre of mass takes every hull's xfrc_applied (MJX's J' xfrc at its xipos)
+        self._one_com = all(np.array_equal(x.body_ipos, self.model.body_ipos) for x in self.models)
         m = self.model
         self._q = _offset(m, STATE, mujoco.mjtState.mjSTATE_QPOS)
         self._v = _offset(m, STATE, mujoco.mjtState.mjSTATE_QVEL)
@@ -115,6 +118,10 @@ class MjxEngineFleet(EngineFleet):
         current = self.current if self.current is not None else np.zeros((n, 2))
         inputs = [self.qpos, self.qvel, control[:, :1, : m.nu], current]
         if spec == CTRL_XFRC:  # the loads EngineFleet.substep wrote, as xfrc_applied (nbody, 6) a hull
+            if not self._one_com:
+                raise ValueError(
+                    "the mjx engine applies loads at one centre of mass: these hulls' centres of mass differ"
+                )
             inputs.append(control[:, :1, self._xfrc : self._xfrc + 6 * m.nbody].reshape(n, 1, m.nbody, 6))
         elif spec != CTRL:
             raise ValueError(f"the mjx engine takes the commands and xfrc_applied, not state spec {spec}")

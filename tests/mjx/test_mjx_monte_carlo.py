@@ -88,3 +88,22 @@ def test_what_mjx_does_not_run_is_refused_naming_the_key(tmp_path, capsys):
     )
     assert "--workers: the mjx engine runs its chunks in this process" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_loads_on_hulls_of_different_centres_of_mass_are_refused():
+    """MJX applies xfrc_applied at its one device model's centre of mass: a fleet whose hulls' centres of mass
+    differ gets its loads refused (one line), not applied at the wrong point; without loads it runs."""
+    import copy
+
+    scenario = load_scenario("paper-b-mc-eight").with_changes("montecarlo", engine="mjx")
+    experiment = Experiment.from_scenario(scenario, samples=2, seed=1)
+    fleet = experiment.chunk_setup(experiment.chunks(2)[0])["plant"]
+    other = copy.copy(fleet.model)
+    other.body_ipos[fleet._body, 0] += 0.01
+    from mjship.core.engine_fleet import EngineFleet
+
+    mixed = MjxEngineFleet(EngineFleet([fleet.model, other], fleet.dynamics), fleet._plain)
+    mixed.reset(np.zeros(3), np.array([[0.1, 0.0, 0.0], [0.1, 0.0, 0.0]]))
+    with pytest.raises(ValueError, match="centres of mass differ"):
+        mixed.substep(np.ones((2, 3)))
+    assert not mixed.advance(2).any()

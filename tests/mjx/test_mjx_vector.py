@@ -171,28 +171,57 @@ def test_device_seas_are_drawn_from_the_spectrum():
     assert (other["phase"] != sea["phase"]).all()
 
 
-def test_autoreset_next_step():
-    """At the time limit every episode is truncated; the next step is each one's first of a new episode: reward
-    0, neither terminated nor truncated, clock and step count 0, the observation of its new start."""
-    fleet = MjxTrackFleet(3, domain="cybership", task="track_circle", time_limit=1.0)
+AUTORESET = {
+    "calm": dict(domain="cybership", task="track_circle"),
+    "sea": dict(domain="cybership", task="track_circle", load=_sea(CYBERSHIP, 0.03, 1.0)),
+    "free hull": dict(domain="otter", task="track_eight_6dof"),
+}
+
+
+@pytest.mark.parametrize("case", list(AUTORESET))
+def test_autoreset_next_step(case):
+    """At the time limit every episode is truncated; the next step is each one's first of a new episode: reward 0,
+    neither terminated nor truncated, clock and step count 0, its info masked out, and its start (t0, joints, sea)
+    and observation exactly the reset's from the key the episode held (so restarts draw as resets do)."""
+    fleet = MjxTrackFleet(3, time_limit=1.0, **AUTORESET[case])
     fleet.reset(seed=0)
     zero = np.zeros((3, 2))
     for k in range(10):
         reward, terminated, truncated, _ = fleet.step(zero)
         assert bool(np.asarray(truncated).all()) == (k == 9) and not np.asarray(terminated).any()
-    before_key = np.asarray(fleet.state.key)
+        assert np.asarray(fleet.valid).all()
+    held = fleet.state.key
     reward, terminated, truncated, _ = fleet.step(zero)
     s = fleet.state
     assert not np.asarray(terminated | truncated).any() and (np.asarray(reward) == 0).all()
+    assert not np.asarray(fleet.valid).any()
     assert (np.asarray(s.time) == 0).all() and (np.asarray(s.steps) == 0).all() and not np.asarray(s.restart).any()
-    assert (np.asarray(s.key) != before_key).any(axis=1).all()  # a new draw, from the next key
-    obs = np.asarray(s.obs)
-    again = fleet.reset_to(
-        s.t0, s.qpos, np.stack([_body(q, v) for q, v in zip(np.asarray(s.qpos), np.asarray(s.qvel))])
-    )
-    np.testing.assert_allclose(obs, np.asarray(again.obs), rtol=0, atol=1e-15)
+    fresh = fleet._reset(held)
+    for name in ("t0", "qpos", "qvel", "obs", "key", "ctrl"):
+        np.testing.assert_array_equal(np.asarray(getattr(s, name)), np.asarray(getattr(fresh, name)), err_msg=name)
+    assert bool(s.sea) == (case == "sea") and set(s.sea) == set(fresh.sea)
+    for name in s.sea:
+        np.testing.assert_array_equal(np.asarray(s.sea[name]), np.asarray(fresh.sea[name]), err_msg=name)
+    assert (np.asarray(s.key) != np.asarray(held)).any(axis=1).all()  # the next key: a new episode next time
     reward, terminated, truncated, _ = fleet.step(zero)
-    assert (np.asarray(reward) > 0).all()
+    assert (np.asarray(reward) > 0).all() and np.asarray(fleet.valid).all()
+
+
+def test_a_non_finite_state_terminates_its_row_only():
+    """A hull whose state goes NaN (as a blow-up would leave it): terminated with reward 0 and its last finite
+    observation, its info masked; the others go on; at the next step it restarts from its key."""
+    fleet = MjxTrackFleet(3, domain="cybership", task="track_eight")
+    fleet.reset(seed=2)
+    fleet.step(np.zeros((3, 2)))
+    last = np.asarray(fleet.state.obs)
+    fleet.state = fleet.state._replace(qvel=fleet.state.qvel.at[2, 0].set(np.nan))
+    reward, terminated, truncated, _ = fleet.step(np.zeros((3, 2)))
+    assert np.asarray(terminated).tolist() == [False, False, True] and float(reward[2]) == 0.0
+    assert np.asarray(fleet.valid).tolist() == [True, True, False]
+    np.testing.assert_array_equal(np.asarray(fleet.state.obs)[2], last[2])
+    reward, terminated, truncated, _ = fleet.step(np.zeros((3, 2)))
+    assert np.isfinite(np.asarray(fleet.state.qvel)).all() and int(fleet.state.steps[2]) == 0
+    assert not np.asarray(terminated).any() and float(reward[2]) == 0.0
 
 
 def _body(q, qvel):
@@ -234,10 +263,14 @@ def test_seeds_are_per_episode_and_repeat_bit_for_bit():
         return np.stack(out)
 
     three, five = run(3, 7), run(5, 7)
-    np.testing.assert_array_equal(three, five[:, :3])
+    # the starts bit for bit (each from its own key); the steps to round-off, as a batched device kernel may
+    # round the last bit by the batch's size (not on the CPU device: equal there)
+    np.testing.assert_array_equal(three[0], five[0, :3])
+    np.testing.assert_allclose(three, five[:, :3], rtol=0, atol=1e-12)
     np.testing.assert_array_equal(three, run(3, 7))
     other = run(3, 8)
-    np.testing.assert_array_equal(other[:, :2], five[:, 1:3])  # seed 8 + i is seed 7 + (i + 1)
+    np.testing.assert_array_equal(other[0, :2], five[0, 1:3])  # seed 8 + i is seed 7 + (i + 1)
+    np.testing.assert_allclose(other[:, :2], five[:, 1:3], rtol=0, atol=1e-12)
     assert (other[0, 2, :5] != three[0, 2, :5]).all()  # another start: pose errors and surge (sway, yaw rate 0)
     with pytest.raises(ValueError, match="below 2\\*\\*64"):
         MjxTrackFleet(1, domain="cybership", task="track_sine").reset(seed=2**64)
@@ -289,20 +322,17 @@ def test_gymnasium_vector_env_of_device_arrays():
     assert isinstance(obs, jax.Array) and obs.dtype == np.float32 and env.observation_space.contains(np.asarray(obs))
     obs2, reward, terminated, truncated, info = env.step(env.action_space.sample())
     assert all(isinstance(a, jax.Array) for a in (obs2, reward, terminated, truncated, info["time"]))
-    assert (
-        reward.shape == (4,)
-        and reward.dtype == np.float64
-        and set(info)
-        == {
-            "time",
-            "reward_position",
-            "reward_heading",
-            "reward_small_control",
-        }
-    )
+    terms = {"time", "reward_position", "reward_heading", "reward_small_control"}
+    assert reward.shape == (4,) and reward.dtype == np.float64 and set(info) == terms | {f"_{k}" for k in terms}
     np.testing.assert_allclose(np.asarray(info["time"]), 0.1, rtol=1e-15)
+    assert all(np.asarray(info[f"_{k}"]).all() for k in terms)
     np.testing.assert_array_equal(np.asarray(env.reset(seed=3)[0]), np.asarray(obs))
     cpu.close()
+    kw = dict(num_envs=2, vectorization_mode="vector_entry_point", engine="mjx")
+    with pytest.raises(ValueError, match="^threads: a setting of the CPU vector env"):
+        gym.make_vec("mjship/CyberShip-TrackCircle-v0", threads=2, **kw)
+    with pytest.raises(ValueError, match="autoreset_mode 'SameStep' is not implemented"):
+        gym.make_vec("mjship/CyberShip-TrackCircle-v0", autoreset_mode="SameStep", **kw)
 
 
 def test_dm_env_batch_step_types():
@@ -314,3 +344,8 @@ def test_dm_env_batch_step_types():
     assert kinds == [[1, 1], [2, 2], [0, 0]]
     ts = env.step(np.zeros((2, 2)))
     assert np.asarray(ts.step_type).tolist() == [1, 1] and (np.asarray(ts.discount) == 1).all()
+    ts = env.step(np.array([[0.0, 0.0], [np.nan, 0.0]]))  # the limit (discount 1) and a failure (discount 0)
+    assert np.asarray(ts.step_type).tolist() == [2, 2] and np.asarray(ts.discount).tolist() == [1.0, 0.0]
+    with env:
+        ts = env.step(np.zeros((2, 2)))
+    assert np.asarray(ts.step_type).tolist() == [0, 0] and np.asarray(ts.reward).tolist() == [0.0, 0.0]
