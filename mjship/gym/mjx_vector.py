@@ -58,15 +58,17 @@ from gymnasium.vector.utils import batch_space
 from mjship import suite
 from mjship.environment.loads import SumOfLoads
 from mjship.environment.waves import Waves, first_order_wrench, sea_tables
-from mjship.gym.env import SPACE_DTYPE, action_box, observation_box
+from mjship.gym.env import SPACE_DTYPE
 from mjship.gym.fleet import (
     FREE_OBSERVATION,
     OBSERVATION,
+    BatchEnvironment,
     BatchTimeStep,
     path_targets,
     resolve_task,
     track_observation,
 )
+from mjship.gym.vector import _single_spaces, check_modes
 from mjship.mjx import hull as jhull
 from mjship.mjx.fleet import MjxFleet
 
@@ -432,23 +434,13 @@ class MjxTrackVectorEnv(VectorEnv):
         autoreset_mode: AutoresetMode | str | None = None,
         **task_kwargs,
     ):
-        if render_mode is not None:
-            raise ValueError("the vector environment does not render; render a SuiteEnv of the same task")
-        if autoreset_mode is not None:
-            mode = autoreset_mode.value if isinstance(autoreset_mode, AutoresetMode) else str(autoreset_mode)
-            if mode != AutoresetMode.NEXT_STEP.value:
-                raise ValueError(
-                    f"autoreset_mode {mode!r} is not implemented: the fleet resets an ended sub-environment at its "
-                    f"next step ({AutoresetMode.NEXT_STEP.value!r}, Gymnasium's default)"
-                )
+        check_modes(render_mode, autoreset_mode)
         for key in ("threads", "shard", "fast_timer"):
             if key in task_kwargs:
                 raise ValueError(f"{key}: a setting of the CPU vector env (engine='mujoco'); the MJX one has none")
         self.fleet = MjxTrackFleet(num_envs, domain=domain, task=task, reference=reference, **task_kwargs)
         self.num_envs = self.fleet.n
-        single = self.fleet.single
-        self.single_observation_space = observation_box(single.observation_spec())
-        self.single_action_space = action_box(single.action_spec())
+        self.single_observation_space, self.single_action_space = _single_spaces(self.fleet)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.render_mode = None
@@ -468,10 +460,11 @@ class MjxTrackVectorEnv(VectorEnv):
         return state.obs.astype(SPACE_DTYPE), reward, terminated, truncated, info
 
 
-class MjxBatchEnvironment:
-    """dm_env-style batch API over an :class:`MjxTrackFleet`, as :class:`mjship.gym.fleet.BatchEnvironment`:
-    ``reset()`` / ``step(actions)`` return a :class:`~mjship.gym.fleet.BatchTimeStep` of device arrays; an episode
-    that was ``LAST`` restarts at the next step (FIRST, reward 0, discount 1); discount 0 where it failed."""
+class MjxBatchEnvironment(BatchEnvironment):
+    """dm_env-style batch API over an :class:`MjxTrackFleet`, as :class:`mjship.gym.fleet.BatchEnvironment` (its
+    specs and ``with`` block): ``reset()`` / ``step(actions)`` return a :class:`~mjship.gym.fleet.BatchTimeStep` of
+    device arrays; an episode that was ``LAST`` restarts at the next step (FIRST, reward 0, discount 1); discount 0
+    where it failed."""
 
     def __init__(self, n: int, *, seed: int | None = None, seeds=None, **fleet_kwargs):
         self.fleet = MjxTrackFleet(n, **fleet_kwargs)
@@ -498,28 +491,8 @@ class MjxBatchEnvironment:
         discount = jnp.where(terminated, 0.0, 1.0)
         return BatchTimeStep(step_type, reward, discount, self.fleet.observation_dict())
 
-    def action_spec(self):
-        from dm_env import specs
-
-        spec = self.fleet.single.action_spec()
-        return specs.BoundedArray((self.fleet.n, *spec.shape), np.float64, -1.0, 1.0, name=spec.name)
-
-    def observation_spec(self):
-        from dm_env import specs
-
-        return collections.OrderedDict(
-            (k, specs.Array((self.fleet.n, size), np.float64, name=k))
-            for k, size in self.fleet.observation_sizes.items()
-        )
-
     def close(self) -> None:
         """dm_env's ``close`` (also on leaving a ``with`` block): the device fleet holds no threads or files."""
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
 
 
 __all__ = ["device_loads", "EnvState", "MjxBatchEnvironment", "MjxTrackFleet", "MjxTrackVectorEnv", "tolerance"]

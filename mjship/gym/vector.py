@@ -38,6 +38,20 @@ def _single_spaces(fleet: TrackFleet):
     return observation_box(single.observation_spec()), action_box(single.action_spec())
 
 
+def check_modes(render_mode, autoreset_mode) -> None:
+    """Refuse (``ValueError``, one line) a render mode, and an autoreset mode other than ``NEXT_STEP``: what the
+    fleets' vector environments (this module's and :mod:`mjship.gym.mjx_vector`'s) do not do."""
+    if render_mode is not None:
+        raise ValueError("the vector environment does not render; render a SuiteEnv of the same task")
+    if autoreset_mode is not None:
+        mode = autoreset_mode.value if isinstance(autoreset_mode, AutoresetMode) else str(autoreset_mode)
+        if mode != AutoresetMode.NEXT_STEP.value:
+            raise ValueError(
+                f"autoreset_mode {mode!r} is not implemented: the fleet resets an ended sub-environment at its "
+                f"next step ({AutoresetMode.NEXT_STEP.value!r}, Gymnasium's default)"
+            )
+
+
 class TrackVectorEnv(VectorEnv):
     """``num_envs`` episodes of a suite tracking task stepped together.
 
@@ -67,15 +81,7 @@ class TrackVectorEnv(VectorEnv):
         autoreset_mode: AutoresetMode | str | None = None,
         **fleet_kwargs,
     ):
-        if render_mode is not None:
-            raise ValueError("the vector environment does not render; render a SuiteEnv of the same task")
-        if autoreset_mode is not None:
-            mode = autoreset_mode.value if isinstance(autoreset_mode, AutoresetMode) else str(autoreset_mode)
-            if mode != AutoresetMode.NEXT_STEP.value:
-                raise ValueError(
-                    f"autoreset_mode {mode!r} is not implemented: the fleet resets an ended sub-environment at its "
-                    f"next step ({AutoresetMode.NEXT_STEP.value!r}, Gymnasium's default)"
-                )
+        check_modes(render_mode, autoreset_mode)
         self.fleet = TrackFleet(num_envs, domain=domain, task=task, reference=reference, **fleet_kwargs)
         self.num_envs = self.fleet.n
         self.single_observation_space, self.single_action_space = _single_spaces(self.fleet)
