@@ -469,11 +469,18 @@ class EngineFleet(PlanarFleet):
         if not self.planar:  # a free hull: its dynamics' wrench (roll and pitch moments of the COM's height too)
             w[:] = self._free.fleet_wrench(self.qpos, tau_env, self._com)
             return self._run(1, ctrl, CTRL_XFRC)
-        psi = self.qpos[:, 2]
-        c, s = np.cos(psi), np.sin(psi)
-        x, y, n = tau_env[:, 0], tau_env[:, 1], tau_env[:, 2]
-        w[:, 0], w[:, 1], w[:, 5] = c * x - s * y, s * x + c * y, n - (self._rg[:, 0] * y - self._rg[:, 1] * x)
+        w[:, 0], w[:, 1], w[:, 5] = planar_world_wrench(np, self.qpos[:, 2], tau_env.T, self._rg.T)
         return self._run(1, ctrl, CTRL_XFRC)
+
+
+def planar_world_wrench(xp, psi, tau, rg):
+    """A planar hull's body-frame load ``tau = (X, Y, N)`` about CO, at heading ``psi`` [rad], as the world force and
+    yaw moment at its centre of mass ``rg = (x_g, y_g)`` (body frame, from CO): ``(F_x, F_y, M_z)`` [N, N, N m],
+    what ``xfrc_applied`` takes (the single run's vessel writes it so).  Arrays broadcast (hulls along the last
+    axis); ``xp``: numpy or jax.numpy (:mod:`mjship.gym.mjx_vector`)."""
+    c, s = xp.cos(psi), xp.sin(psi)
+    x, y, n = tau
+    return c * x - s * y, s * x + c * y, n - (rg[0] * y - rg[1] * x)
 
 
 def plant_models(plants) -> list[mujoco.MjModel]:

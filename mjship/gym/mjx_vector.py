@@ -56,6 +56,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from mjship import suite
+from mjship.core.engine_fleet import planar_world_wrench
 from mjship.environment.loads import SumOfLoads
 from mjship.environment.waves import Waves, first_order_wrench, sea_tables
 from mjship.gym.env import SPACE_DTYPE
@@ -240,10 +241,8 @@ class MjxTrackFleet:
             chi = w.direction - psi
             drift_x, drift_y = w._drift(jnp.cos(chi), jnp.sin(chi), sea["m0"])
             big_x, big_y = big_x + drift_x, big_y + drift_y
-        c, s = jnp.cos(psi), jnp.sin(psi)
-        moment = big_n - (self._rg[0] * big_y - self._rg[1] * big_x)
-        wrench = jnp.stack([c * big_x - s * big_y, s * big_x + c * big_y, 0.0 * c, 0.0 * c, 0.0 * c, moment])
-        return jnp.zeros((self._nbody, 6)).at[self._body].set(wrench)
+        fx, fy, mz = planar_world_wrench(jnp, psi, (big_x, big_y, big_n), self._rg)
+        return jnp.zeros((self._nbody, 6)).at[self._body, jnp.array([0, 1, 5])].set(jnp.stack([fx, fy, mz]))
 
     def _place(self, q, nu):
         """One hull's joints ``(qpos, qvel)`` at planar pose ``q`` = ``[x, y, psi]`` with body velocity ``nu`` =
@@ -260,7 +259,7 @@ class MjxTrackFleet:
     def _measured(self, qpos, qvel):
         """A free hull's measured state of its joints (Otter6Dynamics.fleet_state's columns, psi in (-pi, pi]):
         ``(pose, body velocity, attitude)``: ``[x, y, psi]``, ``[u, v, r]`` and ``[z, phi, theta, w, p, q]``."""
-        w, x, y, z = qpos[3], qpos[4], qpos[5], qpos[6]
+        w, x, y, z = qpos[3], qpos[4], qpos[5], qpos[6]  # six_dof.euler_rows' zyx angles (a vessel module)
         r20 = 2 * (x * z - w * y)
         r21, r22 = 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
         r10, r00 = 2 * (x * y + w * z), 1 - 2 * (y * y + z * z)
